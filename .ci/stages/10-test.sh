@@ -1,0 +1,4 @@
+# budget: 900
+# The README's test command, word for word.
+set -euo pipefail
+tools/test

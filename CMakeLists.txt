@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(rprime VERSION 0.1.0 DESCRIPTION "R'-learning collision avoidance controller" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Bare-metal cross builds (CMAKE_SYSTEM_NAME Generic) get the freestanding
+# parts only: core, the portable HAL pieces, the controller loop, the
+# firmware and the cross-runnable tests.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(RPRIME_BARE_METAL ON)
+else()
+  set(RPRIME_BARE_METAL OFF)
+endif()
+
+option(RPRIME_WERROR "Treat warnings as errors" OFF)
+option(RPRIME_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(RPRIME_BUILD_BENCH "Build the benchmarks in bench/" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(RprimeWarnings)
+
+add_subdirectory(core)
+add_subdirectory(hal)
+add_subdirectory(control)
+if(NOT RPRIME_BARE_METAL)
+  add_subdirectory(sim)
+endif()
+add_subdirectory(targets)
+
+if(RPRIME_BUILD_TESTS)
+  enable_testing()
+  include(RprimeTesting)
+  add_subdirectory(tests)
+endif()
+
+if(RPRIME_BUILD_BENCH AND NOT RPRIME_BARE_METAL)
+  add_subdirectory(bench)
+endif()

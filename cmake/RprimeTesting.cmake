@@ -1,0 +1,23 @@
+# rprime_add_test(<name> LABELS <area>... SOURCES <src>... [LIBS <lib>...])
+#
+# One Catch2 executable; every TEST_CASE becomes its own ctest test through
+# catch_discover_tests, labelled with LABELS (core, hal, sim, psos, can, ...).
+# Catch2's main is compiled once (rprime_catch_main) and shared.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+if(NOT TARGET rprime_catch_main)
+  add_library(rprime_catch_main OBJECT ${PROJECT_SOURCE_DIR}/tests/catch_main.cpp)
+  target_link_libraries(rprime_catch_main PUBLIC Catch2::Catch2)
+endif()
+
+function(rprime_add_test name)
+  cmake_parse_arguments(T "" "" "LABELS;SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE rprime_catch_main Catch2::Catch2 rprime_warnings ${T_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  catch_discover_tests(${name}
+    TEST_PREFIX "${name}:"
+    EXTRA_ARGS -w NoTests
+    PROPERTIES LABELS "${T_LABELS}")
+endfunction()

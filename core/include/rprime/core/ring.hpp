@@ -1,0 +1,71 @@
+// A fixed-capacity FIFO ring. The capacity is in the type (fixed_ring<T,N>);
+// APIs take the capacity-erased base ring<T>& (pw::Vector / etl::ivector
+// style), so code is compiled once for every N. No heap. Not thread- or
+// ISR-safe: one producer and one consumer in the same context.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace rprime {
+
+template <typename T>
+class ring {
+ public:
+  ring(const ring&) = delete;
+  ring& operator=(const ring&) = delete;
+
+  [[nodiscard]] std::size_t size() const { return count_; }
+  [[nodiscard]] std::size_t capacity() const { return capacity_; }
+  [[nodiscard]] bool empty() const { return count_ == 0; }
+  [[nodiscard]] bool full() const { return count_ == capacity_; }
+
+  // Appends v. Returns false (and drops v) when full.
+  bool push(const T& v) {
+    if (full()) return false;
+    data_[(head_ + count_) % capacity_] = v;
+    ++count_;
+    return true;
+  }
+  // Removes the oldest element into out. Returns false when empty.
+  bool pop(T& out) {
+    if (empty()) return false;
+    out = data_[head_];
+    head_ = (head_ + 1) % capacity_;
+    --count_;
+    return true;
+  }
+  // i-th oldest element; pre: i < size().
+  [[nodiscard]] const T& operator[](std::size_t i) const { return data_[(head_ + i) % capacity_]; }
+  void clear() { head_ = count_ = 0; }
+
+ protected:
+  ring(T* data, std::size_t capacity) : data_(data), capacity_(capacity) {}
+  ~ring() = default;
+
+ private:
+  T* data_;
+  std::size_t capacity_;
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+};
+
+namespace detail {
+template <typename T, std::size_t N>
+struct ring_storage {
+  std::array<T, N> storage_{};
+};
+}  // namespace detail
+
+template <typename T, std::size_t N>
+class fixed_ring : private detail::ring_storage<T, N>, public ring<T> {  // storage built first
+  static_assert(N > 0, "a ring needs capacity");
+
+ public:
+  fixed_ring() : ring<T>(this->storage_.data(), N) {}
+  fixed_ring(const fixed_ring&) = delete;  // would alias storage
+  fixed_ring& operator=(const fixed_ring&) = delete;
+};
+
+}  // namespace rprime

@@ -1,0 +1,26 @@
+// Bump/stall interface. A Pioneer 1 has no bumper ring: its backends report
+// the wheel stall bits here.
+#pragma once
+
+#include "rprime/core/status.hpp"
+
+namespace rprime::hal {
+
+struct bump_state {
+  bool left = false;   // left bumper or left wheel stalled
+  bool right = false;  // right bumper or right wheel stalled
+  [[nodiscard]] constexpr bool any() const { return left || right; }
+};
+
+class bump {
+ public:
+  virtual ~bump() = default;
+  // Current contact state; stays set while in contact. Non-blocking.
+  // Returns: the state; link_down if the backend has lost its robot.
+  [[nodiscard]] result<bump_state> read() { return do_read(); }
+
+ private:
+  virtual result<bump_state> do_read() = 0;
+};
+
+}  // namespace rprime::hal

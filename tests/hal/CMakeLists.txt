@@ -1,0 +1,3 @@
+rprime_add_test(hal_interfaces_test LABELS hal
+  SOURCES interfaces_test.cpp
+  LIBS rprime::hal rprime_test_fakes)
