@@ -1,0 +1,31 @@
+// Whole-file reads and crash-safe whole-file writes. Host-only (POSIX).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rprime::host {
+
+// Outcome of a file operation: ok, or a message naming the file and the
+// failing step (with strerror), ready to print.
+struct file_status {
+  bool ok = true;
+  std::string message;
+  static file_status success() { return {}; }
+  static file_status failure(std::string m) { return {false, std::move(m)}; }
+};
+
+// Writes `bytes` to `path` atomically: a temporary file in the same
+// directory ("<name>.tmp.<pid>.<n>"), write, fsync, rename over `path`,
+// fsync the directory. Either the old file or the complete new one exists
+// afterwards, whatever happens; on failure the temporary file is removed.
+file_status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
+
+// Reads the whole of `path` into `out` (cleared first).
+// Fails (naming the file) when it is missing, unreadable, or larger than
+// `max_bytes`.
+file_status read_file(const std::string& path, std::vector<std::uint8_t>& out,
+                      std::size_t max_bytes = 16u << 20);
+
+}  // namespace rprime::host

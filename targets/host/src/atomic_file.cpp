@@ -1,0 +1,109 @@
+#include "rprime/host/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+
+namespace rprime::host {
+namespace {
+
+std::string os_error(const std::string& what, const std::string& path) {
+  return what + " '" + path + "': " + std::strerror(errno);
+}
+
+std::string dir_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::atomic<unsigned> temp_counter{0};
+
+}  // namespace
+
+file_status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  if (path.empty()) return file_status::failure("cannot write: empty file name");
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(temp_counter++);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return file_status::failure(os_error("cannot create", tmp));
+
+  auto fail = [&](const std::string& what, const std::string& name) {
+    file_status s = file_status::failure(os_error(what, name));
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    return s;
+  };
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return fail("cannot write", tmp);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) return fail("cannot fsync", tmp);
+  if (::close(fd) != 0) {
+    file_status s = file_status::failure(os_error("cannot close", tmp));
+    ::unlink(tmp.c_str());
+    return s;
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    file_status s = file_status::failure(os_error("cannot rename " + tmp + " to", path));
+    ::unlink(tmp.c_str());
+    return s;
+  }
+  const std::string dir = dir_of(path);
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0) return file_status::failure(os_error("saved, but cannot open directory", dir));
+  const bool synced = ::fsync(dfd) == 0;
+  const std::string sync_error = synced ? std::string{} : os_error("saved, but cannot fsync directory", dir);
+  ::close(dfd);
+  return synced ? file_status::success() : file_status::failure(sync_error);
+}
+
+file_status read_file(const std::string& path, std::vector<std::uint8_t>& out, std::size_t max_bytes) {
+  out.clear();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return file_status::failure(os_error("cannot open", path));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    file_status s = file_status::failure(os_error("cannot stat", path));
+    ::close(fd);
+    return s;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return file_status::failure("'" + path + "' is not a regular file");
+  }
+  if (static_cast<std::size_t>(st.st_size) > max_bytes) {
+    ::close(fd);
+    return file_status::failure("'" + path + "' is too large (" + std::to_string(st.st_size) + " bytes, limit " +
+                                std::to_string(max_bytes) + ")");
+  }
+  std::uint8_t buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      file_status s = file_status::failure(os_error("cannot read", path));
+      ::close(fd);
+      return s;
+    }
+    if (n == 0) break;
+    out.insert(out.end(), buf, buf + n);
+    if (out.size() > max_bytes) {
+      ::close(fd);
+      return file_status::failure("'" + path + "' is too large");
+    }
+  }
+  ::close(fd);
+  return file_status::success();
+}
+
+}  // namespace rprime::host

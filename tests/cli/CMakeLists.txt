@@ -1,0 +1,14 @@
+# Tests of the rprime host program (label `cli`).
+rprime_add_test(cli_units_test LABELS cli
+  SOURCES stats_test.cpp csv_test.cpp atomic_file_test.cpp
+  LIBS rprime_host)
+
+# Statistics against scipy.stats: a plain program, skipped (exit 77) with a
+# message when /usr/bin/python3 has no scipy.
+add_executable(cli_stats_vs_scipy stats_vs_scipy.cpp)
+target_link_libraries(cli_stats_vs_scipy PRIVATE rprime_host rprime_warnings nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_stats_vs_scipy PRIVATE
+  RPRIME_SCIPY_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scipy_stats.py"
+  RPRIME_PYTHON="/usr/bin/python3")
+add_test(NAME cli_stats_vs_scipy COMMAND cli_stats_vs_scipy ${CMAKE_CURRENT_BINARY_DIR}/stats_cases.json)
+set_tests_properties(cli_stats_vs_scipy PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
