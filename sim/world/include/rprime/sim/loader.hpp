@@ -1,0 +1,87 @@
+// World and robot files: TOML (toml++), and the LINES section of ARIA /
+// MobileSim .map files. Formats: docs/WORLDS.md. Loaders may allocate and
+// use exceptions internally; every failure comes back as a load_error that
+// names the file, the line (1-based; 0 when the error is about the whole
+// file) and what is wrong. Never thrown to the caller.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "rprime/sim/robot.hpp"
+#include "rprime/sim/world.hpp"
+
+namespace rprime::sim {
+
+struct load_error {
+  std::string file;          // as given (or "<string>" for parse_* calls)
+  std::uint32_t line = 0;    // 1-based, 0 = not tied to a line
+  std::uint32_t column = 0;  // 1-based, 0 = unknown
+  std::string message;       // what is wrong, e.g. "radius_mm: must be > 0 (got -5)"
+
+  // "file:line:column: message" (line/column left out when 0).
+  [[nodiscard]] std::string to_string() const;
+};
+
+// A loaded value or the reason it could not be loaded.
+template <typename T>
+class [[nodiscard]] load_result {
+ public:
+  load_result(T v) : v_(std::move(v)) {}            // NOLINT: implicit by design
+  load_result(load_error e) : v_(std::move(e)) {}   // NOLINT: implicit by design
+  [[nodiscard]] bool ok() const { return v_.index() == 0; }
+  explicit operator bool() const { return ok(); }
+  [[nodiscard]] const T& value() const& { return std::get<0>(v_); }  // pre: ok()
+  [[nodiscard]] T&& value() && { return std::get<0>(std::move(v_)); }
+  [[nodiscard]] const load_error& error() const { return std::get<1>(v_); }  // pre: !ok()
+
+ private:
+  std::variant<T, load_error> v_;
+};
+
+// Loads a world file: ".map" (any case) is read as an ARIA map, anything
+// else as TOML. A TOML world's `map = "x.map"` imports that map's LINES
+// (path relative to the TOML file) before its own shapes.
+load_result<world> load_world(const std::filesystem::path& path);
+// The same from text. `source` names it in errors; `base_dir` resolves
+// a TOML world's `map` key.
+load_result<world> parse_world_toml(std::string_view text, std::string_view source,
+                                    const std::filesystem::path& base_dir = {});
+// ARIA map text: reads LINES (x1 y1 x2 y2 per line, mm) and the
+// "Cairn: RobotHome x y th ..." line (sets world::home), plus MinPos/
+// MaxPos or LineMinPos/LineMaxPos as the bounds; ignores the DATA points
+// and every other header line. Zero-length lines are skipped.
+load_result<world> parse_map(std::string_view text, std::string_view source);
+
+// Loads a robot file (TOML). Missing keys keep robot_config{} (Pioneer 1).
+load_result<robot_config> load_robot(const std::filesystem::path& path);
+load_result<robot_config> parse_robot_toml(std::string_view text, std::string_view source);
+
+// Directories searched for shipped worlds, in order:
+//   $RPRIME_WORLDS_PATH (colon-separated), the source tree's sim/worlds
+//   (baked in at build time), then relative to the running executable:
+//   ../share/rprime/worlds, ../../sim/worlds, ../../../sim/worlds.
+std::vector<std::filesystem::path> world_search_path();
+// The same for robots (RPRIME_ROBOTS_PATH, sim/robots, share/rprime/robots).
+std::vector<std::filesystem::path> robot_search_path();
+
+// Resolves a shipped world by name ("corridor" or "corridor.toml"; also
+// "<name>.map"). Returns: the file's path; a load_error listing the
+// directories searched if there is none.
+load_result<std::filesystem::path> find_world(std::string_view name);
+load_result<std::filesystem::path> find_robot(std::string_view name);
+
+// `spec` is a path if it names an existing file or contains a '/' or ends
+// in .toml or .map; otherwise a shipped world's name. Loads it.
+load_result<world> open_world(std::string_view spec);
+load_result<robot_config> open_robot(std::string_view spec);
+
+// Names of the shipped worlds found on world_search_path(), sorted, unique.
+std::vector<std::string> list_worlds();
+
+}  // namespace rprime::sim

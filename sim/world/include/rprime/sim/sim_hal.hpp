@@ -1,0 +1,99 @@
+// The in-process HAL backend: hal::sonar, hal::motor, hal::bump and a
+// hal::clock over a simulator, so the controller loop runs against the
+// simulator unchanged.
+//
+// Time is the simulator's: the clock reads simulated milliseconds and only
+// tick() moves it. tick() advances one control period with the velocity
+// last commanded through motor(), then takes a fresh sonar scan (all discs
+// at once; a reading's age is now - scan time). Motor commands are clamped
+// to the robot's limits. The motor's action profile is the robot config's.
+// Nothing here allocates after construction. Not thread-safe.
+#pragma once
+
+#include <cstdint>
+
+#include "rprime/hal/bump.hpp"
+#include "rprime/hal/clock.hpp"
+#include "rprime/hal/motor.hpp"
+#include "rprime/hal/sonar.hpp"
+#include "rprime/sim/simulator.hpp"
+
+namespace rprime::sim {
+
+class sim_hal {
+ public:
+  // `sim` must outlive this object. Takes an initial scan.
+  explicit sim_hal(simulator& sim);
+  sim_hal(const sim_hal&) = delete;
+  sim_hal& operator=(const sim_hal&) = delete;
+
+  [[nodiscard]] hal::sonar& sonar() { return sonar_; }
+  [[nodiscard]] hal::motor& motor() { return motor_; }
+  [[nodiscard]] hal::bump& bump() { return bump_; }
+  [[nodiscard]] const hal::clock& clock() const { return clock_; }
+
+  // Advances one control period (robot_config::control_period_ms) and
+  // rescans. Returns what the simulator's advance() did.
+  step_info tick();
+  // Advances `dt` ms and rescans (for servers with their own cadence).
+  step_info tick(hal::millis dt);
+
+  // Re-reads the sonar after the caller moved the robot or reset the
+  // simulator directly.
+  void rescan();
+
+  // Fault injection: while down, reads return link_down and motor commands
+  // return link_down without reaching the robot (stop() still stops it).
+  void set_link_down(bool down) { link_down_ = down; }
+  [[nodiscard]] bool link_down() const { return link_down_; }
+
+  [[nodiscard]] const sonar_scan& last_scan() const { return scan_; }
+  [[nodiscard]] simulator& sim() { return *sim_; }
+  // Motor commands accepted, and stop() calls, since construction.
+  [[nodiscard]] std::uint32_t commands() const { return commands_; }
+  [[nodiscard]] std::uint32_t stops() const { return stops_; }
+
+ private:
+  class sonar_impl final : public hal::sonar {
+   public:
+    explicit sonar_impl(sim_hal& h) : h_(&h) {}
+   private:
+    std::uint8_t do_channel_count() const override;
+    result<hal::sonar_reading> do_read(std::uint8_t channel) override;
+    sim_hal* h_;
+  };
+  class motor_impl final : public hal::motor {
+   public:
+    explicit motor_impl(sim_hal& h) : h_(&h) {}
+   private:
+    status do_set_velocity(hal::velocity cmd) override;
+    status do_stop() override;
+    sim_hal* h_;
+  };
+  class bump_impl final : public hal::bump {
+   public:
+    explicit bump_impl(sim_hal& h) : h_(&h) {}
+   private:
+    result<hal::bump_state> do_read() override;
+    sim_hal* h_;
+  };
+  class clock_impl final : public hal::clock {
+   public:
+    explicit clock_impl(const sim_hal& h) : h_(&h) {}
+   private:
+    hal::millis do_now_ms() const override;
+    const sim_hal* h_;
+  };
+
+  simulator* sim_;
+  sonar_impl sonar_{*this};
+  motor_impl motor_{*this};
+  bump_impl bump_{*this};
+  clock_impl clock_{*this};
+  sonar_scan scan_;
+  bool link_down_ = false;
+  std::uint32_t commands_ = 0;
+  std::uint32_t stops_ = 0;
+};
+
+}  // namespace rprime::sim

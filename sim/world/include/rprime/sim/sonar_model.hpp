@@ -1,0 +1,44 @@
+// The sonar model's parameters, and the override layers that set them.
+//
+// Effective parameters = sonar_model{} defaults, then the world file's
+// [sonar] table, then the robot file's [sonar] table (an experiment sets
+// fields of robot_config::sonar to override both). See docs/WORLDS.md.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace rprime::sim {
+
+struct sonar_model {
+  double cone_half_angle_deg = 15.0;  // cone half-width, [0, 90)
+  std::uint8_t rays = 5;              // rays per cone, 1..32, spread evenly over the cone
+  std::uint16_t min_range_mm = 200;   // nearer echoes read as this, > 0
+  std::uint16_t max_range_mm = 5000;  // no echo within it: reads this, valid = false
+  double noise_fraction = 0.01;       // Gaussian sigma = fraction x true range, [0, 1]
+  bool specular = false;              // rays hitting beyond specular_angle_deg get no echo
+  double specular_angle_deg = 22.5;   // incidence from the normal, (0, 90]
+  double dropout = 0.0;               // per-reading probability of no echo, [0, 1]
+};
+
+// Returns: "" if `m` is usable, otherwise what is wrong (names the field).
+std::string validate(const sonar_model& m);
+
+// A partial set of sonar parameters: each engaged field replaces the one
+// below it.
+struct sonar_overrides {
+  std::optional<double> cone_half_angle_deg;
+  std::optional<std::uint8_t> rays;
+  std::optional<std::uint16_t> min_range_mm;
+  std::optional<std::uint16_t> max_range_mm;
+  std::optional<double> noise_fraction;
+  std::optional<bool> specular;
+  std::optional<double> specular_angle_deg;
+  std::optional<double> dropout;
+
+  // Writes every engaged field into `m`.
+  void apply_to(sonar_model& m) const;
+};
+
+}  // namespace rprime::sim

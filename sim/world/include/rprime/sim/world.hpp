@@ -1,0 +1,102 @@
+// The static 2D world (walls, boxes, pillars) and the specification of its
+// dynamic obstacles (people). Units: mm, radians in memory (degrees only in
+// files). A world is a value: build it once (loader or add_*), then hand a
+// copy to a simulator. Not thread-safe to mutate while a simulator reads it;
+// the simulator keeps its own copy.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rprime/core/status.hpp"
+#include "rprime/sim/geometry.hpp"
+#include "rprime/sim/sonar_model.hpp"
+
+namespace rprime::sim {
+
+// A solid rectangle (a box, a desk), rotated by `angle_rad` about its
+// centre. The space inside is never free.
+struct box {
+  vec2 center;
+  vec2 half_size;          // half width (along its x) and half height, mm, > 0
+  double angle_rad = 0.0;  // CCW
+};
+
+// The four corners of `b`, counter-clockwise.
+void corners(const box& b, vec2 out[4]);
+
+// A moving circular obstacle (a person).
+struct dynamic_obstacle {
+  enum class motion : std::uint8_t {
+    path,         // follows `waypoints` at `speed_mm_s`
+    random_walk,  // wanders inside `area` at `speed_mm_s`, seeded
+  };
+  std::string name;             // for logs; may be empty
+  motion kind = motion::path;
+  double radius_mm = 250.0;     // > 0
+  double speed_mm_s = 400.0;    // [0, 1000]; people walk at <= ~500
+  // path: the route; the obstacle starts at waypoints[0]. With `loop` it
+  // returns from the last point to the first, otherwise it walks back
+  // (ping-pong). At least 2 points.
+  std::vector<vec2> waypoints;
+  bool loop = true;
+  // random_walk: start point, area it stays inside (its whole circle), and
+  // the mean time between random heading changes.
+  vec2 start;
+  rect area;
+  double mean_leg_s = 3.0;      // > 0
+};
+
+class world {
+ public:
+  std::string name;         // e.g. "corridor"
+  std::string description;  // one line, for --help and logs
+  std::optional<vec2> home; // start poses must be reachable from here (.map RobotHome cairn)
+  sonar_overrides sonar;    // the world file's [sonar] table
+
+  // Each add_* checks its argument.
+  // Returns: ok; invalid_argument on a degenerate shape (zero-length
+  // segment, non-positive radius or size, non-finite coordinates, a path
+  // with < 2 points, a random walk whose area cannot hold its circle).
+  status add_segment(const segment& s);
+  status add_box(const box& b);
+  status add_circle(const circle& c);
+  status add_dynamic(const dynamic_obstacle& d);
+
+  // Sets the bounding box explicitly (otherwise: the geometry's extent).
+  // Returns: ok; invalid_argument if min > max.
+  status set_bounds(const rect& r);
+
+  [[nodiscard]] const std::vector<segment>& segments() const { return segments_; }
+  [[nodiscard]] const std::vector<box>& boxes() const { return boxes_; }
+  [[nodiscard]] const std::vector<circle>& circles() const { return circles_; }
+  [[nodiscard]] const std::vector<dynamic_obstacle>& dynamics() const { return dynamics_; }
+
+  // Every straight edge, in the order added: each segment, and each box's
+  // four edges.
+  [[nodiscard]] const std::vector<segment>& edges() const { return edges_; }
+
+  // The explicit bounds, or the extent of all static and dynamic geometry;
+  // an empty world has {{0,0},{0,0}}.
+  [[nodiscard]] rect bounds() const;
+  [[nodiscard]] bool has_explicit_bounds() const { return bounds_.has_value(); }
+
+  // true when `p` lies inside (or on) a box or a static circle.
+  [[nodiscard]] bool inside_solid(vec2 p) const;
+
+  // Distance from the point to the nearest static surface (edge or circle
+  // boundary), mm; no_hit in an empty world. Solid interiors are not
+  // considered (see inside_solid).
+  [[nodiscard]] double static_clearance(vec2 p) const;
+
+ private:
+  std::vector<segment> segments_;
+  std::vector<box> boxes_;
+  std::vector<circle> circles_;
+  std::vector<dynamic_obstacle> dynamics_;
+  std::vector<segment> edges_;
+  std::optional<rect> bounds_;
+};
+
+}  // namespace rprime::sim
