@@ -1,0 +1,76 @@
+// The HAL over a PSOS robot: hal::sonar (latest reading per disc with its
+// age), hal::bump (the wheel stall bits: a Pioneer 1 has no bumpers) and
+// hal::motor (VEL + RVEL), all backed by one psos::client. No heap.
+#pragma once
+
+#include <cstdint>
+
+#include "rprime/hal/bump.hpp"
+#include "rprime/hal/motor.hpp"
+#include "rprime/hal/sonar.hpp"
+#include "rprime/psos/client.hpp"
+
+namespace rprime::psos {
+
+class sonar final : public hal::sonar {
+ public:
+  explicit sonar(const client& c) : client_(c) {}
+
+ private:
+  // The profile's disc count (Pioneer 1: 7).
+  std::uint8_t do_channel_count() const override;
+  // Returns: the disc's latest range and its age on the client's clock
+  // (valid false before its first reading in this session); link_down
+  // while the client is not connected.
+  result<hal::sonar_reading> do_read(std::uint8_t channel) override;
+  const client& client_;
+};
+
+class bump final : public hal::bump {
+ public:
+  explicit bump(const client& c) : client_(c) {}
+
+ private:
+  // Returns: the stall bits of the latest SIP (false before the first);
+  // link_down while not connected.
+  result<hal::bump_state> do_read() override;
+  const client& client_;
+};
+
+// Clamps to the profile's TransVelMax / RotVelMax (Pioneer 1: 400 mm/s,
+// 100 deg/s) and sends VEL then RVEL on every call.
+class motor final : public hal::motor {
+ public:
+  explicit motor(client& c) : client_(c) {}
+
+ private:
+  // Returns: ok; link_down when not connected (nothing is sent);
+  // would_block if the transmit buffer is full.
+  status do_set_velocity(hal::velocity cmd) override;
+  // VEL 0 + RVEL 0 when connected. After a link loss the client already
+  // sent its one stop, so this sends nothing and returns link_down.
+  status do_stop() override;
+  client& client_;
+};
+
+// A client and its three HAL faces, for callers that want one object.
+class robot {
+ public:
+  robot(hal::byte_stream& stream, const hal::clock& clock, const client_config& cfg = {})
+      : client_(stream, clock, cfg) {}
+  robot(const robot&) = delete;
+  robot& operator=(const robot&) = delete;
+
+  psos::client& link() { return client_; }
+  hal::sonar& sonars() { return sonar_; }
+  hal::bump& bumper() { return bump_; }
+  hal::motor& motors() { return motor_; }
+
+ private:
+  client client_;
+  psos::sonar sonar_{client_};
+  psos::bump bump_{client_};
+  psos::motor motor_{client_};
+};
+
+}  // namespace rprime::psos

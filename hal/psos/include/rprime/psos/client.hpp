@@ -1,0 +1,171 @@
+// The PSOS client connection: sync handshake, OPEN, keep-alive, SIP intake,
+// link-loss detection, reconnect and CLOSE (psos-protocol.md §2). Poll-driven
+// and non-blocking over a hal::byte_stream; every timeout runs on a
+// hal::clock. No heap, no threads. Not ISR-safe: call from one context.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rprime/core/status.hpp"
+#include "rprime/hal/byte_stream.hpp"
+#include "rprime/hal/clock.hpp"
+#include "rprime/psos/commands.hpp"
+#include "rprime/psos/packet.hpp"
+#include "rprime/psos/parser.hpp"
+#include "rprime/psos/sip.hpp"
+
+namespace rprime::psos {
+
+struct client_config {
+  // Factors to decode SIPs with. nullptr: pick by the SYNC2 subclass
+  // (find_profile), falling back to pioneer1 for an unknown subclass.
+  const robot_profile* profile = nullptr;
+  // Wait for each SYNC reply. ARIA waits up to 1000 ms, CARMEN 200 ms.
+  hal::millis sync_timeout_ms = 500;
+  // Resends of one SYNC after a timeout before restarting at SYNC0.
+  std::uint8_t sync_retries = 2;
+  // After CLOSE to a still-open robot: quiet time before SYNC0 again.
+  hal::millis close_settle_ms = 300;
+  // After OPEN: wait this long for the first SIP, else sync again.
+  hal::millis open_timeout_ms = 1000;
+  // Send PULSE when nothing else was sent for this long (ARIA: 500 ms).
+  hal::millis pulse_idle_ms = 500;
+  // Link lost when no valid SIP arrived for this long.
+  hal::millis link_timeout_ms = 1000;
+};
+
+enum class link_state : std::uint8_t {
+  idle,           // not started, or closed by close()
+  syncing,        // SYNC0/1/2 in progress
+  closing_stale,  // a still-open robot answered the sync: CLOSE sent, settling
+  opening,        // OPEN sent, waiting for the first SIP
+  connected,      // SIPs flowing
+};
+const char* to_string(link_state s);
+
+struct client_stats {
+  std::uint32_t sync_attempts = 0;    // times SYNC0 was (re)started
+  std::uint32_t sync_timeouts = 0;    // a SYNC reply did not come in time
+  std::uint32_t sync_out_of_order = 0;  // a reply of the wrong type
+  std::uint32_t still_open = 0;       // a SIP answered the sync: CLOSE sent
+  std::uint32_t open_timeouts = 0;    // no SIP after OPEN
+  std::uint32_t connects = 0;
+  std::uint32_t link_losses = 0;      // no SIP for link_timeout_ms, or stream down while connected
+  std::uint32_t sips = 0;             // valid SIPs decoded
+  std::uint32_t other_packets = 0;    // well-formed non-SIP packets while connected
+  std::uint32_t stream_errors = 0;    // the stream went from working to failing
+  std::uint32_t tx_overflows = 0;     // a frame did not fit the transmit buffer
+  std::uint32_t pulses = 0;           // keep-alive PULSEs sent
+  std::uint32_t motion_commands = 0;  // VEL/RVEL frames queued (including stops)
+  sip_errors sip_rejects{};           // SIPs dropped by decode_sip
+};
+
+// What one poll() observed.
+struct poll_events {
+  bool sip = false;        // at least one new valid SIP (latest_sip() updated)
+  bool connected = false;  // the link came up
+  bool link_lost = false;  // the link went down (the stop was sent)
+};
+
+class client {
+ public:
+  static constexpr std::size_t tx_capacity = 512;
+  static constexpr std::size_t max_discs = 16;
+  static constexpr std::size_t name_capacity = 32;  // including the NUL
+
+  client(hal::byte_stream& stream, const hal::clock& clock, const client_config& cfg = {});
+
+  // Starts connecting (from idle). No-op in any other state.
+  void start();
+
+  // Reads what the stream has (bounded work), runs the timers and writes
+  // what is queued. Never blocks. Call at least every ~20 ms.
+  poll_events poll();
+
+  // Commands a body velocity: VEL mm_s then RVEL deg_s, unclamped.
+  // Returns: ok (queued); link_down when not connected (nothing queued);
+  // would_block if the transmit buffer is full.
+  status send_velocity(std::int16_t v_mm_s, std::int16_t omega_deg_s);
+
+  // Best-effort VEL 0 + RVEL 0. Queued when connected. After a link loss
+  // the stop has already been sent once, so nothing more is sent.
+  // Returns: ok if queued; link_down otherwise.
+  status send_stop();
+
+  // Queues any frame (e.g. SAY, POLLING, SETO) when connected.
+  // Returns: ok; link_down when not connected; would_block if it does not fit.
+  status send(const frame& f);
+
+  // Stops the motors and sends CLOSE (when the robot was open or opening),
+  // then goes idle. Keep calling flush() until tx_pending() is 0 to get the
+  // bytes out. Returns: ok.
+  status close();
+
+  // Writes queued bytes. Returns: ok; the stream's error otherwise.
+  status flush();
+  [[nodiscard]] std::size_t tx_pending() const { return tx_len_ - tx_head_; }
+
+  [[nodiscard]] link_state state() const { return state_; }
+  [[nodiscard]] bool connected() const { return state_ == link_state::connected; }
+  // true after a link loss until the next connect.
+  [[nodiscard]] bool lost() const { return lost_; }
+
+  // The latest valid SIP; meaningful once sip_seq() > 0.
+  [[nodiscard]] const sip& latest_sip() const { return sip_; }
+  [[nodiscard]] std::uint32_t sip_seq() const { return stats_.sips; }
+  [[nodiscard]] hal::millis last_sip_ms() const { return last_sip_ms_; }
+
+  // Latest range of disc `d` and when it arrived (by the clock).
+  // Returns: false if d has had no reading since the last connect.
+  bool disc(std::uint8_t d, std::uint16_t& range_mm, hal::millis& stamp_ms) const;
+
+  // Robot identity from the SYNC2 reply (NUL-terminated, maybe empty).
+  [[nodiscard]] const char* robot_name() const { return name_; }
+  [[nodiscard]] const char* robot_class() const { return class_; }
+  [[nodiscard]] const char* robot_subclass() const { return subclass_; }
+  [[nodiscard]] const robot_profile& profile() const { return *profile_; }
+
+  [[nodiscard]] const client_stats& stats() const { return stats_; }
+  [[nodiscard]] const parser_stats& rx_stats() const { return parser_.stats(); }
+  [[nodiscard]] const hal::clock& clock() const { return clock_; }
+
+ private:
+  void begin_sync(hal::millis now);
+  void send_sync(hal::millis now);
+  void on_packet(const packet_view& p, hal::millis now, poll_events& ev);
+  void on_sip(const packet_view& p, hal::millis now, poll_events& ev);
+  void read_identity(const packet_view& p);
+  void lose_link(poll_events& ev);
+  void run_timers(hal::millis now, poll_events& ev);
+  bool queue(const frame& f);
+
+  hal::byte_stream& stream_;
+  const hal::clock& clock_;
+  client_config cfg_;
+  const robot_profile* profile_;
+  parser parser_{};
+  link_state state_ = link_state::idle;
+  bool lost_ = false;
+  bool loss_stop_sent_ = false;
+  bool stream_up_ = true;
+  std::uint8_t sync_step_ = 0;
+  std::uint8_t sync_tries_ = 0;
+  hal::millis deadline_ = 0;
+  hal::millis last_tx_ms_ = 0;
+  hal::millis last_sip_ms_ = 0;
+  sip sip_{};
+  sip scratch_{};
+  std::uint16_t disc_mm_[max_discs]{};
+  hal::millis disc_ms_[max_discs]{};
+  std::uint16_t disc_valid_ = 0;
+  char name_[name_capacity]{};
+  char class_[name_capacity]{};
+  char subclass_[name_capacity]{};
+  std::uint8_t tx_[tx_capacity]{};
+  std::size_t tx_head_ = 0;
+  std::size_t tx_len_ = 0;
+  client_stats stats_{};
+};
+
+}  // namespace rprime::psos

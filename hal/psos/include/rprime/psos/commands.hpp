@@ -1,0 +1,104 @@
+// PSOS client command numbers and their encoders (psos-protocol.md §1, §3).
+// Integer arguments go out as 0x3B (positive) or 0x1B (negative) followed by
+// the absolute value, little-endian; strings as 0x2B, a length byte and the
+// characters. Freestanding, allocation-free.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rprime/core/status.hpp"
+#include "rprime/psos/packet.hpp"
+
+namespace rprime::psos {
+
+// Command numbers (§3). Values are the wire bytes.
+enum class command : std::uint8_t {
+  pulse = 0,  // = SYNC0
+  open = 1,   // = SYNC1
+  close = 2,  // = SYNC2
+  polling = 3,
+  enable = 4,  // P2OS only; a PSOS robot ignores it
+  seta = 5,
+  setv = 6,
+  seto = 7,
+  move = 8,
+  rotate = 9,
+  setrv = 10,
+  vel = 11,
+  head = 12,
+  dhead = 13,
+  say = 15,
+  config = 18,
+  encoder = 19,
+  rvel = 21,
+  setra = 23,
+  sonar = 28,
+  stop = 29,
+  digout = 30,
+  vel2 = 32,
+  gripper = 33,
+  ptupos = 41,
+  tty2 = 42,
+  e_stop = 55,
+  battery_info = 62,  // also ENDSIM/OLDSIM_EXIT in ARIA: servers must not exit
+  step = 64,
+};
+inline constexpr command sync0 = command::pulse;
+inline constexpr command sync1 = command::open;
+inline constexpr command sync2 = command::close;
+
+// Largest magnitude an int argument carries (16-bit absolute value).
+inline constexpr std::int32_t max_int_arg = 0xFFFF;
+// Longest string argument: the count byte limits it (type, arg type,
+// length byte, chars, 2 checksum bytes <= max_count).
+inline constexpr std::size_t max_string_arg = max_count - 5;
+
+// A command with no argument, e.g. `FA FB 03 00 00 00` for PULSE.
+frame encode(command c);
+// A command with an int argument. Returns: the frame; out_of_range if
+// |value| > max_int_arg.
+result<frame> encode_int(command c, std::int32_t value);
+// A command with a string argument of `n` bytes (no NUL is appended).
+// Returns: the frame; invalid_argument if n > max_string_arg or s is null
+// with n > 0.
+result<frame> encode_string(command c, const std::uint8_t* s, std::size_t n);
+
+// Named encoders. Units are the robot's command units (Pioneer 1:
+// mm, mm/s, degrees, deg/s); nothing is clamped here.
+inline frame pulse() { return encode(command::pulse); }
+inline frame open() { return encode(command::open); }
+inline frame close() { return encode(command::close); }
+inline frame seto() { return encode(command::seto); }
+inline frame vel(std::int16_t mm_s) { return encode_int(command::vel, mm_s).value(); }
+inline frame rvel(std::int16_t deg_s) { return encode_int(command::rvel, deg_s).value(); }
+inline frame head(std::int16_t deg) { return encode_int(command::head, deg).value(); }
+inline frame dhead(std::int16_t deg) { return encode_int(command::dhead, deg).value(); }
+inline frame setv(std::int16_t mm_s) { return encode_int(command::setv, mm_s).value(); }
+inline frame setrv(std::int16_t deg_s) { return encode_int(command::setrv, deg_s).value(); }
+// VEL2: left and right wheel speeds in Vel2Divisor units (Pioneer 1:
+// 4 mm/s), each a signed byte; sent as the int (left << 8) + right, as ARIA
+// does, so the type byte can be 0x1B. UNCONFIRMED: that PSOS 4.x on a
+// Pioneer 1 executes VEL2 at all (only CARMEN uses it there, §3).
+inline frame vel2(std::int8_t left, std::int8_t right) {
+  return encode_int(command::vel2, left * 256 + right).value();
+}
+// POLLING: the sonar firing order as disc numbers; n == 0 turns sonar off.
+// UNCONFIRMED: whether PSOS numbers the discs from 0 or from 1 (§3).
+inline result<frame> polling(const std::uint8_t* order, std::size_t n) {
+  return encode_string(command::polling, order, n);
+}
+// SAY: up to 20 (duration x 20 ms, tone half-cycle) byte pairs.
+// Returns: invalid_argument if n is odd or more than 40 bytes.
+result<frame> say(const std::uint8_t* pairs, std::size_t n);
+
+// Decodes a command's int argument from the data of a received packet (the
+// server side). Returns: the signed value; truncated if fewer than 3 bytes;
+// invalid_argument if the first byte is not 0x3B or 0x1B.
+result<std::int32_t> decode_int_arg(const packet_view& p);
+// Decodes a string argument: `out` is set to the chars, `n` to the length
+// byte. Returns: ok; truncated if the length byte claims more than is there;
+// invalid_argument if the type byte is not 0x2B.
+status decode_string_arg(const packet_view& p, const std::uint8_t*& out, std::size_t& n);
+
+}  // namespace rprime::psos

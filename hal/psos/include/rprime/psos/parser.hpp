@@ -1,0 +1,50 @@
+// Byte-at-a-time PSOS packet parser. It hunts for FA FB, rejects counts
+// outside 3..200 and bad checksums, and counts every rejection. No heap;
+// 200 bytes of buffer. Not ISR-safe (feed from one context).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "rprime/psos/packet.hpp"
+
+namespace rprime::psos {
+
+struct parser_stats {
+  std::uint32_t bytes = 0;          // every byte fed
+  std::uint32_t packets = 0;        // packets with a good checksum
+  std::uint32_t junk_bytes = 0;     // bytes skipped while hunting for FA FB
+  std::uint32_t count_too_small = 0;  // count byte < 3
+  std::uint32_t count_too_large = 0;  // count byte > max_count
+  std::uint32_t bad_checksum = 0;
+  // Total rejected packets (junk bytes are not packets).
+  [[nodiscard]] constexpr std::uint32_t rejected() const {
+    return count_too_small + count_too_large + bad_checksum;
+  }
+};
+
+class parser {
+ public:
+  // Consumes one byte. Returns: true when it completed a packet with a good
+  // checksum; packet() then describes it until the next feed()/reset().
+  bool feed(std::uint8_t b);
+
+  // The last completed packet. pre: the last feed() returned true.
+  [[nodiscard]] packet_view packet() const { return {buf_[0], buf_.data() + 1, size_ >= 3 ? size_ - 3u : 0u}; }
+
+  // Drops any partial packet and goes back to hunting (stats are kept).
+  void reset() { state_ = state::hunt0; }
+  [[nodiscard]] const parser_stats& stats() const { return stats_; }
+  void clear_stats() { stats_ = {}; }
+
+ private:
+  enum class state : std::uint8_t { hunt0, hunt1, count, body };
+  std::array<std::uint8_t, max_count> buf_{};  // type, data, checksum hi, lo
+  std::size_t size_ = 0;                       // count byte of the packet in buf_
+  std::size_t got_ = 0;
+  state state_ = state::hunt0;
+  parser_stats stats_{};
+};
+
+}  // namespace rprime::psos

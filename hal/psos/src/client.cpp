@@ -1,0 +1,291 @@
+#include "rprime/psos/client.hpp"
+
+namespace rprime::psos {
+namespace {
+
+constexpr std::size_t read_chunk = 64;
+constexpr int max_chunks_per_poll = 16;  // bounds one poll() to 1 KiB of input
+
+void copy_field(const std::uint8_t*& p, const std::uint8_t* end, char* out, std::size_t cap) {
+  std::size_t k = 0;
+  while (p < end && *p != 0) {
+    if (k + 1 < cap) out[k++] = static_cast<char>(*p);
+    ++p;
+  }
+  out[k] = '\0';
+  if (p < end) ++p;  // the NUL
+}
+
+}  // namespace
+
+const char* to_string(link_state s) {
+  switch (s) {
+    case link_state::idle: return "idle";
+    case link_state::syncing: return "syncing";
+    case link_state::closing_stale: return "closing stale session";
+    case link_state::opening: return "opening";
+    case link_state::connected: return "connected";
+  }
+  return "?";
+}
+
+client::client(hal::byte_stream& stream, const hal::clock& clock, const client_config& cfg)
+    : stream_(stream), clock_(clock), cfg_(cfg), profile_(cfg.profile != nullptr ? cfg.profile : &pioneer1) {}
+
+void client::start() {
+  if (state_ != link_state::idle) return;
+  const hal::millis now = clock_.now_ms();
+  last_tx_ms_ = now;
+  begin_sync(now);
+  (void)flush();
+}
+
+void client::begin_sync(hal::millis now) {
+  state_ = link_state::syncing;
+  sync_step_ = 0;
+  sync_tries_ = 0;
+  ++stats_.sync_attempts;
+  parser_.reset();
+  disc_valid_ = 0;
+  send_sync(now);
+}
+
+void client::send_sync(hal::millis now) {
+  (void)queue(encode(static_cast<command>(sync_step_)));
+  deadline_ = now + cfg_.sync_timeout_ms;
+}
+
+bool client::queue(const frame& f) {
+  if (tx_head_ > 0 && tx_len_ + f.size() > tx_capacity) {  // compact
+    const std::size_t n = tx_len_ - tx_head_;
+    for (std::size_t i = 0; i < n; ++i) tx_[i] = tx_[tx_head_ + i];
+    tx_head_ = 0;
+    tx_len_ = n;
+  }
+  if (tx_len_ + f.size() > tx_capacity) {
+    ++stats_.tx_overflows;
+    return false;
+  }
+  for (std::size_t i = 0; i < f.size(); ++i) tx_[tx_len_ + i] = f.data()[i];
+  tx_len_ += f.size();
+  last_tx_ms_ = clock_.now_ms();
+  return true;
+}
+
+status client::flush() {
+  while (tx_head_ < tx_len_) {
+    const result<std::size_t> w = stream_.write(tx_ + tx_head_, tx_len_ - tx_head_);
+    if (!w.ok()) {
+      if (stream_up_) ++stats_.stream_errors;
+      stream_up_ = false;
+      return w.error();
+    }
+    if (w.value() == 0) return status::ok;  // transmit buffer full: later
+    tx_head_ += w.value();
+  }
+  tx_head_ = tx_len_ = 0;
+  return status::ok;
+}
+
+status client::send(const frame& f) {
+  if (state_ != link_state::connected) return status::link_down;
+  if (!queue(f)) return status::would_block;
+  (void)flush();
+  return status::ok;
+}
+
+status client::send_velocity(std::int16_t v_mm_s, std::int16_t omega_deg_s) {
+  if (state_ != link_state::connected) return status::link_down;
+  const frame a = vel(v_mm_s);
+  const frame b = rvel(omega_deg_s);
+  if (tx_pending() + a.size() + b.size() > tx_capacity) {
+    ++stats_.tx_overflows;
+    return status::would_block;
+  }
+  (void)queue(a);
+  (void)queue(b);
+  stats_.motion_commands += 2;
+  (void)flush();
+  return status::ok;
+}
+
+status client::send_stop() { return send_velocity(0, 0); }
+
+status client::close() {
+  if (state_ == link_state::connected || state_ == link_state::opening) {
+    tx_head_ = tx_len_ = 0;  // nothing stale goes out after the stop
+    (void)queue(vel(0));
+    (void)queue(rvel(0));
+    stats_.motion_commands += 2;
+    (void)queue(encode(command::close));
+  }
+  state_ = link_state::idle;
+  (void)flush();
+  return status::ok;
+}
+
+bool client::disc(std::uint8_t d, std::uint16_t& range_mm, hal::millis& stamp_ms) const {
+  if (d >= max_discs || (disc_valid_ & (1u << d)) == 0) return false;
+  range_mm = disc_mm_[d];
+  stamp_ms = disc_ms_[d];
+  return true;
+}
+
+void client::lose_link(poll_events& ev) {
+  ++stats_.link_losses;
+  lost_ = true;
+  ev.link_lost = true;
+  // Drop anything still queued so no stale motion command goes out, then
+  // the one best-effort stop.
+  tx_head_ = tx_len_ = 0;
+  (void)queue(vel(0));
+  (void)queue(rvel(0));
+  stats_.motion_commands += 2;
+  loss_stop_sent_ = true;
+  (void)flush();
+  begin_sync(clock_.now_ms());
+}
+
+void client::read_identity(const packet_view& p) {
+  const std::uint8_t* q = p.data;
+  const std::uint8_t* end = p.data + p.size;
+  copy_field(q, end, name_, name_capacity);
+  copy_field(q, end, class_, name_capacity);
+  copy_field(q, end, subclass_, name_capacity);
+  if (cfg_.profile == nullptr) {
+    const robot_profile* found = find_profile(subclass_);
+    profile_ = found != nullptr ? found : &pioneer1;
+  }
+}
+
+void client::on_sip(const packet_view& p, hal::millis now, poll_events& ev) {
+  if (decode_sip(p, *profile_, scratch_, &stats_.sip_rejects) != status::ok) return;
+  sip_ = scratch_;
+  ++stats_.sips;
+  last_sip_ms_ = now;
+  ev.sip = true;
+  for (std::uint8_t i = 0; i < sip_.reading_count; ++i) {
+    const sonar_sample& r = sip_.readings[i];
+    if (r.disc >= max_discs) continue;
+    disc_mm_[r.disc] = r.range_mm;
+    disc_ms_[r.disc] = now;
+    disc_valid_ = static_cast<std::uint16_t>(disc_valid_ | (1u << r.disc));
+  }
+}
+
+void client::on_packet(const packet_view& p, hal::millis now, poll_events& ev) {
+  switch (state_) {
+    case link_state::idle:
+    case link_state::closing_stale:
+      return;  // a stale session's SIPs while CLOSE settles
+    case link_state::syncing:
+      if (p.type == sync_step_) {
+        if (sync_step_ < 2) {
+          ++sync_step_;
+          sync_tries_ = 0;
+          send_sync(now);
+        } else {
+          read_identity(p);
+          (void)queue(encode(command::open));
+          state_ = link_state::opening;
+          deadline_ = now + cfg_.open_timeout_ms;
+        }
+      } else if (is_sip_type(p.type)) {
+        // The robot is still open from an old session (ARIA reacts to 0x32
+        // only; closing on 0x33 too lets a moving robot be recovered).
+        ++stats_.still_open;
+        (void)queue(encode(command::close));
+        state_ = link_state::closing_stale;
+        deadline_ = now + cfg_.close_settle_ms;
+      } else {
+        ++stats_.sync_out_of_order;
+        begin_sync(now);
+      }
+      return;
+    case link_state::opening:
+      if (!is_sip_type(p.type)) return;
+      on_sip(p, now, ev);
+      if (ev.sip) {
+        state_ = link_state::connected;
+        ++stats_.connects;
+        lost_ = false;
+        loss_stop_sent_ = false;
+        ev.connected = true;
+      }
+      return;
+    case link_state::connected:
+      if (is_sip_type(p.type)) {
+        on_sip(p, now, ev);
+      } else {
+        ++stats_.other_packets;
+      }
+      return;
+  }
+}
+
+void client::run_timers(hal::millis now, poll_events& ev) {
+  switch (state_) {
+    case link_state::idle:
+      return;
+    case link_state::syncing:
+      if (hal::reached(now, deadline_)) {
+        ++stats_.sync_timeouts;
+        if (sync_tries_ < cfg_.sync_retries) {
+          ++sync_tries_;
+          send_sync(now);
+        } else {
+          begin_sync(now);
+        }
+      }
+      return;
+    case link_state::closing_stale:
+      if (hal::reached(now, deadline_)) begin_sync(now);
+      return;
+    case link_state::opening:
+      if (hal::reached(now, deadline_)) {
+        ++stats_.open_timeouts;
+        begin_sync(now);
+      }
+      return;
+    case link_state::connected:
+      if (hal::elapsed_ms(last_sip_ms_, now) >= cfg_.link_timeout_ms) {
+        lose_link(ev);
+        return;
+      }
+      if (hal::elapsed_ms(last_tx_ms_, now) >= cfg_.pulse_idle_ms) {
+        if (queue(pulse())) ++stats_.pulses;
+      }
+      return;
+  }
+}
+
+poll_events client::poll() {
+  poll_events ev;
+  if (state_ == link_state::idle) {
+    (void)flush();
+    return ev;
+  }
+  bool stream_down = false;
+  std::uint8_t buf[read_chunk];
+  for (int chunk = 0; chunk < max_chunks_per_poll; ++chunk) {
+    const result<std::size_t> r = stream_.read(buf, sizeof buf);
+    if (!r.ok()) {
+      if (stream_up_) ++stats_.stream_errors;  // count transitions, not polls
+      stream_up_ = false;
+      stream_down = true;
+      break;
+    }
+    stream_up_ = true;
+    const hal::millis now = clock_.now_ms();
+    for (std::size_t i = 0; i < r.value(); ++i) {
+      if (parser_.feed(buf[i])) on_packet(parser_.packet(), now, ev);
+    }
+    if (r.value() < sizeof buf) break;
+  }
+  if (stream_down && state_ == link_state::connected) lose_link(ev);
+  run_timers(clock_.now_ms(), ev);
+  (void)flush();
+  return ev;
+}
+
+}  // namespace rprime::psos
