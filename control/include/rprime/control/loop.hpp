@@ -1,0 +1,139 @@
+// The controller loop: HAL sensors -> core controller -> HAL motor, one
+// control period per tick(). It knows nothing of the simulator; the caller
+// paces ticks (the Pioneer sonar sweep is ~100 ms per disc group).
+//
+// Each tick:
+//  1. reads the sonar discs 0..6 and the bump state. A disc reading that
+//     the backend flags invalid, or whose age exceeds max_age_ms, gets its
+//     valid_mask bit cleared (the encoder then treats it as farthest); a
+//     missing disc (sonar with < 7 channels) is invalid too.
+//  2. If any read fails (link_down or another error) the loop stops the
+//     motors once (motor.stop()), forgets the controller's previous
+//     state/action (no update across an outage) and drives nothing until a
+//     later tick reads everything successfully. Every failing tick is
+//     counted; so is every outage (transition to stopped).
+//  3. Otherwise runs the controller step of the tick's mode (learn, teach
+//     with the teacher's action, eval) and commands motor.drive(action). A
+//     drive failure is counted and handled like a read failure.
+// Not ISR-safe: call tick() from one context.
+#pragma once
+
+#include <cstdint>
+
+#include "rprime/core/action.hpp"
+#include "rprime/core/agent.hpp"
+#include "rprime/core/status.hpp"
+#include "rprime/hal/bump.hpp"
+#include "rprime/hal/clock.hpp"
+#include "rprime/hal/motor.hpp"
+#include "rprime/hal/sonar.hpp"
+
+namespace rprime::control {
+
+struct loop_config {
+  hal::millis max_age_ms = 300;  // older readings are invalid (~ one full sonar sweep)
+};
+
+struct loop_counters {
+  std::uint32_t ticks = 0;             // tick calls
+  std::uint32_t steps = 0;             // ticks that ran a controller step and drove its action
+  std::uint32_t read_failures = 0;     // ticks whose sonar or bump read failed
+  std::uint32_t link_down = 0;         // of those, with status::link_down
+  std::uint32_t drive_failures = 0;    // motor.drive() calls that failed
+  std::uint32_t outages = 0;           // transitions from driving to stopped
+  std::uint32_t stops = 0;             // motor.stop() commands issued
+  std::uint32_t stale_readings = 0;    // valid readings dropped for age > max_age_ms
+  std::uint32_t invalid_readings = 0;  // readings the backend flagged invalid (or missing discs)
+};
+
+// Everything about one tick, for logging.
+struct tick_record {
+  hal::millis time_ms = 0;       // clock at the start of the tick
+  status result = status::ok;    // ok, or the failure that stopped the tick
+  bool stepped = false;          // a controller step ran and its action was commanded
+  observation obs{};             // what the controller saw (when stepped)
+  core::step_record step{};      // state, φ, reward, action, ρ (when stepped)
+};
+
+// Teacher callback for teach mode: the action to take for `obs`.
+using teacher_fn = action (*)(void* ctx, const observation& obs);
+
+// The non-template part; loop<Controller> below adds the controller step.
+class loop_base {
+ public:
+  loop_base(const loop_base&) = delete;
+  loop_base& operator=(const loop_base&) = delete;
+
+  [[nodiscard]] const tick_record& last() const { return last_; }
+  [[nodiscard]] const loop_counters& counters() const { return counters_; }
+  // false while stopped after a failure, until a tick succeeds.
+  [[nodiscard]] bool driving() const { return driving_; }
+  [[nodiscard]] const loop_config& config() const { return config_; }
+
+  // Commands motor.stop() and forgets the previous state/action; the next
+  // successful tick drives again. Returns the motor's status.
+  status halt();
+
+ protected:
+  loop_base(core::agent& agent, hal::sonar& s, hal::bump& b, hal::motor& m, const hal::clock& clk,
+            loop_config cfg)
+      : agent_(&agent), sonar_(&s), bump_(&b), motor_(&m), clock_(&clk), config_(cfg) {}
+  ~loop_base() = default;
+
+  // Starts a tick: stamps the time and reads the sensors into last_.obs.
+  // Returns: ok; the read failure (already handled: stopped, counted).
+  status begin_tick();
+  // Ends a stepped tick: drives `a`. Returns ok or the drive failure (handled).
+  status finish_tick(action a);
+
+ private:
+  void fail(status s);
+
+  core::agent* agent_;
+  hal::sonar* sonar_;
+  hal::bump* bump_;
+  hal::motor* motor_;
+  const hal::clock* clock_;
+  loop_config config_;
+  bool driving_ = true;
+  loop_counters counters_{};
+  tick_record last_{};
+};
+
+// Controller: a core::controller<Encoder> (anything with learn_step,
+// teach_step, eval_step and a public core::agent base).
+template <class Controller>
+class loop : public loop_base {
+ public:
+  loop(Controller& c, hal::sonar& s, hal::bump& b, hal::motor& m, const hal::clock& clk, loop_config cfg = {})
+      : loop_base(c, s, b, m, clk, cfg), ctrl_(&c) {}
+
+  // One period learning (ε-greedy). Returns: ok; the failure (handled).
+  status tick_learn() {
+    const status s = begin_tick();
+    return s == status::ok ? finish_tick(ctrl_->learn_step(last().obs)) : s;
+  }
+  // One period taking the teacher's action (and learning from it).
+  status tick_teach(action teacher) {
+    const status s = begin_tick();
+    return s == status::ok ? finish_tick(ctrl_->teach_step(last().obs, teacher)) : s;
+  }
+  // One period with the teacher callback choosing from the observation.
+  // pre: fn != nullptr.
+  status tick_teach(teacher_fn fn, void* ctx) {
+    const status s = begin_tick();
+    return s == status::ok ? finish_tick(ctrl_->teach_step(last().obs, fn(ctx, last().obs))) : s;
+  }
+  // One period greedy, no learning.
+  status tick_eval() {
+    const status s = begin_tick();
+    return s == status::ok ? finish_tick(ctrl_->eval_step(last().obs)) : s;
+  }
+
+  [[nodiscard]] Controller& controller() { return *ctrl_; }
+
+ private:
+  Controller* ctrl_;
+};
+
+}  // namespace rprime::control

@@ -1,0 +1,249 @@
+// The learning agents: R, R' (Faria & Romero Fig. 2 / Fig. 6), Q and Q',
+// with ε-greedy exploration from seeded, per-purpose random streams.
+//
+// The agent works on encoded states; controller<Encoder> (controller.hpp)
+// adds the encoder and the table storage. `agent` never owns memory: it is
+// the capacity-erased base (like rprime::ring) over a table of
+// state_count x action_count q16 values, row-major [state][action].
+//
+// One step, given the newly encoded state s' (with certainty φ'):
+//  1. Reward of the previous action a taken in s (skipped after
+//     reset_episode()): r = rewards.bump if s' is the collision state, else
+//     rewards.of(a). For R'/Q', r' = φ·r, where φ is φ' (phi_source::reached,
+//     the paper's Fig. 6, default) or the φ of s (phi_source::acted);
+//     for R/Q, r' = r.
+//  2. Update.
+//     R/R': R(s,a) += α·(r' − ρ + max R(s') − R(s,a)); then, testing greedy
+//           AFTER the update as Fig. 2 does, if R(s,a) == max_b R(s,b):
+//           ρ += β·(r' − ρ + max R(s') − max R(s)). ρ changes on no other step.
+//     Q/Q': Q(s,a) += α·(r' + γ·max Q(s') − Q(s,a)). ρ is not used.
+//  3. Choice in s' (learn): three streams each draw exactly one 32-bit value
+//     per step, in every mode and whatever the outcome:
+//       explore draw u_e: explore iff u_e < ε·2^32;
+//       action draw u_a:  the exploring action is action(u_a >> 30), uniform
+//                         over all four (it may equal the greedy one);
+//       tie draw u_t:     among the n actions whose value equals the row
+//                         maximum exactly, pick index (u_t·n) >> 32 in action
+//                         order (forward, spin_right, spin_left, backward).
+//     So two arms sharing a seed see the same random numbers whatever they
+//     learn. teach takes the teacher's action; evaluate takes the greedy
+//     action and never explores or updates.
+//
+// Arithmetic: table values q16; α, β, ε, γ q30; ρ kept in acc32 (Q31.32,
+// int64) and rounded to q16 where it enters a table update. Products round
+// to nearest (ties toward +infinity); every saturation is counted
+// (saturations()). No heap, no floating point, no division in a step.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rprime/core/action.hpp"
+#include "rprime/core/fixed.hpp"
+#include "rprime/core/state_encoder.hpp"
+#include "rprime/core/status.hpp"
+
+namespace rprime::core {
+
+enum class algorithm : std::uint8_t { r = 0, rprime = 1, q = 2, qprime = 3 };
+enum class phi_source : std::uint8_t {
+  reached = 0,  // φ of the state the action led to (paper Fig. 6, default)
+  acted = 1,    // φ of the state the action was taken in
+};
+
+constexpr const char* to_string(algorithm a) {
+  switch (a) {
+    case algorithm::r: return "r";
+    case algorithm::rprime: return "rprime";
+    case algorithm::q: return "q";
+    case algorithm::qprime: return "qprime";
+  }
+  return "?";
+}
+constexpr const char* to_string(phi_source p) {
+  switch (p) {
+    case phi_source::reached: return "reached";
+    case phi_source::acted: return "acted";
+  }
+  return "?";
+}
+constexpr bool is_weighted(algorithm a) { return a == algorithm::rprime || a == algorithm::qprime; }
+constexpr bool is_q_learning(algorithm a) { return a == algorithm::q || a == algorithm::qprime; }
+
+// Immediate rewards, q16 (reward units). Defaults are the paper's.
+struct reward_table {
+  q16 forward = q16::from_int(100);
+  q16 spin_right = q16::from_int(50);
+  q16 spin_left = q16::from_int(50);
+  q16 backward = q16::from_int(-50);
+  q16 bump = q16::from_int(-700);
+
+  [[nodiscard]] constexpr q16 of(action a) const {
+    switch (a) {
+      case action::forward: return forward;
+      case action::spin_right: return spin_right;
+      case action::spin_left: return spin_left;
+      case action::backward: return backward;
+    }
+    return q16{};
+  }
+  friend constexpr bool operator==(const reward_table&, const reward_table&) = default;
+};
+
+// Limits enforced by validate(): |reward| <= max_abs_reward; for Q/Q'
+// gamma <= max_gamma and max|reward| / (1 − γ) <= max_abs_q so |Q| fits q16.
+inline constexpr std::int32_t max_abs_reward = 1000;
+inline constexpr q30 max_gamma = q_lit<30>(0.95);
+inline constexpr std::int32_t max_abs_q = 30000;
+
+struct agent_config {
+  algorithm algo = algorithm::rprime;
+  q30 alpha = q_lit<30>(0.2);     // table learning rate, (0, 1]
+  q30 beta = q_lit<30>(0.001);    // ρ learning rate (R/R'), (0, 1]
+  q30 epsilon = q_lit<30>(0.1);   // exploration probability, [0, 1]
+  q30 gamma = q_lit<30>(0.9);     // discount (Q/Q' only), [0, 0.95]
+  std::uint32_t seed = 1;         // seeds the three random streams
+  reward_table rewards{};
+  phi_source phi = phi_source::reached;
+  friend constexpr bool operator==(const agent_config&, const agent_config&) = default;
+};
+
+// nullptr when valid, else a constant string naming the problem.
+const char* describe_invalid(const agent_config& c);
+// Returns: ok; invalid_argument when describe_invalid(c) != nullptr.
+status validate(const agent_config& c);
+
+// A counter-based 32-bit generator (Weyl sequence through a 32-bit
+// avalanche mix). 4 bytes of state; multiplies, shifts and xors only.
+class rng_stream {
+ public:
+  constexpr rng_stream() = default;
+  // Stream `stream` of seed `seed`: distinct streams are decorrelated.
+  constexpr rng_stream(std::uint32_t seed, std::uint32_t stream)
+      : state_(mix(seed ^ mix(stream + 0x632BE5ABu))) {}
+  constexpr std::uint32_t next() {
+    state_ += 0x9E3779B9u;
+    return mix(state_);
+  }
+  static constexpr std::uint32_t mix(std::uint32_t z) {
+    z = (z ^ (z >> 16)) * 0x85EBCA6Bu;
+    z = (z ^ (z >> 13)) * 0xC2B2AE35u;
+    return z ^ (z >> 16);
+  }
+
+ private:
+  std::uint32_t state_ = 0;
+};
+
+enum class step_kind : std::uint8_t { learn = 0, teach = 1, eval = 2 };
+
+// What the last step did. Valid after the first step.
+struct step_record {
+  step_kind kind = step_kind::learn;
+  std::uint16_t state = 0;       // state encoded this step (s')
+  q16 phi = q16::one();          // its certainty φ'
+  bool bump = false;             // s' is the collision state
+  bool updated = false;          // the previous (s, a) was updated (false after reset_episode or in eval)
+  std::uint16_t prev_state = 0;  // s (meaningful when updated)
+  action prev_action = action::forward;  // a (meaningful when updated)
+  q16 reward{};                  // r given to a (0 when !updated)
+  q16 weighted_reward{};         // r' used in the update (= r for R/Q)
+  q16 phi_used{};                // the φ that weighted r (R'/Q'), else 1
+  bool rho_updated = false;      // R/R': the greedy test passed and ρ moved
+  action act = action::forward;  // action chosen in s' and returned
+  bool explored = false;         // learn: the exploration draw fired
+  bool greedy = true;            // act has the maximum value in s'
+  q16 rho{};                     // ρ after the step, rounded to q16
+};
+
+// Running totals since reset().
+struct agent_counters {
+  std::uint32_t steps = 0;        // learn + teach + eval calls
+  std::uint32_t updates = 0;      // table updates
+  std::uint32_t explorations = 0; // learn steps whose exploration draw fired
+  std::uint32_t rho_updates = 0;  // R/R' steps that moved ρ
+  std::uint32_t bumps = 0;        // steps that encoded the collision state
+};
+
+namespace detail {
+struct image_access;
+}
+
+class agent {
+ public:
+  agent(const agent&) = delete;
+  agent& operator=(const agent&) = delete;
+
+  // Applies a configuration: the hyperparameters and rewards take effect
+  // from the next step and the random streams are reseeded from c.seed. The
+  // table and ρ are kept. Returns: ok; invalid_argument (nothing changed).
+  status configure(const agent_config& c);
+  [[nodiscard]] const agent_config& config() const { return config_; }
+
+  // Zeroes the table, ρ, the counters and the saturation count, reseeds the
+  // streams and forgets the previous state/action.
+  void reset();
+  // Forgets the previous state/action (after a teleport, a link outage or
+  // an episode end): the next step updates nothing.
+  void reset_episode() { has_prev_ = false; }
+
+  // One learning step from the encoded state s'. Returns the ε-greedy action.
+  action learn(const encoded_state& s);
+  // Same update; the teacher's action is taken (the paper's keyboard steps).
+  // pre: teacher is one of the four actions.
+  action teach(const encoded_state& s, action teacher);
+  // Greedy action for s', no update, no exploration (draws still consumed).
+  action evaluate(const encoded_state& s);
+
+  [[nodiscard]] const step_record& last() const { return last_; }
+  [[nodiscard]] const agent_counters& counters() const { return counters_; }
+  [[nodiscard]] std::uint32_t saturations() const { return sat_.count; }
+
+  [[nodiscard]] q16 rho() const;
+  [[nodiscard]] acc32 rho_raw() const { return rho_; }
+  // pre: state < state_count().
+  [[nodiscard]] q16 value(std::uint16_t state, action a) const {
+    return table_[std::size_t{state} * action_count + static_cast<std::uint8_t>(a)];
+  }
+  [[nodiscard]] q16 max_value(std::uint16_t state) const;
+  [[nodiscard]] std::uint16_t state_count() const { return state_count_; }
+  // The whole table, row-major, table_entries() values.
+  [[nodiscard]] const q16* table() const { return table_; }
+  [[nodiscard]] std::size_t table_entries() const { return std::size_t{state_count_} * action_count; }
+  // CRC-32 of the table's raw values, little-endian (the golden-CRC tests).
+  [[nodiscard]] std::uint32_t table_crc() const;
+
+  // Host conveniences (do not call from target code paths).
+  [[nodiscard]] double rho_double() const { return rho_.to_double(); }
+  [[nodiscard]] double value_double(std::uint16_t state, action a) const { return value(state, a).to_double(); }
+
+ protected:
+  // `table` must hold state_count * action_count values and outlive the
+  // agent. The table is zeroed; the default configuration is applied.
+  agent(q16* table, std::uint16_t state_count);
+  ~agent() = default;
+
+ private:
+  friend struct detail::image_access;
+
+  void update_previous(const encoded_state& s);
+  action choose(std::uint16_t state, bool allow_explore, action forced, bool use_forced);
+  void reseed();
+
+  q16* table_;
+  std::uint16_t state_count_;
+  agent_config config_{};
+  acc32 rho_{};
+  rng_stream explore_rng_{};
+  rng_stream action_rng_{};
+  rng_stream tie_rng_{};
+  bool has_prev_ = false;
+  std::uint16_t prev_state_ = 0;
+  action prev_action_ = action::forward;
+  q16 prev_phi_ = q16::one();
+  saturation_counter sat_{};
+  agent_counters counters_{};
+  step_record last_{};
+};
+
+}  // namespace rprime::core

@@ -1,0 +1,74 @@
+// The controller step: observation -> encoded state -> reward of the
+// previous action -> update -> next action. The table lives inside the
+// object (no heap): on targets place it in static storage, e.g.
+//   static rprime::core::paper_controller g_ctrl;   // table in .bss
+//
+// The update and choice rules, the random streams and the tie-breaking rule
+// are documented in agent.hpp; the encoders in state_encoder.hpp.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rprime/core/action.hpp"
+#include "rprime/core/agent.hpp"
+#include "rprime/core/state_encoder.hpp"
+
+namespace rprime::core {
+
+namespace detail {
+template <std::uint16_t States>
+struct table_storage {
+  q16 table_storage_[std::size_t{States} * action_count]{};
+};
+}  // namespace detail
+
+// RAM budgets (bytes) for a whole controller object, checked at compile time.
+template <class Encoder>
+inline constexpr std::size_t controller_ram_budget = 0;
+template <>
+inline constexpr std::size_t controller_ram_budget<three_signal_encoder> = 1536;
+template <>
+inline constexpr std::size_t controller_ram_budget<seven_signal_encoder> = 264 * 1024;
+
+template <class Encoder>
+class controller : private detail::table_storage<Encoder::state_count>, public agent {  // storage first
+ public:
+  using encoder_type = Encoder;
+  static constexpr std::uint16_t state_count = Encoder::state_count;
+  static constexpr std::uint16_t bump_state = Encoder::bump_state;
+
+  // Default encoder bands and agent configuration; zero table and ρ.
+  controller() : agent(this->table_storage_, state_count) {}
+  explicit controller(const Encoder& e) : agent(this->table_storage_, state_count), encoder_(e) {}
+  controller(const controller&) = delete;  // would alias the table
+  controller& operator=(const controller&) = delete;
+
+  // Reconfigures the fuzzy bands. Returns: ok; invalid_argument (unchanged).
+  status configure_bands(const band_config& c) { return encoder_.configure(c); }
+  [[nodiscard]] const Encoder& encoder() const { return encoder_; }
+
+  // The controller step with learning: encode, reward the previous action
+  // (bump reward when the new state is the collision state), update, choose
+  // ε-greedy. Returns the action to drive for the next period.
+  action learn_step(const observation& obs) { return learn(encoder_.encode(obs)); }
+  // Same update, but the teacher's action is taken and returned.
+  action teach_step(const observation& obs, action teacher) { return teach(encoder_.encode(obs), teacher); }
+  // Greedy, no update, no exploration.
+  action eval_step(const observation& obs) { return evaluate(encoder_.encode(obs)); }
+
+ private:
+  Encoder encoder_{};
+};
+
+using paper_controller = controller<three_signal_encoder>;
+using seven_signal_controller = controller<seven_signal_encoder>;
+
+template <class Encoder>
+constexpr bool fits_ram_budget() {
+  return sizeof(controller<Encoder>) <= controller_ram_budget<Encoder>;
+}
+static_assert(fits_ram_budget<three_signal_encoder>(), "paper controller over its 1.5 KB RAM budget");
+static_assert(fits_ram_budget<seven_signal_encoder>(), "7-signal controller over its RAM budget");
+
+}  // namespace rprime::core

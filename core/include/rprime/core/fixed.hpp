@@ -1,0 +1,168 @@
+// Fixed-point numbers with the Q format in the type.
+//
+//   q32<F>  : std::int32_t raw, Q(31-F).F, value = raw / 2^F.
+//   q16     : q32<16>, Q15.16, range [-32768, 32768 - 2^-16]. Table values,
+//             rewards, φ, membership degrees.
+//   q30     : q32<30>, Q1.30, range [-2, 2). Coefficients α, β, ε, γ.
+//   q64<F>  : std::int64_t raw, Q(63-F).F. acc32 = q64<32> is the ρ
+//             accumulator: an increment of 2^-32 survives, so β = 1e-5
+//             still moves ρ.
+//
+// Arithmetic is saturating and every saturation increments a
+// saturation_counter the caller passes in, so overflow is never silent.
+// Multiplication rounds to nearest, ties toward +infinity (add half, then
+// arithmetic shift; >> on negative values is arithmetic from C++20).
+// Everything here is constexpr; from_double()/to_double() exist for
+// configuration and printing on hosts and must not be used by core .cpp
+// files (the Cortex-M0 nm check rejects soft-float helpers).
+#pragma once
+
+#include <compare>
+#include <cstdint>
+#include <limits>
+
+namespace rprime::core {
+
+// Counts saturation events. Sticky at UINT32_MAX.
+struct saturation_counter {
+  std::uint32_t count = 0;
+  constexpr void hit() {
+    if (count != std::numeric_limits<std::uint32_t>::max()) ++count;
+  }
+};
+
+namespace detail {
+// Clamps v to int32, counting a clamp in `sat`.
+constexpr std::int32_t saturate_i32(std::int64_t v, saturation_counter& sat) {
+  if (v > std::numeric_limits<std::int32_t>::max()) {
+    sat.hit();
+    return std::numeric_limits<std::int32_t>::max();
+  }
+  if (v < std::numeric_limits<std::int32_t>::min()) {
+    sat.hit();
+    return std::numeric_limits<std::int32_t>::min();
+  }
+  return static_cast<std::int32_t>(v);
+}
+// v / 2^shift rounded to nearest, ties toward +infinity. pre: 0 <= shift < 63.
+constexpr std::int64_t shift_round(std::int64_t v, int shift) {
+  if (shift == 0) return v;
+  return (v + (std::int64_t{1} << (shift - 1))) >> shift;
+}
+}  // namespace detail
+
+template <int F>
+struct q32 {
+  static_assert(F >= 1 && F <= 30, "q32 needs 1..30 fractional bits");
+  static constexpr int frac_bits = F;
+  static constexpr std::int32_t one_raw = std::int32_t{1} << F;
+
+  std::int32_t raw = 0;
+
+  static constexpr q32 from_raw(std::int32_t r) { return q32{r}; }
+  static constexpr q32 max() { return q32{std::numeric_limits<std::int32_t>::max()}; }
+  static constexpr q32 min() { return q32{std::numeric_limits<std::int32_t>::min()}; }
+  static constexpr q32 one() { return q32{one_raw}; }  // pre: F <= 30
+
+  // v as q32<F>, saturated (counted) when it does not fit.
+  static constexpr q32 from_int(std::int32_t v, saturation_counter& sat) {
+    return q32{detail::saturate_i32(std::int64_t{v} * one_raw, sat)};
+  }
+  // v as q32<F>. pre: v fits (a compile-time constant, e.g. a default
+  // reward); clamps when it does not.
+  static constexpr q32 from_int(std::int32_t v) {
+    saturation_counter ignored;
+    return from_int(v, ignored);
+  }
+  // num/den rounded to nearest (ties away from zero), saturated.
+  // pre: den != 0. Integer-only: usable on targets at configuration time.
+  static constexpr q32 from_ratio(std::int64_t num, std::int64_t den) {
+    if (den < 0) {
+      num = -num;
+      den = -den;
+    }
+    const std::int64_t scaled = num * one_raw;
+    const std::int64_t q = scaled >= 0 ? (scaled + den / 2) / den : -((-scaled + den / 2) / den);
+    saturation_counter ignored;
+    return q32{detail::saturate_i32(q, ignored)};
+  }
+  // Host helpers (configuration, printing). Round to nearest, saturate.
+  static constexpr q32 from_double(double v) {
+    const double scaled = v * static_cast<double>(one_raw);
+    if (scaled >= 2147483647.0) return max();
+    if (scaled <= -2147483648.0) return min();
+    const double r = scaled >= 0 ? scaled + 0.5 : scaled - 0.5;
+    return q32{static_cast<std::int32_t>(r)};
+  }
+  [[nodiscard]] constexpr double to_double() const {
+    return static_cast<double>(raw) / static_cast<double>(one_raw);
+  }
+  // Integer part rounded to nearest (ties toward +infinity).
+  [[nodiscard]] constexpr std::int32_t round_to_int() const {
+    return static_cast<std::int32_t>(detail::shift_round(raw, F));
+  }
+
+  friend constexpr bool operator==(q32, q32) = default;
+  friend constexpr auto operator<=>(q32, q32) = default;
+};
+
+using q16 = q32<16>;
+using q30 = q32<30>;
+
+// A literal, evaluated at compile time only (safe in default member
+// initialisers of core types: no floating point reaches the object code).
+template <int F>
+consteval q32<F> q_lit(double v) {
+  return q32<F>::from_double(v);
+}
+
+// a + b, saturated and counted.
+template <int F>
+constexpr q32<F> add(q32<F> a, q32<F> b, saturation_counter& sat) {
+  return q32<F>{detail::saturate_i32(std::int64_t{a.raw} + b.raw, sat)};
+}
+// a - b, saturated and counted.
+template <int F>
+constexpr q32<F> sub(q32<F> a, q32<F> b, saturation_counter& sat) {
+  return q32<F>{detail::saturate_i32(std::int64_t{a.raw} - b.raw, sat)};
+}
+// a * b in a's format (b may have another format, e.g. a q30
+// coefficient). Round to nearest, ties toward +infinity; saturated, counted.
+template <int F, int G>
+constexpr q32<F> mul(q32<F> a, q32<G> b, saturation_counter& sat) {
+  return q32<F>{detail::saturate_i32(detail::shift_round(std::int64_t{a.raw} * b.raw, G), sat)};
+}
+
+// 64-bit accumulator, Q(63-F).F. Used for ρ (acc32).
+template <int F>
+struct q64 {
+  static_assert(F >= 1 && F <= 40, "q64 needs 1..40 fractional bits");
+  static constexpr int frac_bits = F;
+  std::int64_t raw = 0;
+
+  template <int G>
+  static constexpr q64 from_q32(q32<G> v) {
+    static_assert(G <= F, "widening only");
+    return q64{static_cast<std::int64_t>(v.raw) * (std::int64_t{1} << (F - G))};
+  }
+  // Rounded to nearest q32<G> (ties toward +infinity), saturated, counted.
+  template <int G>
+  [[nodiscard]] constexpr q32<G> to_q32(saturation_counter& sat) const {
+    static_assert(G <= F, "narrowing only");
+    const std::int64_t hi = raw >> (F - G);
+    if (hi >= std::numeric_limits<std::int32_t>::max()) {  // avoids overflow in the rounding add
+      return q32<G>{detail::saturate_i32(hi, sat)};
+    }
+    return q32<G>{detail::saturate_i32(detail::shift_round(raw, F - G), sat)};
+  }
+  [[nodiscard]] constexpr double to_double() const {
+    return static_cast<double>(raw) / static_cast<double>(std::int64_t{1} << F);
+  }
+
+  friend constexpr bool operator==(q64, q64) = default;
+  friend constexpr auto operator<=>(q64, q64) = default;
+};
+
+using acc32 = q64<32>;
+
+}  // namespace rprime::core

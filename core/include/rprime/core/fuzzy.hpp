@@ -1,0 +1,110 @@
+// The fuzzy range encoder: four trapezoidal membership functions over a
+// sonar range in millimetres (the paper's classes 200-450, 451-900,
+// 901-1675 and 1676-5000 mm).
+//
+// Shapes. Transition band i (i = 0, 1, 2) spans
+// [boundary_mm[i] - half_width_mm[i], boundary_mm[i] + half_width_mm[i]].
+// Inside it the lower set falls linearly from 1 to 0 and the upper set rises
+// from 0 to 1, so neighbours cross at degree 0.5 exactly at the boundary.
+// Outside every band exactly one set has degree 1. Defaults: boundaries
+// 450/900/1675 mm, half-widths 75/150/250 mm (each band about a third of
+// the narrower neighbouring class).
+//
+// Inputs. The range is clamped to [200, 5000] mm first: below 200 is
+// nearest with degree 1, above 5000 is farthest with degree 1. A reading
+// flagged invalid (no echo, stale, failed disc) is farthest with degree 1.
+// A *valid* 0 mm reading is below 200, hence nearest 1: backends must flag
+// "no echo" as invalid rather than report 0.
+//
+// Winner. The set with the larger degree wins; at an exact tie (the
+// boundary itself, degree 0.5) the nearer set wins. The winner is decided by
+// integer comparison with the boundary, so the tie rule is exact.
+#pragma once
+
+#include <cstdint>
+
+#include "rprime/core/fixed.hpp"
+#include "rprime/core/status.hpp"
+
+namespace rprime::core {
+
+enum class fuzzy_set : std::uint8_t { nearest = 0, near = 1, far = 2, farthest = 3 };
+inline constexpr std::uint8_t fuzzy_set_count = 4;
+
+constexpr const char* to_string(fuzzy_set s) {
+  switch (s) {
+    case fuzzy_set::nearest: return "nearest";
+    case fuzzy_set::near: return "near";
+    case fuzzy_set::far: return "far";
+    case fuzzy_set::farthest: return "farthest";
+  }
+  return "?";
+}
+
+inline constexpr std::uint16_t fuzzy_min_mm = 200;   // readings below: nearest, degree 1
+inline constexpr std::uint16_t fuzzy_max_mm = 5000;  // readings above: farthest, degree 1
+
+struct band_config {
+  std::uint16_t boundary_mm[3]{450, 900, 1675};
+  std::uint16_t half_width_mm[3]{75, 150, 250};
+  friend constexpr bool operator==(const band_config&, const band_config&) = default;
+};
+
+// nullptr when `c` is valid; otherwise a constant string saying what is
+// wrong. Rules: every half-width >= 1; boundaries strictly increasing;
+// band 0 starts at or above 200 mm and band 2 ends at or below 5000 mm;
+// neighbouring bands do not overlap (band i ends at or before band i+1
+// starts), so near and far each reach degree 1 somewhere.
+const char* describe_invalid(const band_config& c);
+
+// Returns: ok; invalid_argument when describe_invalid(c) != nullptr.
+status validate(const band_config& c);
+
+struct membership {
+  fuzzy_set set = fuzzy_set::farthest;
+  q16 degree = q16::one();  // degree of `set`, in [0.5, 1]
+};
+
+// Degrees of all four sets for one reading; at most two are non-zero and
+// they sum to exactly 1.
+struct set_degrees {
+  q16 degree[fuzzy_set_count]{};
+};
+
+class fuzzy_encoder {
+ public:
+  // The default bands.
+  constexpr fuzzy_encoder() : fuzzy_encoder(band_config{}, 0) {}
+
+  // Returns: an encoder for `c`; invalid_argument when validate(c) fails.
+  static result<fuzzy_encoder> make(const band_config& c);
+
+  // Reconfigures. Returns: ok; invalid_argument (encoder unchanged).
+  status configure(const band_config& c);
+
+  [[nodiscard]] const band_config& config() const { return config_; }
+
+  // The winning set and its degree. Constant time, integer only, no
+  // division. ISR-safe (pure).
+  [[nodiscard]] membership classify(std::uint16_t mm, bool valid) const;
+
+  // All four degrees (same clamping and invalid rule as classify).
+  [[nodiscard]] set_degrees degrees(std::uint16_t mm, bool valid) const;
+
+ private:
+  // pre: c is valid.
+  constexpr fuzzy_encoder(const band_config& c, int /*unchecked*/) : config_(c) {
+    for (int i = 0; i < 3; ++i) {
+      // 2^32 / (2 w), rounded: the rise per mm of the upper set, in 2^-32 units.
+      const std::uint64_t two_w = 2u * std::uint64_t{c.half_width_mm[i]};
+      slope_[i] = static_cast<std::uint32_t>(((std::uint64_t{1} << 32) + two_w / 2) / two_w);
+    }
+  }
+  // Degree of the upper set of band i at mm (inside the band).
+  [[nodiscard]] q16 upper_degree(int band, std::uint16_t mm) const;
+
+  band_config config_{};
+  std::uint32_t slope_[3]{};
+};
+
+}  // namespace rprime::core

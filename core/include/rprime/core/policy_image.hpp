@@ -1,0 +1,103 @@
+// Policy image: the learned table + ρ + the configuration that shaped them,
+// as bytes in a caller-provided buffer (flash slot, file, CAN transfer).
+//
+// Format version 1, every field little-endian on every target:
+//   off size field
+//     0  4   magic 0x49505052 (bytes "RPPI")
+//     4  2   format version (1)
+//     6  2   header size in bytes (88)
+//     8  4   total image size in bytes (header + table + 4)
+//    12  4   generation counter (the firmware's two flash slots: the valid
+//            image with the higher generation wins)
+//    16  1   encoder id (three_signal_encoder 1, seven_signal_encoder 2)
+//    17  1   table value fractional bits (16: q16)
+//    18  2   state count
+//    20  1   action count (4)
+//    21  1   algorithm        22  1  phi_source
+//    23  1   ρ fractional bits (32: acc32)
+//    24  4×5 alpha, beta, epsilon, gamma (q30 raw), seed
+//    44  4×5 rewards forward, spin_right, spin_left, backward, bump (q16 raw)
+//    64  2×3 band boundaries (mm)        70  2×3 band half-widths (mm)
+//    76  4   table updates at save time
+//    80  8   ρ (acc32 raw, int64)
+//    88  4×state_count×4  table, row-major [state][action], q16 raw int32
+//   end  4   CRC-32 (crc32.hpp) of every preceding byte
+// The first 12 bytes (magic, version, header size, total size) mean the
+// same in every version.
+//
+// Load checks, in order: shorter than 12 bytes or than its total size ->
+// truncated; bad magic, total size smaller than a header, CRC mismatch or
+// an impossible ρ -> corrupt; another format version, encoder, state count,
+// action count or number format -> mismatch.
+//
+// Resume rule: a loaded image replaces the learned values only (table and
+// ρ). The hyperparameters, rewards, seed and bands in force are the ones the
+// controller was configured with now; the image's copies are informational
+// (inspect_image). A failed load leaves the controller untouched; a
+// successful one also forgets the previous state/action (reset_episode).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rprime/core/agent.hpp"
+#include "rprime/core/controller.hpp"
+#include "rprime/core/fuzzy.hpp"
+#include "rprime/core/status.hpp"
+
+namespace rprime::core {
+
+inline constexpr std::uint32_t image_magic = 0x49505052u;
+inline constexpr std::uint16_t image_version = 1;
+inline constexpr std::size_t image_header_size = 88;
+inline constexpr std::size_t image_prefix_size = 12;
+
+template <class Encoder>
+constexpr std::size_t image_size() {
+  return image_header_size + std::size_t{Encoder::state_count} * action_count * 4 + 4;
+}
+
+// What an image says about itself.
+struct image_info {
+  std::uint32_t generation = 0;
+  std::uint8_t encoder_id = 0;
+  std::uint16_t state_count = 0;
+  agent_config config{};  // as saved: informational only on load
+  band_config bands{};    // as saved: informational only on load
+  std::uint32_t updates = 0;
+  acc32 rho{};
+  std::size_t size = 0;   // total bytes
+};
+
+namespace detail {
+result<std::size_t> save_image(const agent& a, const band_config& bands, std::uint8_t encoder_id,
+                               std::uint32_t generation, std::uint8_t* out, std::size_t capacity);
+result<image_info> inspect_image(const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id,
+                                 std::uint16_t state_count);
+status load_image(agent& a, const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id);
+}  // namespace detail
+
+// Writes the image of `c` into out[0, image_size<Encoder>()).
+// Returns: the number of bytes written; out_of_range if capacity is too
+// small (nothing written).
+template <class Encoder>
+result<std::size_t> save_image(const controller<Encoder>& c, std::uint32_t generation, std::uint8_t* out,
+                               std::size_t capacity) {
+  return detail::save_image(c, c.encoder().fuzzy().config(), Encoder::id, generation, out, capacity);
+}
+
+// Validates an image for this encoder without applying it.
+// Returns: its info; truncated, corrupt or mismatch as described above.
+template <class Encoder>
+result<image_info> inspect_image(const std::uint8_t* data, std::size_t len) {
+  return detail::inspect_image(data, len, Encoder::id, Encoder::state_count);
+}
+
+// Validates, then replaces c's table and ρ. Returns: ok; truncated,
+// corrupt, mismatch (c untouched).
+template <class Encoder>
+status load_image(controller<Encoder>& c, const std::uint8_t* data, std::size_t len) {
+  return detail::load_image(c, data, len, Encoder::id);
+}
+
+}  // namespace rprime::core

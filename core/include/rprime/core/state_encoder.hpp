@@ -1,0 +1,109 @@
+// State encoders: a sonar observation -> a discrete state + the certainty φ.
+//
+// Both encoders expose the same compile-time interface, which
+// controller<Encoder> relies on:
+//   static constexpr std::uint16_t state_count;   // table rows
+//   static constexpr std::uint16_t bump_state;     // the collision state
+//   static constexpr std::uint8_t  signal_count;   // fuzzy signals per state
+//   static constexpr std::uint8_t  id;             // stored in policy images
+//   encoded_state encode(const observation&) const;
+//   const fuzzy_encoder& fuzzy() const;  status configure(const band_config&);
+//
+// Reading rules (both encoders):
+//   - a disc whose valid_mask bit is 0 (invalid, stale, no echo) counts as
+//     farthest with degree 1; the control loop clears the bit for readings
+//     older than its max age;
+//   - a valid 0 mm reading is below 200 mm: nearest, degree 1;
+//   - φ = the mean of the signals' winning degrees, rounded to nearest;
+//     exactly 1 (q16::one()) when every signal has degree 1, >= 0.5 always;
+//   - with a bump the state is bump_state, whatever the ranges; φ and the
+//     per-signal classes are still computed from the ranges.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rprime/core/action.hpp"
+#include "rprime/core/fixed.hpp"
+#include "rprime/core/fuzzy.hpp"
+
+namespace rprime::core {
+
+inline constexpr std::uint8_t max_signals = 7;
+
+struct encoded_state {
+  std::uint16_t state = 0;   // 0 .. Encoder::state_count - 1
+  q16 phi = q16::one();      // certainty, [0.5, 1]
+  bool bump = false;         // state == bump_state
+  std::uint8_t signal_count = 0;
+  fuzzy_set set[max_signals]{};  // winning set per signal (first signal_count used)
+  q16 degree[max_signals]{};     // its degree
+};
+
+// Mean of N q16 degrees whose raw sum is `sum`, rounded to nearest,
+// without division: floor((sum + N/2) / N) by multiply-shift.
+// Exact for sum <= 8 * 65536 (checked exhaustively in tests).
+template <std::uint32_t N>
+constexpr q16 mean_of(std::uint32_t sum) {
+  static_assert(N >= 1 && N <= 8);
+  constexpr int shift = 35;
+  constexpr std::uint64_t magic = ((std::uint64_t{1} << shift) + N - 1) / N;  // ceil(2^35 / N)
+  const std::uint64_t x = std::uint64_t{sum} + N / 2;
+  return q16::from_raw(static_cast<std::int32_t>((x * magic) >> shift));
+}
+
+// The paper's encoder: left = disc 0, front = min(discs 1..5) over the valid
+// ones (all five invalid: farthest), right = disc 6. Without a bump the
+// state is (L<<4)|(F<<2)|R with L, F, R the fuzzy_set values (0..63); with a
+// bump it is 64. 65 states.
+class three_signal_encoder {
+ public:
+  static constexpr std::uint16_t state_count = 65;
+  static constexpr std::uint16_t bump_state = 64;
+  static constexpr std::uint8_t signal_count = 3;
+  static constexpr std::uint8_t id = 1;
+
+  constexpr three_signal_encoder() = default;
+  explicit constexpr three_signal_encoder(const fuzzy_encoder& f) : fuzzy_(f) {}
+
+  // Returns: ok; invalid_argument (encoder unchanged).
+  status configure(const band_config& c) { return fuzzy_.configure(c); }
+  [[nodiscard]] const fuzzy_encoder& fuzzy() const { return fuzzy_; }
+
+  // Pure, integer-only, ISR-safe.
+  [[nodiscard]] encoded_state encode(const observation& obs) const;
+
+  // The state of a class triple without bump.
+  static constexpr std::uint16_t state_of(fuzzy_set l, fuzzy_set f, fuzzy_set r) {
+    return static_cast<std::uint16_t>((static_cast<unsigned>(l) << 4) |
+                                      (static_cast<unsigned>(f) << 2) | static_cast<unsigned>(r));
+  }
+
+ private:
+  fuzzy_encoder fuzzy_{};
+};
+
+// The paper's future work: all seven discs independent. Without a bump the
+// state is sum(set_i << 2*(6-i)) (disc 0 in the top bits, 0..16383); with a
+// bump it is 16384. 4^7 + 1 = 16385 states: a 65,540-entry table (256 KiB
+// at 4 bytes per value), for hosts and large targets only.
+class seven_signal_encoder {
+ public:
+  static constexpr std::uint16_t state_count = 16385;
+  static constexpr std::uint16_t bump_state = 16384;
+  static constexpr std::uint8_t signal_count = 7;
+  static constexpr std::uint8_t id = 2;
+
+  constexpr seven_signal_encoder() = default;
+  explicit constexpr seven_signal_encoder(const fuzzy_encoder& f) : fuzzy_(f) {}
+
+  status configure(const band_config& c) { return fuzzy_.configure(c); }
+  [[nodiscard]] const fuzzy_encoder& fuzzy() const { return fuzzy_; }
+
+  [[nodiscard]] encoded_state encode(const observation& obs) const;
+
+ private:
+  fuzzy_encoder fuzzy_{};
+};
+
+}  // namespace rprime::core
