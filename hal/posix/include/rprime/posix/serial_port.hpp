@@ -1,0 +1,74 @@
+// Serial devices and pseudo-terminals (termios). serial_port opens a
+// /dev/tty* device or a pty slave raw 8N1 at a given baud rate (9600 by
+// default, the Pioneer 1's); pty_pair creates a pseudo-terminal for a
+// simulated robot. Host / embedded Linux only.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "rprime/core/status.hpp"
+#include "rprime/hal/clock.hpp"
+#include "rprime/posix/fd_stream.hpp"
+
+namespace rprime::posix {
+
+// Returns: true if `baud` is a rate termios supports here (50 .. 4000000).
+bool baud_supported(std::uint32_t baud);
+
+class serial_port final : public fd_stream {
+ public:
+  serial_port() = default;
+
+  // Opens `path` non-blocking, raw 8N1, no flow control, at `baud`, and
+  // discards stale input. Returns: ok; invalid_argument for an unsupported
+  // baud or a path that is not a terminal; not_found if it does not exist;
+  // io_error otherwise (last_errno() says why).
+  status open(const std::string& path, std::uint32_t baud = 9600);
+  void close() { reset(-1, fd_kind::tty); }
+
+  // After a hang-up (e.g. the simulator owning the pty went away), read()
+  // and write() try to reopen the same path at most every `interval_ms` on
+  // `clock`, returning link_down until it works. nullptr turns this off.
+  void set_auto_reopen(const hal::clock* clock, hal::millis interval_ms = 250);
+  [[nodiscard]] std::uint32_t reopens() const { return reopens_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] std::uint32_t baud() const { return baud_; }
+
+ private:
+  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+  bool ready();
+
+  std::string path_;
+  std::uint32_t baud_ = 9600;
+  const hal::clock* clock_ = nullptr;
+  hal::millis interval_ms_ = 250;
+  hal::millis last_try_ms_ = 0;
+  bool tried_ = false;
+  std::uint32_t reopens_ = 0;
+};
+
+// A pseudo-terminal whose master side is this stream (the robot's end).
+// The slave side is configured raw and held open so the master never sees
+// EIO between clients; a client opens slave_path() with serial_port.
+class pty_pair final : public fd_stream {
+ public:
+  pty_pair() = default;
+  ~pty_pair() override;
+
+  // Creates the pair; with a non-empty `link`, also a symlink link ->
+  // slave path (an existing symlink there is replaced; any other file is
+  // an error). Returns: ok; invalid_argument if `link` exists and is not a
+  // symlink; io_error otherwise.
+  status open(const std::string& link = {});
+  [[nodiscard]] const std::string& slave_path() const { return slave_path_; }
+  [[nodiscard]] const std::string& link_path() const { return link_; }
+
+ private:
+  std::string slave_path_;
+  std::string link_;
+  int slave_fd_ = -1;
+};
+
+}  // namespace rprime::posix

@@ -1,0 +1,78 @@
+// TCP byte streams (BSD sockets): a client that (re)connects to HOST:PORT,
+// and a one-client-at-a-time server for the simulator. Both non-blocking.
+// Host / embedded Linux only.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+
+#include "rprime/core/status.hpp"
+#include "rprime/hal/clock.hpp"
+#include "rprime/posix/fd_stream.hpp"
+
+namespace rprime::posix {
+
+struct endpoint {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 8101;  // the Pioneer simulators' port
+};
+
+// Parses "[HOST:]PORT" (a bare port keeps `fallback_host`).
+// Returns: ok; invalid_argument if the port is not 1..65535 or host empty.
+status parse_endpoint(const std::string& text, endpoint& out, const std::string& fallback_host = "127.0.0.1");
+
+// A TCP client stream. read()/write() return link_down until connected;
+// after the peer closes it reconnects at most every `retry_ms` on `clock`.
+class tcp_client final : public fd_stream {
+ public:
+  tcp_client(endpoint ep, const hal::clock& clock, hal::millis retry_ms = 250)
+      : ep_(std::move(ep)), clock_(clock), retry_ms_(retry_ms) {}
+
+  // Resolves the host and starts connecting. Returns: ok (maybe still in
+  // progress); not_found if the host does not resolve; io_error otherwise.
+  status open();
+  [[nodiscard]] bool connected() const { return is_open() && !connecting_ && !hung_up(); }
+  [[nodiscard]] std::uint32_t connects() const { return connects_; }
+
+ private:
+  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+  bool ready();
+
+  endpoint ep_;
+  const hal::clock& clock_;
+  hal::millis retry_ms_;
+  hal::millis last_try_ms_ = 0;
+  bool connecting_ = false;
+  std::uint32_t connects_ = 0;
+};
+
+// Listens on an endpoint and serves one client at a time: read() returns 0
+// while nobody is connected; write() drops bytes then. A new client
+// increments session().
+class tcp_server final : public fd_stream {
+ public:
+  tcp_server() = default;
+  ~tcp_server() override;
+
+  // Binds and listens (SO_REUSEADDR). Returns: ok; not_found if the host
+  // does not resolve; io_error (e.g. the port is in use; last_errno()).
+  status listen(const endpoint& ep);
+  // The bound port (useful after listening on port 0).
+  [[nodiscard]] std::uint16_t port() const { return port_; }
+  [[nodiscard]] int listen_fd() const { return listen_fd_; }
+  [[nodiscard]] std::uint32_t session() const { return sessions_; }
+  [[nodiscard]] bool has_client() const { return is_open() && !hung_up(); }
+
+ private:
+  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+  void accept_one();
+
+  int listen_fd_ = -1;
+  std::uint16_t port_ = 0;
+  std::uint32_t sessions_ = 0;
+};
+
+}  // namespace rprime::posix
