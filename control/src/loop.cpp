@@ -1,0 +1,84 @@
+#include "rprime/control/loop.hpp"
+
+namespace rprime::control {
+
+status loop_base::halt() {
+  ++counters_.stops;
+  driving_ = false;
+  agent_->reset_episode();
+  return motor_->stop();
+}
+
+void loop_base::fail(status s) {
+  last_.result = s;
+  if (driving_) {
+    ++counters_.outages;
+    (void)halt();
+  }
+}
+
+status loop_base::begin_tick() {
+  ++counters_.ticks;
+  last_ = tick_record{};
+  last_.time_ms = clock_->now_ms();
+
+  observation obs{};
+  const std::uint8_t channels = sonar_->channel_count();
+  status failure = status::ok;
+  std::uint32_t stale = 0;
+  std::uint32_t invalid = 0;
+  for (std::uint8_t d = 0; d < sonar_count; ++d) {
+    if (d >= channels) {
+      ++invalid;
+      continue;
+    }
+    const result<hal::sonar_reading> r = sonar_->read(d);
+    if (!r.ok()) {
+      failure = r.error();
+      break;
+    }
+    const hal::sonar_reading& reading = r.value();
+    obs.range_mm[d] = reading.range_mm;
+    if (!reading.valid) {
+      ++invalid;
+    } else if (reading.age_ms > config_.max_age_ms) {
+      ++stale;
+    } else {
+      obs.valid_mask = static_cast<std::uint8_t>(obs.valid_mask | (1u << d));
+    }
+  }
+  if (failure == status::ok) {
+    const result<hal::bump_state> b = bump_->read();
+    if (b.ok()) {
+      obs.bump = b.value().any();
+    } else {
+      failure = b.error();
+    }
+  }
+  if (failure != status::ok) {
+    ++counters_.read_failures;
+    if (failure == status::link_down) ++counters_.link_down;
+    fail(failure);
+    return failure;
+  }
+  counters_.stale_readings += stale;
+  counters_.invalid_readings += invalid;
+  last_.obs = obs;
+  return status::ok;
+}
+
+status loop_base::finish_tick(action a) {
+  last_.step = agent_->last();
+  const status s = motor_->drive(a);
+  if (s != status::ok) {
+    ++counters_.drive_failures;
+    fail(s);
+    return s;
+  }
+  driving_ = true;
+  last_.stepped = true;
+  ++counters_.steps;
+  return status::ok;
+}
+
+}  // namespace rprime::control

@@ -1,0 +1,172 @@
+#include "rprime/core/policy_image.hpp"
+
+#include "rprime/core/crc32.hpp"
+
+namespace rprime::core {
+
+namespace {
+constexpr std::uint8_t value_frac_bits = 16;
+constexpr std::uint8_t rho_frac_bits = 32;
+constexpr std::int64_t rho_limit = std::int64_t{1} << 47;  // |ρ| < 32768 in Q31.32
+
+class writer {
+ public:
+  explicit writer(std::uint8_t* p) : p_(p) {}
+  void u8(std::uint8_t v) { *p_++ = v; }
+  void u16(std::uint16_t v) {
+    u8(static_cast<std::uint8_t>(v));
+    u8(static_cast<std::uint8_t>(v >> 8));
+  }
+  void u32(std::uint32_t v) {
+    u16(static_cast<std::uint16_t>(v));
+    u16(static_cast<std::uint16_t>(v >> 16));
+  }
+  void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
+  void i64(std::int64_t v) {
+    const auto u = static_cast<std::uint64_t>(v);
+    u32(static_cast<std::uint32_t>(u));
+    u32(static_cast<std::uint32_t>(u >> 32));
+  }
+
+ private:
+  std::uint8_t* p_;
+};
+
+class reader {
+ public:
+  explicit reader(const std::uint8_t* p) : p_(p) {}
+  std::uint8_t u8() { return *p_++; }
+  std::uint16_t u16() {
+    const std::uint16_t lo = u8();
+    return static_cast<std::uint16_t>(lo | (std::uint16_t{u8()} << 8));
+  }
+  std::uint32_t u32() {
+    const std::uint32_t lo = u16();
+    return lo | (std::uint32_t{u16()} << 16);
+  }
+  std::int32_t i32() { return static_cast<std::int32_t>(u32()); }
+  std::int64_t i64() {
+    const std::uint64_t lo = u32();
+    return static_cast<std::int64_t>(lo | (std::uint64_t{u32()} << 32));
+  }
+
+ private:
+  const std::uint8_t* p_;
+};
+
+constexpr std::size_t size_for(std::uint16_t states) {
+  return image_header_size + std::size_t{states} * action_count * 4 + 4;
+}
+
+std::uint32_t read_u32_at(const std::uint8_t* p) {
+  reader r(p);
+  return r.u32();
+}
+}  // namespace
+
+namespace detail {
+struct image_access {
+  static void apply(agent& a, const std::uint8_t* table_bytes, acc32 rho) {
+    reader r(table_bytes);
+    for (std::size_t i = 0; i < a.table_entries(); ++i) a.table_[i] = q16::from_raw(r.i32());
+    a.rho_ = rho;
+    a.reset_episode();
+  }
+};
+}  // namespace detail
+
+result<std::size_t> detail::save_image(const agent& a, const band_config& bands, std::uint8_t encoder_id,
+                                       std::uint32_t generation, std::uint8_t* out, std::size_t capacity) {
+  const std::size_t total = size_for(a.state_count());
+  if (out == nullptr || capacity < total) return status::out_of_range;
+  const agent_config& c = a.config();
+  writer w(out);
+  w.u32(image_magic);
+  w.u16(image_version);
+  w.u16(static_cast<std::uint16_t>(image_header_size));
+  w.u32(static_cast<std::uint32_t>(total));
+  w.u32(generation);
+  w.u8(encoder_id);
+  w.u8(value_frac_bits);
+  w.u16(a.state_count());
+  w.u8(action_count);
+  w.u8(static_cast<std::uint8_t>(c.algo));
+  w.u8(static_cast<std::uint8_t>(c.phi));
+  w.u8(rho_frac_bits);
+  w.i32(c.alpha.raw);
+  w.i32(c.beta.raw);
+  w.i32(c.epsilon.raw);
+  w.i32(c.gamma.raw);
+  w.u32(c.seed);
+  w.i32(c.rewards.forward.raw);
+  w.i32(c.rewards.spin_right.raw);
+  w.i32(c.rewards.spin_left.raw);
+  w.i32(c.rewards.backward.raw);
+  w.i32(c.rewards.bump.raw);
+  for (const std::uint16_t b : bands.boundary_mm) w.u16(b);
+  for (const std::uint16_t h : bands.half_width_mm) w.u16(h);
+  w.u32(a.counters().updates);
+  w.i64(a.rho_raw().raw);
+  const q16* t = a.table();
+  for (std::size_t i = 0; i < a.table_entries(); ++i) w.i32(t[i].raw);
+  w.u32(crc32(out, total - 4));
+  return total;
+}
+
+result<image_info> detail::inspect_image(const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id,
+                                         std::uint16_t state_count) {
+  if (data == nullptr || len < image_prefix_size) return status::truncated;
+  reader r(data);
+  if (r.u32() != image_magic) return status::corrupt;
+  const std::uint16_t version = r.u16();
+  const std::uint16_t header = r.u16();
+  const std::uint32_t total = r.u32();
+  if (total > len) return status::truncated;
+  if (total < image_prefix_size + 4) return status::corrupt;
+  if (crc32(data, total - 4) != read_u32_at(data + total - 4)) return status::corrupt;
+  if (version != image_version || header != image_header_size) return status::mismatch;
+  if (total < image_header_size + 4) return status::corrupt;
+
+  image_info info{};
+  info.size = total;
+  info.generation = r.u32();
+  info.encoder_id = r.u8();
+  const std::uint8_t frac = r.u8();
+  info.state_count = r.u16();
+  const std::uint8_t actions = r.u8();
+  const std::uint8_t algo = r.u8();
+  const std::uint8_t phi = r.u8();
+  const std::uint8_t rfrac = r.u8();
+  if (info.encoder_id != encoder_id || info.state_count != state_count || actions != action_count ||
+      frac != value_frac_bits || rfrac != rho_frac_bits) {
+    return status::mismatch;
+  }
+  if (total != size_for(info.state_count)) return status::corrupt;
+  info.config.algo = static_cast<algorithm>(algo);
+  info.config.phi = static_cast<phi_source>(phi);
+  info.config.alpha = q30::from_raw(r.i32());
+  info.config.beta = q30::from_raw(r.i32());
+  info.config.epsilon = q30::from_raw(r.i32());
+  info.config.gamma = q30::from_raw(r.i32());
+  info.config.seed = r.u32();
+  info.config.rewards.forward = q16::from_raw(r.i32());
+  info.config.rewards.spin_right = q16::from_raw(r.i32());
+  info.config.rewards.spin_left = q16::from_raw(r.i32());
+  info.config.rewards.backward = q16::from_raw(r.i32());
+  info.config.rewards.bump = q16::from_raw(r.i32());
+  for (std::uint16_t& b : info.bands.boundary_mm) b = r.u16();
+  for (std::uint16_t& h : info.bands.half_width_mm) h = r.u16();
+  info.updates = r.u32();
+  info.rho = acc32{r.i64()};
+  if (info.rho.raw >= rho_limit || info.rho.raw < -rho_limit) return status::corrupt;
+  return info;
+}
+
+status detail::load_image(agent& a, const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id) {
+  const result<image_info> info = inspect_image(data, len, encoder_id, a.state_count());
+  if (!info.ok()) return info.error();
+  image_access::apply(a, data + image_header_size, info.value().rho);
+  return status::ok;
+}
+
+}  // namespace rprime::core
