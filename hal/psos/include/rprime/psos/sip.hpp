@@ -32,13 +32,15 @@ struct robot_profile {
   std::uint16_t heading_units;   // heading units per turn (1024)
 };
 
-// Pioneer 1 (ARIA pion1m/psos1m: identical factors).
-inline constexpr robot_profile pioneer1{"psos1m", 50660, 6135900, 2533200, 173400, 300, 4, 400, 100, 7, 1024};
-// Pioneer AT (ARIA pionat): DistConv 0.07, max 500 mm/s.
-inline constexpr robot_profile pioneer_at{"pionat", 70000, 6135900, 2533200, 173400, 300, 4, 500, 100, 7, 1024};
-
-// The selectable profiles, Pioneer 1 first.
-inline constexpr robot_profile profiles[] = {pioneer1, pioneer_at};
+// The selectable profiles, Pioneer 1 first:
+//   Pioneer 1 (ARIA pion1m/psos1m, identical factors);
+//   Pioneer AT (ARIA pionat): DistConv 0.07, max 500 mm/s.
+inline constexpr robot_profile profiles[] = {
+    {"psos1m", 50660, 6135900, 2533200, 173400, 300, 4, 400, 100, 7, 1024},
+    {"pionat", 70000, 6135900, 2533200, 173400, 300, 4, 500, 100, 7, 1024},
+};
+inline constexpr const robot_profile& pioneer1 = profiles[0];
+inline constexpr const robot_profile& pioneer_at = profiles[1];
 
 // Looks a profile up by its SYNC2 subclass, case-insensitively. Pioneer 1
 // answers to pion1m, pion1x, psos1m, psos1x and psos43m; the AT to pionat.

@@ -1,0 +1,325 @@
+// The connection state machine against a scripted fake robot: sync,
+// out-of-order replies, timeouts, a still-open robot, keep-alive, link loss,
+// reconnect, close; and the HAL backend on top of it.
+#include <catch2/catch.hpp>
+
+#include "fakes/fake_hal.hpp"
+#include "psos_test_util.hpp"
+#include "rprime/psos/backend.hpp"
+#include "rprime/psos/client.hpp"
+
+using namespace rprime;
+using namespace rprime::psos;
+using bytes = std::vector<std::uint8_t>;
+
+namespace {
+
+struct rig {
+  fakes::manual_clock clock{1000};
+  fakes::fake_byte_stream wire;
+  psos::robot bot{wire, clock};
+  client& c = bot.link();
+
+  // Packets the client wrote since the last call.
+  std::vector<test::sent_packet> take() {
+    auto p = test::packets_in(wire.sent);
+    wire.sent.clear();
+    return p;
+  }
+  std::vector<std::uint8_t> types() {
+    std::vector<std::uint8_t> t;
+    for (const auto& p : take()) t.push_back(p.type);
+    return t;
+  }
+  void reply(const bytes& b) {
+    wire.push(b);
+    (void)c.poll();
+  }
+  void step(hal::millis ms) {
+    clock.advance(ms);
+    (void)c.poll();
+  }
+  // Runs the happy handshake to connected.
+  void connect() {
+    c.start();
+    REQUIRE(types() == std::vector<std::uint8_t>{0});
+    reply(test::bytes_of(pulse()));
+    REQUIRE(types() == std::vector<std::uint8_t>{1});
+    reply(test::bytes_of(open()));
+    REQUIRE(types() == std::vector<std::uint8_t>{2});
+    reply(test::sync2_reply("rprime-sim", "Pioneer", "psos1m"));
+    REQUIRE(types() == std::vector<std::uint8_t>{1});  // OPEN
+    REQUIRE(c.state() == link_state::opening);
+    reply(test::sip_bytes());
+    REQUIRE(c.connected());
+  }
+};
+
+std::size_t count_type(const std::vector<test::sent_packet>& ps, std::uint8_t t) {
+  std::size_t n = 0;
+  for (const auto& p : ps) n += p.type == t ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("handshake: SYNC0, SYNC1, SYNC2, identity, OPEN, first SIP", "[psos][client]") {
+  rig r;
+  CHECK(r.c.state() == link_state::idle);
+  r.connect();
+  CHECK(std::string(r.c.robot_name()) == "rprime-sim");
+  CHECK(std::string(r.c.robot_class()) == "Pioneer");
+  CHECK(std::string(r.c.robot_subclass()) == "psos1m");
+  CHECK(&r.c.profile() == &profiles[0]);
+  CHECK(r.c.stats().connects == 1);
+  CHECK(r.c.stats().sync_attempts == 1);
+  CHECK(r.c.sip_seq() == 1);
+}
+
+TEST_CASE("junk before and between replies is tolerated", "[psos][client]") {
+  rig r;
+  r.c.start();
+  (void)r.take();
+  r.reply({'W', 'M', 'S', '2', '\r', 0x00, 0xFA});
+  r.reply(test::bytes_of(pulse()));
+  CHECK(r.types() == std::vector<std::uint8_t>{1});
+  CHECK(r.c.rx_stats().junk_bytes == 7);
+}
+
+TEST_CASE("an out-of-order sync reply restarts at SYNC0", "[psos][client]") {
+  rig r;
+  r.c.start();
+  (void)r.take();
+  r.reply(test::bytes_of(open()));  // SYNC1's echo while waiting for SYNC0's
+  CHECK(r.types() == std::vector<std::uint8_t>{0});
+  CHECK(r.c.stats().sync_out_of_order == 1);
+  r.reply(test::bytes_of(pulse()));
+  CHECK(r.types() == std::vector<std::uint8_t>{1});
+  r.reply(test::bytes_of(pulse()));  // a late duplicate SYNC0 echo at step 1
+  CHECK(r.types() == std::vector<std::uint8_t>{0});
+  CHECK(r.c.stats().sync_out_of_order == 2);
+  CHECK(r.c.state() == link_state::syncing);
+  CHECK(r.c.stats().sync_attempts == 3);
+}
+
+TEST_CASE("a silent robot: SYNC resent on timeout, then restarted, forever", "[psos][client]") {
+  rig r;  // defaults: 500 ms timeout, 2 retries
+  r.c.start();
+  CHECK(r.types() == std::vector<std::uint8_t>{0});
+  r.step(499);
+  CHECK(r.take().empty());
+  r.step(1);
+  CHECK(r.types() == std::vector<std::uint8_t>{0});
+  CHECK(r.c.stats().sync_timeouts == 1);
+  r.reply(test::bytes_of(pulse()));
+  CHECK(r.types() == std::vector<std::uint8_t>{1});
+  for (int i = 0; i < 3; ++i) {  // SYNC1 sent, resent twice, then back to SYNC0
+    r.step(500);
+  }
+  CHECK(r.types() == std::vector<std::uint8_t>{1, 1, 0});
+  CHECK(r.c.stats().sync_timeouts == 4);
+  CHECK(r.c.stats().sync_attempts == 2);
+}
+
+TEST_CASE("a robot still open from an old session is closed, then synced", "[psos][client]") {
+  rig r;
+  r.c.start();
+  (void)r.take();
+  r.reply(test::sip_bytes({}, 0, sip_stopped));  // answers SYNC0 with a SIP
+  CHECK(r.types() == std::vector<std::uint8_t>{2});  // CLOSE
+  CHECK(r.c.state() == link_state::closing_stale);
+  CHECK(r.c.stats().still_open == 1);
+  r.reply(test::sip_bytes({}, 0, sip_moving));  // in flight before CLOSE landed
+  r.step(299);
+  CHECK(r.take().empty());
+  r.step(1);
+  CHECK(r.types() == std::vector<std::uint8_t>{0});
+  r.reply(test::bytes_of(pulse()));
+  r.reply(test::bytes_of(open()));
+  r.reply(test::sync2_reply("x", "Pioneer", "pionat"));
+  r.reply(test::sip_bytes());
+  CHECK(r.c.connected());
+  CHECK(&r.c.profile() == &profiles[1]);
+  CHECK(r.c.stats().still_open == 1);
+}
+
+TEST_CASE("no SIP after OPEN: sync again", "[psos][client]") {
+  rig r;
+  r.c.start();
+  r.reply(test::bytes_of(pulse()));
+  r.reply(test::bytes_of(open()));
+  r.reply(test::sync2_reply("", "", ""));
+  (void)r.take();
+  CHECK(r.c.state() == link_state::opening);
+  CHECK(&r.c.profile() == &profiles[0]);  // unknown subclass: Pioneer 1
+  r.step(1000);
+  CHECK(r.c.stats().open_timeouts == 1);
+  CHECK(r.types() == std::vector<std::uint8_t>{0});
+}
+
+TEST_CASE("PULSE only after 500 ms with nothing sent", "[psos][client]") {
+  rig r;
+  r.connect();
+  (void)r.take();
+  for (int i = 0; i < 4; ++i) {  // SIPs keep the link up; nothing sent for 499 ms
+    r.clock.advance(100);
+    r.reply(test::sip_bytes());
+  }
+  r.step(99);
+  CHECK(r.take().empty());
+  r.step(1);
+  CHECK(r.types() == std::vector<std::uint8_t>{0});
+  CHECK(r.c.stats().pulses == 1);
+  // A motion command resets the idle timer.
+  r.step(300);
+  r.reply(test::sip_bytes());
+  REQUIRE(r.bot.motors().set_velocity({100, 10}) == status::ok);
+  CHECK(r.types() == std::vector<std::uint8_t>{11, 21});
+  r.step(400);
+  r.reply(test::sip_bytes());
+  CHECK(r.take().empty());
+  r.step(100);
+  CHECK(r.types() == std::vector<std::uint8_t>{0});
+}
+
+TEST_CASE("link lost after 1 s without SIP: one stop, no motion, then reconnect", "[psos][client]") {
+  rig r;
+  r.connect();
+  REQUIRE(r.bot.motors().set_velocity({200, 0}) == status::ok);
+  (void)r.take();
+  r.step(999);
+  CHECK(r.c.connected());
+  (void)r.take();  // a PULSE may have gone out
+  r.clock.advance(1);
+  const poll_events ev = r.c.poll();
+  CHECK(ev.link_lost);
+  CHECK_FALSE(r.c.connected());
+  CHECK(r.c.lost());
+  CHECK(r.c.stats().link_losses == 1);
+  auto sent = r.take();
+  REQUIRE(sent.size() == 3);  // VEL 0, RVEL 0, SYNC0
+  CHECK(sent[0].type == 11);
+  CHECK(sent[0].int_arg() == 0);
+  CHECK(sent[1].type == 21);
+  CHECK(sent[1].int_arg() == 0);
+  CHECK(sent[2].type == 0);
+
+  // The controller keeps trying: nothing reaches the wire.
+  CHECK(r.bot.motors().set_velocity({200, 0}) == status::link_down);
+  CHECK(r.bot.motors().stop() == status::link_down);
+  CHECK(r.bot.sonars().read(0).error() == status::link_down);
+  CHECK(r.bot.bumper().read().error() == status::link_down);
+  for (int i = 0; i < 10; ++i) r.step(500);
+  sent = r.take();
+  CHECK(count_type(sent, 11) == 0);
+  CHECK(count_type(sent, 21) == 0);
+  CHECK(count_type(sent, 0) >= 5);  // SYNC0 retries
+
+  // The robot comes back (it was still open: answers with SIPs).
+  r.reply(test::sip_bytes());
+  CHECK(r.types() == std::vector<std::uint8_t>{2});
+  r.step(300);
+  r.reply(test::bytes_of(pulse()));
+  r.reply(test::bytes_of(open()));
+  r.reply(test::sync2_reply("a", "Pioneer", "psos1m"));
+  r.wire.push(test::sip_bytes());
+  const poll_events up = r.c.poll();
+  CHECK(up.connected);
+  CHECK_FALSE(r.c.lost());
+  CHECK(r.c.stats().connects == 2);
+  (void)r.take();
+  CHECK(r.bot.motors().set_velocity({200, 0}) == status::ok);
+  CHECK(r.types() == std::vector<std::uint8_t>{11, 21});
+}
+
+TEST_CASE("a stream that fails while connected is a link loss at once", "[psos][client]") {
+  rig r;
+  r.connect();
+  (void)r.take();
+  r.wire.closed = true;
+  const poll_events ev = r.c.poll();
+  CHECK(ev.link_lost);
+  CHECK(r.c.stats().stream_errors == 1);
+  for (int i = 0; i < 5; ++i) r.step(100);
+  CHECK(r.c.stats().stream_errors == 1);  // transitions, not polls
+  CHECK(r.c.stats().link_losses == 1);
+}
+
+TEST_CASE("close() stops, sends CLOSE, goes idle", "[psos][client]") {
+  rig r;
+  r.connect();
+  (void)r.take();
+  CHECK(r.c.close() == status::ok);
+  auto sent = r.take();
+  REQUIRE(sent.size() == 3);
+  CHECK(sent[0].type == 11);
+  CHECK(sent[1].type == 21);
+  CHECK(sent[2].type == 2);
+  CHECK(r.c.state() == link_state::idle);
+  r.step(5000);
+  CHECK(r.take().empty());
+}
+
+TEST_CASE("a slow stream keeps partial writes queued in order", "[psos][client]") {
+  rig r;
+  r.connect();
+  (void)r.take();
+  r.wire.write_capacity = 4;
+  REQUIRE(r.bot.motors().set_velocity({-300, 45}) == status::ok);
+  for (int i = 0; i < 10; ++i) (void)r.c.flush();
+  auto sent = r.take();
+  REQUIRE(sent.size() == 2);
+  CHECK(sent[0].int_arg() == -300);
+  CHECK(sent[1].int_arg() == 45);
+  r.wire.write_capacity = 0;  // stuck: the buffer fills, then would_block
+  status s = status::ok;
+  for (int i = 0; i < 100 && s == status::ok; ++i) s = r.bot.motors().set_velocity({1, 1});
+  CHECK(s == status::would_block);
+  CHECK(r.c.stats().tx_overflows >= 1);
+}
+
+TEST_CASE("backend: sonar latest per disc with age, stall bits, clamped motion", "[psos][backend]") {
+  rig r;
+  CHECK(r.bot.sonars().read(0).error() == status::link_down);
+  CHECK(r.bot.motors().set_velocity({100, 0}) == status::link_down);
+  CHECK(r.take().size() == 0);
+  r.connect();
+  CHECK(r.bot.sonars().channel_count() == 7);
+  CHECK(r.bot.sonars().read(7).error() == status::out_of_range);
+  auto s0 = r.bot.sonars().read(0);
+  REQUIRE(s0.ok());
+  CHECK_FALSE(s0.value().valid);
+
+  r.reply(test::sip_bytes({{0, 10000}, {6, 5767}}));
+  r.clock.advance(100);
+  r.reply(test::sip_bytes({{1, 2000}}, 0x0001));
+  r.clock.advance(50);
+  s0 = r.bot.sonars().read(0);
+  REQUIRE(s0.ok());
+  CHECK(s0.value().valid);
+  CHECK(s0.value().range_mm == 1734);
+  CHECK(s0.value().age_ms == 150);
+  CHECK(r.bot.sonars().read(1).value().age_ms == 50);
+  CHECK(r.bot.sonars().read(1).value().range_mm == 347);
+  CHECK(r.bot.sonars().read(6).value().range_mm == 1000);
+  CHECK_FALSE(r.bot.sonars().read(3).value().valid);
+  auto b = r.bot.bumper().read();
+  REQUIRE(b.ok());
+  CHECK(b.value().left);
+  CHECK_FALSE(b.value().right);
+
+  (void)r.take();
+  CHECK(r.bot.motors().set_velocity({1000, -250}) == status::ok);
+  auto sent = r.take();
+  REQUIRE(sent.size() == 2);
+  CHECK(sent[0].int_arg() == 400);
+  CHECK(sent[1].int_arg() == -100);
+  r.bot.motors().set_profile({});
+  CHECK(r.bot.motors().drive(action::spin_right) == status::ok);
+  sent = r.take();
+  REQUIRE(sent.size() == 2);
+  CHECK(sent[0].int_arg() == 0);
+  CHECK(sent[1].int_arg() == -60);
+  CHECK(r.bot.motors().stop() == status::ok);
+  CHECK(r.take().size() == 2);
+}
