@@ -3,9 +3,10 @@
 // surface and solid. Start poses are drawn from its "start region":
 //   - with world::home: the free cells connected to home's cell;
 //   - without: the largest connected free region that does not reach the
-//     grid border (the inside of a building; a closed box drawn with
-//     edges is a separate, smaller region, so it is never used), or the
-//     largest region overall if every region reaches the border.
+//     grid border (the inside of a building), if it has at least 10 % of
+//     the cells of the largest region overall; else that largest region
+//     (an open map). A closed box drawn with edges is its own, smaller
+//     region, so it is never used.
 // Built once at construction (allocates); queries do not allocate.
 #pragma once
 

@@ -52,10 +52,10 @@ load_result<world> load_world(const std::filesystem::path& path);
 // a TOML world's `map` key.
 load_result<world> parse_world_toml(std::string_view text, std::string_view source,
                                     const std::filesystem::path& base_dir = {});
-// ARIA map text: reads LINES (x1 y1 x2 y2 per line, mm) and the
-// "Cairn: RobotHome x y th ..." line (sets world::home), plus MinPos/
-// MaxPos or LineMinPos/LineMaxPos as the bounds; ignores the DATA points
-// and every other header line. Zero-length lines are skipped.
+// ARIA map text: reads the LINES section (x1 y1 x2 y2 per line, mm) and
+// the "Cairn: RobotHome x y th ..." line (sets world::home). Ignores DATA
+// points, other sections and every other header line (bounds come from
+// the lines). Zero-length lines are skipped.
 load_result<world> parse_map(std::string_view text, std::string_view source);
 
 // Loads a robot file (TOML). Missing keys keep robot_config{} (Pioneer 1).

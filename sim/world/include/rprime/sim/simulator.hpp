@@ -170,10 +170,9 @@ class simulator {
   void reset_people();
   void move_people(double dt_s);
   double robot_sweep(vec2 p, vec2 dir) const;  // free travel along dir
-  double clearance_at(vec2 p) const;
-  bool overlaps_solid(vec2 p, double radius) const;
+  double clearance_at(vec2 p) const;          // centre to nearest surface or person
   void update_bump(bool blocked, vec2 blocked_dir);
-  std::uint16_t read_disc(std::size_t i, double* true_range, bool* echo) const;
+  double true_range(std::size_t disc) const;   // nearest echo of a disc's cone, or no_hit
   double cast(const ray& r) const;  // nearest echo along r, or no_hit
 
   world world_;

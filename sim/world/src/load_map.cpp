@@ -1,0 +1,105 @@
+// ARIA / MobileSim .map import: the LINES section and the RobotHome cairn.
+#include <charconv>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "rprime/sim/loader.hpp"
+
+namespace rprime::sim {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> tokens(std::string_view s) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+    const std::size_t start = i;
+    while (i < s.size() && s[i] != ' ' && s[i] != '\t') ++i;
+    if (i > start) out.push_back(s.substr(start, i - start));
+  }
+  return out;
+}
+
+bool to_double(std::string_view t, double& out) {
+  const char* end = t.data() + t.size();
+  const auto r = std::from_chars(t.data(), end, out);
+  return r.ec == std::errc{} && r.ptr == end && std::isfinite(out);
+}
+
+enum class section : std::uint8_t { header, lines, other_data };
+
+}  // namespace
+
+load_result<world> parse_map(std::string_view text, std::string_view source) {
+  const std::string src(source);
+  auto error = [&](std::uint32_t line, const std::string& msg) { return load_error{src, line, 0, msg}; };
+  world w;
+  section sec = section::header;
+  std::uint32_t line_no = 0;
+  bool intro = false;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    const std::string_view raw = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
+    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
+    ++line_no;
+    const std::string_view line = trim(raw);
+    if (line.empty()) continue;
+    if (!intro) {
+      if (line.substr(0, 6) != "2D-Map") {
+        return error(line_no, "not an ARIA map: the first line must be 2D-Map, 2D-Map-Ex or 2D-Map-Ex2");
+      }
+      intro = true;
+      continue;
+    }
+    // A data section intro is a bare word (no ':'): LINES, DATA, or a
+    // 2D-Map-Ex2 variant such as SENSOR_LINES / SENSOR_DATA.
+    if (line.find(':') == std::string_view::npos && line.find(' ') == std::string_view::npos &&
+        !line.empty() && (line.front() < '0' || line.front() > '9') && line.front() != '-') {
+      const bool is_lines = line == "LINES";
+      sec = is_lines ? section::lines : section::other_data;
+      continue;
+    }
+    if (sec == section::lines) {
+      const auto t = tokens(line);
+      double v[4] = {};
+      if (t.size() != 4) {
+        return error(line_no, "LINES: expected 4 numbers 'x1 y1 x2 y2' in mm, got " + std::to_string(t.size()) +
+                                  " fields");
+      }
+      for (std::size_t k = 0; k < 4; ++k) {
+        if (!to_double(t[k], v[k])) return error(line_no, "LINES: '" + std::string(t[k]) + "' is not a number");
+      }
+      const segment s{{v[0], v[1]}, {v[2], v[3]}};
+      if (s.a == s.b) continue;  // zero-length lines appear in real maps: skipped
+      (void)w.add_segment(s);
+      continue;
+    }
+    if (sec == section::other_data) continue;
+    // Header (metadata) line "Key: values".
+    const std::size_t colon = line.find(':');
+    if (colon == std::string_view::npos) continue;
+    const std::string_view key = line.substr(0, colon);
+    if (key != "Cairn") continue;
+    const auto t = tokens(line.substr(colon + 1));
+    if (t.empty() || t[0] != "RobotHome") continue;
+    double x = 0, y = 0, th = 0;
+    if (t.size() < 4 || !to_double(t[1], x) || !to_double(t[2], y) || !to_double(t[3], th)) {
+      return error(line_no, "Cairn: RobotHome: expected 'Cairn: RobotHome x y theta ...' with numbers");
+    }
+    if (w.home) return error(line_no, "Cairn: RobotHome: the map has more than one RobotHome");
+    w.home = vec2{x, y};
+  }
+  if (!intro) return error(0, "empty file: not an ARIA map");
+  if (w.edges().empty()) return error(0, "the map has no LINES (only LINES are imported; DATA points are ignored)");
+  return w;
+}
+
+}  // namespace rprime::sim

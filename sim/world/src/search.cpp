@@ -1,0 +1,118 @@
+// Finding shipped worlds and robots by name.
+#include <algorithm>
+#include <cstdlib>
+#include <set>
+#include <system_error>
+
+#include "rprime/sim/loader.hpp"
+
+#ifndef RPRIME_SIM_WORLDS_DIR
+#define RPRIME_SIM_WORLDS_DIR ""
+#endif
+#ifndef RPRIME_SIM_ROBOTS_DIR
+#define RPRIME_SIM_ROBOTS_DIR ""
+#endif
+
+namespace rprime::sim {
+namespace fs = std::filesystem;
+namespace {
+
+std::vector<fs::path> search_path(const char* env, const char* baked, const char* kind) {
+  std::vector<fs::path> out;
+  if (const char* e = std::getenv(env); e != nullptr && *e != '\0') {
+    std::string_view rest(e);
+    while (!rest.empty()) {
+      const std::size_t c = rest.find(':');
+      const std::string_view part = rest.substr(0, c);
+      if (!part.empty()) out.emplace_back(std::string(part));
+      if (c == std::string_view::npos) break;
+      rest.remove_prefix(c + 1);
+    }
+  }
+  if (*baked != '\0') out.emplace_back(baked);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path dir = exe.parent_path();
+    out.push_back(dir / ".." / "share" / "rprime" / kind);
+    out.push_back(dir / ".." / ".." / "sim" / kind);
+    out.push_back(dir / ".." / ".." / ".." / "sim" / kind);
+  }
+  return out;
+}
+
+load_result<fs::path> find_in(std::string_view name, const std::vector<fs::path>& dirs, const char* what,
+                              std::initializer_list<const char*> exts) {
+  if (name.empty() || name.find('/') != std::string_view::npos) {
+    return load_error{std::string(name), 0, 0, std::string("not a ") + what + " name (names have no '/')"};
+  }
+  for (const fs::path& d : dirs) {
+    std::error_code ec;
+    const fs::path plain = d / std::string(name);
+    if (plain.has_extension() && fs::is_regular_file(plain, ec)) return plain.lexically_normal();
+    for (const char* ext : exts) {
+      const fs::path p = d / (std::string(name) + ext);
+      if (fs::is_regular_file(p, ec)) return p.lexically_normal();
+    }
+  }
+  std::string msg = std::string("no shipped ") + what + " by that name; searched:";
+  for (const fs::path& d : dirs) msg += " " + d.lexically_normal().string();
+  if (dirs.empty()) msg += " (nothing)";
+  return load_error{std::string(name), 0, 0, msg};
+}
+
+bool looks_like_path(std::string_view spec) {
+  std::error_code ec;
+  if (fs::is_regular_file(fs::path(std::string(spec)), ec)) return true;
+  if (spec.find('/') != std::string_view::npos) return true;
+  const auto ends = [&](std::string_view suf) {
+    return spec.size() >= suf.size() && spec.substr(spec.size() - suf.size()) == suf;
+  };
+  return ends(".toml") || ends(".map") || ends(".MAP");
+}
+
+}  // namespace
+
+std::vector<fs::path> world_search_path() {
+  return search_path("RPRIME_WORLDS_PATH", RPRIME_SIM_WORLDS_DIR, "worlds");
+}
+
+std::vector<fs::path> robot_search_path() {
+  return search_path("RPRIME_ROBOTS_PATH", RPRIME_SIM_ROBOTS_DIR, "robots");
+}
+
+load_result<fs::path> find_world(std::string_view name) {
+  return find_in(name, world_search_path(), "world", {".toml", ".map"});
+}
+
+load_result<fs::path> find_robot(std::string_view name) {
+  return find_in(name, robot_search_path(), "robot", {".toml"});
+}
+
+load_result<world> open_world(std::string_view spec) {
+  if (looks_like_path(spec)) return load_world(fs::path(std::string(spec)));
+  load_result<fs::path> p = find_world(spec);
+  if (!p.ok()) return p.error();
+  return load_world(p.value());
+}
+
+load_result<robot_config> open_robot(std::string_view spec) {
+  if (looks_like_path(spec)) return load_robot(fs::path(std::string(spec)));
+  load_result<fs::path> p = find_robot(spec);
+  if (!p.ok()) return p.error();
+  return load_robot(p.value());
+}
+
+std::vector<std::string> list_worlds() {
+  std::set<std::string> names;
+  for (const fs::path& d : world_search_path()) {
+    std::error_code ec;
+    for (fs::directory_iterator it(d, ec), end; !ec && it != end; it.increment(ec)) {
+      const fs::path& p = it->path();
+      if (p.extension() == ".toml" || p.extension() == ".map") names.insert(p.stem().string());
+    }
+  }
+  return {names.begin(), names.end()};
+}
+
+}  // namespace rprime::sim

@@ -1,0 +1,49 @@
+#include "rprime/sim/sim_hal.hpp"
+
+namespace rprime::sim {
+
+sim_hal::sim_hal(simulator& sim) : sim_(&sim) {
+  motor_.set_profile(sim.robot().actions);
+  rescan();
+}
+
+step_info sim_hal::tick() { return tick(sim_->robot().control_period_ms); }
+
+step_info sim_hal::tick(hal::millis dt) {
+  const step_info info = sim_->advance(dt);
+  rescan();
+  return info;
+}
+
+void sim_hal::rescan() { scan_ = sim_->sense(); }
+
+std::uint8_t sim_hal::sonar_impl::do_channel_count() const { return h_->scan_.count; }
+
+result<hal::sonar_reading> sim_hal::sonar_impl::do_read(std::uint8_t channel) {
+  if (h_->link_down_) return status::link_down;
+  const sonar_scan& s = h_->scan_;
+  return hal::sonar_reading{s.range_mm[channel], s.valid(channel),
+                            hal::elapsed_ms(s.taken_ms, h_->sim_->clock_ms())};
+}
+
+status sim_hal::motor_impl::do_set_velocity(hal::velocity cmd) {
+  if (h_->link_down_) return status::link_down;
+  h_->sim_->command(cmd);
+  ++h_->commands_;
+  return status::ok;
+}
+
+status sim_hal::motor_impl::do_stop() {
+  h_->sim_->command(hal::velocity{});
+  ++h_->stops_;
+  return h_->link_down_ ? status::link_down : status::ok;
+}
+
+result<hal::bump_state> sim_hal::bump_impl::do_read() {
+  if (h_->link_down_) return status::link_down;
+  return h_->sim_->bump_state();
+}
+
+hal::millis sim_hal::clock_impl::do_now_ms() const { return h_->sim_->clock_ms(); }
+
+}  // namespace rprime::sim
