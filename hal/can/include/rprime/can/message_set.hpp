@@ -1,0 +1,245 @@
+// The rprime CAN message set: the ONE source of truth. hal/can/rprime.dbc is
+// generated from these tables (rprime-can-dbc), the codec in messages.hpp
+// packs and unpacks through them, and tests/can/dbc_test.cpp fails when the
+// checked-in DBC differs from what the tables generate.
+//
+// Classic CAN, 11-bit ids, little-endian (Intel) signals. Lower id wins
+// arbitration, so: stop < motor < sensors < status.
+//
+//   id     name               sender      dlc  when
+//   0x010  stop               controller  1    on event (link lost, shutdown)
+//   0x100  motor_cmd          controller  7    every control step
+//   0x200  sonar_a            robot       8    every cycle: discs 0..2
+//   0x201  sonar_b            robot       8    every cycle: discs 3..5
+//   0x202  sonar_c            robot       4    every cycle: disc 6
+//   0x210  bump               robot       2    every cycle
+//   0x300  robot_status       robot       8    every cycle
+//   0x301  controller_status  controller  8    every 100 ms
+//
+// One robot cycle is sonar_a, sonar_b, sonar_c and bump, all carrying the
+// same 8-bit cycle counter; the receiver uses a set only when all four are
+// there (sensor_assembler).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace rprime::can {
+
+enum class node : std::uint8_t { controller, robot };
+constexpr const char* to_string(node n) { return n == node::controller ? "controller" : "robot"; }
+
+// One named value of an enumerated signal (DBC VAL_).
+struct value_name {
+  std::int32_t raw;
+  const char* name;
+};
+
+// One signal, Intel byte order. physical = raw * factor_num / factor_den.
+struct signal_def {
+  const char* name;
+  std::uint8_t start_bit;  // bit position of the LSB (byte * 8 + bit), 0..63
+  std::uint8_t length;     // bits, 1..16
+  bool is_signed;          // two's complement
+  std::int32_t factor_num;
+  std::int32_t factor_den;  // > 0
+  std::int32_t raw_min;     // the range a decoder accepts (inclusive)
+  std::int32_t raw_max;
+  const char* unit;
+  const char* comment;
+  const value_name* values = nullptr;  // enumerated names, or nullptr
+  std::uint8_t value_count = 0;
+};
+
+struct message_def {
+  std::uint16_t id;  // 11-bit
+  const char* name;
+  std::uint8_t dlc;  // exact payload length; any other DLC is rejected
+  node sender;
+  std::uint16_t period_ms;  // 0: on event
+  const char* comment;
+  const signal_def* signals;
+  std::uint8_t signal_count;
+};
+
+namespace id {
+inline constexpr std::uint16_t stop = 0x010;
+inline constexpr std::uint16_t motor_cmd = 0x100;
+inline constexpr std::uint16_t sonar_a = 0x200;
+inline constexpr std::uint16_t sonar_b = 0x201;
+inline constexpr std::uint16_t sonar_c = 0x202;
+inline constexpr std::uint16_t bump = 0x210;
+inline constexpr std::uint16_t robot_status = 0x300;
+inline constexpr std::uint16_t controller_status = 0x301;
+}  // namespace id
+
+// Enumerations carried on the bus. Values are wire format: never renumber.
+enum class stop_reason : std::uint8_t { commanded = 0, link_lost = 1, shutdown = 2 };
+enum class motor_mode : std::uint8_t { velocity = 0, action = 1 };
+// robot_status.state
+enum class robot_state : std::uint8_t { idle = 0, driving = 1, watchdog_stop = 2, stopped = 3 };
+// controller_status.state
+enum class controller_state : std::uint8_t { link_down = 0, link_up = 1 };
+
+// The action value in a velocity-mode motor_cmd.
+inline constexpr std::uint8_t no_action = 0xFF;
+
+namespace detail {
+inline constexpr value_name stop_reasons[] = {{0, "commanded"}, {1, "link_lost"}, {2, "shutdown"}};
+inline constexpr value_name motor_modes[] = {{0, "velocity"}, {1, "action"}};
+inline constexpr value_name actions[] = {
+    {0, "forward"}, {1, "spin_right"}, {2, "spin_left"}, {3, "backward"}, {255, "none"}};
+inline constexpr value_name robot_states[] = {
+    {0, "idle"}, {1, "driving"}, {2, "watchdog_stop"}, {3, "stopped"}};
+inline constexpr value_name controller_states[] = {{0, "link_down"}, {1, "link_up"}};
+
+constexpr signal_def u8(const char* name, std::uint8_t start, const char* comment,
+                        std::int32_t max = 255) {
+  return {name, start, 8, false, 1, 1, 0, max, "", comment};
+}
+constexpr signal_def u16(const char* name, std::uint8_t start, const char* unit, const char* comment) {
+  return {name, start, 16, false, 1, 1, 0, 65535, unit, comment};
+}
+constexpr signal_def bit(const char* name, std::uint8_t start, const char* comment) {
+  return {name, start, 1, false, 1, 1, 0, 1, "", comment};
+}
+template <std::size_t N>
+constexpr signal_def enumerated(const char* name, std::uint8_t start, std::int32_t max,
+                                const char* comment, const value_name (&v)[N]) {
+  return {name, start, 8, false, 1, 1, 0, max, "", comment, v, static_cast<std::uint8_t>(N)};
+}
+
+template <std::size_t N>
+constexpr message_def msg(std::uint16_t can_id, const char* name, std::uint8_t dlc, node sender,
+                          std::uint16_t period_ms, const char* comment, const signal_def (&s)[N]) {
+  return {can_id, name, dlc, sender, period_ms, comment, s, static_cast<std::uint8_t>(N)};
+}
+
+inline constexpr signal_def stop_signals[] = {
+    enumerated("reason", 0, 2, "why the controller stops the robot", stop_reasons),
+};
+inline constexpr signal_def motor_signals[] = {
+    enumerated("mode", 0, 1, "velocity: drive v/omega; action: drive the robot's own profile for action",
+               motor_modes),
+    enumerated("action", 8, 255, "0..3 in action mode; 255 (none) in velocity mode", actions),
+    {"v", 16, 16, true, 1, 1, -32768, 32767, "mm/s", "translational velocity, + forward; the robot clamps"},
+    {"omega", 32, 16, true, 1, 100, -32768, 32767, "deg/s",
+     "rotational velocity in 0.01 deg/s, + counter-clockwise; the robot clamps"},
+    u8("cycle", 48, "cycle counter of the sensor set this command answers"),
+};
+inline constexpr signal_def sonar_a_signals[] = {
+    u8("cycle", 0, "robot cycle counter, shared by sonar_a/b/c and bump"),
+    bit("valid0", 8, "disc 0 has an echo"),
+    bit("valid1", 9, "disc 1 has an echo"),
+    bit("valid2", 10, "disc 2 has an echo"),
+    u16("range0", 16, "mm", "disc 0 (left, +90 deg)"),
+    u16("range1", 32, "mm", "disc 1 (+30 deg)"),
+    u16("range2", 48, "mm", "disc 2 (+15 deg)"),
+};
+inline constexpr signal_def sonar_b_signals[] = {
+    u8("cycle", 0, "robot cycle counter, shared by sonar_a/b/c and bump"),
+    bit("valid3", 8, "disc 3 has an echo"),
+    bit("valid4", 9, "disc 4 has an echo"),
+    bit("valid5", 10, "disc 5 has an echo"),
+    u16("range3", 16, "mm", "disc 3 (0 deg)"),
+    u16("range4", 32, "mm", "disc 4 (-15 deg)"),
+    u16("range5", 48, "mm", "disc 5 (-30 deg)"),
+};
+inline constexpr signal_def sonar_c_signals[] = {
+    u8("cycle", 0, "robot cycle counter, shared by sonar_a/b/c and bump"),
+    bit("valid6", 8, "disc 6 has an echo"),
+    u16("range6", 16, "mm", "disc 6 (right, -90 deg)"),
+};
+inline constexpr signal_def bump_signals[] = {
+    u8("cycle", 0, "robot cycle counter, shared by sonar_a/b/c and bump"),
+    bit("bump_left", 8, "contact on the left"),
+    bit("bump_right", 9, "contact on the right"),
+    bit("stall_left", 10, "left wheel stalled"),
+    bit("stall_right", 11, "right wheel stalled"),
+};
+inline constexpr signal_def robot_status_signals[] = {
+    u8("seq", 0, "increments with every status frame"),
+    enumerated("state", 8, 3, "what the robot is doing", robot_states),
+    u16("rx_errors", 16, "frames", "frames dropped: wrong DLC, unknown id, bad value (wraps)"),
+    u16("bus_errors", 32, "frames", "CAN error frames seen (wraps)"),
+    u16("watchdog_stops", 48, "", "times the 500 ms motor watchdog stopped the robot (wraps)"),
+};
+inline constexpr signal_def controller_status_signals[] = {
+    u8("seq", 0, "increments with every status frame"),
+    enumerated("state", 8, 1, "sensor link as the controller sees it", controller_states),
+    u16("rx_errors", 16, "frames", "frames dropped: wrong DLC, unknown id, bad value, stale (wraps)"),
+    u16("bus_errors", 32, "frames", "CAN error frames seen (wraps)"),
+    u16("link_losses", 48, "", "times no sensor set arrived for the link timeout (wraps)"),
+};
+}  // namespace detail
+
+inline constexpr message_def messages[] = {
+    detail::msg(id::stop, "stop", 1, node::controller, 0,
+                "stop now; wins arbitration over everything", detail::stop_signals),
+    detail::msg(id::motor_cmd, "motor_cmd", 7, node::controller, 100,
+                "body velocity or action for the next period", detail::motor_signals),
+    detail::msg(id::sonar_a, "sonar_a", 8, node::robot, 100, "sonar discs 0..2", detail::sonar_a_signals),
+    detail::msg(id::sonar_b, "sonar_b", 8, node::robot, 100, "sonar discs 3..5", detail::sonar_b_signals),
+    detail::msg(id::sonar_c, "sonar_c", 4, node::robot, 100, "sonar disc 6", detail::sonar_c_signals),
+    detail::msg(id::bump, "bump", 2, node::robot, 100, "contact and stall flags", detail::bump_signals),
+    detail::msg(id::robot_status, "robot_status", 8, node::robot, 100,
+                "robot heartbeat and error counters", detail::robot_status_signals),
+    detail::msg(id::controller_status, "controller_status", 8, node::controller, 100,
+                "controller heartbeat and error counters", detail::controller_status_signals),
+};
+inline constexpr std::size_t message_count = sizeof(messages) / sizeof(messages[0]);
+
+// The definition of `can_id`, or nullptr for an id not in the set.
+constexpr const message_def* find_message(std::uint32_t can_id) {
+  for (const auto& m : messages) {
+    if (m.id == can_id) return &m;
+  }
+  return nullptr;
+}
+
+// The index of signal `name` in `m`, or -1.
+constexpr int find_signal(const message_def& m, const char* name) {
+  for (int i = 0; i < m.signal_count; ++i) {
+    const char* a = m.signals[i].name;
+    const char* b = name;
+    while (*a != '\0' && *a == *b) {
+      ++a;
+      ++b;
+    }
+    if (*a == *b) return i;
+  }
+  return -1;
+}
+
+namespace detail {
+// The table is well formed: ids 11-bit, unique and ascending (so priority
+// order is the table order), DLC <= 8, every signal inside its DLC, no two
+// signals overlap, lengths 1..16, ranges representable.
+constexpr bool well_formed() {
+  for (std::size_t i = 0; i < message_count; ++i) {
+    const message_def& m = messages[i];
+    if (m.id > 0x7FF || m.dlc > 8 || m.signal_count == 0) return false;
+    if (i > 0 && messages[i - 1].id >= m.id) return false;
+    std::uint64_t used = 0;
+    for (std::size_t s = 0; s < m.signal_count; ++s) {
+      const signal_def& g = m.signals[s];
+      if (g.length < 1 || g.length > 16 || g.start_bit + g.length > m.dlc * 8) return false;
+      if (g.factor_den <= 0 || g.factor_num == 0 || g.raw_min > g.raw_max) return false;
+      const std::int32_t lo = g.is_signed ? -(std::int32_t{1} << (g.length - 1)) : 0;
+      const std::int32_t hi =
+          g.is_signed ? (std::int32_t{1} << (g.length - 1)) - 1 : (std::int32_t{1} << g.length) - 1;
+      if (g.raw_min < lo || g.raw_max > hi) return false;
+      const std::uint64_t mask = ((std::uint64_t{1} << g.length) - 1) << g.start_bit;
+      if ((used & mask) != 0) return false;
+      used |= mask;
+    }
+  }
+  return true;
+}
+static_assert(well_formed(), "the CAN message table is inconsistent");
+static_assert(find_message(id::stop)->id < find_message(id::motor_cmd)->id &&
+                  find_message(id::motor_cmd)->id < find_message(id::sonar_a)->id,
+              "stop and motor frames must win arbitration over telemetry");
+}  // namespace detail
+
+}  // namespace rprime::can

@@ -1,0 +1,144 @@
+// The controller's end of the CAN link: hal::sonar, hal::bump and
+// hal::motor over the rprime message set on any hal::can_port, with link
+// supervision and the controller heartbeat. Poll-driven, no heap, no
+// threads; every timeout runs on the hal::clock. Not ISR-safe: use from one
+// context.
+//
+// Call poll() (or wait_sensors()) at least once per control period: it
+// drains the port, assembles sensor sets, sends the heartbeat and runs the
+// supervision. The HAL reads return the latest complete set and never touch
+// the port.
+//
+// Link supervision: the link is up from the first complete sensor set until
+// no complete set has arrived for link_timeout_ms (default 300). Going down
+// sends a stop frame (reason link_lost) and a zero motor command, counts a
+// link loss, and from then on sonar/bump reads return link_down and
+// set_velocity sends nothing and returns link_down, until a new set arrives.
+#pragma once
+
+#include <cstdint>
+
+#include "rprime/can/messages.hpp"
+#include "rprime/can/sensor_assembler.hpp"
+#include "rprime/core/ring.hpp"
+#include "rprime/core/status.hpp"
+#include "rprime/hal/bump.hpp"
+#include "rprime/hal/can_port.hpp"
+#include "rprime/hal/clock.hpp"
+#include "rprime/hal/motor.hpp"
+#include "rprime/hal/sonar.hpp"
+
+namespace rprime::can {
+
+struct link_config {
+  hal::millis link_timeout_ms = 300;   // no complete sensor set for this long: link down
+  hal::millis status_period_ms = 100;  // controller_status heartbeat period
+  std::int16_t max_v_mm_s = 400;       // set_velocity clamps |v| to this (Pioneer 1)
+  std::int16_t max_omega_deg_s = 100;  // ... and |omega| to this
+};
+
+struct link_stats {
+  rx_counters rx{};                    // every frame received, by what became of it
+  std::uint32_t sensor_sets = 0;       // complete sets assembled
+  std::uint32_t robot_status = 0;      // robot_status frames received
+  std::uint32_t link_ups = 0;
+  std::uint32_t link_losses = 0;
+  std::uint32_t motor_frames = 0;      // motor_cmd frames sent
+  std::uint32_t stop_frames = 0;       // stop frames sent
+  std::uint32_t status_frames = 0;     // controller_status frames sent
+  std::uint32_t tx_failures = 0;       // port send() errors
+  std::uint32_t port_errors = 0;       // port poll() errors
+  status last_port_error = status::ok;
+};
+
+class robot_link {
+ public:
+  static constexpr std::size_t rx_capacity = 32;  // frames drained per port poll
+
+  robot_link(hal::can_port& port, const hal::clock& clock, const link_config& cfg = {});
+  robot_link(const robot_link&) = delete;
+  robot_link& operator=(const robot_link&) = delete;
+
+  // Receives what the port has (waiting at most timeout_ms for the first
+  // frame), then runs the supervision and the heartbeat.
+  // Returns: ok; the port's poll error (bus_error when the interface is
+  // down, io_error) - supervision still ran.
+  status poll(hal::millis timeout_ms = 0);
+
+  // Polls until a complete sensor set newer than the previous wait's
+  // arrives, at most timeout_ms by the clock.
+  // Returns: its cycle counter; timeout; link_down when the link is down
+  // after the wait; the port's error.
+  result<std::uint8_t> wait_sensors(hal::millis timeout_ms);
+
+  [[nodiscard]] bool link_up() const { return up_; }
+  // The latest complete set and when it arrived. pre: has_sensors().
+  [[nodiscard]] bool has_sensors() const { return asm_.has_set(); }
+  [[nodiscard]] const sensor_set& sensors() const { return asm_.latest(); }
+  [[nodiscard]] hal::millis sensors_ms() const { return set_ms_; }
+  // The robot's latest heartbeat; meaningful once stats().robot_status > 0.
+  [[nodiscard]] const status_msg& robot_status() const { return robot_status_; }
+  [[nodiscard]] const link_stats& stats() const { return stats_; }
+  [[nodiscard]] const link_config& config() const { return cfg_; }
+
+  // Commands an action in the robot's own action profile.
+  // Returns: ok; link_down (nothing sent); the port's send error.
+  status send_action(action a);
+  // Sends a stop frame (best effort, also when the link is down).
+  status send_stop(stop_reason why);
+
+  [[nodiscard]] hal::sonar& sonar() { return sonar_; }
+  [[nodiscard]] hal::bump& bump() { return bump_; }
+  [[nodiscard]] hal::motor& motor() { return motor_; }
+
+ private:
+  class sonar_impl final : public hal::sonar {
+   public:
+    explicit sonar_impl(robot_link& l) : link_(&l) {}
+
+   private:
+    std::uint8_t do_channel_count() const override { return sonar_count; }
+    result<hal::sonar_reading> do_read(std::uint8_t channel) override;
+    robot_link* link_;
+  };
+  class bump_impl final : public hal::bump {
+   public:
+    explicit bump_impl(robot_link& l) : link_(&l) {}
+
+   private:
+    result<hal::bump_state> do_read() override;
+    robot_link* link_;
+  };
+  class motor_impl final : public hal::motor {
+   public:
+    explicit motor_impl(robot_link& l) : link_(&l) {}
+
+   private:
+    status do_set_velocity(hal::velocity cmd) override;
+    status do_stop() override;
+    robot_link* link_;
+  };
+
+  void handle(const hal::can_frame& f, hal::millis now);
+  void supervise(hal::millis now);
+  status send_frame(const result<hal::can_frame>& f);
+  status send_velocity(hal::velocity cmd);
+
+  hal::can_port& port_;
+  const hal::clock& clock_;
+  link_config cfg_;
+  fixed_ring<hal::can_frame, rx_capacity> rx_{};
+  sensor_assembler asm_{};
+  status_msg robot_status_{};
+  link_stats stats_{};
+  hal::millis set_ms_ = 0;
+  hal::millis next_status_ms_ = 0;
+  std::uint32_t waited_sets_ = 0;  // stats_.sensor_sets at the last wait_sensors()
+  std::uint8_t status_seq_ = 0;
+  bool up_ = false;
+  sonar_impl sonar_{*this};
+  bump_impl bump_{*this};
+  motor_impl motor_{*this};
+};
+
+}  // namespace rprime::can

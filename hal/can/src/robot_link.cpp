@@ -1,0 +1,170 @@
+#include "rprime/can/robot_link.hpp"
+
+namespace rprime::can {
+namespace {
+
+void inc(std::uint32_t& c) {
+  if (c != 0xFFFFFFFFu) ++c;
+}
+
+std::int16_t clamp16(std::int16_t v, std::int16_t limit) {
+  if (v > limit) return limit;
+  if (v < -limit) return static_cast<std::int16_t>(-limit);
+  return v;
+}
+
+std::uint16_t low16(std::uint32_t v) { return static_cast<std::uint16_t>(v & 0xFFFFu); }
+
+}  // namespace
+
+robot_link::robot_link(hal::can_port& port, const hal::clock& clock, const link_config& cfg)
+    : port_(port), clock_(clock), cfg_(cfg), next_status_ms_(clock.now_ms()) {}
+
+void robot_link::handle(const hal::can_frame& f, hal::millis now) {
+  inc(stats_.rx.frames);
+  const result<message> r = decode(f);
+  if (!r.ok()) {
+    stats_.rx.count_error(r.error(), f);
+    return;
+  }
+  const message& m = r.value();
+  bool completed = false;
+  switch (m.k) {
+    case kind::sonar: completed = asm_.feed(m.sonar, stats_.rx); break;
+    case kind::bump: completed = asm_.feed(m.bump, stats_.rx); break;
+    case kind::robot_status:
+      robot_status_ = m.status;
+      inc(stats_.robot_status);
+      break;
+    default:  // a controller's frame (ours, or another controller's): not for us
+      inc(stats_.rx.unknown_id);
+      break;
+  }
+  if (completed) {
+    inc(stats_.sensor_sets);
+    set_ms_ = now;
+    if (!up_) {
+      up_ = true;
+      inc(stats_.link_ups);
+    }
+  }
+}
+
+void robot_link::supervise(hal::millis now) {
+  if (up_ && hal::elapsed_ms(set_ms_, now) >= cfg_.link_timeout_ms) {
+    up_ = false;
+    inc(stats_.link_losses);
+    asm_.reset();
+    (void)send_stop(stop_reason::link_lost);
+    (void)send_frame(encode(velocity_command(0, 0, 0)));
+  }
+  if (hal::reached(now, next_status_ms_)) {
+    next_status_ms_ = now + cfg_.status_period_ms;
+    status_msg s;
+    s.seq = status_seq_++;
+    s.state = static_cast<std::uint8_t>(up_ ? controller_state::link_up : controller_state::link_down);
+    s.rx_errors = low16(stats_.rx.rejected() + stats_.rx.stale);
+    s.bus_errors = low16(stats_.rx.error_frames);
+    s.events = low16(stats_.link_losses);
+    if (send_frame(encode_controller_status(s)) == status::ok) inc(stats_.status_frames);
+  }
+}
+
+status robot_link::poll(hal::millis timeout_ms) {
+  status result_status = status::ok;
+  const result<std::size_t> got = port_.poll(rx_, timeout_ms);
+  if (!got.ok()) {
+    inc(stats_.port_errors);
+    stats_.last_port_error = got.error();
+    result_status = got.error();
+  }
+  const hal::millis now = clock_.now_ms();
+  hal::can_frame f;
+  while (rx_.pop(f)) handle(f, now);
+  supervise(now);
+  return result_status;
+}
+
+result<std::uint8_t> robot_link::wait_sensors(hal::millis timeout_ms) {
+  const hal::millis start = clock_.now_ms();
+  for (;;) {
+    const hal::millis before_ms = clock_.now_ms();
+    const hal::millis waited = hal::elapsed_ms(start, before_ms);
+    const hal::millis left = waited >= timeout_ms ? 0 : timeout_ms - waited;
+    // Never sleep past the supervision deadline, so a loss is seen on time.
+    hal::millis slice = left;
+    if (up_) {
+      const hal::millis since = hal::elapsed_ms(set_ms_, before_ms);
+      const hal::millis to_loss = since >= cfg_.link_timeout_ms ? 0 : cfg_.link_timeout_ms - since;
+      if (to_loss < slice) slice = to_loss;
+    }
+    const std::uint32_t frames_before = stats_.rx.frames;
+    const status s = poll(slice);
+    if (stats_.sensor_sets != waited_sets_) {
+      waited_sets_ = stats_.sensor_sets;
+      return asm_.latest().cycle;
+    }
+    if (s != status::ok) return s;
+    // Done when the time is up, or when nothing arrived and no time passed
+    // (a port that cannot wait, e.g. a fake: looping would spin).
+    const bool idle = stats_.rx.frames == frames_before && clock_.now_ms() == before_ms;
+    if (left == 0 || idle) return up_ ? status::timeout : status::link_down;
+  }
+}
+
+status robot_link::send_frame(const result<hal::can_frame>& f) {
+  if (!f.ok()) return f.error();
+  const status s = port_.send(f.value());
+  if (s != status::ok) inc(stats_.tx_failures);
+  return s;
+}
+
+status robot_link::send_stop(stop_reason why) {
+  stop_msg m;
+  m.reason = why;
+  const status s = send_frame(encode(m));
+  if (s == status::ok) inc(stats_.stop_frames);
+  return s;
+}
+
+status robot_link::send_velocity(hal::velocity cmd) {
+  supervise(clock_.now_ms());
+  if (!up_) return status::link_down;
+  const std::int16_t v = clamp16(cmd.v_mm_s, cfg_.max_v_mm_s);
+  const std::int16_t w = clamp16(cmd.omega_deg_s, cfg_.max_omega_deg_s);
+  const status s = send_frame(encode(velocity_command(v, w, asm_.latest().cycle)));
+  if (s == status::ok) inc(stats_.motor_frames);
+  return s;
+}
+
+status robot_link::send_action(action a) {
+  supervise(clock_.now_ms());
+  if (!up_) return status::link_down;
+  const status s = send_frame(encode(action_command(a, asm_.latest().cycle)));
+  if (s == status::ok) inc(stats_.motor_frames);
+  return s;
+}
+
+result<hal::sonar_reading> robot_link::sonar_impl::do_read(std::uint8_t channel) {
+  const hal::millis now = link_->clock_.now_ms();
+  link_->supervise(now);
+  if (!link_->up_) return status::link_down;
+  const sensor_set& s = link_->asm_.latest();
+  hal::sonar_reading r;
+  r.range_mm = s.range_mm[channel];
+  r.valid = ((s.valid_mask >> channel) & 1u) != 0;
+  r.age_ms = hal::elapsed_ms(link_->set_ms_, now);
+  return r;
+}
+
+result<hal::bump_state> robot_link::bump_impl::do_read() {
+  link_->supervise(link_->clock_.now_ms());
+  if (!link_->up_) return status::link_down;
+  return link_->asm_.latest().bump_state();
+}
+
+status robot_link::motor_impl::do_set_velocity(hal::velocity cmd) { return link_->send_velocity(cmd); }
+
+status robot_link::motor_impl::do_stop() { return link_->send_stop(stop_reason::commanded); }
+
+}  // namespace rprime::can

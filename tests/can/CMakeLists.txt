@@ -1,0 +1,21 @@
+# CAN tests. Label `can`: host-side logic on fakes::fake_can_port and a
+# manual clock (also built and run by the cross targets). Label `vcan`: the
+# real SocketCAN path (tests/vcan), host builds only.
+rprime_add_test(can_codec_test LABELS can
+  SOURCES codec_test.cpp
+  LIBS rprime::can)
+rprime_add_test(can_assembler_test LABELS can
+  SOURCES sensor_assembler_test.cpp
+  LIBS rprime::can)
+rprime_add_test(can_link_test LABELS can
+  SOURCES robot_link_test.cpp
+  LIBS rprime::can rprime_test_fakes)
+
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+
+rprime_add_test(can_dbc_test LABELS can
+  SOURCES dbc_test.cpp
+  LIBS rprime::can_dbc)
+target_compile_definitions(can_dbc_test PRIVATE RPRIME_CAN_DBC_FILE="${RPRIME_CAN_DBC}")
