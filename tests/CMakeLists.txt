@@ -4,8 +4,17 @@ add_library(rprime_test_fakes INTERFACE)
 target_include_directories(rprime_test_fakes INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rprime_test_fakes INTERFACE rprime::hal)
 
-foreach(area core hal control sim psos can cli targets)
+set(rprime_test_areas core hal control sim psos can cli targets)
+if(CMAKE_CROSSCOMPILING)
+  set(rprime_test_areas core hal control psos can)  # what runs on the targets (no sim, no CLI)
+endif()
+foreach(area ${rprime_test_areas})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# Cross builds: the emulator wrapper's own tests (no false passes).
+if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/toolchain/tests ${CMAKE_CURRENT_BINARY_DIR}/toolchain)
+endif()

@@ -1,0 +1,36 @@
+// The Cortex-M runtime shared by the firmware and the on-target test
+// programs: vector table, reset handler (.data/.bss set-up, FPU enable on
+// FPU builds, stack painting, static constructors, argc/argv from
+// semihosting), fault handlers that exit with exit_fault, and the target's
+// rprime::panic.
+//
+// Every program links exactly one "flavour" object that defines the two
+// hooks below: src/test_runtime.cpp (full newlib via rdimon, stdio) or the
+// firmware's own (no C library I/O, no heap).
+#pragma once
+
+#include <cstddef>
+
+extern "C" {
+// Called by the reset handler after .data/.bss are set up and before the
+// static constructors run.
+void rprime_target_init();
+// Called with main()'s return value before the program exits through
+// semihosting; flush output here.
+void rprime_target_fini(int status);
+// Called by rprime::panic before it reports and exits (e.g. stop the
+// motors). Must not panic itself.
+void rprime_target_on_panic();
+}
+
+namespace rprime::cortex_m {
+
+// Bytes of the reserved stack region ever written since reset, measured
+// by scanning the painted pattern (0xA5A5A5A5) from the stack limit up.
+// Returns: the high-water mark in bytes; stack_size() if it overflowed.
+std::size_t stack_high_water();
+
+// Size of the reserved stack region in bytes (linker symbol __stack_size).
+std::size_t stack_size();
+
+}  // namespace rprime::cortex_m

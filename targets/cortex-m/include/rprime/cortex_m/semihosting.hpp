@@ -1,0 +1,35 @@
+// ARM semihosting calls (BKPT 0xAB) used by the QEMU test runs and the
+// firmware's host-side console. They trap into the debugger/QEMU and stop
+// the core until it answers: never call them from an ISR that has a
+// deadline, and never on a board without a debugger attached (the BKPT
+// then escalates to a HardFault).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace rprime::cortex_m {
+
+// Exit statuses reserved by the runtime (toolchain/qemu-cortex-m maps them).
+inline constexpr int exit_panic = 253;  // rprime::panic
+inline constexpr int exit_fault = 254;  // HardFault/MemManage/BusFault/UsageFault/NMI
+
+namespace semihosting {
+
+// Writes a NUL-terminated string to the host's stdout (SYS_WRITE0).
+void write0(const char* s);
+
+// Writes n bytes to the host's stdout. Returns: the number written.
+std::size_t write_stdout(const char* s, std::size_t n);
+
+// Copies the program's command line (NUL-terminated) into buf.
+// Returns: its length without the NUL; 0 when the host gives none or it
+// does not fit into `size` bytes.
+std::size_t command_line(char* buf, std::size_t size);
+
+// Ends the program with `status` as the emulator's exit code
+// (SYS_EXIT_EXTENDED, so a non-zero status is never lost).
+[[noreturn]] void exit(int status);
+
+}  // namespace semihosting
+}  // namespace rprime::cortex_m

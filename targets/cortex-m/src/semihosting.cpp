@@ -1,0 +1,45 @@
+#include "rprime/cortex_m/semihosting.hpp"
+
+namespace rprime::cortex_m::semihosting {
+namespace {
+
+enum : std::uint32_t {
+  sys_write0 = 0x04,
+  sys_write = 0x05,
+  sys_get_cmdline = 0x15,
+  sys_exit_extended = 0x20,
+  adp_stopped_application_exit = 0x20026,
+};
+
+std::uint32_t call(std::uint32_t op, const void* arg) {
+  register std::uint32_t r0 asm("r0") = op;
+  register const void* r1 asm("r1") = arg;
+  asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
+  return r0;
+}
+
+}  // namespace
+
+void write0(const char* s) { call(sys_write0, s); }
+
+std::size_t write_stdout(const char* s, std::size_t n) {
+  const std::uint32_t block[3] = {1u, reinterpret_cast<std::uint32_t>(s), n};
+  return n - call(sys_write, block);  // SYS_WRITE returns the bytes NOT written
+}
+
+std::size_t command_line(char* buf, std::size_t size) {
+  if (size == 0) return 0;
+  std::uint32_t block[2] = {reinterpret_cast<std::uint32_t>(buf), size};
+  if (call(sys_get_cmdline, block) != 0) {
+    buf[0] = '\0';
+    return 0;
+  }
+  return block[1];
+}
+
+void exit(int status) {
+  const std::uint32_t block[2] = {adp_stopped_application_exit, static_cast<std::uint32_t>(status)};
+  for (;;) call(sys_exit_extended, block);
+}
+
+}  // namespace rprime::cortex_m::semihosting

@@ -1,0 +1,4 @@
+// rprime::panic on the target must fail the run with status 253.
+#include "rprime/core/status.hpp"
+
+int main() { rprime::panic("deliberate panic from trap_panic"); }

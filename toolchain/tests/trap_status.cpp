@@ -1,0 +1,2 @@
+// main's non-zero status must become the emulator's exit status.
+int main() { return 3; }
