@@ -4,3 +4,15 @@ rprime_add_test(psos_codec_test LABELS psos
 rprime_add_test(psos_client_test LABELS psos
   SOURCES client_test.cpp
   LIBS rprime::psos rprime_test_fakes)
+if(TARGET rprime_sim_psos)
+  rprime_add_test(psos_server_test LABELS psos
+    SOURCES server_test.cpp
+    LIBS rprime::sim_psos rprime::psos rprime_test_fakes)
+endif()
+if(TARGET rprime-sim AND TARGET rprime_posix AND TARGET rprime_control)
+  rprime_add_test(psos_pty_test LABELS psos
+    SOURCES pty_integration_test.cpp
+    LIBS rprime::psos rprime::posix rprime::control rprime::core rprime::panic_host rprime_test_fakes)
+  target_compile_definitions(psos_pty_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
+  add_dependencies(psos_pty_test rprime-sim)
+endif()

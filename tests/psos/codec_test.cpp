@@ -45,7 +45,9 @@ TEST_CASE("int arguments are sign byte plus absolute value, range checked", "[ps
   CHECK(test::bytes_of(vel(-32768)) == test::packet_bytes(11, {0x1B, 0x00, 0x80}));
 }
 
-TEST_CASE("VEL2 packs left<<8 + right through the int rule", "[psos][codec]") {
+TEST_CASE("VEL2 packs the word (left << 8) | right through the int rule", "[psos][codec]") {
+  // left 1, right -1: 0x01FF = 511.
+  CHECK(test::bytes_of(vel2(1, -1)) == test::packet_bytes(32, {0x3B, 0xFF, 0x01}));
   // left 10, right 5: 0x0A05 positive.
   CHECK(test::bytes_of(vel2(10, 5)) == test::packet_bytes(32, {0x3B, 0x05, 0x0A}));
   // left -1, right 0: -256 -> 1B 00 01.

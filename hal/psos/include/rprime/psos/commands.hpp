@@ -77,11 +77,14 @@ inline frame dhead(std::int16_t deg) { return encode_int(command::dhead, deg).va
 inline frame setv(std::int16_t mm_s) { return encode_int(command::setv, mm_s).value(); }
 inline frame setrv(std::int16_t deg_s) { return encode_int(command::setrv, deg_s).value(); }
 // VEL2: left and right wheel speeds in Vel2Divisor units (Pioneer 1:
-// 4 mm/s), each a signed byte; sent as the int (left << 8) + right, as ARIA
-// does, so the type byte can be 0x1B. UNCONFIRMED: that PSOS 4.x on a
-// Pioneer 1 executes VEL2 at all (only CARMEN uses it there, §3).
+// 4 mm/s), each a signed byte, packed as the 16-bit two's-complement word
+// (left << 8) | right and sent through the int rule (so 0x1B when left < 0).
+// A server rebuilds the word and splits it into two signed bytes.
+// UNCONFIRMED: that PSOS on a Pioneer 1 executes VEL2 (only CARMEN uses it
+// there, §3).
 inline frame vel2(std::int8_t left, std::int8_t right) {
-  return encode_int(command::vel2, left * 256 + right).value();
+  const auto word = static_cast<std::int16_t>((static_cast<std::uint8_t>(left) << 8) | static_cast<std::uint8_t>(right));
+  return encode_int(command::vel2, word).value();
 }
 // POLLING: the sonar firing order as disc numbers; n == 0 turns sonar off.
 // UNCONFIRMED: whether PSOS numbers the discs from 0 or from 1 (§3).

@@ -1,0 +1,182 @@
+// rprime-sim: the simulated Pioneer 1 served as a robot on a link.
+//   rprime-sim --world corridor --pty --link /tmp/pioneer   # a serial robot
+//   rprime-sim --world corridor --tcp 8101                  # like MobileSim
+//   rprime-sim --world corridor --pty --lockstep            # training speed
+// Transports: --pty and --tcp (PSOS, sim/psos). The CAN backend adds
+// --can IFACE in the "transports" block below.
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "rprime/posix/fd_stream.hpp"
+#include "rprime/posix/serial_port.hpp"
+#include "rprime/posix/steady_clock.hpp"
+#include "rprime/posix/tcp.hpp"
+#include "rprime/sim/loader.hpp"
+#include "rprime/sim/psos_server.hpp"
+#include "rprime/sim/simulator.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+struct options {
+  std::string world = "corridor";
+  std::string robot;
+  std::uint64_t seed = 0;
+  bool pty = false;
+  std::string link;
+  std::optional<std::string> tcp;
+  double speed = 1.0;
+  bool lockstep = false;
+  std::string name = "rprime-sim";
+  double duration_s = 0.0;
+  double stats_every_s = 0.0;
+};
+
+void print_stats(const rprime::sim::psos_server& srv) {
+  const auto& s = srv.stats();
+  const auto& rx = srv.rx_stats();
+  std::fprintf(stderr,
+               "rprime-sim: %s, sips %u, packets %u, motion %u, watchdog stops %u, opens %u, closes %u, "
+               "rx junk %u, rx rejected %u, bad args %u, tx dropped %u\n",
+               srv.state() == rprime::sim::psos_server_state::open ? "open" : "waiting", s.sips, s.packets,
+               s.motion_commands, s.watchdog_stops, s.opens, s.closes, rx.junk_bytes, rx.rejected(), s.bad_args,
+               s.tx_dropped);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rprime;
+  options o;
+  CLI::App app{"rprime-sim: a simulated Pioneer 1 served as a PSOS robot on a pty or TCP"};
+  app.add_option("--world", o.world, "shipped world name or .toml/.map path")->capture_default_str();
+  app.add_option("--robot", o.robot, "robot file name or path (default: Pioneer 1)");
+  app.add_option("--seed", o.seed, "simulator seed (start pose, noise, people)")->capture_default_str();
+  // transports
+  app.add_flag("--pty", o.pty, "serve on a new pseudo-terminal; prints its slave path");
+  app.add_option("--link", o.link, "with --pty: also make this symlink to the slave (like socat)");
+  app.add_option("--tcp", o.tcp, "serve on TCP [HOST:]PORT (default 127.0.0.1:8101; loopback unless a host is given)")
+      ->expected(0, 1)
+      ->default_str("8101");
+  // (--can IFACE: the CAN server, sim/can, adds its option and branch here.)
+  app.add_option("--speed", o.speed, "simulated time runs this many times faster (SIP period and watchdog scale)")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->capture_default_str();
+  app.add_flag("--lockstep", o.lockstep,
+               "accelerated training mode: advance one 100 ms SIP period per client motion command");
+  app.add_option("--name", o.name, "robot name answered to SYNC2")->capture_default_str();
+  app.add_option("--duration", o.duration_s, "exit after this many real seconds (0 = run until signalled)");
+  app.add_option("--stats-every", o.stats_every_s, "print counters to stderr every N real seconds (0 = at exit only)");
+  CLI11_PARSE(app, argc, argv);
+
+  if (!o.link.empty() && !o.pty) {
+    std::fprintf(stderr, "rprime-sim: --link needs --pty\n");
+    return 2;
+  }
+  if (o.pty && o.tcp) {
+    std::fprintf(stderr, "rprime-sim: choose one transport: --pty or --tcp\n");
+    return 2;
+  }
+  if (!o.pty && !o.tcp) o.tcp = std::string("8101");
+
+  auto w = sim::open_world(o.world);
+  if (!w) {
+    std::fprintf(stderr, "rprime-sim: %s\n", w.error().to_string().c_str());
+    return 1;
+  }
+  sim::robot_config robot;
+  if (!o.robot.empty()) {
+    auto r = sim::open_robot(o.robot);
+    if (!r) {
+      std::fprintf(stderr, "rprime-sim: %s\n", r.error().to_string().c_str());
+      return 1;
+    }
+    robot = r.value();
+  }
+  std::unique_ptr<sim::simulator> simulator;
+  try {
+    simulator = std::make_unique<sim::simulator>(w.value(), robot, o.seed);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rprime-sim: world '%s': %s\n", o.world.c_str(), e.what());
+    return 1;
+  }
+
+  posix::steady_clock real;
+  posix::scaled_clock clock(real, o.speed);
+
+  std::unique_ptr<posix::fd_stream> stream;
+  posix::tcp_server* tcp = nullptr;
+  if (o.pty) {
+    auto p = std::make_unique<posix::pty_pair>();
+    const status s = p->open(o.link);
+    if (s != status::ok) {
+      std::fprintf(stderr, "rprime-sim: cannot create the pty%s%s: %s\n", o.link.empty() ? "" : " link ",
+                   o.link.c_str(), s == status::invalid_argument ? "the link path exists and is not a symlink"
+                                                                 : "system error");
+      return 1;
+    }
+    std::printf("rprime-sim: PTY %s\n", p->slave_path().c_str());
+    if (!o.link.empty()) std::printf("rprime-sim: link %s -> %s\n", o.link.c_str(), p->slave_path().c_str());
+    stream = std::move(p);
+  } else {
+    posix::endpoint ep;
+    if (posix::parse_endpoint(*o.tcp, ep) != status::ok) {
+      std::fprintf(stderr, "rprime-sim: bad --tcp '%s': want [HOST:]PORT, port 1..65535\n", o.tcp->c_str());
+      return 2;
+    }
+    auto t = std::make_unique<posix::tcp_server>();
+    const status s = t->listen(ep);
+    if (s != status::ok) {
+      std::fprintf(stderr, "rprime-sim: cannot listen on %s:%u: %s\n", ep.host.c_str(), ep.port,
+                   s == status::not_found ? "unknown host" : "address in use or not permitted");
+      return 1;
+    }
+    std::printf("rprime-sim: listening on %s:%u\n", ep.host.c_str(), t->port());
+    tcp = t.get();
+    stream = std::move(t);
+  }
+  std::printf("rprime-sim: world '%s', robot '%s', speed %gx%s\n", w.value().name.c_str(), robot.name.c_str(),
+              o.speed, o.lockstep ? ", lock-step" : "");
+  std::fflush(stdout);
+
+  sim::psos_server_config cfg;
+  cfg.name = o.name;
+  cfg.lockstep = o.lockstep;
+  sim::psos_server server(*stream, *simulator, clock, cfg);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  const hal::millis started = real.now_ms();
+  hal::millis last_stats = started;
+  std::uint32_t session = 0;
+  while (g_stop == 0) {
+    const int fds[2] = {stream->fd(), tcp != nullptr ? tcp->listen_fd() : -1};
+    // Sleep until input arrives or ~1 ms before the next SIP is due.
+    const double period_real = 100.0 / o.speed;
+    const int wait_ms = o.lockstep ? 5 : static_cast<int>(period_real < 10.0 ? 1.0 : period_real / 10.0);
+    (void)posix::wait_readable(fds, 2, wait_ms);
+    if (tcp != nullptr && tcp->session() != session) {
+      session = tcp->session();
+      server.reset_session();
+    }
+    server.poll();
+    const hal::millis now = real.now_ms();
+    if (o.stats_every_s > 0 && hal::elapsed_ms(last_stats, now) >= static_cast<hal::millis>(o.stats_every_s * 1000)) {
+      last_stats = now;
+      print_stats(server);
+    }
+    if (o.duration_s > 0 && hal::elapsed_ms(started, now) >= static_cast<hal::millis>(o.duration_s * 1000)) break;
+  }
+  print_stats(server);
+  return 0;
+}
