@@ -1,0 +1,8 @@
+set(sim_test_libs rprime::sim rprime_test_fakes)
+rprime_add_test(sim_geometry_test LABELS sim SOURCES geometry_test.cpp LIBS ${sim_test_libs})
+rprime_add_test(sim_sonar_test LABELS sim SOURCES sonar_test.cpp LIBS ${sim_test_libs})
+rprime_add_test(sim_motion_test LABELS sim SOURCES motion_test.cpp LIBS ${sim_test_libs})
+rprime_add_test(sim_people_test LABELS sim SOURCES people_test.cpp LIBS ${sim_test_libs})
+rprime_add_test(sim_loader_test LABELS sim SOURCES loader_test.cpp LIBS ${sim_test_libs})
+rprime_add_test(sim_hal_test LABELS sim SOURCES sim_hal_test.cpp LIBS ${sim_test_libs})
+target_compile_definitions(sim_loader_test PRIVATE RPRIME_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
