@@ -19,3 +19,9 @@ rprime_add_test(can_dbc_test LABELS can
   SOURCES dbc_test.cpp
   LIBS rprime::can_dbc)
 target_compile_definitions(can_dbc_test PRIVATE RPRIME_CAN_DBC_FILE="${RPRIME_CAN_DBC}")
+
+if(TARGET rprime_sim_can)
+  rprime_add_test(can_sim_robot_test LABELS can sim
+    SOURCES can_robot_test.cpp
+    LIBS rprime::sim_can rprime::can rprime::control rprime::core rprime::panic_host rprime_test_fakes)
+endif()
