@@ -7,10 +7,9 @@ target_include_directories(rprime_control PUBLIC
 target_link_libraries(rprime_control PUBLIC rprime::hal rprime::core
   PRIVATE rprime_freestanding_flags rprime_warnings)
 
-# Host definition of rprime::panic (prints to stderr and aborts). Targets
-# that are not hosted define their own.
-if(NOT RPRIME_BARE_METAL)
-  add_library(rprime_panic_host STATIC src/panic_host.cpp)
-  add_library(rprime::panic_host ALIAS rprime_panic_host)
-  target_link_libraries(rprime_panic_host PUBLIC rprime::core PRIVATE rprime_warnings)
-endif()
+# A hosted definition of rprime::panic (reason to stderr, then abort()):
+# for host programs and for test binaries, also under newlib with
+# semihosting. Firmware defines its own (stop the motors, reset).
+add_library(rprime_panic_host OBJECT src/panic_host.cpp)  # objects: always linked, any order
+add_library(rprime::panic_host ALIAS rprime_panic_host)
+target_link_libraries(rprime_panic_host PUBLIC rprime::core PRIVATE rprime_warnings)

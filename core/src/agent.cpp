@@ -118,8 +118,11 @@ void agent::update_previous(const encoded_state& s) {
     // Greedy test after the update (Fig. 2): a is greedy iff R(s,a) = max_b R(s,b).
     const q16 cur_max = max_value(prev_state_);
     if (cell == cur_max) {
-      // ρ += β (r' − ρ + max R(s') − max R(s)), Q16 term × Q30 β -> Q32.
-      const std::int64_t term = std::int64_t{rp.raw} - rho16.raw + next_max.raw - cur_max.raw;
+      // ρ += β (r' − ρ + max R(s') − max R(s)), both maxima read after the
+      // R update as in Fig. 2 (they differ from before only when s' = s).
+      // Q16 term × Q30 β -> Q32.
+      const q16 next_max_now = max_value(s.state);
+      const std::int64_t term = std::int64_t{rp.raw} - rho16.raw + next_max_now.raw - cur_max.raw;
       const std::int64_t bounded = detail::saturate_i32(term, sat_);
       std::int64_t next = rho_.raw + detail::shift_round(bounded * config_.beta.raw, 14);
       if (next > rho_max_raw) {

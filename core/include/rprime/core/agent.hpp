@@ -15,7 +15,8 @@
 //  2. Update.
 //     R/R': R(s,a) += α·(r' − ρ + max R(s') − R(s,a)); then, testing greedy
 //           AFTER the update as Fig. 2 does, if R(s,a) == max_b R(s,b):
-//           ρ += β·(r' − ρ + max R(s') − max R(s)). ρ changes on no other step.
+//           ρ += β·(r' − ρ + max R(s') − max R(s)), both maxima read after
+//           the R update (Fig. 2's order). ρ changes on no other step.
 //     Q/Q': Q(s,a) += α·(r' + γ·max Q(s') − Q(s,a)). ρ is not used.
 //  3. Choice in s' (learn): three streams each draw exactly one 32-bit value
 //     per step, in every mode and whatever the outcome:

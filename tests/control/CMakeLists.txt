@@ -1,0 +1,3 @@
+rprime_add_test(control_loop_test LABELS control
+  SOURCES loop_test.cpp
+  LIBS rprime::control rprime::panic_host rprime_test_fakes)

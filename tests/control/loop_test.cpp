@@ -1,0 +1,187 @@
+// The controller loop against the HAL fakes: observation building (age,
+// validity, missing discs), the three modes, and the stop-once rule on
+// link loss, with injected time.
+#include <catch2/catch.hpp>
+
+#include "fakes/fake_hal.hpp"
+#include "rprime/control/loop.hpp"
+#include "rprime/core/controller.hpp"
+
+using namespace rprime;
+using namespace rprime::core;
+
+namespace {
+struct rig {
+  fakes::manual_clock clock{1000};
+  fakes::fake_sonar sonar;
+  fakes::fake_bump bump;
+  fakes::fake_motor motor;
+  paper_controller ctrl;
+  control::loop<paper_controller> loop{ctrl, sonar, bump, motor, clock};
+
+  rig() {
+    sonar.set_all(3000);
+    agent_config cfg;
+    cfg.epsilon = q30{};  // greedy: deterministic given the table
+    (void)ctrl.configure(cfg);
+  }
+};
+
+action always_backward(void* ctx, const observation&) {
+  ++*static_cast<int*>(ctx);
+  return action::backward;
+}
+}  // namespace
+
+TEST_CASE("a tick reads all discs and the bump, steps and drives", "[control][loop]") {
+  rig r;
+  r.sonar.set(3, 400);
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  const control::tick_record& t = r.loop.last();
+  CHECK(t.stepped);
+  CHECK(t.time_ms == 1000);
+  CHECK(t.obs.valid_mask == 0x7F);
+  CHECK(t.obs.range_mm[3] == 400);
+  CHECK(t.step.state == three_signal_encoder::state_of(fuzzy_set::farthest, fuzzy_set::nearest, fuzzy_set::farthest));
+  CHECK(t.step.phi.raw < q16::one_raw);  // 400 mm is inside the nearest/near band
+  REQUIRE(r.motor.log.size() == 1);
+  CHECK(r.motor.last() == r.motor.profile().of(t.step.act));
+  CHECK(r.sonar.reads == 7);
+  CHECK(r.loop.counters().steps == 1);
+}
+
+TEST_CASE("stale and invalid readings are marked invalid", "[control][loop]") {
+  rig r;
+  r.sonar.set(0, 300, true, 300);   // exactly max age: still valid
+  r.sonar.set(6, 300, true, 301);   // too old
+  r.sonar.set(2, 300, false, 0);    // no echo
+  REQUIRE(r.loop.tick_eval() == status::ok);
+  const observation& o = r.loop.last().obs;
+  CHECK(o.valid_mask == (0x7F & ~(1u << 6) & ~(1u << 2)));
+  CHECK(r.loop.counters().stale_readings == 1);
+  CHECK(r.loop.counters().invalid_readings == 1);
+  CHECK(r.loop.last().step.state ==
+        three_signal_encoder::state_of(fuzzy_set::nearest, fuzzy_set::farthest, fuzzy_set::farthest));
+}
+
+TEST_CASE("the max age is configurable", "[control][loop]") {
+  fakes::manual_clock clock;
+  fakes::fake_sonar sonar;
+  fakes::fake_bump bump;
+  fakes::fake_motor motor;
+  static paper_controller ctrl;
+  ctrl.reset();
+  control::loop<paper_controller> l{ctrl, sonar, bump, motor, clock, control::loop_config{50}};
+  sonar.set_all(600);
+  sonar.set(0, 600, true, 51);
+  REQUIRE(l.tick_eval() == status::ok);
+  CHECK(l.last().obs.valid_mask == 0x7E);
+}
+
+TEST_CASE("a sonar with fewer discs leaves the missing ones invalid", "[control][loop]") {
+  fakes::manual_clock clock;
+  fakes::fake_sonar sonar(5);
+  fakes::fake_bump bump;
+  fakes::fake_motor motor;
+  static paper_controller ctrl;
+  ctrl.reset();
+  control::loop<paper_controller> l{ctrl, sonar, bump, motor, clock};
+  sonar.set_all(600);
+  REQUIRE(l.tick_eval() == status::ok);
+  CHECK(l.last().obs.valid_mask == 0x1F);
+  CHECK(l.counters().invalid_readings == 2);
+}
+
+TEST_CASE("bump is read into the observation and gives the collision state", "[control][loop]") {
+  rig r;
+  r.bump.state.right = true;
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  CHECK(r.loop.last().obs.bump);
+  CHECK(r.loop.last().step.state == paper_controller::bump_state);
+}
+
+TEST_CASE("teach mode drives the teacher's action and learns from it", "[control][loop]") {
+  rig r;
+  REQUIRE(r.loop.tick_teach(action::spin_left) == status::ok);
+  CHECK(r.motor.last() == r.motor.profile().spin_left);
+  REQUIRE(r.loop.tick_teach(action::spin_left) == status::ok);
+  CHECK(r.loop.last().step.updated);
+  CHECK(r.loop.last().step.reward == q16::from_int(50));
+  int calls = 0;
+  REQUIRE(r.loop.tick_teach(&always_backward, &calls) == status::ok);
+  CHECK(calls == 1);
+  CHECK(r.motor.last() == r.motor.profile().backward);
+  CHECK(r.loop.last().step.kind == step_kind::teach);
+}
+
+TEST_CASE("eval mode does not learn", "[control][loop]") {
+  rig r;
+  for (int i = 0; i < 5; ++i) REQUIRE(r.loop.tick_eval() == status::ok);
+  CHECK(r.ctrl.counters().updates == 0);
+  CHECK(r.motor.log.size() == 5);
+}
+
+TEST_CASE("link down stops the motors once and drives nothing until readings return", "[control][loop]") {
+  rig r;
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  const std::uint32_t updates = r.ctrl.counters().updates;
+  r.sonar.fail_with = status::link_down;
+  for (int i = 0; i < 4; ++i) {
+    r.clock.advance(100);
+    CHECK(r.loop.tick_learn() == status::link_down);
+    CHECK_FALSE(r.loop.last().stepped);
+  }
+  CHECK_FALSE(r.loop.driving());
+  REQUIRE(r.motor.log.size() == 3);  // two drives, then one stop
+  CHECK(r.motor.log.back().stop);
+  CHECK(r.motor.stops() == 1);
+  CHECK(r.loop.counters().read_failures == 4);
+  CHECK(r.loop.counters().link_down == 4);
+  CHECK(r.loop.counters().outages == 1);
+  CHECK(r.loop.counters().stops == 1);
+  CHECK(r.ctrl.counters().updates == updates);
+
+  // Readings are back: the loop drives again, without an update across the gap.
+  r.sonar.fail_with = status::ok;
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  CHECK(r.loop.driving());
+  CHECK_FALSE(r.loop.last().step.updated);
+  CHECK(r.motor.log.size() == 4);
+  CHECK_FALSE(r.motor.log.back().stop);
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  CHECK(r.loop.last().step.updated);
+
+  // A second outage, from the bump this time, stops again (once).
+  r.bump.fail_with = status::io_error;
+  CHECK(r.loop.tick_learn() == status::io_error);
+  CHECK(r.loop.tick_learn() == status::io_error);
+  CHECK(r.motor.stops() == 2);
+  CHECK(r.loop.counters().outages == 2);
+  CHECK(r.loop.counters().read_failures == 6);
+  CHECK(r.loop.counters().link_down == 4);
+}
+
+TEST_CASE("a failed drive is counted and handled like a read failure", "[control][loop]") {
+  rig r;
+  r.motor.reply = status::link_down;
+  CHECK(r.loop.tick_learn() == status::link_down);
+  CHECK(r.loop.counters().drive_failures == 1);
+  CHECK(r.loop.counters().outages == 1);
+  CHECK(r.motor.stops() == 1);
+  CHECK_FALSE(r.loop.driving());
+  CHECK(r.loop.tick_learn() == status::link_down);
+  CHECK(r.motor.stops() == 1);  // already stopped: no second stop
+  r.motor.reply = status::ok;
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  CHECK(r.loop.driving());
+}
+
+TEST_CASE("halt stops and forgets the previous step", "[control][loop]") {
+  rig r;
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  CHECK(r.loop.halt() == status::ok);
+  CHECK(r.motor.log.back().stop);
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  CHECK_FALSE(r.loop.last().step.updated);
+}

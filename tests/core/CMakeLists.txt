@@ -1,0 +1,20 @@
+# Core tests (label `core`). Host-only facilities are avoided so that the
+# cross builds (Cortex-M under QEMU, qemu-user) run the same binaries.
+set(core_test_libs rprime::core rprime::panic_host)
+
+rprime_add_test(core_fixed_test LABELS core SOURCES fixed_test.cpp LIBS ${core_test_libs})
+rprime_add_test(core_fuzzy_test LABELS core
+  SOURCES fuzzy_test.cpp state_encoder_test.cpp LIBS ${core_test_libs})
+rprime_add_test(core_agent_test LABELS core
+  SOURCES agent_test.cpp golden_test.cpp reference_test.cpp LIBS ${core_test_libs})
+rprime_add_test(core_image_test LABELS core SOURCES policy_image_test.cpp LIBS ${core_test_libs})
+# Replaces the global allocator: keep it its own executable.
+rprime_add_test(core_alloc_test LABELS core SOURCES alloc_test.cpp LIBS ${core_test_libs})
+
+# No heap or exceptions in the host core library (the Cortex-M0 build adds
+# --no-float with arm-none-eabi-nm).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME core_symbols
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/check-core-symbols ${CMAKE_NM} $<TARGET_FILE:rprime_core>)
+  set_tests_properties(core_symbols PROPERTIES LABELS core)
+endif()
