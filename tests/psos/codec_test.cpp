@@ -54,7 +54,7 @@ TEST_CASE("VEL2 packs the word (left << 8) | right through the int rule", "[psos
   CHECK(test::bytes_of(vel2(-1, 0)) == test::packet_bytes(32, {0x1B, 0x00, 0x01}));
 }
 
-TEST_CASE("string arguments: 0x2B, length, chars; SAY checks pairs", "[psos][codec]") {
+TEST_CASE("string arguments: 0x2B, length, chars, SAY checks pairs", "[psos][codec]") {
   const std::uint8_t order[] = {1, 2, 3};
   CHECK(test::bytes_of(polling(order, 3).value()) == test::packet_bytes(3, {0x2B, 3, 1, 2, 3}));
   const std::uint8_t tune[] = {10, 50, 20, 40};

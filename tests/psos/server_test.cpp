@@ -89,7 +89,7 @@ TEST_CASE("server: sync echoes, SYNC2 identity, restart on out-of-order", "[psos
   CHECK(q.srv.state() == sim::psos_server_state::wait);
 }
 
-TEST_CASE("server: junk and a bad checksum are skipped; no SIPs before OPEN", "[psos][server]") {
+TEST_CASE("server: junk and a bad checksum are skipped, no SIPs before OPEN", "[psos][server]") {
   srv_rig r;
   r.wire.push({'W', 'M', 'S', '2', '\r'});
   bytes bad = test::bytes_of(pulse());
@@ -127,7 +127,7 @@ TEST_CASE("server: a SIP every 100 ms with 3 new readings in firing order", "[ps
   }
 }
 
-TEST_CASE("server: VEL/RVEL move the robot, clamped; wheel speeds and pose in SIPs", "[psos][server]") {
+TEST_CASE("server: VEL/RVEL move the robot, clamped, wheel speeds and pose in SIPs", "[psos][server]") {
   srv_rig r;
   r.open_session();
   r.send(vel(1000));
@@ -177,7 +177,7 @@ TEST_CASE("server: rotation gives R,L = v +- omega x 300 mm", "[psos][server]") 
   CHECK(s.back().th_raw > 0);  // CCW
 }
 
-TEST_CASE("server: HEAD and DHEAD servo to the heading; VEL2 drives the wheels", "[psos][server]") {
+TEST_CASE("server: HEAD and DHEAD servo to the heading, VEL2 drives the wheels", "[psos][server]") {
   srv_rig r;
   r.open_session();
   r.send(head(-45));
@@ -201,7 +201,7 @@ TEST_CASE("server: HEAD and DHEAD servo to the heading; VEL2 drives the wheels",
   CHECK(r.srv.setpoint().omega_deg_s == -1);
 }
 
-TEST_CASE("server: watchdog stops after 2 s; PULSE does not restart, motion does", "[psos][server]") {
+TEST_CASE("server: watchdog stops after 2 s, PULSE does not restart, motion does", "[psos][server]") {
   srv_rig r;
   r.open_session();
   r.send(vel(200));
@@ -239,7 +239,7 @@ TEST_CASE("server: CLOSE stops and returns to the wait state", "[psos][server]")
   CHECK(r.take().size() == 1);
 }
 
-TEST_CASE("server: POLLING sets the firing order; empty turns sonar off", "[psos][server]") {
+TEST_CASE("server: POLLING sets the firing order, empty turns sonar off", "[psos][server]") {
   srv_rig r;
   r.open_session();
   r.send(polling(nullptr, 0).value());
