@@ -6,12 +6,37 @@ find_package(Threads REQUIRED)
 
 add_library(rprime_host STATIC
   src/atomic_file.cpp
+  src/cli.cpp
   src/csv.cpp
+  src/experiment.cpp
   src/interrupt.cpp
+  src/metrics.cpp
+  src/outputs.cpp
+  src/policy_file.cpp
   src/progress.cpp
-  src/stats.cpp)
+  src/robot_link.cpp
+  src/runner.cpp
+  src/session.cpp
+  src/sim_link.cpp
+  src/sinks.cpp
+  src/stats.cpp
+  src/teacher.cpp
+  src/teleop.cpp)
 target_include_directories(rprime_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rprime_host
-  PUBLIC rprime::core rprime::hal nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC rprime::core rprime::control rprime::hal rprime::sim rprime::panic_host
+         nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE rprime_warnings CLI11::CLI11)
 target_compile_features(rprime_host PUBLIC cxx_std_20)
+target_compile_definitions(rprime_host PRIVATE
+  RPRIME_SOURCE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")
+
+add_executable(rprime main.cpp)
+target_link_libraries(rprime PRIVATE rprime_host rprime_warnings)
+# rprime::core calls rprime::panic, which rprime::panic_host defines: name
+# the host definition after everything that pulls in core.
+target_link_libraries(rprime PRIVATE rprime::core rprime::panic_host)
+
+include(GNUInstallDirs)
+install(TARGETS rprime RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rprime)

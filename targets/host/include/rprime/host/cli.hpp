@@ -1,0 +1,21 @@
+// The `rprime` command line (CLI11): run, train, eval, teleop, experiment.
+// `rprime <command> --help` documents every flag.
+//
+// Exit codes: 0 success; 1 a runtime failure (link down, file I/O, a run
+// failed); 2 bad input (flags, files, configuration), with a message on
+// stderr naming what is wrong; 130 interrupted by Ctrl-C (after stopping
+// the robot and saving a checkpoint where there is something to save).
+#pragma once
+
+#include <ostream>
+
+namespace rprime::host {
+
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_failure = 1;
+inline constexpr int exit_usage = 2;
+inline constexpr int exit_interrupted = 130;
+
+int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
+
+}  // namespace rprime::host

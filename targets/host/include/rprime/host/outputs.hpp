@@ -1,0 +1,36 @@
+// Files `rprime train` and `rprime experiment` write besides the CSVs:
+// world.json (the map for plots), trajectory.csv, and the plots themselves
+// (tools/plot.py with Debian's python3-matplotlib).
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "rprime/host/atomic_file.hpp"
+#include "rprime/host/runner.hpp"
+#include "rprime/sim/world.hpp"
+
+namespace rprime::host {
+
+// The world's static geometry and people's paths as JSON:
+// {"name", "segments": [[x1,y1,x2,y2]...], "boxes": [[[x,y]x4]...],
+//  "circles": [[x,y,r]...], "dynamic_paths": [[[x,y]...]...], "bounds": [x0,y0,x1,y1]} (mm).
+std::string world_json(const sim::world& w);
+
+// trajectory.csv: arm, seed, step, phase, x_mm, y_mm, bump.
+void write_trajectory_csv(std::ostream& out, const std::string& arm, std::uint64_t seed,
+                          const std::vector<trajectory_point>& points);
+
+// Writes `text` to dir/name atomically. Returns the status (message names the file).
+file_status write_text(const std::string& dir, const std::string& name, const std::string& text);
+
+// Creates `dir` (and parents). Returns a failure naming it if impossible.
+file_status make_dir(const std::string& dir);
+
+// Runs tools/plot.py on `dir`. Prints the written plots, or why none were
+// (matplotlib missing: how to install it) to `msg`. Returns true when
+// plots were written.
+bool run_plots(const std::string& dir, std::ostream& msg);
+
+}  // namespace rprime::host

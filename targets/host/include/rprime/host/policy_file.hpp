@@ -1,0 +1,29 @@
+// Saved tables: the core's policy image (core/policy_image.hpp) in a file,
+// written atomically. A file that is not a valid image for this
+// controller is refused with a message naming the file and the problem.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "rprime/core/policy_image.hpp"
+#include "rprime/host/atomic_file.hpp"
+#include "rprime/host/session.hpp"
+
+namespace rprime::host {
+
+// Saves `c`'s image to `path` (atomic: temp file, fsync, rename, fsync dir).
+file_status save_policy(const std::string& path, const controller& c, std::uint32_t generation = 0);
+
+// Validates `path` and, when it is a good image for this controller,
+// replaces c's table and ρ (hyperparameters stay as configured; see the
+// core's resume rule). On failure `c` is untouched and the message says
+// what is wrong with the file (truncated, not an image, CRC mismatch,
+// made for another encoder/state count/version). `info` (optional)
+// receives what the image says about itself.
+file_status load_policy(const std::string& path, controller& c, core::image_info* info = nullptr);
+
+// Reads and validates only.
+file_status inspect_policy(const std::string& path, core::image_info& info);
+
+}  // namespace rprime::host

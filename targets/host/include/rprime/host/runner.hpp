@@ -1,0 +1,97 @@
+// One complete simulated run, the unit of `rprime experiment` and of the
+// training tests: teacher phase, learning phase, then a greedy evaluation
+// of the final table from fresh start poses. Deterministic: the outcome is
+// a pure function of (world, robot, spec); it uses no global state besides
+// the Ctrl-C flag, so runs may execute on any thread in any order.
+//
+// Seeding, for paired designs (every arm of a seed shares all of these):
+//   simulator streams  stream_seeds::from(seed): start pose, sonar noise, people;
+//   agent streams      agent_config::seed = agent_seed(seed): exploration, actions, ties;
+//   evaluation         a second simulator seeded eval_seed(seed): its start poses
+//                      and its noise.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rprime/core/agent.hpp"
+#include "rprime/core/fuzzy.hpp"
+#include "rprime/host/metrics.hpp"
+#include "rprime/host/session.hpp"
+#include "rprime/host/teacher.hpp"
+#include "rprime/sim/robot.hpp"
+#include "rprime/sim/world.hpp"
+
+namespace rprime::host {
+
+std::uint32_t agent_seed(std::uint64_t seed);
+std::uint64_t eval_seed(std::uint64_t seed);
+
+struct run_spec {
+  core::agent_config agent{};   // its seed is replaced by agent_seed(seed)
+  core::band_config bands{};
+  std::uint64_t seed = 1;
+  std::uint32_t teacher_steps = 2000;
+  std::uint32_t learn_steps = 8000;
+  std::uint32_t eval_episodes = 10;
+  std::uint32_t eval_steps = 2000;
+  std::uint32_t window = 500;   // steps per windows.csv row
+  std::uint32_t tail = 2000;    // the late learning window
+  teacher_config teacher{};
+  bool record_trajectory = false;  // keep (phase, x, y, bump) of every teacher/learn step
+};
+
+struct eval_summary {
+  std::uint32_t episodes = 0;
+  std::uint32_t stuck = 0;           // episodes ended as stuck
+  std::uint32_t stuck_bumping = 0;   // of those, by the 50-bump-steps rule
+  std::uint64_t steps = 0;           // steps run (stuck episodes end early)
+  std::uint64_t collisions = 0;
+  std::uint64_t contacts = 0;
+  std::uint64_t forward = 0;
+  double distance_mm = 0.0;
+  std::uint64_t free_steps = 0;      // steps of episodes that did not get stuck
+  std::uint64_t free_collisions = 0; // their collision steps
+
+  [[nodiscard]] double collisions_per_1000() const {
+    return steps ? 1000.0 * static_cast<double>(collisions) / static_cast<double>(steps) : 0.0;
+  }
+  [[nodiscard]] double free_collisions_per_1000() const {
+    return free_steps ? 1000.0 * static_cast<double>(free_collisions) / static_cast<double>(free_steps) : 0.0;
+  }
+};
+
+struct trajectory_point {
+  phase ph;
+  float x_mm, y_mm;
+  bool bump;
+};
+
+struct run_outcome {
+  bool ok = false;
+  std::string error;        // when !ok
+  bool interrupted = false; // Ctrl-C cut the run short
+  phase_counts teacher{};
+  phase_counts learn{};
+  std::uint64_t learn_tail_collisions = 0;
+  double final_rho = 0.0;
+  std::uint32_t saturations = 0;
+  std::uint32_t table_crc = 0;
+  eval_summary eval{};
+  std::vector<window_row> windows;
+  std::vector<trajectory_point> trajectory;
+  std::vector<std::uint8_t> image;  // the final policy image
+};
+
+// Runs teacher + learning (+ evaluation if eval_episodes > 0).
+run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const run_spec& spec);
+
+// Greedy evaluation of `ctrl` (unchanged: no learning): `episodes` fresh
+// start poses from a simulator seeded `seed`, `steps` each, stuck episodes
+// ended and counted separately.
+// Returns false and sets `error` if the simulator cannot be built.
+bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
+                     std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error);
+
+}  // namespace rprime::host

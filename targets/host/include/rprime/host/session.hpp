@@ -1,0 +1,82 @@
+// The host's control session: control::loop (HAL sensors -> controller ->
+// HAL motor) paced by a robot_link, with every step reported to a sink. It
+// talks to the robot only through the link's HAL, so it runs unchanged on
+// the simulator and on a real robot; ground truth (pose, distance) is
+// reported only when the link has a simulator behind it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "rprime/control/loop.hpp"
+#include "rprime/core/action.hpp"
+#include "rprime/core/agent.hpp"
+#include "rprime/core/controller.hpp"
+#include "rprime/host/robot_link.hpp"
+#include "rprime/host/teacher.hpp"
+
+namespace rprime::host {
+
+using controller = core::paper_controller;
+
+enum class phase : std::uint8_t { teacher, learn, eval, run };
+const char* to_string(phase p);
+
+// One control step, as the sinks see it.
+struct step_event {
+  std::uint64_t step = 0;        // index within the session, from 0
+  phase ph = phase::learn;
+  const observation* obs;        // the controller's input this step
+  const core::step_record* rec;  // what the controller did (state, φ, reward, ρ, ...)
+  action act = action::forward;  // the action driven
+  bool bump_after = false;       // the period ended in contact (a collision step)
+  bool has_truth = false;        // the fields below are ground truth from a simulator
+  double moved_mm = 0.0;         // path length this period
+  double x_mm = 0.0, y_mm = 0.0, theta_rad = 0.0;  // pose after the period
+};
+
+class step_sink {
+ public:
+  virtual ~step_sink() = default;
+  // Returns false to end the phase after this step (e.g. stuck detection).
+  virtual bool on_step(const step_event& e) = 0;
+};
+
+enum class stop_reason : std::uint8_t { completed, sink_stopped, source_ended, interrupted, link_down };
+const char* to_string(stop_reason r);
+
+struct phase_result {
+  std::uint64_t steps = 0;
+  stop_reason reason = stop_reason::completed;
+  std::string message;  // for link_down: what failed
+};
+
+class session {
+ public:
+  // `link` and `ctrl` must outlive the session. A link that fails for
+  // `max_failed_periods` periods in a row ends the phase with link_down.
+  session(robot_link& link, controller& ctrl, control::loop_config cfg = {}, std::uint32_t max_failed_periods = 30);
+
+  // Runs up to `steps` steps of `ph`. phase::teacher needs `teacher`.
+  // Stops early on Ctrl-C (interrupted()), a sink returning false, the
+  // source finishing, or a failing link; the robot is stopped in every
+  // case except completion (the caller stops it, see stop_robot()).
+  phase_result run(phase ph, std::uint64_t steps, step_sink* sink, action_source* teacher = nullptr);
+
+  // After the robot was moved (teleport, new episode): the controller
+  // forgets its previous state/action.
+  void restart_episode() { ctrl_->reset_episode(); }
+
+  void stop_robot() { (void)loop_.halt(); }
+  [[nodiscard]] std::uint64_t steps() const { return step_; }
+  [[nodiscard]] const control::loop_counters& loop_counters() const { return loop_.counters(); }
+
+ private:
+  robot_link* link_;
+  controller* ctrl_;
+  control::loop<controller> loop_;
+  std::uint32_t max_failed_;
+  std::uint64_t step_ = 0;
+};
+
+}  // namespace rprime::host

@@ -1,0 +1,58 @@
+// The scripted teacher: a reactive obstacle avoider that plays the paper's
+// keyboard during the teacher phase. It sees only what the controller sees
+// (the sonar observation and the bump flag), never the simulator's ground
+// truth, so it runs unchanged against a real robot.
+//
+// Policy, per control step:
+//   - bump: back off for `backoff_steps`, then turn (see below);
+//   - a side disc (0 or 6) under side_mm, or the front (discs 1..5) under
+//     front_mm: spin away from the nearer side, keeping the same direction
+//     until the front reads clear (over clear_mm) so it never dithers;
+//   - otherwise forward.
+// Invalid (no echo) readings count as 5000 mm. Deterministic: the same
+// observations give the same actions.
+#pragma once
+
+#include <cstdint>
+
+#include "rprime/core/action.hpp"
+
+namespace rprime::host {
+
+// Something that picks the teacher's action (the scripted avoider, or a
+// person at the keyboard).
+class action_source {
+ public:
+  virtual ~action_source() = default;
+  // The action for this step's observation.
+  virtual action next(const observation& obs) = 0;
+  // true when the source has nothing more to give (e.g. the person quit);
+  // checked before every step.
+  [[nodiscard]] virtual bool finished() const { return false; }
+};
+
+struct teacher_config {
+  std::uint16_t front_mm = 650;   // start turning when the front is nearer
+  std::uint16_t clear_mm = 900;   // stop turning when the front is farther
+  std::uint16_t side_mm = 330;    // a side disc nearer than this turns away
+  std::uint8_t backoff_steps = 3; // backward steps after a bump
+};
+
+class reactive_teacher final : public action_source {
+ public:
+  explicit reactive_teacher(const teacher_config& c = {}) : config_(c) {}
+
+  // The action for this step's observation.
+  action choose(const observation& obs);
+  action next(const observation& obs) override { return choose(obs); }
+
+  void reset();
+  [[nodiscard]] const teacher_config& config() const { return config_; }
+
+ private:
+  teacher_config config_;
+  std::int8_t turning_ = 0;       // +1 left, -1 right, 0 not turning
+  std::uint8_t backing_off_ = 0;  // backward steps still to go
+};
+
+}  // namespace rprime::host

@@ -1,0 +1,731 @@
+#include "rprime/host/cli.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "rprime/core/policy_image.hpp"
+#include "rprime/host/csv.hpp"
+#include "rprime/host/experiment.hpp"
+#include "rprime/host/interrupt.hpp"
+#include "rprime/host/metrics.hpp"
+#include "rprime/host/outputs.hpp"
+#include "rprime/host/policy_file.hpp"
+#include "rprime/host/robot_link.hpp"
+#include "rprime/host/runner.hpp"
+#include "rprime/host/session.hpp"
+#include "rprime/host/sim_link.hpp"
+#include "rprime/host/sinks.hpp"
+#include "rprime/host/teacher.hpp"
+#include "rprime/host/teleop.hpp"
+#include "rprime/sim/loader.hpp"
+#include "rprime/sim/simulator.hpp"
+
+namespace rprime::host {
+namespace {
+
+// ---------------------------------------------------------------- options
+
+struct agent_opts {
+  std::string algo = "rprime";
+  double alpha = 0.2;
+  double beta = 0.001;
+  double epsilon = 0.1;
+  double gamma = 0.9;
+  std::string phi = "reached";
+  std::vector<int> boundaries{450, 900, 1675};
+  std::vector<int> half_widths{75, 150, 250};
+  double band_scale = 1.0;
+  std::vector<double> rewards{100, 50, 50, -50, -700};
+};
+
+const std::vector<std::string> algo_names{"r", "rprime", "q", "qprime"};
+
+core::algorithm parse_algo(const std::string& s) {
+  if (s == "r") return core::algorithm::r;
+  if (s == "q") return core::algorithm::q;
+  if (s == "qprime") return core::algorithm::qprime;
+  return core::algorithm::rprime;
+}
+core::phi_source parse_phi(const std::string& s) {
+  return s == "acted" ? core::phi_source::acted : core::phi_source::reached;
+}
+
+void add_link_options(CLI::App* app, link_options& o) {
+  app->add_option("--world", o.world,
+                  "simulated world: a shipped world's name (corridor, ...) or a .toml / ARIA .map file")
+      ->capture_default_str();
+  app->add_option("--robot", o.robot, "robot file (TOML: action velocities, limits, sonar poses); default Pioneer 1");
+  app->add_option("--noise", o.noise_fraction, "sonar noise sigma as a fraction of the range (simulator), e.g. 0.01")
+      ->check(CLI::Range(0.0, 1.0));
+  app->add_option("--serial", o.serial, "drive a PSOS robot on this serial device instead of the simulator");
+  app->add_option("--baud", o.baud, "serial baud rate")->capture_default_str()->check(CLI::PositiveNumber);
+  app->add_option("--tcp", o.tcp, "drive a PSOS robot at HOST:PORT instead of the simulator");
+  app->add_option("--can", o.can, "drive a CAN robot on this SocketCAN interface instead of the simulator");
+}
+
+void add_agent_options(CLI::App* app, agent_opts& a, bool with_algo_and_beta = true) {
+  if (with_algo_and_beta) {
+    app->add_option("--algo", a.algo, "learning rule: r, rprime (the paper's R'), q, qprime")
+        ->capture_default_str()
+        ->check(CLI::IsMember(algo_names));
+    app->add_option("--beta", a.beta, "rho learning rate beta (R/R'), (0, 1]")->capture_default_str();
+    app->add_option("--phi", a.phi, "phi source for R'/Q': reached (paper Fig. 6) or acted")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"reached", "acted"}));
+    app->add_option("--band-scale", a.band_scale, "multiply the fuzzy band half-widths by this")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+  }
+  app->add_option("--alpha", a.alpha, "table learning rate alpha, (0, 1]")->capture_default_str();
+  app->add_option("--epsilon", a.epsilon, "exploration probability epsilon, [0, 1]")->capture_default_str();
+  app->add_option("--gamma", a.gamma, "discount gamma (Q/Q' only), [0, 0.95]")->capture_default_str();
+  app->add_option("--boundaries", a.boundaries, "fuzzy class boundaries, mm (3 values)")
+      ->expected(3)
+      ->delimiter(',')
+      ->capture_default_str();
+  app->add_option("--half-widths", a.half_widths, "fuzzy transition band half-widths, mm (3 values)")
+      ->expected(3)
+      ->delimiter(',')
+      ->capture_default_str();
+  app->add_option("--rewards", a.rewards, "rewards forward,spin_right,spin_left,backward,bump")
+      ->expected(5)
+      ->delimiter(',')
+      ->capture_default_str();
+}
+
+bool fits_u16(int v) { return v >= 0 && v <= 65535; }
+
+// Builds and validates the agent and band configuration.
+bool build_agent(const agent_opts& a, core::agent_config& ac, core::band_config& bc, std::string& err) {
+  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  if (!in(a.alpha, 1e-9, 1.0)) return err = "--alpha " + format_double(a.alpha) + ": must be in (0, 1]", false;
+  if (!in(a.beta, 1e-9, 1.0)) return err = "--beta " + format_double(a.beta) + ": must be in (0, 1]", false;
+  if (!in(a.epsilon, 0.0, 1.0)) return err = "--epsilon " + format_double(a.epsilon) + ": must be in [0, 1]", false;
+  if (!in(a.gamma, 0.0, 0.95)) return err = "--gamma " + format_double(a.gamma) + ": must be in [0, 0.95]", false;
+  ac = core::agent_config{};
+  ac.algo = parse_algo(a.algo);
+  ac.phi = parse_phi(a.phi);
+  ac.alpha = core::q30::from_double(a.alpha);
+  ac.beta = core::q30::from_double(a.beta);
+  ac.epsilon = core::q30::from_double(a.epsilon);
+  ac.gamma = core::q30::from_double(a.gamma);
+  for (double r : a.rewards) {
+    if (!in(r, -core::max_abs_reward, core::max_abs_reward)) {
+      return err = "--rewards: " + format_double(r) + " is outside +/-" + std::to_string(core::max_abs_reward), false;
+    }
+  }
+  ac.rewards.forward = core::q16::from_double(a.rewards[0]);
+  ac.rewards.spin_right = core::q16::from_double(a.rewards[1]);
+  ac.rewards.spin_left = core::q16::from_double(a.rewards[2]);
+  ac.rewards.backward = core::q16::from_double(a.rewards[3]);
+  ac.rewards.bump = core::q16::from_double(a.rewards[4]);
+  if (const char* why = core::describe_invalid(ac)) return err = std::string("agent configuration: ") + why, false;
+  for (int i = 0; i < 3; ++i) {
+    const double hw = std::round(a.half_widths[static_cast<std::size_t>(i)] * a.band_scale);
+    if (!fits_u16(a.boundaries[static_cast<std::size_t>(i)]) || !(hw >= 0 && hw <= 65535)) {
+      return err = "--boundaries/--half-widths: values must be 0..65535 mm", false;
+    }
+    bc.boundary_mm[i] = static_cast<std::uint16_t>(a.boundaries[static_cast<std::size_t>(i)]);
+    bc.half_width_mm[i] = static_cast<std::uint16_t>(hw);
+  }
+  if (const char* why = core::describe_invalid(bc)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "fuzzy bands (boundaries %u/%u/%u mm, half-widths %u/%u/%u mm): ",
+                  bc.boundary_mm[0], bc.boundary_mm[1], bc.boundary_mm[2], bc.half_width_mm[0], bc.half_width_mm[1],
+                  bc.half_width_mm[2]);
+    return err = std::string(buf) + why, false;
+  }
+  return true;
+}
+
+int usage(std::ostream& err, const std::string& msg) {
+  err << "rprime: error: " << msg << "\n";
+  return exit_usage;
+}
+int failure(std::ostream& err, const std::string& msg) {
+  err << "rprime: " << msg << "\n";
+  return exit_failure;
+}
+
+std::string fixed(double v, int prec) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
+  return buf;
+}
+
+std::string hex32(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%08x", v);
+  return buf;
+}
+
+// ---------------------------------------------------------------- run / train
+
+struct run_opts {
+  link_options link;
+  agent_opts agent;
+  std::string table;
+  bool learn = false;
+  std::uint64_t steps = 1000;
+  std::string log;
+  std::string save;
+  std::uint64_t checkpoint_every = 0;
+};
+
+struct train_opts {
+  link_options link;
+  agent_opts agent;
+  std::uint64_t teacher_steps = 2000;
+  std::uint64_t steps = 8000;
+  std::string save;
+  std::string resume;
+  std::string out = "rprime-out";
+  std::uint64_t checkpoint_every = 0;
+  std::string log;
+  bool no_plot = false;
+  bool teacher_given = false;
+};
+
+// Saves a checkpoint after an interrupted run and reports it.
+int interrupted_exit(std::ostream& out, std::ostream& err, const controller& c, const std::string& path,
+                     std::uint64_t steps) {
+  out << "interrupted after " << steps << " steps; robot stopped\n";
+  if (path.empty()) return exit_interrupted;
+  const file_status s = save_policy(path, c);
+  if (s.ok) {
+    out << "checkpoint saved: " << path << "\n";
+  } else {
+    err << "rprime: checkpoint not saved: " << s.message << "\n";
+  }
+  return exit_interrupted;
+}
+
+void print_phase(std::ostream& out, const char* name, const phase_counts& p, bool truth) {
+  out << "  " << name << ": " << p.steps << " steps, " << p.collisions << " collision steps (" << p.contacts
+      << " contacts)";
+  if (truth) out << ", " << fixed(p.distance_mm / 1000.0, 1) << " m";
+  out << ", forward " << fixed(100.0 * p.forward_fraction(), 1) << "%\n";
+}
+
+int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
+  core::agent_config ac;
+  core::band_config bc;
+  std::string problem;
+  if (!build_agent(o.agent, ac, bc, problem)) return usage(err, problem);
+  auto ctrl = std::make_unique<controller>();
+  if (!o.table.empty()) {
+    core::image_info info;
+    const file_status s = inspect_policy(o.table, info);
+    if (!s.ok) return usage(err, "--table " + s.message);
+    ac = info.config;  // a saved table runs with the configuration it was trained with
+    bc = info.bands;
+  }
+  ac.seed = agent_seed(o.link.seed);
+  if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(bc) != status::ok) {
+    return usage(err, "configuration refused by the controller");
+  }
+  if (!o.table.empty()) {
+    const file_status s = load_policy(o.table, *ctrl);
+    if (!s.ok) return usage(err, "--table " + s.message);
+  }
+  std::string e;
+  auto link = open_robot_link(o.link, e);
+  if (!link) return usage(err, e);
+  std::unique_ptr<csv_log_sink> log;
+  if (!o.log.empty()) {
+    log = std::make_unique<csv_log_sink>(o.log);
+    if (!log->ok()) return usage(err, log->error());
+  }
+  out << "rprime run: " << link->describe() << (o.learn ? ", learning" : ", greedy") << "\n";
+  session s(*link, *ctrl);
+  metrics_recorder metrics;
+  progress_sink progress("run", o.steps);
+  fanout_sink sinks;
+  sinks.add(&metrics);
+  sinks.add(log.get());
+  sinks.add(&progress);
+  std::unique_ptr<checkpoint_sink> ckpt;
+  const std::string ckpt_path = o.save;
+  if (o.checkpoint_every > 0 && !ckpt_path.empty()) {
+    ckpt = std::make_unique<checkpoint_sink>(*ctrl, ckpt_path, o.checkpoint_every);
+    sinks.add(ckpt.get());
+  }
+  const phase p = o.learn ? phase::learn : phase::run;
+  const phase_result r = s.run(p, o.steps, &sinks);
+  s.stop_robot();
+  link->close();
+  progress.finish();
+  metrics.finish();
+  if (log && !log->close()) err << "rprime: " << log->error() << "\n";
+  if (r.reason == stop_reason::interrupted) {
+    return interrupted_exit(out, err, *ctrl, o.learn ? o.save : std::string{}, r.steps);
+  }
+  const phase_counts& t = metrics.totals(p);
+  print_phase(out, o.learn ? "learning" : "greedy", t, link->simulator() != nullptr);
+  out << "  collisions per 1000 steps: " << fixed(t.steps ? 1000.0 * static_cast<double>(t.collisions) / static_cast<double>(t.steps) : 0.0, 1)
+      << "\n  rho: " << fixed(ctrl->rho_double(), 3) << "\n";
+  if (r.reason == stop_reason::link_down) return failure(err, "stopped: " + r.message);
+  if (o.learn && !o.save.empty()) {
+    const file_status fs = save_policy(o.save, *ctrl);
+    if (!fs.ok) return failure(err, fs.message);
+    out << "  saved table: " << o.save << "\n";
+  }
+  if (!o.log.empty()) out << "  log: " << o.log << "\n";
+  return exit_ok;
+}
+
+int do_train(train_opts o, std::ostream& out, std::ostream& err) {
+  core::agent_config ac;
+  core::band_config bc;
+  std::string problem;
+  if (!build_agent(o.agent, ac, bc, problem)) return usage(err, problem);
+  ac.seed = agent_seed(o.link.seed);
+  auto ctrl = std::make_unique<controller>();
+  if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(bc) != status::ok) {
+    return usage(err, "configuration refused by the controller");
+  }
+  if (!o.resume.empty()) {
+    core::image_info info;
+    const file_status s = load_policy(o.resume, *ctrl, &info);
+    if (!s.ok) return usage(err, "--resume " + s.message);
+    if (info.config.algo != ac.algo) {
+      err << "rprime: warning: " << o.resume << " was trained with --algo " << core::to_string(info.config.algo)
+          << "; continuing with " << core::to_string(ac.algo) << "\n";
+    }
+    if (!o.teacher_given) o.teacher_steps = 0;  // the teacher already played
+  }
+  if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
+  if (o.save.empty()) o.save = o.out + "/table.rpt";
+
+  std::string e;
+  auto link = open_robot_link(o.link, e);
+  if (!link) return usage(err, e);
+  std::unique_ptr<csv_log_sink> log;
+  if (!o.log.empty()) {
+    log = std::make_unique<csv_log_sink>(o.log);
+    if (!log->ok()) return usage(err, log->error());
+  }
+  out << "rprime train: " << core::to_string(ac.algo) << " on " << link->describe() << ", seed " << o.link.seed
+      << "\n";
+  out << "  " << o.teacher_steps << " teacher steps (scripted avoider) + " << o.steps << " learning steps"
+      << (o.resume.empty() ? "" : ", resumed from " + o.resume) << "\n";
+
+  session s(*link, *ctrl);
+  metrics_recorder metrics;
+  trajectory_capture traj;
+  progress_sink progress("train", o.teacher_steps + o.steps);
+  fanout_sink sinks;
+  sinks.add(&metrics);
+  sinks.add(&traj);
+  sinks.add(log.get());
+  sinks.add(&progress);
+  std::unique_ptr<checkpoint_sink> ckpt;
+  if (o.checkpoint_every > 0) {
+    ckpt = std::make_unique<checkpoint_sink>(*ctrl, o.save, o.checkpoint_every);
+    sinks.add(ckpt.get());
+  }
+  reactive_teacher teacher;
+  phase_result r = s.run(phase::teacher, o.teacher_steps, &sinks, &teacher);
+  if (r.reason == stop_reason::completed) r = s.run(phase::learn, o.steps, &sinks);
+  s.stop_robot();
+  link->close();
+  progress.finish();
+  metrics.finish();
+  if (log && !log->close()) err << "rprime: " << log->error() << "\n";
+  if (ckpt && !ckpt->last_error().empty()) err << "rprime: checkpoint failed: " << ckpt->last_error() << "\n";
+  if (r.reason == stop_reason::interrupted) return interrupted_exit(out, err, *ctrl, o.save, s.steps());
+  if (r.reason == stop_reason::link_down) {
+    save_policy(o.save, *ctrl);
+    return failure(err, "stopped: " + r.message + " (checkpoint saved to " + o.save + ")");
+  }
+
+  const bool truth = link->simulator() != nullptr;
+  const phase_counts& tp = metrics.totals(phase::teacher);
+  const phase_counts& lp = metrics.totals(phase::learn);
+  print_phase(out, "teacher phase", tp, truth);
+  print_phase(out, "learning phase", lp, truth);
+  out << "    collision steps in the last 2000 learning steps: " << metrics.learn_tail_collisions() << "\n";
+  out << "    collision steps per 500-step window:";
+  for (const window_row& w : metrics.windows()) {
+    if (w.ph == phase::learn) out << " " << w.collisions;
+  }
+  out << "\n  final rho: " << fixed(ctrl->rho_double(), 3) << "  (table CRC " << hex32(ctrl->table_crc()) << ")\n";
+
+  const file_status fs = save_policy(o.save, *ctrl);
+  if (!fs.ok) return failure(err, fs.message);
+  out << "  saved table: " << o.save << "\n";
+
+  // Outputs for plots and scripts.
+  experiment_spec es;
+  es.algos = {ac.algo};
+  condition c;
+  c.world = truth ? link->simulator()->get_world().name : std::string("robot");
+  c.phi = ac.phi;
+  c.beta = o.agent.beta;
+  c.band_scale = o.agent.band_scale;
+  c.noise = truth ? link->simulator()->sonar().noise_fraction : 0.0;
+  es.conditions = {c};
+  es.seeds = 1;
+  es.first_seed = o.link.seed;
+  experiment_result res;
+  res.keys = {{0, ac.algo, o.link.seed}};
+  run_outcome ro;
+  ro.ok = true;
+  ro.teacher = tp;
+  ro.learn = lp;
+  ro.learn_tail_collisions = metrics.learn_tail_collisions();
+  ro.final_rho = ctrl->rho_double();
+  ro.windows = metrics.windows();
+  ro.table_crc = ctrl->table_crc();
+  res.outcomes = {ro};
+  std::ostringstream windows;
+  write_windows_csv(windows, es, res);
+  std::vector<std::string> written;
+  auto put = [&](const std::string& name, const std::string& text) {
+    const file_status w = write_text(o.out, name, text);
+    if (w.ok) {
+      written.push_back(o.out + "/" + name);
+    } else {
+      err << "rprime: " << w.message << "\n";
+    }
+  };
+  put("windows.csv", windows.str());
+  if (truth) {
+    std::ostringstream t;
+    write_trajectory_csv(t, core::to_string(ac.algo), o.link.seed, traj.points);
+    put("trajectory.csv", t.str());
+    put("world.json", world_json(link->simulator()->get_world()));
+  }
+  nlohmann::ordered_json j;
+  j["schema"] = "rprime-train/1";
+  j["algo"] = core::to_string(ac.algo);
+  j["world"] = c.world;
+  j["seed"] = o.link.seed;
+  j["teacher_steps"] = tp.steps;
+  j["teacher_collisions"] = tp.collisions;
+  j["teacher_contacts"] = tp.contacts;
+  j["learn_steps"] = lp.steps;
+  j["learn_collisions"] = lp.collisions;
+  j["learn_contacts"] = lp.contacts;
+  j["learn_collisions_last2000"] = metrics.learn_tail_collisions();
+  j["learn_distance_m"] = lp.distance_mm / 1000.0;
+  j["learn_forward_fraction"] = lp.forward_fraction();
+  j["final_rho"] = ctrl->rho_double();
+  j["table"] = o.save;
+  j["table_crc"] = hex32(ctrl->table_crc());
+  put("summary.json", j.dump(2) + "\n");
+  for (const auto& w : written) out << "  wrote: " << w << "\n";
+  if (!o.no_plot) run_plots(o.out, out);
+  return exit_ok;
+}
+
+// ---------------------------------------------------------------- eval
+
+struct eval_opts {
+  link_options link;
+  std::string table;
+  std::uint32_t episodes = 10;
+  std::uint32_t steps = 2000;
+};
+
+int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
+  core::image_info info;
+  const file_status s = inspect_policy(o.table, info);
+  if (!s.ok) return usage(err, s.message);
+  auto ctrl = std::make_unique<controller>();
+  core::agent_config ac = info.config;
+  ac.seed = agent_seed(o.link.seed);
+  if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(info.bands) != status::ok) {
+    return usage(err, "'" + o.table + "': its saved configuration is invalid");
+  }
+  const file_status l = load_policy(o.table, *ctrl);
+  if (!l.ok) return usage(err, l.message);
+  out << "rprime eval: " << o.table << " (" << core::to_string(info.config.algo) << ", rho "
+      << fixed(info.rho.to_double(), 3) << ")\n";
+
+  eval_summary sum;
+  const bool real = !o.link.serial.empty() || !o.link.tcp.empty() || !o.link.can.empty();
+  if (!real) {
+    sim::world w;
+    sim::robot_config rc;
+    std::string e;
+    if (!load_sim_setup(o.link, w, rc, e)) return usage(err, e);
+    out << "  world '" << w.name << "', " << o.episodes << " start poses x " << o.steps << " steps, seed "
+        << o.link.seed << "\n";
+    if (!evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), o.episodes, o.steps, sum, e)) return failure(err, e);
+  } else {
+    std::string e;
+    auto link = open_robot_link(o.link, e);
+    if (!link) return usage(err, e);
+    session ss(*link, *ctrl);
+    eval_recorder rec;
+    const phase_result r = ss.run(phase::eval, o.steps, &rec);
+    ss.stop_robot();
+    link->close();
+    const eval_episode& ep = rec.episode();
+    sum.episodes = 1;
+    sum.steps = ep.steps;
+    sum.collisions = ep.collisions;
+    sum.contacts = ep.contacts;
+    sum.forward = ep.forward;
+    sum.stuck = ep.stuck ? 1 : 0;
+    if (!ep.stuck) {
+      sum.free_steps = ep.steps;
+      sum.free_collisions = ep.collisions;
+    }
+    if (r.reason == stop_reason::link_down) return failure(err, "stopped: " + r.message);
+  }
+  if (interrupted()) {
+    out << "interrupted; robot stopped\n";
+    return exit_interrupted;
+  }
+  out << "  steps: " << sum.steps << ", collision steps: " << sum.collisions << " (" << sum.contacts
+      << " contacts)\n";
+  out << "  collisions per 1000 steps: " << fixed(sum.collisions_per_1000(), 2) << " (all episodes), "
+      << fixed(sum.free_collisions_per_1000(), 2) << " (episodes not stuck)\n";
+  out << "  stuck episodes: " << sum.stuck << " of " << sum.episodes << " (" << sum.stuck_bumping
+      << " by 50 bump steps in a row, " << (sum.stuck - sum.stuck_bumping) << " by < 0.5 m in 500 steps)\n";
+  out << "  distance travelled: " << fixed(sum.distance_mm / 1000.0, 1) << " m, forward "
+      << fixed(sum.steps ? 100.0 * static_cast<double>(sum.forward) / static_cast<double>(sum.steps) : 0.0, 1) << "%\n";
+  return exit_ok;
+}
+
+// ---------------------------------------------------------------- experiment
+
+struct experiment_opts {
+  std::uint32_t seeds = 30;
+  std::uint64_t first_seed = 1;
+  std::vector<std::string> algos{"r", "rprime"};
+  std::vector<std::string> phis{"reached"};
+  std::vector<double> betas{0.001};
+  std::vector<double> band_scales{1.0};
+  std::vector<double> noises{0.01};
+  std::vector<std::string> worlds{"corridor"};
+  bool sweep = false;
+  std::uint32_t teacher_steps = 2000;
+  std::uint32_t steps = 8000;
+  std::uint32_t eval_episodes = 10;
+  std::uint32_t eval_steps = 2000;
+  agent_opts agent;
+  std::string robot;
+  unsigned jobs = 0;
+  std::string out = "rprime-out";
+  bool no_plot = false;
+};
+
+int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err) {
+  if (!o.sweep) {
+    auto one = [&](std::size_t n, const char* flag) -> std::string {
+      return n == 1 ? std::string{} : std::string(flag) + " has " + std::to_string(n) + " values; add --sweep to sweep them";
+    };
+    for (const std::string& m : {one(o.phis.size(), "--phi"), one(o.betas.size(), "--beta"),
+                                 one(o.band_scales.size(), "--band-scale"), one(o.noises.size(), "--noise"),
+                                 one(o.worlds.size(), "--world")}) {
+      if (!m.empty()) return usage(err, m);
+    }
+  }
+  for (const auto& a : o.algos) {
+    bool known = false;
+    for (const auto& n : algo_names) known = known || n == a;
+    if (!known) return usage(err, "--algo " + a + ": not one of r, rprime, q, qprime");
+  }
+  for (const auto& p : o.phis) {
+    if (p != "reached" && p != "acted") return usage(err, "--phi " + p + ": not reached or acted");
+  }
+  experiment_spec spec;
+  spec.algos.clear();
+  for (const auto& a : o.algos) {
+    const core::algorithm al = parse_algo(a);
+    bool dup = false;
+    for (auto x : spec.algos) dup = dup || x == al;
+    if (dup) return usage(err, "--algo " + a + " given twice");
+    spec.algos.push_back(al);
+  }
+  core::agent_config ac;
+  core::band_config bc;
+  std::string problem;
+  agent_opts base = o.agent;
+  if (!build_agent(base, ac, bc, problem)) return usage(err, problem);
+  spec.base.agent = ac;
+  spec.base.bands = bc;
+  spec.base.teacher_steps = o.teacher_steps;
+  spec.base.learn_steps = o.steps;
+  spec.base.eval_episodes = o.eval_episodes;
+  spec.base.eval_steps = o.eval_steps;
+  spec.seeds = o.seeds;
+  spec.first_seed = o.first_seed;
+  spec.robot = o.robot;
+  spec.jobs = o.jobs;
+  spec.conditions.clear();
+  for (const auto& w : o.worlds)
+    for (const auto& p : o.phis)
+      for (double b : o.betas)
+        for (double bs : o.band_scales)
+          for (double n : o.noises) {
+            condition c;
+            c.world = w;
+            c.phi = parse_phi(p);
+            c.beta = b;
+            c.band_scale = bs;
+            c.noise = n;
+            spec.conditions.push_back(c);
+          }
+  if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
+  const std::size_t runs = spec.conditions.size() * spec.algos.size() * spec.seeds;
+  out << "rprime experiment: " << spec.conditions.size() << " condition(s) x " << spec.algos.size() << " arm(s) x "
+      << spec.seeds << " seed(s) = " << runs << " runs of " << o.teacher_steps << " teacher + " << o.steps
+      << " learning steps, greedy evaluation " << o.eval_episodes << " x " << o.eval_steps << " steps\n";
+  experiment_result res;
+  std::string e;
+  if (!run_experiment(spec, res, e)) {
+    if (res.interrupted) {
+      out << e << "\n";
+      return exit_interrupted;
+    }
+    // Bad configuration is found before any run starts.
+    return res.outcomes.empty() ? usage(err, e) : failure(err, e);
+  }
+  std::ostringstream runs_csv, windows_csv;
+  write_runs_csv(runs_csv, spec, res);
+  write_windows_csv(windows_csv, spec, res);
+  std::vector<std::string> written;
+  bool ok = true;
+  auto put = [&](const std::string& name, const std::string& text) {
+    const file_status w = write_text(o.out, name, text);
+    if (w.ok) {
+      written.push_back(o.out + "/" + name);
+    } else {
+      ok = false;
+      err << "rprime: " << w.message << "\n";
+    }
+  };
+  put("runs.csv", runs_csv.str());
+  put("windows.csv", windows_csv.str());
+  put("summary.json", summary_json(spec, res));
+  const std::size_t traj_index = (spec.algos.size() - 1) * spec.seeds;
+  if (traj_index < res.outcomes.size()) {
+    std::ostringstream t;
+    write_trajectory_csv(t, core::to_string(res.keys[traj_index].algo), res.keys[traj_index].seed,
+                         res.outcomes[traj_index].trajectory);
+    put("trajectory.csv", t.str());
+    put("world.json", world_json(res.worlds[0]));
+  }
+  print_summary(out, spec, res);
+  out << "\n" << runs << " runs in " << fixed(res.elapsed_s, 1) << " s\n";
+  for (const auto& w : written) out << "wrote: " << w << "\n";
+  if (!o.no_plot) run_plots(o.out, out);
+  return ok ? exit_ok : exit_failure;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- main
+
+int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{"rprime: R'-learning collision avoidance for a Pioneer 1 (Faria & Romero), on the simulator or a robot"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "rprime 0.1.0");
+
+  run_opts ro;
+  CLI::App* run = app.add_subcommand("run", "the plain controller loop, as an onboard computer runs it");
+  add_link_options(run, ro.link);
+  add_agent_options(run, ro.agent);
+  run->add_option("--seed", ro.link.seed, "seed of the simulator and the controller's random streams")->capture_default_str();
+  run->add_option("--table", ro.table, "policy image to run (its saved configuration is used)")->check(CLI::ExistingFile);
+  run->add_flag("--learn", ro.learn, "keep learning (epsilon-greedy) instead of running greedily");
+  run->add_option("--steps", ro.steps, "control steps (100 ms each)")->capture_default_str()->check(CLI::Range(1ull, 100000000ull));
+  run->add_option("--log", ro.log, "write every step (readings, state, phi, action, reward, rho) to this CSV file");
+  run->add_option("--save", ro.save, "with --learn: save the table here at the end (and on Ctrl-C)");
+  run->add_option("--checkpoint-every", ro.checkpoint_every, "with --save: also save every N steps");
+
+  train_opts to;
+  CLI::App* train = app.add_subcommand("train", "teacher phase + learning, then save the table, summary and plots");
+  add_link_options(train, to.link);
+  add_agent_options(train, to.agent);
+  train->add_option("--seed", to.link.seed, "seed of the simulator and the controller's random streams")->capture_default_str();
+  auto* teach_opt = train->add_option("--teacher-steps", to.teacher_steps,
+                                      "steps driven by the scripted avoider (the paper's keyboard); 0 with --resume")
+                        ->capture_default_str()
+                        ->check(CLI::Range(0ull, 100000000ull));
+  train->add_option("--steps", to.steps, "learning steps after the teacher")->capture_default_str()->check(CLI::Range(0ull, 100000000ull));
+  train->add_option("--save", to.save, "where to save the table (default OUT/table.rpt)");
+  train->add_option("--resume", to.resume, "continue from this saved table")->check(CLI::ExistingFile);
+  train->add_option("--out", to.out, "output directory: table, windows.csv, trajectory.csv, summary.json, plots")->capture_default_str();
+  train->add_option("--checkpoint-every", to.checkpoint_every, "also save the table every N steps");
+  train->add_option("--log", to.log, "write every step to this CSV file");
+  train->add_flag("--no-plot", to.no_plot, "do not run tools/plot.py");
+
+  eval_opts eo;
+  CLI::App* eval = app.add_subcommand("eval", "run a saved table greedily and report collisions and distance");
+  eval->add_option("FILE", eo.table, "policy image")->required()->check(CLI::ExistingFile);
+  add_link_options(eval, eo.link);
+  eval->add_option("--seed", eo.link.seed, "seed of the evaluation start poses and noise")->capture_default_str();
+  eval->add_option("--episodes", eo.episodes, "start poses (simulator)")->capture_default_str()->check(CLI::Range(1u, 100000u));
+  eval->add_option("--steps", eo.steps, "steps per episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
+
+  teleop_opts tel;
+  agent_opts tel_agent;
+  CLI::App* teleop = app.add_subcommand("teleop", "drive with the keyboard; the steps are recorded as teacher steps");
+  add_link_options(teleop, tel.link);
+  add_agent_options(teleop, tel_agent);
+  teleop->add_option("--seed", tel.link.seed, "simulator seed")->capture_default_str();
+  teleop->add_option("--steps", tel.steps, "stop after this many steps")->capture_default_str()->check(CLI::Range(1ull, 100000000ull));
+  teleop->add_option("--resume", tel.resume, "start from this saved table")->check(CLI::ExistingFile);
+  teleop->add_option("--save", tel.save, "save the table here when done")->capture_default_str();
+
+  experiment_opts xo;
+  CLI::App* exp = app.add_subcommand("experiment", "the paper's experiment: R vs R' over paired seeds, with statistics and plots");
+  exp->add_option("--seeds", xo.seeds, "paired seeds per arm")->capture_default_str()->check(CLI::Range(1u, 100000u));
+  exp->add_option("--first-seed", xo.first_seed, "seeds are first-seed, first-seed+1, ...")->capture_default_str();
+  exp->add_option("--algo", xo.algos, "arms (comma-separated): r, rprime, q, qprime")->delimiter(',')->capture_default_str();
+  exp->add_option("--phi", xo.phis, "phi source(s): reached, acted")->delimiter(',')->capture_default_str();
+  exp->add_option("--beta", xo.betas, "rho learning rate(s)")->delimiter(',')->capture_default_str();
+  exp->add_option("--band-scale", xo.band_scales, "band half-width multiplier(s)")->delimiter(',')->capture_default_str();
+  exp->add_option("--noise", xo.noises, "sonar noise fraction(s)")->delimiter(',')->capture_default_str();
+  exp->add_option("--world", xo.worlds, "world(s): names or files")->delimiter(',')->capture_default_str();
+  exp->add_flag("--sweep", xo.sweep, "run every combination of the listed --phi, --beta, --band-scale, --noise, --world");
+  exp->add_option("--teacher-steps", xo.teacher_steps, "teacher steps per run")->capture_default_str();
+  exp->add_option("--steps", xo.steps, "learning steps per run")->capture_default_str()->check(CLI::Range(1u, 100000000u));
+  exp->add_option("--eval-episodes", xo.eval_episodes, "greedy evaluation start poses per run (0: none)")->capture_default_str();
+  exp->add_option("--eval-steps", xo.eval_steps, "steps per evaluation episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
+  add_agent_options(exp, xo.agent, false);
+  exp->add_option("--robot", xo.robot, "robot file; default Pioneer 1");
+  exp->add_option("--jobs", xo.jobs, "worker threads (default: all cores); results do not depend on it");
+  exp->add_option("--out", xo.out, "output directory")->capture_default_str();
+  exp->add_flag("--no-plot", xo.no_plot, "do not run tools/plot.py");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e, out, err);
+    return code == 0 ? exit_ok : exit_usage;
+  }
+  install_interrupt_handlers();
+  clear_interrupt();
+  if (*run) return do_run(ro, out, err);
+  if (*train) {
+    to.teacher_given = teach_opt->count() > 0;
+    return do_train(to, out, err);
+  }
+  if (*eval) return do_eval(eo, out, err);
+  if (*teleop) {
+    std::string problem;
+    if (!build_agent(tel_agent, tel.agent, tel.bands, problem)) return usage(err, problem);
+    tel.agent.seed = agent_seed(tel.link.seed);
+    return run_teleop(tel, out, err);
+  }
+  if (*exp) return do_experiment(xo, out, err);
+  return usage(err, "no command");
+}
+
+}  // namespace rprime::host

@@ -1,0 +1,29 @@
+// open_robot_link(): the one place that knows every backend.
+#include "rprime/host/robot_link.hpp"
+
+#include "rprime/host/sim_link.hpp"
+
+namespace rprime::host {
+
+std::unique_ptr<robot_link> open_robot_link(const link_options& o, std::string& error) {
+  int chosen = (o.serial.empty() ? 0 : 1) + (o.tcp.empty() ? 0 : 1) + (o.can.empty() ? 0 : 1);
+  if (chosen > 1) {
+    error = "choose one robot: --serial, --tcp and --can are mutually exclusive";
+    return nullptr;
+  }
+  if (!o.serial.empty()) {
+    error = "--serial: the PSOS serial backend is not built into this rprime yet";
+    return nullptr;
+  }
+  if (!o.tcp.empty()) {
+    error = "--tcp: the PSOS TCP backend is not built into this rprime yet";
+    return nullptr;
+  }
+  if (!o.can.empty()) {
+    error = "--can: the CAN backend is not built into this rprime yet";
+    return nullptr;
+  }
+  return open_sim_link(o, error);
+}
+
+}  // namespace rprime::host

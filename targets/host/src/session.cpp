@@ -1,0 +1,95 @@
+#include "rprime/host/session.hpp"
+
+#include "rprime/host/interrupt.hpp"
+#include "rprime/sim/simulator.hpp"
+
+namespace rprime::host {
+namespace {
+
+action ask_teacher(void* ctx, const observation& obs) { return static_cast<action_source*>(ctx)->next(obs); }
+
+}  // namespace
+
+const char* to_string(phase p) {
+  switch (p) {
+    case phase::teacher: return "teacher";
+    case phase::learn: return "learn";
+    case phase::eval: return "eval";
+    case phase::run: return "run";
+  }
+  return "?";
+}
+
+const char* to_string(stop_reason r) {
+  switch (r) {
+    case stop_reason::completed: return "completed";
+    case stop_reason::sink_stopped: return "stopped";
+    case stop_reason::source_ended: return "teacher finished";
+    case stop_reason::interrupted: return "interrupted";
+    case stop_reason::link_down: return "link down";
+  }
+  return "?";
+}
+
+session::session(robot_link& link, controller& ctrl, control::loop_config cfg, std::uint32_t max_failed_periods)
+    : link_(&link),
+      ctrl_(&ctrl),
+      loop_(ctrl, link.sonar(), link.bump(), link.motor(), link.clock(), cfg),
+      max_failed_(max_failed_periods) {}
+
+phase_result session::run(phase ph, std::uint64_t steps, step_sink* sink, action_source* teacher) {
+  phase_result res;
+  auto stop = [&](stop_reason why, std::string msg = {}) {
+    stop_robot();
+    res.reason = why;
+    res.message = std::move(msg);
+    return res;
+  };
+  if (ph == phase::teacher && teacher == nullptr) return stop(stop_reason::source_ended, "no teacher");
+  sim::simulator* truth = link_->simulator();
+  std::uint32_t failed = 0;
+  while (res.steps < steps) {
+    if (interrupted()) return stop(stop_reason::interrupted);
+    if (ph == phase::teacher && teacher->finished()) return stop(stop_reason::source_ended);
+    const double odo_before = truth != nullptr ? truth->odometry_mm() : 0.0;
+    status s = status::ok;
+    switch (ph) {
+      case phase::teacher: s = loop_.tick_teach(ask_teacher, teacher); break;
+      case phase::learn: s = loop_.tick_learn(); break;
+      case phase::eval:
+      case phase::run: s = loop_.tick_eval(); break;
+    }
+    const status paced = link_->next_period();
+    if (paced != status::ok) return stop(stop_reason::link_down, std::string("robot link: ") + to_string(paced));
+    if (s != status::ok) {
+      if (++failed >= max_failed_) {
+        return stop(stop_reason::link_down, std::string("sensors or motor failing for ") + std::to_string(failed) +
+                                                " periods (last: " + to_string(s) + ")");
+      }
+      continue;
+    }
+    failed = 0;
+    const auto bump = link_->bump().read();
+    step_event e;
+    e.step = step_;
+    e.ph = ph;
+    e.obs = &loop_.last().obs;
+    e.rec = &loop_.last().step;
+    e.act = loop_.last().step.act;
+    e.bump_after = bump.ok() && bump.value().any();
+    if (truth != nullptr) {
+      const sim::pose p = truth->get_pose();
+      e.has_truth = true;
+      e.moved_mm = truth->odometry_mm() - odo_before;
+      e.x_mm = p.x_mm;
+      e.y_mm = p.y_mm;
+      e.theta_rad = p.theta_rad;
+    }
+    ++step_;
+    ++res.steps;
+    if (sink != nullptr && !sink->on_step(e)) return stop(stop_reason::sink_stopped);
+  }
+  return res;
+}
+
+}  // namespace rprime::host

@@ -1,0 +1,90 @@
+#include "rprime/host/sim_link.hpp"
+
+#include <stdexcept>
+
+#include "rprime/sim/sim_hal.hpp"
+#include "rprime/sim/simulator.hpp"
+
+namespace rprime::host {
+namespace {
+
+class sim_link final : public robot_link {
+ public:
+  sim_link(const sim::world& w, const sim::robot_config& r, std::uint64_t seed)
+      : sim_(w, r, seed), hal_(sim_) {
+    hal_.motor().set_profile(r.actions);
+  }
+  ~sim_link() override { close(); }
+
+  hal::sonar& sonar() override { return hal_.sonar(); }
+  hal::motor& motor() override { return hal_.motor(); }
+  hal::bump& bump() override { return hal_.bump(); }
+  const hal::clock& clock() const override { return hal_.clock(); }
+
+  status next_period() override {
+    if (closed_) return status::link_down;
+    hal_.tick();
+    return status::ok;
+  }
+  void close() override {
+    if (closed_) return;
+    (void)hal_.motor().stop();
+    closed_ = true;
+  }
+  std::string describe() const override {
+    return "simulator: world '" + sim_.get_world().name + "', robot '" + sim_.robot().name + "'";
+  }
+  sim::simulator* simulator() override { return &sim_; }
+
+ private:
+  sim::simulator sim_;
+  sim::sim_hal hal_;
+  bool closed_ = false;
+};
+
+}  // namespace
+
+bool load_sim_setup(const link_options& o, sim::world& w, sim::robot_config& r, std::string& error) {
+  auto world = sim::open_world(o.world);
+  if (!world) {
+    error = "--world " + o.world + ": " + world.error().to_string();
+    return false;
+  }
+  w = std::move(world).value();
+  if (!o.robot.empty()) {
+    auto robot = sim::open_robot(o.robot);
+    if (!robot) {
+      error = "--robot " + o.robot + ": " + robot.error().to_string();
+      return false;
+    }
+    r = std::move(robot).value();
+  } else {
+    r = sim::robot_config{};
+  }
+  if (o.noise_fraction >= 0.0) r.sonar.noise_fraction = o.noise_fraction;
+  const std::string problem = sim::simulator::check(w, r);
+  if (!problem.empty()) {
+    error = "world '" + w.name + "' with robot '" + r.name + "': " + problem;
+    return false;
+  }
+  return true;
+}
+
+std::unique_ptr<robot_link> make_sim_link(const sim::world& w, const sim::robot_config& r, std::uint64_t seed,
+                                          std::string& error) {
+  try {
+    return std::make_unique<sim_link>(w, r, seed);
+  } catch (const std::exception& e) {
+    error = std::string("simulator: ") + e.what();
+    return nullptr;
+  }
+}
+
+std::unique_ptr<robot_link> open_sim_link(const link_options& o, std::string& error) {
+  sim::world w;
+  sim::robot_config r;
+  if (!load_sim_setup(o, w, r, error)) return nullptr;
+  return make_sim_link(w, r, o.seed, error);
+}
+
+}  // namespace rprime::host

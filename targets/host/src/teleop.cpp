@@ -1,0 +1,208 @@
+#include "rprime/host/teleop.hpp"
+
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "rprime/host/cli.hpp"
+#include "rprime/host/interrupt.hpp"
+#include "rprime/host/metrics.hpp"
+#include "rprime/host/policy_file.hpp"
+#include "rprime/host/session.hpp"
+
+namespace rprime::host {
+namespace {
+
+// Puts the terminal in non-canonical, no-echo mode (signals still work)
+// and restores it on destruction.
+class raw_terminal {
+ public:
+  raw_terminal() {
+    if (::tcgetattr(STDIN_FILENO, &saved_) != 0) return;
+    termios raw = saved_;
+    raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
+    raw.c_cc[VMIN] = 0;
+    raw.c_cc[VTIME] = 0;
+    ok_ = ::tcsetattr(STDIN_FILENO, TCSANOW, &raw) == 0;
+  }
+  ~raw_terminal() {
+    if (ok_) ::tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
+  }
+  raw_terminal(const raw_terminal&) = delete;
+  raw_terminal& operator=(const raw_terminal&) = delete;
+  [[nodiscard]] bool ok() const { return ok_; }
+
+ private:
+  termios saved_{};
+  bool ok_ = false;
+};
+
+// Reads whatever keys are waiting, waiting at most timeout_ms.
+char poll_keys(int timeout_ms) {
+  pollfd p{STDIN_FILENO, POLLIN, 0};
+  if (::poll(&p, 1, timeout_ms) <= 0) return 0;
+  char buf[64];
+  const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
+  return n > 0 ? decode_keys(buf, static_cast<std::size_t>(n)) : 0;
+}
+
+// The person at the keyboard as the teacher. Paces the session in real
+// time: each next() waits out the rest of the control period.
+class keyboard_teacher final : public action_source {
+ public:
+  keyboard_teacher(robot_link& link, std::chrono::milliseconds period) : link_(&link), period_(period) {}
+
+  action next(const observation& obs) override {
+    const auto deadline = last_ + period_;
+    for (;;) {
+      const auto now = std::chrono::steady_clock::now();
+      const int wait = paused_ ? 100
+                               : static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                      deadline - now).count());
+      const char k = poll_keys(wait > 0 ? wait : 0);
+      apply(k);
+      if (quit_ || interrupted()) break;
+      if (paused_) {
+        (void)link_->motor().stop();
+        continue;
+      }
+      if (std::chrono::steady_clock::now() >= deadline) break;
+    }
+    last_ = std::chrono::steady_clock::now();
+    draw(obs);
+    return current_;
+  }
+  [[nodiscard]] bool finished() const override { return quit_ || interrupted(); }
+
+ private:
+  void apply(char k) {
+    switch (k) {
+      case 'f': current_ = action::forward; paused_ = false; break;
+      case 'l': current_ = action::spin_left; paused_ = false; break;
+      case 'r': current_ = action::spin_right; paused_ = false; break;
+      case 'b': current_ = action::backward; paused_ = false; break;
+      case 'p': paused_ = true; break;
+      case 'q': quit_ = true; break;
+      default: break;
+    }
+  }
+  void draw(const observation& obs) {
+    ++steps_;
+    bumps_ += obs.bump ? 1 : 0;
+    std::fprintf(stderr, "\r\033[Kstep %llu  %-10s  sonar", static_cast<unsigned long long>(steps_), to_string(current_));
+    for (int i = 0; i < sonar_count; ++i) {
+      if ((obs.valid_mask >> i) & 1u) {
+        std::fprintf(stderr, " %4u", obs.range_mm[i]);
+      } else {
+        std::fprintf(stderr, "    -");
+      }
+    }
+    std::fprintf(stderr, "  %s  bumps %llu", obs.bump ? "BUMP" : "    ", static_cast<unsigned long long>(bumps_));
+    std::fflush(stderr);
+  }
+
+  robot_link* link_;
+  std::chrono::milliseconds period_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  action current_ = action::forward;
+  bool paused_ = true;  // start stopped until the person presses a drive key
+  bool quit_ = false;
+  std::uint64_t steps_ = 0;
+  std::uint64_t bumps_ = 0;
+};
+
+}  // namespace
+
+char decode_keys(const char* buf, std::size_t n) {
+  char last = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = buf[i];
+    if (c == '\033' && i + 2 < n && buf[i + 1] == '[') {
+      switch (buf[i + 2]) {
+        case 'A': last = 'f'; break;
+        case 'B': last = 'b'; break;
+        case 'C': last = 'r'; break;
+        case 'D': last = 'l'; break;
+        default: break;
+      }
+      i += 2;
+      continue;
+    }
+    switch (c) {
+      case 'w': case 'W': last = 'f'; break;
+      case 's': case 'S': last = 'b'; break;
+      case 'a': case 'A': last = 'l'; break;
+      case 'd': case 'D': last = 'r'; break;
+      case ' ': last = 'p'; break;
+      case 'q': case 'Q': case 3: case 4: last = 'q'; break;  // also Ctrl-C / Ctrl-D bytes
+      default: break;
+    }
+  }
+  return last;
+}
+
+int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
+  if (::isatty(STDIN_FILENO) != 1) {
+    err << "rprime: error: teleop reads the keyboard: run it in a terminal (stdin is not a tty)\n";
+    return exit_usage;
+  }
+  auto ctrl = std::make_unique<controller>();
+  if (ctrl->configure(o.agent) != status::ok || ctrl->configure_bands(o.bands) != status::ok) {
+    err << "rprime: error: configuration refused by the controller\n";
+    return exit_usage;
+  }
+  if (!o.resume.empty()) {
+    const file_status s = load_policy(o.resume, *ctrl);
+    if (!s.ok) {
+      err << "rprime: error: --resume " << s.message << "\n";
+      return exit_usage;
+    }
+  }
+  std::string e;
+  auto link = open_robot_link(o.link, e);
+  if (!link) {
+    err << "rprime: error: " << e << "\n";
+    return exit_usage;
+  }
+  out << "rprime teleop: " << link->describe() << "\n"
+      << "  w/up forward, a/left spin left, d/right spin right, s/down backward, space pause, q quit\n"
+      << "  paused: press a drive key to start\n";
+  out.flush();
+  metrics_recorder metrics;
+  phase_result r;
+  {
+    raw_terminal term;
+    if (!term.ok()) {
+      err << "rprime: error: cannot put the terminal in raw mode\n";
+      return exit_failure;
+    }
+    keyboard_teacher kb(*link, std::chrono::milliseconds(100));
+    session s(*link, *ctrl);
+    r = s.run(phase::teacher, o.steps, &metrics, &kb);
+    s.stop_robot();
+    link->close();
+    std::fprintf(stderr, "\n");
+  }
+  metrics.finish();
+  const phase_counts& t = metrics.totals(phase::teacher);
+  out << "  " << t.steps << " teacher steps, " << t.collisions << " collision steps (" << t.contacts
+      << " contacts)\n";
+  const file_status fs = save_policy(o.save, *ctrl);
+  if (!fs.ok) {
+    err << "rprime: " << fs.message << "\n";
+    return exit_failure;
+  }
+  out << "  saved table: " << o.save << " (continue with: rprime train --resume " << o.save << ")\n";
+  if (r.reason == stop_reason::link_down) {
+    err << "rprime: stopped: " << r.message << "\n";
+    return exit_failure;
+  }
+  return interrupted() ? exit_interrupted : exit_ok;
+}
+
+}  // namespace rprime::host

@@ -1,0 +1,193 @@
+#!/usr/bin/python3
+"""Plots for an rprime output directory (rprime train / experiment --out DIR).
+
+    /usr/bin/python3 tools/plot.py DIR
+
+Reads DIR/windows.csv (per 500-step window, one block per arm and seed),
+DIR/trajectory.csv and DIR/world.json when present, and writes:
+
+    rho.png         rho at the end of each window, mean over seeds per arm
+                    (band: +/- 1 sd), like the paper's Fig. 7 and 8;
+    collisions.png  cumulative collision steps over steps, mean per arm
+                    (band: +/- 1 sd), like the paper's Fig. 9;
+    trajectory.png  one run's path over the world map, teacher and learning
+                    phases in different colours, collision steps marked.
+
+Needs Debian's python3-matplotlib (apt-get install python3-matplotlib).
+Exit status: 0 plots written, 1 bad input, 3 matplotlib missing.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle, Polygon
+except ImportError:
+    print("plot.py: matplotlib is not installed for /usr/bin/python3; "
+          "install it with: sudo apt-get install python3-matplotlib", file=sys.stderr)
+    sys.exit(3)
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def mean_sd(values):
+    n = len(values)
+    m = sum(values) / n
+    sd = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1)) if n > 1 else 0.0
+    return m, sd
+
+
+def per_arm_series(rows, column):
+    """{arm: (steps, means, sds)} of `column` by window end, over seeds."""
+    by_arm = {}
+    for r in rows:
+        by_arm.setdefault(r["arm"], {}).setdefault(int(r["step_end"]), []).append(float(r[column]))
+    out = {}
+    for arm, by_step in by_arm.items():
+        steps = sorted(by_step)
+        stats = [mean_sd(by_step[s]) for s in steps]
+        out[arm] = (steps, [m for m, _ in stats], [s for _, s in stats])
+    return out
+
+
+def band_plot(ax, series, teacher_steps):
+    for arm, (steps, means, sds) in sorted(series.items()):
+        line, = ax.plot(steps, means, label=arm, linewidth=1.5)
+        lo = [m - s for m, s in zip(means, sds)]
+        hi = [m + s for m, s in zip(means, sds)]
+        ax.fill_between(steps, lo, hi, color=line.get_color(), alpha=0.15, linewidth=0)
+    if teacher_steps:
+        ax.axvline(teacher_steps, color="grey", linestyle=":", linewidth=1)
+        ax.text(teacher_steps, ax.get_ylim()[1], " teacher ends", va="top", fontsize=8, color="grey")
+    ax.set_xlabel("step")
+    ax.grid(alpha=0.3)
+    ax.legend()
+
+
+def teacher_steps_of(rows):
+    ends = [int(r["step_end"]) for r in rows if r.get("phase") == "teacher"]
+    return max(ends) if ends else 0
+
+
+def plot_windows(out_dir):
+    path = os.path.join(out_dir, "windows.csv")
+    if not os.path.exists(path):
+        return []
+    rows = read_csv(path)
+    if not rows:
+        return []
+    teach = teacher_steps_of(rows)
+    n_seeds = len({(r["arm"], r["seed"]) for r in rows}) // max(1, len({r["arm"] for r in rows}))
+    written = []
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    band_plot(ax, per_arm_series(rows, "rho"), teach)
+    ax.set_ylabel("average reward estimate rho")
+    ax.set_title(f"rho over steps (mean +/- sd over {n_seeds} seed(s))")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "rho.png"), dpi=110)
+    plt.close(fig)
+    written.append("rho.png")
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    band_plot(ax, per_arm_series(rows, "cumulative_collisions"), teach)
+    ax.set_ylabel("cumulative collision steps")
+    ax.set_title(f"collisions over steps (mean +/- sd over {n_seeds} seed(s))")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "collisions.png"), dpi=110)
+    plt.close(fig)
+    written.append("collisions.png")
+    return written
+
+
+def draw_world(ax, world):
+    for s in world.get("segments", []):
+        ax.plot([s[0], s[2]], [s[1], s[3]], color="black", linewidth=1)
+    for b in world.get("boxes", []):
+        ax.add_patch(Polygon(b, closed=True, facecolor="0.6", edgecolor="black", linewidth=0.8))
+    for c in world.get("circles", []):
+        ax.add_patch(Circle((c[0], c[1]), c[2], facecolor="0.6", edgecolor="black", linewidth=0.8))
+    for d in world.get("dynamic_paths", []):
+        xs = [p[0] for p in d]
+        ys = [p[1] for p in d]
+        ax.plot(xs, ys, color="tab:purple", linestyle="--", linewidth=0.8, alpha=0.6)
+
+
+def plot_trajectory(out_dir):
+    path = os.path.join(out_dir, "trajectory.csv")
+    if not os.path.exists(path):
+        return []
+    rows = read_csv(path)
+    if not rows:
+        return []
+    fig, ax = plt.subplots(figsize=(9, 6))
+    world_path = os.path.join(out_dir, "world.json")
+    title = "trajectory"
+    if os.path.exists(world_path):
+        with open(world_path) as f:
+            world = json.load(f)
+        draw_world(ax, world)
+        title = f"trajectory in '{world.get('name', '?')}'"
+    colours = {"teacher": "tab:green", "learn": "tab:blue", "eval": "tab:orange", "run": "tab:blue"}
+    phases = []
+    for r in rows:
+        if not phases or phases[-1][0] != r["phase"]:
+            phases.append((r["phase"], [], []))
+        phases[-1][1].append(float(r["x_mm"]))
+        phases[-1][2].append(float(r["y_mm"]))
+    seen = set()
+    for phase, xs, ys in phases:
+        label = phase if phase not in seen else None
+        seen.add(phase)
+        ax.plot(xs, ys, color=colours.get(phase, "tab:gray"), linewidth=0.6, alpha=0.8, label=label)
+    bx = [float(r["x_mm"]) for r in rows if r["bump"] == "1"]
+    by = [float(r["y_mm"]) for r in rows if r["bump"] == "1"]
+    if bx:
+        ax.scatter(bx, by, s=6, color="red", zorder=3, label=f"collision steps ({len(bx)})")
+    start = rows[0]
+    ax.scatter([float(start["x_mm"])], [float(start["y_mm"])], marker="*", s=120, color="black", zorder=4,
+               label="start")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    label = rows[0].get("arm", "")
+    seed = rows[0].get("seed", "")
+    ax.set_title(f"{title}: {label} seed {seed}, {len(rows)} steps")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "trajectory.png"), dpi=110)
+    plt.close(fig)
+    return ["trajectory.png"]
+
+
+def main(argv):
+    if len(argv) != 2 or argv[1] in ("-h", "--help"):
+        print(__doc__.strip(), file=sys.stderr)
+        return 1 if len(argv) != 2 else 0
+    out_dir = argv[1]
+    if not os.path.isdir(out_dir):
+        print(f"plot.py: '{out_dir}' is not a directory", file=sys.stderr)
+        return 1
+    try:
+        written = plot_windows(out_dir) + plot_trajectory(out_dir)
+    except (KeyError, ValueError) as e:
+        print(f"plot.py: malformed input in '{out_dir}': {e}", file=sys.stderr)
+        return 1
+    if not written:
+        print(f"plot.py: nothing to plot in '{out_dir}' (no windows.csv or trajectory.csv)", file=sys.stderr)
+        return 1
+    for w in written:
+        print(os.path.join(out_dir, w))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
