@@ -2,5 +2,5 @@
 # CAN server adds its transport here).
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(rprime-sim main.cpp)
-target_link_libraries(rprime-sim PRIVATE rprime::sim_psos rprime::posix CLI11::CLI11 rprime_warnings)
+target_link_libraries(rprime-sim PRIVATE rprime::sim_psos rprime::sim_can rprime::posix CLI11::CLI11 rprime_warnings)
 install(TARGETS rprime-sim RUNTIME DESTINATION bin)

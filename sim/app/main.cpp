@@ -17,6 +17,7 @@
 #include "rprime/posix/serial_port.hpp"
 #include "rprime/posix/steady_clock.hpp"
 #include "rprime/posix/tcp.hpp"
+#include "rprime/sim/can_serve.hpp"
 #include "rprime/sim/loader.hpp"
 #include "rprime/sim/psos_server.hpp"
 #include "rprime/sim/simulator.hpp"
@@ -33,6 +34,8 @@ struct options {
   bool pty = false;
   std::string link;
   std::optional<std::string> tcp;
+  std::string can;
+  std::string can_trace;
   double speed = 1.0;
   bool lockstep = false;
   std::string name = "rprime-sim";
@@ -66,7 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--tcp", o.tcp, "serve on TCP [HOST:]PORT (default 127.0.0.1:8101; loopback unless a host is given)")
       ->expected(0, 1)
       ->default_str("8101");
-  // (--can IFACE: the CAN server, sim/can, adds its option and branch here.)
+  app.add_option("--can", o.can, "serve as a CAN robot on this SocketCAN interface (e.g. vcan0; hal/can/rprime.dbc)");
+  app.add_option("--can-trace", o.can_trace, "with --can: write every published cycle (pose, ranges) to this CSV");
   app.add_option("--speed", o.speed, "simulated time runs this many times faster (SIP period and watchdog scale)")
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
@@ -81,11 +85,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rprime-sim: --link needs --pty\n");
     return 2;
   }
-  if (o.pty && o.tcp) {
-    std::fprintf(stderr, "rprime-sim: choose one transport: --pty or --tcp\n");
+  if ((o.pty ? 1 : 0) + (o.tcp ? 1 : 0) + (o.can.empty() ? 0 : 1) > 1) {
+    std::fprintf(stderr, "rprime-sim: choose one transport: --pty, --tcp or --can\n");
     return 2;
   }
-  if (!o.pty && !o.tcp) o.tcp = std::string("8101");
+  if (!o.can_trace.empty() && o.can.empty()) {
+    std::fprintf(stderr, "rprime-sim: --can-trace needs --can\n");
+    return 2;
+  }
+  if (!o.pty && !o.tcp && o.can.empty()) o.tcp = std::string("8101");
 
   auto w = sim::open_world(o.world);
   if (!w) {
@@ -109,6 +117,29 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  if (!o.can.empty()) {
+    sim::can_serve_options co;
+    co.iface = o.can;
+    co.trace_csv = o.can_trace;
+    co.robot.pacing = o.lockstep ? sim::can_pacing::lockstep : sim::can_pacing::realtime;
+    // --speed: the cycle period and the watchdog shrink; each cycle is still one robot period of world time.
+    const double period = static_cast<double>(robot.control_period_ms) / o.speed;
+    co.robot.period_ms = period < 1.0 ? 1 : static_cast<hal::millis>(period + 0.5);
+    co.robot.watchdog_ms = static_cast<hal::millis>(500.0 / o.speed + 0.5) < co.robot.period_ms
+                               ? co.robot.period_ms
+                               : static_cast<hal::millis>(500.0 / o.speed + 0.5);
+    co.duration_ms = static_cast<std::uint32_t>(o.duration_s * 1000.0);
+    std::printf("rprime-sim: world '%s', robot '%s', CAN on %s, speed %gx%s\n", w.value().name.c_str(),
+                robot.name.c_str(), o.can.c_str(), o.speed, o.lockstep ? ", lock-step" : "");
+    std::fflush(stdout);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    std::string error;
+    const int rc = sim::serve_can(*simulator, co, &g_stop, error);
+    if (rc != 0) std::fprintf(stderr, "rprime-sim: %s\n", error.c_str());
+    return rc;
+  }
+
   posix::steady_clock real;
   posix::scaled_clock clock(real, o.speed);
 
@@ -128,8 +159,8 @@ int main(int argc, char** argv) {
     stream = std::move(p);
   } else {
     posix::endpoint ep;
-    if (posix::parse_endpoint(*o.tcp, ep) != status::ok) {
-      std::fprintf(stderr, "rprime-sim: bad --tcp '%s': want [HOST:]PORT, port 1..65535\n", o.tcp->c_str());
+    if (posix::parse_endpoint(*o.tcp, ep, "127.0.0.1", true) != status::ok) {
+      std::fprintf(stderr, "rprime-sim: bad --tcp '%s': want [HOST:]PORT, port 0..65535 (0 = any free port)\n", o.tcp->c_str());
       return 2;
     }
     auto t = std::make_unique<posix::tcp_server>();

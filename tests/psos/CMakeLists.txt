@@ -15,4 +15,9 @@ if(TARGET rprime-sim AND TARGET rprime_posix AND TARGET rprime_control)
     LIBS rprime::psos rprime::posix rprime::control rprime::core rprime::panic_host rprime_test_fakes)
   target_compile_definitions(psos_pty_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
   add_dependencies(psos_pty_test rprime-sim)
+  rprime_add_test(psos_tcp_test LABELS psos
+    SOURCES tcp_integration_test.cpp
+    LIBS rprime::psos rprime::posix rprime_test_fakes)
+  target_compile_definitions(psos_tcp_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
+  add_dependencies(psos_tcp_test rprime-sim)
 endif()

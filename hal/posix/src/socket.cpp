@@ -38,7 +38,7 @@ void no_delay(int fd) {
 
 }  // namespace
 
-status parse_endpoint(const std::string& text, endpoint& out, const std::string& fallback_host) {
+status parse_endpoint(const std::string& text, endpoint& out, const std::string& fallback_host, bool allow_zero) {
   std::string host = fallback_host;
   std::string port = text;
   const auto colon = text.rfind(':');
@@ -52,7 +52,7 @@ status parse_endpoint(const std::string& text, endpoint& out, const std::string&
     if (c < '0' || c > '9') return status::invalid_argument;
   }
   const long p = std::strtol(port.c_str(), nullptr, 10);
-  if (p < 1 || p > 65535) return status::invalid_argument;
+  if (p < (allow_zero ? 0 : 1) || p > 65535) return status::invalid_argument;
   out.host = host;
   out.port = static_cast<std::uint16_t>(p);
   return status::ok;

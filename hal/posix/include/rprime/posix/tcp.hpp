@@ -18,9 +18,11 @@ struct endpoint {
   std::uint16_t port = 8101;  // the Pioneer simulators' port
 };
 
-// Parses "[HOST:]PORT" (a bare port keeps `fallback_host`).
+// Parses "[HOST:]PORT" (a bare port keeps `fallback_host`; IPv6 hosts in
+// brackets). Port 0 (any free port, for listeners) only with `allow_zero`.
 // Returns: ok; invalid_argument if the port is not 1..65535 or host empty.
-status parse_endpoint(const std::string& text, endpoint& out, const std::string& fallback_host = "127.0.0.1");
+status parse_endpoint(const std::string& text, endpoint& out, const std::string& fallback_host = "127.0.0.1",
+                      bool allow_zero = false);
 
 // A TCP client stream. read()/write() return link_down until connected;
 // after the peer closes it reconnects at most every `retry_ms` on `clock`.
