@@ -176,61 +176,18 @@ action agent::choose(std::uint16_t state, bool allow_explore, action forced, boo
   return act;
 }
 
-namespace {
-void check_state(std::uint16_t state, std::uint16_t count) {
-  if (state >= count) panic("rprime::core::agent: encoded state out of range for this table");
-}
-}  // namespace
-
-action agent::learn(const encoded_state& s) {
-  check_state(s.state, state_count_);
-  last_ = step_record{};
-  last_.kind = step_kind::learn;
-  last_.state = s.state;
-  last_.phi = s.phi;
-  last_.bump = s.bump;
-  ++counters_.steps;
-  if (s.bump) ++counters_.bumps;
-  if (has_prev_) update_previous(s);
-  const action act = choose(s.state, true, action::forward, false);
-  prev_state_ = s.state;
-  prev_action_ = act;
-  prev_phi_ = s.phi;
-  has_prev_ = true;
-  last_.rho = rho();
-  return act;
-}
-
-action agent::teach(const encoded_state& s, action teacher) {
-  check_state(s.state, state_count_);
+action agent::step(step_kind kind, const encoded_state& s, action teacher) {
+  if (s.state >= state_count_) panic("rprime::core::agent: encoded state out of range for this table");
   if (index_of(teacher) >= action_count) panic("rprime::core::agent::teach: not an action");
   last_ = step_record{};
-  last_.kind = step_kind::teach;
+  last_.kind = kind;
   last_.state = s.state;
   last_.phi = s.phi;
   last_.bump = s.bump;
   ++counters_.steps;
   if (s.bump) ++counters_.bumps;
-  if (has_prev_) update_previous(s);
-  const action act = choose(s.state, false, teacher, true);
-  prev_state_ = s.state;
-  prev_action_ = act;
-  prev_phi_ = s.phi;
-  has_prev_ = true;
-  last_.rho = rho();
-  return act;
-}
-
-action agent::evaluate(const encoded_state& s) {
-  check_state(s.state, state_count_);
-  last_ = step_record{};
-  last_.kind = step_kind::eval;
-  last_.state = s.state;
-  last_.phi = s.phi;
-  last_.bump = s.bump;
-  ++counters_.steps;
-  if (s.bump) ++counters_.bumps;
-  const action act = choose(s.state, false, action::forward, false);
+  if (has_prev_ && kind != step_kind::eval) update_previous(s);
+  const action act = choose(s.state, kind == step_kind::learn, teacher, kind == step_kind::teach);
   prev_state_ = s.state;
   prev_action_ = act;
   prev_phi_ = s.phi;

@@ -170,3 +170,15 @@ TEST_CASE("configure keeps the old bands on error", "[core][fuzzy]") {
   CHECK(e.classify(500, true).degree.raw == 32768);
   CHECK(e.classify(1999, true).set == fuzzy_set::far);
 }
+
+TEST_CASE("the default encoder equals one made from the default bands", "[core][fuzzy]") {
+  const fuzzy_encoder a;
+  const fuzzy_encoder b = fuzzy_encoder::make(band_config{}).value();
+  int differ = 0;
+  for (int mm = 0; mm <= 6000; ++mm) {
+    const membership x = a.classify(static_cast<std::uint16_t>(mm), true);
+    const membership y = b.classify(static_cast<std::uint16_t>(mm), true);
+    differ += (x.set != y.set || x.degree != y.degree) ? 1 : 0;
+  }
+  CHECK(differ == 0);
+}

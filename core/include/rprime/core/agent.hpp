@@ -189,12 +189,13 @@ class agent {
   void reset_episode() { has_prev_ = false; }
 
   // One learning step from the encoded state s'. Returns the ε-greedy action.
-  action learn(const encoded_state& s);
+  // pre (all three): s.state < state_count(), else panic().
+  action learn(const encoded_state& s) { return step(step_kind::learn, s, action::forward); }
   // Same update; the teacher's action is taken (the paper's keyboard steps).
-  // pre: teacher is one of the four actions.
-  action teach(const encoded_state& s, action teacher);
+  // pre: teacher is one of the four actions, else panic().
+  action teach(const encoded_state& s, action teacher) { return step(step_kind::teach, s, teacher); }
   // Greedy action for s', no update, no exploration (draws still consumed).
-  action evaluate(const encoded_state& s);
+  action evaluate(const encoded_state& s) { return step(step_kind::eval, s, action::forward); }
 
   [[nodiscard]] const step_record& last() const { return last_; }
   [[nodiscard]] const agent_counters& counters() const { return counters_; }
@@ -227,6 +228,7 @@ class agent {
  private:
   friend struct detail::image_access;
 
+  action step(step_kind kind, const encoded_state& s, action teacher);
   void update_previous(const encoded_state& s);
   action choose(std::uint16_t state, bool allow_explore, action forced, bool use_forced);
   void reseed();

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "rprime/core/fixed.hpp"
 #include "rprime/core/status.hpp"
@@ -71,10 +72,24 @@ struct set_degrees {
   q16 degree[fuzzy_set_count]{};
 };
 
+namespace detail {
+// round(2^32 / 2w): the rise per mm of a band's upper set, in 2^-32 units.
+// 32-bit division only: 2^32 + w = 0xFFFFFFFF + (w + 1), and
+// 0xFFFFFFFF = q·2w + r with r < 2w, so the quotient is q or q + 1.
+// pre: half_width >= 1.
+constexpr std::uint32_t band_slope(std::uint16_t half_width) {
+  const std::uint32_t w = half_width;
+  const std::uint32_t two_w = 2u * w;
+  const std::uint32_t q = 0xFFFFFFFFu / two_w;
+  const std::uint32_t r = 0xFFFFFFFFu - q * two_w;
+  return q + (r + w + 1u >= two_w ? 1u : 0u);
+}
+}  // namespace detail
+
 class fuzzy_encoder {
  public:
-  // The default bands.
-  constexpr fuzzy_encoder() : fuzzy_encoder(band_config{}, 0) {}
+  // The default bands (slopes computed at compile time: no division at run time).
+  constexpr fuzzy_encoder() = default;
 
   // Returns: an encoder for `c`; invalid_argument when validate(c) fails.
   static result<fuzzy_encoder> make(const band_config& c);
@@ -93,18 +108,15 @@ class fuzzy_encoder {
 
  private:
   // pre: c is valid.
-  constexpr fuzzy_encoder(const band_config& c, int /*unchecked*/) : config_(c) {
-    for (int i = 0; i < 3; ++i) {
-      // 2^32 / (2 w), rounded: the rise per mm of the upper set, in 2^-32 units.
-      const std::uint64_t two_w = 2u * std::uint64_t{c.half_width_mm[i]};
-      slope_[i] = static_cast<std::uint32_t>(((std::uint64_t{1} << 32) + two_w / 2) / two_w);
-    }
-  }
+  constexpr fuzzy_encoder(const band_config& c, int /*unchecked*/)
+      : config_(c), slope_{detail::band_slope(c.half_width_mm[0]), detail::band_slope(c.half_width_mm[1]), detail::band_slope(c.half_width_mm[2])} {}
   // Degree of the upper set of band i at mm (inside the band).
   [[nodiscard]] q16 upper_degree(int band, std::uint16_t mm) const;
 
   band_config config_{};
-  std::uint32_t slope_[3]{};
+  std::uint32_t slope_[3]{std::integral_constant<std::uint32_t, detail::band_slope(band_config{}.half_width_mm[0])>::value,
+                          std::integral_constant<std::uint32_t, detail::band_slope(band_config{}.half_width_mm[1])>::value,
+                          std::integral_constant<std::uint32_t, detail::band_slope(band_config{}.half_width_mm[2])>::value};
 };
 
 }  // namespace rprime::core
