@@ -21,3 +21,9 @@ if(TARGET rprime-sim AND TARGET rprime_posix AND TARGET rprime_control)
   target_compile_definitions(psos_tcp_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
   add_dependencies(psos_tcp_test rprime-sim)
 endif()
+
+# hal/psos is freestanding: it builds for a Cortex-M0 with no heap,
+# exceptions or floating point (skipped without arm-none-eabi-g++).
+add_test(NAME psos_cortex_m0_freestanding
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_freestanding.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/m0)
+set_tests_properties(psos_cortex_m0_freestanding PROPERTIES LABELS psos SKIP_RETURN_CODE 77)
