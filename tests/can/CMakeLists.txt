@@ -25,3 +25,6 @@ if(TARGET rprime_sim_can)
     SOURCES can_robot_test.cpp
     LIBS rprime::sim_can rprime::can rprime::control rprime::core rprime::panic_host rprime_test_fakes)
 endif()
+
+# The real-kernel tests live in tests/vcan (label vcan).
+add_subdirectory(${PROJECT_SOURCE_DIR}/tests/vcan ${CMAKE_CURRENT_BINARY_DIR}/vcan)

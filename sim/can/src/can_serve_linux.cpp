@@ -64,7 +64,9 @@ int serve_can(simulator& sim, const can_serve_options& o, const volatile std::si
   report(robot.start());
   write_trace(trace, robot, clock.now_ms());
   std::uint64_t cycles = 1;
-  while ((stop_flag == nullptr || *stop_flag == 0) && (o.max_cycles == 0 || cycles < o.max_cycles)) {
+  const hal::millis started = clock.now_ms();
+  while ((stop_flag == nullptr || *stop_flag == 0) && (o.max_cycles == 0 || cycles < o.max_cycles) &&
+         (o.duration_ms == 0 || hal::elapsed_ms(started, clock.now_ms()) < o.duration_ms)) {
     const std::uint32_t before = robot.stats().cycles;
     const status s = robot.run(50);
     report(s);

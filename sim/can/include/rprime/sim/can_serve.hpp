@@ -16,6 +16,7 @@ struct can_serve_options {
   std::string iface = "vcan0";
   can_robot_config robot{};     // pacing, period, watchdog
   std::uint64_t max_cycles = 0;  // stop after this many published cycles; 0 = until stop_flag
+  std::uint32_t duration_ms = 0;  // stop after this much wall time; 0 = until stop_flag
   // "" = none. Otherwise a CSV file, one row per published cycle:
   // cycle,wall_ms,sim_ms,x_mm,y_mm,theta_rad,range0..range6,valid_mask,bump,state
   // (cycle is the 8-bit counter on the bus; ranges exactly as sent).
@@ -24,7 +25,7 @@ struct can_serve_options {
 };
 
 // Opens o.iface, publishes and serves until *stop_flag is non-zero (e.g.
-// set by SIGINT/SIGTERM) or max_cycles cycles went out, then sends a last
+// set by SIGINT/SIGTERM), max_cycles cycles went out or duration_ms passed, then sends a last
 // status and closes. Interface down/up and bus errors are logged, counted
 // and ridden out (the robot keeps its watchdog running).
 // Returns: a process exit status: 0 on a clean stop; 1 when the interface

@@ -1,0 +1,21 @@
+# vcan tests (label `vcan`): the real SocketCAN path. Each test exits 77
+# (ctest SKIP_RETURN_CODE) with the reason where the kernel has no CAN or
+# vcan0 is missing; CI runs them in a VM that has both (run-in-vm,
+# .ci/stages/40-vcan.sh) with RPRIME_VCAN_REQUIRED=1, so there they never
+# skip. All of them share vcan0: RESOURCE_LOCK keeps them one at a time.
+if(NOT TARGET rprime_socketcan OR CMAKE_CROSSCOMPILING)
+  return()
+endif()
+
+add_executable(can_vcan_test vcan_test.cpp)
+target_link_libraries(can_vcan_test PRIVATE rprime_catch_main ${RPRIME_CATCH2_TARGET} rprime_warnings
+  rprime::socketcan rprime::can rprime::control rprime::core rprime::panic_host rprime::posix)
+target_include_directories(can_vcan_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+if(TARGET rprime-sim)
+  target_compile_definitions(can_vcan_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
+  add_dependencies(can_vcan_test rprime-sim)
+endif()
+catch_discover_tests(can_vcan_test
+  TEST_PREFIX "can_vcan_test:"
+  EXTRA_ARGS -w NoTests
+  PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 RESOURCE_LOCK vcan0 TIMEOUT 120)
