@@ -14,6 +14,7 @@ add_library(rprime_host STATIC
   src/outputs.cpp
   src/policy_file.cpp
   src/progress.cpp
+  src/psos_link.cpp
   src/robot_link.cpp
   src/runner.cpp
   src/session.cpp
@@ -24,7 +25,7 @@ add_library(rprime_host STATIC
   src/teleop.cpp)
 target_include_directories(rprime_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rprime_host
-  PUBLIC rprime::core rprime::control rprime::hal rprime::sim rprime::panic_host
+  PUBLIC rprime::core rprime::control rprime::hal rprime::sim rprime::psos rprime::posix rprime::panic_host
          nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE rprime_warnings CLI11::CLI11)
 target_compile_features(rprime_host PUBLIC cxx_std_20)

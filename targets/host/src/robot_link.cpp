@@ -1,6 +1,7 @@
 // open_robot_link(): the one place that knows every backend.
 #include "rprime/host/robot_link.hpp"
 
+#include "rprime/host/psos_link.hpp"
 #include "rprime/host/sim_link.hpp"
 
 namespace rprime::host {
@@ -11,14 +12,7 @@ std::unique_ptr<robot_link> open_robot_link(const link_options& o, std::string& 
     error = "choose one robot: --serial, --tcp and --can are mutually exclusive";
     return nullptr;
   }
-  if (!o.serial.empty()) {
-    error = "--serial: the PSOS serial backend is not built into this rprime yet";
-    return nullptr;
-  }
-  if (!o.tcp.empty()) {
-    error = "--tcp: the PSOS TCP backend is not built into this rprime yet";
-    return nullptr;
-  }
+  if (!o.serial.empty() || !o.tcp.empty()) return open_psos_link(o, error);
   if (!o.can.empty()) {
     error = "--can: the CAN backend is not built into this rprime yet";
     return nullptr;

@@ -1,0 +1,163 @@
+#include "rprime/host/psos_link.hpp"
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "rprime/posix/serial_port.hpp"
+#include "rprime/posix/steady_clock.hpp"
+#include "rprime/posix/tcp.hpp"
+#include "rprime/psos/backend.hpp"
+
+namespace rprime::host {
+namespace {
+
+class psos_link final : public robot_link {
+ public:
+  explicit psos_link(psos_link_options po) : po_(po) {}
+  ~psos_link() override { close(); }
+
+  // Opens the serial device or TCP endpoint `o` names. Returns false and
+  // sets `error` on failure.
+  bool open(const link_options& o, std::string& error);
+
+  hal::sonar& sonar() override { return bot_->sonars(); }
+  hal::motor& motor() override { return bot_->motors(); }
+  hal::bump& bump() override { return bot_->bumper(); }
+  const hal::clock& clock() const override { return clock_; }
+
+  // Starts the handshake and waits for the first SIP.
+  bool connect(std::string& error) {
+    bot_->link().start();
+    const hal::millis start = clock_.now_ms();
+    const auto limit = static_cast<hal::millis>(po_.connect_timeout_s * 1000);
+    while (!bot_->link().connected() && hal::elapsed_ms(start, clock_.now_ms()) < limit) pump(20);
+    if (bot_->link().connected()) return true;
+    const auto& s = bot_->link().stats();
+    error = "no PSOS robot answered on " + where_ + " within " + std::to_string(po_.connect_timeout_s) +
+            " s (state " + psos::to_string(bot_->link().state()) + ", " + std::to_string(s.sync_attempts) +
+            " sync attempts, " + std::to_string(bot_->link().rx_stats().bytes) + " bytes received)";
+    return false;
+  }
+
+  status next_period() override {
+    const std::uint32_t seen = bot_->link().sip_seq();
+    const hal::millis start = clock_.now_ms();
+    for (;;) {
+      if (bot_->link().state() == psos::link_state::idle) return status::link_down;
+      pump(5);
+      if (bot_->link().connected() && bot_->link().sip_seq() != seen) return status::ok;
+      const hal::millis waited = hal::elapsed_ms(start, clock_.now_ms());
+      if (bot_->link().connected() && waited >= 2000) return status::timeout;  // cannot happen: link timeout is 1 s
+      if (!bot_->link().connected() && waited >= static_cast<hal::millis>(po_.reconnect_s * 1000)) {
+        report("gave up reconnecting");
+        return status::link_down;
+      }
+    }
+  }
+
+  void close() override {
+    if (closed_ || !bot_) return;
+    closed_ = true;
+    (void)bot_->link().close();
+    for (int i = 0; i < 100 && bot_->link().tx_pending() > 0; ++i) {
+      const int fd = stream_->fd();
+      (void)posix::wait_readable(&fd, 1, 1);
+      (void)bot_->link().flush();
+    }
+    report("closed");
+  }
+
+  std::string describe() const override {
+    const psos::client& c = bot_->link();
+    return std::string("PSOS robot '") + c.robot_name() + "' (" + c.robot_class() + "/" + c.robot_subclass() +
+           ") on " + where_;
+  }
+
+ private:
+  void pump(int wait_ms) {
+    const int fd = stream_->fd();
+    (void)posix::wait_readable(&fd, 1, wait_ms);
+    const psos::poll_events ev = bot_->link().poll();
+    if (ev.connected) report(bot_->link().stats().connects > 1 ? "reconnected" : "connected");
+    if (ev.link_lost) report("LINK LOST (no SIP for 1 s): motors stopped, reconnecting");
+    const hal::millis now = clock_.now_ms();
+    if (po_.stats_every_s > 0 && hal::elapsed_ms(last_report_ms_, now) >= static_cast<hal::millis>(po_.stats_every_s * 1000)) {
+      report(nullptr);
+    }
+  }
+
+  // One status line: state, SIP rate since the last line, error counters.
+  void report(const char* event) {
+    const hal::millis now = clock_.now_ms();
+    const psos::client& c = bot_->link();
+    const auto& s = c.stats();
+    const auto& rx = c.rx_stats();
+    const hal::millis span = hal::elapsed_ms(last_report_ms_, now);
+    const double rate = span > 0 ? 1000.0 * (s.sips - last_sips_) / span : 0.0;
+    std::fprintf(stderr,
+                 "[psos %s] %s | SIP %.1f/s (%u total) | rx junk %u, bad checksum %u, bad count %u, bad SIP %u | "
+                 "losses %u, reconnects %u, stream errors %u\n",
+                 where_.c_str(), event != nullptr ? event : psos::to_string(c.state()), rate, s.sips, rx.junk_bytes, rx.bad_checksum,
+                 rx.count_too_large + rx.count_too_small, s.sip_rejects.total(), s.link_losses,
+                 s.connects > 0 ? s.connects - 1 : 0, s.stream_errors);
+    last_report_ms_ = now;
+    last_sips_ = s.sips;
+  }
+
+  posix::steady_clock clock_;
+  std::unique_ptr<posix::fd_stream> stream_;
+  std::string where_;
+  psos_link_options po_;
+  std::unique_ptr<psos::robot> bot_;
+  bool closed_ = false;
+  hal::millis last_report_ms_ = 0;
+  std::uint32_t last_sips_ = 0;
+};
+
+bool psos_link::open(const link_options& o, std::string& error) {
+  if (!o.serial.empty()) {
+    if (!posix::baud_supported(o.baud)) {
+      error = "--baud " + std::to_string(o.baud) + ": not a supported serial rate (a Pioneer 1 uses 9600)";
+      return false;
+    }
+    auto port = std::make_unique<posix::serial_port>();
+    const status s = port->open(o.serial, o.baud);
+    if (s != status::ok) {
+      error = "--serial " + o.serial + ": " +
+              (s == status::not_found          ? std::string("no such device")
+               : s == status::invalid_argument ? std::string("not a serial device or terminal")
+                                               : "cannot open (errno " + std::to_string(port->last_errno()) + ")");
+      return false;
+    }
+    port->set_auto_reopen(&clock_, 250);  // e.g. a USB adapter or rprime-sim's pty coming back
+    where_ = o.serial + " at " + std::to_string(o.baud) + " baud";
+    stream_ = std::move(port);
+  } else {
+    posix::endpoint ep;
+    if (posix::parse_endpoint(o.tcp, ep) != status::ok) {
+      error = "--tcp '" + o.tcp + "': want [HOST:]PORT (port 1..65535)";
+      return false;
+    }
+    auto t = std::make_unique<posix::tcp_client>(ep, clock_);
+    const status s = t->open();
+    if (s != status::ok) {
+      error = "--tcp " + o.tcp + ": " + (s == status::not_found ? "unknown host" : "cannot connect");
+      return false;
+    }
+    where_ = "tcp " + ep.host + ":" + std::to_string(ep.port);
+    stream_ = std::move(t);
+  }
+  bot_ = std::make_unique<psos::robot>(*stream_, clock_);
+  return true;
+}
+
+}  // namespace
+
+std::unique_ptr<robot_link> open_psos_link(const link_options& o, std::string& error, const psos_link_options& po) {
+  auto link = std::make_unique<psos_link>(po);
+  if (!link->open(o, error) || !link->connect(error)) return nullptr;
+  return link;
+}
+
+}  // namespace rprime::host
