@@ -34,7 +34,8 @@ add_executable(trap_catch_test trap_catch_test.cpp)
 target_link_libraries(trap_catch_test PRIVATE rprime_catch_main ${RPRIME_CATCH2_TARGET} rprime_warnings)
 if(RPRIME_BARE_METAL)
   target_link_libraries(trap_catch_test PRIVATE rprime_cortex_m_test_env)
-  rprime_trap(trap_panic)
+  rprime_cortex_m_program(trap_panic SOURCES trap_panic.cpp)  # the firmware's panic
+  rprime_trap(trap_abort rprime::panic_host)                  # the test programs' panic
 endif()
 
 rprime_trap_test(arguments-arrive-intact WANT 0 COMMAND $<TARGET_FILE:trap_args> "two words" "100%[x],y")
@@ -50,6 +51,14 @@ rprime_trap_test(catch-no-match-fails WANT nonzero
 if(RPRIME_BARE_METAL)
   rprime_trap_test(fault-fails WANT 254 CONTAINS "fault: exception" COMMAND $<TARGET_FILE:trap_fault>)
   rprime_trap_test(panic-fails WANT 253 CONTAINS "deliberate panic" COMMAND $<TARGET_FILE:trap_panic>)
+  rprime_trap_test(host-panic-fails WANT nonzero CONTAINS "deliberate panic" COMMAND $<TARGET_FILE:trap_abort>)
 else()
   rprime_trap_test(fault-fails WANT 139 CONTAINS "signal 11" COMMAND $<TARGET_FILE:trap_fault>)
+endif()
+
+# The targets' own tests.
+if(RPRIME_BARE_METAL AND EXISTS ${PROJECT_SOURCE_DIR}/targets/cortex-m/tests/CMakeLists.txt)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/targets/cortex-m/tests ${CMAKE_BINARY_DIR}/targets/cortex-m/tests)
+elseif(NOT RPRIME_BARE_METAL AND EXISTS ${PROJECT_SOURCE_DIR}/targets/linux/tests/CMakeLists.txt)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/targets/linux/tests ${CMAKE_BINARY_DIR}/targets/linux/tests)
 endif()

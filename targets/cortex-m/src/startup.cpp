@@ -36,10 +36,8 @@ void* __dso_handle = nullptr;
 namespace {
 
 constexpr std::uint32_t stack_paint = 0xA5A5A5A5u;
-constexpr int max_args = 32;
-constexpr std::size_t cmdline_size = 1024;
+constexpr int max_args = 16;
 
-char cmdline[cmdline_size];
 char* argv_storage[max_args + 1];
 
 using handler = void (*)();
@@ -137,8 +135,8 @@ void rprime_reset_handler() {
   __libc_init_array();
   char** const argv = argv_storage;
   int argc = 0;
-  if (rprime::cortex_m::semihosting::command_line(cmdline, sizeof cmdline) > 0) {
-    argc = parse_command_line(cmdline, argv);
+  if (rprime::cortex_m::semihosting::command_line(rprime_cmdline, rprime_cmdline_size) > 0) {
+    argc = parse_command_line(rprime_cmdline, argv);
   }
   if (argc == 0) {
     static char program[] = "program";
@@ -203,15 +201,3 @@ std::size_t stack_high_water() {
 }
 
 }  // namespace rprime::cortex_m
-
-namespace rprime {
-
-void panic(const char* reason) {
-  rprime_target_on_panic();
-  cortex_m::semihosting::write0("\npanic: ");
-  cortex_m::semihosting::write0(reason != nullptr ? reason : "(no reason)");
-  cortex_m::semihosting::write0("\n");
-  cortex_m::semihosting::exit(cortex_m::exit_panic);
-}
-
-}  // namespace rprime

@@ -7,14 +7,22 @@
 
 extern "C" void initialise_monitor_handles();
 
-extern "C" void rprime_target_init() { initialise_monitor_handles(); }
+extern "C" {
 
-extern "C" void rprime_target_fini(int) {
+// Catch2 test names plus the program path and options.
+char rprime_cmdline[1024] = {};
+const std::size_t rprime_cmdline_size = sizeof rprime_cmdline;
+
+void rprime_target_init() { initialise_monitor_handles(); }
+
+void rprime_target_fini(int) {
   std::fflush(stdout);
   std::fflush(stderr);
 }
 
-extern "C" void rprime_target_on_panic() {
+void rprime_target_on_panic() {
   std::fflush(stdout);
   std::fflush(stderr);
 }
+
+}  // extern "C"

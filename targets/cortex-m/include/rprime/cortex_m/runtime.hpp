@@ -1,12 +1,16 @@
 // The Cortex-M runtime shared by the firmware and the on-target test
 // programs: vector table, reset handler (.data/.bss set-up, FPU enable on
 // FPU builds, stack painting, static constructors, argc/argv from
-// semihosting), fault handlers that exit with exit_fault, and the target's
-// rprime::panic.
+// semihosting) and fault handlers that exit with exit_fault.
 //
-// Every program links exactly one "flavour" object that defines the two
-// hooks below: src/test_runtime.cpp (full newlib via rdimon, stdio) or the
-// firmware's own (no C library I/O, no heap).
+// Every program links exactly one "flavour" object that defines the hooks
+// and the command-line buffer below:
+//   src/test_runtime.cpp  full newlib via rdimon (stdio, heap); the test
+//                         programs take rprime::panic from
+//                         rprime::panic_host (stderr + abort(), which
+//                         exits non-zero under rdimon)
+//   src/bare_runtime.cpp  no C library I/O, no heap; also defines the
+//                         target's rprime::panic (firmware, probes)
 #pragma once
 
 #include <cstddef>
@@ -21,6 +25,9 @@ void rprime_target_fini(int status);
 // Called by rprime::panic before it reports and exits (e.g. stop the
 // motors). Must not panic itself.
 void rprime_target_on_panic();
+// Buffer for the semihosting command line (argv points into it).
+extern char rprime_cmdline[];
+extern const std::size_t rprime_cmdline_size;
 }
 
 namespace rprime::cortex_m {

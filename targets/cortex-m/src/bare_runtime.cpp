@@ -1,0 +1,55 @@
+// Runtime flavour of the firmware and other heap-free programs: no C
+// library I/O, no heap, no exceptions. Link with --specs=nano.specs and no
+// syscall stubs: anything that reaches for malloc (newlib's printf, a
+// throw) then fails to link on the missing _sbrk, and the ELF's symbol
+// check (tools/check-core-symbols) catches the rest.
+#include <cstddef>
+
+#include "rprime/core/status.hpp"
+#include "rprime/cortex_m/runtime.hpp"
+#include "rprime/cortex_m/semihosting.hpp"
+
+extern "C" {
+
+// A few short options at most.
+char rprime_cmdline[160] = {};
+const std::size_t rprime_cmdline_size = sizeof rprime_cmdline;
+
+void rprime_target_init() {}
+void rprime_target_fini(int) {}
+
+// The program supplies its own to stop the motors; this default does
+// nothing.
+[[gnu::weak]] void rprime_target_on_panic() {}
+
+// Called through a vtable slot of a pure virtual function: a bug.
+[[noreturn]] void __cxa_pure_virtual() { rprime::panic("pure virtual call"); }
+
+// The firmware never returns from main: static destructors are never run,
+// so they are not registered (newlib's version may allocate).
+int __cxa_atexit(void (*)(void*), void*, void*) { return 0; }
+
+}  // extern "C"
+
+// A class with a virtual destructor gets a "deleting destructor" in its
+// vtable that calls operator delete even if nothing is ever heap-allocated.
+// There is no heap: reaching it is a bug. (operator new is deliberately not
+// defined, so `new` fails to link.)
+void operator delete(void*) noexcept { rprime::panic("operator delete without a heap"); }
+void operator delete(void*, std::size_t) noexcept { rprime::panic("operator delete without a heap"); }
+
+namespace rprime {
+
+// The target's panic: stop the motors (rprime_target_on_panic), report
+// over semihosting, exit with exit_panic. On a board without a debugger
+// the report's BKPT escalates to HardFault; a production build replaces
+// the exit by a system reset.
+void panic(const char* reason) {
+  rprime_target_on_panic();
+  cortex_m::semihosting::write0("\npanic: ");
+  cortex_m::semihosting::write0(reason != nullptr ? reason : "(no reason)");
+  cortex_m::semihosting::write0("\n");
+  cortex_m::semihosting::exit(cortex_m::exit_panic);
+}
+
+}  // namespace rprime
