@@ -14,7 +14,8 @@ add_library(rprime_sim_world
   src/load_world.cpp
   src/load_map.cpp
   src/load_robot.cpp
-  src/search.cpp)
+  src/search.cpp
+  src/spatial_grid.cpp)
 add_library(rprime::sim ALIAS rprime_sim_world)
 target_include_directories(rprime_sim_world PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

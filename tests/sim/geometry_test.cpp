@@ -1,6 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <vector>
+
 #include "rprime/sim/geometry.hpp"
+#include "rprime/sim/rng.hpp"
+#include "rprime/sim/spatial_grid.hpp"
 
 using namespace rprime::sim;
 
@@ -73,4 +77,45 @@ TEST_CASE("angles wrap into -pi exclusive to pi inclusive", "[sim][geometry]") {
   CHECK(wrap_angle(-pi) == Approx(pi));
   CHECK(wrap_angle(2 * pi + 0.5) == Approx(0.5));
   CHECK(wrap_angle(-0.5) == Approx(-0.5));
+}
+
+TEST_CASE("the spatial grid finds exactly the brute-force nearest hit", "[sim][geometry][grid]") {
+  rng r(77);
+  std::vector<segment> edges;
+  std::vector<circle> circles;
+  for (int i = 0; i < 300; ++i) {
+    const vec2 a{r.uniform(0, 20000), r.uniform(0, 15000)};
+    edges.push_back({a, a + direction(r.uniform(-pi, pi)) * r.uniform(50, 4000)});
+  }
+  edges.push_back({{0, 7000}, {20000, 7000}});  // axis-aligned, spanning many cells
+  edges.push_back({{9000, 0}, {9000, 15000}});
+  for (int i = 0; i < 40; ++i) circles.push_back({{r.uniform(0, 20000), r.uniform(0, 15000)}, r.uniform(50, 600)});
+  const spatial_grid grid(edges, circles, 500.0);
+  int hits = 0;
+  for (int i = 0; i < 20000; ++i) {
+    // Include origins outside the shapes' extent and exactly axis-aligned rays.
+    const vec2 o{r.uniform(-2000, 22000), r.uniform(-2000, 17000)};
+    const double a = (i % 10 == 0) ? (i % 4) * pi / 2 : r.uniform(-pi, pi);
+    const ray ry{o, direction(a)};
+    const double max_d = (i % 3 == 0) ? 5000.0 : no_hit;
+    ray_hit best;
+    for (const segment& e : edges) {
+      const ray_hit h = ray_segment(ry, e);
+      if (h.distance < best.distance) best = h;
+    }
+    for (const circle& c : circles) {
+      const ray_hit h = ray_circle(ry, c);
+      if (h.distance < best.distance) best = h;
+    }
+    if (best.distance > max_d) best = {};
+    const ray_hit g = grid.cast(ry, max_d);
+    INFO("ray " << i << " from " << o.x << "," << o.y << " angle " << a);
+    REQUIRE(g.distance == best.distance);
+    if (best.hit()) {
+      ++hits;
+      REQUIRE(g.normal.x == Approx(best.normal.x).margin(1e-9));
+      REQUIRE(g.normal.y == Approx(best.normal.y).margin(1e-9));
+    }
+  }
+  CHECK(hits > 10000);
 }

@@ -18,7 +18,7 @@ vec2 unit(vec2 a) {
 ray_hit ray_segment(const ray& r, const segment& s) {
   const vec2 e = s.b - s.a;
   const double denom = cross(r.dir, e);
-  if (std::fabs(denom) <= parallel_eps * length(e)) return {};
+  if (std::fabs(denom) <= parallel_eps * (std::fabs(e.x) + std::fabs(e.y))) return {};
   const vec2 ao = s.a - r.origin;
   const double t = cross(ao, e) / denom;
   const double u = cross(ao, r.dir) / denom;

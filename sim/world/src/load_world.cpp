@@ -178,10 +178,11 @@ world read_world(const toml::table& root, std::string_view source, const std::fi
 std::string load_error::to_string() const {
   std::string s = file;
   if (line > 0) {
-    s += ":" + std::to_string(line);
-    if (column > 0) s += ":" + std::to_string(column);
+    s.append(1, ':').append(std::to_string(line));
+    if (column > 0) s.append(1, ':').append(std::to_string(column));
   }
-  return s + ": " + message;
+  s.append(": ").append(message);
+  return s;
 }
 
 load_result<world> parse_world_toml(std::string_view text, std::string_view source,

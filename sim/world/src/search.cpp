@@ -51,12 +51,15 @@ load_result<fs::path> find_in(std::string_view name, const std::vector<fs::path>
     const fs::path plain = d / std::string(name);
     if (plain.has_extension() && fs::is_regular_file(plain, ec)) return plain.lexically_normal();
     for (const char* ext : exts) {
-      const fs::path p = d / (std::string(name) + ext);
+      std::string file(name);
+      file.append(ext);
+      const fs::path p = d / file;
       if (fs::is_regular_file(p, ec)) return p.lexically_normal();
     }
   }
-  std::string msg = std::string("no shipped ") + what + " by that name; searched:";
-  for (const fs::path& d : dirs) msg += " " + d.lexically_normal().string();
+  std::string msg = "no shipped ";
+  msg.append(what).append(" by that name; searched:");
+  for (const fs::path& d : dirs) msg.append(1, ' ').append(d.lexically_normal().string());
   if (dirs.empty()) msg += " (nothing)";
   return load_error{std::string(name), 0, 0, msg};
 }

@@ -61,9 +61,13 @@ simulator::simulator(world w, robot_config r, std::uint64_t seed)
   if (!err.empty()) throw std::invalid_argument(err);
   sonar_ = resolve(world_, robot_);
   free_ = free_space(world_, robot_.radius_mm);
+  grid_ = spatial_grid(world_.edges(), world_.circles());
   const double half = deg_to_rad(sonar_.cone_half_angle_deg);
-  for (std::uint8_t k = 0; k < sonar_.rays; ++k) {
-    ray_offsets_rad_.push_back(sonar_.rays == 1 ? 0.0 : -half + 2.0 * half * k / (sonar_.rays - 1));
+  for (const sonar_pose& disc : robot_.sonars) {
+    for (std::uint8_t k = 0; k < sonar_.rays; ++k) {
+      const double off = sonar_.rays == 1 ? 0.0 : -half + 2.0 * half * k / (sonar_.rays - 1);
+      ray_dirs_.push_back(direction(deg_to_rad(disc.theta_deg) + off));
+    }
   }
   people_.resize(world_.dynamics().size());
   walkers_.resize(world_.dynamics().size());
@@ -149,13 +153,36 @@ double simulator::clearance() const {
   return c == no_hit ? no_hit : std::max(0.0, c - robot_.radius_mm);
 }
 
-double simulator::robot_sweep(vec2 p, vec2 dir) const {
+double simulator::robot_sweep(vec2 p, vec2 dir, double len) const {
   const double r = robot_.radius_mm;
   double best = no_hit;
-  for (const segment& e : world_.edges()) best = std::min(best, sweep_circle_segment(p, dir, r, e));
-  for (const circle& c : world_.circles()) best = std::min(best, sweep_circle_circle(p, dir, r, c));
+  const double reach = r + len + 1.0;
+  const auto& edges = grid_.edges();
+  const auto& circles = grid_.circles();
+  grid_.for_each_near({p - vec2{reach, reach}, p + vec2{reach, reach}}, [&](std::uint32_t item) {
+    const double t = (item & spatial_grid::circle_bit) != 0
+                         ? sweep_circle_circle(p, dir, r, circles[item & ~spatial_grid::circle_bit])
+                         : sweep_circle_segment(p, dir, r, edges[item]);
+    best = std::min(best, t);
+  });
   for (const circle& c : people_) best = std::min(best, sweep_circle_circle(p, dir, r, c));
   return best;
+}
+
+bool simulator::static_within(vec2 p, double r) const {
+  bool hit = false;
+  const auto& edges = grid_.edges();
+  const auto& circles = grid_.circles();
+  grid_.for_each_near({p - vec2{r, r}, p + vec2{r, r}}, [&](std::uint32_t item) {
+    if (hit) return;
+    if ((item & spatial_grid::circle_bit) != 0) {
+      const circle& c = circles[item & ~spatial_grid::circle_bit];
+      hit = std::fabs(length(p - c.center) - c.radius) < r;
+    } else {
+      hit = distance(p, edges[item]) < r;
+    }
+  });
+  return hit;
 }
 
 step_info simulator::advance(hal::millis dt) {
@@ -191,7 +218,7 @@ step_info simulator::advance(hal::millis dt) {
       const double len = length(d);
       if (len > 0.0) {
         const vec2 dir = d * (1.0 / len);
-        const double room = robot_sweep(p, dir);
+        const double room = robot_sweep(p, dir, len);
         if (room < len + skin_mm) {
           const double go = std::max(0.0, room - skin_mm);
           p = p + dir * go;
@@ -226,14 +253,6 @@ void simulator::update_bump(bool blocked, vec2 blocked_dir) {
   vec2 toward = blocked_dir;
   double gap = no_hit;
   vec2 nearest{};
-  for (const segment& e : world_.edges()) {
-    const vec2 q = closest_point(p, e);
-    const double d = length(q - p);
-    if (d < gap) {
-      gap = d;
-      nearest = q - p;
-    }
-  }
   auto consider_circle = [&](const circle& c) {
     const vec2 to = c.center - p;
     const double d = length(to);
@@ -242,7 +261,21 @@ void simulator::update_bump(bool blocked, vec2 blocked_dir) {
       nearest = to;
     }
   };
-  for (const circle& c : world_.circles()) consider_circle(c);
+  const double reach = robot_.radius_mm + 2 * contact_tolerance_mm;
+  const auto& edges = grid_.edges();
+  const auto& circles = grid_.circles();
+  grid_.for_each_near({p - vec2{reach, reach}, p + vec2{reach, reach}}, [&](std::uint32_t item) {
+    if ((item & spatial_grid::circle_bit) != 0) {
+      consider_circle(circles[item & ~spatial_grid::circle_bit]);
+      return;
+    }
+    const vec2 q = closest_point(p, edges[item]);
+    const double d = length(q - p);
+    if (d < gap) {
+      gap = d;
+      nearest = q - p;
+    }
+  });
   for (const circle& c : people_) consider_circle(c);
   const bool touching = gap != no_hit && gap - robot_.radius_mm < contact_tolerance_mm;
   if (!blocked && !touching) {
@@ -301,7 +334,7 @@ void simulator::move_people(double dt_s) {
       }
       const vec2 next = me.center + w.heading * travel;
       const rect inner{d.area.min + vec2{me.radius, me.radius}, d.area.max - vec2{me.radius, me.radius}};
-      const bool blocked = !inner.contains(next) || world_.static_clearance(next) < me.radius ||
+      const bool blocked = !inner.contains(next) || static_within(next, me.radius) ||
                            world_.inside_solid(next) ||
                            sweep_circle_circle(me.center, w.heading, me.radius, body) < travel + skin_mm;
       if (blocked) {
@@ -314,15 +347,7 @@ void simulator::move_people(double dt_s) {
 }
 
 double simulator::cast(const ray& r) const {
-  ray_hit best;
-  for (const segment& e : world_.edges()) {
-    const ray_hit h = ray_segment(r, e);
-    if (h.distance < best.distance) best = h;
-  }
-  for (const circle& c : world_.circles()) {
-    const ray_hit h = ray_circle(r, c);
-    if (h.distance < best.distance) best = h;
-  }
+  ray_hit best = grid_.cast(r, sonar_.max_range_mm + 1.0);
   for (const circle& c : people_) {
     const ray_hit h = ray_circle(r, c);
     if (h.distance < best.distance) best = h;
@@ -334,10 +359,12 @@ double simulator::cast(const ray& r) const {
 
 double simulator::true_range(std::size_t i) const {
   const sonar_pose& s = robot_.sonars[i];
-  const vec2 origin = vec2{pose_.x_mm, pose_.y_mm} + rotate({s.x_mm, s.y_mm}, pose_.theta_rad);
-  const double heading = pose_.theta_rad + deg_to_rad(s.theta_deg);
+  const double c = std::cos(pose_.theta_rad), sn = std::sin(pose_.theta_rad);
+  auto to_world = [&](vec2 v) { return vec2{c * v.x - sn * v.y, sn * v.x + c * v.y}; };
+  const vec2 origin = vec2{pose_.x_mm, pose_.y_mm} + to_world({s.x_mm, s.y_mm});
   double best = no_hit;
-  for (const double off : ray_offsets_rad_) best = std::min(best, cast({origin, direction(heading + off)}));
+  const std::size_t first = i * sonar_.rays;
+  for (std::size_t k = first; k < first + sonar_.rays; ++k) best = std::min(best, cast({origin, to_world(ray_dirs_[k])}));
   return best;
 }
 

@@ -28,6 +28,7 @@
 #include "rprime/sim/rng.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/sonar_model.hpp"
+#include "rprime/sim/spatial_grid.hpp"
 #include "rprime/sim/world.hpp"
 
 namespace rprime::sim {
@@ -169,7 +170,8 @@ class simulator {
 
   void reset_people();
   void move_people(double dt_s);
-  double robot_sweep(vec2 p, vec2 dir) const;  // free travel along dir
+  double robot_sweep(vec2 p, vec2 dir, double len) const;  // free travel along dir (exact below len)
+  bool static_within(vec2 p, double r) const;  // a static surface closer than r to p
   double clearance_at(vec2 p) const;          // centre to nearest surface or person
   void update_bump(bool blocked, vec2 blocked_dir);
   double true_range(std::size_t disc) const;   // nearest echo of a disc's cone, or no_hit
@@ -179,7 +181,8 @@ class simulator {
   robot_config robot_;
   sonar_model sonar_;
   free_space free_;
-  std::vector<double> ray_offsets_rad_;  // per ray in a cone
+  spatial_grid grid_;
+  std::vector<vec2> ray_dirs_;  // robot frame, disc-major: sonars x rays
   std::vector<circle> people_;
   std::vector<walker> walkers_;
   stream_seeds seeds_;
