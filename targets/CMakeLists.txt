@@ -1,3 +1,6 @@
+# The flash policy store is portable: the host tests use it too.
+add_subdirectory(cortex-m/store)
+
 if(RPRIME_BARE_METAL)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/CMakeLists.txt)
     add_subdirectory(cortex-m)

@@ -6,7 +6,7 @@ target_link_libraries(rprime_test_fakes INTERFACE rprime::hal)
 
 set(rprime_test_areas core hal control sim psos can cli targets)
 if(CMAKE_CROSSCOMPILING)
-  set(rprime_test_areas core hal control psos can)  # what runs on the targets (no sim, no CLI)
+  set(rprime_test_areas core hal control psos can targets)  # what runs on the targets (no sim, no CLI)
 endif()
 foreach(area ${rprime_test_areas})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

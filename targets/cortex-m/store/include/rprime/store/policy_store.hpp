@@ -1,0 +1,128 @@
+// Two-slot persistence of the learned table in NOR flash. Each slot is one
+// sector holding a CRC'd policy image (core/policy_image.hpp) with a
+// generation counter. On boot the valid image with the highest generation
+// wins; a save always writes the OTHER slot (erase, program, verify) with
+// generation + 1, so a power cut at any byte leaves the previous image
+// intact and selectable: a save either happened completely or not at all.
+//
+// Generations compare as plain unsigned integers (2^32 saves before a
+// wrap: at one save a minute, ~8000 years).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rprime/core/controller.hpp"
+#include "rprime/core/policy_image.hpp"
+#include "rprime/core/status.hpp"
+#include "rprime/store/nor_flash.hpp"
+
+namespace rprime::store {
+
+struct slot_state {
+  status check = status::not_found;  // ok when the slot holds a valid image for this encoder
+  std::uint32_t generation = 0;      // meaningful when check == ok
+};
+
+struct store_stats {
+  std::uint32_t saves = 0;         // completed and verified
+  std::uint32_t failed_saves = 0;  // erase/program/verify failed (the other slot is untouched)
+};
+
+// Called before each erase: stop the motors and flush the command out,
+// because the erase stalls the CPU.
+using before_erase_fn = void (*)(void* ctx);
+
+template <class Encoder>
+class policy_store {
+ public:
+  static constexpr std::size_t image_bytes = core::image_size<Encoder>();
+
+  // Slots are sectors `sector_a` and `sector_b` of `flash`.
+  // pre: distinct sectors, each at least image_bytes long (see valid()).
+  policy_store(nor_flash& flash, std::size_t sector_a, std::size_t sector_b)
+      : flash_(flash), sector_{sector_a, sector_b} {}
+
+  // Returns: ok; invalid_argument if the slots are equal, out of range or
+  // smaller than an image.
+  [[nodiscard]] status valid() const {
+    if (sector_[0] == sector_[1]) return status::invalid_argument;
+    if (sector_[0] >= flash_.sector_count() || sector_[1] >= flash_.sector_count()) return status::invalid_argument;
+    if (flash_.sector_size() < image_bytes) return status::invalid_argument;
+    return status::ok;
+  }
+
+  // What slot 0 or 1 holds. pre: slot < 2.
+  [[nodiscard]] slot_state inspect(std::uint8_t slot) const {
+    const std::uint8_t* p = flash_.map(sector_[slot] * flash_.sector_size());
+    if (p == nullptr) return {status::out_of_range, 0};
+    const auto info = core::inspect_image<Encoder>(p, flash_.sector_size());
+    if (!info.ok()) return {info.error(), 0};
+    return {status::ok, info.value().generation};
+  }
+
+  // Returns: the slot (0 or 1) with the valid image of the highest
+  // generation (slot 0 on a tie); not_found if neither is valid.
+  [[nodiscard]] result<std::uint8_t> best() const {
+    const slot_state a = inspect(0);
+    const slot_state b = inspect(1);
+    if (a.check != status::ok && b.check != status::ok) return status::not_found;
+    if (a.check != status::ok) return std::uint8_t{1};
+    if (b.check != status::ok) return std::uint8_t{0};
+    return b.generation > a.generation ? std::uint8_t{1} : std::uint8_t{0};
+  }
+
+  // Loads the best slot into c (table and ρ; see core::load_image).
+  // Returns: its generation; not_found if no slot is valid (c untouched).
+  result<std::uint32_t> load(core::controller<Encoder>& c) const {
+    const auto slot = best();
+    if (!slot.ok()) return slot.error();
+    const std::uint8_t* p = flash_.map(sector_[slot.value()] * flash_.sector_size());
+    const status s = core::load_image<Encoder>(c, p, flash_.sector_size());
+    if (s != status::ok) return s;
+    return inspect(slot.value()).generation;
+  }
+
+  // Saves c into the slot not holding the best image, generation = best + 1
+  // (1 when none is valid): before_erase(ctx), erase, program, verify.
+  // `scratch` holds the serialised image: image_bytes bytes at least.
+  // Returns: the new generation; invalid_argument if scratch is too small;
+  // the flash's error, or corrupt if the read-back does not verify (the
+  // previous image is untouched in every failure case).
+  result<std::uint32_t> save(const core::controller<Encoder>& c, std::uint8_t* scratch, std::size_t scratch_size,
+                             before_erase_fn before_erase, void* ctx) {
+    if (scratch == nullptr || scratch_size < image_bytes) return status::invalid_argument;
+    const auto current = best();
+    std::uint8_t target = 0;
+    std::uint32_t generation = 1;
+    if (current.ok()) {
+      target = current.value() == 0 ? 1 : 0;
+      generation = inspect(current.value()).generation + 1;
+    }
+    const auto n = core::save_image(c, generation, scratch, scratch_size);
+    if (!n.ok()) return n.error();
+    if (before_erase != nullptr) before_erase(ctx);
+    const std::size_t base = sector_[target] * flash_.sector_size();
+    status s = flash_.erase(sector_[target]);
+    if (s == status::ok) s = flash_.program(base, scratch, n.value());
+    if (s == status::ok) {
+      const slot_state check = inspect(target);
+      if (check.check != status::ok || check.generation != generation) s = status::corrupt;
+    }
+    if (s != status::ok) {
+      ++stats_.failed_saves;
+      return s;
+    }
+    ++stats_.saves;
+    return generation;
+  }
+
+  [[nodiscard]] const store_stats& stats() const { return stats_; }
+
+ private:
+  nor_flash& flash_;
+  std::size_t sector_[2];
+  store_stats stats_{};
+};
+
+}  // namespace rprime::store

@@ -1,0 +1,201 @@
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "rprime/core/controller.hpp"
+#include "rprime/store/nor_flash.hpp"
+#include "rprime/store/policy_store.hpp"
+
+using namespace rprime;
+using store::nor_flash_fake;
+using paper_store = store::policy_store<core::paper_controller::encoder_type>;
+
+namespace {
+
+constexpr std::size_t sector = 2048;
+constexpr std::size_t sectors = 4;
+
+// Some deterministic learning so that tables differ between runs.
+void train(core::paper_controller& c, std::uint32_t seed, int steps) {
+  core::rng_stream rng{seed, 3};
+  for (int i = 0; i < steps; ++i) {
+    observation o;
+    for (auto& r : o.range_mm) r = static_cast<std::uint16_t>(200 + rng.next() % 4000u);
+    o.valid_mask = 0x7F;
+    o.bump = rng.next() % 20u == 0;
+    (void)c.learn_step(o);
+  }
+}
+
+struct before_erase_probe {
+  const nor_flash_fake* flash = nullptr;
+  int calls = 0;
+  std::uint32_t erases_seen = 0;
+  static void hook(void* ctx) {
+    auto* self = static_cast<before_erase_probe*>(ctx);
+    ++self->calls;
+    self->erases_seen = self->flash->erases();
+  }
+};
+
+core::paper_controller g_a, g_b, g_c;
+std::array<std::uint8_t, paper_store::image_bytes> g_scratch;
+
+}  // namespace
+
+TEST_CASE("NOR fake: erase sets 0xFF, programming only clears bits", "[targets][store]") {
+  std::vector<std::uint8_t> mem(sector * sectors, 0x00);
+  nor_flash_fake f{mem.data(), sector, sectors};
+  REQUIRE(f.erase(1) == status::ok);
+  CHECK(mem[sector] == 0xFF);
+  CHECK(mem[2 * sector - 1] == 0xFF);
+  CHECK(mem[sector - 1] == 0x00);  // sector 0 untouched
+  const std::uint8_t hi = 0xF0, lo = 0x0F;
+  REQUIRE(f.program(sector, &hi, 1) == status::ok);
+  CHECK(mem[sector] == 0xF0);
+  REQUIRE(f.program(sector, &lo, 1) == status::ok);
+  CHECK(mem[sector] == 0x00);  // 0xF0 & 0x0F: the bits cannot come back
+  CHECK(f.bit_set_attempts() == 1);
+  CHECK(f.erase(sectors) == status::out_of_range);
+  CHECK(f.program(sector * sectors - 1, &hi, 2) == status::out_of_range);
+  CHECK(f.map(sector * sectors) == nullptr);
+}
+
+TEST_CASE("NOR fake: a power cut stops after exactly k byte operations", "[targets][store]") {
+  std::vector<std::uint8_t> mem(sector * sectors, 0x00);
+  nor_flash_fake f{mem.data(), sector, sectors};
+  f.cut_power_after(10);
+  CHECK(f.erase(0) == status::io_error);
+  CHECK(f.power_lost());
+  CHECK(mem[9] == 0xFF);
+  CHECK(mem[10] == 0x00);
+  const std::uint8_t z = 0;
+  CHECK(f.program(sector, &z, 1) == status::io_error);  // still dead
+  f.restore_power();
+  CHECK(f.erase(0) == status::ok);
+  CHECK(mem[sector - 1] == 0xFF);
+}
+
+TEST_CASE("policy store: empty flash has no image and leaves the controller alone", "[targets][store]") {
+  std::vector<std::uint8_t> mem(sector * sectors, 0xFF);
+  nor_flash_fake f{mem.data(), sector, sectors};
+  paper_store s{f, 1, 2};
+  REQUIRE(s.valid() == status::ok);
+  CHECK(s.best().error() == status::not_found);
+  g_a.reset();
+  train(g_a, 5, 50);
+  const std::uint32_t crc = g_a.table_crc();
+  CHECK(s.load(g_a).error() == status::not_found);
+  CHECK(g_a.table_crc() == crc);
+}
+
+TEST_CASE("policy store: saves alternate slots and the highest generation wins", "[targets][store]") {
+  std::vector<std::uint8_t> mem(sector * sectors, 0x00);  // never erased: garbage 0x00
+  nor_flash_fake f{mem.data(), sector, sectors};
+  paper_store s{f, 0, 3};
+  before_erase_probe probe{&f};
+  g_a.reset();
+  train(g_a, 1, 300);
+  auto g1 = s.save(g_a, g_scratch.data(), g_scratch.size(), before_erase_probe::hook, &probe);
+  REQUIRE(g1.ok());
+  CHECK(g1.value() == 1);
+  CHECK(s.best().value() == 0);
+  CHECK(probe.calls == 1);
+  CHECK(probe.erases_seen == 0);  // the hook ran before the erase
+  train(g_a, 2, 300);
+  auto g2 = s.save(g_a, g_scratch.data(), g_scratch.size(), before_erase_probe::hook, &probe);
+  REQUIRE(g2.ok());
+  CHECK(g2.value() == 2);
+  CHECK(s.best().value() == 1);
+  CHECK(probe.erases_seen == 1);
+  CHECK(f.bit_set_attempts() == 0);  // every program followed an erase
+  g_b.reset();
+  auto loaded = s.load(g_b);
+  REQUIRE(loaded.ok());
+  CHECK(loaded.value() == 2);
+  CHECK(g_b.table_crc() == g_a.table_crc());
+  CHECK(g_b.rho_raw() == g_a.rho_raw());
+  CHECK(s.stats().saves == 2);
+}
+
+TEST_CASE("policy store: a corrupt newest slot falls back to the older one", "[targets][store]") {
+  std::vector<std::uint8_t> mem(sector * sectors, 0xFF);
+  nor_flash_fake f{mem.data(), sector, sectors};
+  paper_store s{f, 0, 1};
+  g_a.reset();
+  train(g_a, 3, 200);
+  REQUIRE(s.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr).ok());
+  const std::uint32_t old_crc = g_a.table_crc();
+  train(g_a, 4, 200);
+  REQUIRE(s.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr).value() == 2);
+  mem[sector + 200] ^= 0x01;  // flip one table bit of generation 2 (slot 1)
+  CHECK(s.inspect(1).check == status::corrupt);
+  g_b.reset();
+  REQUIRE(s.load(g_b).value() == 1);
+  CHECK(g_b.table_crc() == old_crc);
+}
+
+TEST_CASE("policy store: rejects bad geometry and a short scratch buffer", "[targets][store]") {
+  std::vector<std::uint8_t> mem(1024 * 4, 0xFF);
+  nor_flash_fake small{mem.data(), 1024, 4};
+  CHECK(paper_store{small, 0, 1}.valid() == status::invalid_argument);  // image is 1132 bytes
+  std::vector<std::uint8_t> big(sector * sectors, 0xFF);
+  nor_flash_fake f{big.data(), sector, sectors};
+  CHECK(paper_store{f, 2, 2}.valid() == status::invalid_argument);
+  CHECK(paper_store{f, 0, 4}.valid() == status::invalid_argument);
+  paper_store s{f, 0, 1};
+  g_a.reset();
+  CHECK(s.save(g_a, g_scratch.data(), g_scratch.size() - 1, nullptr, nullptr).error() == status::invalid_argument);
+  CHECK(f.erases() == 0);
+}
+
+TEST_CASE("policy store: a power cut at every byte of a save loses nothing", "[targets][store]") {
+  std::vector<std::uint8_t> mem(sector * sectors, 0xFF);
+  nor_flash_fake f{mem.data(), sector, sectors};
+  paper_store s{f, 0, 1};
+  g_a.reset();
+  train(g_a, 7, 200);
+  REQUIRE(s.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr).ok());  // gen 1, slot 0
+  train(g_a, 8, 200);
+  REQUIRE(s.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr).ok());  // gen 2, slot 1
+  const std::uint32_t old_crc = g_a.table_crc();
+  train(g_a, 9, 200);
+  const std::uint32_t new_crc = g_a.table_crc();
+  REQUIRE(old_crc != new_crc);
+
+  const std::vector<std::uint8_t> before = mem;
+  const std::size_t ops_before = f.byte_ops();
+  REQUIRE(s.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr).value() == 3);  // into slot 0
+  const std::size_t total = f.byte_ops() - ops_before;
+  CHECK(total == sector + paper_store::image_bytes);
+
+  std::size_t old_wins = 0, new_wins = 0, failures = 0;
+  for (std::size_t k = 0; k <= total; ++k) {
+    mem = before;
+    nor_flash_fake g{mem.data(), sector, sectors};
+    paper_store t{g, 0, 1};
+    g.cut_power_after(k);
+    const auto r = t.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr);
+    CHECK(r.ok() == (k == total));
+    g.restore_power();  // reboot
+    paper_store after{g, 0, 1};
+    g_c.reset();
+    const auto gen = after.load(g_c);
+    if (!gen.ok() || (gen.value() != 2 && gen.value() != 3)) {
+      ++failures;
+      continue;
+    }
+    if (gen.value() == 2) {
+      ++old_wins;
+      if (g_c.table_crc() != old_crc) ++failures;
+    } else {
+      ++new_wins;
+      if (g_c.table_crc() != new_crc) ++failures;
+    }
+  }
+  CHECK(failures == 0);
+  CHECK(old_wins == total);  // every interrupted save keeps generation 2
+  CHECK(new_wins == 1);      // only the completed one switches to generation 3
+}
