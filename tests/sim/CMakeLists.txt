@@ -6,3 +6,5 @@ rprime_add_test(sim_people_test LABELS sim SOURCES people_test.cpp LIBS ${sim_te
 rprime_add_test(sim_loader_test LABELS sim SOURCES loader_test.cpp LIBS ${sim_test_libs})
 rprime_add_test(sim_hal_test LABELS sim SOURCES sim_hal_test.cpp LIBS ${sim_test_libs})
 target_compile_definitions(sim_loader_test PRIVATE RPRIME_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# Replaces global operator new to count allocations: its own executable.
+rprime_add_test(sim_no_alloc_test LABELS sim SOURCES no_alloc_test.cpp LIBS ${sim_test_libs})
