@@ -19,3 +19,15 @@ catch_discover_tests(can_vcan_test
   TEST_PREFIX "can_vcan_test:"
   EXTRA_ARGS -w NoTests
   PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 RESOURCE_LOCK vcan0 TIMEOUT 120)
+
+# Interop with can-utils and python3-can (interop.py, with its own DBC
+# reader rprime_dbc.py).
+if(TARGET rprime-sim)
+  foreach(t cansend candump badinput)
+    add_test(NAME vcan_interop_${t}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop.py ${t}
+        --sim $<TARGET_FILE:rprime-sim> --dbc ${RPRIME_CAN_DBC})
+    set_tests_properties(vcan_interop_${t} PROPERTIES
+      LABELS vcan SKIP_RETURN_CODE 77 RESOURCE_LOCK vcan0 TIMEOUT 120)
+  endforeach()
+endif()

@@ -19,6 +19,7 @@ void write_trace(std::FILE* f, const can_robot& r, hal::millis wall_ms) {
   for (std::size_t i = 0; i < 7; ++i) std::fprintf(f, ",%u", i < s.count ? unsigned{s.range_mm[i]} : 0u);
   std::fprintf(f, ",%u,%d,%u\n", unsigned{s.valid_mask} & 0x7Fu, r.sim().bumped() ? 1 : 0,
                static_cast<unsigned>(r.state()));
+  std::fflush(f);  // readers follow the trace live
 }
 
 }  // namespace
