@@ -34,9 +34,11 @@ std::vector<fs::path> search_path(const char* env, const char* baked, const char
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const fs::path dir = exe.parent_path();
-    out.push_back(dir / ".." / "share" / "rprime" / kind);
-    out.push_back(dir / ".." / ".." / "sim" / kind);
-    out.push_back(dir / ".." / ".." / ".." / "sim" / kind);
+    for (const fs::path& p : {dir / ".." / "share" / "rprime" / kind, dir / ".." / ".." / "sim" / kind,
+                              dir / ".." / ".." / ".." / "sim" / kind}) {
+      const fs::path n = p.lexically_normal();
+      if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+    }
   }
   return out;
 }
