@@ -8,3 +8,6 @@ rprime_add_test(sim_hal_test LABELS sim SOURCES sim_hal_test.cpp LIBS ${sim_test
 target_compile_definitions(sim_loader_test PRIVATE RPRIME_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # Replaces global operator new to count allocations: its own executable.
 rprime_add_test(sim_no_alloc_test LABELS sim SOURCES no_alloc_test.cpp LIBS ${sim_test_libs})
+# The real controller loop over sim_hal.
+rprime_add_test(sim_control_loop_test LABELS sim SOURCES control_loop_test.cpp
+  LIBS ${sim_test_libs} rprime::control rprime::core rprime::panic_host)

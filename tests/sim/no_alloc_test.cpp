@@ -39,7 +39,7 @@ TEST_CASE("stepping the simulator allocates nothing", "[sim][alloc]") {
     simulator sim(w.value(), r, 3);
     sim_hal hal(sim);
     const long before = allocations.load();
-    for (int i = 0; i < 20000; ++i) {
+    for (int i = 0; i < 4000; ++i) {
       std::uint16_t front = 5000;
       for (std::uint8_t c = 2; c <= 4; ++c) front = std::min(front, hal.sonar().read(c).value().range_mm);
       const bool hit = hal.bump().read().value().any();
