@@ -1,11 +1,19 @@
 /* The firmware's budget as memory regions, so the link fails when it is
    exceeded: 32 KiB flash, 8 KiB RAM of which 2 KiB stack (Cortex-M4F at
    -Os, 65-state agent). Placed where QEMU mps2-an385/an386 has memory;
-   on a real board change the ORIGINs only. */
+   on a real board change the ORIGINs only.
+   NORFAKE is RAM that stands in for the part's NOR flash under QEMU
+   (store::nor_flash_fake); it is not part of either budget. */
 MEMORY
 {
-  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 32K
-  RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 8K
+  FLASH   (rx)  : ORIGIN = 0x00000000, LENGTH = 32K
+  RAM     (rwx) : ORIGIN = 0x20000000, LENGTH = 8K
+  NORFAKE (rw)  : ORIGIN = 0x20300000, LENGTH = 64K
 }
 __stack_size = 2K;
 INCLUDE sections.ld
+
+SECTIONS
+{
+  .nor_fake (NOLOAD) : { KEEP(*(.nor_fake)) } > NORFAKE
+}

@@ -31,6 +31,9 @@ void* __dso_handle = nullptr;
 [[noreturn]] void rprime_reset_handler();
 [[noreturn]] void rprime_fault_handler();
 [[noreturn]] void rprime_fault_report(const std::uint32_t* frame, std::uint32_t exc_return);
+// SysTick: a program that uses it (e.g. a millisecond clock) defines this;
+// otherwise a SysTick interrupt is a fault.
+void rprime_systick_handler();
 }
 
 namespace {
@@ -56,7 +59,7 @@ using handler = void (*)();
     rprime_fault_handler,  // 12 DebugMonitor
     nullptr,
     rprime_fault_handler,  // 14 PendSV
-    rprime_fault_handler,  // 15 SysTick
+    rprime_systick_handler,  // 15 SysTick
     rprime_fault_handler, rprime_fault_handler, rprime_fault_handler, rprime_fault_handler,
     rprime_fault_handler, rprime_fault_handler, rprime_fault_handler, rprime_fault_handler,
     rprime_fault_handler, rprime_fault_handler, rprime_fault_handler, rprime_fault_handler,
@@ -164,6 +167,14 @@ void rprime_reset_handler() {
       "2:\n\t"
       "ldr r2, =rprime_fault_report\n\t"
       "bx r2\n\t"
+      ".ltorg");
+}
+
+// Default SysTick handler: a tail jump (LR still holds EXC_RETURN).
+[[gnu::weak, gnu::naked]] void rprime_systick_handler() {
+  asm volatile(
+      "ldr r0, =rprime_fault_handler\n\t"
+      "bx r0\n\t"
       ".ltorg");
 }
 

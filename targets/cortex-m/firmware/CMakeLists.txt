@@ -1,0 +1,15 @@
+# The Cortex-M firmware (65-state R' controller on the Pioneer's serial
+# port). rprime_firmware_app is the board-independent loop; two images:
+#   rprime_firmware       UART0 + SysTick, the board image
+#   rprime_firmware_qemu  the same loop against the scripted PSOS robot,
+#                         run by ctest on mps2-an386 (targets/cortex-m/tests)
+# Both link with the heap-free env (ld/firmware.ld: the link fails beyond
+# 32 KiB flash / 8 KiB RAM) and get a map + size report.
+add_library(rprime_firmware_app STATIC src/app.cpp src/scripted_robot.cpp)
+target_include_directories(rprime_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rprime_firmware_app
+  PUBLIC rprime::control rprime::psos rprime::store rprime::core rprime::hal
+  PRIVATE rprime_warnings rprime_freestanding_flags)
+
+rprime_cortex_m_program(rprime_firmware SOURCES src/main_board.cpp src/board.cpp LIBS rprime_firmware_app)
+rprime_cortex_m_program(rprime_firmware_qemu SOURCES src/main_qemu.cpp LIBS rprime_firmware_app)

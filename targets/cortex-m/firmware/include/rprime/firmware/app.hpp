@@ -1,0 +1,85 @@
+// The firmware's main loop, independent of the board: a PSOS link over a
+// hal::byte_stream (the Pioneer's serial port), the paper's 65-state R'
+// controller driven by control::loop, one controller step per SIP, and the
+// learned table persisted in two NOR-flash slots (store::policy_store).
+//
+// boot(): loads the best valid slot (a table trained on the host and
+// written by `tools/export-table`, or the last save); else starts from a
+// zero table. Then starts the PSOS handshake.
+// run_once(): polls the link; for each new SIP runs one learning step and
+// commands its action; every save_every_steps steps saves the table (the
+// motors are stopped and the stop flushed out before the erase, which
+// stalls the CPU).
+// No heap; everything lives in the app object (place it in static storage).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rprime/control/loop.hpp"
+#include "rprime/core/controller.hpp"
+#include "rprime/hal/byte_stream.hpp"
+#include "rprime/hal/clock.hpp"
+#include "rprime/psos/backend.hpp"
+#include "rprime/store/nor_flash.hpp"
+#include "rprime/store/policy_store.hpp"
+
+namespace rprime::firmware {
+
+using controller_type = core::paper_controller;
+using store_type = store::policy_store<controller_type::encoder_type>;
+
+struct app_config {
+  std::uint32_t save_every_steps = 600;  // ~1 minute of SIPs; 0: never
+  std::size_t slot_a_sector = 0;         // flash sectors of the two slots
+  std::size_t slot_b_sector = 1;
+  hal::millis flush_timeout_ms = 50;     // draining the stop before an erase
+};
+
+struct app_stats {
+  status boot_status = status::not_found;  // ok: the table came from flash
+  std::uint32_t boot_generation = 0;
+  std::uint32_t steps = 0;             // controller steps (one per SIP)
+  std::uint32_t step_failures = 0;     // ticks the loop could not complete
+  std::uint32_t saves = 0;
+  std::uint32_t failed_saves = 0;
+  std::uint32_t last_generation = 0;   // of the newest image in flash
+  std::uint32_t stops_before_erase = 0;
+  std::uint32_t unflushed_stops = 0;   // stop not fully written when the erase began
+};
+
+class app {
+ public:
+  app(hal::byte_stream& link, const hal::clock& clock, store::nor_flash& flash, const app_config& cfg = {});
+  app(const app&) = delete;
+  app& operator=(const app&) = delete;
+
+  // Returns: ok; invalid_argument if the flash cannot hold the two slots.
+  status boot();
+  // One pass of the main loop (non-blocking except during a save).
+  // Returns: true if a controller step ran.
+  bool run_once();
+  // Stops the motors, flushes, saves. Returns: the new generation or the error.
+  result<std::uint32_t> save_now();
+
+  [[nodiscard]] const app_stats& stats() const { return stats_; }
+  [[nodiscard]] controller_type& controller() { return ctrl_; }
+  [[nodiscard]] psos::robot& robot() { return robot_; }
+  [[nodiscard]] const control::loop<controller_type>& loop() const { return loop_; }
+  [[nodiscard]] const store_type& store() const { return store_; }
+
+ private:
+  static void before_erase(void* self);
+
+  const hal::clock& clock_;
+  app_config cfg_;
+  controller_type ctrl_{};
+  psos::robot robot_;
+  control::loop<controller_type> loop_;
+  store_type store_;
+  std::uint8_t image_[store_type::image_bytes]{};
+  std::uint32_t seen_sips_ = 0;
+  app_stats stats_{};
+};
+
+}  // namespace rprime::firmware

@@ -1,0 +1,63 @@
+#include "rprime/firmware/app.hpp"
+
+namespace rprime::firmware {
+
+app::app(hal::byte_stream& link, const hal::clock& clock, store::nor_flash& flash, const app_config& cfg)
+    : clock_(clock),
+      cfg_(cfg),
+      robot_(link, clock),
+      loop_(ctrl_, robot_.sonars(), robot_.bumper(), robot_.motors(), clock),
+      store_(flash, cfg.slot_a_sector, cfg.slot_b_sector) {}
+
+status app::boot() {
+  const status geometry = store_.valid();
+  if (geometry != status::ok) return geometry;
+  const auto loaded = store_.load(ctrl_);
+  stats_.boot_status = loaded.ok() ? status::ok : loaded.error();
+  stats_.boot_generation = loaded.value_or(0);
+  stats_.last_generation = stats_.boot_generation;
+  robot_.link().start();
+  return status::ok;
+}
+
+bool app::run_once() {
+  (void)robot_.link().poll();
+  const std::uint32_t seq = robot_.link().sip_seq();
+  if (seq == seen_sips_) return false;
+  seen_sips_ = seq;
+  const status s = loop_.tick_learn();
+  (void)robot_.link().flush();
+  if (s != status::ok) {
+    ++stats_.step_failures;
+    return false;
+  }
+  ++stats_.steps;
+  if (cfg_.save_every_steps != 0 && stats_.steps % cfg_.save_every_steps == 0) (void)save_now();
+  return true;
+}
+
+void app::before_erase(void* self) {
+  auto& a = *static_cast<app*>(self);
+  (void)a.robot_.motors().stop();
+  ++a.stats_.stops_before_erase;
+  const hal::millis deadline = a.clock_.now_ms() + a.cfg_.flush_timeout_ms;
+  while (a.robot_.link().tx_pending() > 0 && !hal::reached(a.clock_.now_ms(), deadline)) {
+    if (a.robot_.link().flush() != status::ok) break;
+  }
+  if (a.robot_.link().tx_pending() > 0) ++a.stats_.unflushed_stops;
+}
+
+result<std::uint32_t> app::save_now() {
+  const auto g = store_.save(ctrl_, image_, sizeof image_, &app::before_erase, this);
+  if (g.ok()) {
+    ++stats_.saves;
+    stats_.last_generation = g.value();
+  } else {
+    ++stats_.failed_saves;
+  }
+  // The erase stalled the loop: do not learn across the gap.
+  ctrl_.reset_episode();
+  return g;
+}
+
+}  // namespace rprime::firmware

@@ -1,0 +1,50 @@
+// The firmware image for a board on the Pioneer's serial port: UART0 at
+// 9600 8N1, SysTick milliseconds, the R' loop forever. Flash: under QEMU
+// the NOR fake in the NORFAKE region stands in for the part's flash (a
+// driver for a real part implements store::nor_flash the same way).
+// Try it against the simulator:
+//   rprime-sim --tcp 8101 &   (see sim/)
+//   qemu-system-arm -M mps2-an386 -nographic -kernel rprime_firmware
+//     -serial tcp:127.0.0.1:8101 -semihosting-config enable=on,target=native
+//   (one command line)
+#include <cstdint>
+
+#include "rprime/cortex_m/console.hpp"
+#include "rprime/cortex_m/runtime.hpp"
+#include "rprime/firmware/app.hpp"
+#include "rprime/firmware/board.hpp"
+#include "rprime/store/nor_flash.hpp"
+
+namespace {
+
+using namespace rprime;
+
+constexpr std::size_t nor_sector = 2048;
+constexpr std::size_t nor_sectors = 2;
+[[gnu::section(".nor_fake")]] std::uint8_t g_nor[nor_sector * nor_sectors];
+
+firmware::cmsdk_uart* g_uart_for_panic = nullptr;
+
+}  // namespace
+
+extern "C" void rprime_target_on_panic() {
+  // Best effort: a PSOS VEL 0 + RVEL 0 straight to the UART.
+  static const std::uint8_t stop[] = {0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0x00, 0x00, 0x0B, 0x3B,
+                                      0xFA, 0xFB, 0x06, 0x15, 0x3B, 0x00, 0x00, 0x15, 0x3B};
+  if (g_uart_for_panic != nullptr) (void)g_uart_for_panic->write(stop, sizeof stop);
+}
+
+int main() {
+  static firmware::cmsdk_uart uart{firmware::mps2_uart0, firmware::mps2_sysclk_hz, 9600};
+  static firmware::systick_clock clock;
+  static store::nor_flash_fake flash{g_nor, nor_sector, nor_sectors};
+  static firmware::app app{uart, clock, flash};
+  g_uart_for_panic = &uart;
+  firmware::systick_clock::start(firmware::mps2_sysclk_hz);
+  if (app.boot() != status::ok) panic("flash slots do not fit the device");
+  cortex_m::console::put(app.stats().boot_status == status::ok ? "rprime: table from flash, generation "
+                                                                : "rprime: no valid slot, zero table, generation ");
+  cortex_m::console::put_u32(app.stats().boot_generation);
+  cortex_m::console::put("\n");
+  for (;;) (void)app.run_once();
+}
