@@ -9,6 +9,11 @@ if(TARGET rprime_sim_psos)
     SOURCES server_test.cpp
     LIBS rprime::sim_psos rprime::psos rprime_test_fakes)
 endif()
+if(TARGET rprime_posix)
+  rprime_add_test(psos_posix_test LABELS psos
+    SOURCES posix_test.cpp
+    LIBS rprime::posix rprime_test_fakes)
+endif()
 if(TARGET rprime-sim AND TARGET rprime_posix AND TARGET rprime_control)
   rprime_add_test(psos_pty_test LABELS psos
     SOURCES pty_integration_test.cpp

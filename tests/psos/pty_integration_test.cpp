@@ -113,6 +113,7 @@ TEST_CASE("controller vs rprime-sim over a PTY: run, kill, reconnect", "[psos][p
   REQUIRE(pump([&] { return link_client.lost(); }, 3000));
   const auto lost_after = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - killed);
   CHECK(lost_after.count() <= 1000);
+  WARN("link lost reported " << lost_after.count() << " ms after the simulator was killed");
   const std::size_t motion_at_loss = motion_frames(wire.written);
   const std::uint32_t motion_stat = link_client.stats().motion_commands;
   // The host keeps ticking its loop on a timer while the robot is gone.

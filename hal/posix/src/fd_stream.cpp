@@ -40,6 +40,13 @@ result<std::size_t> fd_stream::do_read(std::uint8_t* buf, std::size_t n) {
       hung_up_ = true;
       return status::link_down;
     }
+    // A terminal reads 0 both when nothing is waiting (VMIN = 0) and after
+    // a hang-up (e.g. the pty master closed); poll() tells them apart.
+    pollfd p{fd_, POLLIN, 0};
+    if (kind_ == fd_kind::tty && ::poll(&p, 1, 0) > 0 && (p.revents & (POLLHUP | POLLERR)) != 0) {
+      hung_up_ = true;
+      return status::link_down;
+    }
     return std::size_t{0};
   }
   errno_ = errno;
