@@ -19,6 +19,7 @@
 #include "rprime/posix/tcp.hpp"
 #include "rprime/sim/can_serve.hpp"
 #include "rprime/sim/loader.hpp"
+#include "rprime/sim/paced_stream.hpp"
 #include "rprime/sim/psos_server.hpp"
 #include "rprime/sim/simulator.hpp"
 
@@ -41,6 +42,7 @@ struct options {
   std::string name = "rprime-sim";
   double duration_s = 0.0;
   double stats_every_s = 0.0;
+  std::uint32_t pace_baud = 0;
 };
 
 void print_stats(const rprime::sim::psos_server& srv) {
@@ -76,6 +78,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--lockstep", o.lockstep,
                "accelerated training mode: advance one 100 ms SIP period per client motion command");
+  app.add_option("--pace", o.pace_baud,
+                 "PSOS: pace the robot's output to this serial rate, e.g. 9600 (real time; 0 = as fast as the link)")
+      ->capture_default_str();
   app.add_option("--name", o.name, "robot name answered to SYNC2")->capture_default_str();
   app.add_option("--duration", o.duration_s, "exit after this many real seconds (0 = run until signalled)");
   app.add_option("--stats-every", o.stats_every_s, "print counters to stderr every N real seconds (0 = at exit only)");
@@ -181,7 +186,9 @@ int main(int argc, char** argv) {
   sim::psos_server_config cfg;
   cfg.name = o.name;
   cfg.lockstep = o.lockstep;
-  sim::psos_server server(*stream, *simulator, clock, cfg);
+  std::unique_ptr<sim::paced_stream> paced;
+  if (o.pace_baud > 0) paced = std::make_unique<sim::paced_stream>(*stream, real, o.pace_baud);
+  sim::psos_server server(paced ? static_cast<hal::byte_stream&>(*paced) : *stream, *simulator, clock, cfg);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

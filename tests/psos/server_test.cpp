@@ -8,6 +8,7 @@
 #include "fakes/fake_hal.hpp"
 #include "psos_test_util.hpp"
 #include "rprime/psos/backend.hpp"
+#include "rprime/sim/paced_stream.hpp"
 #include "rprime/sim/psos_server.hpp"
 #include "sim_fixture.hpp"
 
@@ -405,4 +406,25 @@ TEST_CASE("client and server in-process: connect, drive, sonar, restart a stale 
   CHECK(bot->link().stats().still_open == 1);
   CHECK(srv.stats().opens == 2);
   CHECK(sim->commanded().v_mm_s == 0);
+}
+
+TEST_CASE("paced_stream limits writes to baud/10 bytes per second with a FIFO burst", "[psos][server]") {
+  fakes::manual_clock clock{0};
+  fakes::fake_byte_stream inner;
+  sim::paced_stream paced(inner, clock, 9600);
+  std::uint8_t buf[200]{};
+  CHECK(paced.write(buf, 200).value() == 0);  // no credit yet
+  clock.advance(10);
+  CHECK(paced.write(buf, 200).value() == 9);  // 9.6 bytes per 10 ms
+  clock.advance(10);
+  CHECK(paced.write(buf, 200).value() == 10);  // the 0.6 carried over
+  clock.advance(5000);
+  CHECK(paced.write(buf, 200).value() == 16);  // idle: only a FIFO's worth
+  std::size_t total = 0;
+  for (int ms = 0; ms < 1000; ++ms) {
+    clock.advance(1);
+    total += paced.write(buf, 200).value();
+  }
+  CHECK(total == 960);  // one second at 9600 8N1
+  CHECK(inner.sent.size() == 9 + 10 + 16 + 960);
 }
