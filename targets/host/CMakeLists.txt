@@ -6,6 +6,7 @@ find_package(Threads REQUIRED)
 
 add_library(rprime_host STATIC
   src/atomic_file.cpp
+  src/can_link.cpp
   src/cli.cpp
   src/csv.cpp
   src/experiment.cpp
@@ -25,7 +26,7 @@ add_library(rprime_host STATIC
   src/teleop.cpp)
 target_include_directories(rprime_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rprime_host
-  PUBLIC rprime::core rprime::control rprime::hal rprime::sim rprime::psos rprime::posix rprime::panic_host
+  PUBLIC rprime::core rprime::control rprime::hal rprime::sim rprime::psos rprime::socketcan rprime::posix rprime::panic_host
          nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE rprime_warnings CLI11::CLI11)
 target_compile_features(rprime_host PUBLIC cxx_std_20)
@@ -33,10 +34,8 @@ target_compile_definitions(rprime_host PRIVATE
   RPRIME_SOURCE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")
 
 add_executable(rprime main.cpp)
-target_link_libraries(rprime PRIVATE rprime_host rprime_warnings)
-# rprime::core calls rprime::panic, which rprime::panic_host defines: name
-# the host definition after everything that pulls in core.
-target_link_libraries(rprime PRIVATE rprime::core rprime::panic_host)
+# rprime::panic_host is an object library: link it into each executable.
+target_link_libraries(rprime PRIVATE rprime_host rprime::panic_host rprime_warnings)
 
 include(GNUInstallDirs)
 install(TARGETS rprime RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

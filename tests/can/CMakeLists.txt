@@ -20,6 +20,12 @@ rprime_add_test(can_dbc_test LABELS can
   LIBS rprime::can_dbc)
 target_compile_definitions(can_dbc_test PRIVATE RPRIME_CAN_DBC_FILE="${RPRIME_CAN_DBC}")
 
+if(TARGET rprime_socketcan)
+  rprime_add_test(can_socketcan_test LABELS can
+    SOURCES socketcan_port_test.cpp
+    LIBS rprime::socketcan)
+endif()
+
 if(TARGET rprime_sim_can)
   rprime_add_test(can_sim_robot_test LABELS can sim
     SOURCES can_robot_test.cpp

@@ -31,3 +31,11 @@ if(TARGET rprime-sim)
       LABELS vcan SKIP_RETURN_CODE 77 RESOURCE_LOCK vcan0 TIMEOUT 120)
   endforeach()
 endif()
+
+# The host CLI on a CAN robot: rprime train/eval --can against rprime-sim --can --lockstep.
+if(TARGET rprime-sim AND TARGET rprime)
+  add_test(NAME vcan_cli_train
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_train.sh $<TARGET_FILE:rprime> $<TARGET_FILE:rprime-sim>)
+  set_tests_properties(vcan_cli_train PROPERTIES
+    LABELS vcan SKIP_RETURN_CODE 77 RESOURCE_LOCK vcan0 TIMEOUT 180)
+endif()

@@ -68,7 +68,7 @@ status socketcan_port::open(const char* ifname, const std::uint32_t* ids, std::s
     const int err = errno;
     if (err == EAFNOSUPPORT || err == EPROTONOSUPPORT) {
       std::snprintf(message_, sizeof message_,
-                    "this kernel has no CAN support (socket(AF_CAN, CAN_RAW): %s); try modprobe can-raw",
+                    "%s: this kernel has no CAN support (socket(AF_CAN, CAN_RAW): %s; try modprobe can-raw)", name_,
                     std::strerror(err));
       return status::unsupported;
     }

@@ -1,6 +1,7 @@
 // open_robot_link(): the one place that knows every backend.
 #include "rprime/host/robot_link.hpp"
 
+#include "rprime/host/can_link.hpp"
 #include "rprime/host/psos_link.hpp"
 #include "rprime/host/sim_link.hpp"
 
@@ -13,10 +14,7 @@ std::unique_ptr<robot_link> open_robot_link(const link_options& o, std::string& 
     return nullptr;
   }
   if (!o.serial.empty() || !o.tcp.empty()) return open_psos_link(o, error);
-  if (!o.can.empty()) {
-    error = "--can: the CAN backend is not built into this rprime yet";
-    return nullptr;
-  }
+  if (!o.can.empty()) return open_can_link(o, error);
   return open_sim_link(o, error);
 }
 

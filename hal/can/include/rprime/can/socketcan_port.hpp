@@ -34,9 +34,10 @@ class socketcan_port final : public hal::can_port {
   // in ids[0..count) (count 0: every standard and extended frame), plus
   // error frames. Closes a previously open socket first.
   // Returns: ok; invalid_argument (empty or > 15 character name, count >
-  // max_filters); unsupported when the kernel has no CAN ("this kernel has
+  // max_filters); unsupported when the kernel has no CAN ("vcan0: this kernel has
   // no CAN support ..."); not_found for a missing interface ("vcan0: no
   // such CAN interface") or one that is not CAN; io_error otherwise.
+  // Every message starts with the interface name.
   // error_message() says which, in words.
   status open(const char* ifname, const std::uint32_t* ids, std::size_t count);
 
