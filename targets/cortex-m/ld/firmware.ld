@@ -13,7 +13,7 @@ MEMORY
 __stack_size = 2K;
 INCLUDE sections.ld
 
-SECTIONS
-{
-  .nor_fake (NOLOAD) : { KEEP(*(.nor_fake)) } > NORFAKE
-}
+/* No section goes there (QEMU would treat one as a ROM image and refuse a
+   -device loader file over it): code takes the address from these. */
+__nor_fake_start = ORIGIN(NORFAKE);
+__nor_fake_size = LENGTH(NORFAKE);

@@ -11,8 +11,8 @@
 
 extern "C" {
 
-// A few short options at most.
-char rprime_cmdline[160] = {};
+// The program path and a few options (the QEMU tests pass host paths).
+char rprime_cmdline[384] = {};
 const std::size_t rprime_cmdline_size = sizeof rprime_cmdline;
 
 void rprime_target_init() {}

@@ -101,7 +101,8 @@ int parse_command_line(char* line, char** argv) {
     *out = '\0';
   }
   argv[argc] = nullptr;
-  return argc;
+  while (*in == ' ') ++in;
+  return *in == '\0' ? argc : -1;  // -1: more than max_args arguments
 }
 
 void put_hex(char* out, std::uint32_t v) {
@@ -138,8 +139,16 @@ void rprime_reset_handler() {
   __libc_init_array();
   char** const argv = argv_storage;
   int argc = 0;
-  if (rprime::cortex_m::semihosting::command_line(rprime_cmdline, rprime_cmdline_size) > 0) {
-    argc = parse_command_line(rprime_cmdline, argv);
+  const auto line = rprime::cortex_m::semihosting::command_line(rprime_cmdline, rprime_cmdline_size);
+  if (!line.ok()) {
+    // Running with some arguments silently dropped could pass wrongly.
+    rprime::cortex_m::semihosting::write0("startup: command line longer than rprime_cmdline\n");
+    rprime::cortex_m::semihosting::exit(2);
+  }
+  if (line.value() > 0) argc = parse_command_line(rprime_cmdline, argv);
+  if (argc < 0) {
+    rprime::cortex_m::semihosting::write0("startup: more than 16 arguments\n");
+    rprime::cortex_m::semihosting::exit(2);
   }
   if (argc == 0) {
     static char program[] = "program";

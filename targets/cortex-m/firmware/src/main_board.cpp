@@ -21,7 +21,9 @@ using namespace rprime;
 
 constexpr std::size_t nor_sector = 2048;
 constexpr std::size_t nor_sectors = 2;
-[[gnu::section(".nor_fake")]] std::uint8_t g_nor[nor_sector * nor_sectors];
+// The NORFAKE region of ld/firmware.ld (64 KiB, outside the RAM budget).
+extern "C" std::uint8_t __nor_fake_start[];
+std::uint8_t* const g_nor = __nor_fake_start;
 
 firmware::cmsdk_uart* g_uart_for_panic = nullptr;
 

@@ -5,16 +5,18 @@
 // preloaded there (qemu -device loader,file=slot.bin,addr=0x20300000,
 // force-raw=on), e.g. one written by tools/export-table.
 //
-//   rprime_firmware_qemu [SIPS] [expect-boot]
+//   rprime_firmware_qemu [SIPS] [expect-boot] [dump=HOSTFILE]
 // Runs until the robot has sent SIPS SIPs (default 150), saving every 50
 // steps, then checks that the loop behaved and exits 0, or prints each
 // failed check and exits 1. With "expect-boot", booting from flash is one
-// of the checks.
+// of the checks; dump=HOSTFILE writes the newest slot's policy image to a
+// host file over semihosting (input for tools/export-table).
 #include <cstdint>
 #include <cstring>
 
 #include "rprime/cortex_m/console.hpp"
 #include "rprime/cortex_m/runtime.hpp"
+#include "rprime/cortex_m/semihosting.hpp"
 #include "rprime/firmware/app.hpp"
 #include "rprime/firmware/scripted_robot.hpp"
 #include "rprime/store/nor_flash.hpp"
@@ -26,7 +28,9 @@ namespace console = cortex_m::console;
 
 constexpr std::size_t nor_sector = 2048;
 constexpr std::size_t nor_sectors = 2;
-[[gnu::section(".nor_fake")]] std::uint8_t g_nor[nor_sector * nor_sectors];
+// The NORFAKE region of ld/firmware.ld (64 KiB, outside the RAM budget).
+extern "C" std::uint8_t __nor_fake_start[];
+std::uint8_t* const g_nor = __nor_fake_start;
 
 class lockstep_clock final : public hal::clock {
  public:
@@ -87,7 +91,12 @@ std::uint32_t parse_u32(const char* s, std::uint32_t fallback) {
 
 int main(int argc, char** argv) {
   const std::uint32_t target_sips = parse_u32(argc > 1 ? argv[1] : nullptr, 150);
-  const bool expect_boot = argc > 2 && std::strcmp(argv[2], "expect-boot") == 0;
+  bool expect_boot = false;
+  const char* dump = nullptr;
+  for (int i = 2; i < argc; ++i) {
+    if (std::strcmp(argv[i], "expect-boot") == 0) expect_boot = true;
+    if (std::strncmp(argv[i], "dump=", 5) == 0) dump = argv[i] + 5;
+  }
   firmware::app_config cfg;
   cfg.save_every_steps = 50;
   static firmware::app app{g_robot, g_clock, g_flash, cfg};
@@ -115,6 +124,13 @@ int main(int argc, char** argv) {
   app.controller().reset();
   const bool wiped = app.controller().table_crc() != crc_saved;
   const auto reloaded = app.store().load(app.controller());
+  if (dump != nullptr) {
+    const auto slot = app.store().best();
+    const std::uint8_t* image = slot.ok() ? g_nor + slot.value() * nor_sector : nullptr;
+    check(image != nullptr &&
+              cortex_m::semihosting::write_file(dump, image, firmware::store_type::image_bytes) == status::ok,
+          "policy image dumped to the host");
+  }
 
   const auto& st = app.stats();
   const auto& link = app.robot().link();
