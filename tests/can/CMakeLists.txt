@@ -34,3 +34,9 @@ endif()
 
 # The real-kernel tests live in tests/vcan (label vcan).
 add_subdirectory(${PROJECT_SOURCE_DIR}/tests/vcan ${CMAKE_CURRENT_BINARY_DIR}/vcan)
+
+# hal/can is freestanding (Cortex-M0, no heap/exceptions/float), and only
+# socketcan_port_linux.cpp includes <linux/can*.h>.
+add_test(NAME can_cortex_m0_freestanding
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_freestanding.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/m0)
+set_tests_properties(can_cortex_m0_freestanding PROPERTIES LABELS can SKIP_RETURN_CODE 77)
