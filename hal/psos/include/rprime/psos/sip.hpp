@@ -21,10 +21,10 @@ constexpr bool is_sip_type(std::uint8_t t) { return t >= sip_no_power && t <= si
 struct robot_profile {
   const char* subclass;          // SYNC2 subclass ARIA selects it by, e.g. "psos1m"
   std::int32_t dist_conv_e6;     // mm per position unit x 1e6 (P1: 0.05066)
-  std::int32_t angle_conv_e9;    // rad per heading unit x 1e9 (2*pi/1024)
+  std::int32_t angle_conv_e9;    // rad per heading unit x 1e9 (ARIA built-in 0.0061359; its psos1m.p says 0.00614)
   std::int32_t vel_conv_e6;      // mm/s per wheel-speed unit x 1e6 (2.5332)
   std::int32_t range_conv_e6;    // mm per sonar unit x 1e6 (0.1734)
-  std::int32_t diff_conv_mm;     // rad/s = (R - L) / 2 / diff_conv_mm (P1: 300)
+  std::int32_t diff_conv_mm;     // rad/s = (R - L) / 2 / diff_conv_mm (P1: 300). UNCONFIRMED: ARIA's DiffConv, not a measured wheelbase
   std::int16_t vel2_divisor;     // mm/s per VEL2 unit (4)
   std::int16_t max_vel_mm_s;     // TransVelMax
   std::int16_t max_rot_deg_s;    // RotVelMax
@@ -60,7 +60,7 @@ struct sip {
   std::uint8_t type = 0;          // 0x31, 0x32 or 0x33
   std::uint16_t x_raw = 0;        // 15-bit position units, as sent
   std::uint16_t y_raw = 0;
-  std::int32_t x_mm = 0;          // x_raw x DistConv (0 .. 1659 mm on a P1)
+  std::int32_t x_mm = 0;          // x_raw x DistConv (0 .. 1660 mm on a P1; UNCONFIRMED: M1 says ~3 m roll-over, ARIA's 15 bits give 1.66 m)
   std::int32_t y_mm = 0;
   std::int16_t th_raw = 0;        // heading units
   std::int32_t th_mrad = 0;       // th_raw x AngleConv, in milliradians

@@ -37,7 +37,7 @@ struct psos_server_config {
   std::string subclass = "psos1m";      // UNCONFIRMED: the strings a real PSOS sends (§2)
   hal::millis sip_period_ms = 100;      // clock time between SIPs
   hal::millis watchdog_ms = 2000;       // UNCONFIRMED: PSOS's value; P2OS's default is 2 s
-  std::uint8_t readings_per_sip = 3;    // discs fired per cycle
+  std::uint8_t readings_per_sip = 3;    // discs fired per cycle. UNCONFIRMED: the real firing rate (ARCOS: 1 disc / 40 ms)
   std::uint8_t battery_dv = 130;        // reported battery, 0.1 V
   bool lockstep = false;
   hal::millis lockstep_idle_ms = 100;   // lock-step: step anyway after this long with no motion command
