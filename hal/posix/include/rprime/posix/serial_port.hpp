@@ -21,9 +21,10 @@ class serial_port final : public fd_stream {
   serial_port() = default;
 
   // Opens `path` non-blocking, raw 8N1, no flow control, at `baud`, and
-  // discards stale input. UNCONFIRMED: a PSOS robot at any rate but 9600. Returns: ok; invalid_argument for an unsupported
-  // baud or a path that is not a terminal; not_found if it does not exist;
-  // io_error otherwise (last_errno() says why).
+  // discards stale input. UNCONFIRMED: a PSOS robot at any rate but 9600.
+  // Returns: ok; invalid_argument for an unsupported baud or a path that
+  // is not a terminal; not_found if it does not exist; io_error otherwise
+  // (last_errno() says why).
   status open(const std::string& path, std::uint32_t baud = 9600);
   void close() { reset(-1, fd_kind::tty); }
 
