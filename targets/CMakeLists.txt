@@ -1,5 +1,9 @@
-# The flash policy store is portable: the host tests use it too.
+# The flash policy store, the firmware loop and the scripted PSOS robot
+# are portable: the host and Linux tests use them too.
 add_subdirectory(cortex-m/store)
+if(NOT RPRIME_BARE_METAL)
+  add_subdirectory(cortex-m/firmware)  # bare metal: from cortex-m/, with the images
+endif()
 
 if(RPRIME_BARE_METAL)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/CMakeLists.txt)

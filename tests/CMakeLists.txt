@@ -6,7 +6,9 @@ target_link_libraries(rprime_test_fakes INTERFACE rprime::hal)
 
 set(rprime_test_areas core hal control sim psos can cli targets)
 if(CMAKE_CROSSCOMPILING)
-  set(rprime_test_areas core hal control psos can targets)  # what runs on the targets (no sim, no CLI)
+  # What runs on the targets (never sim or cli); the presets narrow it.
+  set(RPRIME_CROSS_TEST_AREAS "core;hal;control;psos;can;targets" CACHE STRING "Test areas of a cross build")
+  set(rprime_test_areas ${RPRIME_CROSS_TEST_AREAS})
 endif()
 foreach(area ${rprime_test_areas})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

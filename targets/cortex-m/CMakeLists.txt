@@ -54,6 +54,4 @@ function(rprime_cortex_m_program name)
 endfunction()
 
 add_subdirectory(probe)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/CMakeLists.txt)
-  add_subdirectory(firmware)
-endif()
+add_subdirectory(firmware)

@@ -3,3 +3,8 @@
 rprime_add_test(store_test LABELS targets
   SOURCES store_test.cpp
   LIBS rprime::store rprime::core rprime::panic_host)
+
+# rprime-linux (host and embedded-Linux builds).
+if(NOT RPRIME_BARE_METAL AND TARGET rprime-linux)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/targets/linux/tests ${CMAKE_CURRENT_BINARY_DIR}/linux)
+endif()

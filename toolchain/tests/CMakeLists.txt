@@ -57,8 +57,7 @@ else()
 endif()
 
 # The targets' own tests.
-if(RPRIME_BARE_METAL AND EXISTS ${PROJECT_SOURCE_DIR}/targets/cortex-m/tests/CMakeLists.txt)
+# The Cortex-M programs' tests (rprime-linux's come from tests/targets).
+if(RPRIME_BARE_METAL)
   add_subdirectory(${PROJECT_SOURCE_DIR}/targets/cortex-m/tests ${CMAKE_BINARY_DIR}/targets/cortex-m/tests)
-elseif(NOT RPRIME_BARE_METAL AND EXISTS ${PROJECT_SOURCE_DIR}/targets/linux/tests/CMakeLists.txt)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/targets/linux/tests ${CMAKE_BINARY_DIR}/targets/linux/tests)
 endif()

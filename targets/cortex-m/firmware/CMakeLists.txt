@@ -11,5 +11,9 @@ target_link_libraries(rprime_firmware_app
   PUBLIC rprime::control rprime::psos rprime::store rprime::core rprime::hal
   PRIVATE rprime_warnings rprime_freestanding_flags)
 
-rprime_cortex_m_program(rprime_firmware SOURCES src/main_board.cpp src/board.cpp LIBS rprime_firmware_app)
-rprime_cortex_m_program(rprime_firmware_qemu SOURCES src/main_qemu.cpp LIBS rprime_firmware_app)
+# The app and the scripted robot are portable (host and Linux tests use
+# them too); the images are bare-metal only.
+if(RPRIME_BARE_METAL)
+  rprime_cortex_m_program(rprime_firmware SOURCES src/main_board.cpp src/board.cpp LIBS rprime_firmware_app)
+  rprime_cortex_m_program(rprime_firmware_qemu SOURCES src/main_qemu.cpp LIBS rprime_firmware_app)
+endif()

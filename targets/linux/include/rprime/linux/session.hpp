@@ -1,0 +1,76 @@
+// The embedded-Linux controller session: the same loop as `rprime run`
+// (control::loop over the paper's 65-state R' controller, one step per
+// sensor cycle) minus the simulator and the plots, over either robot
+// link:
+//   PSOS  a hal::byte_stream (a serial device, a pty or TCP): one step per SIP;
+//   CAN   a can::robot_link over a hal::can_port (SocketCAN): one step per
+//         complete sensor set.
+// Non-blocking: run_once() does one pass; the caller paces idle passes.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "rprime/can/robot_link.hpp"
+#include "rprime/control/loop.hpp"
+#include "rprime/core/controller.hpp"
+#include "rprime/hal/byte_stream.hpp"
+#include "rprime/hal/can_port.hpp"
+#include "rprime/hal/clock.hpp"
+#include "rprime/psos/backend.hpp"
+
+namespace rprime::linux_target {
+
+using controller_type = core::paper_controller;
+
+enum class run_mode : std::uint8_t { learn, eval };
+
+struct session_stats {
+  std::uint32_t steps = 0;          // controller steps (one per sensor cycle)
+  std::uint32_t step_failures = 0;  // cycles whose tick failed (link down, drive error)
+  std::uint32_t cycles = 0;         // sensor cycles seen (SIPs / sensor sets)
+};
+
+class session {
+ public:
+  // PSOS over `stream`.
+  session(hal::byte_stream& stream, const hal::clock& clock, run_mode mode);
+  // CAN over `port`.
+  session(hal::can_port& port, const hal::clock& clock, run_mode mode);
+  session(const session&) = delete;
+  session& operator=(const session&) = delete;
+  ~session();
+
+  // One pass: polls the link; on a new sensor cycle runs one step.
+  // Returns: true if a step ran.
+  bool run_once();
+  // Stops the motors and, for PSOS, closes the connection (flushing what
+  // it can). Returns: the motor's status.
+  status shutdown();
+
+  [[nodiscard]] controller_type& controller() { return *ctrl_; }
+  [[nodiscard]] const session_stats& stats() const { return stats_; }
+  [[nodiscard]] const control::loop<controller_type>& loop() const { return *loop_; }
+  [[nodiscard]] bool link_up() const;
+  // "psos" or "can" link counters in one line, for logs.
+  [[nodiscard]] std::string link_summary() const;
+
+ private:
+  const hal::clock& clock_;
+  run_mode mode_;
+  std::unique_ptr<controller_type> ctrl_;  // ~1.2 KB: heap on Linux is fine
+  std::unique_ptr<psos::robot> psos_;
+  std::unique_ptr<can::robot_link> can_;
+  std::unique_ptr<control::loop<controller_type>> loop_;
+  std::uint32_t seen_ = 0;
+  session_stats stats_{};
+};
+
+// Policy files: the core policy image (core/policy_image.hpp), written
+// atomically (temporary file + rename).
+// Returns: ok; io_error (errno in the message); truncated/corrupt/mismatch.
+status save_policy(const std::string& path, const controller_type& c, std::uint32_t generation, std::string& error);
+status load_policy(const std::string& path, controller_type& c, std::string& error);
+
+}  // namespace rprime::linux_target

@@ -1,0 +1,104 @@
+// rprime-linux: the R' controller on an embedded Linux board (see
+// options.hpp for the command line, session.hpp for the loop).
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <string>
+
+#include "rprime/can/socketcan_port.hpp"
+#include "rprime/linux/options.hpp"
+#include "rprime/linux/session.hpp"
+#include "rprime/posix/serial_port.hpp"
+#include "rprime/posix/steady_clock.hpp"
+
+namespace {
+
+using namespace rprime;
+using namespace rprime::linux_target;
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+void idle_1ms() {
+  const timespec ts{0, 1000000};
+  nanosleep(&ts, nullptr);
+}
+
+int run(session& s, const options& o) {
+  std::uint32_t generation = 0;
+  std::string err;
+  if (!o.load.empty()) {
+    if (load_policy(o.load, s.controller(), err) != status::ok) {
+      std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "rprime-linux: table from %s\n", o.load.c_str());
+  }
+  int rc = 0;
+  while (g_stop == 0 && (o.steps == 0 || s.stats().steps < o.steps)) {
+    if (!s.run_once()) {
+      idle_1ms();
+      continue;
+    }
+    const std::uint32_t n = s.stats().steps;
+    if (o.report_every != 0 && n % o.report_every == 0) {
+      const auto& c = s.controller();
+      std::fprintf(stderr, "rprime-linux: step %u rho %.3f bumps %u failures %u | %s\n", static_cast<unsigned>(n),
+                   c.rho_double(), static_cast<unsigned>(c.counters().bumps),
+                   static_cast<unsigned>(s.stats().step_failures), s.link_summary().c_str());
+    }
+    if (o.save_every != 0 && n % o.save_every == 0 &&
+        save_policy(o.save, s.controller(), ++generation, err) != status::ok) {
+      std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
+    }
+  }
+  (void)s.shutdown();
+  if (!o.save.empty()) {
+    if (save_policy(o.save, s.controller(), ++generation, err) != status::ok) {
+      std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
+      rc = 1;
+    } else {
+      std::fprintf(stderr, "rprime-linux: saved %s\n", o.save.c_str());
+    }
+  }
+  std::fprintf(stderr, "rprime-linux: %u steps, %u failed cycles | %s\n", static_cast<unsigned>(s.stats().steps),
+               static_cast<unsigned>(s.stats().step_failures), s.link_summary().c_str());
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  options o;
+  std::string err;
+  if (parse_options(argc, argv, o, err) != status::ok) {
+    std::fprintf(stderr, "rprime-linux: %s\n%s", err.c_str(), usage);
+    return 2;
+  }
+  if (o.help) {
+    std::fputs(usage, stdout);
+    return 0;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  posix::steady_clock clock;
+  if (!o.serial.empty()) {
+    posix::serial_port port;
+    const status st = port.open(o.serial, o.baud);
+    if (st != status::ok) {
+      std::fprintf(stderr, "rprime-linux: %s: cannot open (%s)\n", o.serial.c_str(), to_string(st));
+      return 1;
+    }
+    port.set_auto_reopen(&clock);
+    session s{port, clock, o.mode};
+    return run(s, o);
+  }
+  can::socketcan_port port;
+  const status st = port.open_as(can::node::controller, o.can.c_str());
+  if (st != status::ok) {
+    std::fprintf(stderr, "rprime-linux: %s\n", port.error_message());
+    return 1;
+  }
+  session s{port, clock, o.mode};
+  return run(s, o);
+}

@@ -1,0 +1,119 @@
+#include "rprime/linux/session.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "rprime/core/policy_image.hpp"
+
+namespace rprime::linux_target {
+
+session::session(hal::byte_stream& stream, const hal::clock& clock, run_mode mode)
+    : clock_(clock), mode_(mode), ctrl_(std::make_unique<controller_type>()),
+      psos_(std::make_unique<psos::robot>(stream, clock)) {
+  loop_ = std::make_unique<control::loop<controller_type>>(*ctrl_, psos_->sonars(), psos_->bumper(),
+                                                           psos_->motors(), clock);
+  psos_->link().start();
+}
+
+session::session(hal::can_port& port, const hal::clock& clock, run_mode mode)
+    : clock_(clock), mode_(mode), ctrl_(std::make_unique<controller_type>()),
+      can_(std::make_unique<can::robot_link>(port, clock)) {
+  loop_ = std::make_unique<control::loop<controller_type>>(*ctrl_, can_->sonar(), can_->bump(), can_->motor(),
+                                                           clock);
+}
+
+session::~session() = default;
+
+bool session::run_once() {
+  std::uint32_t seq = 0;
+  if (psos_) {
+    (void)psos_->link().poll();
+    seq = psos_->link().sip_seq();
+  } else {
+    (void)can_->poll(0);
+    seq = can_->has_sensors() ? can_->sensors().cycle + 1u : 0u;
+  }
+  if (seq == seen_) return false;
+  seen_ = seq;
+  ++stats_.cycles;
+  const status s = mode_ == run_mode::learn ? loop_->tick_learn() : loop_->tick_eval();
+  if (psos_) (void)psos_->link().flush();
+  if (s != status::ok) {
+    ++stats_.step_failures;
+    return false;
+  }
+  ++stats_.steps;
+  return true;
+}
+
+status session::shutdown() {
+  const status s = loop_->halt();
+  if (psos_) {
+    (void)psos_->link().close();
+    const hal::millis deadline = clock_.now_ms() + 200;
+    while (psos_->link().tx_pending() > 0 && !hal::reached(clock_.now_ms(), deadline)) {
+      if (psos_->link().flush() != status::ok) break;
+    }
+  } else {
+    (void)can_->send_stop(can::stop_reason::shutdown);
+  }
+  return s;
+}
+
+bool session::link_up() const { return psos_ ? psos_->link().connected() : can_->link_up(); }
+
+std::string session::link_summary() const {
+  char buf[256];
+  if (psos_) {
+    const auto& st = psos_->link().stats();
+    std::snprintf(buf, sizeof buf, "psos %s: sips %u connects %u losses %u rejected %u", to_string(psos_->link().state()),
+                  static_cast<unsigned>(st.sips), static_cast<unsigned>(st.connects),
+                  static_cast<unsigned>(st.link_losses), static_cast<unsigned>(psos_->link().rx_stats().rejected()));
+  } else {
+    const auto& st = can_->stats();
+    std::snprintf(buf, sizeof buf, "can %s: tx failures %u port errors %u", can_->link_up() ? "up" : "down",
+                  static_cast<unsigned>(st.tx_failures), static_cast<unsigned>(st.port_errors));
+  }
+  return buf;
+}
+
+status save_policy(const std::string& path, const controller_type& c, std::uint32_t generation, std::string& error) {
+  std::vector<std::uint8_t> bytes(core::image_size<controller_type::encoder_type>());
+  const auto n = core::save_image(c, generation, bytes.data(), bytes.size());
+  if (!n.ok()) {
+    error = path + ": cannot build the policy image (" + to_string(n.error()) + ")";
+    return n.error();
+  }
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) {
+    error = tmp + ": " + std::strerror(errno);
+    return status::io_error;
+  }
+  const bool wrote = std::fwrite(bytes.data(), 1, n.value(), f) == n.value();
+  const bool closed = std::fclose(f) == 0;
+  if (!wrote || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    error = path + ": " + std::strerror(errno);
+    std::remove(tmp.c_str());
+    return status::io_error;
+  }
+  return status::ok;
+}
+
+status load_policy(const std::string& path, controller_type& c, std::string& error) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    error = path + ": " + std::strerror(errno);
+    return errno == ENOENT ? status::not_found : status::io_error;
+  }
+  std::vector<std::uint8_t> bytes(core::image_size<controller_type::encoder_type>() + 1);
+  const std::size_t n = std::fread(bytes.data(), 1, bytes.size(), f);
+  std::fclose(f);
+  const status s = core::load_image(c, bytes.data(), n);
+  if (s != status::ok) error = path + ": not a policy image for the 65-state controller (" + to_string(s) + ")";
+  return s;
+}
+
+}  // namespace rprime::linux_target

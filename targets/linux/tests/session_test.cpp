@@ -1,0 +1,116 @@
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <string>
+
+#include "fakes/fake_hal.hpp"
+#include "rprime/firmware/scripted_robot.hpp"
+#include "rprime/linux/options.hpp"
+#include "rprime/linux/session.hpp"
+
+using namespace rprime;
+using namespace rprime::linux_target;
+
+namespace {
+
+status parse(std::initializer_list<const char*> args, options& o, std::string& err) {
+  std::vector<const char*> argv{"rprime-linux"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return parse_options(static_cast<int>(argv.size()), argv.data(), o, err);
+}
+
+// Runs the session against the scripted robot until it sent `sips` SIPs,
+// advancing the clock 1 ms per idle pass.
+void run_for(session& s, fakes::manual_clock& clock, const firmware::scripted_robot& robot, std::uint32_t sips) {
+  for (int guard = 0; robot.stats().sips < sips && guard < 200000; ++guard) {
+    if (!s.run_once()) clock.advance(1);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("rprime-linux options: one link, valid numbers", "[targets][linux]") {
+  options o;
+  std::string err;
+  REQUIRE(parse({"--serial", "/dev/ttyS0", "--baud", "19200", "--steps", "50", "--mode", "eval", "--save", "p.rppi",
+                 "--save-every", "10"},
+                o, err) == status::ok);
+  CHECK(o.serial == "/dev/ttyS0");
+  CHECK(o.baud == 19200);
+  CHECK(o.steps == 50);
+  CHECK(o.mode == run_mode::eval);
+  CHECK(o.save_every == 10);
+  CHECK(parse({"--can", "can0"}, o, err) == status::ok);
+  CHECK(o.can == "can0");
+
+  CHECK(parse({}, o, err) == status::invalid_argument);
+  CHECK(err.find("exactly one robot link") != std::string::npos);
+  CHECK(parse({"--serial", "a", "--can", "b"}, o, err) == status::invalid_argument);
+  CHECK(parse({"--serial", "a", "--steps", "-3"}, o, err) == status::invalid_argument);
+  CHECK(parse({"--serial", "a", "--steps", "12x"}, o, err) == status::invalid_argument);
+  CHECK(parse({"--serial", "a", "--baud", "0"}, o, err) == status::invalid_argument);
+  CHECK(parse({"--serial", "a", "--mode", "teach"}, o, err) == status::invalid_argument);
+  CHECK(parse({"--serial"}, o, err) == status::invalid_argument);
+  CHECK(err == "--serial needs a value");
+  CHECK(parse({"--serial", "a", "--save-every", "5"}, o, err) == status::invalid_argument);
+  CHECK(parse({"--frobnicate"}, o, err) == status::invalid_argument);
+  CHECK(err == "unknown option '--frobnicate'");
+}
+
+TEST_CASE("rprime-linux session: one learning step per SIP over PSOS", "[targets][linux]") {
+  fakes::manual_clock clock;
+  firmware::scripted_robot robot{clock};
+  session s{robot, clock, run_mode::learn};
+  run_for(s, clock, robot, 120);
+  CHECK(robot.stats().sips == 120);
+  CHECK(s.link_up());
+  CHECK(s.stats().steps == s.stats().cycles);
+  CHECK(s.stats().steps >= 118);  // every SIP after the handshake
+  CHECK(s.stats().step_failures == 0);
+  CHECK(robot.stats().vel_commands >= s.stats().steps);
+  CHECK(s.controller().counters().updates + 1 == s.stats().steps);
+  CHECK(robot.rx_stats().rejected() == 0);
+
+  REQUIRE(s.shutdown() == status::ok);
+  CHECK(robot.commanded_v() == 0);
+  CHECK(robot.commanded_omega() == 0);
+  CHECK_FALSE(robot.open());  // CLOSE reached the robot
+}
+
+TEST_CASE("rprime-linux session: eval mode never updates the table", "[targets][linux]") {
+  fakes::manual_clock clock;
+  firmware::scripted_robot robot{clock};
+  session s{robot, clock, run_mode::eval};
+  const std::uint32_t crc = s.controller().table_crc();
+  run_for(s, clock, robot, 60);
+  CHECK(s.stats().steps >= 58);
+  CHECK(s.controller().counters().updates == 0);
+  CHECK(s.controller().table_crc() == crc);
+}
+
+TEST_CASE("rprime-linux policy files round-trip and reject junk", "[targets][linux]") {
+  fakes::manual_clock clock;
+  firmware::scripted_robot robot{clock};
+  session s{robot, clock, run_mode::learn};
+  run_for(s, clock, robot, 80);
+  const std::string path = "linux_session_test.rppi";
+  std::string err;
+  REQUIRE(save_policy(path, s.controller(), 7, err) == status::ok);
+
+  fakes::manual_clock clock2;
+  firmware::scripted_robot robot2{clock2};
+  session t{robot2, clock2, run_mode::learn};
+  REQUIRE(load_policy(path, t.controller(), err) == status::ok);
+  CHECK(t.controller().table_crc() == s.controller().table_crc());
+  CHECK(t.controller().rho_raw() == s.controller().rho_raw());
+
+  std::FILE* f = std::fopen(path.c_str(), "r+b");
+  REQUIRE(f != nullptr);
+  std::fseek(f, 200, SEEK_SET);
+  std::fputc(0x5A, f);
+  std::fclose(f);
+  CHECK(load_policy(path, t.controller(), err) == status::corrupt);
+  CHECK(err.find("not a policy image") != std::string::npos);
+  CHECK(load_policy("no/such/file.rppi", t.controller(), err) == status::not_found);
+  std::remove(path.c_str());
+}
