@@ -21,8 +21,10 @@ for p in cortex-m0 cortex-m3 cortex-m4f; do
   arm-none-eabi-size -t "build/$p/core/librprime_core.a" | tail -n1
   echo "--- $p: the paper agent linked alone (step_probe)"
   cat "build/$p/targets/cortex-m/probe/step_probe.size.txt"
+  machine=mps2-an385
+  [ "$p" != cortex-m4f ] || machine=mps2-an386
   RPRIME_QEMU_OPTS="-icount shift=7,align=off" \
-    toolchain/qemu-cortex-m mps2-an385 "build/$p/targets/cortex-m/probe/step_probe"
+    toolchain/qemu-cortex-m "$machine" "build/$p/targets/cortex-m/probe/step_probe"
 done
 echo "--- cortex-m4f: firmware images"
 cat build/cortex-m4f/targets/cortex-m/firmware/rprime_firmware.size.txt
