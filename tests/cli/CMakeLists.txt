@@ -1,14 +1,29 @@
 # Tests of the rprime host program (label `cli`).
 rprime_add_test(cli_units_test LABELS cli
-  SOURCES stats_test.cpp csv_test.cpp atomic_file_test.cpp
-  LIBS rprime_host)
+  SOURCES stats_test.cpp csv_test.cpp atomic_file_test.cpp teacher_test.cpp metrics_test.cpp policy_file_test.cpp
+  LIBS rprime_host rprime::panic_host)
+
+rprime_add_test(cli_e2e_test LABELS cli
+  SOURCES cli_e2e_test.cpp
+  LIBS rprime_host rprime::panic_host)
+
+rprime_add_test(cli_learning_test LABELS cli
+  SOURCES learning_test.cpp
+  LIBS rprime_host rprime::panic_host)
 
 # Statistics against scipy.stats: a plain program, skipped (exit 77) with a
 # message when /usr/bin/python3 has no scipy.
 add_executable(cli_stats_vs_scipy stats_vs_scipy.cpp)
-target_link_libraries(cli_stats_vs_scipy PRIVATE rprime_host rprime_warnings nlohmann_json::nlohmann_json)
+target_link_libraries(cli_stats_vs_scipy PRIVATE rprime_host rprime::panic_host rprime_warnings nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_stats_vs_scipy PRIVATE
   RPRIME_SCIPY_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scipy_stats.py"
   RPRIME_PYTHON="/usr/bin/python3")
 add_test(NAME cli_stats_vs_scipy COMMAND cli_stats_vs_scipy ${CMAKE_CURRENT_BINARY_DIR}/stats_cases.json)
 set_tests_properties(cli_stats_vs_scipy PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+
+# The CLI binary itself: --help works and bad flags exit 2 (argv parsing
+# through main()).
+add_test(NAME cli_binary_help COMMAND rprime --help)
+add_test(NAME cli_binary_bad_flag COMMAND rprime train --no-such-flag)
+set_tests_properties(cli_binary_help PROPERTIES LABELS cli)
+set_tests_properties(cli_binary_bad_flag PROPERTIES LABELS cli WILL_FAIL TRUE)

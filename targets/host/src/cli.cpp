@@ -500,6 +500,58 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   return exit_ok;
 }
 
+// ---------------------------------------------------------------- inspect
+
+std::string state_name(std::uint16_t s) {
+  if (s == controller::bump_state) return "bump";
+  const char* n[4] = {"nearest", "near", "far", "farthest"};
+  return std::string("L=") + n[(s >> 4) & 3] + " F=" + n[(s >> 2) & 3] + " R=" + n[s & 3];
+}
+
+int do_inspect(const std::string& path, bool all, std::ostream& out, std::ostream& err) {
+  core::image_info info;
+  const file_status s = inspect_policy(path, info);
+  if (!s.ok) return usage(err, s.message);
+  auto ctrl = std::make_unique<controller>();
+  const file_status l = load_policy(path, *ctrl);
+  if (!l.ok) return usage(err, l.message);
+  const auto& c = info.config;
+  out << path << ": rprime policy image, " << info.size << " bytes, generation " << info.generation << "\n"
+      << "  encoder " << static_cast<unsigned>(info.encoder_id) << ", " << info.state_count << " states; algo "
+      << core::to_string(c.algo) << ", phi " << core::to_string(c.phi) << "\n"
+      << "  alpha " << c.alpha.to_double() << ", beta " << c.beta.to_double() << ", epsilon " << c.epsilon.to_double()
+      << ", gamma " << c.gamma.to_double() << "\n"
+      << "  rewards " << c.rewards.forward.to_double() << "/" << c.rewards.spin_right.to_double() << "/"
+      << c.rewards.spin_left.to_double() << "/" << c.rewards.backward.to_double() << "/" << c.rewards.bump.to_double()
+      << " (forward/spin_right/spin_left/backward/bump)\n"
+      << "  bands " << info.bands.boundary_mm[0] << "/" << info.bands.boundary_mm[1] << "/" << info.bands.boundary_mm[2]
+      << " mm, half-widths " << info.bands.half_width_mm[0] << "/" << info.bands.half_width_mm[1] << "/"
+      << info.bands.half_width_mm[2] << " mm\n"
+      << "  updates " << info.updates << ", rho " << fixed(info.rho.to_double(), 4) << "\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "  %-5s %-32s %9s %9s %9s %9s  %s\n", "state", "classes", "forward", "spin_r",
+                "spin_l", "backward", "greedy");
+  out << line;
+  std::size_t shown = 0;
+  for (std::uint16_t st = 0; st < controller::state_count; ++st) {
+    bool touched = false;
+    for (std::uint8_t a = 0; a < action_count; ++a) touched = touched || ctrl->value(st, static_cast<action>(a)).raw != 0;
+    if (!touched && !all) continue;
+    action best = action::forward;
+    for (std::uint8_t a = 1; a < action_count; ++a) {
+      if (ctrl->value(st, static_cast<action>(a)) > ctrl->value(st, best)) best = static_cast<action>(a);
+    }
+    std::snprintf(line, sizeof line, "  %-5u %-32s %9.2f %9.2f %9.2f %9.2f  %s\n", st, state_name(st).c_str(),
+                  ctrl->value_double(st, action::forward), ctrl->value_double(st, action::spin_right),
+                  ctrl->value_double(st, action::spin_left), ctrl->value_double(st, action::backward),
+                  touched ? to_string(best) : "-");
+    out << line;
+    ++shown;
+  }
+  out << "  " << shown << " of " << controller::state_count << " states shown" << (all ? "" : " (states never updated are left out; --all shows them)") << "\n";
+  return exit_ok;
+}
+
 // ---------------------------------------------------------------- experiment
 
 struct experiment_opts {
@@ -683,6 +735,12 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   teleop->add_option("--resume", tel.resume, "start from this saved table")->check(CLI::ExistingFile);
   teleop->add_option("--save", tel.save, "save the table here when done")->capture_default_str();
 
+  std::string inspect_file;
+  bool inspect_all = false;
+  CLI::App* insp = app.add_subcommand("inspect", "print a saved table: its configuration and values per state");
+  insp->add_option("FILE", inspect_file, "policy image")->required()->check(CLI::ExistingFile);
+  insp->add_flag("--all", inspect_all, "also list states never updated");
+
   experiment_opts xo;
   CLI::App* exp = app.add_subcommand("experiment", "the paper's experiment: R vs R' over paired seeds, with statistics and plots");
   exp->add_option("--seeds", xo.seeds, "paired seeds per arm")->capture_default_str()->check(CLI::Range(1u, 100000u));
@@ -704,6 +762,12 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   exp->add_option("--out", xo.out, "output directory")->capture_default_str();
   exp->add_flag("--no-plot", xo.no_plot, "do not run tools/plot.py");
 
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string cmd = argv[1];
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == cmd;
+    if (!known) return usage(err, "unknown command '" + cmd + "' (commands: run, train, eval, teleop, inspect, experiment; see rprime --help)");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -725,6 +789,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     return run_teleop(tel, out, err);
   }
   if (*exp) return do_experiment(xo, out, err);
+  if (*insp) return do_inspect(inspect_file, inspect_all, out, err);
   return usage(err, "no command");
 }
 

@@ -14,6 +14,15 @@ std::uint16_t range_of(const observation& obs, int i) {
 void reactive_teacher::reset() {
   turning_ = 0;
   backing_off_ = 0;
+  turned_ = 0;
+  best_front_ = 0;
+  escaping_ = 0;
+}
+
+void reactive_teacher::start_turn(std::int8_t direction) {
+  turning_ = direction;
+  turned_ = 0;
+  best_front_ = 0;
 }
 
 action reactive_teacher::choose(const observation& obs) {
@@ -28,22 +37,33 @@ action reactive_teacher::choose(const observation& obs) {
   if (obs.bump) {
     backing_off_ = config_.backoff_steps;
     turning_ = 0;
+    escaping_ = 0;
   }
   if (backing_off_ > 0) {
     --backing_off_;
-    if (backing_off_ == 0) turning_ = away;
+    if (backing_off_ == 0) start_turn(away);
     return action::backward;
   }
-  const bool side_close = range_of(obs, 0) < config_.side_mm || range_of(obs, 6) < config_.side_mm;
+  const bool escaping = escaping_ > 0;
+  if (escaping) --escaping_;
+  const std::uint16_t front_limit = escaping ? config_.escape_front_mm : config_.front_mm;
+  const std::uint16_t side_limit = escaping ? config_.escape_side_mm : config_.side_mm;
+  const bool side_close = range_of(obs, 0) < side_limit || range_of(obs, 6) < side_limit;
   if (turning_ != 0) {
-    if (front > config_.clear_mm && !side_close) {
+    ++turned_;
+    const bool clear = front > config_.clear_mm && !side_close;
+    const bool best_after_full_turn = turned_ > config_.full_turn_steps && front + 30 + best_front_ / 16 >= best_front_;
+    if (clear || best_after_full_turn) {
+      if (!clear) escaping_ = config_.escape_steps;
       turning_ = 0;
-    } else {
-      return turning_ > 0 ? action::spin_left : action::spin_right;
+      return action::forward;
     }
+    best_front_ = std::max(best_front_, front);
+    return turning_ > 0 ? action::spin_left : action::spin_right;
   }
-  if (front < config_.front_mm || side_close) {
-    turning_ = away;
+  if (front < front_limit || side_close) {
+    start_turn(away);
+    best_front_ = front;
     return turning_ > 0 ? action::spin_left : action::spin_right;
   }
   return action::forward;

@@ -9,6 +9,10 @@
 //     front_mm: spin away from the nearer side, keeping the same direction
 //     until the front reads clear (over clear_mm) so it never dithers;
 //   - otherwise forward.
+// In a tight spot where no heading reads clear, a full turn (full_turn_steps)
+// ends at the most open heading seen (within 30 mm + 6%), and the
+// thresholds relax to escape_front_mm / escape_side_mm for escape_steps so
+// the robot drives out instead of spinning for ever.
 // Invalid (no echo) readings count as 5000 mm. Deterministic: the same
 // observations give the same actions.
 #pragma once
@@ -36,6 +40,10 @@ struct teacher_config {
   std::uint16_t clear_mm = 900;   // stop turning when the front is farther
   std::uint16_t side_mm = 330;    // a side disc nearer than this turns away
   std::uint8_t backoff_steps = 3; // backward steps after a bump
+  std::uint16_t full_turn_steps = 60;   // 360 deg at 60 deg/s and 100 ms steps
+  std::uint16_t escape_front_mm = 330;  // relaxed front threshold while escaping
+  std::uint16_t escape_side_mm = 250;   // relaxed side threshold while escaping
+  std::uint16_t escape_steps = 40;      // how long the relaxed thresholds last
 };
 
 class reactive_teacher final : public action_source {
@@ -50,9 +58,13 @@ class reactive_teacher final : public action_source {
   [[nodiscard]] const teacher_config& config() const { return config_; }
 
  private:
+  void start_turn(std::int8_t direction);
   teacher_config config_;
   std::int8_t turning_ = 0;       // +1 left, -1 right, 0 not turning
   std::uint8_t backing_off_ = 0;  // backward steps still to go
+  std::uint16_t turned_ = 0;      // steps in the current turn
+  std::uint16_t best_front_ = 0;  // most open front reading in the current turn
+  std::uint16_t escaping_ = 0;    // relaxed-threshold steps still to go
 };
 
 }  // namespace rprime::host
