@@ -75,8 +75,9 @@ struct step_info {
 class simulator {
  public:
   // Returns: "" if a simulator can be built from these, otherwise what is
-  // wrong (robot config, resolved sonar model, or a world too small for
-  // the robot).
+  // wrong (the robot config, or the sonar model resolved from world and
+  // robot). A world with no room for the robot is allowed: see
+  // start_pose_found().
   static std::string check(const world& w, const robot_config& r);
 
   // Builds the simulator and calls reset(seed). Allocates (free-space grid,
