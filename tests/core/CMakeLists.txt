@@ -17,4 +17,9 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME core_symbols
     COMMAND ${PROJECT_SOURCE_DIR}/tools/check-core-symbols ${CMAKE_NM} $<TARGET_FILE:rprime_core>)
   set_tests_properties(core_symbols PROPERTIES LABELS core)
+  # The check must be able to fail: a library using new, malloc and throw.
+  add_library(core_symbols_bad STATIC symbols_bad.cpp)
+  add_test(NAME core_symbols_detects_heap
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/check-core-symbols ${CMAKE_NM} $<TARGET_FILE:core_symbols_bad>)
+  set_tests_properties(core_symbols_detects_heap PROPERTIES LABELS core WILL_FAIL TRUE)
 endif()

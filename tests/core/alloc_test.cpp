@@ -12,6 +12,11 @@
 #include "rprime/core/controller.hpp"
 #include "rprime/core/policy_image.hpp"
 
+#if defined(__GNUC__) && !defined(__clang__)
+// The replacements below pair operator new with free() by design.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 namespace {
 std::size_t g_allocations = 0;  // single-threaded test binary
 
