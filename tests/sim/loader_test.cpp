@@ -107,6 +107,18 @@ TEST_CASE("invalid worlds: each mistake is reported at its line", "[sim][files]"
     CHECK(e.line == 7);
     CHECK_THAT(e.message, Contains("too small"));
   }
+  SECTION("a person's route through a wall") {
+    const load_error e = world_error(square + "\n[[wall]]\npoints = [[1500, 0], [1500, 2000]]\n\n[[person]]\n"
+                                              "path = [[500, 500],\n [2500, 500]]\n");
+    CHECK(e.line == 10);
+    CHECK_THAT(e.message, Contains("person[0].path[0]"));
+  }
+  SECTION("a person starting inside a pillar") {
+    const load_error e = world_error(square + "\n[[circle]]\ncenter = [500, 500]\nradius_mm = 100\n\n"
+                                              "[[person]]\npath = [[2000, 2000], [500, 600]]\nloop = false\n");
+    CHECK(e.line == 11);
+    CHECK_THAT(e.message, Contains("person[0].path[1]"));
+  }
   SECTION("an empty world") {
     const load_error e = world_error("name = \"nothing\"\n");
     CHECK_THAT(e.message, Contains("no walls"));

@@ -141,6 +141,47 @@ bool ends_with_map(const std::filesystem::path& p) {
   return ext == ".map";
 }
 
+// A scripted person must be able to walk its route: its circle may not
+// start on, or sweep through, a wall, box or pillar. Returns the index of
+// the first bad waypoint (the start of the bad leg), or -1.
+long blocked_waypoint(const world& w, const dynamic_obstacle& d) {
+  const auto touches = [&](vec2 p) {
+    return w.static_clearance(p) < d.radius_mm || w.inside_solid(p);
+  };
+  const std::size_t n = d.waypoints.size();
+  const std::size_t legs = d.loop ? n : n - 1;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (touches(d.waypoints[k])) return static_cast<long>(k);
+  }
+  for (std::size_t k = 0; k < legs; ++k) {
+    const vec2 a = d.waypoints[k], b = d.waypoints[(k + 1) % n];
+    const double len = length(b - a);
+    const vec2 dir = (b - a) * (1.0 / len);
+    for (const segment& e : w.edges()) {
+      if (sweep_circle_segment(a, dir, d.radius_mm, e) < len) return static_cast<long>(k);
+    }
+    for (const circle& c : w.circles()) {
+      if (sweep_circle_circle(a, dir, d.radius_mm, c) < len) return static_cast<long>(k);
+    }
+  }
+  return -1;
+}
+
+void check_routes(const toml::table& root, const world& w) {
+  const toml::array* people = opt_table_array(root, "person");
+  if (people == nullptr) return;
+  for (std::size_t i = 0; i < w.dynamics().size() && i < people->size(); ++i) {
+    const dynamic_obstacle& d = w.dynamics()[i];
+    if (d.kind != dynamic_obstacle::motion::path) continue;
+    const long k = blocked_waypoint(w, d);
+    if (k < 0) continue;
+    const toml::node* path = people->get(i)->as_table()->get("path");
+    const toml::node* where = path->as_array()->get(static_cast<std::size_t>(k));
+    fail(where->source(), label("person", i) + ".path[" + std::to_string(k) +
+                              "]: the person's circle hits a wall, box or pillar there or on the way to the next point");
+  }
+}
+
 world read_world(const toml::table& root, std::string_view source, const std::filesystem::path& base_dir) {
   only_keys(root, {"name", "description", "map", "home", "bounds", "sonar", "wall", "box", "circle", "person"},
             "the world file");
@@ -169,6 +210,7 @@ world read_world(const toml::table& root, std::string_view source, const std::fi
   read_boxes(root, w);
   read_circles(root, w);
   read_people(root, w);
+  check_routes(root, w);
   if (w.edges().empty() && w.circles().empty()) fail(root.source(), "the world has no walls, boxes or circles");
   return w;
 }
