@@ -18,7 +18,11 @@ constexpr std::uint32_t loop_iterations = 8192;  // 2 instructions each: subs, b
   asm volatile(
       "ldr %[t0], [%[cvr]]\n\t"
       "1:\n\t"
+#if defined(__thumb2__)
       "subs %[n], %[n], #1\n\t"
+#else
+      "sub %[n], #1\n\t"  // GCC's inline asm is in divided syntax on armv6-m: this is SUBS
+#endif
       "bne 1b\n\t"
       "ldr %[t1], [%[cvr]]\n\t"
       : [t0] "=&l"(t0), [t1] "=&l"(t1), [n] "+l"(n)
