@@ -29,6 +29,13 @@ if(RPRIME_BARE_METAL)
 elseif(CMAKE_SYSTEM_PROCESSOR STREQUAL "arm")
   target_compile_options(rprime_catch2 INTERFACE -Wno-psabi)
 endif()
+# GCC 12 at -Os/-O2 reports a replaced global operator delete calling free()
+# on memory from the replaced operator new as "mismatched" (a false
+# positive once both are inlined; tests/core/alloc_test.cpp). Test code
+# only: the product code never allocates.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 11)
+  target_compile_options(rprime_catch2 INTERFACE -Wno-mismatched-new-delete)
+endif()
 
 function(rprime_cross_test_setup name)
   if(RPRIME_BARE_METAL)
