@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "rprime/sim/simulator.hpp"
 #include "test_worlds.hpp"
@@ -232,4 +233,30 @@ TEST_CASE("a whole run is deterministic for a seed", "[sim][determinism]") {
   CHECK(a.odometry_mm() > 1000.0);  // it actually went somewhere
   a.reset(42);
   CHECK(ta == trajectory(a));
+}
+
+TEST_CASE("robot and sonar settings are validated before a simulator is built", "[sim][config]") {
+  const world w = square_room(4000);
+  CHECK(simulator::check(w, robot_config{}).empty());
+  robot_config r;
+  r.radius_mm = 0;
+  CHECK_THAT(simulator::check(w, r), Catch::Contains("radius_mm"));
+  r = {};
+  r.actions.forward = {450, 0};
+  CHECK_THAT(simulator::check(w, r), Catch::Contains("actions.forward"));
+  r = {};
+  r.sonars.clear();
+  CHECK_THAT(simulator::check(w, r), Catch::Contains("sonars"));
+  r = {};
+  r.sonar.rays = 0;
+  CHECK_THAT(simulator::check(w, r), Catch::Contains("rays"));
+  r = {};
+  world bad = w;
+  bad.sonar.min_range_mm = 6000;  // above max_range_mm
+  CHECK_THAT(simulator::check(bad, r), Catch::Contains("max_range_mm"));
+  r.sonar.max_range_mm = 8000;  // the robot's override repairs it
+  CHECK(simulator::check(bad, r).empty());
+  r = {};
+  r.control_period_ms = 0;
+  CHECK_THROWS_AS(simulator(w, r, 1), std::invalid_argument);
 }
