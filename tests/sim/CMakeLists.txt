@@ -11,3 +11,5 @@ rprime_add_test(sim_no_alloc_test LABELS sim SOURCES no_alloc_test.cpp LIBS ${si
 # The real controller loop over sim_hal.
 rprime_add_test(sim_control_loop_test LABELS sim SOURCES control_loop_test.cpp
   LIBS ${sim_test_libs} rprime::control rprime::core rprime::panic_host)
+rprime_add_test(sim_fuzz_test LABELS sim SOURCES fuzz_test.cpp LIBS ${sim_test_libs})
+target_compile_definitions(sim_fuzz_test PRIVATE RPRIME_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

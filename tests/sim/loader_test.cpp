@@ -119,6 +119,11 @@ TEST_CASE("invalid worlds: each mistake is reported at its line", "[sim][files]"
     CHECK(e.line == 11);
     CHECK_THAT(e.message, Contains("person[0].path[1]"));
   }
+  SECTION("coordinates beyond 100 km, and nan") {
+    CHECK_THAT(world_error("[[wall]]\npoints = [[0, 0], [1e12, 0]]\n").message, Contains("1e8"));
+    CHECK(world_error(square + "\n[[circle]]\ncenter = [nan, 0]\nradius_mm = 5\n").line == 7);
+    CHECK(world_error(square + "\n[[circle]]\ncenter = [0, 0]\nradius_mm = 1e300\n").line == 6);
+  }
   SECTION("an empty world") {
     const load_error e = world_error("name = \"nothing\"\n");
     CHECK_THAT(e.message, Contains("no walls"));
@@ -189,6 +194,7 @@ TEST_CASE("bad .map files are refused at the offending line", "[sim][files][map]
   CHECK(err("not a map\nLINES\n0 0 1 1\n").line == 1);
   CHECK(err("2D-Map\nLINES\n0 0 1000 0\n0 0 1000\n").line == 4);
   CHECK(err("2D-Map\nLINES\n0 0 1000 zz\n").line == 3);
+  CHECK(err("2D-Map\nLINES\n0 0 1000 0\n0 0 1e300 0\n").line == 4);
   CHECK(err("2D-Map\nCairn: RobotHome 1 two 0\nLINES\n0 0 1000 0\n").line == 2);
   CHECK_THAT(err("2D-Map\nDATA\n1 1\n").message, Contains("no LINES"));
   CHECK(parse_map("2D-Map-Ex2\r\nLINES\r\n0 0 1000 0\r\n", "crlf.map").ok());

@@ -77,6 +77,9 @@ load_result<world> parse_map(std::string_view text, std::string_view source) {
       for (std::size_t k = 0; k < 4; ++k) {
         if (!to_double(t[k], v[k])) return error(line_no, "LINES: '" + std::string(t[k]) + "' is not a number");
       }
+      for (const double c : v) {
+        if (std::fabs(c) > max_coordinate_mm) return error(line_no, "LINES: coordinate beyond +/-1e8 mm (100 km)");
+      }
       const segment s{{v[0], v[1]}, {v[2], v[3]}};
       if (s.a == s.b) continue;  // zero-length lines appear in real maps: skipped
       (void)w.add_segment(s);
@@ -95,6 +98,9 @@ load_result<world> parse_map(std::string_view text, std::string_view source) {
       return error(line_no, "Cairn: RobotHome: expected 'Cairn: RobotHome x y theta ...' with numbers");
     }
     if (w.home) return error(line_no, "Cairn: RobotHome: the map has more than one RobotHome");
+    if (std::fabs(x) > max_coordinate_mm || std::fabs(y) > max_coordinate_mm) {
+      return error(line_no, "Cairn: RobotHome: coordinate beyond +/-1e8 mm (100 km)");
+    }
     w.home = vec2{x, y};
   }
   if (!intro) return error(0, "empty file: not an ARIA map");

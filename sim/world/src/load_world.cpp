@@ -37,7 +37,7 @@ void read_walls(const toml::table& root, world& w) {
         fail(arr->get(std::min(k, arr->size() - 1))->source(),
              what + ".points[" + std::to_string(k) + "]: repeats the previous point (zero-length wall)");
       }
-      (void)w.add_segment({p[k - 1], p[k]});
+      if (w.add_segment({p[k - 1], p[k]}) != status::ok) fail(t.source(), what + ": invalid segment");
     }
   }
 }
@@ -65,7 +65,7 @@ void read_boxes(const toml::table& root, world& w) {
       b.half_size = size * 0.5;
       b.angle_rad = deg_to_rad(opt_number(t, "angle_deg", what + ".angle_deg").value_or(0.0));
     }
-    (void)w.add_box(b);
+    if (w.add_box(b) != status::ok) fail(t.source(), what + ": invalid box (sizes must be > 0 and <= 1e8 mm)");
   }
 }
 
@@ -79,7 +79,7 @@ void read_circles(const toml::table& root, world& w) {
     const vec2 c = need_point(t, "center", what + ".center");
     const double r = need_number(t, "radius_mm", what + ".radius_mm");
     if (!(r > 0)) fail(t.get("radius_mm")->source(), what + ".radius_mm: must be > 0");
-    (void)w.add_circle({c, r});
+    if (w.add_circle({c, r}) != status::ok) fail(t.source(), what + ".radius_mm: must be in (0, 1e8] mm");
   }
 }
 

@@ -1,5 +1,7 @@
 #include "toml_reader.hpp"
 
+#include "rprime/sim/world.hpp"
+
 #include <cmath>
 
 namespace rprime::sim::detail {
@@ -98,7 +100,11 @@ const toml::array* opt_table_array(const toml::table& t, std::string_view key) {
 vec2 point(const toml::node& n, const std::string& what) {
   const auto* a = n.as_array();
   if (a == nullptr || a->size() != 2) fail(n.source(), what + ": expected [x, y] in mm");
-  return {number(*a->get(0), what + "[0]"), number(*a->get(1), what + "[1]")};
+  const vec2 p{number(*a->get(0), what + "[0]"), number(*a->get(1), what + "[1]")};
+  if (std::fabs(p.x) > max_coordinate_mm || std::fabs(p.y) > max_coordinate_mm) {
+    fail(n.source(), what + ": beyond +/-1e8 mm (100 km)");
+  }
+  return p;
 }
 
 std::optional<vec2> opt_point(const toml::table& t, std::string_view key, const std::string& what) {

@@ -6,7 +6,11 @@
 namespace rprime::sim {
 namespace {
 
-bool finite(vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+bool finite(vec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::fabs(p.x) <= max_coordinate_mm &&
+         std::fabs(p.y) <= max_coordinate_mm;
+}
+bool finite(double v) { return std::isfinite(v) && std::fabs(v) <= max_coordinate_mm; }
 
 void grow(rect& r, bool& any, vec2 p) {
   if (!any) {
@@ -49,13 +53,13 @@ status world::add_box(const box& b) {
 }
 
 status world::add_circle(const circle& c) {
-  if (!finite(c.center) || !std::isfinite(c.radius) || !(c.radius > 0.0)) return status::invalid_argument;
+  if (!finite(c.center) || !finite(c.radius) || !(c.radius > 0.0)) return status::invalid_argument;
   circles_.push_back(c);
   return status::ok;
 }
 
 status world::add_dynamic(const dynamic_obstacle& d) {
-  if (!std::isfinite(d.radius_mm) || !(d.radius_mm > 0.0)) return status::invalid_argument;
+  if (!finite(d.radius_mm) || !(d.radius_mm > 0.0)) return status::invalid_argument;
   if (!std::isfinite(d.speed_mm_s) || d.speed_mm_s < 0.0 || d.speed_mm_s > 1000.0) {
     return status::invalid_argument;
   }

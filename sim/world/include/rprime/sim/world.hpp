@@ -15,6 +15,9 @@
 
 namespace rprime::sim {
 
+// Largest |coordinate| (and size) a world accepts, mm: 100 km.
+inline constexpr double max_coordinate_mm = 1e8;
+
 // A solid rectangle (a box, a desk), rotated by `angle_rad` about its
 // centre. The space inside is never free.
 struct box {
@@ -57,7 +60,8 @@ class world {
 
   // Each add_* checks its argument.
   // Returns: ok; invalid_argument on a degenerate shape (zero-length
-  // segment, non-positive radius or size, non-finite coordinates, a path
+  // segment, non-positive radius or size, non-finite coordinates or any
+  // beyond max_coordinate_mm, a path
   // with < 2 points, a random walk whose area cannot hold its circle).
   status add_segment(const segment& s);
   status add_box(const box& b);
