@@ -198,10 +198,10 @@ struct train_opts {
 
 // Saves a checkpoint after an interrupted run and reports it.
 int interrupted_exit(std::ostream& out, std::ostream& err, const controller& c, const std::string& path,
-                     std::uint64_t steps) {
+                     std::uint64_t steps, std::uint32_t generation = 0) {
   out << "interrupted after " << steps << " steps; robot stopped\n";
   if (path.empty()) return exit_interrupted;
-  const file_status s = save_policy(path, c);
+  const file_status s = save_policy(path, c, generation);
   if (s.ok) {
     out << "checkpoint saved: " << path << "\n";
   } else {
@@ -343,9 +343,11 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   metrics.finish();
   if (log && !log->close()) err << "rprime: " << log->error() << "\n";
   if (ckpt && !ckpt->last_error().empty()) err << "rprime: checkpoint failed: " << ckpt->last_error() << "\n";
-  if (r.reason == stop_reason::interrupted) return interrupted_exit(out, err, *ctrl, o.save, s.steps());
+  // Checkpoints count generations 1, 2, ...; the final save is the next one.
+  const std::uint32_t generation = ckpt ? ckpt->saved() + 1 : 0;
+  if (r.reason == stop_reason::interrupted) return interrupted_exit(out, err, *ctrl, o.save, s.steps(), generation);
   if (r.reason == stop_reason::link_down) {
-    save_policy(o.save, *ctrl);
+    (void)save_policy(o.save, *ctrl, generation);
     return failure(err, "stopped: " + r.message + " (checkpoint saved to " + o.save + ")");
   }
 
@@ -361,7 +363,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   }
   out << "\n  final rho: " << fixed(ctrl->rho_double(), 3) << "  (table CRC " << hex32(ctrl->table_crc()) << ")\n";
 
-  const file_status fs = save_policy(o.save, *ctrl);
+  const file_status fs = save_policy(o.save, *ctrl, generation);
   if (!fs.ok) return failure(err, fs.message);
   out << "  saved table: " << o.save << "\n";
 
