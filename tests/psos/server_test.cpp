@@ -428,3 +428,45 @@ TEST_CASE("paced_stream limits writes to baud/10 bytes per second with a FIFO bu
   CHECK(total == 960);  // one second at 9600 8N1
   CHECK(inner.sent.size() == 9 + 10 + 16 + 960);
 }
+
+TEST_CASE("watchdog end to end: a silent client's robot stops, a new command restarts it", "[psos][server][client]") {
+  fakes::manual_clock clock{0};
+  test::duplex pipe;
+  auto sim = test::make_room_sim();
+  sim::psos_server srv(pipe.a, *sim, clock);
+  psos::robot bot(pipe.b, clock);
+  bot.link().start();
+  for (int i = 0; i < 100 && !bot.link().connected(); ++i) {
+    clock.advance(10);
+    srv.poll();
+    (void)bot.link().poll();
+  }
+  REQUIRE(bot.link().connected());
+  REQUIRE(bot.motors().set_velocity({300, 0}) == status::ok);
+  for (int i = 0; i < 50; ++i) {
+    clock.advance(10);
+    srv.poll();
+  }
+  CHECK(sim->commanded().v_mm_s == 300);
+  // The client process hangs: nothing is sent for 2 s.
+  for (int i = 0; i < 200; ++i) {
+    clock.advance(10);
+    srv.poll();
+  }
+  CHECK(srv.watchdog_stopped());
+  CHECK(sim->commanded().v_mm_s == 0);
+  CHECK(sim->wheels().left_mm_s == 0.0);
+  // It wakes up: the queued SIPs are stale but valid; PULSEs alone keep it stopped.
+  for (int i = 0; i < 100; ++i) {
+    clock.advance(10);
+    srv.poll();
+    (void)bot.link().poll();
+  }
+  CHECK(bot.link().connected());
+  CHECK_FALSE(bot.link().latest_sip().moving());
+  CHECK(sim->commanded().v_mm_s == 0);
+  REQUIRE(bot.motors().set_velocity({300, 0}) == status::ok);
+  srv.poll();
+  CHECK(sim->commanded().v_mm_s == 300);
+  CHECK_FALSE(srv.watchdog_stopped());
+}
