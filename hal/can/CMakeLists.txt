@@ -9,7 +9,16 @@ add_library(rprime::can ALIAS rprime_can)
 target_include_directories(rprime_can PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(rprime_can PUBLIC rprime::hal PRIVATE rprime_warnings rprime_freestanding_flags)
+target_link_libraries(rprime_can PUBLIC rprime::hal PRIVATE rprime_warnings)
+# Freestanding rules: all of them on bare metal. On the host RTTI stays on,
+# since UBSan's vptr check in the (RTTI) tests needs the typeinfo of the HAL
+# impls; tests/can/check_freestanding.sh still compiles every portable
+# source with -fno-exceptions -fno-rtti for a Cortex-M0.
+if(RPRIME_BARE_METAL)
+  target_link_libraries(rprime_can PRIVATE rprime_freestanding_flags)
+else()
+  target_compile_options(rprime_can PRIVATE -Wconversion -Wsign-conversion -Wdouble-promotion -fno-exceptions)
+endif()
 
 if(RPRIME_BARE_METAL)
   return()

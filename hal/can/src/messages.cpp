@@ -11,13 +11,13 @@ constexpr std::size_t max_signals = 8;
 
 // Index of `name` in message `can_id`; a compile error if it is not there.
 consteval std::uint8_t sig(std::uint16_t can_id, const char* name) {
-  const message_def* m = find_message(can_id);
-  const int i = m == nullptr ? -1 : find_signal(*m, name);
+  const int k = message_index(can_id);
+  const int i = k < 0 ? -1 : find_signal(messages[k], name);
   if (i < 0) detail::signal_not_in_the_message_table();
   return static_cast<std::uint8_t>(i);
 }
 
-constexpr const message_def& def(std::uint16_t can_id) { return *find_message(can_id); }
+const message_def& def(std::uint16_t can_id) { return *find_message(can_id); }  // pre: in the set
 
 constexpr std::uint64_t used_bits(const message_def& m) {
   std::uint64_t used = 0;

@@ -189,12 +189,18 @@ inline constexpr message_def messages[] = {
 };
 inline constexpr std::size_t message_count = sizeof(messages) / sizeof(messages[0]);
 
+// The index in `messages` of `can_id`, or -1 for an id not in the set.
+constexpr int message_index(std::uint32_t can_id) {
+  for (std::size_t i = 0; i < message_count; ++i) {
+    if (messages[i].id == can_id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
 // The definition of `can_id`, or nullptr for an id not in the set.
 constexpr const message_def* find_message(std::uint32_t can_id) {
-  for (const auto& m : messages) {
-    if (m.id == can_id) return &m;
-  }
-  return nullptr;
+  const int i = message_index(can_id);
+  return i < 0 ? nullptr : &messages[i];
 }
 
 // The index of signal `name` in `m`, or -1.
@@ -237,8 +243,8 @@ constexpr bool well_formed() {
   return true;
 }
 static_assert(well_formed(), "the CAN message table is inconsistent");
-static_assert(find_message(id::stop)->id < find_message(id::motor_cmd)->id &&
-                  find_message(id::motor_cmd)->id < find_message(id::sonar_a)->id,
+// (Indices, not pointers: GCC's UBSan cannot constant-fold pointer tests.)
+static_assert(message_index(id::stop) == 0 && message_index(id::motor_cmd) == 1 && messages[1].id < id::sonar_a,
               "stop and motor frames must win arbitration over telemetry");
 }  // namespace detail
 
