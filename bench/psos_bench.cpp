@@ -51,7 +51,9 @@ void parser_throughput(benchmark::State& state) {
   psos::parser p;
   std::size_t packets = 0;
   for (auto _ : state) {
-    for (const auto b : bytes) packets += p.feed(b) ? 1 : 0;
+    for (const auto b : bytes) {
+      for (bool got = p.feed(b); got; got = p.next()) ++packets;
+    }
     benchmark::DoNotOptimize(packets);
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
@@ -78,7 +80,9 @@ bool await_packet(posix::pty_pair& robot, psos::parser& p, std::uint8_t type, in
     const auto r = robot.read(buf, sizeof buf);
     if (!r.ok()) return false;
     for (std::size_t i = 0; i < r.value(); ++i) {
-      if (p.feed(buf[i]) && p.packet().type == type) return true;
+      for (bool got = p.feed(buf[i]); got; got = p.next()) {
+        if (p.packet().type == type) return true;
+      }
     }
     if (r.value() == 0) {
       const int fd = robot.fd();

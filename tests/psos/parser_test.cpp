@@ -18,7 +18,9 @@ const bytes sample_sip = test::sip_bytes({{0, 1000}, {3, 5000}, {6, 20}}, 0x0100
 
 int feed_all(parser& p, const bytes& b) {
   int n = 0;
-  for (auto x : b) n += p.feed(x) ? 1 : 0;
+  for (auto x : b) {
+    for (bool got = p.feed(x); got; got = p.next()) ++n;
+  }
   return n;
 }
 
@@ -87,6 +89,36 @@ TEST_CASE("a bad checksum is counted and the next packet still parses", "[psos][
   CHECK(p.stats().packets == 1);
 }
 
+TEST_CASE("a dropped or inserted byte costs one packet, not the next one too", "[psos][parser]") {
+  const bytes next = test::bytes_of(vel(300));
+  for (std::size_t drop = 4; drop < sample_sip.size(); ++drop) {  // a byte lost after the count
+    bytes b = sample_sip;
+    b.erase(b.begin() + static_cast<std::ptrdiff_t>(drop));
+    b.insert(b.end(), next.begin(), next.end());
+    parser p;
+    std::vector<std::uint8_t> types;
+    for (auto x : b) {
+      for (bool got = p.feed(x); got; got = p.next()) types.push_back(p.packet().type);
+    }
+    CHECK(types == std::vector<std::uint8_t>{11});
+    CHECK(p.stats().bad_checksum == 1);
+  }
+  // An inserted byte: that packet is rejected, its last byte is skipped as
+  // junk, and the next packet parses.
+  for (std::size_t at = 4; at < sample_sip.size(); ++at) {
+    bytes b = sample_sip;
+    b.insert(b.begin() + static_cast<std::ptrdiff_t>(at), 0x42);
+    b.insert(b.end(), next.begin(), next.end());
+    parser p;
+    int n = 0;
+    for (auto x : b) {
+      for (bool got = p.feed(x); got; got = p.next()) n += p.packet().type == 11 ? 1 : 0;
+    }
+    CHECK(n == 1);
+    CHECK(p.stats().bad_checksum == 1);
+  }
+}
+
 TEST_CASE("counts over 200 and under 3 are rejected and counted", "[psos][parser]") {
   parser p;
   bytes b{0xFA, 0xFB, 201, 0xFA, 0xFB, 255, 0xFA, 0xFB, 2, 0xFA, 0xFB, 0};
@@ -108,7 +140,9 @@ TEST_CASE("random junk never crashes and all bytes are accounted for", "[psos][p
   std::uniform_int_distribution<int> byte(0, 255);
   parser p;
   int packets = 0;
-  for (int i = 0; i < 200000; ++i) packets += p.feed(static_cast<std::uint8_t>(byte(rng))) ? 1 : 0;
+  for (int i = 0; i < 200000; ++i) {
+    for (bool got = p.feed(static_cast<std::uint8_t>(byte(rng))); got; got = p.next()) ++packets;
+  }
   const auto& s = p.stats();
   CHECK(s.bytes == 200000u);
   CHECK(static_cast<int>(s.packets) == packets);
@@ -120,7 +154,7 @@ TEST_CASE("random junk never crashes and all bytes are accounted for", "[psos][p
     for (int i = 0; i < 37; ++i) {
       int b = byte(rng);
       if (b == 0xFA) b = 0;
-      found += q.feed(static_cast<std::uint8_t>(b)) ? 1 : 0;
+      for (bool got = q.feed(static_cast<std::uint8_t>(b)); got; got = q.next()) ++found;
     }
     found += feed_all(q, sample_sip);
   }

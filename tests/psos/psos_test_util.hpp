@@ -27,7 +27,7 @@ inline std::vector<sent_packet> packets_in(const std::vector<std::uint8_t>& byte
   parser p;
   std::vector<sent_packet> out;
   for (const auto b : bytes) {
-    if (p.feed(b)) {
+    for (bool got = p.feed(b); got; got = p.next()) {
       const auto v = p.packet();
       out.push_back({v.type, std::vector<std::uint8_t>(v.data, v.data + v.size)});
     }

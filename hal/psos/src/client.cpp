@@ -279,6 +279,7 @@ poll_events client::poll() {
     const hal::millis now = clock_.now_ms();
     for (std::size_t i = 0; i < r.value(); ++i) {
       if (parser_.feed(buf[i])) on_packet(parser_.packet(), now, ev);
+      while (parser_.next()) on_packet(parser_.packet(), now, ev);
     }
     if (r.value() < sizeof buf) break;
   }

@@ -338,6 +338,7 @@ void psos_server::poll() {
     const hal::millis now = clock_.now_ms();
     for (std::size_t i = 0; i < r.value(); ++i) {
       if (parser_.feed(buf[i])) on_packet(parser_.packet(), now);
+      while (parser_.next()) on_packet(parser_.packet(), now);
     }
     if (r.value() < sizeof buf) break;
   }

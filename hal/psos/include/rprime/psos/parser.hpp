@@ -1,6 +1,10 @@
 // Byte-at-a-time PSOS packet parser. It hunts for FA FB, rejects counts
-// outside 3..200 and bad checksums, and counts every rejection. No heap;
-// 200 bytes of buffer. Not ISR-safe (feed from one context).
+// outside 3..200 and bad checksums, and counts every rejection. After a bad
+// checksum it rescans the rejected bytes for the next FA FB, so a dropped
+// or inserted byte costs one packet, not two. No heap; ~600 bytes of
+// buffers. Not ISR-safe (feed from one context).
+//
+// Use: if (p.feed(b)) use(p.packet()); while (p.next()) use(p.packet());
 #pragma once
 
 #include <array>
@@ -27,19 +31,32 @@ struct parser_stats {
 class parser {
  public:
   // Consumes one byte. Returns: true when it completed a packet with a good
-  // checksum; packet() then describes it until the next feed()/reset().
+  // checksum; packet() then describes it until the next feed()/next()/reset().
   bool feed(std::uint8_t b);
+  // Completes further packets from bytes already fed (a rescan can hold
+  // more than one). Returns: true with packet() set; false when none is left.
+  bool next() { return drain(); }
 
   // The last completed packet. pre: the last feed() returned true.
   [[nodiscard]] packet_view packet() const { return {buf_[0], buf_.data() + 1, size_ >= 3 ? size_ - 3u : 0u}; }
 
   // Drops any partial packet and goes back to hunting (stats are kept).
-  void reset() { state_ = state::hunt0; }
+  void reset() {
+    state_ = state::hunt0;
+    rp_ = rn_ = 0;
+  }
   [[nodiscard]] const parser_stats& stats() const { return stats_; }
   void clear_stats() { stats_ = {}; }
 
  private:
   enum class state : std::uint8_t { hunt0, hunt1, count, body };
+  bool step(std::uint8_t b);
+  bool drain();
+  void rescan();
+  static constexpr std::size_t replay_capacity = 2 * (max_count + 1);
+  std::array<std::uint8_t, replay_capacity> replay_{};  // bytes to run through step() again
+  std::size_t rp_ = 0;  // next replay byte
+  std::size_t rn_ = 0;  // end of replay bytes
   std::array<std::uint8_t, max_count> buf_{};  // type, data, checksum hi, lo
   std::size_t size_ = 0;                       // count byte of the packet in buf_
   std::size_t got_ = 0;
