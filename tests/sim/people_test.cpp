@@ -46,17 +46,38 @@ TEST_CASE("a looping person returns to the first waypoint", "[sim][people]") {
   CHECK(sim.people()[0].center.y == Approx(9000).margin(30));
 }
 
-TEST_CASE("a person waits instead of walking into the robot", "[sim][people]") {
+TEST_CASE("a person waits at keep_away_mm instead of walking into the robot", "[sim][people]") {
   world w = square_room(10000);
   REQUIRE(w.add_dynamic(walker_on({{1000, 5000}, {9000, 5000}}, false, 500)) == status::ok);
   simulator sim(w, quiet_robot(), 1);
   REQUIRE(sim.set_pose(5000, 5000, pi / 2) == status::ok);
   for (int i = 0; i < 200; ++i) {
     (void)sim.advance(100);
-    REQUIRE(length(sim.people()[0].center - vec2{5000, 5000}) > 470.0);
+    REQUIRE(length(sim.people()[0].center - vec2{5000, 5000}) > 470.0 + 150.0);
   }
-  CHECK(sim.people()[0].center.x == Approx(5000 - 470).margin(1));
-  CHECK(sim.bumped());  // the person is touching the robot
+  CHECK(sim.people()[0].center.x == Approx(5000 - 470 - 150).margin(1));
+  CHECK_FALSE(sim.bumped());
+  // Backing away: the person follows to its margin, never into contact.
+  sim.command(rprime::hal::velocity{0, 90});
+  for (int i = 0; i < 10; ++i) (void)sim.advance(100);  // now facing the person (-x)
+  sim.command(rprime::action::backward);                // and backing away (+x)
+  for (int i = 0; i < 30; ++i) {
+    (void)sim.advance(100);
+    REQUIRE_FALSE(sim.bumped());
+  }
+  CHECK(sim.get_pose().x_mm == Approx(5000 + 450));
+  // It followed: people move first in a step, so it is one robot step (15 mm) behind its margin.
+  CHECK(sim.people()[0].center.x == Approx(5450 - 15 - 470 - 150).margin(1));
+  // With no margin a person walks right up to contact.
+  world w0 = square_room(10000);
+  dynamic_obstacle d = walker_on({{1000, 5000}, {9000, 5000}}, false, 500);
+  d.keep_away_mm = 0;
+  REQUIRE(w0.add_dynamic(d) == status::ok);
+  simulator sim0(w0, quiet_robot(), 1);
+  REQUIRE(sim0.set_pose(5000, 5000, pi / 2) == status::ok);
+  for (int i = 0; i < 200; ++i) (void)sim0.advance(100);
+  CHECK(sim0.people()[0].center.x == Approx(5000 - 470).margin(1));
+  CHECK(sim0.bumped());
 }
 
 TEST_CASE("random walks are deterministic per seed and stay in their area", "[sim][people]") {

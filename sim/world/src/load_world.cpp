@@ -89,7 +89,7 @@ void read_people(const toml::table& root, world& w) {
   for (std::size_t i = 0; i < people->size(); ++i) {
     const toml::table& t = *people->get(i)->as_table();
     const std::string what = label("person", i);
-    only_keys(t, {"name", "radius_mm", "speed_mm_s", "path", "loop", "random_walk"}, what);
+    only_keys(t, {"name", "radius_mm", "speed_mm_s", "keep_away_mm", "path", "loop", "random_walk"}, what);
     dynamic_obstacle d;
     d.name = opt_string(t, "name", what + ".name").value_or("");
     d.radius_mm = opt_number(t, "radius_mm", what + ".radius_mm").value_or(d.radius_mm);
@@ -97,6 +97,10 @@ void read_people(const toml::table& root, world& w) {
     d.speed_mm_s = opt_number(t, "speed_mm_s", what + ".speed_mm_s").value_or(d.speed_mm_s);
     if (d.speed_mm_s < 0 || d.speed_mm_s > 1000) {
       fail(t.get("speed_mm_s")->source(), what + ".speed_mm_s: must be in [0, 1000] mm/s");
+    }
+    d.keep_away_mm = opt_number(t, "keep_away_mm", what + ".keep_away_mm").value_or(d.keep_away_mm);
+    if (d.keep_away_mm < 0 || d.keep_away_mm > 2000) {
+      fail(t.get("keep_away_mm")->source(), what + ".keep_away_mm: must be in [0, 2000] mm");
     }
     const toml::node* path = t.get("path");
     const toml::table* walk = opt_table(t, "random_walk", what + ".random_walk");

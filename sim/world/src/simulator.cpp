@@ -296,11 +296,11 @@ void simulator::update_bump(bool blocked, vec2 blocked_dir) {
 void simulator::move_people(double dt_s) {
   const auto& specs = world_.dynamics();
   const vec2 robot{pose_.x_mm, pose_.y_mm};
-  const circle body{robot, robot_.radius_mm};
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const dynamic_obstacle& d = specs[i];
     walker& w = walkers_[i];
     circle& me = people_[i];
+    const circle body{robot, robot_.radius_mm + d.keep_away_mm};  // the robot plus this person's margin
     double travel = d.speed_mm_s * dt_s;
     if (d.kind == dynamic_obstacle::motion::path) {
       const std::size_t count = d.waypoints.size();

@@ -63,6 +63,9 @@ status world::add_dynamic(const dynamic_obstacle& d) {
   if (!std::isfinite(d.speed_mm_s) || d.speed_mm_s < 0.0 || d.speed_mm_s > 1000.0) {
     return status::invalid_argument;
   }
+  if (!std::isfinite(d.keep_away_mm) || d.keep_away_mm < 0.0 || d.keep_away_mm > 2000.0) {
+    return status::invalid_argument;
+  }
   if (d.kind == dynamic_obstacle::motion::path) {
     if (d.waypoints.size() < 2) return status::invalid_argument;
     for (std::size_t i = 0; i < d.waypoints.size(); ++i) {

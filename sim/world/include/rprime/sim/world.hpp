@@ -39,6 +39,9 @@ struct dynamic_obstacle {
   motion kind = motion::path;
   double radius_mm = 250.0;     // > 0
   double speed_mm_s = 400.0;    // [0, 1000]; people walk at <= ~500
+  // A person stops (and a random walker turns) rather than come closer
+  // than this to the robot's body; the robot can still drive into them.
+  double keep_away_mm = 150.0;  // [0, 2000]
   // path: the route; the obstacle starts at waypoints[0]. With `loop` it
   // returns from the last point to the first, otherwise it walks back
   // (ping-pong). At least 2 points.
