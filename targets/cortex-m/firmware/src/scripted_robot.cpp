@@ -46,10 +46,51 @@ std::int32_t arg_of(const psos::packet_view& p) {
 
 result<std::size_t> scripted_robot::do_write(const std::uint8_t* data, std::size_t n) {
   advance_to(clock_.now_ms());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (parser_.feed(data[i])) on_packet(parser_.packet());
-  }
+  for (std::size_t i = 0; i < n; ++i) feed(data[i]);
   return n;
+}
+
+void scripted_robot::feed(std::uint8_t b) {
+  switch (rx_state_) {
+    case rx_state::hunt0:
+      if (b == psos::header0) {
+        rx_state_ = rx_state::hunt1;
+      } else {
+        ++rx_.junk_bytes;
+      }
+      return;
+    case rx_state::hunt1:
+      if (b == psos::header1) {
+        rx_state_ = rx_state::count;
+      } else {
+        ++rx_.junk_bytes;
+        rx_state_ = b == psos::header0 ? rx_state::hunt1 : rx_state::hunt0;
+      }
+      return;
+    case rx_state::count:
+      if (b < psos::min_count || b > max_packet) {
+        ++rx_.bad_count;
+        rx_state_ = rx_state::hunt0;
+        return;
+      }
+      rx_count_ = b;
+      rx_got_ = 0;
+      rx_state_ = rx_state::body;
+      return;
+    case rx_state::body:
+      rx_buf_[rx_got_++] = b;
+      if (rx_got_ < rx_count_) return;
+      rx_state_ = rx_state::hunt0;
+      const std::size_t body = rx_count_ - 2;
+      const auto sum = static_cast<std::uint16_t>((rx_buf_[body] << 8) | rx_buf_[body + 1]);
+      if (psos::checksum(rx_buf_, body) != sum) {
+        ++rx_.bad_checksum;
+        return;
+      }
+      ++rx_.packets;
+      on_packet({rx_buf_[0], rx_buf_ + 1, body - 1});
+      return;
+  }
 }
 
 result<std::size_t> scripted_robot::do_read(std::uint8_t* buf, std::size_t n) {

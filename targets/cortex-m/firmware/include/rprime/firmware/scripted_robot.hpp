@@ -6,7 +6,9 @@
 // counts PULSEs. Its world is a 3000 x 2000 mm box: integer kinematics,
 // sonar rays to the walls for discs at +90 +30 +15 0 -15 -30 -90 degrees,
 // four new readings per SIP, a stall (both stall bits) while driving into a
-// wall. No heap, no floating point.
+// wall. Its packet parser is its own (not psos::parser, the code under
+// test) and small, for the firmware's RAM budget: command packets up to 64
+// bytes. No heap, no floating point.
 #pragma once
 
 #include <cstddef>
@@ -14,7 +16,7 @@
 
 #include "rprime/hal/byte_stream.hpp"
 #include "rprime/hal/clock.hpp"
-#include "rprime/psos/parser.hpp"
+#include "rprime/psos/packet.hpp"
 
 namespace rprime::firmware {
 
@@ -29,6 +31,15 @@ struct robot_script_stats {
   std::uint32_t unknown_commands = 0;
 };
 
+// What the robot's parser saw of the client's bytes.
+struct robot_rx_stats {
+  std::uint32_t packets = 0;       // well-formed packets
+  std::uint32_t bad_checksum = 0;
+  std::uint32_t bad_count = 0;     // count byte < 3 or > 64 (longer than this robot takes)
+  std::uint32_t junk_bytes = 0;    // bytes skipped while hunting for FA FB
+  [[nodiscard]] constexpr std::uint32_t rejected() const { return bad_checksum + bad_count; }
+};
+
 class scripted_robot final : public hal::byte_stream {
  public:
   explicit scripted_robot(const hal::clock& clock) : clock_(clock) {}
@@ -38,7 +49,7 @@ class scripted_robot final : public hal::byte_stream {
   [[nodiscard]] std::int16_t commanded_v() const { return cmd_v_; }
   [[nodiscard]] std::int16_t commanded_omega() const { return cmd_w_; }
   [[nodiscard]] const robot_script_stats& stats() const { return stats_; }
-  [[nodiscard]] const psos::parser_stats& rx_stats() const { return parser_.stats(); }
+  [[nodiscard]] const robot_rx_stats& rx_stats() const { return rx_; }
   // Pose in mm / degrees [0, 360).
   [[nodiscard]] std::int32_t x_mm() const { return x_um_ / 1000; }
   [[nodiscard]] std::int32_t y_mm() const { return y_um_ / 1000; }
@@ -46,10 +57,13 @@ class scripted_robot final : public hal::byte_stream {
 
  private:
   enum class state : std::uint8_t { wait0, wait1, wait2, synced, open };
+  enum class rx_state : std::uint8_t { hunt0, hunt1, count, body };
+  static constexpr std::size_t max_packet = 64;  // count byte limit
 
   result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
   result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
 
+  void feed(std::uint8_t b);
   void on_packet(const psos::packet_view& p);
   void reply(std::uint8_t type, const std::uint8_t* data, std::size_t n);
   void advance_to(hal::millis now);
@@ -58,9 +72,13 @@ class scripted_robot final : public hal::byte_stream {
   [[nodiscard]] std::int32_t ray_mm(std::int32_t angle_deg) const;
 
   const hal::clock& clock_;
-  psos::parser parser_{};
+  rx_state rx_state_ = rx_state::hunt0;
+  std::uint8_t rx_buf_[max_packet]{};  // type, data, checksum hi, lo
+  std::size_t rx_count_ = 0;
+  std::size_t rx_got_ = 0;
+  robot_rx_stats rx_{};
   state state_ = state::wait0;
-  std::uint8_t out_[256]{};
+  std::uint8_t out_[128]{};
   std::size_t out_head_ = 0;
   std::size_t out_len_ = 0;
   hal::millis last_ms_ = 0;
