@@ -1,0 +1,10 @@
+# fuzzylite: Debian libfuzzylite-dev (tools/deps/bench.txt); skipped when absent.
+find_library(RPRIME_FUZZYLITE_LIB fuzzylite)
+find_path(RPRIME_FUZZYLITE_INCLUDE fl/Headers.h)
+if(RPRIME_FUZZYLITE_LIB AND RPRIME_FUZZYLITE_INCLUDE)
+  target_include_directories(${name} SYSTEM PRIVATE ${RPRIME_FUZZYLITE_INCLUDE})
+  target_link_libraries(${name} PRIVATE rprime::core rprime::panic_host ${RPRIME_FUZZYLITE_LIB})
+else()
+  message(STATUS "fuzzylite not found (tools/install-deps bench): ${name} not built")
+  set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
