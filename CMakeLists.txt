@@ -39,3 +39,10 @@ endif()
 if(RPRIME_BUILD_BENCH AND NOT RPRIME_BARE_METAL)
   add_subdirectory(bench)
 endif()
+if(RPRIME_BUILD_BENCH AND RPRIME_BARE_METAL)
+  add_subdirectory(bench/cortex-m)  # bench-only probes, run by bench/run
+endif()
+
+# Install and export rules: headers, static libraries, programs, the CMake
+# package (find_package(rprime)) and rprime.pc. After every target exists.
+include(RprimeInstall)
