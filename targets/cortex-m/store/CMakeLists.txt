@@ -3,5 +3,7 @@
 # freestanding: built for the host tests and for the Cortex-M firmware.
 add_library(rprime_store STATIC src/nor_flash_fake.cpp)
 add_library(rprime::store ALIAS rprime_store)
-target_include_directories(rprime_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rprime_store PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
 target_link_libraries(rprime_store PUBLIC rprime::core PRIVATE rprime_warnings rprime_freestanding_flags)
