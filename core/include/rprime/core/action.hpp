@@ -13,8 +13,10 @@ enum class action : std::uint8_t {
   spin_left = 2,   // counter-clockwise (positive omega)
   backward = 3,
 };
+// Number of actions (the table's columns).
 inline constexpr std::uint8_t action_count = 4;
 
+// Name of an action, for logs and files. Never returns nullptr.
 constexpr const char* to_string(action a) {
   switch (a) {
     case action::forward: return "forward";
@@ -34,7 +36,7 @@ inline constexpr std::uint8_t sonar_count = 7;
 // 200..5000). A disc whose bit in valid_mask is 0 (no echo, stale or failed)
 // is treated as "farthest" by the encoder.
 struct observation {
-  std::uint16_t range_mm[sonar_count]{};
+  std::uint16_t range_mm[sonar_count]{};  // disc i's range, mm (see above)
   std::uint8_t valid_mask = 0;  // bit i set: range_mm[i] is a fresh, valid reading
   bool bump = false;            // contact/stall this period
 };

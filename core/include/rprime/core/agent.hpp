@@ -46,12 +46,16 @@
 
 namespace rprime::core {
 
+// The learning rule: R, R' (φ-weighted R), Q, Q' (φ-weighted Q). Values are
+// stored in policy images: never reorder.
 enum class algorithm : std::uint8_t { r = 0, rprime = 1, q = 2, qprime = 3 };
+// Which state's certainty φ weights the reward in R'/Q' (see above).
 enum class phi_source : std::uint8_t {
   reached = 0,  // φ of the state the action led to (paper Fig. 6, default)
   acted = 1,    // φ of the state the action was taken in
 };
 
+// Name of an algorithm ("r", "rprime", "q", "qprime"). Never nullptr.
 constexpr const char* to_string(algorithm a) {
   switch (a) {
     case algorithm::r: return "r";
@@ -61,6 +65,7 @@ constexpr const char* to_string(algorithm a) {
   }
   return "?";
 }
+// Name of a φ source ("reached", "acted"). Never nullptr.
 constexpr const char* to_string(phi_source p) {
   switch (p) {
     case phi_source::reached: return "reached";
@@ -68,17 +73,20 @@ constexpr const char* to_string(phi_source p) {
   }
   return "?";
 }
+// true for the φ-weighted rules (R', Q').
 constexpr bool is_weighted(algorithm a) { return a == algorithm::rprime || a == algorithm::qprime; }
+// true for the discounted rules (Q, Q').
 constexpr bool is_q_learning(algorithm a) { return a == algorithm::q || a == algorithm::qprime; }
 
 // Immediate rewards, q16 (reward units). Defaults are the paper's.
 struct reward_table {
-  q16 forward = q16::from_int(100);
-  q16 spin_right = q16::from_int(50);
-  q16 spin_left = q16::from_int(50);
-  q16 backward = q16::from_int(-50);
-  q16 bump = q16::from_int(-700);
+  q16 forward = q16::from_int(100);  // reward of forward
+  q16 spin_right = q16::from_int(50);  // reward of spin_right
+  q16 spin_left = q16::from_int(50);  // reward of spin_left
+  q16 backward = q16::from_int(-50);  // reward of backward
+  q16 bump = q16::from_int(-700);  // reward of any action that ends in the collision state
 
+  // The reward of `a` when it does not end in a collision.
   [[nodiscard]] constexpr q16 of(action a) const {
     switch (a) {
       case action::forward: return forward;
@@ -88,24 +96,30 @@ struct reward_table {
     }
     return q16{};
   }
+  // Field-wise equality.
   friend constexpr bool operator==(const reward_table&, const reward_table&) = default;
 };
 
 // Limits enforced by validate(): |reward| <= max_abs_reward; for Q/Q'
 // gamma <= max_gamma and max|reward| / (1 − γ) <= max_abs_q so |Q| fits q16.
 inline constexpr std::int32_t max_abs_reward = 1000;
+// Largest γ validate() accepts.
 inline constexpr q30 max_gamma = q_lit<30>(0.95);
+// Largest |Q| validate() lets the rewards and γ imply.
 inline constexpr std::int32_t max_abs_q = 30000;
 
+// Hyperparameters, rewards and seed of an agent; defaults are the paper's R'.
+// Checked by validate() and agent::configure().
 struct agent_config {
-  algorithm algo = algorithm::rprime;
+  algorithm algo = algorithm::rprime;  // learning rule
   q30 alpha = q_lit<30>(0.2);     // table learning rate, (0, 1]
   q30 beta = q_lit<30>(0.001);    // ρ learning rate (R/R'), (0, 1]
   q30 epsilon = q_lit<30>(0.1);   // exploration probability, [0, 1]
   q30 gamma = q_lit<30>(0.9);     // discount (Q/Q' only), [0, 0.95]
   std::uint32_t seed = 1;         // seeds the three random streams
-  reward_table rewards{};
-  phi_source phi = phi_source::reached;
+  reward_table rewards{};  // immediate rewards
+  phi_source phi = phi_source::reached;  // R'/Q': whose φ weights r
+  // Field-wise equality.
   friend constexpr bool operator==(const agent_config&, const agent_config&) = default;
 };
 
@@ -122,10 +136,12 @@ class rng_stream {
   // Stream `stream` of seed `seed`: distinct streams are decorrelated.
   constexpr rng_stream(std::uint32_t seed, std::uint32_t stream)
       : state_(mix(seed ^ mix(stream + 0x632BE5ABu))) {}
+  // The next 32-bit value of the stream.
   constexpr std::uint32_t next() {
     state_ += 0x9E3779B9u;
     return mix(state_);
   }
+  // The avalanche mix (a bijection on 32-bit values).
   static constexpr std::uint32_t mix(std::uint32_t z) {
     z = (z ^ (z >> 16)) * 0x85EBCA6Bu;
     z = (z ^ (z >> 13)) * 0xC2B2AE35u;
@@ -136,11 +152,12 @@ class rng_stream {
   std::uint32_t state_ = 0;
 };
 
+// What a step did: learn (ε-greedy), teach (the teacher's action), eval (greedy).
 enum class step_kind : std::uint8_t { learn = 0, teach = 1, eval = 2 };
 
 // What the last step did. Valid after the first step.
 struct step_record {
-  step_kind kind = step_kind::learn;
+  step_kind kind = step_kind::learn;  // learn, teach or eval
   std::uint16_t state = 0;       // state encoded this step (s')
   q16 phi = q16::one();          // its certainty φ'
   bool bump = false;             // s' is the collision state
@@ -170,6 +187,8 @@ namespace detail {
 struct image_access;
 }
 
+// The R/R'/Q/Q' learner over a caller-provided table (see above); use it
+// through controller<Encoder>. Not ISR-safe: one context steps it.
 class agent {
  public:
   agent(const agent&) = delete;
@@ -179,6 +198,7 @@ class agent {
   // from the next step and the random streams are reseeded from c.seed. The
   // table and ρ are kept. Returns: ok; invalid_argument (nothing changed).
   status configure(const agent_config& c);
+  // The configuration in force.
   [[nodiscard]] const agent_config& config() const { return config_; }
 
   // Zeroes the table, ρ, the counters and the saturation count, reseeds the
@@ -197,26 +217,35 @@ class agent {
   // Greedy action for s', no update, no exploration (draws still consumed).
   action evaluate(const encoded_state& s) { return step(step_kind::eval, s, action::forward); }
 
+  // What the last step did.
   [[nodiscard]] const step_record& last() const { return last_; }
+  // Totals since reset().
   [[nodiscard]] const agent_counters& counters() const { return counters_; }
+  // Saturated fixed-point operations since reset() (0 in a healthy run).
   [[nodiscard]] std::uint32_t saturations() const { return sat_.count; }
 
+  // The average reward ρ (R/R'), rounded to q16; 0 for Q/Q'.
   [[nodiscard]] q16 rho() const;
+  // ρ at full accumulator precision.
   [[nodiscard]] acc32 rho_raw() const { return rho_; }
   // pre: state < state_count().
   [[nodiscard]] q16 value(std::uint16_t state, action a) const {
     return table_[std::size_t{state} * action_count + static_cast<std::uint8_t>(a)];
   }
+  // max over the actions of value(state, a). pre: state < state_count().
   [[nodiscard]] q16 max_value(std::uint16_t state) const;
+  // Rows of the table.
   [[nodiscard]] std::uint16_t state_count() const { return state_count_; }
   // The whole table, row-major, table_entries() values.
   [[nodiscard]] const q16* table() const { return table_; }
+  // state_count() * action_count.
   [[nodiscard]] std::size_t table_entries() const { return std::size_t{state_count_} * action_count; }
   // CRC-32 of the table's raw values, little-endian (the golden-CRC tests).
   [[nodiscard]] std::uint32_t table_crc() const;
 
   // Host conveniences (do not call from target code paths).
   [[nodiscard]] double rho_double() const { return rho_.to_double(); }
+  // value(state, a) as a double (host only).
   [[nodiscard]] double value_double(std::uint16_t state, action a) const { return value(state, a).to_double(); }
 
  protected:

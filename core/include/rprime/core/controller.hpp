@@ -27,25 +27,30 @@ struct table_storage {
 template <class Encoder>
 inline constexpr std::size_t controller_ram_budget = 0;
 template <>
+// The paper's 65-state controller: 1.5 KB.
 inline constexpr std::size_t controller_ram_budget<three_signal_encoder> = 1536;
 template <>
+// The 16385-state controller: 264 KB (hosts and large targets).
 inline constexpr std::size_t controller_ram_budget<seven_signal_encoder> = 264 * 1024;
 
 template <class Encoder>
+// An agent with its Encoder and its table inside the object (see above).
 class controller : private detail::table_storage<Encoder::state_count>, public agent {  // storage first
  public:
-  using encoder_type = Encoder;
-  static constexpr std::uint16_t state_count = Encoder::state_count;
-  static constexpr std::uint16_t bump_state = Encoder::bump_state;
+  using encoder_type = Encoder;  // the state encoder
+  static constexpr std::uint16_t state_count = Encoder::state_count;  // table rows
+  static constexpr std::uint16_t bump_state = Encoder::bump_state;  // the collision state
 
   // Default encoder bands and agent configuration; zero table and ρ.
   controller() : agent(this->table_storage_, state_count) {}
+  // Same, with encoder `e` (e.g. other bands).
   explicit controller(const Encoder& e) : agent(this->table_storage_, state_count), encoder_(e) {}
   controller(const controller&) = delete;  // would alias the table
   controller& operator=(const controller&) = delete;
 
   // Reconfigures the fuzzy bands. Returns: ok; invalid_argument (unchanged).
   status configure_bands(const band_config& c) { return encoder_.configure(c); }
+  // The encoder in use.
   [[nodiscard]] const Encoder& encoder() const { return encoder_; }
 
   // The controller step with learning: encode, reward the previous action
@@ -61,10 +66,13 @@ class controller : private detail::table_storage<Encoder::state_count>, public a
   Encoder encoder_{};
 };
 
+// The paper's controller: 65 states x 4 actions.
 using paper_controller = controller<three_signal_encoder>;
+// All seven discs independent: 16385 states x 4 actions.
 using seven_signal_controller = controller<seven_signal_encoder>;
 
 template <class Encoder>
+// true when controller<Encoder> fits controller_ram_budget<Encoder>.
 constexpr bool fits_ram_budget() {
   return sizeof(controller<Encoder>) <= controller_ram_budget<Encoder>;
 }

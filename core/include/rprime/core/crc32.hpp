@@ -20,6 +20,7 @@ inline constexpr std::uint32_t crc32_nibble[16] = {
 // of times, finish with crc32_final(). Pre: data points to n bytes (or n==0).
 inline constexpr std::uint32_t crc32_init = 0xFFFFFFFFu;
 
+// Feeds n bytes into a running CRC state. Returns: the new state.
 constexpr std::uint32_t crc32_update(std::uint32_t state, const std::uint8_t* data, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     state ^= data[i];
@@ -29,6 +30,7 @@ constexpr std::uint32_t crc32_update(std::uint32_t state, const std::uint8_t* da
   return state;
 }
 
+// The CRC-32 of everything fed into `state`.
 constexpr std::uint32_t crc32_final(std::uint32_t state) { return state ^ 0xFFFFFFFFu; }
 
 // One-shot CRC-32 of n bytes.

@@ -25,7 +25,8 @@ namespace rprime::core {
 
 // Counts saturation events. Sticky at UINT32_MAX.
 struct saturation_counter {
-  std::uint32_t count = 0;
+  std::uint32_t count = 0;  // saturations so far
+  // Counts one saturation.
   constexpr void hit() {
     if (count != std::numeric_limits<std::uint32_t>::max()) ++count;
   }
@@ -52,15 +53,19 @@ constexpr std::int64_t shift_round(std::int64_t v, int shift) {
 }  // namespace detail
 
 template <int F>
+// A signed Q(31-F).F fixed-point number: value = raw / 2^F (see above).
 struct q32 {
   static_assert(F >= 1 && F <= 30, "q32 needs 1..30 fractional bits");
-  static constexpr int frac_bits = F;
-  static constexpr std::int32_t one_raw = std::int32_t{1} << F;
+  static constexpr int frac_bits = F;  // F, the fractional bits
+  static constexpr std::int32_t one_raw = std::int32_t{1} << F;  // raw value of 1.0
 
-  std::int32_t raw = 0;
+  std::int32_t raw = 0;  // the stored integer, value * 2^F
 
+  // The number whose raw value is r.
   static constexpr q32 from_raw(std::int32_t r) { return q32{r}; }
+  // The largest value, (2^31 - 1) / 2^F.
   static constexpr q32 max() { return q32{std::numeric_limits<std::int32_t>::max()}; }
+  // The smallest value, -2^31 / 2^F.
   static constexpr q32 min() { return q32{std::numeric_limits<std::int32_t>::min()}; }
   static constexpr q32 one() { return q32{one_raw}; }  // pre: F <= 30
 
@@ -94,6 +99,7 @@ struct q32 {
     const double r = scaled >= 0 ? scaled + 0.5 : scaled - 0.5;
     return q32{static_cast<std::int32_t>(r)};
   }
+  // The value as a double (host helper).
   [[nodiscard]] constexpr double to_double() const {
     return static_cast<double>(raw) / static_cast<double>(one_raw);
   }
@@ -102,11 +108,14 @@ struct q32 {
     return static_cast<std::int32_t>(detail::shift_round(raw, F));
   }
 
+  // Raw-value comparisons.
   friend constexpr bool operator==(q32, q32) = default;
-  friend constexpr auto operator<=>(q32, q32) = default;
+  friend constexpr auto operator<=>(q32, q32) = default;  // raw-value ordering
 };
 
+// Q15.16: table values, rewards, φ, membership degrees.
 using q16 = q32<16>;
+// Q1.30: the coefficients α, β, ε, γ.
 using q30 = q32<30>;
 
 // A literal, evaluated at compile time only (safe in default member
@@ -135,12 +144,14 @@ constexpr q32<F> mul(q32<F> a, q32<G> b, saturation_counter& sat) {
 
 // 64-bit accumulator, Q(63-F).F. Used for ρ (acc32).
 template <int F>
+// A signed Q(63-F).F fixed-point accumulator: value = raw / 2^F.
 struct q64 {
   static_assert(F >= 1 && F <= 40, "q64 needs 1..40 fractional bits");
-  static constexpr int frac_bits = F;
-  std::int64_t raw = 0;
+  static constexpr int frac_bits = F;  // F, the fractional bits
+  std::int64_t raw = 0;  // the stored integer, value * 2^F
 
   template <int G>
+  // v widened exactly (G <= F).
   static constexpr q64 from_q32(q32<G> v) {
     static_assert(G <= F, "widening only");
     return q64{static_cast<std::int64_t>(v.raw) * (std::int64_t{1} << (F - G))};
@@ -155,14 +166,17 @@ struct q64 {
     }
     return q32<G>{detail::saturate_i32(detail::shift_round(raw, F - G), sat)};
   }
+  // The value as a double (host helper).
   [[nodiscard]] constexpr double to_double() const {
     return static_cast<double>(raw) / static_cast<double>(std::int64_t{1} << F);
   }
 
+  // Raw-value comparisons.
   friend constexpr bool operator==(q64, q64) = default;
-  friend constexpr auto operator<=>(q64, q64) = default;
+  friend constexpr auto operator<=>(q64, q64) = default;  // raw-value ordering
 };
 
+// Q31.32: the ρ accumulator.
 using acc32 = q64<32>;
 
 }  // namespace rprime::core

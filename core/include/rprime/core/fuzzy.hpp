@@ -29,9 +29,12 @@
 
 namespace rprime::core {
 
+// The four range classes, nearest first. Values are part of the state number.
 enum class fuzzy_set : std::uint8_t { nearest = 0, near = 1, far = 2, farthest = 3 };
+// Number of fuzzy sets.
 inline constexpr std::uint8_t fuzzy_set_count = 4;
 
+// Name of a set. Never nullptr.
 constexpr const char* to_string(fuzzy_set s) {
   switch (s) {
     case fuzzy_set::nearest: return "nearest";
@@ -45,9 +48,11 @@ constexpr const char* to_string(fuzzy_set s) {
 inline constexpr std::uint16_t fuzzy_min_mm = 200;   // readings below: nearest, degree 1
 inline constexpr std::uint16_t fuzzy_max_mm = 5000;  // readings above: farthest, degree 1
 
+// The three transition bands between the four sets (see above).
 struct band_config {
-  std::uint16_t boundary_mm[3]{450, 900, 1675};
-  std::uint16_t half_width_mm[3]{75, 150, 250};
+  std::uint16_t boundary_mm[3]{450, 900, 1675};  // band centres, mm, strictly increasing
+  std::uint16_t half_width_mm[3]{75, 150, 250};  // band half-widths, mm, >= 1
+  // Field-wise equality.
   friend constexpr bool operator==(const band_config&, const band_config&) = default;
 };
 
@@ -61,15 +66,16 @@ const char* describe_invalid(const band_config& c);
 // Returns: ok; invalid_argument when describe_invalid(c) != nullptr.
 status validate(const band_config& c);
 
+// The winning set of one reading and its degree.
 struct membership {
-  fuzzy_set set = fuzzy_set::farthest;
+  fuzzy_set set = fuzzy_set::farthest;  // the winning set
   q16 degree = q16::one();  // degree of `set`, in [0.5, 1]
 };
 
 // Degrees of all four sets for one reading; at most two are non-zero and
 // they sum to exactly 1.
 struct set_degrees {
-  q16 degree[fuzzy_set_count]{};
+  q16 degree[fuzzy_set_count]{};  // indexed by fuzzy_set
 };
 
 namespace detail {
@@ -86,6 +92,7 @@ constexpr std::uint32_t band_slope(std::uint16_t half_width) {
 }
 }  // namespace detail
 
+// Classifies a range into a fuzzy set and degree (see above). Pure, integer-only.
 class fuzzy_encoder {
  public:
   // The default bands (slopes computed at compile time: no division at run time).
@@ -97,6 +104,7 @@ class fuzzy_encoder {
   // Reconfigures. Returns: ok; invalid_argument (encoder unchanged).
   status configure(const band_config& c);
 
+  // The bands in use.
   [[nodiscard]] const band_config& config() const { return config_; }
 
   // The winning set and its degree. Constant time, integer only, no

@@ -47,25 +47,30 @@
 
 namespace rprime::core {
 
+// Image magic (offset 0).
 inline constexpr std::uint32_t image_magic = 0x49505052u;
+// The format version this build writes and reads.
 inline constexpr std::uint16_t image_version = 1;
+// Header bytes before the table.
 inline constexpr std::size_t image_header_size = 88;
+// Bytes that mean the same in every version (magic .. total size).
 inline constexpr std::size_t image_prefix_size = 12;
 
 template <class Encoder>
+// Total bytes of an image for Encoder: header + table + CRC.
 constexpr std::size_t image_size() {
   return image_header_size + std::size_t{Encoder::state_count} * action_count * 4 + 4;
 }
 
 // What an image says about itself.
 struct image_info {
-  std::uint32_t generation = 0;
-  std::uint8_t encoder_id = 0;
-  std::uint16_t state_count = 0;
+  std::uint32_t generation = 0;  // generation counter
+  std::uint8_t encoder_id = 0;  // Encoder::id of the saving controller
+  std::uint16_t state_count = 0;  // table rows
   agent_config config{};  // as saved: informational only on load
   band_config bands{};    // as saved: informational only on load
-  std::uint32_t updates = 0;
-  acc32 rho{};
+  std::uint32_t updates = 0;  // table updates at save time
+  acc32 rho{};  // ρ at save time
   std::size_t size = 0;   // total bytes
 };
 

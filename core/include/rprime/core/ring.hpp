@@ -11,14 +11,19 @@
 namespace rprime {
 
 template <typename T>
+// The capacity-erased FIFO (see above); own a fixed_ring<T, N>, pass ring<T>&.
 class ring {
  public:
   ring(const ring&) = delete;
   ring& operator=(const ring&) = delete;
 
+  // Elements held.
   [[nodiscard]] std::size_t size() const { return count_; }
+  // Most elements it can hold.
   [[nodiscard]] std::size_t capacity() const { return capacity_; }
+  // size() == 0.
   [[nodiscard]] bool empty() const { return count_ == 0; }
+  // size() == capacity().
   [[nodiscard]] bool full() const { return count_ == capacity_; }
 
   // Appends v. Returns false (and drops v) when full.
@@ -38,9 +43,11 @@ class ring {
   }
   // i-th oldest element; pre: i < size().
   [[nodiscard]] const T& operator[](std::size_t i) const { return data_[(head_ + i) % capacity_]; }
+  // Drops every element.
   void clear() { head_ = count_ = 0; }
 
  protected:
+  // Over caller storage data[0, capacity).
   ring(T* data, std::size_t capacity) : data_(data), capacity_(capacity) {}
   ~ring() = default;
 
@@ -59,6 +66,7 @@ struct ring_storage {
 }  // namespace detail
 
 template <typename T, std::size_t N>
+// A ring<T> with its storage for N elements inside the object.
 class fixed_ring : private detail::ring_storage<T, N>, public ring<T> {  // storage built first
   static_assert(N > 0, "a ring needs capacity");
 

@@ -29,13 +29,15 @@
 
 namespace rprime::core {
 
+// Most fuzzy signals an encoder may have.
 inline constexpr std::uint8_t max_signals = 7;
 
+// An observation as the agent sees it: state number, certainty φ, signals.
 struct encoded_state {
   std::uint16_t state = 0;   // 0 .. Encoder::state_count - 1
   q16 phi = q16::one();      // certainty, [0.5, 1]
   bool bump = false;         // state == bump_state
-  std::uint8_t signal_count = 0;
+  std::uint8_t signal_count = 0;  // signals used in set[] and degree[]
   fuzzy_set set[max_signals]{};  // winning set per signal (first signal_count used)
   q16 degree[max_signals]{};     // its degree
 };
@@ -58,16 +60,18 @@ constexpr q16 mean_of(std::uint32_t sum) {
 // bump it is 64. 65 states.
 class three_signal_encoder {
  public:
-  static constexpr std::uint16_t state_count = 65;
-  static constexpr std::uint16_t bump_state = 64;
-  static constexpr std::uint8_t signal_count = 3;
-  static constexpr std::uint8_t id = 1;
+  static constexpr std::uint16_t state_count = 65;  // table rows
+  static constexpr std::uint16_t bump_state = 64;  // the collision state
+  static constexpr std::uint8_t signal_count = 3;  // left, front, right
+  static constexpr std::uint8_t id = 1;  // encoder id in policy images
 
   constexpr three_signal_encoder() = default;
+  // With the bands of `f`.
   explicit constexpr three_signal_encoder(const fuzzy_encoder& f) : fuzzy_(f) {}
 
   // Returns: ok; invalid_argument (encoder unchanged).
   status configure(const band_config& c) { return fuzzy_.configure(c); }
+  // The fuzzy encoder in use.
   [[nodiscard]] const fuzzy_encoder& fuzzy() const { return fuzzy_; }
 
   // Pure, integer-only, ISR-safe.
@@ -89,17 +93,21 @@ class three_signal_encoder {
 // at 4 bytes per value), for hosts and large targets only.
 class seven_signal_encoder {
  public:
-  static constexpr std::uint16_t state_count = 16385;
-  static constexpr std::uint16_t bump_state = 16384;
-  static constexpr std::uint8_t signal_count = 7;
-  static constexpr std::uint8_t id = 2;
+  static constexpr std::uint16_t state_count = 16385;  // table rows
+  static constexpr std::uint16_t bump_state = 16384;  // the collision state
+  static constexpr std::uint8_t signal_count = 7;  // one per disc
+  static constexpr std::uint8_t id = 2;  // encoder id in policy images
 
   constexpr seven_signal_encoder() = default;
+  // With the bands of `f`.
   explicit constexpr seven_signal_encoder(const fuzzy_encoder& f) : fuzzy_(f) {}
 
+  // Returns: ok; invalid_argument (encoder unchanged).
   status configure(const band_config& c) { return fuzzy_.configure(c); }
+  // The fuzzy encoder in use.
   [[nodiscard]] const fuzzy_encoder& fuzzy() const { return fuzzy_; }
 
+  // Pure, integer-only, ISR-safe.
   [[nodiscard]] encoded_state encode(const observation& obs) const;
 
  private:

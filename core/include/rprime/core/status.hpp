@@ -7,6 +7,7 @@
 
 namespace rprime {
 
+// The outcome of an operation. ok is 0; every other value is an error.
 enum class status : std::uint8_t {
   ok = 0,
   timeout,           // nothing arrived before the deadline
@@ -50,9 +51,12 @@ class [[nodiscard]] result {
  public:
   constexpr result(T v) : value_(v), status_(status::ok) {}  // NOLINT: implicit by design
   constexpr result(status s) : value_{}, status_(s) {}       // NOLINT: implicit by design
+  // true when a value is held.
   [[nodiscard]] constexpr bool ok() const { return status_ == status::ok; }
+  // The status: status::ok when a value is held, else the error.
   [[nodiscard]] constexpr status error() const { return status_; }
   [[nodiscard]] constexpr const T& value() const { return value_; }  // pre: ok()
+  // The value, or `fallback` on an error.
   [[nodiscard]] constexpr T value_or(T fallback) const { return ok() ? value_ : fallback; }
 
  private:
