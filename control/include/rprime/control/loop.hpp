@@ -30,10 +30,12 @@
 
 namespace rprime::control {
 
+// Loop settings.
 struct loop_config {
   hal::millis max_age_ms = 300;  // older readings are invalid (~ one full sonar sweep)
 };
 
+// Running totals since construction; every failure path increments one.
 struct loop_counters {
   std::uint32_t ticks = 0;             // tick calls
   std::uint32_t steps = 0;             // ticks that ran a controller step and drove its action
@@ -64,10 +66,13 @@ class loop_base {
   loop_base(const loop_base&) = delete;
   loop_base& operator=(const loop_base&) = delete;
 
+  // What the last tick did.
   [[nodiscard]] const tick_record& last() const { return last_; }
+  // Totals since construction.
   [[nodiscard]] const loop_counters& counters() const { return counters_; }
   // false while stopped after a failure, until a tick succeeds.
   [[nodiscard]] bool driving() const { return driving_; }
+  // The settings in use.
   [[nodiscard]] const loop_config& config() const { return config_; }
 
   // Commands motor.stop() and forgets the previous state/action; the next
@@ -75,6 +80,7 @@ class loop_base {
   status halt();
 
  protected:
+  // Over the agent and the HAL objects, which must outlive the loop.
   loop_base(core::agent& agent, hal::sonar& s, hal::bump& b, hal::motor& m, const hal::clock& clk,
             loop_config cfg)
       : agent_(&agent), sonar_(&s), bump_(&b), motor_(&m), clock_(&clk), config_(cfg) {}
@@ -105,6 +111,7 @@ class loop_base {
 template <class Controller>
 class loop : public loop_base {
  public:
+  // Over controller `c` and the HAL objects, which must outlive the loop.
   loop(Controller& c, hal::sonar& s, hal::bump& b, hal::motor& m, const hal::clock& clk, loop_config cfg = {})
       : loop_base(c, s, b, m, clk, cfg), ctrl_(&c) {}
 
@@ -130,6 +137,7 @@ class loop : public loop_base {
     return s == status::ok ? finish_tick(ctrl_->eval_step(last().obs)) : s;
   }
 
+  // The controller being driven.
   [[nodiscard]] Controller& controller() { return *ctrl_; }
 
  private:

@@ -6,12 +6,15 @@
 
 namespace rprime::hal {
 
+// Contact on either side.
 struct bump_state {
   bool left = false;   // left bumper or left wheel stalled
   bool right = false;  // right bumper or right wheel stalled
+  // true on any contact.
   [[nodiscard]] constexpr bool any() const { return left || right; }
 };
 
+// The contact sensor a backend implements (do_read).
 class bump {
  public:
   virtual ~bump() = default;

@@ -9,6 +9,7 @@
 
 namespace rprime::hal {
 
+// A non-blocking byte stream a transport implements (do_write, do_read).
 class byte_stream {
  public:
   virtual ~byte_stream() = default;

@@ -11,15 +11,17 @@
 
 namespace rprime::hal {
 
+// One classic CAN frame (or an error frame).
 struct can_frame {
   std::uint32_t id = 0;  // 11-bit standard id (0..0x7FF) unless `extended`
   std::uint8_t dlc = 0;  // payload length, 0..8
-  std::uint8_t data[8]{};
+  std::uint8_t data[8]{};  // payload; bytes past dlc are 0
   bool extended = false; // 29-bit id
   bool error = false;    // an error frame reported by the controller/driver;
                          // `id` then holds the driver's error class bits
 };
 
+// A CAN controller/driver a backend implements (do_send, do_poll).
 class can_port {
  public:
   virtual ~can_port() = default;

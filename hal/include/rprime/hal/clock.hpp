@@ -19,6 +19,7 @@ constexpr bool reached(millis now, millis deadline) {
   return static_cast<std::int32_t>(now - deadline) >= 0;
 }
 
+// The monotonic millisecond clock a target implements (do_now_ms).
 class clock {
  public:
   virtual ~clock() = default;

@@ -13,17 +13,19 @@ namespace rprime::hal {
 struct velocity {
   std::int16_t v_mm_s = 0;      // translational, mm/s
   std::int16_t omega_deg_s = 0; // rotational, deg/s
+  // Field-wise equality.
   friend constexpr bool operator==(velocity, velocity) = default;
 };
 
 // How each discrete action maps to a velocity held for one control period.
 // Defaults are the rprime simulator's (and the paper's prototype's).
 struct action_profile {
-  velocity forward{250, 0};
-  velocity spin_right{0, -60};
-  velocity spin_left{0, 60};
-  velocity backward{-150, 0};
+  velocity forward{250, 0};  // action::forward
+  velocity spin_right{0, -60};  // action::spin_right (clockwise)
+  velocity spin_left{0, 60};  // action::spin_left (counter-clockwise)
+  velocity backward{-150, 0};  // action::backward
 
+  // The velocity of action `a`.
   [[nodiscard]] constexpr velocity of(action a) const {
     switch (a) {
       case action::forward: return forward;
@@ -35,6 +37,7 @@ struct action_profile {
   }
 };
 
+// The drive a backend implements (do_set_velocity, do_stop).
 class motor {
  public:
   virtual ~motor() = default;
@@ -52,7 +55,9 @@ class motor {
   // down (best effort). Returns the backend's status.
   status stop() { return do_stop(); }
 
+  // Sets the velocities drive() uses from the next call.
   void set_profile(const action_profile& p) { profile_ = p; }
+  // The velocities drive() uses.
   [[nodiscard]] const action_profile& profile() const { return profile_; }
 
  private:

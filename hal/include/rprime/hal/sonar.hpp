@@ -9,12 +9,14 @@
 
 namespace rprime::hal {
 
+// One disc's latest reading.
 struct sonar_reading {
   std::uint16_t range_mm = 0;  // distance to the nearest echo, mm; 0..65535
   bool valid = false;          // false: never read, no echo, or the disc failed
   millis age_ms = 0;           // time since this reading was taken, by hal::clock
 };
 
+// The range-sensor ring a backend implements (do_channel_count, do_read).
 class sonar {
  public:
   virtual ~sonar() = default;

@@ -11,11 +11,14 @@
 
 namespace rprime::store {
 
+// A NOR flash device a target implements (see above). Not ISR-safe.
 class nor_flash {
  public:
   virtual ~nor_flash() = default;
 
+  // Bytes per sector (erase unit). Constant.
   [[nodiscard]] std::size_t sector_size() const { return do_sector_size(); }
+  // Sectors on the device. Constant.
   [[nodiscard]] std::size_t sector_count() const { return do_sector_count(); }
 
   // Sets every byte of `sector` to 0xFF. Blocks the CPU for the whole
@@ -42,6 +45,7 @@ class nor_flash {
     return offset < size() ? do_map(offset) : nullptr;
   }
 
+  // Bytes on the device.
   [[nodiscard]] std::size_t size() const { return sector_size() * sector_count(); }
 
  private:
@@ -61,6 +65,7 @@ class nor_flash {
 // bytes), e.g. a linker-placed region on the target.
 class nor_flash_fake final : public nor_flash {
  public:
+  // Over memory[0, sector_size * sector_count), which must outlive it.
   nor_flash_fake(std::uint8_t* memory, std::size_t sector_size, std::size_t sector_count)
       : mem_(memory), sector_size_(sector_size), sector_count_(sector_count) {}
 
@@ -69,14 +74,17 @@ class nor_flash_fake final : public nor_flash {
     budget_ = k;
     cut_armed_ = true;
   }
+  // Disarms the cut; the device works again.
   void restore_power() {
     cut_armed_ = false;
     dead_ = false;
   }
+  // true once a cut has happened (until restore_power()).
   [[nodiscard]] bool power_lost() const { return dead_; }
 
   // Byte operations done since construction (erase: sector_size each).
   [[nodiscard]] std::size_t byte_ops() const { return ops_; }
+  // Sector erases since construction.
   [[nodiscard]] std::uint32_t erases() const { return erases_; }
   // Programmed bytes that asked to set a bit that was 0 (NOR cannot: the
   // byte keeps old & new). Non-zero means the caller skipped an erase.

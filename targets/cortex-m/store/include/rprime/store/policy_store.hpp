@@ -19,11 +19,13 @@
 
 namespace rprime::store {
 
+// What one slot holds.
 struct slot_state {
   status check = status::not_found;  // ok when the slot holds a valid image for this encoder
   std::uint32_t generation = 0;      // meaningful when check == ok
 };
 
+// Save totals since construction.
 struct store_stats {
   std::uint32_t saves = 0;         // completed and verified
   std::uint32_t failed_saves = 0;  // erase/program/verify failed (the other slot is untouched)
@@ -34,9 +36,10 @@ struct store_stats {
 using before_erase_fn = void (*)(void* ctx);
 
 template <class Encoder>
+// The two-slot store of controller<Encoder> tables on a nor_flash (see above).
 class policy_store {
  public:
-  static constexpr std::size_t image_bytes = core::image_size<Encoder>();
+  static constexpr std::size_t image_bytes = core::image_size<Encoder>();  // bytes of one image
 
   // Slots are sectors `sector_a` and `sector_b` of `flash`.
   // pre: distinct sectors, each at least image_bytes long (see valid()).
@@ -117,6 +120,7 @@ class policy_store {
     return generation;
   }
 
+  // Save totals.
   [[nodiscard]] const store_stats& stats() const { return stats_; }
 
  private:
