@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -140,6 +141,19 @@ void BM_agent_replay(benchmark::State& st) {
 }
 BENCHMARK(BM_agent_replay);
 
+// --profile-steps=N: N learn steps of each variant, one noinline function
+// each, so that callgrind's inclusive count of run_<variant> / N is the
+// instructions per step (bench/run --profile).
+template <class C>
+[[gnu::noinline]] unsigned run_steps(C& c, long n) {
+  unsigned sum = 0;
+  for (long k = 0; k < n; ++k) sum += static_cast<unsigned>(c.learn_step(g_obs[k % n_steps]));
+  return sum;
+}
+[[gnu::noinline]] unsigned run_fixed(long n) { return run_steps(g_fixed, n); }
+[[gnu::noinline]] unsigned run_double(long n) { return run_steps(g_double, n); }
+[[gnu::noinline]] unsigned run_float(long n) { return run_steps(g_float, n); }
+
 bool write_transitions(const char* path) {
   std::FILE* f = std::fopen(path, "w");
   if (f == nullptr) return false;
@@ -169,10 +183,17 @@ bool write_replayed_table(const char* path) {
 
 int main(int argc, char** argv) {
   const char* transitions_path = nullptr;
+  long profile_steps = 0;
   int out = 1;
   for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], "--transitions=", 14) == 0) {
       transitions_path = argv[i] + 14;
+    } else if (std::strncmp(argv[i], "--profile-steps=", 16) == 0) {
+      profile_steps = std::strtol(argv[i] + 16, nullptr, 10);
+      if (profile_steps < 1) {
+        std::fprintf(stderr, "fixed_vs_float_bench: --profile-steps needs a positive count\n");
+        return 2;
+      }
     } else {
       argv[out++] = argv[i];
     }
@@ -180,6 +201,15 @@ int main(int argc, char** argv) {
   argc = out;
   record();
   check_agreement();
+  if (profile_steps > 0) {
+    g_fixed.reset();
+    (void)g_fixed.configure(test::golden_config());
+    g_double.configure(test::golden_agent_seed);
+    g_float.configure(test::golden_agent_seed);
+    const unsigned r = run_fixed(profile_steps) + run_double(profile_steps) + run_float(profile_steps);
+    std::printf("profile: %ld steps per variant (checksum %u)\n", profile_steps, r);
+    return 0;
+  }
   if (transitions_path != nullptr) {
     if (!write_transitions(transitions_path)) {
       std::fprintf(stderr, "fixed_vs_float_bench: cannot write %s\n", transitions_path);
