@@ -12,8 +12,10 @@
 
 namespace rprime::psos {
 
+// hal::sonar over a client: the latest range of each disc from the SIPs.
 class sonar final : public hal::sonar {
  public:
+  // Over client `c`, which must outlive it.
   explicit sonar(const client& c) : client_(c) {}
 
  private:
@@ -26,8 +28,10 @@ class sonar final : public hal::sonar {
   const client& client_;
 };
 
+// hal::bump over a client: the SIP's wheel stall bits.
 class bump final : public hal::bump {
  public:
+  // Over client `c`, which must outlive it.
   explicit bump(const client& c) : client_(c) {}
 
  private:
@@ -41,6 +45,7 @@ class bump final : public hal::bump {
 // 100 deg/s) and sends VEL then RVEL on every call.
 class motor final : public hal::motor {
  public:
+  // Over client `c`, which must outlive it.
   explicit motor(client& c) : client_(c) {}
 
  private:
@@ -56,14 +61,19 @@ class motor final : public hal::motor {
 // A client and its three HAL faces, for callers that want one object.
 class robot {
  public:
+  // A client on `stream` timed by `clock` (both must outlive it); call link().start().
   robot(hal::byte_stream& stream, const hal::clock& clock, const client_config& cfg = {})
       : client_(stream, clock, cfg) {}
   robot(const robot&) = delete;
   robot& operator=(const robot&) = delete;
 
+  // The PSOS client: start(), poll(), close(), stats.
   psos::client& link() { return client_; }
+  // The sonar ring as a hal::sonar.
   hal::sonar& sonars() { return sonar_; }
+  // The stall bits as a hal::bump.
   hal::bump& bumper() { return bump_; }
+  // VEL/RVEL as a hal::motor.
   hal::motor& motors() { return motor_; }
 
  private:

@@ -17,6 +17,7 @@
 
 namespace rprime::psos {
 
+// Connection timing and decoding settings of a client.
 struct client_config {
   // Factors to decode SIPs with. nullptr: pick by the SYNC2 subclass
   // (find_profile), falling back to pioneer1 for an unknown subclass.
@@ -35,6 +36,7 @@ struct client_config {
   hal::millis link_timeout_ms = 1000;
 };
 
+// Where the connection state machine is.
 enum class link_state : std::uint8_t {
   idle,           // not started, or closed by close()
   syncing,        // SYNC0/1/2 in progress
@@ -42,15 +44,17 @@ enum class link_state : std::uint8_t {
   opening,        // OPEN sent, waiting for the first SIP
   connected,      // SIPs flowing
 };
+// Name of a state, for logs. Never returns nullptr.
 const char* to_string(link_state s);
 
+// Running totals of a client since construction.
 struct client_stats {
   std::uint32_t sync_attempts = 0;    // times SYNC0 was (re)started
   std::uint32_t sync_timeouts = 0;    // a SYNC reply did not come in time
   std::uint32_t sync_out_of_order = 0;  // a reply of the wrong type
   std::uint32_t still_open = 0;       // a SIP answered the sync: CLOSE sent
   std::uint32_t open_timeouts = 0;    // no SIP after OPEN
-  std::uint32_t connects = 0;
+  std::uint32_t connects = 0;  // times the link came up
   std::uint32_t link_losses = 0;      // no SIP for link_timeout_ms, or stream down while connected
   std::uint32_t sips = 0;             // valid SIPs decoded
   std::uint32_t other_packets = 0;    // well-formed non-SIP packets while connected
@@ -68,12 +72,16 @@ struct poll_events {
   bool link_lost = false;  // the link went down (the stop was sent)
 };
 
+// The PSOS client: SYNC0/1/2 + OPEN handshake, keep-alive PULSEs, SIP
+// decoding, motion commands, link-loss detection (one stop on loss). Drive
+// it with poll(); not ISR-safe.
 class client {
  public:
-  static constexpr std::size_t tx_capacity = 512;
-  static constexpr std::size_t max_discs = 16;
+  static constexpr std::size_t tx_capacity = 512;  // transmit buffer bytes
+  static constexpr std::size_t max_discs = 16;  // most sonar discs tracked
   static constexpr std::size_t name_capacity = 32;  // including the NUL
 
+  // On `stream`, timed by `clock` (both must outlive it). Idle until start().
   client(hal::byte_stream& stream, const hal::clock& clock, const client_config& cfg = {});
 
   // Starts connecting (from idle). No-op in any other state.
@@ -104,16 +112,21 @@ class client {
 
   // Writes queued bytes. Returns: ok; the stream's error otherwise.
   status flush();
+  // Bytes queued but not yet written.
   [[nodiscard]] std::size_t tx_pending() const { return tx_len_ - tx_head_; }
 
+  // The connection state.
   [[nodiscard]] link_state state() const { return state_; }
+  // state() == link_state::connected.
   [[nodiscard]] bool connected() const { return state_ == link_state::connected; }
   // true after a link loss until the next connect.
   [[nodiscard]] bool lost() const { return lost_; }
 
   // The latest valid SIP; meaningful once sip_seq() > 0.
   [[nodiscard]] const sip& latest_sip() const { return sip_; }
+  // Valid SIPs decoded so far (increments with each new SIP).
   [[nodiscard]] std::uint32_t sip_seq() const { return stats_.sips; }
+  // When the latest valid SIP arrived, by the clock.
   [[nodiscard]] hal::millis last_sip_ms() const { return last_sip_ms_; }
 
   // Latest range of disc `d` and when it arrived (by the clock).
@@ -122,12 +135,18 @@ class client {
 
   // Robot identity from the SYNC2 reply (NUL-terminated, maybe empty).
   [[nodiscard]] const char* robot_name() const { return name_; }
+  // Robot class from SYNC2 (NUL-terminated, maybe empty).
   [[nodiscard]] const char* robot_class() const { return class_; }
+  // Robot subclass from SYNC2 (NUL-terminated, maybe empty).
   [[nodiscard]] const char* robot_subclass() const { return subclass_; }
+  // The conversion factors in use.
   [[nodiscard]] const robot_profile& profile() const { return *profile_; }
 
+  // Connection totals.
   [[nodiscard]] const client_stats& stats() const { return stats_; }
+  // Receive-side packet totals (malformed packets are counted here).
   [[nodiscard]] const parser_stats& rx_stats() const { return parser_.stats(); }
+  // The clock the client times with.
   [[nodiscard]] const hal::clock& clock() const { return clock_; }
 
  private:

@@ -44,9 +44,10 @@ enum class command : std::uint8_t {
   battery_info = 62,  // also ENDSIM/OLDSIM_EXIT in ARIA: servers must not exit
   step = 64,
 };
+// The handshake's SYNC0, SYNC1, SYNC2 share the numbers of PULSE, OPEN, CLOSE.
 inline constexpr command sync0 = command::pulse;
-inline constexpr command sync1 = command::open;
-inline constexpr command sync2 = command::close;
+inline constexpr command sync1 = command::open;  // SYNC1 (the number of OPEN)
+inline constexpr command sync2 = command::close;  // SYNC2 (the number of CLOSE)
 
 // Largest magnitude an int argument carries (16-bit absolute value).
 inline constexpr std::int32_t max_int_arg = 0xFFFF;
@@ -67,14 +68,23 @@ result<frame> encode_string(command c, const std::uint8_t* s, std::size_t n);
 // Named encoders. Units are the robot's command units (Pioneer 1:
 // mm, mm/s, degrees, deg/s); nothing is clamped here.
 inline frame pulse() { return encode(command::pulse); }
+// OPEN: start the robot's servers.
 inline frame open() { return encode(command::open); }
+// CLOSE: stop the robot's servers.
 inline frame close() { return encode(command::close); }
+// SETO: reset the robot's odometry origin.
 inline frame seto() { return encode(command::seto); }
+// VEL: translational velocity, mm/s.
 inline frame vel(std::int16_t mm_s) { return encode_int(command::vel, mm_s).value(); }
+// RVEL: rotational velocity, deg/s (positive counter-clockwise).
 inline frame rvel(std::int16_t deg_s) { return encode_int(command::rvel, deg_s).value(); }
+// HEAD: turn to an absolute heading, degrees.
 inline frame head(std::int16_t deg) { return encode_int(command::head, deg).value(); }
+// DHEAD: turn by a relative heading, degrees.
 inline frame dhead(std::int16_t deg) { return encode_int(command::dhead, deg).value(); }
+// SETV: maximum translational velocity, mm/s.
 inline frame setv(std::int16_t mm_s) { return encode_int(command::setv, mm_s).value(); }
+// SETRV: maximum rotational velocity, deg/s.
 inline frame setrv(std::int16_t deg_s) { return encode_int(command::setrv, deg_s).value(); }
 // VEL2: left and right wheel speeds in Vel2Divisor units (Pioneer 1:
 // 4 mm/s), each a signed byte, packed as the 16-bit two's-complement word

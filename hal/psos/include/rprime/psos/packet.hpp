@@ -11,8 +11,9 @@
 
 namespace rprime::psos {
 
+// The two header bytes that start every packet.
 inline constexpr std::uint8_t header0 = 0xFA;
-inline constexpr std::uint8_t header1 = 0xFB;
+inline constexpr std::uint8_t header1 = 0xFB;  // second header byte
 // Largest count byte PSOS/P2OS accepts (M1 "<201", M2). AROS allows 249.
 inline constexpr std::uint8_t max_count = 200;
 // Smallest legal count: type byte + 2 checksum bytes.
@@ -24,8 +25,8 @@ inline constexpr std::size_t max_wire = 3 + max_count;
 
 // Argument type bytes that prefix a command's argument (§1).
 inline constexpr std::uint8_t arg_int_pos = 0x3B;
-inline constexpr std::uint8_t arg_int_neg = 0x1B;
-inline constexpr std::uint8_t arg_string = 0x2B;
+inline constexpr std::uint8_t arg_int_neg = 0x1B;  // negative int (absolute value follows)
+inline constexpr std::uint8_t arg_string = 0x2B;  // string (length byte, then the chars)
 
 // The checksum over `n` bytes starting at the type byte: big-endian pairs
 // summed into 16 bits (overflow dropped), an odd last byte XORed in.
@@ -43,8 +44,8 @@ constexpr std::uint16_t checksum(const std::uint8_t* p, std::size_t n) {
 // stripped). `data` points into the owner's buffer and stays valid only
 // until the owner is fed again.
 struct packet_view {
-  std::uint8_t type = 0;
-  const std::uint8_t* data = nullptr;
+  std::uint8_t type = 0;  // the type byte
+  const std::uint8_t* data = nullptr;  // the data after the type byte
   std::size_t size = 0;  // 0 .. max_data
 };
 
@@ -55,8 +56,11 @@ class frame {
   // n > max_data (or data is null with n > 0).
   static result<frame> make(std::uint8_t type, const std::uint8_t* data, std::size_t n);
 
+  // The bytes to write, size() of them.
   [[nodiscard]] const std::uint8_t* data() const { return bytes_.data(); }
+  // Bytes on the wire.
   [[nodiscard]] std::size_t size() const { return size_; }
+  // The type byte (0 for an empty frame).
   [[nodiscard]] std::uint8_t type() const { return size_ > 3 ? bytes_[3] : 0; }
   // The packet as a receiver would see it (points into this frame).
   [[nodiscard]] packet_view view() const {
@@ -72,6 +76,7 @@ class frame {
 constexpr std::uint16_t get_u16(const std::uint8_t* p) {
   return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
 }
+// Signed 16-bit little-endian field at p.
 constexpr std::int16_t get_s16(const std::uint8_t* p) {
   return static_cast<std::int16_t>(get_u16(p));
 }

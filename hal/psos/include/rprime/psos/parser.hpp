@@ -15,19 +15,21 @@
 
 namespace rprime::psos {
 
+// Running totals of a parser; every dropped byte or packet is counted.
 struct parser_stats {
   std::uint32_t bytes = 0;          // every byte fed
   std::uint32_t packets = 0;        // packets with a good checksum
   std::uint32_t junk_bytes = 0;     // bytes skipped while hunting for FA FB
   std::uint32_t count_too_small = 0;  // count byte < 3
   std::uint32_t count_too_large = 0;  // count byte > max_count
-  std::uint32_t bad_checksum = 0;
+  std::uint32_t bad_checksum = 0;  // checksum mismatch (the parser rescans for the next header)
   // Total rejected packets (junk bytes are not packets).
   [[nodiscard]] constexpr std::uint32_t rejected() const {
     return count_too_small + count_too_large + bad_checksum;
   }
 };
 
+// The PSOS packet parser: bytes in, checksum-verified packets out. No heap.
 class parser {
  public:
   // Consumes one byte. Returns: true when it completed a packet with a good
@@ -45,7 +47,9 @@ class parser {
     state_ = state::hunt0;
     rp_ = rn_ = 0;
   }
+  // Totals since construction or clear_stats().
   [[nodiscard]] const parser_stats& stats() const { return stats_; }
+  // Zeroes the totals.
   void clear_stats() { stats_ = {}; }
 
  private:

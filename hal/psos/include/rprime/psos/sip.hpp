@@ -12,8 +12,9 @@
 namespace rprime::psos {
 
 inline constexpr std::uint8_t sip_no_power = 0x31;  // UNCONFIRMED: 0x31 is CARMEN's value for M1's "no motor power"; ARIA accepts only 0x32/0x33
-inline constexpr std::uint8_t sip_stopped = 0x32;
-inline constexpr std::uint8_t sip_moving = 0x33;
+inline constexpr std::uint8_t sip_stopped = 0x32;  // SIP type: motors stopped
+inline constexpr std::uint8_t sip_moving = 0x33;  // SIP type: moving
+// true for the SIP packet types 0x31..0x33.
 constexpr bool is_sip_type(std::uint8_t t) { return t >= sip_no_power && t <= sip_moving; }
 
 // Conversion factors of one robot model, as scaled integers (ARIA
@@ -39,8 +40,8 @@ inline constexpr robot_profile profiles[] = {
     {"psos1m", 50660, 6135900, 2533200, 173400, 300, 4, 400, 100, 7, 1024},
     {"pionat", 70000, 6135900, 2533200, 173400, 300, 4, 500, 100, 7, 1024},
 };
-inline constexpr const robot_profile& pioneer1 = profiles[0];
-inline constexpr const robot_profile& pioneer_at = profiles[1];
+inline constexpr const robot_profile& pioneer1 = profiles[0];  // the Pioneer 1 factors
+inline constexpr const robot_profile& pioneer_at = profiles[1];  // the Pioneer AT factors
 
 // Looks a profile up by its SYNC2 subclass, case-insensitively. Pioneer 1
 // answers to pion1m, pion1x, psos1m, psos1x and psos43m; the AT to pionat.
@@ -50,22 +51,24 @@ const robot_profile* find_profile(const char* subclass);
 // Longest reading list a SIP of max_count bytes can carry.
 inline constexpr std::size_t max_sip_readings = (max_data - 24) / 3;
 
+// One sonar reading of a SIP.
 struct sonar_sample {
-  std::uint8_t disc = 0;
-  std::uint16_t raw = 0;
+  std::uint8_t disc = 0;  // disc number, < sonar_count
+  std::uint16_t raw = 0;  // range in sonar units, as sent
   std::uint16_t range_mm = 0;  // raw x RangeConv, saturated at 65535
 };
 
+// A decoded server information packet (the robot's status, every ~100 ms).
 struct sip {
   std::uint8_t type = 0;          // 0x31, 0x32 or 0x33
   std::uint16_t x_raw = 0;        // 15-bit position units, as sent
-  std::uint16_t y_raw = 0;
+  std::uint16_t y_raw = 0;  // 15-bit position units, as sent
   std::int32_t x_mm = 0;          // x_raw x DistConv (0 .. 1660 mm on a P1; UNCONFIRMED: M1 says ~3 m roll-over, ARIA's 15 bits give 1.66 m)
-  std::int32_t y_mm = 0;
+  std::int32_t y_mm = 0;  // y_raw x DistConv
   std::int16_t th_raw = 0;        // heading units
   std::int32_t th_mrad = 0;       // th_raw x AngleConv, in milliradians
   std::int32_t left_mm_s = 0;     // wheel speeds x VelConv
-  std::int32_t right_mm_s = 0;
+  std::int32_t right_mm_s = 0;  // wheel speed x VelConv
   std::uint8_t battery_dv = 0;    // 0.1 V
   bool stall_left = false;        // stall/bump low byte bit 0
   bool stall_right = false;       // high byte bit 0
@@ -73,23 +76,27 @@ struct sip {
   std::int16_t control = 0;       // heading-servo setpoint, heading units
   std::uint16_t ptu = 0;          // PSOS: servo pulse width
   std::uint8_t say = 0;           // PSOS: sound cue
-  std::uint8_t reading_count = 0;
-  sonar_sample readings[max_sip_readings]{};
-  std::uint16_t timer = 0;
-  std::uint8_t analog = 0;
-  std::uint8_t digin = 0;
-  std::uint8_t digout = 0;
+  std::uint8_t reading_count = 0;  // readings[] used
+  sonar_sample readings[max_sip_readings]{};  // the new sonar readings
+  std::uint16_t timer = 0;  // PSOS timer field
+  std::uint8_t analog = 0;  // analog input port
+  std::uint8_t digin = 0;  // digital input bits
+  std::uint8_t digout = 0;  // digital output bits
 
+  // type == sip_moving.
   [[nodiscard]] constexpr bool moving() const { return type == sip_moving; }
+  // false when the SIP type says the motors have no power.
   [[nodiscard]] constexpr bool motors_powered() const { return type != sip_no_power; }
   // Body velocities from the wheel speeds (ARIA's rule): mm/s and mrad/s.
   [[nodiscard]] constexpr std::int32_t v_mm_s() const { return (left_mm_s + right_mm_s) / 2; }
 };
 
+// Counts of SIPs decode_sip() rejected, by cause.
 struct sip_errors {
   std::uint32_t bad_type = 0;     // not 0x31..0x33
   std::uint32_t bad_length = 0;   // data length != 24 + 3 x sonar count
   std::uint32_t bad_disc = 0;     // a reading names a disc >= sonar_count
+  // All rejected SIPs.
   [[nodiscard]] constexpr std::uint32_t total() const { return bad_type + bad_length + bad_disc; }
 };
 
@@ -105,18 +112,22 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
 // fields (x_raw, y_raw, th_raw, wheel speeds in raw units via the *_mm_s
 // fields divided by VelConv, readings' raw values). Used by the simulator.
 struct sip_raw {
-  std::uint8_t type = sip_stopped;
+  std::uint8_t type = sip_stopped;  // SIP type byte
+  // Position, 15-bit units.
   std::uint16_t x = 0, y = 0;       // 15 bits
-  std::int16_t th = 0;
+  std::int16_t th = 0;  // heading units
+  // Wheel speeds, VelConv units.
   std::int16_t left = 0, right = 0; // VelConv units
-  std::uint8_t battery_dv = 0;
+  std::uint8_t battery_dv = 0;  // 0.1 V
   std::uint16_t stall = 0;          // low byte: left stall + rear bumpers; high byte: right + front
-  std::int16_t control = 0;
-  std::uint16_t ptu = 0;
-  std::uint8_t say = 0;
-  std::uint8_t reading_count = 0;
+  std::int16_t control = 0;  // heading-servo setpoint
+  std::uint16_t ptu = 0;  // servo pulse width
+  std::uint8_t say = 0;  // sound cue
+  std::uint8_t reading_count = 0;  // readings[] used
+  // Sonar readings: disc number and raw range.
   struct { std::uint8_t disc; std::uint16_t raw; } readings[max_sip_readings]{};
-  std::uint16_t timer = 0;
+  std::uint16_t timer = 0;  // PSOS timer field
+  // Analog input, digital inputs, digital outputs.
   std::uint8_t analog = 0, digin = 0, digout = 0;
 };
 // Returns: the frame; invalid_argument if reading_count > max_sip_readings.
