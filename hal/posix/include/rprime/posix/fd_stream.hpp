@@ -22,6 +22,7 @@ enum class fd_kind : std::uint8_t {
 class fd_stream : public hal::byte_stream {
  public:
   fd_stream() = default;
+  // Takes ownership of `fd` (O_NONBLOCK), classified as `kind`.
   fd_stream(int fd, fd_kind kind) : fd_(fd), kind_(kind) {}
   ~fd_stream() override;
   fd_stream(const fd_stream&) = delete;
@@ -29,7 +30,9 @@ class fd_stream : public hal::byte_stream {
 
   // Replaces the descriptor (closing the old one); -1 leaves it closed.
   void reset(int fd, fd_kind kind);
+  // The descriptor, -1 when closed.
   [[nodiscard]] int fd() const { return fd_; }
+  // true while a descriptor is held.
   [[nodiscard]] bool is_open() const { return fd_ >= 0; }
   // errno of the last failed call (0 if none).
   [[nodiscard]] int last_errno() const { return errno_; }
@@ -37,7 +40,11 @@ class fd_stream : public hal::byte_stream {
   [[nodiscard]] bool hung_up() const { return hung_up_; }
 
  protected:
+  // write(2), non-blocking. Returns: bytes written (0 if it would block);
+  // link_down after a hang-up; io_error otherwise (last_errno()).
   result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+  // read(2), non-blocking. Returns: bytes read (0 if none); link_down after a
+  // hang-up; io_error otherwise (last_errno()).
   result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
 
  private:

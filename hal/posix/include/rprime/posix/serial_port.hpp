@@ -16,6 +16,7 @@ namespace rprime::posix {
 // Returns: true if `baud` is a rate termios supports here (50 .. 4000000).
 bool baud_supported(std::uint32_t baud);
 
+// A serial device (a UART through termios, or a pty slave) as a byte stream.
 class serial_port final : public fd_stream {
  public:
   serial_port() = default;
@@ -26,14 +27,18 @@ class serial_port final : public fd_stream {
   // is not a terminal; not_found if it does not exist; io_error otherwise
   // (last_errno() says why).
   status open(const std::string& path, std::uint32_t baud = 9600);
+  // Closes the device.
   void close() { reset(-1, fd_kind::tty); }
 
   // After a hang-up (e.g. the simulator owning the pty went away), read()
   // and write() try to reopen the same path at most every `interval_ms` on
   // `clock`, returning link_down until it works. nullptr turns this off.
   void set_auto_reopen(const hal::clock* clock, hal::millis interval_ms = 250);
+  // Successful automatic reopens so far.
   [[nodiscard]] std::uint32_t reopens() const { return reopens_; }
+  // The device path given to open().
   [[nodiscard]] const std::string& path() const { return path_; }
+  // The rate given to open().
   [[nodiscard]] std::uint32_t baud() const { return baud_; }
 
  private:
@@ -63,7 +68,9 @@ class pty_pair final : public fd_stream {
   // an error). Returns: ok; invalid_argument if `link` exists and is not a
   // symlink; io_error otherwise.
   status open(const std::string& link = {});
+  // The slave device path (e.g. /dev/pts/3), for a client to open.
   [[nodiscard]] const std::string& slave_path() const { return slave_path_; }
+  // The symlink made by open(link), empty if none.
   [[nodiscard]] const std::string& link_path() const { return link_; }
 
  private:

@@ -10,6 +10,7 @@
 
 namespace rprime::posix {
 
+// hal::clock over std::chrono::steady_clock: ms since construction. Thread-safe.
 class steady_clock final : public hal::clock {
  public:
   steady_clock() : start_(std::chrono::steady_clock::now()) {}
@@ -25,6 +26,7 @@ class steady_clock final : public hal::clock {
 // now = base.now x factor (factor > 0; e.g. 10 = ten times faster).
 class scaled_clock final : public hal::clock {
  public:
+  // Starts at 0 now; `base` must outlive it. pre: factor > 0.
   scaled_clock(const hal::clock& base, double factor) : base_(base), factor_(factor), origin_(base.now_ms()) {}
 
  private:

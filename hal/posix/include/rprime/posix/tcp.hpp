@@ -13,8 +13,9 @@
 
 namespace rprime::posix {
 
+// A TCP host and port.
 struct endpoint {
-  std::string host = "127.0.0.1";
+  std::string host = "127.0.0.1";  // name or address; IPv6 without brackets
   std::uint16_t port = 8101;  // the Pioneer simulators' port
 };
 
@@ -28,13 +29,16 @@ status parse_endpoint(const std::string& text, endpoint& out, const std::string&
 // after the peer closes it reconnects at most every `retry_ms` on `clock`.
 class tcp_client final : public fd_stream {
  public:
+  // To `ep`, retrying every `retry_ms` on `clock` (which must outlive it). Call open().
   tcp_client(endpoint ep, const hal::clock& clock, hal::millis retry_ms = 250)
       : ep_(std::move(ep)), clock_(clock), retry_ms_(retry_ms) {}
 
   // Resolves the host and starts connecting. Returns: ok (maybe still in
   // progress); not_found if the host does not resolve; io_error otherwise.
   status open();
+  // true while a connection is up.
   [[nodiscard]] bool connected() const { return is_open() && !connecting_ && !hung_up(); }
+  // Connections made so far (reconnects included).
   [[nodiscard]] std::uint32_t connects() const { return connects_; }
 
  private:
@@ -63,8 +67,11 @@ class tcp_server final : public fd_stream {
   status listen(const endpoint& ep);
   // The bound port (useful after listening on port 0).
   [[nodiscard]] std::uint16_t port() const { return port_; }
+  // The listening descriptor (for poll()), -1 before listen().
   [[nodiscard]] int listen_fd() const { return listen_fd_; }
+  // Clients accepted so far.
   [[nodiscard]] std::uint32_t session() const { return sessions_; }
+  // true while a client is connected.
   [[nodiscard]] bool has_client() const { return is_open() && !hung_up(); }
 
  private:
