@@ -26,55 +26,59 @@
 
 namespace rprime::can {
 
+// The two nodes on the bus.
 enum class node : std::uint8_t { controller, robot };
+// Name of a node ("controller", "robot"). Never nullptr.
 constexpr const char* to_string(node n) { return n == node::controller ? "controller" : "robot"; }
 
 // One named value of an enumerated signal (DBC VAL_).
 struct value_name {
-  std::int32_t raw;
-  const char* name;
+  std::int32_t raw;  // the raw value
+  const char* name;  // its name
 };
 
 // One signal, Intel byte order. physical = raw * factor_num / factor_den.
 struct signal_def {
-  const char* name;
+  const char* name;  // signal name, as in the DBC
   std::uint8_t start_bit;  // bit position of the LSB (byte * 8 + bit), 0..63
   std::uint8_t length;     // bits, 1..16
   bool is_signed;          // two's complement
-  std::int32_t factor_num;
+  std::int32_t factor_num;  // scale numerator
   std::int32_t factor_den;  // > 0
   std::int32_t raw_min;     // the range a decoder accepts (inclusive)
-  std::int32_t raw_max;
-  const char* unit;
-  const char* comment;
+  std::int32_t raw_max;  // largest raw value accepted
+  const char* unit;  // physical unit, "" if none
+  const char* comment;  // what it means
   const value_name* values = nullptr;  // enumerated names, or nullptr
-  std::uint8_t value_count = 0;
+  std::uint8_t value_count = 0;  // entries in values
 };
 
+// One message of the set: id, layout, sender, period.
 struct message_def {
   std::uint16_t id;  // 11-bit
-  const char* name;
+  const char* name;  // message name, as in the DBC
   std::uint8_t dlc;  // exact payload length; any other DLC is rejected
-  node sender;
+  node sender;  // the node that sends it
   std::uint16_t period_ms;  // 0: on event
-  const char* comment;
-  const signal_def* signals;
-  std::uint8_t signal_count;
+  const char* comment;  // what it is for
+  const signal_def* signals;  // its signals, signal_count of them
+  std::uint8_t signal_count;  // entries in signals
 };
 
 namespace id {
-inline constexpr std::uint16_t stop = 0x010;
-inline constexpr std::uint16_t motor_cmd = 0x100;
-inline constexpr std::uint16_t sonar_a = 0x200;
-inline constexpr std::uint16_t sonar_b = 0x201;
-inline constexpr std::uint16_t sonar_c = 0x202;
-inline constexpr std::uint16_t bump = 0x210;
-inline constexpr std::uint16_t robot_status = 0x300;
-inline constexpr std::uint16_t controller_status = 0x301;
+inline constexpr std::uint16_t stop = 0x010;  // controller -> robot: stop now
+inline constexpr std::uint16_t motor_cmd = 0x100;  // controller -> robot: velocity or action
+inline constexpr std::uint16_t sonar_a = 0x200;  // robot: discs 0..2
+inline constexpr std::uint16_t sonar_b = 0x201;  // robot: discs 3..5
+inline constexpr std::uint16_t sonar_c = 0x202;  // robot: disc 6
+inline constexpr std::uint16_t bump = 0x210;  // robot: contact and stall flags
+inline constexpr std::uint16_t robot_status = 0x300;  // robot heartbeat
+inline constexpr std::uint16_t controller_status = 0x301;  // controller heartbeat
 }  // namespace id
 
 // Enumerations carried on the bus. Values are wire format: never renumber.
 enum class stop_reason : std::uint8_t { commanded = 0, link_lost = 1, shutdown = 2 };
+// motor_cmd.mode: a body velocity, or an action in the robot's profile.
 enum class motor_mode : std::uint8_t { velocity = 0, action = 1 };
 // robot_status.state
 enum class robot_state : std::uint8_t { idle = 0, driving = 1, watchdog_stop = 2, stopped = 3 };
@@ -173,6 +177,7 @@ inline constexpr signal_def controller_status_signals[] = {
 };
 }  // namespace detail
 
+// The whole message set, in id order.
 inline constexpr message_def messages[] = {
     detail::msg(id::stop, "stop", 1, node::controller, 0,
                 "stop now; wins arbitration over everything", detail::stop_signals),
@@ -187,6 +192,7 @@ inline constexpr message_def messages[] = {
     detail::msg(id::controller_status, "controller_status", 8, node::controller, 100,
                 "controller heartbeat and error counters", detail::controller_status_signals),
 };
+// Entries in messages.
 inline constexpr std::size_t message_count = sizeof(messages) / sizeof(messages[0]);
 
 // The index in `messages` of `can_id`, or -1 for an id not in the set.

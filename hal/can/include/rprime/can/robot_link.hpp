@@ -30,6 +30,7 @@
 
 namespace rprime::can {
 
+// Supervision and clamping settings of a robot_link.
 struct link_config {
   hal::millis link_timeout_ms = 300;   // no complete sensor set for this long: link down
   hal::millis status_period_ms = 100;  // controller_status heartbeat period
@@ -37,24 +38,29 @@ struct link_config {
   std::int16_t max_omega_deg_s = 100;  // ... and |omega| to this
 };
 
+// Running totals of a robot_link since construction.
 struct link_stats {
   rx_counters rx{};                    // every frame received, by what became of it
   std::uint32_t sensor_sets = 0;       // complete sets assembled
   std::uint32_t robot_status = 0;      // robot_status frames received
-  std::uint32_t link_ups = 0;
-  std::uint32_t link_losses = 0;
+  std::uint32_t link_ups = 0;  // times the link came up
+  std::uint32_t link_losses = 0;  // times it went down
   std::uint32_t motor_frames = 0;      // motor_cmd frames sent
   std::uint32_t stop_frames = 0;       // stop frames sent
   std::uint32_t status_frames = 0;     // controller_status frames sent
   std::uint32_t tx_failures = 0;       // port send() errors
   std::uint32_t port_errors = 0;       // port poll() errors
-  status last_port_error = status::ok;
+  status last_port_error = status::ok;  // the latest send/poll error
 };
 
+// The controller's end of the CAN message set: assembles sensor sets,
+// supervises the link, sends motor commands, stops and heartbeats, and
+// exposes the robot as hal::sonar, hal::bump and hal::motor. No heap.
 class robot_link {
  public:
   static constexpr std::size_t rx_capacity = 32;  // frames drained per port poll
 
+  // On `port`, timed by `clock` (both must outlive it).
   robot_link(hal::can_port& port, const hal::clock& clock, const link_config& cfg = {});
   robot_link(const robot_link&) = delete;
   robot_link& operator=(const robot_link&) = delete;
@@ -71,14 +77,19 @@ class robot_link {
   // after the wait; the port's error.
   result<std::uint8_t> wait_sensors(hal::millis timeout_ms);
 
+  // true while complete sensor sets arrive within link_timeout_ms.
   [[nodiscard]] bool link_up() const { return up_; }
   // The latest complete set and when it arrived. pre: has_sensors().
   [[nodiscard]] bool has_sensors() const { return asm_.has_set(); }
+  // The latest complete sensor set. pre: has_sensors().
   [[nodiscard]] const sensor_set& sensors() const { return asm_.latest(); }
+  // When it arrived, by the clock.
   [[nodiscard]] hal::millis sensors_ms() const { return set_ms_; }
   // The robot's latest heartbeat; meaningful once stats().robot_status > 0.
   [[nodiscard]] const status_msg& robot_status() const { return robot_status_; }
+  // Totals since construction.
   [[nodiscard]] const link_stats& stats() const { return stats_; }
+  // The settings in use.
   [[nodiscard]] const link_config& config() const { return cfg_; }
 
   // Commands an action in the robot's own action profile.
@@ -87,8 +98,11 @@ class robot_link {
   // Sends a stop frame (best effort, also when the link is down).
   status send_stop(stop_reason why);
 
+  // The sonar discs of the latest set, as a hal::sonar.
   [[nodiscard]] hal::sonar& sonar() { return sonar_; }
+  // The contact flags of the latest set, as a hal::bump.
   [[nodiscard]] hal::bump& bump() { return bump_; }
+  // motor_cmd/stop frames, as a hal::motor (clamped to link_config).
   [[nodiscard]] hal::motor& motor() { return motor_; }
 
  private:

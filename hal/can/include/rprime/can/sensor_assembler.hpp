@@ -14,11 +14,12 @@
 
 namespace rprime::can {
 
+// One complete sensor cycle: all sonar frames and the bump frame.
 struct sensor_set {
-  std::uint8_t cycle = 0;
-  std::uint16_t range_mm[sonar_count]{};
+  std::uint8_t cycle = 0;  // the cycle counter all its frames carried
+  std::uint16_t range_mm[sonar_count]{};  // disc ranges, mm
   std::uint8_t valid_mask = 0;  // bit i: disc i had an echo
-  bump_msg bump{};
+  bump_msg bump{};  // the cycle's bump frame
 
   // Contact as hal::bump reports it: bumper or stalled wheel, per side.
   [[nodiscard]] constexpr hal::bump_state bump_state() const {
@@ -26,16 +27,19 @@ struct sensor_set {
   }
 };
 
+// Collects the frames of one sensor cycle into a sensor_set. No heap.
 class sensor_assembler {
  public:
   // Feeds one frame of the robot's cycle; counts stale frames and
   // incomplete sets in `rx`.
   // Returns: true when this frame completed a set (latest() holds it).
   bool feed(const sonar_msg& m, rx_counters& rx);
+  // Same, for the bump frame.
   bool feed(const bump_msg& m, rx_counters& rx);
 
   // The most recent complete set. pre: a feed() returned true since reset().
   [[nodiscard]] const sensor_set& latest() const { return latest_; }
+  // true once a set was completed since reset().
   [[nodiscard]] bool has_set() const { return have_last_; }
 
   // Forgets all history, so the next cycle counter is accepted whatever it

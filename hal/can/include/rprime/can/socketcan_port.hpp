@@ -20,10 +20,11 @@
 
 namespace rprime::can {
 
+// hal::can_port over a Linux SocketCAN raw socket (non-blocking). Linux only.
 class socketcan_port final : public hal::can_port {
  public:
-  static constexpr std::size_t max_filters = 16;
-  static constexpr std::size_t message_capacity = 128;
+  static constexpr std::size_t max_filters = 16;  // most receive filters open() takes
+  static constexpr std::size_t message_capacity = 128;  // bytes of error_message()
 
   socketcan_port() = default;
   ~socketcan_port() override;
@@ -48,10 +49,12 @@ class socketcan_port final : public hal::can_port {
   // Closes the socket (idempotent). send/poll then return io_error.
   void close();
 
+  // true while a socket is open.
   [[nodiscard]] bool is_open() const { return fd_ >= 0; }
   // What the last failing call did, e.g. "vcan0: no such CAN interface";
   // "" after a success. Valid until the next call on this port.
   [[nodiscard]] const char* error_message() const { return message_; }
+  // The interface given to open(), "" if none.
   [[nodiscard]] const char* interface_name() const { return name_; }
   // The socket, for callers that multiplex it in poll()/select(); -1 closed.
   [[nodiscard]] int native_handle() const { return fd_; }
@@ -59,7 +62,7 @@ class socketcan_port final : public hal::can_port {
   // Error frames received with the bus-off class bit, and receive errors
   // (ENETDOWN: the interface went down) since open().
   [[nodiscard]] std::uint32_t bus_off_frames() const { return bus_off_; }
-  [[nodiscard]] std::uint32_t down_events() const { return down_events_; }
+  [[nodiscard]] std::uint32_t down_events() const { return down_events_; }  // ENETDOWN receive errors
 
  private:
   status do_send(const hal::can_frame& f) override;
