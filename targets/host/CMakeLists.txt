@@ -10,6 +10,7 @@ add_library(rprime_host STATIC
   src/cli.cpp
   src/csv.cpp
   src/experiment.cpp
+  src/export_table.cpp
   src/interrupt.cpp
   src/metrics.cpp
   src/outputs.cpp

@@ -8,6 +8,11 @@ rprime_add_test(cli_e2e_test LABELS cli
   SOURCES cli_e2e_test.cpp
   LIBS rprime_host rprime::panic_host)
 
+rprime_add_test(cli_export_table_test LABELS cli
+  SOURCES export_table_test.cpp
+  LIBS rprime_host rprime::panic_host)
+target_compile_definitions(cli_export_table_test PRIVATE RPRIME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 rprime_add_test(cli_learning_test LABELS cli
   SOURCES learning_test.cpp
   LIBS rprime_host rprime::panic_host)

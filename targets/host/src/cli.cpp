@@ -16,6 +16,7 @@
 #include "rprime/core/policy_image.hpp"
 #include "rprime/host/csv.hpp"
 #include "rprime/host/experiment.hpp"
+#include "rprime/host/export_table.hpp"
 #include "rprime/host/interrupt.hpp"
 #include "rprime/host/metrics.hpp"
 #include "rprime/host/outputs.hpp"
@@ -743,6 +744,20 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   insp->add_option("FILE", inspect_file, "policy image")->required()->check(CLI::ExistingFile);
   insp->add_flag("--all", inspect_all, "also list states never updated");
 
+  export_options xt;
+  std::uint32_t xt_generation = 0;
+  CLI::App* xtab = app.add_subcommand("export-table",
+                                      "write a trained table as a flash slot image (+ C array) for the Cortex-M firmware");
+  xtab->add_option("POLICY", xt.policy, "policy file saved by rprime train/run (the paper's 65-state agent)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  xtab->add_option("FILE", xt.out, "slot image to write; the C array goes to FILE.c")->required();
+  CLI::Option* xt_gen = xtab->add_option("--generation", xt_generation,
+                                         "generation to stamp (the firmware boots the valid slot with the highest)");
+  xtab->add_option("--slot-size", xt.slot_size, "flash slot (sector) size in bytes")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{16}, std::size_t{1} << 20));
+
   experiment_opts xo;
   CLI::App* exp = app.add_subcommand("experiment", "the paper's experiment: R vs R' over paired seeds, with statistics and plots");
   exp->add_option("--seeds", xo.seeds, "paired seeds per arm")->capture_default_str()->check(CLI::Range(1u, 100000u));
@@ -768,7 +783,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     const std::string cmd = argv[1];
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == cmd;
-    if (!known) return usage(err, "unknown command '" + cmd + "' (commands: run, train, eval, teleop, inspect, experiment; see rprime --help)");
+    if (!known) return usage(err, "unknown command '" + cmd + "' (commands: run, train, eval, teleop, inspect, export-table, experiment; see rprime --help)");
   }
   try {
     app.parse(argc, argv);
@@ -792,6 +807,15 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   }
   if (*exp) return do_experiment(xo, out, err);
   if (*insp) return do_inspect(inspect_file, inspect_all, out, err);
+  if (*xtab) {
+    if (xt_gen->count() > 0) xt.generation = xt_generation;
+    std::uint32_t generation = 0;
+    const file_status s = export_table(xt, generation);
+    if (!s.ok) return usage(err, s.message);
+    out << xt.out << ": slot image, generation " << generation << ", " << xt.slot_size << " bytes; " << xt.out
+        << ".c: C array\n";
+    return exit_ok;
+  }
   return usage(err, "no command");
 }
 

@@ -1,0 +1,61 @@
+#include "rprime/host/export_table.hpp"
+
+#include <cstdio>
+
+#include "rprime/core/crc32.hpp"
+#include "rprime/host/policy_file.hpp"
+
+namespace rprime::host {
+namespace {
+
+constexpr std::size_t generation_offset = 12;  // policy_image.hpp format v1
+
+void put_le32(std::vector<std::uint8_t>& b, std::size_t off, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[off + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+
+}  // namespace
+
+file_status build_slot_image(const export_options& o, std::vector<std::uint8_t>& slot, std::uint32_t& generation) {
+  core::image_info info;
+  if (file_status s = inspect_policy(o.policy, info); !s.ok) return s;  // validates magic, CRC, encoder, size
+  std::vector<std::uint8_t> image;
+  if (file_status s = read_file(o.policy, image, 1u << 20); !s.ok) return s;
+  image.resize(info.size);
+  if (info.size > o.slot_size) {
+    return file_status::failure("'" + o.policy + "': the " + std::to_string(info.size) +
+                                "-byte image does not fit a " + std::to_string(o.slot_size) + "-byte slot");
+  }
+  generation = o.generation.value_or(info.generation);
+  if (o.generation) {
+    put_le32(image, generation_offset, generation);
+    put_le32(image, image.size() - 4, core::crc32(image.data(), image.size() - 4));
+  }
+  slot = image;
+  slot.resize(o.slot_size, 0xFF);
+  return file_status::success();
+}
+
+std::string slot_as_c_array(const std::vector<std::uint8_t>& slot, const std::string& origin, std::uint32_t generation) {
+  std::string c = "/* Flash slot image from " + origin + " by rprime export-table: generation " +
+                  std::to_string(generation) + ", " + std::to_string(slot.size()) + " bytes. */\n" +
+                  "#include <stdint.h>\n\nconst uint8_t rprime_policy_slot[" + std::to_string(slot.size()) + "] = {\n";
+  char hex[8];
+  for (std::size_t i = 0; i < slot.size(); ++i) {
+    if (i % 16 == 0) c += "  ";
+    std::snprintf(hex, sizeof hex, "0x%02x,", slot[i]);
+    c += hex;
+    c += (i % 16 == 15 || i + 1 == slot.size()) ? "\n" : " ";
+  }
+  return c + "};\n";
+}
+
+file_status export_table(const export_options& o, std::uint32_t& generation) {
+  std::vector<std::uint8_t> slot;
+  if (file_status s = build_slot_image(o, slot, generation); !s.ok) return s;
+  if (file_status s = write_file_atomic(o.out, slot); !s.ok) return s;
+  const std::string c = slot_as_c_array(slot, o.policy, generation);
+  return write_file_atomic(o.out + ".c", std::vector<std::uint8_t>(c.begin(), c.end()));
+}
+
+}  // namespace rprime::host
