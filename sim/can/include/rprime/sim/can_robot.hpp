@@ -27,30 +27,36 @@
 
 namespace rprime::sim {
 
+// realtime: a cycle every period_ms of clock time; lockstep: the next cycle
+// as soon as the controller answered the current one (or period_ms passed).
 enum class can_pacing : std::uint8_t { realtime, lockstep };
 
+// Pacing and watchdog settings of a can_robot.
 struct can_robot_config {
-  can_pacing pacing = can_pacing::realtime;
+  can_pacing pacing = can_pacing::realtime;  // how cycles are timed
   hal::millis period_ms = 100;    // clock time between cycles (lockstep: at most); 0 acts as 1
   hal::millis sim_dt_ms = 0;      // world time per cycle; 0 = the robot's control period
   hal::millis watchdog_ms = 500;  // no motor_cmd this long while driving: stop
 };
 
+// Running totals of a can_robot since construction.
 struct can_robot_stats {
   can::rx_counters rx{};            // frames received, by what became of them
   std::uint32_t cycles = 0;         // sensor cycles published
   std::uint32_t motor_frames = 0;   // motor_cmd frames executed
   std::uint32_t stop_frames = 0;    // stop frames executed
-  std::uint32_t watchdog_stops = 0;
+  std::uint32_t watchdog_stops = 0;  // stops for want of a motor_cmd
   std::uint32_t controller_status = 0;  // controller heartbeats received
   std::uint32_t tx_failures = 0;    // port send() errors
   std::uint32_t port_errors = 0;    // port poll() errors
   std::uint32_t collisions = 0;     // cycles whose advance was blocked by contact
 };
 
+// The simulator as a CAN robot: publishes sensor cycles, executes motor_cmd
+// and stop frames, stops on a silent controller. Not thread-safe.
 class can_robot {
  public:
-  static constexpr std::size_t rx_capacity = 32;
+  static constexpr std::size_t rx_capacity = 32;  // frames drained per port poll
 
   // `sim`, `port` and `clock` must outlive this object.
   can_robot(simulator& sim, hal::can_port& port, const hal::clock& clock, const can_robot_config& cfg = {});
@@ -79,13 +85,19 @@ class can_robot {
   // Returns: ok; the first send error (the other frames are still tried).
   status step_and_publish();
 
+  // The cycle counter of the latest published cycle.
   [[nodiscard]] std::uint8_t cycle() const { return cycle_; }
+  // What robot_status reports.
   [[nodiscard]] can::robot_state state() const { return state_; }
+  // Totals since construction.
   [[nodiscard]] const can_robot_stats& stats() const { return stats_; }
+  // The scan of the latest published cycle.
   [[nodiscard]] const sonar_scan& last_scan() const { return scan_; }
   // The latest controller heartbeat; meaningful once stats().controller_status > 0.
   [[nodiscard]] const can::status_msg& controller_status() const { return controller_status_; }
+  // The simulator it serves.
   [[nodiscard]] simulator& sim() { return *sim_; }
+  // The simulator it serves.
   [[nodiscard]] const simulator& sim() const { return *sim_; }
 
  private:

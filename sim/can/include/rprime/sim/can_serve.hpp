@@ -12,8 +12,9 @@
 
 namespace rprime::sim {
 
+// What serve_can() serves, where, and for how long.
 struct can_serve_options {
-  std::string iface = "vcan0";
+  std::string iface = "vcan0";  // SocketCAN interface
   can_robot_config robot{};     // pacing, period, watchdog
   std::uint64_t max_cycles = 0;  // stop after this many published cycles; 0 = until stop_flag
   std::uint32_t duration_ms = 0;  // stop after this much wall time; 0 = until stop_flag

@@ -12,6 +12,7 @@
 
 namespace rprime::sim {
 
+// Paces writes to `inner` at baud / 10 bytes per second (see above).
 class paced_stream final : public hal::byte_stream {
  public:
   // pre: baud > 0. `inner` and `clock` must outlive this object.

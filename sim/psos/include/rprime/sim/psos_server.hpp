@@ -31,6 +31,7 @@
 
 namespace rprime::sim {
 
+// Identity, timing and stepping settings of a psos_server.
 struct psos_server_config {
   std::string name = "rprime-sim";      // SYNC2 robot name
   std::string robot_class = "Pioneer";  // SYNC2 class (ARIA checks it)
@@ -39,28 +40,32 @@ struct psos_server_config {
   hal::millis watchdog_ms = 2000;       // UNCONFIRMED: PSOS's value; P2OS's default is 2 s
   std::uint8_t readings_per_sip = 3;    // discs fired per cycle. UNCONFIRMED: the real firing rate (ARCOS: 1 disc / 40 ms)
   std::uint8_t battery_dv = 130;        // reported battery, 0.1 V
-  bool lockstep = false;
+  bool lockstep = false;  // step the simulator per motion command instead of by the clock
   hal::millis lockstep_idle_ms = 100;   // lock-step: step anyway after this long with no motion command
   hal::millis max_substep_ms = 20;      // simulator integration step
 };
 
+// wait: handshake not done; open: serving SIPs.
 enum class psos_server_state : std::uint8_t { wait, open };
 
+// Running totals of a psos_server since construction.
 struct psos_server_stats {
   std::uint32_t packets = 0;        // well-formed packets received
   std::uint32_t sips = 0;           // SIPs sent
   std::uint32_t syncs = 0;          // sync packets answered
   std::uint32_t sync_restarts = 0;  // out-of-order SYNCs
-  std::uint32_t opens = 0;
-  std::uint32_t closes = 0;
+  std::uint32_t opens = 0;  // OPEN commands executed
+  std::uint32_t closes = 0;  // CLOSE commands executed
   std::uint32_t motion_commands = 0;  // VEL/RVEL/VEL2/HEAD/DHEAD executed
   std::uint32_t ignored = 0;          // accepted and ignored commands
   std::uint32_t bad_args = 0;         // a command's argument was malformed (dropped)
-  std::uint32_t watchdog_stops = 0;
+  std::uint32_t watchdog_stops = 0;  // stops for want of a command
   std::uint32_t tx_dropped = 0;       // frames dropped: the stream would not take them
   std::uint32_t steps = 0;            // lock-step advances
 };
 
+// The simulator as a Pioneer 1 PSOS robot on a byte stream: answers the
+// handshake, executes motion commands, sends SIPs. Never blocks.
 class psos_server {
  public:
   // `stream`, `sim` and `clock` must outlive the server.
@@ -73,11 +78,17 @@ class psos_server {
   // Back to the wait state with the motors stopped (e.g. a new TCP client).
   void reset_session();
 
+  // Where the session is.
   [[nodiscard]] psos_server_state state() const { return state_; }
+  // true while stopped by the watchdog (until a new motion command).
   [[nodiscard]] bool watchdog_stopped() const { return watchdog_stopped_; }
+  // The velocity last commanded by the client.
   [[nodiscard]] hal::velocity setpoint() const { return {v_, w_}; }
+  // Totals since construction.
   [[nodiscard]] const psos_server_stats& stats() const { return stats_; }
+  // Receive-side packet totals.
   [[nodiscard]] const psos::parser_stats& rx_stats() const { return parser_.stats(); }
+  // The settings in use.
   [[nodiscard]] const psos_server_config& config() const { return cfg_; }
 
  private:

@@ -19,14 +19,18 @@ namespace rprime::sim {
 
 class world;
 
+// A grid of the cells where the robot's centre can be (see above).
 class free_space {
  public:
   free_space() = default;
   // Cell size: 50 mm, coarsened so the grid stays under ~250k cells.
   free_space(const world& w, double robot_radius_mm);
 
+  // Cell edge, mm.
   [[nodiscard]] double cell_mm() const { return cell_; }
+  // Cells along x.
   [[nodiscard]] int width() const { return nx_; }
+  // Cells along y.
   [[nodiscard]] int height() const { return ny_; }
   // true when cell (ix, iy) is free (outside the grid: false).
   [[nodiscard]] bool free(int ix, int iy) const;

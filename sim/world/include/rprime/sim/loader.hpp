@@ -18,6 +18,7 @@
 
 namespace rprime::sim {
 
+// Why a file could not be loaded, with its position.
 struct load_error {
   std::string file;          // as given (or "<string>" for parse_* calls)
   std::uint32_t line = 0;    // 1-based, 0 = not tied to a line
@@ -34,9 +35,12 @@ class [[nodiscard]] load_result {
  public:
   load_result(T v) : v_(std::move(v)) {}            // NOLINT: implicit by design
   load_result(load_error e) : v_(std::move(e)) {}   // NOLINT: implicit by design
+  // true when a value was loaded.
   [[nodiscard]] bool ok() const { return v_.index() == 0; }
+  // ok().
   explicit operator bool() const { return ok(); }
   [[nodiscard]] const T& value() const& { return std::get<0>(v_); }  // pre: ok()
+  // The value, moved out. pre: ok().
   [[nodiscard]] T&& value() && { return std::get<0>(std::move(v_)); }
   [[nodiscard]] const load_error& error() const { return std::get<1>(v_); }  // pre: !ok()
 
@@ -60,6 +64,7 @@ load_result<world> parse_map(std::string_view text, std::string_view source);
 
 // Loads a robot file (TOML). Missing keys keep robot_config{} (Pioneer 1).
 load_result<robot_config> load_robot(const std::filesystem::path& path);
+// The same from text; `source` names it in errors.
 load_result<robot_config> parse_robot_toml(std::string_view text, std::string_view source);
 
 // Directories searched for shipped worlds, in order:
@@ -74,11 +79,13 @@ std::vector<std::filesystem::path> robot_search_path();
 // "<name>.map"). Returns: the file's path; a load_error listing the
 // directories searched if there is none.
 load_result<std::filesystem::path> find_world(std::string_view name);
+// The same for a shipped robot ("pioneer1").
 load_result<std::filesystem::path> find_robot(std::string_view name);
 
 // `spec` is a path if it names an existing file or contains a '/' or ends
 // in .toml or .map; otherwise a shipped world's name. Loads it.
 load_result<world> open_world(std::string_view spec);
+// The same for a robot file or a shipped robot's name.
 load_result<robot_config> open_robot(std::string_view spec);
 
 // Names of the shipped worlds found on world_search_path(), sorted, unique.

@@ -8,10 +8,13 @@
 
 namespace rprime::sim {
 
+// xoshiro256** (see above). Not thread-safe: one per stream.
 class rng {
  public:
+  // Seeded with `seed`.
   explicit rng(std::uint64_t seed = 0) { reseed(seed); }
 
+  // Restarts the sequence from `seed`.
   void reseed(std::uint64_t seed) {
     for (auto& w : s_) w = splitmix(seed);
     has_spare_ = false;

@@ -16,16 +16,17 @@ namespace rprime::sim {
 // One sonar disc, in the robot frame: x forward, y left (mm); heading CCW+
 // from the robot's forward axis (degrees).
 struct sonar_pose {
-  double x_mm = 0.0;
-  double y_mm = 0.0;
-  double theta_deg = 0.0;
+  double x_mm = 0.0;  // forward
+  double y_mm = 0.0;  // left
+  double theta_deg = 0.0;  // CCW from forward
 };
 
 // Most discs a robot file may declare.
 inline constexpr std::size_t max_sonars = 16;
 
+// A robot model: body, limits, actions and sonar ring (robot files).
 struct robot_config {
-  std::string name = "pioneer1";
+  std::string name = "pioneer1";  // for logs
   double radius_mm = 220.0;            // body circle, > 0
   std::int16_t max_speed_mm_s = 400;   // |v| limit, > 0
   std::int16_t max_turn_deg_s = 100;   // |omega| limit, > 0

@@ -20,6 +20,8 @@
 
 namespace rprime::sim {
 
+// The simulator as the HAL, in-process: hal::sonar, hal::motor, hal::bump,
+// hal::clock over one simulator (simulated time). Not thread-safe.
 class sim_hal {
  public:
   // `sim` must outlive this object. Takes an initial scan.
@@ -27,9 +29,13 @@ class sim_hal {
   sim_hal(const sim_hal&) = delete;
   sim_hal& operator=(const sim_hal&) = delete;
 
+  // The simulated sonar ring (the last scan).
   [[nodiscard]] hal::sonar& sonar() { return sonar_; }
+  // Commands the simulated robot.
   [[nodiscard]] hal::motor& motor() { return motor_; }
+  // The simulated contact state.
   [[nodiscard]] hal::bump& bump() { return bump_; }
+  // Simulated time.
   [[nodiscard]] const hal::clock& clock() const { return clock_; }
 
   // Advances one control period (robot_config::control_period_ms) and
@@ -45,13 +51,16 @@ class sim_hal {
   // Fault injection: while down, reads return link_down and motor commands
   // return link_down without reaching the robot (stop() still stops it).
   void set_link_down(bool down) { link_down_ = down; }
+  // true while the injected fault is on.
   [[nodiscard]] bool link_down() const { return link_down_; }
 
+  // The scan the sonar reports.
   [[nodiscard]] const sonar_scan& last_scan() const { return scan_; }
+  // The simulator.
   [[nodiscard]] simulator& sim() { return *sim_; }
   // Motor commands accepted, and stop() calls, since construction.
   [[nodiscard]] std::uint32_t commands() const { return commands_; }
-  [[nodiscard]] std::uint32_t stops() const { return stops_; }
+  [[nodiscard]] std::uint32_t stops() const { return stops_; }  // stop() calls
 
  private:
   class sonar_impl final : public hal::sonar {

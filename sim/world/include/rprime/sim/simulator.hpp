@@ -35,14 +35,15 @@ namespace rprime::sim {
 
 // World frame: x right, y up (mm); theta CCW from +x (radians).
 struct pose {
-  double x_mm = 0.0;
-  double y_mm = 0.0;
+  double x_mm = 0.0;  // mm
+  double y_mm = 0.0;  // mm
   double theta_rad = 0.0;  // kept in (-pi, pi]
 };
 
+// Wheel speeds, mm/s.
 struct wheel_speeds {
-  double left_mm_s = 0.0;
-  double right_mm_s = 0.0;
+  double left_mm_s = 0.0;  // left wheel
+  double right_mm_s = 0.0;  // right wheel
 };
 
 // One reading of every disc, taken at one instant.
@@ -52,15 +53,17 @@ struct sonar_scan {
   std::uint8_t count = 0;        // discs in use (robot_config::sonars.size())
   hal::millis taken_ms = 0;      // simulated time of the reading
 
+  // true when disc i had an echo.
   [[nodiscard]] bool valid(std::size_t i) const { return ((valid_mask >> i) & 1u) != 0; }
   // The controller's view: discs 0..6 (missing discs read invalid) + bump.
   [[nodiscard]] rprime::observation to_observation(bool bump) const;
 };
 
+// Seeds of the simulator's random streams.
 struct stream_seeds {
-  std::uint64_t noise = 0;
-  std::uint64_t dynamics = 0;
-  std::uint64_t start = 0;
+  std::uint64_t noise = 0;  // sonar noise and dropouts
+  std::uint64_t dynamics = 0;  // people's random walks
+  std::uint64_t start = 0;  // start poses
   // The three stream seeds derived (splitmix64) from one run seed.
   static stream_seeds from(std::uint64_t seed);
 };
@@ -72,6 +75,8 @@ struct step_info {
   double moved_mm = 0.0;   // path length actually travelled, >= 0
 };
 
+// The 2D Pioneer 1 world: kinematics, contact, sonar, people. Deterministic
+// for given seeds; not thread-safe.
 class simulator {
  public:
   // Returns: "" if a simulator can be built from these, otherwise what is
@@ -90,7 +95,9 @@ class simulator {
   // (at the world's bounds centre if there is no free space; then
   // start_pose_found() is false).
   void reset(std::uint64_t seed);
+  // The same with the three stream seeds given.
   void reset(const stream_seeds& seeds);
+  // false when the last reset found no free start pose.
   [[nodiscard]] bool start_pose_found() const { return start_found_; }
 
   // Teleports the robot. Does not touch time, odometry or the streams.
@@ -109,7 +116,9 @@ class simulator {
   // Sets the body velocity held from now on, clamped to the robot's
   // limits (clamp() in robot.hpp).
   void command(hal::velocity v);
+  // Commands the robot profile's velocity for `a`.
   void command(action a) { command(robot_.actions.of(a)); }
+  // The velocity held (after clamping).
   [[nodiscard]] hal::velocity commanded() const { return cmd_; }
 
   // Advances simulated time by dt: people move (they wait rather than walk
@@ -131,8 +140,9 @@ class simulator {
   // Which side touches: left/right of the heading; both for a frontal or
   // rear contact within +/-20 deg of the axis.
   [[nodiscard]] hal::bump_state bump_state() const { return bump_; }
-  static constexpr double contact_tolerance_mm = 1.0;
+  static constexpr double contact_tolerance_mm = 1.0;  // contact distance, mm
 
+  // The robot's pose.
   [[nodiscard]] pose get_pose() const { return pose_; }
   // Path length travelled since reset, mm (forward and backward both add).
   [[nodiscard]] double odometry_mm() const { return odometry_mm_; }
@@ -141,10 +151,12 @@ class simulator {
   [[nodiscard]] wheel_speeds wheels() const { return wheels_; }
   // Body velocity actually achieved in the last advance (mm/s, deg/s).
   [[nodiscard]] double actual_v_mm_s() const { return actual_v_; }
+  // Rotational velocity achieved, deg/s.
   [[nodiscard]] double actual_omega_deg_s() const { return actual_omega_; }
 
   // Simulated time since reset: exact (64-bit) and as the HAL clock.
   [[nodiscard]] std::uint64_t time_ms() const { return time_ms_; }
+  // time_ms() as a wrapping hal::millis.
   [[nodiscard]] hal::millis clock_ms() const { return static_cast<hal::millis>(time_ms_); }
 
   // Distance from the robot's circle to the nearest surface or person, mm
@@ -154,11 +166,15 @@ class simulator {
   // Where the people are now (same order as world::dynamics()).
   [[nodiscard]] std::span<const circle> people() const { return people_; }
 
+  // The world.
   [[nodiscard]] const world& get_world() const { return world_; }
+  // The robot model.
   [[nodiscard]] const robot_config& robot() const { return robot_; }
   // The sonar parameters in effect (defaults <- world <- robot overrides).
   [[nodiscard]] const sonar_model& sonar() const { return sonar_; }
+  // Where the robot's centre can be.
   [[nodiscard]] const free_space& free() const { return free_; }
+  // The seeds of the last reset.
   [[nodiscard]] const stream_seeds& seeds() const { return seeds_; }
 
  private:

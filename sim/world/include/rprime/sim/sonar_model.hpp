@@ -11,6 +11,7 @@
 
 namespace rprime::sim {
 
+// How simulated sonar discs see (worlds and robots may override fields).
 struct sonar_model {
   double cone_half_angle_deg = 15.0;  // cone half-width, [0, 90)
   std::uint8_t rays = 5;              // rays per cone, 1..32, spread evenly over the cone
@@ -28,14 +29,14 @@ std::string validate(const sonar_model& m);
 // A partial set of sonar parameters: each engaged field replaces the one
 // below it.
 struct sonar_overrides {
-  std::optional<double> cone_half_angle_deg;
-  std::optional<std::uint8_t> rays;
-  std::optional<std::uint16_t> min_range_mm;
-  std::optional<std::uint16_t> max_range_mm;
-  std::optional<double> noise_fraction;
-  std::optional<bool> specular;
-  std::optional<double> specular_angle_deg;
-  std::optional<double> dropout;
+  std::optional<double> cone_half_angle_deg;  // replaces sonar_model::cone_half_angle_deg
+  std::optional<std::uint8_t> rays;  // replaces sonar_model::rays
+  std::optional<std::uint16_t> min_range_mm;  // replaces sonar_model::min_range_mm
+  std::optional<std::uint16_t> max_range_mm;  // replaces sonar_model::max_range_mm
+  std::optional<double> noise_fraction;  // replaces sonar_model::noise_fraction
+  std::optional<bool> specular;  // replaces sonar_model::specular
+  std::optional<double> specular_angle_deg;  // replaces sonar_model::specular_angle_deg
+  std::optional<double> dropout;  // replaces sonar_model::dropout
 
   // Writes every engaged field into `m`.
   void apply_to(sonar_model& m) const;

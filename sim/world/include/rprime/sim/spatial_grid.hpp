@@ -10,6 +10,8 @@
 
 namespace rprime::sim {
 
+// A uniform grid over the static shapes, for fast ray casts and contact
+// queries. Immutable after construction.
 class spatial_grid {
  public:
   // An item is an edge index, or a circle index with circle_bit set.
@@ -38,9 +40,13 @@ class spatial_grid {
     }
   }
 
+  // The edges, as given.
   [[nodiscard]] const std::vector<segment>& edges() const { return edges_; }
+  // The circles, as given.
   [[nodiscard]] const std::vector<circle>& circles() const { return circles_; }
+  // Cell edge, mm.
   [[nodiscard]] double cell_mm() const { return cell_; }
+  // Cells in the grid.
   [[nodiscard]] std::size_t cell_count() const { return static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_); }
 
  private:

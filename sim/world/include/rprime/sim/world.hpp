@@ -21,7 +21,7 @@ inline constexpr double max_coordinate_mm = 1e8;
 // A solid rectangle (a box, a desk), rotated by `angle_rad` about its
 // centre. The space inside is never free.
 struct box {
-  vec2 center;
+  vec2 center;  // mm
   vec2 half_size;          // half width (along its x) and half height, mm, > 0
   double angle_rad = 0.0;  // CCW
 };
@@ -31,12 +31,13 @@ void corners(const box& b, vec2 out[4]);
 
 // A moving circular obstacle (a person).
 struct dynamic_obstacle {
+  // How the obstacle moves.
   enum class motion : std::uint8_t {
     path,         // follows `waypoints` at `speed_mm_s`
     random_walk,  // wanders inside `area` at `speed_mm_s`, seeded
   };
   std::string name;             // for logs; may be empty
-  motion kind = motion::path;
+  motion kind = motion::path;  // how it moves
   double radius_mm = 250.0;     // > 0
   double speed_mm_s = 400.0;    // [0, 1000]; people walk at <= ~500
   // A person stops (and a random walker turns) rather than come closer
@@ -46,14 +47,15 @@ struct dynamic_obstacle {
   // returns from the last point to the first, otherwise it walks back
   // (ping-pong). At least 2 points.
   std::vector<vec2> waypoints;
-  bool loop = true;
+  bool loop = true;  // path: loop (else ping-pong)
   // random_walk: start point, area it stays inside (its whole circle), and
   // the mean time between random heading changes.
   vec2 start;
-  rect area;
+  rect area;  // random_walk: where it stays
   double mean_leg_s = 3.0;      // > 0
 };
 
+// The static geometry, the people and the sonar overrides of one world file.
 class world {
  public:
   std::string name;         // e.g. "corridor"
@@ -67,17 +69,24 @@ class world {
   // beyond max_coordinate_mm, a path
   // with < 2 points, a random walk whose area cannot hold its circle).
   status add_segment(const segment& s);
+  // Adds a solid box (see add_segment for the checks).
   status add_box(const box& b);
+  // Adds a solid circle (see add_segment for the checks).
   status add_circle(const circle& c);
+  // Adds a person (see add_segment for the checks).
   status add_dynamic(const dynamic_obstacle& d);
 
   // Sets the bounding box explicitly (otherwise: the geometry's extent).
   // Returns: ok; invalid_argument if min > max.
   status set_bounds(const rect& r);
 
+  // Segments, in the order added.
   [[nodiscard]] const std::vector<segment>& segments() const { return segments_; }
+  // Boxes, in the order added.
   [[nodiscard]] const std::vector<box>& boxes() const { return boxes_; }
+  // Static circles, in the order added.
   [[nodiscard]] const std::vector<circle>& circles() const { return circles_; }
+  // People, in the order added.
   [[nodiscard]] const std::vector<dynamic_obstacle>& dynamics() const { return dynamics_; }
 
   // Every straight edge, in the order added: each segment, and each box's
@@ -87,6 +96,7 @@ class world {
   // The explicit bounds, or the extent of all static and dynamic geometry;
   // an empty world has {{0,0},{0,0}}.
   [[nodiscard]] rect bounds() const;
+  // true after set_bounds().
   [[nodiscard]] bool has_explicit_bounds() const { return bounds_.has_value(); }
 
   // true when `p` lies inside (or on) a box or a static circle.
