@@ -7,10 +7,11 @@
 
 namespace rprime::cortex_m::console {
 
+// Writes the NUL-terminated string s.
 void put(const char* s);
 // Decimal, no padding.
 void put_u32(std::uint32_t v);
-void put_i32(std::int32_t v);
+void put_i32(std::int32_t v);  // signed
 // "0x" and 8 hex digits.
 void put_hex(std::uint32_t v);
 // put(label), put_u32(v), newline.

@@ -11,6 +11,7 @@
 
 namespace rprime::cortex_m {
 
+// Counts instructions between two reads under QEMU -icount (see above).
 class insn_counter {
  public:
   // Starts SysTick free-running (24-bit, no interrupt) and calibrates.

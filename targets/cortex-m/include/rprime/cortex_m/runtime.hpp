@@ -27,7 +27,7 @@ void rprime_target_fini(int status);
 void rprime_target_on_panic();
 // Buffer for the semihosting command line (argv points into it).
 extern char rprime_cmdline[];
-extern const std::size_t rprime_cmdline_size;
+extern const std::size_t rprime_cmdline_size;  // bytes of rprime_cmdline
 }
 
 namespace rprime::cortex_m {

@@ -22,16 +22,21 @@
 
 namespace rprime::linux_target {
 
+// rprime-linux's controller: the paper's 65-state R'.
 using controller_type = core::paper_controller;
 
+// learn: ε-greedy R' steps; eval: greedy, no learning.
 enum class run_mode : std::uint8_t { learn, eval };
 
+// What a session has done.
 struct session_stats {
   std::uint32_t steps = 0;          // controller steps (one per sensor cycle)
   std::uint32_t step_failures = 0;  // cycles whose tick failed (link down, drive error)
   std::uint32_t cycles = 0;         // sensor cycles seen (SIPs / sensor sets)
 };
 
+// One rprime-linux run: a PSOS or CAN link, the control loop, the
+// controller. Not thread-safe.
 class session {
  public:
   // PSOS over `stream`.
@@ -49,9 +54,13 @@ class session {
   // it can). Returns: the motor's status.
   status shutdown();
 
+  // The controller (its table).
   [[nodiscard]] controller_type& controller() { return *ctrl_; }
+  // What the session has done.
   [[nodiscard]] const session_stats& stats() const { return stats_; }
+  // The control loop (its counters).
   [[nodiscard]] const control::loop<controller_type>& loop() const { return *loop_; }
+  // true while the robot link is up.
   [[nodiscard]] bool link_up() const;
   // "psos" or "can" link counters in one line, for logs.
   [[nodiscard]] std::string link_summary() const;
@@ -71,6 +80,7 @@ class session {
 // atomically (temporary file + rename).
 // Returns: ok; io_error (errno in the message); truncated/corrupt/mismatch.
 status save_policy(const std::string& path, const controller_type& c, std::uint32_t generation, std::string& error);
+// Loads a policy file into c (c untouched on failure; `error` says why).
 status load_policy(const std::string& path, controller_type& c, std::string& error);
 
 }  // namespace rprime::linux_target

@@ -26,30 +26,36 @@
 
 namespace rprime::firmware {
 
+// The firmware's controller: the paper's 65-state R'.
 using controller_type = core::paper_controller;
+// Its two-slot flash store.
 using store_type = store::policy_store<controller_type::encoder_type>;
 
+// Save cadence, flash slots and flush timing of the app.
 struct app_config {
   std::uint32_t save_every_steps = 600;  // ~1 minute of SIPs; 0: never
   std::size_t slot_a_sector = 0;         // flash sectors of the two slots
-  std::size_t slot_b_sector = 1;
+  std::size_t slot_b_sector = 1;  // (distinct from slot_a_sector)
   hal::millis flush_timeout_ms = 50;     // draining the stop before an erase
 };
 
+// What the app has done since boot.
 struct app_stats {
   status boot_status = status::not_found;  // ok: the table came from flash
-  std::uint32_t boot_generation = 0;
+  std::uint32_t boot_generation = 0;  // generation of the slot booted from
   std::uint32_t steps = 0;             // controller steps (one per SIP)
   std::uint32_t step_failures = 0;     // ticks the loop could not complete
-  std::uint32_t saves = 0;
-  std::uint32_t failed_saves = 0;
+  std::uint32_t saves = 0;  // completed and verified saves
+  std::uint32_t failed_saves = 0;  // saves that failed (the previous table is kept)
   std::uint32_t last_generation = 0;   // of the newest image in flash
-  std::uint32_t stops_before_erase = 0;
+  std::uint32_t stops_before_erase = 0;  // motor stops sent before an erase
   std::uint32_t unflushed_stops = 0;   // stop not fully written when the erase began
 };
 
+// The firmware main loop (see above). Not ISR-safe: call run_once() from main.
 class app {
  public:
+  // Over the robot's serial link, the clock and the table flash (all must outlive it).
   app(hal::byte_stream& link, const hal::clock& clock, store::nor_flash& flash, const app_config& cfg = {});
   app(const app&) = delete;
   app& operator=(const app&) = delete;
@@ -62,10 +68,15 @@ class app {
   // Stops the motors, flushes, saves. Returns: the new generation or the error.
   result<std::uint32_t> save_now();
 
+  // What the app has done since boot.
   [[nodiscard]] const app_stats& stats() const { return stats_; }
+  // The controller (its table).
   [[nodiscard]] controller_type& controller() { return ctrl_; }
+  // The PSOS link and its HAL faces.
   [[nodiscard]] psos::robot& robot() { return robot_; }
+  // The control loop (its counters).
   [[nodiscard]] const control::loop<controller_type>& loop() const { return loop_; }
+  // The flash store (its slots and totals).
   [[nodiscard]] const store_type& store() const { return store_; }
 
  private:

@@ -13,7 +13,7 @@ namespace rprime::firmware {
 
 // MPS2 UART0 base address and system clock (QEMU and the FPGA images).
 inline constexpr std::uintptr_t mps2_uart0 = 0x40004000u;
-inline constexpr std::uint32_t mps2_sysclk_hz = 25000000u;
+inline constexpr std::uint32_t mps2_sysclk_hz = 25000000u;  // MPS2 peripheral clock, Hz
 
 // A CMSDK APB UART, 8N1, polled: no interrupts, no buffering beyond the
 // UART's one-byte holding registers. The main loop must call read() at
@@ -22,7 +22,9 @@ inline constexpr std::uint32_t mps2_sysclk_hz = 25000000u;
 // overruns and the PSOS parser resynchronises on the next header.
 class cmsdk_uart final : public hal::byte_stream {
  public:
+  // Programs the UART at `base` for `baud` (8N1) from `clock_hz`; enables TX and RX.
   cmsdk_uart(std::uintptr_t base, std::uint32_t clock_hz, std::uint32_t baud);
+  // Receive overruns seen (bytes lost).
   [[nodiscard]] std::uint32_t rx_overruns() const { return rx_overruns_; }
 
  private:

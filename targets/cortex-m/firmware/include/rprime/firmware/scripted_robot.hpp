@@ -20,6 +20,7 @@
 
 namespace rprime::firmware {
 
+// What the scripted robot has done.
 struct robot_script_stats {
   std::uint32_t sips = 0;            // SIPs sent
   std::uint32_t commands = 0;        // well-formed client packets
@@ -28,32 +29,40 @@ struct robot_script_stats {
   std::uint32_t pulses = 0;          // PULSE while open
   std::uint32_t stall_sips = 0;      // SIPs with the stall bits set
   std::uint32_t rx_overflows = 0;    // SIP bytes dropped: the client did not read them
-  std::uint32_t unknown_commands = 0;
+  std::uint32_t unknown_commands = 0;  // well-formed commands it does not implement
 };
 
 // What the robot's parser saw of the client's bytes.
 struct robot_rx_stats {
   std::uint32_t packets = 0;       // well-formed packets
-  std::uint32_t bad_checksum = 0;
+  std::uint32_t bad_checksum = 0;  // dropped: checksum mismatch
   std::uint32_t bad_count = 0;     // count byte < 3 or > 64 (longer than this robot takes)
   std::uint32_t junk_bytes = 0;    // bytes skipped while hunting for FA FB
+  // Malformed packets dropped.
   [[nodiscard]] constexpr std::uint32_t rejected() const { return bad_checksum + bad_count; }
 };
 
+// A PSOS Pioneer 1 in a 3 x 2 m box, as the other end of a byte stream:
+// handshake, SIPs every 100 ms with sonar readings, VEL/RVEL, stalls at
+// walls. Freestanding; for the QEMU firmware image and tests.
 class scripted_robot final : public hal::byte_stream {
  public:
+  // Timed by `clock`, which must outlive it.
   explicit scripted_robot(const hal::clock& clock) : clock_(clock) {}
 
+  // true once the client's OPEN arrived (until CLOSE).
   [[nodiscard]] bool open() const { return state_ == state::open; }
   // The last commanded velocities (0 before any command).
   [[nodiscard]] std::int16_t commanded_v() const { return cmd_v_; }
-  [[nodiscard]] std::int16_t commanded_omega() const { return cmd_w_; }
+  [[nodiscard]] std::int16_t commanded_omega() const { return cmd_w_; }  // deg/s
+  // What it has done.
   [[nodiscard]] const robot_script_stats& stats() const { return stats_; }
+  // What its parser saw.
   [[nodiscard]] const robot_rx_stats& rx_stats() const { return rx_; }
   // Pose in mm / degrees [0, 360).
   [[nodiscard]] std::int32_t x_mm() const { return x_um_ / 1000; }
-  [[nodiscard]] std::int32_t y_mm() const { return y_um_ / 1000; }
-  [[nodiscard]] std::int32_t heading_deg() const { return heading_mdeg_ / 1000; }
+  [[nodiscard]] std::int32_t y_mm() const { return y_um_ / 1000; }  // mm
+  [[nodiscard]] std::int32_t heading_deg() const { return heading_mdeg_ / 1000; }  // degrees
 
  private:
   enum class state : std::uint8_t { wait0, wait1, wait2, synced, open };
