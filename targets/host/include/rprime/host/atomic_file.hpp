@@ -10,9 +10,11 @@ namespace rprime::host {
 // Outcome of a file operation: ok, or a message naming the file and the
 // failing step (with strerror), ready to print.
 struct file_status {
-  bool ok = true;
-  std::string message;
+  bool ok = true;  // the operation succeeded
+  std::string message;  // when !ok: file, step and strerror
+  // A success.
   static file_status success() { return {}; }
+  // A failure with message m.
   static file_status failure(std::string m) { return {false, std::move(m)}; }
 };
 

@@ -14,6 +14,7 @@
 
 namespace rprime::host {
 
+// Timing of a CAN robot link.
 struct can_link_options {
   double connect_timeout_s = 5.0;  // for the first sensor set
   double reconnect_s = 10.0;       // after a link loss

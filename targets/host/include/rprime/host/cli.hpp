@@ -11,11 +11,12 @@
 
 namespace rprime::host {
 
-inline constexpr int exit_ok = 0;
-inline constexpr int exit_failure = 1;
-inline constexpr int exit_usage = 2;
-inline constexpr int exit_interrupted = 130;
+inline constexpr int exit_ok = 0;  // success
+inline constexpr int exit_failure = 1;  // a runtime failure
+inline constexpr int exit_usage = 2;  // bad input
+inline constexpr int exit_interrupted = 130;  // Ctrl-C
 
+// Runs the `rprime` command line argv[0..argc). Returns: an exit code above.
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
 
 }  // namespace rprime::host

@@ -22,20 +22,21 @@ namespace rprime::host {
 
 // Everything but the algorithm that a sweep varies.
 struct condition {
-  std::string world = "corridor";
-  core::phi_source phi = core::phi_source::reached;
-  double beta = 0.001;
+  std::string world = "corridor";  // world name or file
+  core::phi_source phi = core::phi_source::reached;  // R'/Q': whose φ weights r
+  double beta = 0.001;  // ρ learning rate
   double band_scale = 1.0;  // multiplies the half-widths
   double noise = 0.01;      // sonar noise sigma as a fraction of range
   // e.g. "corridor phi=reached beta=0.001 bands=1 noise=0.01"
   [[nodiscard]] std::string label() const;
 };
 
+// A sweep: every algorithm x every condition x `seeds` paired seeds.
 struct experiment_spec {
-  std::vector<core::algorithm> algos{core::algorithm::r, core::algorithm::rprime};
-  std::vector<condition> conditions{condition{}};
-  std::uint32_t seeds = 30;
-  std::uint64_t first_seed = 1;
+  std::vector<core::algorithm> algos{core::algorithm::r, core::algorithm::rprime};  // the arms
+  std::vector<condition> conditions{condition{}};  // the conditions
+  std::uint32_t seeds = 30;  // seeds per arm and condition
+  std::uint64_t first_seed = 1;  // seeds first_seed .. first_seed + seeds - 1
   run_spec base{};           // steps, eval, α, ε, γ, rewards, base bands
   std::string robot;         // robot file; "" = Pioneer 1
   unsigned jobs = 0;         // 0 = std::thread::hardware_concurrency()
@@ -44,24 +45,27 @@ struct experiment_spec {
 
 // One metric of a run, by name, for runs.csv / summary.json / the table.
 struct metric_def {
-  const char* name;
-  const char* description;
-  double (*get)(const run_outcome&);
+  const char* name;  // column name
+  const char* description;  // one line, for docs
+  double (*get)(const run_outcome&);  // the value of a run
 };
+// Every per-run metric, in column order.
 const std::vector<metric_def>& run_metrics();
 
+// Which run an outcome belongs to.
 struct run_key {
-  std::size_t condition = 0;
-  core::algorithm algo = core::algorithm::rprime;
-  std::uint64_t seed = 0;
+  std::size_t condition = 0;  // index in experiment_spec::conditions
+  core::algorithm algo = core::algorithm::rprime;  // the arm
+  std::uint64_t seed = 0;  // the run seed
 };
 
+// Every run of an experiment.
 struct experiment_result {
   std::vector<run_key> keys;          // (condition, arm, seed) order
   std::vector<run_outcome> outcomes;  // same order
   std::vector<sim::world> worlds;     // per condition
-  double elapsed_s = 0.0;
-  bool interrupted = false;
+  double elapsed_s = 0.0;  // wall time
+  bool interrupted = false;  // Ctrl-C cut the experiment short
 };
 
 // Loads the worlds, validates every configuration, runs everything.
@@ -70,6 +74,7 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
 
 // Writers (they write what they are given; the caller opens the files).
 void write_runs_csv(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
+// windows.csv: each run's learning-curve windows.
 void write_windows_csv(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
 // summary.json: schema "rprime-experiment/1" (docs/EXPERIMENTS.md).
 std::string summary_json(const experiment_spec& spec, const experiment_result& res);

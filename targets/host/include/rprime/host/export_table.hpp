@@ -15,11 +15,12 @@ namespace rprime::host {
 // The firmware's slot (NOR sector) size, bytes.
 inline constexpr std::size_t default_slot_size = 2048;
 
+// What `rprime export-table` converts, and how.
 struct export_options {
   std::string policy;                      // input policy file (the paper's 65-state agent)
   std::string out;                         // slot image; the C array goes to out + ".c"
   std::optional<std::uint32_t> generation; // replaces the image's generation (CRC recomputed)
-  std::size_t slot_size = default_slot_size;
+  std::size_t slot_size = default_slot_size;  // slot bytes (the image is padded with 0xFF)
 };
 
 // Builds the slot: the validated policy image (generation replaced when

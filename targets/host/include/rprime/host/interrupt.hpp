@@ -15,6 +15,6 @@ bool interrupted();
 
 // For tests and for resetting between runs: clears the flag / sets it.
 void clear_interrupt();
-void request_interrupt();
+void request_interrupt();  // as if SIGINT arrived
 
 }  // namespace rprime::host

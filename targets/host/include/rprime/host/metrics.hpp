@@ -15,8 +15,9 @@
 
 namespace rprime::host {
 
+// Totals of one phase of a session.
 struct phase_counts {
-  std::uint64_t steps = 0;
+  std::uint64_t steps = 0;  // steps in the phase
   std::uint64_t collisions = 0;  // collision steps
   std::uint64_t contacts = 0;    // contact events
   std::uint64_t forward = 0;     // steps that drove action::forward
@@ -27,24 +28,29 @@ struct phase_counts {
   std::uint64_t bump_states = 0; // steps whose encoded state is the collision state
   double rho_end = 0.0;          // ρ after the phase's last step
 
+  // forward / steps (0 without steps).
   [[nodiscard]] double forward_fraction() const { return steps ? static_cast<double>(forward) / static_cast<double>(steps) : 0.0; }
+  // Collision steps per metre driven (0 without distance).
   [[nodiscard]] double collisions_per_m() const { return distance_mm > 0 ? static_cast<double>(collisions) / (distance_mm / 1000.0) : 0.0; }
+  // Mean φ of the encoded states (0 without steps).
   [[nodiscard]] double mean_phi() const { return steps ? phi_sum / static_cast<double>(steps) : 0.0; }
 };
 
+// One row of windows.csv: a window of consecutive steps of one phase.
 struct window_row {
-  phase ph = phase::learn;
+  phase ph = phase::learn;  // the phase
   std::uint64_t step_begin = 0;  // first step index (session steps)
   std::uint64_t step_end = 0;    // one past the last
-  std::uint64_t collisions = 0;
-  std::uint64_t contacts = 0;
-  std::uint64_t forward = 0;
-  double distance_mm = 0.0;
+  std::uint64_t collisions = 0;  // collision steps
+  std::uint64_t contacts = 0;  // contact events
+  std::uint64_t forward = 0;  // forward steps
+  double distance_mm = 0.0;  // path length
   double rho = 0.0;              // at the window's last step
-  double mean_phi = 0.0;
+  double mean_phi = 0.0;  // mean φ
   std::uint64_t cumulative_collisions = 0;  // since the session began
 };
 
+// A step_sink that totals each phase and cuts the learning curve into windows.
 class metrics_recorder final : public step_sink {
  public:
   // window: steps per window row (> 0); tail: the late learning window.
@@ -54,10 +60,13 @@ class metrics_recorder final : public step_sink {
   // Closes the open window. Call once after the last phase.
   void finish();
 
+  // The totals of phase p.
   [[nodiscard]] const phase_counts& totals(phase p) const { return totals_[static_cast<int>(p)]; }
   // Collision steps among the last `tail` learning steps (all of them if fewer).
   [[nodiscard]] std::uint64_t learn_tail_collisions() const;
+  // The closed windows, in order.
   [[nodiscard]] const std::vector<window_row>& windows() const { return windows_; }
+  // Collision steps since the session began.
   [[nodiscard]] std::uint64_t cumulative_collisions() const { return cumulative_; }
 
  private:
@@ -74,13 +83,14 @@ class metrics_recorder final : public step_sink {
   std::uint64_t cumulative_ = 0;
 };
 
+// One greedy evaluation episode.
 struct eval_episode {
-  std::uint64_t steps = 0;
-  std::uint64_t collisions = 0;
-  std::uint64_t contacts = 0;
-  std::uint64_t forward = 0;
-  double distance_mm = 0.0;
-  bool stuck = false;
+  std::uint64_t steps = 0;  // steps run
+  std::uint64_t collisions = 0;  // collision steps
+  std::uint64_t contacts = 0;  // contact events
+  std::uint64_t forward = 0;  // forward steps
+  double distance_mm = 0.0;  // path length
+  bool stuck = false;  // ended as stuck (see eval_recorder)
   bool stuck_bumping = false;    // stuck by `bump_run` bump steps in a row (else by displacement)
 };
 
@@ -90,9 +100,11 @@ struct eval_episode {
 // false when stuck, ending the episode there.
 class eval_recorder final : public step_sink {
  public:
+  // With the stuck rules' thresholds (see above).
   eval_recorder(std::uint32_t bump_run = 50, std::uint32_t displacement_window = 500,
                 double min_displacement_mm = 500.0);
   bool on_step(const step_event& e) override;
+  // The episode so far.
   [[nodiscard]] const eval_episode& episode() const { return ep_; }
 
  private:

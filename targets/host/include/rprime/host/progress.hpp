@@ -9,11 +9,13 @@
 
 namespace rprime::host {
 
+// A one-line progress bar on stderr (drawn only on a terminal).
 class progress_bar {
  public:
   // `total` units of work labelled `label`. enabled: force on/off; the
   // default decides by isatty(stderr).
   progress_bar(std::string label, std::uint64_t total);
+  // The same, forced on or off.
   progress_bar(std::string label, std::uint64_t total, bool enabled);
   ~progress_bar();
   progress_bar(const progress_bar&) = delete;
@@ -24,6 +26,7 @@ class progress_bar {
   // Erases the bar line.
   void finish();
 
+  // true when the bar is drawn.
   [[nodiscard]] bool enabled() const { return enabled_; }
   // true when stderr is an interactive terminal and $CI is not set.
   static bool stderr_is_terminal();

@@ -13,6 +13,7 @@
 
 namespace rprime::host {
 
+// Timing of a PSOS robot link.
 struct psos_link_options {
   double connect_timeout_s = 5.0;   // first connection
   double reconnect_s = 10.0;        // after a link loss

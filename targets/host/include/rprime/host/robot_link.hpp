@@ -31,18 +31,23 @@ struct link_options {
   std::uint64_t seed = 1;          // simulator stream seed (start pose, noise, people)
   double noise_fraction = -1.0;    // >= 0 overrides the sonar noise (simulator only)
   std::string serial;              // PSOS robot on a serial device
-  std::uint32_t baud = 9600;
+  std::uint32_t baud = 9600;  // serial rate
   std::string tcp;                 // PSOS robot at HOST:PORT
   std::string can;                 // CAN robot on a SocketCAN interface
 };
 
+// A robot (simulated, PSOS or CAN) as the HAL plus its control period.
 class robot_link {
  public:
   virtual ~robot_link() = default;
 
+  // The sonar ring.
   [[nodiscard]] virtual hal::sonar& sonar() = 0;
+  // The drive.
   [[nodiscard]] virtual hal::motor& motor() = 0;
+  // Contact.
   [[nodiscard]] virtual hal::bump& bump() = 0;
+  // The link's clock (simulated time for the simulator).
   [[nodiscard]] virtual const hal::clock& clock() const = 0;
 
   // Blocks until the next control period has begun (its sensor data is

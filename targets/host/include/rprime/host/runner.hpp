@@ -25,62 +25,71 @@
 
 namespace rprime::host {
 
+// The agent's seed for run seed `seed` (a splitmix64 mix).
 std::uint32_t agent_seed(std::uint64_t seed);
+// The evaluation episodes' seed for run seed `seed` (another mix).
 std::uint64_t eval_seed(std::uint64_t seed);
 
+// One simulated run: teacher, learning and greedy evaluation phases.
 struct run_spec {
   core::agent_config agent{};   // its seed is replaced by agent_seed(seed)
-  core::band_config bands{};
-  std::uint64_t seed = 1;
-  std::uint32_t teacher_steps = 2000;
-  std::uint32_t learn_steps = 8000;
-  std::uint32_t eval_episodes = 10;
-  std::uint32_t eval_steps = 2000;
+  core::band_config bands{};  // fuzzy bands
+  std::uint64_t seed = 1;  // run seed (simulator streams, agent, evaluation)
+  std::uint32_t teacher_steps = 2000;  // teacher phase steps
+  std::uint32_t learn_steps = 8000;  // learning phase steps
+  std::uint32_t eval_episodes = 10;  // greedy episodes (0: no evaluation)
+  std::uint32_t eval_steps = 2000;  // steps per episode
   std::uint32_t window = 500;   // steps per windows.csv row
   std::uint32_t tail = 2000;    // the late learning window
-  teacher_config teacher{};
+  teacher_config teacher{};  // the reactive teacher's thresholds
   bool record_trajectory = false;  // keep (phase, x, y, bump) of every teacher/learn step
 };
 
+// Totals of the greedy evaluation episodes of a run.
 struct eval_summary {
-  std::uint32_t episodes = 0;
+  std::uint32_t episodes = 0;  // episodes run
   std::uint32_t stuck = 0;           // episodes ended as stuck
   std::uint32_t stuck_bumping = 0;   // of those, by the 50-bump-steps rule
   std::uint64_t steps = 0;           // steps run (stuck episodes end early)
-  std::uint64_t collisions = 0;
-  std::uint64_t contacts = 0;
-  std::uint64_t forward = 0;
-  double distance_mm = 0.0;
+  std::uint64_t collisions = 0;  // collision steps
+  std::uint64_t contacts = 0;  // contact events
+  std::uint64_t forward = 0;  // forward steps
+  double distance_mm = 0.0;  // path length
   std::uint64_t free_steps = 0;      // steps of episodes that did not get stuck
   std::uint64_t free_collisions = 0; // their collision steps
 
+  // Collision steps per 1000 steps.
   [[nodiscard]] double collisions_per_1000() const {
     return steps ? 1000.0 * static_cast<double>(collisions) / static_cast<double>(steps) : 0.0;
   }
+  // The same over the episodes that did not get stuck.
   [[nodiscard]] double free_collisions_per_1000() const {
     return free_steps ? 1000.0 * static_cast<double>(free_collisions) / static_cast<double>(free_steps) : 0.0;
   }
 };
 
+// One step of trajectory.csv.
 struct trajectory_point {
-  phase ph;
+  phase ph;  // the phase
+  // Position after the step, mm.
   float x_mm, y_mm;
-  bool bump;
+  bool bump;  // the step ended in contact
 };
 
+// Everything a run produced.
 struct run_outcome {
-  bool ok = false;
+  bool ok = false;  // the run completed
   std::string error;        // when !ok
   bool interrupted = false; // Ctrl-C cut the run short
-  phase_counts teacher{};
-  phase_counts learn{};
-  std::uint64_t learn_tail_collisions = 0;
-  double final_rho = 0.0;
-  std::uint32_t saturations = 0;
-  std::uint32_t table_crc = 0;
-  eval_summary eval{};
-  std::vector<window_row> windows;
-  std::vector<trajectory_point> trajectory;
+  phase_counts teacher{};  // teacher phase totals
+  phase_counts learn{};  // learning phase totals
+  std::uint64_t learn_tail_collisions = 0;  // collision steps in the late learning window
+  double final_rho = 0.0;  // ρ after learning
+  std::uint32_t saturations = 0;  // saturated fixed-point operations
+  std::uint32_t table_crc = 0;  // CRC-32 of the final table
+  eval_summary eval{};  // greedy evaluation
+  std::vector<window_row> windows;  // the learning curve
+  std::vector<trajectory_point> trajectory;  // with run_spec::record_trajectory
   std::vector<std::uint8_t> image;  // the final policy image
 };
 

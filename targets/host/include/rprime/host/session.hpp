@@ -17,24 +17,29 @@
 
 namespace rprime::host {
 
+// The CLI's controller: the paper's 65-state R'.
 using controller = core::paper_controller;
 
+// The kind of steps a session runs.
 enum class phase : std::uint8_t { teacher, learn, eval, run };
+// Name of a phase. Never nullptr.
 const char* to_string(phase p);
 
 // One control step, as the sinks see it.
 struct step_event {
   std::uint64_t step = 0;        // index within the session, from 0
-  phase ph = phase::learn;
+  phase ph = phase::learn;  // the phase
   const observation* obs;        // the controller's input this step
   const core::step_record* rec;  // what the controller did (state, φ, reward, ρ, ...)
   action act = action::forward;  // the action driven
   bool bump_after = false;       // the period ended in contact (a collision step)
   bool has_truth = false;        // the fields below are ground truth from a simulator
   double moved_mm = 0.0;         // path length this period
+  // Pose after the period (mm, mm, rad; with has_truth).
   double x_mm = 0.0, y_mm = 0.0, theta_rad = 0.0;  // pose after the period
 };
 
+// Receives every step of a session (logs, metrics, checkpoints, ...).
 class step_sink {
  public:
   virtual ~step_sink() = default;
@@ -42,15 +47,19 @@ class step_sink {
   virtual bool on_step(const step_event& e) = 0;
 };
 
+// Why a phase ended.
 enum class stop_reason : std::uint8_t { completed, sink_stopped, source_ended, interrupted, link_down };
+// Name of a stop reason. Never nullptr.
 const char* to_string(stop_reason r);
 
+// How a phase ended.
 struct phase_result {
-  std::uint64_t steps = 0;
-  stop_reason reason = stop_reason::completed;
+  std::uint64_t steps = 0;  // steps run
+  stop_reason reason = stop_reason::completed;  // why it ended
   std::string message;  // for link_down: what failed
 };
 
+// Runs phases of control steps over a robot_link, reporting each step to a sink.
 class session {
  public:
   // `link` and `ctrl` must outlive the session. A link that fails for
@@ -67,8 +76,11 @@ class session {
   // forgets its previous state/action.
   void restart_episode() { ctrl_->reset_episode(); }
 
+  // Stops the motors (and forgets the previous state/action).
   void stop_robot() { (void)loop_.halt(); }
+  // Steps run since construction.
   [[nodiscard]] std::uint64_t steps() const { return step_; }
+  // The control loop's counters.
   [[nodiscard]] const control::loop_counters& loop_counters() const { return loop_.counters(); }
 
  private:

@@ -24,7 +24,9 @@ class csv_log_sink final : public step_sink {
  public:
   // Opens `path` for writing. ok() false (with error()) when it cannot.
   explicit csv_log_sink(const std::string& path);
+  // false when the file could not be opened or written.
   [[nodiscard]] bool ok() const { return ok_; }
+  // What failed, when !ok().
   [[nodiscard]] const std::string& error() const { return error_; }
   bool on_step(const step_event& e) override;
   // Flushes; returns false (error() set) if any write failed.
@@ -41,10 +43,13 @@ class csv_log_sink final : public step_sink {
 // Saves the controller to `path` every `every` steps (atomically).
 class checkpoint_sink final : public step_sink {
  public:
+  // Of controller `c` (which must outlive it) to `path` every `every` steps.
   checkpoint_sink(const controller& c, std::string path, std::uint64_t every)
       : ctrl_(&c), path_(std::move(path)), every_(every) {}
   bool on_step(const step_event& e) override;
+  // Checkpoints written.
   [[nodiscard]] std::uint32_t saved() const { return generation_; }
+  // The last save failure, "" if none.
   [[nodiscard]] const std::string& last_error() const { return error_; }
 
  private:
@@ -56,13 +61,16 @@ class checkpoint_sink final : public step_sink {
   std::string error_;
 };
 
+// A step_sink that draws a progress bar.
 class progress_sink final : public step_sink {
  public:
+  // For `total` steps labelled `label`.
   progress_sink(std::string label, std::uint64_t total) : bar_(std::move(label), total) {}
   bool on_step(const step_event&) override {
     bar_.update(++done_);
     return true;
   }
+  // Erases the bar.
   void finish() { bar_.finish(); }
 
  private:
@@ -70,17 +78,20 @@ class progress_sink final : public step_sink {
   std::uint64_t done_ = 0;
 };
 
+// A step_sink that keeps every ground-truth position.
 class trajectory_capture final : public step_sink {
  public:
   bool on_step(const step_event& e) override {
     if (e.has_truth) points.push_back({e.ph, static_cast<float>(e.x_mm), static_cast<float>(e.y_mm), e.bump_after});
     return true;
   }
-  std::vector<trajectory_point> points;
+  std::vector<trajectory_point> points;  // one per step with ground truth
 };
 
+// A step_sink that forwards every step to several sinks.
 class fanout_sink final : public step_sink {
  public:
+  // Adds `s` (which must outlive this; nullptr is ignored).
   void add(step_sink* s) {
     if (s != nullptr) sinks_.push_back(s);
   }

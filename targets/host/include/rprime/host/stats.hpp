@@ -23,18 +23,20 @@
 
 namespace rprime::host {
 
+// Descriptive statistics of a sample.
 struct summary_stats {
-  std::size_t n = 0;
-  double mean = 0.0;
+  std::size_t n = 0;  // sample size
+  double mean = 0.0;  // arithmetic mean
   double sd = 0.0;  // sample standard deviation (n - 1); 0 when n < 2
-  double min = 0.0;
-  double max = 0.0;
-  double median = 0.0;
+  double min = 0.0;  // smallest value
+  double max = 0.0;  // largest value
+  double median = 0.0;  // middle value (mean of the two middle ones for even n)
 };
 
 // Returns: n, mean, sd, min, max, median of xs (all 0 when xs is empty).
 summary_stats describe(const std::vector<double>& xs);
 
+// The outcome of a two-sided rank test.
 struct test_result {
   double statistic = 0.0;  // Wilcoxon: min(W+, W-); Mann-Whitney: U1 of x
   double p = 1.0;          // two-sided; 1.0 when the test is undefined

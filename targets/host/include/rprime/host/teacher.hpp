@@ -35,6 +35,7 @@ class action_source {
   [[nodiscard]] virtual bool finished() const { return false; }
 };
 
+// Thresholds of the reactive teacher (mm, steps).
 struct teacher_config {
   std::uint16_t front_mm = 650;   // start turning when the front is nearer
   std::uint16_t clear_mm = 900;   // stop turning when the front is farther
@@ -46,15 +47,20 @@ struct teacher_config {
   std::uint16_t escape_steps = 40;      // how long the relaxed thresholds last
 };
 
+// The teacher standing in for the paper's operator: forward, turn away
+// from near obstacles, back off after a bump, escape tight spots.
 class reactive_teacher final : public action_source {
  public:
+  // With thresholds `c`.
   explicit reactive_teacher(const teacher_config& c = {}) : config_(c) {}
 
   // The action for this step's observation.
   action choose(const observation& obs);
   action next(const observation& obs) override { return choose(obs); }
 
+  // Forgets any turn, back-off or escape in progress.
   void reset();
+  // The thresholds in use.
   [[nodiscard]] const teacher_config& config() const { return config_; }
 
  private:

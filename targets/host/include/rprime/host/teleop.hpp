@@ -18,13 +18,14 @@
 
 namespace rprime::host {
 
+// What `rprime teleop` drives and learns.
 struct teleop_opts {
-  link_options link;
-  core::agent_config agent{};
-  core::band_config bands{};
-  std::uint64_t steps = 100000;
-  std::string resume;
-  std::string save = "teleop.rpt";
+  link_options link;  // the robot
+  core::agent_config agent{};  // the agent
+  core::band_config bands{};  // the fuzzy bands
+  std::uint64_t steps = 100000;  // most steps
+  std::string resume;  // policy file to start from ("": a zero table)
+  std::string save = "teleop.rpt";  // policy file written at the end
 };
 
 // Needs stdin to be a terminal. Returns a cli.hpp exit code.
