@@ -20,6 +20,20 @@ grep -q "undocumented is not documented" "$probe/log" && grep -q "undocumented_f
 version=$(sed -n 's/^project(rprime VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 grep -q "^PROJECT_NUMBER *= *$version\$" Doxyfile || { echo "15-docs: Doxyfile PROJECT_NUMBER is not $version" >&2; exit 1; }
 
+# Every public header tree is in the Doxyfile's INPUT (a new area cannot
+# slip out of the documentation).
+/usr/bin/python3 - <<'PY'
+import pathlib, re, sys
+text = re.sub(r"\\\n", " ", pathlib.Path("Doxyfile").read_text())
+inputs = set(re.search(r"^INPUT\s*=(.*)$", text, re.M).group(1).split())
+trees = {str(p) for p in pathlib.Path(".").glob("*/**/include/rprime")
+         if p.parts[0] not in ("build", "examples")} | {str(p) for p in pathlib.Path(".").glob("*/include/rprime")}
+missing = sorted(trees - inputs)
+for m in missing:
+    print(f"15-docs: {m} is not in the Doxyfile's INPUT", file=sys.stderr)
+sys.exit(1 if missing else 0)
+PY
+
 rm -rf build/docs
 start=$(date +%s)
 doxygen Doxyfile
