@@ -12,6 +12,8 @@
 #                                      gives rprime::core, rprime::control, ...
 #   lib/pkgconfig/rprime.pc            core + hal + control for pkg-config
 #   bin/rprime, rprime-sim, rprime-linux, rprime-can-dbc   (where built)
+#   share/doc/rprime/                  LICENSE, README, CHANGELOG, PORTING.md,
+#                                      examples/my_robot
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -92,6 +94,12 @@ foreach(tgt IN LISTS _rprime_installed ITEMS rprime rprime-sim rprime-linux rpri
     add_dependencies(rprime_installables ${tgt})
   endif()
 endforeach()
+
+# Licence, changes, the porting guide and the example consumer.
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/CHANGELOG.md
+  ${PROJECT_SOURCE_DIR}/docs/PORTING.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/my_robot DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples
+  PATTERN build-make EXCLUDE PATTERN .gitignore EXCLUDE)
 
 install(EXPORT rprimeTargets NAMESPACE rprime:: DESTINATION ${RPRIME_INSTALL_CMAKEDIR})
 
