@@ -12,6 +12,40 @@ constexpr bool in_unit(q30 v) { return v.raw >= 0 && v.raw <= q30::one_raw; }
 constexpr std::int32_t abs_raw(q16 v) { return v.raw < 0 ? -v.raw : v.raw; }
 
 constexpr std::uint8_t index_of(action a) { return static_cast<std::uint8_t>(a); }
+
+// ρ rounded to q16, i.e. rho.to_q32<16>() without its saturation branch:
+// ρ stays in [rho_min_raw, rho_max_raw] (the step clamps it there; images
+// load |raw| < 2^47), so (raw + 2^15) >> 16 is in [-2^31, 2^31 - 1].
+constexpr q16 rho_q16(acc32 rho) {
+  return q16::from_raw(static_cast<std::int32_t>(detail::shift_round(rho.raw, 16)));
+}
+
+// The largest of a table row's four values.
+constexpr q16 row_max(const q16* row) {
+  const q16 a = row[0] > row[1] ? row[0] : row[1];
+  const q16 b = row[2] > row[3] ? row[2] : row[3];
+  return a > b ? a : b;
+}
+
+// mul(r, phi, sat) for a validated reward (|r| <= 1000) and 0 <= φ <= 1,
+// in 32-bit arithmetic; other φ (an encoded_state built by hand) take mul().
+// With r = h * 2^16 + l, 0 <= l < 2^16, |h| <= 1000:
+// (r φ + 2^15) >> 16 = h φ + ((l φ + 2^15) >> 16) exactly, |h φ| <= 2^26,
+// l φ + 2^15 < 2^32, and |r φ| <= |r| never saturates.
+constexpr q16 weight_reward(q16 r, q16 phi, saturation_counter& sat) {
+  const auto p = static_cast<std::uint32_t>(phi.raw);
+  if (p > static_cast<std::uint32_t>(q16::one_raw)) return mul(r, phi, sat);
+  const std::int32_t h = r.raw >> 16;
+  const std::uint32_t l = static_cast<std::uint32_t>(r.raw) & 0xFFFFu;
+  return q16::from_raw(h * static_cast<std::int32_t>(p) + static_cast<std::int32_t>((l * p + (1u << 15)) >> 16));
+}
+
+// (u * n) >> 32 for n <= 4 in 32-bit arithmetic: u = uh * 2^16 + ul gives
+// floor(u n / 2^32) = floor((uh n + floor(ul n / 2^16)) / 2^16) (checked
+// against the 64-bit product for every u and n).
+constexpr std::uint32_t scale_draw(std::uint32_t u, std::uint32_t n) {
+  return ((u >> 16) * n + (((u & 0xFFFFu) * n) >> 16)) >> 16;
+}
 }  // namespace
 
 const char* describe_invalid(const agent_config& c) {
@@ -48,6 +82,10 @@ agent::agent(q16* table, std::uint16_t state_count) : table_(table), state_count
 status agent::configure(const agent_config& c) {
   if (validate(c) != status::ok) return status::invalid_argument;
   config_ = c;
+  reward_of_[index_of(action::forward)] = c.rewards.forward;
+  reward_of_[index_of(action::spin_right)] = c.rewards.spin_right;
+  reward_of_[index_of(action::spin_left)] = c.rewards.spin_left;
+  reward_of_[index_of(action::backward)] = c.rewards.backward;
   reseed();
   return status::ok;
 }
@@ -68,10 +106,7 @@ void agent::reset() {
   reseed();
 }
 
-q16 agent::rho() const {
-  saturation_counter unused;  // rho_ is kept within the q16 range
-  return rho_.to_q32<16>(unused);
-}
+q16 agent::rho() const { return rho_q16(rho_); }
 
 q16 agent::max_value(std::uint16_t state) const {
   const q16* row = table_ + std::size_t{state} * action_count;
@@ -93,106 +128,118 @@ std::uint32_t agent::table_crc() const {
   return crc32_final(crc);
 }
 
-void agent::update_previous(const encoded_state& s) {
-  const q16 r = s.bump ? config_.rewards.bump : config_.rewards.of(prev_action_);
-  q16 phi_used = q16::one();
-  q16 rp = r;
-  if (is_weighted(config_.algo)) {
-    phi_used = config_.phi == phi_source::reached ? s.phi : prev_phi_;
-    rp = mul(r, phi_used, sat_);
-  }
-  q16& cell = table_[std::size_t{prev_state_} * action_count + index_of(prev_action_)];
-  const q16 next_max = max_value(s.state);
-  const std::int64_t alpha = config_.alpha.raw;
+action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher) {
+  if (state >= state_count_) panic("rprime::core::agent: encoded state out of range for this table");
+  if (index_of(teacher) >= action_count) panic("rprime::core::agent::teach: not an action");
+  ++counters_.steps;
+  if (bump) ++counters_.bumps;
+  q16* const next_row = table_ + std::size_t{state} * action_count;
 
-  if (is_q_learning(config_.algo)) {
-    // Q(s,a) += α (r' + γ max Q(s') − Q(s,a)); |delta| < 2^33, so delta·α < 2^63.
-    const std::int64_t discounted = detail::shift_round(std::int64_t{next_max.raw} * config_.gamma.raw, 30);
-    const std::int64_t delta = std::int64_t{rp.raw} + discounted - cell.raw;
-    cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * alpha, 30), sat_)};
-  } else {
-    // R(s,a) += α (r' − ρ + max R(s') − R(s,a)).
-    const q16 rho16 = rho_.to_q32<16>(sat_);
-    const std::int64_t delta = std::int64_t{rp.raw} - rho16.raw + next_max.raw - cell.raw;
-    cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * alpha, 30), sat_)};
-    // Greedy test after the update (Fig. 2): a is greedy iff R(s,a) = max_b R(s,b).
-    const q16 cur_max = max_value(prev_state_);
-    if (cell == cur_max) {
-      // ρ += β (r' − ρ + max R(s') − max R(s)), both maxima read after the
-      // R update as in Fig. 2 (they differ from before only when s' = s).
-      // Q16 term × Q30 β -> Q32.
-      const q16 next_max_now = max_value(s.state);
-      const std::int64_t term = std::int64_t{rp.raw} - rho16.raw + next_max_now.raw - cur_max.raw;
-      const std::int64_t bounded = detail::saturate_i32(term, sat_);
-      std::int64_t next = rho_.raw + detail::shift_round(bounded * config_.beta.raw, 14);
-      if (next > rho_max_raw) {
-        sat_.hit();
-        next = rho_max_raw;
-      } else if (next < rho_min_raw) {
-        sat_.hit();
-        next = rho_min_raw;
-      }
-      rho_.raw = next;
-      last_.rho_updated = true;
-      ++counters_.rho_updates;
+  // 1-2. Reward and update of the previous (s, a). Every step_record field
+  // is stored exactly once below (no zero-fill first).
+  bool updated = false;
+  bool rho_updated = false;
+  q16 r{};
+  q16 rp{};
+  q16 phi_used{};
+  if (has_prev_ && kind != step_kind::eval) {
+    updated = true;
+    r = bump ? config_.rewards.bump : reward_of_[index_of(prev_action_)];
+    phi_used = q16::one();
+    rp = r;
+    if (is_weighted(config_.algo)) {
+      phi_used = config_.phi == phi_source::reached ? phi : prev_phi_;
+      rp = weight_reward(r, phi_used, sat_);
     }
-  }
-  ++counters_.updates;
-  last_.updated = true;
-  last_.prev_state = prev_state_;
-  last_.prev_action = prev_action_;
-  last_.reward = r;
-  last_.weighted_reward = rp;
-  last_.phi_used = phi_used;
-}
+    q16* const prev_row = table_ + std::size_t{prev_state_} * action_count;
+    q16& cell = prev_row[index_of(prev_action_)];
+    const q16 next_max = row_max(next_row);
+    const std::int64_t alpha = config_.alpha.raw;
 
-action agent::choose(std::uint16_t state, bool allow_explore, action forced, bool use_forced) {
-  // Exactly one draw per stream per step, whatever happens below.
+    if (is_q_learning(config_.algo)) {
+      // Q(s,a) += α (r' + γ max Q(s') − Q(s,a)); |delta| < 2^33, so delta·α < 2^63.
+      const std::int64_t discounted = detail::shift_round(std::int64_t{next_max.raw} * config_.gamma.raw, 30);
+      const std::int64_t delta = std::int64_t{rp.raw} + discounted - cell.raw;
+      cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * alpha, 30), sat_)};
+    } else {
+      // R(s,a) += α (r' − ρ + max R(s') − R(s,a)).
+      const q16 rho16 = rho_q16(rho_);
+      const std::int64_t delta = std::int64_t{rp.raw} - rho16.raw + next_max.raw - cell.raw;
+      cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * alpha, 30), sat_)};
+      // Greedy test after the update (Fig. 2): a is greedy iff R(s,a) = max_b R(s,b).
+      const q16 cur_max = row_max(prev_row);
+      if (cell == cur_max) {
+        // ρ += β (r' − ρ + max R(s') − max R(s)), both maxima read after the
+        // R update as in Fig. 2: max R(s') changed only if s' = s, and then
+        // it is cur_max. Q16 term × Q30 β -> Q32.
+        const q16 next_max_now = state == prev_state_ ? cur_max : next_max;
+        const std::int64_t term = std::int64_t{rp.raw} - rho16.raw + next_max_now.raw - cur_max.raw;
+        const std::int64_t bounded = detail::saturate_i32(term, sat_);
+        std::int64_t next = rho_.raw + detail::shift_round(bounded * config_.beta.raw, 14);
+        if (next > rho_max_raw) {
+          sat_.hit();
+          next = rho_max_raw;
+        } else if (next < rho_min_raw) {
+          sat_.hit();
+          next = rho_min_raw;
+        }
+        rho_.raw = next;
+        rho_updated = true;
+        ++counters_.rho_updates;
+      }
+    }
+    ++counters_.updates;
+  }
+
+  // 3. Choice in s': exactly one draw per stream per step, whatever happens.
   const std::uint32_t u_explore = explore_rng_.next();
   const std::uint32_t u_action = action_rng_.next();
   const std::uint32_t u_tie = tie_rng_.next();
-
-  const q16* row = table_ + std::size_t{state} * action_count;
-  const q16 best = max_value(state);
-  action ties[action_count]{};
+  const q16 best = row_max(next_row);
   std::uint32_t n = 0;
+  for (std::uint8_t a = 0; a < action_count; ++a) n += next_row[a] == best ? 1u : 0u;
+  std::uint32_t k = scale_draw(u_tie, n);  // the k-th (from 0) of the n tied actions
+  std::uint8_t greedy = 0;
   for (std::uint8_t a = 0; a < action_count; ++a) {
-    if (row[a] == best) ties[n++] = static_cast<action>(a);
+    if (next_row[a] != best) continue;
+    if (k == 0) {
+      greedy = a;
+      break;
+    }
+    --k;
   }
-  const action greedy = ties[(std::uint64_t{u_tie} * n) >> 32];
+  // u < ε·2^32 iff floor(u / 4) < ε.raw (ε.raw is an integer in [0, 2^30]).
   const bool explore =
-      allow_explore && std::uint64_t{u_explore} < (static_cast<std::uint64_t>(config_.epsilon.raw) << 2);
-
-  action act = greedy;
-  if (use_forced) {
-    act = forced;
+      kind == step_kind::learn && (u_explore >> 2) < static_cast<std::uint32_t>(config_.epsilon.raw);
+  action act = static_cast<action>(greedy);
+  if (kind == step_kind::teach) {
+    act = teacher;
   } else if (explore) {
     act = static_cast<action>(u_action >> 30);
     ++counters_.explorations;
   }
-  last_.explored = explore && !use_forced;
-  last_.act = act;
-  last_.greedy = row[index_of(act)] == best;
-  return act;
-}
 
-action agent::step(step_kind kind, const encoded_state& s, action teacher) {
-  if (s.state >= state_count_) panic("rprime::core::agent: encoded state out of range for this table");
-  if (index_of(teacher) >= action_count) panic("rprime::core::agent::teach: not an action");
-  last_ = step_record{};
-  last_.kind = kind;
-  last_.state = s.state;
-  last_.phi = s.phi;
-  last_.bump = s.bump;
-  ++counters_.steps;
-  if (s.bump) ++counters_.bumps;
-  if (has_prev_ && kind != step_kind::eval) update_previous(s);
-  const action act = choose(s.state, kind == step_kind::learn, teacher, kind == step_kind::teach);
-  prev_state_ = s.state;
+  step_record& rec = last_;
+  rec.kind = kind;
+  rec.state = state;
+  rec.phi = phi;
+  rec.bump = bump;
+  rec.updated = updated;
+  rec.prev_state = updated ? prev_state_ : std::uint16_t{0};
+  rec.prev_action = updated ? prev_action_ : action::forward;
+  rec.reward = r;
+  rec.weighted_reward = rp;
+  rec.phi_used = phi_used;
+  rec.rho_updated = rho_updated;
+  rec.act = act;
+  rec.explored = explore;
+  rec.greedy = next_row[index_of(act)] == best;
+  rec.rho = rho_q16(rho_);
+
+  prev_state_ = state;
   prev_action_ = act;
-  prev_phi_ = s.phi;
+  prev_phi_ = phi;
   has_prev_ = true;
-  last_.rho = rho();
   return act;
 }
 

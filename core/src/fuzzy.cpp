@@ -50,30 +50,6 @@ status fuzzy_encoder::configure(const band_config& c) {
   return status::ok;
 }
 
-q16 fuzzy_encoder::upper_degree(int band, std::uint16_t mm) const {
-  const std::int32_t d = std::int32_t{mm} - std::int32_t{config_.boundary_mm[band]};
-  const std::uint32_t mag = static_cast<std::uint32_t>(d < 0 ? -d : d);
-  const auto r = static_cast<std::int32_t>((std::uint64_t{mag} * slope_[band] + (1u << 15)) >> 16);
-  std::int32_t raw = d < 0 ? q16::one_raw / 2 - r : q16::one_raw / 2 + r;
-  if (raw < 0) raw = 0;
-  if (raw > q16::one_raw) raw = q16::one_raw;
-  return q16::from_raw(raw);
-}
-
-membership fuzzy_encoder::classify(std::uint16_t mm, bool valid) const {
-  if (!valid) return {fuzzy_set::farthest, q16::one()};
-  const std::uint16_t m = clamp_mm(mm);
-  for (int i = 0; i < 3; ++i) {
-    if (m < lo_edge(config_, i)) return {set_at(i), q16::one()};
-    if (m <= hi_edge(config_, i)) {
-      const q16 up = upper_degree(i, m);
-      if (m <= config_.boundary_mm[i]) return {set_at(i), q16::from_raw(q16::one_raw - up.raw)};
-      return {set_at(i + 1), up};
-    }
-  }
-  return {fuzzy_set::farthest, q16::one()};
-}
-
 set_degrees fuzzy_encoder::degrees(std::uint16_t mm, bool valid) const {
   set_degrees out{};
   if (!valid) {
@@ -87,9 +63,11 @@ set_degrees fuzzy_encoder::degrees(std::uint16_t mm, bool valid) const {
       return out;
     }
     if (m <= hi_edge(config_, i)) {
-      const q16 up = upper_degree(i, m);
-      out.degree[i] = q16::from_raw(q16::one_raw - up.raw);
-      out.degree[i + 1] = up;
+      const membership w = classify_reading(m);  // the winner, 1/2 + |m - boundary| / 2w
+      const q16 other = q16::from_raw(q16::one_raw - w.degree.raw);
+      const bool lower = w.set == set_at(i);
+      out.degree[i] = lower ? w.degree : other;
+      out.degree[i + 1] = lower ? other : w.degree;
       return out;
     }
   }

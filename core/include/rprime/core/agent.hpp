@@ -210,12 +210,12 @@ class agent {
 
   // One learning step from the encoded state s'. Returns the ε-greedy action.
   // pre (all three): s.state < state_count(), else panic().
-  action learn(const encoded_state& s) { return step(step_kind::learn, s, action::forward); }
+  action learn(const encoded_state& s) { return step(step_kind::learn, s.state, s.phi, s.bump, action::forward); }
   // Same update; the teacher's action is taken (the paper's keyboard steps).
   // pre: teacher is one of the four actions, else panic().
-  action teach(const encoded_state& s, action teacher) { return step(step_kind::teach, s, teacher); }
+  action teach(const encoded_state& s, action teacher) { return step(step_kind::teach, s.state, s.phi, s.bump, teacher); }
   // Greedy action for s', no update, no exploration (draws still consumed).
-  action evaluate(const encoded_state& s) { return step(step_kind::eval, s, action::forward); }
+  action evaluate(const encoded_state& s) { return step(step_kind::eval, s.state, s.phi, s.bump, action::forward); }
 
   // What the last step did.
   [[nodiscard]] const step_record& last() const { return last_; }
@@ -254,12 +254,14 @@ class agent {
   agent(q16* table, std::uint16_t state_count);
   ~agent() = default;
 
+  // The step of learn/teach/evaluate from the fields of an encoded_state
+  // that it reads (s'.state, s'.phi, s'.bump): controller<Encoder> calls it
+  // with an inlined encode, so the rest of encoded_state is never stored.
+  action step(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher);
+
  private:
   friend struct detail::image_access;
 
-  action step(step_kind kind, const encoded_state& s, action teacher);
-  void update_previous(const encoded_state& s);
-  action choose(std::uint16_t state, bool allow_explore, action forced, bool use_forced);
   void reseed();
 
   q16* table_;
@@ -276,6 +278,8 @@ class agent {
   saturation_counter sat_{};
   agent_counters counters_{};
   step_record last_{};
+  q16 reward_of_[action_count]{reward_table{}.forward, reward_table{}.spin_right, reward_table{}.spin_left,
+                               reward_table{}.backward};  // config_.rewards.of(a), indexed by a
 };
 
 }  // namespace rprime::core

@@ -117,14 +117,55 @@ class fuzzy_encoder {
  private:
   // pre: c is valid.
   constexpr fuzzy_encoder(const band_config& c, int /*unchecked*/)
-      : config_(c), slope_{detail::band_slope(c.half_width_mm[0]), detail::band_slope(c.half_width_mm[1]), detail::band_slope(c.half_width_mm[2])} {}
-  // Degree of the upper set of band i at mm (inside the band).
-  [[nodiscard]] q16 upper_degree(int band, std::uint16_t mm) const;
+      : config_(c),
+        slope_{detail::band_slope(c.half_width_mm[0]), detail::band_slope(c.half_width_mm[1]), detail::band_slope(c.half_width_mm[2])},
+        lo_{lo_of(c, 0), lo_of(c, 1), lo_of(c, 2)},
+        hi_{hi_of(c, 0), hi_of(c, 1), hi_of(c, 2)} {}
+  // Band i's first and last mm. pre: c is valid (so 200 <= lo, hi <= 5000).
+  static constexpr std::uint16_t lo_of(const band_config& c, int i) {
+    return static_cast<std::uint16_t>(c.boundary_mm[i] - c.half_width_mm[i]);
+  }
+  static constexpr std::uint16_t hi_of(const band_config& c, int i) {
+    return static_cast<std::uint16_t>(c.boundary_mm[i] + c.half_width_mm[i]);
+  }
 
+ public:
+  // classify(mm, valid) == classify_reading(valid ? mm : 0xFFFF): below 200
+  // mm is below band 0 and above 5000 mm is above band 2, so no clamp is
+  // needed, and 0xFFFF (invalid) is farthest with degree 1. The degree is
+  // always 2^15 + r with r in [0, 2^15] (see the proof in the body).
+  [[nodiscard]] constexpr membership classify_reading(std::uint16_t m) const {
+    for (int i = 0; i < 3; ++i) {
+      if (m < lo_[i]) return {static_cast<fuzzy_set>(i), q16::one()};
+      if (m <= hi_[i]) {
+        const std::uint32_t b = config_.boundary_mm[i];
+        const std::uint32_t x = m;
+        const bool lower = x <= b;
+        const std::uint32_t mag = lower ? b - x : x - b;
+        // The winner's degree is 1/2 + mag/2w rounded: the lower set's
+        // 1 - (1/2 - r) below the boundary, the upper set's 1/2 + r above.
+        // 32-bit exact: mag <= w and slope <= 2^32/2w + 1/2, so
+        // mag * slope + 2^15 <= 2^31 + w/2 + 2^15 < 2^32, and
+        // r <= 2^15 + (w/2 + 2^15) / 2^16 < 2^15 + 1: no clamp needed.
+        const std::uint32_t r = (mag * slope_[i] + (1u << 15)) >> 16;
+        return {static_cast<fuzzy_set>(lower ? i : i + 1),
+                q16::from_raw(static_cast<std::int32_t>((1u << 15) + r))};
+      }
+    }
+    return {fuzzy_set::farthest, q16::one()};
+  }
+
+ private:
   band_config config_{};
   std::uint32_t slope_[3]{std::integral_constant<std::uint32_t, detail::band_slope(band_config{}.half_width_mm[0])>::value,
                           std::integral_constant<std::uint32_t, detail::band_slope(band_config{}.half_width_mm[1])>::value,
                           std::integral_constant<std::uint32_t, detail::band_slope(band_config{}.half_width_mm[2])>::value};
+  std::uint16_t lo_[3]{lo_of(band_config{}, 0), lo_of(band_config{}, 1), lo_of(band_config{}, 2)};  // band starts, mm
+  std::uint16_t hi_[3]{hi_of(band_config{}, 0), hi_of(band_config{}, 1), hi_of(band_config{}, 2)};  // band ends, mm
 };
+
+inline membership fuzzy_encoder::classify(std::uint16_t mm, bool valid) const {
+  return classify_reading(valid ? mm : std::uint16_t{0xFFFF});
+}
 
 }  // namespace rprime::core

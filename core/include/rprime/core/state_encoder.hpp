@@ -87,6 +87,44 @@ class three_signal_encoder {
   fuzzy_encoder fuzzy_{};
 };
 
+// Inline so that the controller step keeps only the fields the agent reads.
+inline encoded_state three_signal_encoder::encode(const observation& obs) const {
+  // An invalid disc reads 0xFFFF (farthest, degree 1; see
+  // fuzzy_encoder::classify_reading), so the front is the plain minimum of
+  // discs 1..5: the nearest valid one, or farthest when none is valid.
+  const unsigned valid = obs.valid_mask;
+  const auto reading = [&](unsigned d) {
+    return ((valid >> d) & 1u) != 0 ? obs.range_mm[d] : std::uint16_t{0xFFFF};
+  };
+  std::uint16_t front = reading(1);
+  for (unsigned d = 2; d <= 5; ++d) {
+    const std::uint16_t v = reading(d);
+    if (v < front) front = v;
+  }
+  const membership l = fuzzy_.classify_reading(reading(0));
+  const membership f = fuzzy_.classify_reading(front);
+  const membership r = fuzzy_.classify_reading(reading(6));
+  // φ = mean_of<3>(sum) = floor((sum + 1) / 3). Every winning degree is
+  // 2^15 + r_i with 0 <= r_i <= 2^15, so y = sum + 1 - 3 * 2^15 is in
+  // [1, 98305] and floor((sum + 1) / 3) = 2^15 + floor(y / 3), where
+  // floor(y / 3) = (y * 43691) >> 17 for y < 2^17 and
+  // (y * 43691) >> 17 = (y * 21845 + (y >> 1)) >> 16 with y * 21845 +
+  // (y >> 1) < 2^31: 32-bit only (checked against mean_of<3> over every sum).
+  const auto y = static_cast<std::uint32_t>(l.degree.raw + f.degree.raw + r.degree.raw) - (3u << 15) + 1u;
+  encoded_state out{};
+  out.signal_count = signal_count;
+  out.set[0] = l.set;
+  out.set[1] = f.set;
+  out.set[2] = r.set;
+  out.degree[0] = l.degree;
+  out.degree[1] = f.degree;
+  out.degree[2] = r.degree;
+  out.phi = q16::from_raw(static_cast<std::int32_t>((1u << 15) + ((y * 21845u + (y >> 1)) >> 16)));
+  out.bump = obs.bump;
+  out.state = obs.bump ? bump_state : state_of(l.set, f.set, r.set);
+  return out;
+}
+
 // The paper's future work: all seven discs independent. Without a bump the
 // state is sum(set_i << 2*(6-i)) (disc 0 in the top bits, 0..16383); with a
 // bump it is 16384. 4^7 + 1 = 16385 states: a 65,540-entry table (256 KiB
