@@ -21,10 +21,11 @@ constexpr q16 rho_q16(acc32 rho) {
 }
 
 // The largest of a table row's four values.
-constexpr q16 row_max(const q16* row) {
-  const q16 a = row[0] > row[1] ? row[0] : row[1];
-  const q16 b = row[2] > row[3] ? row[2] : row[3];
-  return a > b ? a : b;
+[[gnu::always_inline]] constexpr q16 row_max(const q16* row) {
+  // On raw values: the defaulted <=> is an out-of-line call at -Os.
+  const std::int32_t a = row[0].raw > row[1].raw ? row[0].raw : row[1].raw;
+  const std::int32_t b = row[2].raw > row[3].raw ? row[2].raw : row[3].raw;
+  return q16::from_raw(a > b ? a : b);
 }
 
 // mul(r, phi, sat) for a validated reward (|r| <= 1000) and 0 <= φ <= 1,
@@ -38,6 +39,43 @@ constexpr q16 weight_reward(q16 r, q16 phi, saturation_counter& sat) {
   const std::int32_t h = r.raw >> 16;
   const std::uint32_t l = static_cast<std::uint32_t>(r.raw) & 0xFFFFu;
   return q16::from_raw(h * static_cast<std::int32_t>(p) + static_cast<std::int32_t>((l * p + (1u << 15)) >> 16));
+}
+
+// x * y exactly, for 0 <= y < 2^31. armv6-m has no 32x32 -> 64 multiply
+// (libgcc's __aeabi_lmul does 64x64): there, with x = xh 2^16 + xl and
+// y = yh 2^16 + yl (xh = x >> 16 in [-2^15, 2^15), 0 <= xl, yl < 2^16,
+// 0 <= yh < 2^15), x y = xh yh 2^32 + (xh yl + xl yh) 2^16 + xl yl, and
+// each of the four partial products fits 32 bits (|xh yh| < 2^30,
+// |xh yl| < 2^31, xl yh < 2^31, xl yl < 2^32).
+constexpr std::int64_t mul_wide(std::int32_t x, q30 y) {
+  const auto u = static_cast<std::uint32_t>(y.raw);
+#if defined(__ARM_ARCH_6M__)
+  const std::int32_t xh = x >> 16;
+  const std::uint32_t xl = static_cast<std::uint32_t>(x) & 0xFFFFu;
+  const auto yh = static_cast<std::int32_t>(u >> 16);
+  const std::uint32_t yl = u & 0xFFFFu;
+  const std::int64_t mid = std::int64_t{xh * static_cast<std::int32_t>(yl)} + static_cast<std::int32_t>(xl) * yh;
+  return std::int64_t{xh * yh} * (std::int64_t{1} << 32) + mid * (std::int64_t{1} << 16) + std::int64_t{xl * yl};
+#else
+  return std::int64_t{x} * u;
+#endif
+}
+
+// delta * y for an int64 delta and a q30 y in [0, 1]: mul_wide when delta
+// fits 32 bits (always, except for extreme table values), else 64x64.
+constexpr std::int64_t wide_mul_q30(std::int64_t delta, q30 y) {
+  if (delta >= std::numeric_limits<std::int32_t>::min() && delta <= std::numeric_limits<std::int32_t>::max()) {
+    return mul_wide(static_cast<std::int32_t>(delta), y);
+  }
+  return delta * y.raw;
+}
+
+// Q/Q': Q(s,a) += α (r' + γ max Q(s') − Q(s,a)); |delta| < 2^33, so
+// delta·α < 2^63. Out of line: keeps the R/R' step's registers free.
+[[gnu::noinline]] void q_update(q16& cell, q16 rp, q16 next_max, const agent_config& c, saturation_counter& sat) {
+  const std::int64_t discounted = detail::shift_round(std::int64_t{next_max.raw} * c.gamma.raw, 30);
+  const std::int64_t delta = std::int64_t{rp.raw} + discounted - cell.raw;
+  cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * c.alpha.raw, 30), sat)};
 }
 
 // (u * n) >> 32 for n <= 4 in 32-bit arithmetic: u = uh * 2^16 + ul gives
@@ -134,19 +172,15 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
   ++counters_.steps;
   if (bump) ++counters_.bumps;
   q16* const next_row = table_ + std::size_t{state} * action_count;
+  step_record& rec = last_;  // every field is stored once below (no zero-fill)
 
-  // 1-2. Reward and update of the previous (s, a). Every step_record field
-  // is stored exactly once below (no zero-fill first).
-  bool updated = false;
-  bool rho_updated = false;
-  q16 r{};
-  q16 rp{};
-  q16 phi_used{};
+  // 1-2. Reward and update of the previous (s, a).
+  bool have_best = false;  // best (below) is known: the update read row s' already
+  q16 best{};
   if (has_prev_ && kind != step_kind::eval) {
-    updated = true;
-    r = bump ? config_.rewards.bump : reward_of_[index_of(prev_action_)];
-    phi_used = q16::one();
-    rp = r;
+    const q16 r = bump ? config_.rewards.bump : reward_of_[index_of(prev_action_)];
+    q16 phi_used = q16::one();
+    q16 rp = r;
     if (is_weighted(config_.algo)) {
       phi_used = config_.phi == phi_source::reached ? phi : prev_phi_;
       rp = weight_reward(r, phi_used, sat_);
@@ -154,28 +188,32 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
     q16* const prev_row = table_ + std::size_t{prev_state_} * action_count;
     q16& cell = prev_row[index_of(prev_action_)];
     const q16 next_max = row_max(next_row);
-    const std::int64_t alpha = config_.alpha.raw;
+    bool rho_updated = false;
 
     if (is_q_learning(config_.algo)) {
-      // Q(s,a) += α (r' + γ max Q(s') − Q(s,a)); |delta| < 2^33, so delta·α < 2^63.
-      const std::int64_t discounted = detail::shift_round(std::int64_t{next_max.raw} * config_.gamma.raw, 30);
-      const std::int64_t delta = std::int64_t{rp.raw} + discounted - cell.raw;
-      cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * alpha, 30), sat_)};
+      q_update(cell, rp, next_max, config_, sat_);
+      // Row s' is unchanged unless s' = s.
+      if (state != prev_state_) {
+        best = next_max;
+        have_best = true;
+      }
     } else {
       // R(s,a) += α (r' − ρ + max R(s') − R(s,a)).
       const q16 rho16 = rho_q16(rho_);
       const std::int64_t delta = std::int64_t{rp.raw} - rho16.raw + next_max.raw - cell.raw;
-      cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * alpha, 30), sat_)};
+      cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(wide_mul_q30(delta, config_.alpha), 30), sat_)};
       // Greedy test after the update (Fig. 2): a is greedy iff R(s,a) = max_b R(s,b).
       const q16 cur_max = row_max(prev_row);
+      // The maximum of row s' after the update, for the choice below.
+      best = state == prev_state_ ? cur_max : next_max;
+      have_best = true;
       if (cell == cur_max) {
         // ρ += β (r' − ρ + max R(s') − max R(s)), both maxima read after the
         // R update as in Fig. 2: max R(s') changed only if s' = s, and then
-        // it is cur_max. Q16 term × Q30 β -> Q32.
-        const q16 next_max_now = state == prev_state_ ? cur_max : next_max;
-        const std::int64_t term = std::int64_t{rp.raw} - rho16.raw + next_max_now.raw - cur_max.raw;
-        const std::int64_t bounded = detail::saturate_i32(term, sat_);
-        std::int64_t next = rho_.raw + detail::shift_round(bounded * config_.beta.raw, 14);
+        // it is cur_max (= best). Q16 term × Q30 β -> Q32.
+        const std::int64_t term = std::int64_t{rp.raw} - rho16.raw + best.raw - cur_max.raw;
+        const std::int32_t bounded = detail::saturate_i32(term, sat_);
+        std::int64_t next = rho_.raw + detail::shift_round(mul_wide(bounded, config_.beta), 14);
         if (next > rho_max_raw) {
           sat_.hit();
           next = rho_max_raw;
@@ -189,24 +227,46 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
       }
     }
     ++counters_.updates;
+    rec.updated = true;
+    rec.prev_state = prev_state_;
+    rec.prev_action = prev_action_;
+    rec.reward = r;
+    rec.weighted_reward = rp;
+    rec.phi_used = phi_used;
+    rec.rho_updated = rho_updated;
+  } else {
+    rec.updated = false;
+    rec.prev_state = 0;
+    rec.prev_action = action::forward;
+    rec.reward = q16{};
+    rec.weighted_reward = q16{};
+    rec.phi_used = q16{};
+    rec.rho_updated = false;
   }
 
   // 3. Choice in s': exactly one draw per stream per step, whatever happens.
   const std::uint32_t u_explore = explore_rng_.next();
   const std::uint32_t u_action = action_rng_.next();
   const std::uint32_t u_tie = tie_rng_.next();
-  const q16 best = row_max(next_row);
+  if (!have_best) best = row_max(next_row);
   std::uint32_t n = 0;
-  for (std::uint8_t a = 0; a < action_count; ++a) n += next_row[a] == best ? 1u : 0u;
-  std::uint32_t k = scale_draw(u_tie, n);  // the k-th (from 0) of the n tied actions
-  std::uint8_t greedy = 0;
-  for (std::uint8_t a = 0; a < action_count; ++a) {
-    if (next_row[a] != best) continue;
-    if (k == 0) {
+  std::uint8_t greedy = 0;  // the first action with the maximum, then the k-th
+  for (std::uint8_t a = action_count; a-- > 0;) {
+    if (next_row[a] == best) {
+      ++n;
       greedy = a;
-      break;
     }
-    --k;
+  }
+  if (n > 1) {  // scale_draw(u_tie, 1) is 0: the first is the only choice
+    std::uint32_t k = scale_draw(u_tie, n);  // the k-th (from 0) of the n tied actions
+    for (std::uint8_t a = 0; a < action_count; ++a) {
+      if (next_row[a] != best) continue;
+      if (k == 0) {
+        greedy = a;
+        break;
+      }
+      --k;
+    }
   }
   // u < ε·2^32 iff floor(u / 4) < ε.raw (ε.raw is an integer in [0, 2^30]).
   const bool explore =
@@ -219,18 +279,10 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
     ++counters_.explorations;
   }
 
-  step_record& rec = last_;
   rec.kind = kind;
   rec.state = state;
   rec.phi = phi;
   rec.bump = bump;
-  rec.updated = updated;
-  rec.prev_state = updated ? prev_state_ : std::uint16_t{0};
-  rec.prev_action = updated ? prev_action_ : action::forward;
-  rec.reward = r;
-  rec.weighted_reward = rp;
-  rec.phi_used = phi_used;
-  rec.rho_updated = rho_updated;
   rec.act = act;
   rec.explored = explore;
   rec.greedy = next_row[index_of(act)] == best;

@@ -137,12 +137,12 @@ class rng_stream {
   constexpr rng_stream(std::uint32_t seed, std::uint32_t stream)
       : state_(mix(seed ^ mix(stream + 0x632BE5ABu))) {}
   // The next 32-bit value of the stream.
-  constexpr std::uint32_t next() {
+  [[gnu::always_inline]] constexpr std::uint32_t next() {
     state_ += 0x9E3779B9u;
     return mix(state_);
   }
   // The avalanche mix (a bijection on 32-bit values).
-  static constexpr std::uint32_t mix(std::uint32_t z) {
+  [[gnu::always_inline]] static constexpr std::uint32_t mix(std::uint32_t z) {
     z = (z ^ (z >> 16)) * 0x85EBCA6Bu;
     z = (z ^ (z >> 13)) * 0xC2B2AE35u;
     return z ^ (z >> 16);

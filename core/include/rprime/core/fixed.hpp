@@ -34,7 +34,7 @@ struct saturation_counter {
 
 namespace detail {
 // Clamps v to int32, counting a clamp in `sat`.
-constexpr std::int32_t saturate_i32(std::int64_t v, saturation_counter& sat) {
+[[gnu::always_inline]] constexpr std::int32_t saturate_i32(std::int64_t v, saturation_counter& sat) {
   if (v > std::numeric_limits<std::int32_t>::max()) {
     sat.hit();
     return std::numeric_limits<std::int32_t>::max();
@@ -46,7 +46,7 @@ constexpr std::int32_t saturate_i32(std::int64_t v, saturation_counter& sat) {
   return static_cast<std::int32_t>(v);
 }
 // v / 2^shift rounded to nearest, ties toward +infinity. pre: 0 <= shift < 63.
-constexpr std::int64_t shift_round(std::int64_t v, int shift) {
+[[gnu::always_inline]] constexpr std::int64_t shift_round(std::int64_t v, int shift) {
   if (shift == 0) return v;
   return (v + (std::int64_t{1} << (shift - 1))) >> shift;
 }

@@ -134,7 +134,7 @@ class fuzzy_encoder {
   // mm is below band 0 and above 5000 mm is above band 2, so no clamp is
   // needed, and 0xFFFF (invalid) is farthest with degree 1. The degree is
   // always 2^15 + r with r in [0, 2^15] (see the proof in the body).
-  [[nodiscard]] constexpr membership classify_reading(std::uint16_t m) const {
+  [[nodiscard, gnu::always_inline]] constexpr membership classify_reading(std::uint16_t m) const {
     for (int i = 0; i < 3; ++i) {
       if (m < lo_[i]) return {static_cast<fuzzy_set>(i), q16::one()};
       if (m <= hi_[i]) {

@@ -74,8 +74,9 @@ class three_signal_encoder {
   // The fuzzy encoder in use.
   [[nodiscard]] const fuzzy_encoder& fuzzy() const { return fuzzy_; }
 
-  // Pure, integer-only, ISR-safe.
-  [[nodiscard]] encoded_state encode(const observation& obs) const;
+  // Pure, integer-only, ISR-safe. Always inlined (about 60 Cortex-M0
+  // instructions), so the controller step stores only what the agent reads.
+  [[nodiscard, gnu::always_inline]] encoded_state encode(const observation& obs) const;
 
   // The state of a class triple without bump.
   static constexpr std::uint16_t state_of(fuzzy_set l, fuzzy_set f, fuzzy_set r) {
@@ -92,18 +93,20 @@ inline encoded_state three_signal_encoder::encode(const observation& obs) const 
   // An invalid disc reads 0xFFFF (farthest, degree 1; see
   // fuzzy_encoder::classify_reading), so the front is the plain minimum of
   // discs 1..5: the nearest valid one, or farthest when none is valid.
-  const unsigned valid = obs.valid_mask;
-  const auto reading = [&](unsigned d) {
-    return ((valid >> d) & 1u) != 0 ? obs.range_mm[d] : std::uint16_t{0xFFFF};
-  };
-  std::uint16_t front = reading(1);
-  for (unsigned d = 2; d <= 5; ++d) {
-    const std::uint16_t v = reading(d);
-    if (v < front) front = v;
+  const std::uint16_t* v = obs.range_mm;  // the usual case: every disc valid
+  std::uint16_t masked[sonar_count];
+  if ((obs.valid_mask & 0x7Fu) != 0x7Fu) {  // ((bit - 1) & 0xFFFF) is 0 (valid) or 0xFFFF
+    const unsigned valid = obs.valid_mask;
+    for (unsigned d = 0; d < sonar_count; ++d) {
+      masked[d] = static_cast<std::uint16_t>(obs.range_mm[d] | ((((valid >> d) & 1u) - 1u) & 0xFFFFu));
+    }
+    v = masked;
   }
-  const membership l = fuzzy_.classify_reading(reading(0));
+  std::uint16_t front = v[1];
+  for (unsigned d = 2; d <= 5; ++d) front = v[d] < front ? v[d] : front;
+  const membership l = fuzzy_.classify_reading(v[0]);
   const membership f = fuzzy_.classify_reading(front);
-  const membership r = fuzzy_.classify_reading(reading(6));
+  const membership r = fuzzy_.classify_reading(v[6]);
   // φ = mean_of<3>(sum) = floor((sum + 1) / 3). Every winning degree is
   // 2^15 + r_i with 0 <= r_i <= 2^15, so y = sum + 1 - 3 * 2^15 is in
   // [1, 98305] and floor((sum + 1) / 3) = 2^15 + floor(y / 3), where
