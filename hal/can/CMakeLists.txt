@@ -10,15 +10,10 @@ target_include_directories(rprime_can PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(rprime_can PUBLIC rprime::hal PRIVATE rprime_warnings)
-# Freestanding rules: all of them on bare metal. On the host RTTI stays on,
-# since UBSan's vptr check in the (RTTI) tests needs the typeinfo of the HAL
-# impls; tests/can/check_freestanding.sh still compiles every portable
-# source with -fno-exceptions -fno-rtti for a Cortex-M0.
-if(RPRIME_BARE_METAL)
-  target_link_libraries(rprime_can PRIVATE rprime_freestanding_flags)
-else()
-  target_compile_options(rprime_can PRIVATE -Wconversion -Wsign-conversion -Wdouble-promotion -fno-exceptions)
-endif()
+# Freestanding rules (cmake/RprimeWarnings.cmake: no RTTI on bare metal
+# only); the Cortex-M0 check test still compiles every source with
+# -fno-exceptions -fno-rtti.
+target_link_libraries(rprime_can PRIVATE rprime_freestanding_flags)
 
 if(RPRIME_BARE_METAL)
   return()

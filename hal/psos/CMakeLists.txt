@@ -12,13 +12,7 @@ target_include_directories(rprime_psos PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(rprime_psos PUBLIC rprime::hal PRIVATE rprime_warnings)
-# Freestanding rules. On bare metal the full set (no exceptions, no RTTI).
-# On the host RTTI stays on: the backend classes are polymorphic, and
-# UBSan's vptr check in the (RTTI) tests needs their typeinfo; the
-# psos_cortex_m0_freestanding test still compiles every source with
-# -fno-exceptions -fno-rtti for a Cortex-M0.
-if(RPRIME_BARE_METAL)
-  target_link_libraries(rprime_psos PRIVATE rprime_freestanding_flags)
-else()
-  target_compile_options(rprime_psos PRIVATE -Wconversion -Wsign-conversion -Wdouble-promotion -fno-exceptions)
-endif()
+# Freestanding rules (cmake/RprimeWarnings.cmake: no RTTI on bare metal
+# only); the Cortex-M0 check test still compiles every source with
+# -fno-exceptions -fno-rtti.
+target_link_libraries(rprime_psos PRIVATE rprime_freestanding_flags)
