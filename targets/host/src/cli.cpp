@@ -28,6 +28,7 @@
 #include "rprime/host/sinks.hpp"
 #include "rprime/host/teacher.hpp"
 #include "rprime/host/teleop.hpp"
+#include "rprime/version.hpp"
 #include "rprime/sim/loader.hpp"
 #include "rprime/sim/simulator.hpp"
 
@@ -689,7 +690,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"rprime: R'-learning collision avoidance for a Pioneer 1 (Faria & Romero), on the simulator or a robot"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "rprime 0.1.0");
+  app.set_version_flag("--version", "rprime " RPRIME_VERSION_STRING);
 
   run_opts ro;
   CLI::App* run = app.add_subcommand("run", "the plain controller loop, as an onboard computer runs it");
