@@ -6,4 +6,4 @@
 rprime_cortex_m_program(fixed_float_probe
   SOURCES fixed_float_probe.cpp ${PROJECT_SOURCE_DIR}/targets/cortex-m/src/insn_counter.cpp
   LIBS rprime::core)
-target_include_directories(fixed_float_probe PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+target_include_directories(fixed_float_probe PRIVATE ${PROJECT_SOURCE_DIR}/bench ${PROJECT_SOURCE_DIR}/targets/cortex-m/probe)

@@ -16,6 +16,7 @@
 #include "rprime/core/controller.hpp"
 #include "rprime/cortex_m/console.hpp"
 #include "rprime/cortex_m/insn_counter.hpp"
+#include "probe_scenario.hpp"
 
 namespace {
 
@@ -36,21 +37,8 @@ void record_fixed_action(std::uint32_t i, action a) {
   g_fixed_actions[i / 4] = static_cast<std::uint8_t>(g_fixed_actions[i / 4] | (static_cast<unsigned>(a) << (2 * (i % 4))));
 }
 
-observation next_observation(core::rng_stream& rng) {
-  observation o;
-  for (auto& r : o.range_mm) r = static_cast<std::uint16_t>(150 + rng.next() % 5200u);
-  o.valid_mask = static_cast<std::uint8_t>(0x7Fu & ~(rng.next() % 16u == 0 ? 1u << (rng.next() % 7u) : 0u));
-  o.bump = rng.next() % 50u == 0;
-  return o;
-}
-
-action teacher(const observation& o) {
-  std::uint16_t front = o.range_mm[1];
-  for (int i = 2; i <= 5; ++i) front = o.range_mm[i] < front ? o.range_mm[i] : front;
-  if (o.bump) return action::backward;
-  if (front > 800) return action::forward;
-  return o.range_mm[0] > o.range_mm[6] ? action::spin_left : action::spin_right;
-}
+using probe::next_observation;
+using probe::teacher;
 
 struct stats {
   std::uint32_t min = 0xFFFFFFFFu;
