@@ -1,5 +1,5 @@
 # rprime::control: the controller loop that ties the HAL to the core.
-add_library(rprime_control STATIC src/loop.cpp)
+add_library(rprime_control STATIC src/loop.cpp src/safety_reflex.cpp)
 add_library(rprime::control ALIAS rprime_control)
 target_include_directories(rprime_control PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

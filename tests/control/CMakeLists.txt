@@ -1,3 +1,7 @@
 rprime_add_test(control_loop_test LABELS control
   SOURCES loop_test.cpp
   LIBS rprime::control rprime::panic_host rprime_test_fakes)
+
+rprime_add_test(control_safety_reflex_test LABELS control
+  SOURCES safety_reflex_test.cpp
+  LIBS rprime::control rprime::panic_host rprime_test_fakes)

@@ -1,0 +1,118 @@
+// A HAL-side safety supervisor between a controller's drive commands and
+// the motors: it never lets the robot drive forward into something it has
+// just bumped.
+//
+// Rule: a velocity command with v_mm_s > 0 is replaced by `replacement`
+// (default: the motor profile's backward velocity) when both hold at the
+// time of the command:
+//   - the front reading is "nearest": the smallest fresh, valid range of the
+//     front discs (front_mask; Pioneer 1: discs 1..5, the paper encoder's
+//     front) is below nearest_mm (default 450 mm, the encoder's
+//     nearest/near boundary);
+//   - a bump was "just seen": some bump read through this supervisor
+//     reported contact at most hold_ms (default 1000 ms, ten 100 ms control
+//     periods) before the command, by hal::clock.
+// Invalid readings, readings older than max_age_ms, and missing discs count
+// as far (never nearest), as in the encoder. Spins, backward and stop pass
+// unchanged. The controller is not told: it learns from the action it
+// chose. Off unless the caller routes its HAL through it; the paper's
+// reproduction never does.
+//
+// Use: construct over the real sonar, bump, motor and clock, and give the
+// control loop sonar(), bump() and motor() instead of the real ones. Set
+// action profiles on motor() (it copies the real motor's profile at
+// construction). Not ISR-safe; one context. No heap.
+#pragma once
+
+#include <cstdint>
+
+#include "rprime/core/status.hpp"
+#include "rprime/hal/bump.hpp"
+#include "rprime/hal/clock.hpp"
+#include "rprime/hal/motor.hpp"
+#include "rprime/hal/sonar.hpp"
+
+namespace rprime::control {
+
+// Supervisor settings.
+struct reflex_config {
+  std::uint16_t nearest_mm = 450;     // front range below this is "nearest", mm
+  hal::millis hold_ms = 1000;         // a bump seen at most this long ago is "just seen"
+  hal::millis max_age_ms = 300;       // older sonar readings count as far
+  std::uint16_t front_mask = 0x3E;    // bit i: disc i is a front disc (discs 1..5)
+  bool replace_with_backward = true;  // true: backward of the profile; false: `replacement`
+  hal::velocity replacement{0, 0};    // used when !replace_with_backward
+};
+
+// Totals since construction.
+struct reflex_counters {
+  std::uint32_t commands = 0;     // velocity commands seen
+  std::uint32_t overrides = 0;    // forward commands replaced
+  std::uint32_t bump_reads = 0;   // bump reads that reported contact
+};
+
+class safety_reflex {
+ public:
+  // Over the real HAL objects, which must outlive the supervisor.
+  safety_reflex(hal::sonar& s, hal::bump& b, hal::motor& m, const hal::clock& clk, reflex_config cfg = {});
+  safety_reflex(const safety_reflex&) = delete;
+  safety_reflex& operator=(const safety_reflex&) = delete;
+
+  // The supervised HAL: give these to the control loop.
+  [[nodiscard]] hal::sonar& sonar() { return sonar_; }
+  [[nodiscard]] hal::bump& bump() { return bump_; }
+  [[nodiscard]] hal::motor& motor() { return motor_; }
+
+  // Returns: true when a forward command issued now would be replaced.
+  [[nodiscard]] bool blocking() const;
+  // Smallest fresh valid front range, mm (0xFFFF when none).
+  [[nodiscard]] std::uint16_t front_mm() const;
+  // Totals since construction.
+  [[nodiscard]] const reflex_counters& counters() const { return counters_; }
+  // The settings in use.
+  [[nodiscard]] const reflex_config& config() const { return config_; }
+
+ private:
+  static constexpr std::uint8_t max_channels = 16;
+
+  class sonar_tap final : public hal::sonar {
+   public:
+    explicit sonar_tap(safety_reflex& r) : r_(&r) {}
+   private:
+    std::uint8_t do_channel_count() const override;
+    result<hal::sonar_reading> do_read(std::uint8_t channel) override;
+    safety_reflex* r_;
+  };
+  class bump_tap final : public hal::bump {
+   public:
+    explicit bump_tap(safety_reflex& r) : r_(&r) {}
+   private:
+    result<hal::bump_state> do_read() override;
+    safety_reflex* r_;
+  };
+  class motor_gate final : public hal::motor {
+   public:
+    explicit motor_gate(safety_reflex& r) : r_(&r) {}
+   private:
+    status do_set_velocity(hal::velocity cmd) override;
+    status do_stop() override;
+    safety_reflex* r_;
+  };
+
+  hal::sonar* real_sonar_;
+  hal::bump* real_bump_;
+  hal::motor* real_motor_;
+  const hal::clock* clock_;
+  reflex_config config_;
+  sonar_tap sonar_;
+  bump_tap bump_;
+  motor_gate motor_;
+  std::uint16_t range_mm_[max_channels]{};
+  bool usable_[max_channels]{};
+  hal::millis read_at_[max_channels]{};
+  bool bump_seen_ = false;
+  hal::millis bump_at_ = 0;
+  reflex_counters counters_{};
+};
+
+}  // namespace rprime::control
