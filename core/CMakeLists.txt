@@ -6,6 +6,7 @@ add_library(rprime_core STATIC
   src/fuzzy.cpp
   src/state_encoder.cpp
   src/agent.cpp
+  src/interpolating_agent.cpp
   src/policy_image.cpp)
 add_library(rprime::core ALIAS rprime_core)
 target_include_directories(rprime_core PUBLIC

@@ -1,5 +1,6 @@
 #include "rprime/core/agent.hpp"
 
+#include "agent_math.hpp"
 #include "rprime/core/crc32.hpp"
 
 namespace rprime::core {
@@ -78,6 +79,16 @@ constexpr std::int64_t wide_mul_q30(std::int64_t delta, q30 y) {
   cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * c.alpha.raw, 30), sat)};
 }
 
+// DiffQ/DiffQ': δ = r' − ρ + max Q(s') − Q(s,a); Q(s,a) += α δ;
+// ρ += η α δ (rate annealed as configured, t = `updates`).
+[[gnu::noinline]] void diffq_update(q16& cell, q16 rp, q16 next_max, acc32& rho, std::uint32_t updates,
+                                    const agent_config& c, saturation_counter& sat) {
+  const std::int64_t delta = std::int64_t{rp.raw} - rho_q16(rho).raw + next_max.raw - cell.raw;
+  cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * c.alpha.raw, 30), sat)};
+  const q30 rate = detail::annealed(detail::eta_alpha(c), c.beta_anneal, updates);
+  rho = detail::rho_add(rho, detail::rho_step(delta, rate, sat), sat);
+}
+
 // (u * n) >> 32 for n <= 4 in 32-bit arithmetic: u = uh * 2^16 + ul gives
 // floor(u n / 2^32) = floor((uh n + floor(ul n / 2^16)) / 2^16) (checked
 // against the 64-bit product for every u and n).
@@ -87,11 +98,16 @@ constexpr std::uint32_t scale_draw(std::uint32_t u, std::uint32_t n) {
 }  // namespace
 
 const char* describe_invalid(const agent_config& c) {
-  if (static_cast<std::uint8_t>(c.algo) > static_cast<std::uint8_t>(algorithm::qprime)) return "unknown algorithm";
+  if (static_cast<std::uint8_t>(c.algo) > static_cast<std::uint8_t>(algorithm::diffqprime)) return "unknown algorithm";
   if (static_cast<std::uint8_t>(c.phi) > static_cast<std::uint8_t>(phi_source::acted)) return "unknown phi source";
   if (!in_unit(c.alpha) || c.alpha.raw == 0) return "alpha must be in (0, 1]";
   if (!in_unit(c.beta) || c.beta.raw == 0) return "beta must be in (0, 1]";
   if (!in_unit(c.epsilon)) return "epsilon must be in [0, 1]";
+  if (c.phi_power < 1 || c.phi_power > 4) return "phi power must be in [1, 4]";
+  if (c.rho_init.raw == std::numeric_limits<std::int32_t>::min() || abs_raw(c.rho_init) > max_abs_reward * q16::one_raw) {
+    return "initial rho must be within [-1000, 1000]";
+  }
+  if (!in_unit(c.eta) || c.eta.raw == 0) return "eta must be in (0, 1]";
   const q16 rewards[] = {c.rewards.forward, c.rewards.spin_right, c.rewards.spin_left, c.rewards.backward,
                          c.rewards.bump};
   std::int32_t max_abs = 0;
@@ -120,6 +136,7 @@ agent::agent(q16* table, std::uint16_t state_count) : table_(table), state_count
 status agent::configure(const agent_config& c) {
   if (validate(c) != status::ok) return status::invalid_argument;
   config_ = c;
+  if (counters_.updates == 0) rho_ = acc32::from_q32(c.rho_init);  // a fresh agent starts at ρ0
   reward_of_[index_of(action::forward)] = c.rewards.forward;
   reward_of_[index_of(action::spin_right)] = c.rewards.spin_right;
   reward_of_[index_of(action::spin_left)] = c.rewards.spin_left;
@@ -136,7 +153,7 @@ void agent::reseed() {
 
 void agent::reset() {
   for (std::size_t i = 0; i < table_entries(); ++i) table_[i] = q16{};
-  rho_ = acc32{};
+  rho_ = acc32::from_q32(config_.rho_init);
   sat_ = saturation_counter{};
   counters_ = agent_counters{};
   last_ = step_record{};
@@ -183,6 +200,7 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
     q16 rp = r;
     if (is_weighted(config_.algo)) {
       phi_used = config_.phi == phi_source::reached ? phi : prev_phi_;
+      if (config_.phi_power > 1) phi_used = detail::phi_pow(phi_used, config_.phi_power);
       rp = weight_reward(r, phi_used, sat_);
     }
     q16* const prev_row = table_ + std::size_t{prev_state_} * action_count;
@@ -197,6 +215,14 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
         best = next_max;
         have_best = true;
       }
+    } else if (is_differential(config_.algo)) {
+      diffq_update(cell, rp, next_max, rho_, counters_.updates, config_, sat_);
+      if (state != prev_state_) {
+        best = next_max;
+        have_best = true;
+      }
+      rho_updated = true;
+      ++counters_.rho_updates;
     } else {
       // R(s,a) += α (r' − ρ + max R(s') − R(s,a)).
       const q16 rho16 = rho_q16(rho_);
@@ -213,7 +239,9 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
         // it is cur_max (= best). Q16 term × Q30 β -> Q32.
         const std::int64_t term = std::int64_t{rp.raw} - rho16.raw + best.raw - cur_max.raw;
         const std::int32_t bounded = detail::saturate_i32(term, sat_);
-        std::int64_t next = rho_.raw + detail::shift_round(mul_wide(bounded, config_.beta), 14);
+        const q30 beta =
+            config_.beta_anneal == 0 ? config_.beta : detail::annealed(config_.beta, config_.beta_anneal, counters_.updates);
+        std::int64_t next = rho_.raw + detail::shift_round(mul_wide(bounded, beta), 14);
         if (next > rho_max_raw) {
           sat_.hit();
           next = rho_max_raw;

@@ -18,6 +18,11 @@
 //           ρ += β·(r' − ρ + max R(s') − max R(s)), both maxima read after
 //           the R update (Fig. 2's order). ρ changes on no other step.
 //     Q/Q': Q(s,a) += α·(r' + γ·max Q(s') − Q(s,a)). ρ is not used.
+//     DiffQ/DiffQ' (Wan, Naik & Sutton 2021): δ = r' − ρ + max Q(s') − Q(s,a);
+//           Q(s,a) += α·δ; ρ += η·α·δ on every update.
+//   Beyond the paper (agent_config; defaults reproduce it exactly): φ^k
+//   instead of φ (phi_power), ρ starting at rho_init, the ρ rate divided
+//   by 1 + t/τ (beta_anneal).
 //  3. Choice in s' (learn): three streams each draw exactly one 32-bit value
 //     per step, in every mode and whatever the outcome:
 //       explore draw u_e: explore iff u_e < ε·2^32;
@@ -46,9 +51,10 @@
 
 namespace rprime::core {
 
-// The learning rule: R, R' (φ-weighted R), Q, Q' (φ-weighted Q). Values are
-// stored in policy images: never reorder.
-enum class algorithm : std::uint8_t { r = 0, rprime = 1, q = 2, qprime = 3 };
+// The learning rule: R, R' (φ-weighted R), Q, Q' (φ-weighted Q), and
+// Differential Q-learning (Wan, Naik & Sutton 2021) plain and φ-weighted.
+// Values are stored in policy images: never reorder.
+enum class algorithm : std::uint8_t { r = 0, rprime = 1, q = 2, qprime = 3, diffq = 4, diffqprime = 5 };
 // Which state's certainty φ weights the reward in R'/Q' (see above).
 enum class phi_source : std::uint8_t {
   reached = 0,  // φ of the state the action led to (paper Fig. 6, default)
@@ -62,6 +68,8 @@ constexpr const char* to_string(algorithm a) {
     case algorithm::rprime: return "rprime";
     case algorithm::q: return "q";
     case algorithm::qprime: return "qprime";
+    case algorithm::diffq: return "diffq";
+    case algorithm::diffqprime: return "diffqprime";
   }
   return "?";
 }
@@ -73,10 +81,14 @@ constexpr const char* to_string(phi_source p) {
   }
   return "?";
 }
-// true for the φ-weighted rules (R', Q').
-constexpr bool is_weighted(algorithm a) { return a == algorithm::rprime || a == algorithm::qprime; }
+// true for the φ-weighted rules (R', Q', DiffQ').
+constexpr bool is_weighted(algorithm a) {
+  return a == algorithm::rprime || a == algorithm::qprime || a == algorithm::diffqprime;
+}
 // true for the discounted rules (Q, Q').
 constexpr bool is_q_learning(algorithm a) { return a == algorithm::q || a == algorithm::qprime; }
+// true for Differential Q-learning (DiffQ, DiffQ').
+constexpr bool is_differential(algorithm a) { return a == algorithm::diffq || a == algorithm::diffqprime; }
 
 // Immediate rewards, q16 (reward units). Defaults are the paper's.
 struct reward_table {
@@ -118,7 +130,19 @@ struct agent_config {
   q30 gamma = q_lit<30>(0.9);     // discount (Q/Q' only), [0, 0.95]
   std::uint32_t seed = 1;         // seeds the three random streams
   reward_table rewards{};  // immediate rewards
-  phi_source phi = phi_source::reached;  // R'/Q': whose φ weights r
+  phi_source phi = phi_source::reached;  // R'/Q'/DiffQ': whose φ weights r
+  // Beyond the paper (issue 9); the defaults are the paper's behaviour.
+  std::uint8_t phi_power = 1;     // weighted rules: r' = φ^k·r, k in [1, 4]
+  q16 rho_init{};                 // ρ after reset() (R/R'/DiffQ), |ρ0| <= 1000
+  // ρ step annealing: the ρ rate (β for R/R', η·α for DiffQ) is divided by
+  // 1 + t/τ, t = table updates since reset(), τ = beta_anneal; 0 = constant.
+  std::uint32_t beta_anneal = 0;
+  q30 eta = q_lit<30>(0.125);     // DiffQ: ρ += η·α·δ, (0, 1]
+  // Fuzzy state interpolation (fuzzy_controller, interpolating_agent.hpp).
+  // controller<E> steps crisp whatever this says; it is recorded in policy
+  // images so a host rebuilds the controller type that learned the table.
+  bool interpolate = false;
+  std::uint8_t prune = 0;         // interpolation: keep the K heaviest neighbours, 0 = all
   // Field-wise equality.
   friend constexpr bool operator==(const agent_config&, const agent_config&) = default;
 };
@@ -152,6 +176,13 @@ class rng_stream {
   std::uint32_t state_ = 0;
 };
 
+// One discrete state of a fuzzy (interpolated) state and its joint
+// membership; the weights of a fuzzy state sum to exactly q16::one().
+struct fuzzy_neighbour {
+  std::uint16_t state = 0;  // table row
+  q16 weight{};             // joint membership, (0, 1]
+};
+
 // What a step did: learn (ε-greedy), teach (the teacher's action), eval (greedy).
 enum class step_kind : std::uint8_t { learn = 0, teach = 1, eval = 2 };
 
@@ -167,7 +198,7 @@ struct step_record {
   q16 reward{};                  // r given to a (0 when !updated)
   q16 weighted_reward{};         // r' used in the update (= r for R/Q)
   q16 phi_used{};                // the φ that weighted r (R'/Q'), else 1
-  bool rho_updated = false;      // R/R': the greedy test passed and ρ moved
+  bool rho_updated = false;      // R/R': the greedy test passed and ρ moved; DiffQ: every update
   action act = action::forward;  // action chosen in s' and returned
   bool explored = false;         // learn: the exploration draw fired
   bool greedy = true;            // act has the maximum value in s'
@@ -179,7 +210,7 @@ struct agent_counters {
   std::uint32_t steps = 0;        // learn + teach + eval calls
   std::uint32_t updates = 0;      // table updates
   std::uint32_t explorations = 0; // learn steps whose exploration draw fired
-  std::uint32_t rho_updates = 0;  // R/R' steps that moved ρ
+  std::uint32_t rho_updates = 0;  // R/R' steps that moved ρ (DiffQ: every update)
   std::uint32_t bumps = 0;        // steps that encoded the collision state
 };
 
@@ -258,6 +289,14 @@ class agent {
   // that it reads (s'.state, s'.phi, s'.bump): controller<Encoder> calls it
   // with an inlined encode, so the rest of encoded_state is never stored.
   action step(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher);
+  // The interpolated step (interpolating_agent.hpp; defined in
+  // interpolating_agent.cpp): s' is next[0, next_count) and the previous
+  // fuzzy state is prev[0, prev_count) (read only when an update is due).
+  // `state` is the crisp state recorded in last(). pre: 1 <= counts <= 128,
+  // every neighbour state < state_count(), weights sum to one, else panic().
+  action step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher,
+                    const fuzzy_neighbour* next, std::uint8_t next_count, const fuzzy_neighbour* prev,
+                    std::uint8_t prev_count);
 
  private:
   friend struct detail::image_access;

@@ -1,0 +1,126 @@
+// Fuzzy state interpolation (Glorennec / Jouffe-style fuzzy Q and R
+// learning) over the same agent and table as controller<Encoder>.
+//
+// Fuzzy state. Each signal's reading belongs to one set (degree 1) or to
+// two neighbouring sets (degrees d and 1 − d, fuzzy_encoder::degrees()).
+// The fuzzy state is the up to 2^n discrete states formed from every
+// combination of those sets (n = Encoder::signal_count: 8 for the paper's
+// three signals, 128 for seven), each weighted by its joint membership, the
+// product of its per-signal degrees. Weights are rounded to q16 and the
+// rounding residue goes to the heaviest, so they sum to exactly one;
+// combinations that round to 0 are dropped. With `keep` = K > 0 only the K
+// heaviest are kept (ties: the earlier in enumeration order) and
+// renormalised to sum to one. A bump makes the fuzzy state the crisp
+// collision state (weight 1).
+//
+// Enumeration order: signal 0 is the most significant digit; a signal with
+// two sets contributes its lower set first. State numbers are the
+// encoder's: three signals (L << 4) | (F << 2) | R, seven sum(set_i << 2(6−i)).
+//
+// The interpolated step (agent::step_fuzzy). With the fuzzy state
+// s' = {(s_j, w_j)} and V(s', b) = sum_j w_j Q(s_j, b) rounded to q16:
+//   δ   R/R', DiffQ: r' − ρ + max_b V(s', b) − V(s, a)
+//       Q/Q':        r' + γ max_b V(s', b) − V(s, a)
+//   each state s_i of the previous fuzzy state: Q(s_i, a) += round(α δ)·w_i
+//   ρ   R/R': after the update, if V(s, a) = max_b V(s, b):
+//             ρ += β (r' − ρ + max V(s') − max V(s)), all read after the update
+//       DiffQ: ρ += η α δ on every update
+//   choice in s': as agent.hpp (same three draws), on V(s', ·).
+// r' (φ, φ^k, φ source), annealing and ρ0 are as in the crisp step; φ is the
+// encoder's φ. When every reading lies outside the bands the fuzzy state is
+// the crisp state with weight 1 and the step is bit-identical to the crisp
+// one. No heap, no floating point; fuzzy_neighbours() divides only when it
+// renormalises a pruned state (shift-subtract on 32-bit Arm).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rprime/core/action.hpp"
+#include "rprime/core/agent.hpp"
+#include "rprime/core/controller.hpp"
+#include "rprime/core/fuzzy.hpp"
+#include "rprime/core/state_encoder.hpp"
+
+namespace rprime::core {
+
+template <class Encoder>
+// Most discrete states one fuzzy state of Encoder touches: 2^signal_count.
+inline constexpr std::uint8_t max_neighbours = static_cast<std::uint8_t>(1u << Encoder::signal_count);
+
+// The fuzzy state of `obs` under the paper's encoder (see above): writes
+// out[0, count) and returns count, 1..8. keep: 0 (all) or the K heaviest.
+// Pure, integer-only.
+std::uint8_t fuzzy_neighbours(const three_signal_encoder& e, const observation& obs, std::uint8_t keep,
+                              fuzzy_neighbour* out);
+// Same under the seven-signal encoder: count 1..128, out holds 128.
+std::uint8_t fuzzy_neighbours(const seven_signal_encoder& e, const observation& obs, std::uint8_t keep,
+                              fuzzy_neighbour* out);
+
+namespace detail {
+// The expansion behind fuzzy_neighbours: sig[0, n) are per-signal degrees
+// (each summing to one), n <= 7; out holds 2^n. Returns the count, >= 1.
+std::uint8_t expand_neighbours(const set_degrees* sig, std::uint8_t n, std::uint8_t keep, fuzzy_neighbour* out);
+}  // namespace detail
+
+template <class Encoder>
+// An agent that learns on interpolated fuzzy states: controller<Encoder>'s
+// interface and table layout (policy images are interchangeable), with the
+// step above. The agent_config's `prune` is the `keep` of
+// fuzzy_neighbours(); its `interpolate` flag is not consulted (this type
+// always interpolates). Holds two neighbour buffers (this and the previous
+// step). Not ISR-safe.
+class fuzzy_controller : private detail::table_storage<Encoder::state_count>, public agent {
+ public:
+  using encoder_type = Encoder;  // the state encoder
+  static constexpr std::uint16_t state_count = Encoder::state_count;  // table rows
+  static constexpr std::uint16_t bump_state = Encoder::bump_state;  // the collision state
+  static constexpr std::uint8_t capacity = max_neighbours<Encoder>;  // neighbours per buffer
+
+  // Default encoder and configuration; zero table and ρ.
+  fuzzy_controller() : agent(this->table_storage_, state_count) {}
+  // Same, with encoder `e`.
+  explicit fuzzy_controller(const Encoder& e) : agent(this->table_storage_, state_count), encoder_(e) {}
+  fuzzy_controller(const fuzzy_controller&) = delete;
+  fuzzy_controller& operator=(const fuzzy_controller&) = delete;
+
+  // Reconfigures the fuzzy bands. Returns: ok; invalid_argument (unchanged).
+  status configure_bands(const band_config& c) { return encoder_.configure(c); }
+  // The encoder in use.
+  [[nodiscard]] const Encoder& encoder() const { return encoder_; }
+
+  // The interpolated step with learning (ε-greedy). Returns the action.
+  action learn_step(const observation& obs) { return run(step_kind::learn, obs, action::forward); }
+  // Same update; the teacher's action is taken and returned.
+  action teach_step(const observation& obs, action teacher) { return run(step_kind::teach, obs, teacher); }
+  // Greedy on the interpolated values, no update, no exploration.
+  action eval_step(const observation& obs) { return run(step_kind::eval, obs, action::forward); }
+
+  // The fuzzy state of the last step: neighbours()[0, neighbour_count()).
+  [[nodiscard]] const fuzzy_neighbour* neighbours() const { return buf_[cur_]; }
+  // Its size, 1..capacity (0 before the first step).
+  [[nodiscard]] std::uint8_t neighbour_count() const { return count_[cur_]; }
+
+ private:
+  action run(step_kind kind, const observation& obs, action teacher) {
+    const encoded_state e = encoder_.encode(obs);
+    const std::uint8_t next = static_cast<std::uint8_t>(cur_ ^ 1u);
+    count_[next] = fuzzy_neighbours(encoder_, obs, config().prune, buf_[next]);
+    const action a = step_fuzzy(kind, e.state, e.phi, e.bump, teacher, buf_[next], count_[next], buf_[cur_],
+                                count_[cur_]);
+    cur_ = next;
+    return a;
+  }
+
+  Encoder encoder_{};
+  fuzzy_neighbour buf_[2][capacity]{};
+  std::uint8_t count_[2]{};
+  std::uint8_t cur_ = 0;
+};
+
+// The paper's encoder, interpolated: 65 states, up to 8 per step.
+using fuzzy_paper_controller = fuzzy_controller<three_signal_encoder>;
+// Seven independent discs, interpolated: 16385 states, up to 128 per step (hosts).
+using fuzzy_seven_controller = fuzzy_controller<seven_signal_encoder>;
+
+}  // namespace rprime::core

@@ -1,0 +1,77 @@
+// Internal helpers shared by agent.cpp and interpolating_agent.cpp (not
+// installed). Integer-only, no division helper on any target.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+
+#include "rprime/core/agent.hpp"
+#include "rprime/core/fixed.hpp"
+
+namespace rprime::core::detail {
+
+// ρ stays within the q16 range in Q32 (see agent.cpp).
+inline constexpr std::int64_t rho_max_raw = std::int64_t{std::numeric_limits<std::int32_t>::max()} << 16;
+inline constexpr std::int64_t rho_min_raw = std::int64_t{std::numeric_limits<std::int32_t>::min()} << 16;
+
+// ρ + inc (both Q32), clamped to [rho_min_raw, rho_max_raw] (counted).
+constexpr acc32 rho_add(acc32 rho, std::int64_t inc, saturation_counter& sat) {
+  std::int64_t next = rho.raw + inc;
+  if (next > rho_max_raw) {
+    sat.hit();
+    next = rho_max_raw;
+  } else if (next < rho_min_raw) {
+    sat.hit();
+    next = rho_min_raw;
+  }
+  return acc32{next};
+}
+
+// floor(n / d) for d > 0, by shift-subtract on 32-bit Arm (no
+// __aeabi_uldivmod), natively elsewhere.
+constexpr std::uint64_t udiv64(std::uint64_t n, std::uint64_t d) {
+#if defined(__arm__)
+  std::uint64_t q = 0;
+  std::uint64_t r = 0;
+  for (int i = 63; i >= 0; --i) {
+    r = (r << 1) | ((n >> i) & 1u);
+    if (r >= d) {
+      r -= d;
+      q |= std::uint64_t{1} << i;
+    }
+  }
+  return q;
+#else
+  return n / d;
+#endif
+}
+
+// rate / (1 + t/τ) = floor(rate·τ / (τ + t)); `rate` itself when τ = 0.
+// pre: 0 <= rate.raw <= 2^30.
+constexpr q30 annealed(q30 rate, std::uint32_t tau, std::uint32_t t) {
+  if (tau == 0) return rate;
+  const std::uint64_t num = static_cast<std::uint64_t>(rate.raw) * tau;  // < 2^62
+  const std::uint64_t den = std::uint64_t{tau} + t;
+  return q30::from_raw(static_cast<std::int32_t>(udiv64(num, den)));
+}
+
+// φ^k for φ in [0, 1] (q16) and k >= 1; never saturates.
+constexpr q16 phi_pow(q16 phi, std::uint8_t k) {
+  std::int64_t p = phi.raw;
+  for (std::uint8_t i = 1; i < k; ++i) p = shift_round(p * phi.raw, 16);
+  return q16::from_raw(static_cast<std::int32_t>(p));
+}
+
+// The ρ increment (Q32) of a q16 term times a q30 rate: round(term·rate / 2^14),
+// the term first clamped to int32 (counted).
+constexpr std::int64_t rho_step(std::int64_t term, q30 rate, saturation_counter& sat) {
+  const std::int32_t bounded = saturate_i32(term, sat);
+  return shift_round(std::int64_t{bounded} * rate.raw, 14);
+}
+
+// DiffQ's ρ rate η·α (q30, rounded).
+constexpr q30 eta_alpha(const agent_config& c) {
+  return q30::from_raw(static_cast<std::int32_t>(shift_round(std::int64_t{c.eta.raw} * c.alpha.raw, 30)));
+}
+
+}  // namespace rprime::core::detail
