@@ -54,8 +54,11 @@ class reader {
   const std::uint8_t* p_;
 };
 
-constexpr std::size_t size_for(std::uint16_t states) {
-  return image_header_size + std::size_t{states} * action_count * 4 + 4;
+constexpr std::size_t size_for(std::uint16_t states, std::size_t header) {
+  return header + std::size_t{states} * action_count * 4 + 4;
+}
+constexpr std::size_t header_for(std::uint16_t version) {
+  return version == 1 ? image_header_size : image_header_size_v2;
 }
 
 std::uint32_t read_u32_at(const std::uint8_t* p) {
@@ -75,15 +78,29 @@ struct image_access {
 };
 }  // namespace detail
 
+std::uint16_t image_version_for(const agent_config& c) {
+  const agent_config d{};
+  const bool paper = static_cast<std::uint8_t>(c.algo) <= static_cast<std::uint8_t>(algorithm::qprime) &&
+                     c.phi_power == d.phi_power && c.rho_init == d.rho_init && c.beta_anneal == d.beta_anneal &&
+                     c.eta == d.eta && c.interpolate == d.interpolate && c.prune == d.prune;
+  return paper ? std::uint16_t{1} : std::uint16_t{2};
+}
+
+std::size_t image_size_for(const agent_config& c, std::uint16_t state_count) {
+  return size_for(state_count, header_for(image_version_for(c)));
+}
+
 result<std::size_t> detail::save_image(const agent& a, const band_config& bands, std::uint8_t encoder_id,
                                        std::uint32_t generation, std::uint8_t* out, std::size_t capacity) {
-  const std::size_t total = size_for(a.state_count());
-  if (out == nullptr || capacity < total) return status::out_of_range;
   const agent_config& c = a.config();
+  const std::uint16_t version = image_version_for(c);
+  const std::size_t header = header_for(version);
+  const std::size_t total = size_for(a.state_count(), header);
+  if (out == nullptr || capacity < total) return status::out_of_range;
   writer w(out);
   w.u32(image_magic);
-  w.u16(image_version);
-  w.u16(static_cast<std::uint16_t>(image_header_size));
+  w.u16(version);
+  w.u16(static_cast<std::uint16_t>(header));
   w.u32(static_cast<std::uint32_t>(total));
   w.u32(generation);
   w.u8(encoder_id);
@@ -107,6 +124,15 @@ result<std::size_t> detail::save_image(const agent& a, const band_config& bands,
   for (const std::uint16_t h : bands.half_width_mm) w.u16(h);
   w.u32(a.counters().updates);
   w.i64(a.rho_raw().raw);
+  if (version == 2) {
+    w.u8(c.phi_power);
+    w.u8(c.interpolate ? 1 : 0);
+    w.u8(c.prune);
+    w.u8(0);
+    w.i32(c.rho_init.raw);
+    w.u32(c.beta_anneal);
+    w.i32(c.eta.raw);
+  }
   const q16* t = a.table();
   for (std::size_t i = 0; i < a.table_entries(); ++i) w.i32(t[i].raw);
   w.u32(crc32(out, total - 4));
@@ -124,10 +150,11 @@ result<image_info> detail::inspect_image(const std::uint8_t* data, std::size_t l
   if (total > len) return status::truncated;
   if (total < image_prefix_size + 4) return status::corrupt;
   if (crc32(data, total - 4) != read_u32_at(data + total - 4)) return status::corrupt;
-  if (version != image_version || header != image_header_size) return status::mismatch;
-  if (total < image_header_size + 4) return status::corrupt;
+  if ((version != 1 && version != 2) || header != header_for(version)) return status::mismatch;
+  if (total < header + 4u) return status::corrupt;
 
   image_info info{};
+  info.version = version;
   info.size = total;
   info.generation = r.u32();
   info.encoder_id = r.u8();
@@ -141,7 +168,7 @@ result<image_info> detail::inspect_image(const std::uint8_t* data, std::size_t l
       frac != value_frac_bits || rfrac != rho_frac_bits) {
     return status::mismatch;
   }
-  if (total != size_for(info.state_count)) return status::corrupt;
+  if (total != size_for(info.state_count, header)) return status::corrupt;
   info.config.algo = static_cast<algorithm>(algo);
   info.config.phi = static_cast<phi_source>(phi);
   info.config.alpha = q30::from_raw(r.i32());
@@ -159,13 +186,24 @@ result<image_info> detail::inspect_image(const std::uint8_t* data, std::size_t l
   info.updates = r.u32();
   info.rho = acc32{r.i64()};
   if (info.rho.raw >= rho_limit || info.rho.raw < -rho_limit) return status::corrupt;
+  if (version == 2) {
+    info.config.phi_power = r.u8();
+    const std::uint8_t interpolate = r.u8();
+    if (interpolate > 1) return status::corrupt;
+    info.config.interpolate = interpolate == 1;
+    info.config.prune = r.u8();
+    (void)r.u8();
+    info.config.rho_init = q16::from_raw(r.i32());
+    info.config.beta_anneal = r.u32();
+    info.config.eta = q30::from_raw(r.i32());
+  }
   return info;
 }
 
 status detail::load_image(agent& a, const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id) {
   const result<image_info> info = inspect_image(data, len, encoder_id, a.state_count());
   if (!info.ok()) return info.error();
-  image_access::apply(a, data + image_header_size, info.value().rho);
+  image_access::apply(a, data + header_for(info.value().version), info.value().rho);
   return status::ok;
 }
 

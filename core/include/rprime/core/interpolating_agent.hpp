@@ -40,6 +40,7 @@
 #include "rprime/core/agent.hpp"
 #include "rprime/core/controller.hpp"
 #include "rprime/core/fuzzy.hpp"
+#include "rprime/core/policy_image.hpp"
 #include "rprime/core/state_encoder.hpp"
 
 namespace rprime::core {
@@ -117,6 +118,21 @@ class fuzzy_controller : private detail::table_storage<Encoder::state_count>, pu
   std::uint8_t count_[2]{};
   std::uint8_t cur_ = 0;
 };
+
+// Policy images of a fuzzy_controller (policy_image.hpp; the same format and
+// table layout as controller<Encoder>'s, so either loads the other's).
+// Returns: bytes written; out_of_range (capacity below image_size_for()).
+template <class Encoder>
+result<std::size_t> save_image(const fuzzy_controller<Encoder>& c, std::uint32_t generation, std::uint8_t* out,
+                               std::size_t capacity) {
+  return detail::save_image(c, c.encoder().fuzzy().config(), Encoder::id, generation, out, capacity);
+}
+// Validates, then replaces c's table and ρ. Returns: ok; truncated,
+// corrupt, mismatch (c untouched).
+template <class Encoder>
+status load_image(fuzzy_controller<Encoder>& c, const std::uint8_t* data, std::size_t len) {
+  return detail::load_image(c, data, len, Encoder::id);
+}
 
 // The paper's encoder, interpolated: 65 states, up to 8 per step.
 using fuzzy_paper_controller = fuzzy_controller<three_signal_encoder>;

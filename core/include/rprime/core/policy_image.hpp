@@ -1,11 +1,12 @@
 // Policy image: the learned table + ρ + the configuration that shaped them,
 // as bytes in a caller-provided buffer (flash slot, file, CAN transfer).
 //
-// Format version 1, every field little-endian on every target:
+// Format versions 1 and 2, every field little-endian on every target
+// (version 2 = version 1 + 16 header bytes for the issue-9 variants):
 //   off size field
 //     0  4   magic 0x49505052 (bytes "RPPI")
-//     4  2   format version (1)
-//     6  2   header size in bytes (88)
+//     4  2   format version (1 or 2)
+//     6  2   header size in bytes (88 in version 1, 104 in version 2)
 //     8  4   total image size in bytes (header + table + 4)
 //    12  4   generation counter (the firmware's two flash slots: the valid
 //            image with the higher generation wins)
@@ -20,14 +21,22 @@
 //    64  2×3 band boundaries (mm)        70  2×3 band half-widths (mm)
 //    76  4   table updates at save time
 //    80  8   ρ (acc32 raw, int64)
-//    88  4×state_count×4  table, row-major [state][action], q16 raw int32
+//   version 2 only:
+//    88  1   phi_power      89  1  interpolate (0/1)   90  1  prune   91  1  0
+//    92  4   rho_init (q16 raw)   96  4  beta_anneal   100  4  eta (q30 raw)
+//   header  4×state_count×4  table, row-major [state][action], q16 raw int32
 //   end  4   CRC-32 (crc32.hpp) of every preceding byte
 // The first 12 bytes (magic, version, header size, total size) mean the
-// same in every version.
+// same in every version. save_image writes version 1 whenever the
+// configuration has every version-2 field at its default and a paper
+// algorithm (R, R', Q, Q'), so paper images are byte-identical to older
+// builds' and old readers load them; otherwise version 2. Both load;
+// version 1 images read as the defaults of the version-2 fields.
 //
 // Load checks, in order: shorter than 12 bytes or than its total size ->
 // truncated; bad magic, total size smaller than a header, CRC mismatch or
-// an impossible ρ -> corrupt; another format version, encoder, state count,
+// an impossible ρ (or, in version 2, an interpolate byte other than 0/1)
+// -> corrupt; an unknown format version, encoder, state count,
 // action count or number format -> mismatch.
 //
 // Resume rule: a loaded image replaces the learned values only (table and
@@ -49,21 +58,34 @@ namespace rprime::core {
 
 // Image magic (offset 0).
 inline constexpr std::uint32_t image_magic = 0x49505052u;
-// The format version this build writes and reads.
-inline constexpr std::uint16_t image_version = 1;
-// Header bytes before the table.
+// The newest format version this build writes and reads (it reads 1 too).
+inline constexpr std::uint16_t image_version = 2;
+// Header bytes before the table in version 1 (paper configurations).
 inline constexpr std::size_t image_header_size = 88;
+// Header bytes before the table in version 2.
+inline constexpr std::size_t image_header_size_v2 = 104;
 // Bytes that mean the same in every version (magic .. total size).
 inline constexpr std::size_t image_prefix_size = 12;
 
 template <class Encoder>
-// Total bytes of an image for Encoder: header + table + CRC.
+// Total bytes of a version-1 image for Encoder (paper configurations):
+// header + table + CRC.
 constexpr std::size_t image_size() {
   return image_header_size + std::size_t{Encoder::state_count} * action_count * 4 + 4;
 }
+template <class Encoder>
+// Total bytes of the largest image for Encoder (version 2).
+constexpr std::size_t image_size_max() {
+  return image_header_size_v2 + std::size_t{Encoder::state_count} * action_count * 4 + 4;
+}
+// The version save_image writes for configuration `c` (see above).
+std::uint16_t image_version_for(const agent_config& c);
+// Total bytes of the image save_image writes for `c` and `state_count` rows.
+std::size_t image_size_for(const agent_config& c, std::uint16_t state_count);
 
 // What an image says about itself.
 struct image_info {
+  std::uint16_t version = 0;  // format version (1 or 2)
   std::uint32_t generation = 0;  // generation counter
   std::uint8_t encoder_id = 0;  // Encoder::id of the saving controller
   std::uint16_t state_count = 0;  // table rows
@@ -82,9 +104,10 @@ result<image_info> inspect_image(const std::uint8_t* data, std::size_t len, std:
 status load_image(agent& a, const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id);
 }  // namespace detail
 
-// Writes the image of `c` into out[0, image_size<Encoder>()).
-// Returns: the number of bytes written; out_of_range if capacity is too
-// small (nothing written).
+// Writes the image of `c` into out[0, image_size_for(c.config(), ...)):
+// image_size<Encoder>() bytes for paper configurations, at most
+// image_size_max<Encoder>(). Returns: the number of bytes written;
+// out_of_range if capacity is too small (nothing written).
 template <class Encoder>
 result<std::size_t> save_image(const controller<Encoder>& c, std::uint32_t generation, std::uint8_t* out,
                                std::size_t capacity) {
