@@ -12,11 +12,13 @@ add_library(rprime_host STATIC
   src/experiment.cpp
   src/export_table.cpp
   src/interrupt.cpp
+  src/jobs.cpp
   src/metrics.cpp
   src/outputs.cpp
   src/policy_file.cpp
   src/progress.cpp
   src/psos_link.cpp
+  src/reflex_link.cpp
   src/robot_link.cpp
   src/runner.cpp
   src/session.cpp
@@ -24,7 +26,8 @@ add_library(rprime_host STATIC
   src/sinks.cpp
   src/stats.cpp
   src/teacher.cpp
-  src/teleop.cpp)
+  src/teleop.cpp
+  src/variants.cpp)
 target_include_directories(rprime_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rprime_host
   PUBLIC rprime::core rprime::control rprime::hal rprime::sim rprime::psos rprime::socketcan rprime::posix rprime::panic_host

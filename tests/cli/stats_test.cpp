@@ -3,6 +3,7 @@
 #include "rprime/host/stats.hpp"
 
 using rprime::host::describe;
+using rprime::host::holm_adjust;
 using rprime::host::mann_whitney_u;
 using rprime::host::rank_average;
 using rprime::host::wilcoxon_signed_rank;
@@ -64,4 +65,22 @@ TEST_CASE("mann-whitney with ties falls back to the normal approximation") {
   CHECK(r.p < 1.0);
   CHECK(mann_whitney_u({}, {1}).p == 1.0);
   CHECK(mann_whitney_u({2, 2}, {2, 2}).p == 1.0);
+}
+
+TEST_CASE("holm adjusts step-down, keeps monotonicity and input order, and caps at 1") {
+  // Hand-computed: sorted 0.005, 0.01, 0.03, 0.04 -> 4*0.005, 3*0.01, 2*0.03, max(1*0.04, 0.06).
+  const auto a = holm_adjust({0.01, 0.04, 0.03, 0.005});
+  REQUIRE(a.size() == 4);
+  CHECK(a[0] == Approx(0.03));
+  CHECK(a[1] == Approx(0.06));
+  CHECK(a[2] == Approx(0.06));
+  CHECK(a[3] == Approx(0.02));
+  const auto capped = holm_adjust({0.5, 0.6});
+  CHECK(capped[0] == 1.0);
+  CHECK(capped[1] == 1.0);
+  CHECK(holm_adjust({0.0123}) == std::vector<double>{0.0123});
+  CHECK(holm_adjust({}).empty());
+  // Equal p-values get equal adjusted values: 3 * 0.01 for all three.
+  const auto tied = holm_adjust({0.01, 0.01, 0.01});
+  for (double v : tied) CHECK(v == Approx(0.03));
 }

@@ -62,8 +62,32 @@ const std::vector<metric_def>& run_metrics() {
       {"eval_stuck", "greedy evaluation: stuck episodes (of eval_episodes)", [](const run_outcome& o) { return u(o.eval.stuck); }},
       {"eval_distance_m", "greedy evaluation: path length over all episodes, m", [](const run_outcome& o) { return o.eval.distance_mm / 1000.0; }},
       {"eval_forward_fraction", "greedy evaluation: fraction of forward steps", [](const run_outcome& o) { return o.eval.steps ? u(o.eval.forward) / u(o.eval.steps) : 0.0; }},
+      {"reflex_overrides", "forward commands the safety reflex replaced, teacher + learning (0 when off)", [](const run_outcome& o) { return u(o.reflex_overrides); }},
   };
   return defs;
+}
+
+std::vector<arm_def> arm_list(const experiment_spec& spec) {
+  if (!spec.arms.empty()) return spec.arms;
+  std::vector<arm_def> out;
+  for (core::algorithm a : spec.algos) {
+    arm_def d;
+    std::string ignored;
+    (void)parse_arm(core::to_string(a), d, ignored);
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::size_t trajectory_run(const experiment_spec& spec) {
+  const std::size_t arms = arm_list(spec).size();
+  return arms == 0 ? 0 : (arms - 1) * spec.seeds;
+}
+
+run_spec make_run_spec(const experiment_spec& spec, const condition& c, const arm_def& a, std::uint64_t seed) {
+  run_spec r = make_run_spec(spec, c, spec.base.agent.algo, seed);
+  a.apply(r);
+  return r;
 }
 
 run_spec make_run_spec(const experiment_spec& spec, const condition& c, core::algorithm a, std::uint64_t seed) {
@@ -79,9 +103,14 @@ run_spec make_run_spec(const experiment_spec& spec, const condition& c, core::al
   return r;
 }
 
-bool run_experiment(const experiment_spec& spec, experiment_result& out, std::string& error) {
+namespace {
+
+// Validates and loads; fills out.keys and out.worlds, and `robots`.
+bool prepare(const experiment_spec& spec, experiment_result& out, std::vector<sim::robot_config>& robots,
+             std::string& error) {
   out = experiment_result{};
-  if (spec.algos.empty() || spec.conditions.empty() || spec.seeds == 0) {
+  const std::vector<arm_def> arms = arm_list(spec);
+  if (arms.empty() || spec.conditions.empty() || spec.seeds == 0) {
     error = "experiment: need at least one algorithm, one condition and one seed";
     return false;
   }
@@ -94,7 +123,6 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
     }
     robot = std::move(r).value();
   }
-  std::vector<sim::robot_config> robots;
   for (const condition& c : spec.conditions) {
     if (!(c.beta > 0.0 && c.beta <= 1.0)) {
       error = "beta " + format_double(c.beta) + ": must be in (0, 1]";
@@ -120,7 +148,11 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
       error = "world '" + c.world + "': " + problem;
       return false;
     }
-    for (core::algorithm a : spec.algos) {
+    for (const arm_def& a : arms) {
+      if (a.variant == nullptr) {
+        error = "arm '" + a.name + "': not a known variant";
+        return false;
+      }
       const run_spec rs = make_run_spec(spec, c, a, spec.first_seed);
       if (const char* why = core::describe_invalid(rs.bands)) {
         error = "bands for " + c.label() + " (half-widths " + std::to_string(rs.bands.half_width_mm[0]) + "/" +
@@ -130,7 +162,7 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
       }
       core::agent_config ac = rs.agent;
       if (const char* why = core::describe_invalid(ac)) {
-        error = std::string("agent configuration for ") + core::to_string(a) + ", " + c.label() + ": " + why;
+        error = "agent configuration for " + a.name + ", " + c.label() + ": " + why;
         return false;
       }
     }
@@ -139,14 +171,44 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
   }
 
   for (std::size_t ci = 0; ci < spec.conditions.size(); ++ci)
-    for (core::algorithm a : spec.algos)
-      for (std::uint32_t k = 0; k < spec.seeds; ++k) out.keys.push_back({ci, a, spec.first_seed + k});
+    for (std::size_t ai = 0; ai < arms.size(); ++ai)
+      for (std::uint32_t k = 0; k < spec.seeds; ++k) {
+        const run_spec rs = make_run_spec(spec, spec.conditions[ci], arms[ai], spec.first_seed + k);
+        out.keys.push_back({ci, rs.agent.algo, spec.first_seed + k, ai});
+      }
   out.outcomes.resize(out.keys.size());
-  const std::size_t traj_index = static_cast<std::size_t>(spec.algos.size() - 1) * spec.seeds;  // cond 0, last arm, first seed
+  return true;
+}
+
+}  // namespace
+
+bool plan_experiment(const experiment_spec& spec, experiment_result& out, std::string& error) {
+  std::vector<sim::robot_config> robots;
+  return prepare(spec, out, robots, error);
+}
+
+bool run_experiment(const experiment_spec& spec, experiment_result& out, std::string& error,
+                    const std::vector<std::size_t>* only) {
+  std::vector<sim::robot_config> robots;
+  if (!prepare(spec, out, robots, error)) return false;
+  const std::vector<arm_def> arms = arm_list(spec);
+  const std::size_t traj_index = trajectory_run(spec);
+  std::vector<std::size_t> todo;
+  if (only != nullptr) {
+    for (std::size_t i : *only) {
+      if (i >= out.keys.size()) {
+        error = "run index " + std::to_string(i) + " out of range (the sweep has " + std::to_string(out.keys.size()) + " runs)";
+        return false;
+      }
+      todo.push_back(i);
+    }
+  } else {
+    for (std::size_t i = 0; i < out.keys.size(); ++i) todo.push_back(i);
+  }
 
   unsigned jobs = spec.jobs != 0 ? spec.jobs : std::thread::hardware_concurrency();
   if (jobs == 0) jobs = 1;
-  if (jobs > out.keys.size()) jobs = static_cast<unsigned>(out.keys.size());
+  if (jobs > todo.size()) jobs = static_cast<unsigned>(todo.size());
 
   const auto t0 = std::chrono::steady_clock::now();
   std::atomic<std::size_t> next{0};
@@ -155,10 +217,11 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
   std::condition_variable cv;
   auto worker = [&] {
     for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= out.keys.size() || interrupted()) break;
+      const std::size_t t = next.fetch_add(1);
+      if (t >= todo.size() || interrupted()) break;
+      const std::size_t i = todo[t];
       const run_key& k = out.keys[i];
-      run_spec rs = make_run_spec(spec, spec.conditions[k.condition], k.algo, k.seed);
+      run_spec rs = make_run_spec(spec, spec.conditions[k.condition], arms[k.arm], k.seed);
       rs.record_trajectory = i == traj_index;
       out.outcomes[i] = simulate_run(out.worlds[k.condition], robots[k.condition], rs);
       {
@@ -172,9 +235,9 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
   std::vector<std::thread> pool;
   for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
   {
-    progress_bar bar("experiment", out.keys.size(), spec.progress && progress_bar::stderr_is_terminal());
+    progress_bar bar("experiment", todo.size(), spec.progress && progress_bar::stderr_is_terminal());
     std::unique_lock<std::mutex> lock(m);
-    while (done.load() < out.keys.size() && !interrupted()) {
+    while (done.load() < todo.size() && !interrupted()) {
       cv.wait_for(lock, std::chrono::milliseconds(200));
       bar.update(done.load());
     }
@@ -183,12 +246,12 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
   out.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.interrupted = interrupted();
   if (out.interrupted) {
-    error = "interrupted after " + std::to_string(done.load()) + " of " + std::to_string(out.keys.size()) + " runs";
+    error = "interrupted after " + std::to_string(done.load()) + " of " + std::to_string(todo.size()) + " runs";
     return false;
   }
-  for (std::size_t i = 0; i < out.keys.size(); ++i) {
+  for (std::size_t i : todo) {
     if (!out.outcomes[i].ok) {
-      error = std::string("run ") + core::to_string(out.keys[i].algo) + " seed " + std::to_string(out.keys[i].seed) +
+      error = "run " + arms[out.keys[i].arm].name + " seed " + std::to_string(out.keys[i].seed) +
               " (" + spec.conditions[out.keys[i].condition].label() + "): " + out.outcomes[i].error;
       return false;
     }
@@ -197,6 +260,7 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
 }
 
 void write_runs_csv(std::ostream& os, const experiment_spec& spec, const experiment_result& res) {
+  const std::vector<arm_def> arms = arm_list(spec);
   csv_writer w(os);
   w.field("condition").field("world").field("phi").field("beta").field("band_scale").field("noise");
   w.field("arm").field("seed");
@@ -208,7 +272,7 @@ void write_runs_csv(std::ostream& os, const experiment_spec& spec, const experim
     const condition& c = spec.conditions[k.condition];
     const run_outcome& o = res.outcomes[i];
     w.field(c.label()).field(c.world).field(core::to_string(c.phi)).field(c.beta).field(c.band_scale).field(c.noise);
-    w.field(core::to_string(k.algo)).field(k.seed);
+    w.field(arms[k.arm].name).field(k.seed);
     for (const auto& m : run_metrics()) w.field(m.get(o));
     char crc[16];
     std::snprintf(crc, sizeof crc, "%08x", o.table_crc);
@@ -218,6 +282,7 @@ void write_runs_csv(std::ostream& os, const experiment_spec& spec, const experim
 }
 
 void write_windows_csv(std::ostream& os, const experiment_spec& spec, const experiment_result& res) {
+  const std::vector<arm_def> arms = arm_list(spec);
   csv_writer w(os);
   w.header({"condition", "arm", "seed", "phase", "step_begin", "step_end", "collisions", "contacts",
             "cumulative_collisions", "forward_fraction", "distance_m", "rho", "mean_phi"});
@@ -226,7 +291,7 @@ void write_windows_csv(std::ostream& os, const experiment_spec& spec, const expe
     const std::string label = spec.conditions[k.condition].label();
     for (const window_row& r : res.outcomes[i].windows) {
       const auto n = r.step_end - r.step_begin;
-      w.field(label).field(core::to_string(k.algo)).field(k.seed).field(to_string(r.ph)).field(r.step_begin);
+      w.field(label).field(arms[k.arm].name).field(k.seed).field(to_string(r.ph)).field(r.step_begin);
       w.field(r.step_end).field(r.collisions).field(r.contacts).field(r.cumulative_collisions);
       w.field(n ? u(r.forward) / u(n) : 0.0).field(r.distance_mm / 1000.0).field(r.rho).field(r.mean_phi);
       w.end_row();
@@ -236,20 +301,86 @@ void write_windows_csv(std::ostream& os, const experiment_spec& spec, const expe
 
 namespace {
 
-// Values of metric m for (condition, algo), in seed order.
-std::vector<double> values_of(const experiment_result& res, std::size_t cond, core::algorithm a, const metric_def& m) {
+// Values of metric m for (condition, arm index), in seed order.
+std::vector<double> values_of(const experiment_result& res, std::size_t cond, std::size_t arm, const metric_def& m) {
   std::vector<double> v;
   for (std::size_t i = 0; i < res.keys.size(); ++i) {
-    if (res.keys[i].condition == cond && res.keys[i].algo == a) v.push_back(m.get(res.outcomes[i]));
+    if (res.keys[i].condition == cond && res.keys[i].arm == arm) v.push_back(m.get(res.outcomes[i]));
   }
   return v;
 }
+
+const metric_def* find_metric(const std::string& name) {
+  for (const auto& m : run_metrics()) {
+    if (name == m.name) return &m;
+  }
+  return nullptr;
+}
+
+double mean_of(const std::vector<double>& v) { return describe(v).mean; }
+
+}  // namespace
+
+win_verdict judge(const experiment_spec& spec, const experiment_result& res, std::size_t ci) {
+  win_verdict v;
+  const std::vector<arm_def> arms = arm_list(spec);
+  const metric_def* metric = find_metric(spec.win.metric);
+  const metric_def* fwd = find_metric("learn_forward_fraction");
+  const metric_def* dist = find_metric("learn_distance_m");
+  if (metric == nullptr || fwd == nullptr || dist == nullptr) return v;
+  std::size_t base = arms.size();
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    if (arms[a].name != "r" && arms[a].name != "q") continue;
+    if (base == arms.size() || mean_of(values_of(res, ci, a, *metric)) < mean_of(values_of(res, ci, base, *metric))) base = a;
+  }
+  if (base == arms.size()) return v;
+  v.baseline = arms[base].name;
+  const auto bm = values_of(res, ci, base, *metric);
+  const double bf = mean_of(values_of(res, ci, base, *fwd));
+  const double bd = mean_of(values_of(res, ci, base, *dist));
+  std::vector<double> raw;
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    if (arms[a].name == "r" || arms[a].name == "q" || arms[a].reflex) continue;
+    win_candidate c;
+    c.arm = arms[a].name;
+    const auto cm = values_of(res, ci, a, *metric);
+    c.mean = mean_of(cm);
+    c.baseline_mean = mean_of(bm);
+    c.p = wilcoxon_signed_rank(cm, bm).p;
+    c.forward_ratio = bf > 0.0 ? mean_of(values_of(res, ci, a, *fwd)) / bf : 0.0;
+    c.distance_ratio = bd > 0.0 ? mean_of(values_of(res, ci, a, *dist)) / bd : 0.0;
+    raw.push_back(c.p);
+    v.candidates.push_back(c);
+  }
+  const std::vector<double> adj = holm_adjust(raw);
+  const double floor_ratio = 1.0 - spec.win.tolerance;
+  for (std::size_t i = 0; i < v.candidates.size(); ++i) {
+    win_candidate& c = v.candidates[i];
+    c.p_holm = adj[i];
+    if (!(c.mean < c.baseline_mean)) {
+      c.reason = "not lower than " + v.baseline;
+    } else if (!(c.p_holm < spec.win.alpha)) {
+      c.reason = "Holm p >= " + format_double(spec.win.alpha);
+    } else if (c.forward_ratio < floor_ratio) {
+      c.reason = "forward fraction more than " + format_double(100.0 * spec.win.tolerance) + "% below " + v.baseline;
+    } else if (c.distance_ratio < floor_ratio) {
+      c.reason = "distance more than " + format_double(100.0 * spec.win.tolerance) + "% below " + v.baseline;
+    } else {
+      c.win = true;
+    }
+  }
+  v.applicable = !v.candidates.empty();
+  return v;
+}
+
+namespace {
 
 }  // namespace
 
 std::string summary_json(const experiment_spec& spec, const experiment_result& res) {
   nlohmann::ordered_json j;
-  j["schema"] = "rprime-experiment/1";
+  const std::vector<arm_def> arms = arm_list(spec);
+  j["schema"] = "rprime-experiment/2";
   j["seeds"] = spec.seeds;
   j["first_seed"] = spec.first_seed;
   j["teacher_steps"] = spec.base.teacher_steps;
@@ -259,7 +390,10 @@ std::string summary_json(const experiment_spec& spec, const experiment_result& r
   j["alpha"] = spec.base.agent.alpha.to_double();
   j["epsilon"] = spec.base.agent.epsilon.to_double();
   j["gamma"] = spec.base.agent.gamma.to_double();
-  j["elapsed_s"] = res.elapsed_s;
+  j["win_rule"] = {{"metric", spec.win.metric},
+                   {"alpha", spec.win.alpha},
+                   {"tolerance", spec.win.tolerance},
+                   {"validation_world", spec.win.validation_world}};
   nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
   for (const auto& m : run_metrics()) metrics[m.name] = m.description;
   j["metrics"] = metrics;
@@ -273,26 +407,26 @@ std::string summary_json(const experiment_spec& spec, const experiment_result& r
     cj["beta"] = c.beta;
     cj["band_scale"] = c.band_scale;
     cj["noise"] = c.noise;
-    nlohmann::ordered_json arms = nlohmann::ordered_json::object();
-    for (core::algorithm a : spec.algos) {
+    nlohmann::ordered_json armj = nlohmann::ordered_json::object();
+    for (std::size_t a = 0; a < arms.size(); ++a) {
       nlohmann::ordered_json aj = nlohmann::ordered_json::object();
       for (const auto& m : run_metrics()) {
         const summary_stats s = describe(values_of(res, ci, a, m));
         aj[m.name] = {{"n", s.n}, {"mean", s.mean}, {"sd", s.sd}, {"median", s.median}, {"min", s.min}, {"max", s.max}};
       }
-      arms[core::to_string(a)] = aj;
+      armj[arms[a].name] = aj;
     }
-    cj["arms"] = arms;
+    cj["arms"] = armj;
     nlohmann::ordered_json tests = nlohmann::ordered_json::array();
-    for (std::size_t x = 0; x < spec.algos.size(); ++x) {
-      for (std::size_t y = x + 1; y < spec.algos.size(); ++y) {
+    for (std::size_t x = 0; x < arms.size(); ++x) {
+      for (std::size_t y = x + 1; y < arms.size(); ++y) {
         nlohmann::ordered_json tj;
-        tj["a"] = core::to_string(spec.algos[x]);
-        tj["b"] = core::to_string(spec.algos[y]);
+        tj["a"] = arms[x].name;
+        tj["b"] = arms[y].name;
         nlohmann::ordered_json per = nlohmann::ordered_json::object();
         for (const auto& m : run_metrics()) {
-          const auto va = values_of(res, ci, spec.algos[x], m);
-          const auto vb = values_of(res, ci, spec.algos[y], m);
+          const auto va = values_of(res, ci, x, m);
+          const auto vb = values_of(res, ci, y, m);
           const test_result w = wilcoxon_signed_rank(va, vb);
           const test_result mw = mann_whitney_u(va, vb);
           per[m.name] = {{"mean_diff_b_minus_a", describe(vb).mean - describe(va).mean},
@@ -309,23 +443,65 @@ std::string summary_json(const experiment_spec& spec, const experiment_result& r
       }
     }
     cj["tests"] = tests;
+    const win_verdict v = judge(spec, res, ci);
+    nlohmann::ordered_json vj;
+    vj["applicable"] = v.applicable;
+    vj["baseline"] = v.baseline;
+    nlohmann::ordered_json cands = nlohmann::ordered_json::array();
+    for (const win_candidate& w : v.candidates) {
+      cands.push_back({{"arm", w.arm},
+                       {"mean", w.mean},
+                       {"baseline_mean", w.baseline_mean},
+                       {"wilcoxon_p", w.p},
+                       {"holm_p", w.p_holm},
+                       {"forward_ratio", w.forward_ratio},
+                       {"distance_ratio", w.distance_ratio},
+                       {"win", w.win},
+                       {"reason", w.reason}});
+    }
+    vj["candidates"] = cands;
+    cj["verdict"] = vj;
     conds.push_back(cj);
   }
   j["conditions"] = conds;
+  // The decision: arms that win on every condition of the validation world.
+  nlohmann::ordered_json winners = nlohmann::ordered_json::array();
+  bool judged = false;
+  std::vector<std::string> names;
+  for (const arm_def& a : arms) names.push_back(a.name);
+  std::vector<int> wins(arms.size(), 0);
+  int validation_conditions = 0;
+  for (std::size_t ci = 0; ci < spec.conditions.size(); ++ci) {
+    if (spec.conditions[ci].world != spec.win.validation_world) continue;
+    const win_verdict v = judge(spec, res, ci);
+    if (!v.applicable) continue;
+    judged = true;
+    ++validation_conditions;
+    for (const win_candidate& c : v.candidates) {
+      for (std::size_t a = 0; a < arms.size(); ++a) {
+        if (names[a] == c.arm && c.win) ++wins[a];
+      }
+    }
+  }
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    if (judged && wins[a] == validation_conditions) winners.push_back(names[a]);
+  }
+  j["decision"] = {{"validation_world", spec.win.validation_world}, {"judged", judged}, {"winners", winners}};
   return j.dump(2) + "\n";
 }
 
 void print_summary(std::ostream& os, const experiment_spec& spec, const experiment_result& res) {
+  const std::vector<arm_def> arms = arm_list(spec);
   for (std::size_t ci = 0; ci < spec.conditions.size(); ++ci) {
     os << "\n== " << spec.conditions[ci].label() << "  (" << spec.seeds << " paired seeds, mean ± sd)\n";
     char line[256];
     std::snprintf(line, sizeof line, "%-30s", "metric");
     os << line;
-    for (core::algorithm a : spec.algos) {
-      std::snprintf(line, sizeof line, " %22s", core::to_string(a));
+    for (const arm_def& a : arms) {
+      std::snprintf(line, sizeof line, " %22s", a.name.c_str());
       os << line;
     }
-    const bool pair = spec.algos.size() >= 2;
+    const bool pair = arms.size() >= 2;
     if (pair) os << "   Wilcoxon p  M-W U p";
     os << "\n";
     for (const auto& m : run_metrics()) {
@@ -336,23 +512,35 @@ void print_summary(std::ostream& os, const experiment_spec& spec, const experime
                                std::string(m.name).find("per_m") != std::string::npos
                            ? 3
                            : 1;
-      for (core::algorithm a : spec.algos) {
+      for (std::size_t a = 0; a < arms.size(); ++a) {
         const summary_stats s = describe(values_of(res, ci, a, m));
         const std::string cell = fmt(s.mean, prec) + " ± " + fmt(s.sd, prec);
         std::snprintf(line, sizeof line, " %22s", cell.c_str());
         os << line;
       }
       if (pair) {
-        const auto va = values_of(res, ci, spec.algos[0], m);
-        const auto vb = values_of(res, ci, spec.algos[1], m);
+        const auto va = values_of(res, ci, 0, m);
+        const auto vb = values_of(res, ci, 1, m);
         std::snprintf(line, sizeof line, "   %10s %8s", fmt_p(wilcoxon_signed_rank(va, vb).p).c_str(),
                       fmt_p(mann_whitney_u(va, vb).p).c_str());
         os << line;
       }
       os << "\n";
     }
+    const win_verdict v = judge(spec, res, ci);
+    if (v.applicable) {
+      os << "win rule (" << spec.win.metric << ", Holm p < " << format_double(spec.win.alpha) << " vs baseline "
+         << v.baseline << ", forward and distance >= " << format_double(100.0 * (1.0 - spec.win.tolerance))
+         << "% of it):\n";
+      for (const win_candidate& c : v.candidates) {
+        std::snprintf(line, sizeof line, "  %-22s %9.3f vs %9.3f  p %-9s Holm %-9s fwd x%.2f dist x%.2f  %s\n",
+                      c.arm.c_str(), c.mean, c.baseline_mean, fmt_p(c.p).c_str(), fmt_p(c.p_holm).c_str(),
+                      c.forward_ratio, c.distance_ratio, c.win ? "WIN" : c.reason.c_str());
+        os << line;
+      }
+    }
   }
-  if (spec.algos.size() > 2) os << "(p-values compare the first two arms; summary.json has every pair)\n";
+  if (arms.size() > 2) os << "(p-values compare the first two arms; summary.json has every pair)\n";
 }
 
 }  // namespace rprime::host

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "rprime/core/policy_image.hpp"
+#include "rprime/host/reflex_link.hpp"
 #include "rprime/host/sim_link.hpp"
 #include "rprime/sim/rng.hpp"
 #include "rprime/sim/simulator.hpp"
@@ -49,10 +50,12 @@ std::uint64_t eval_seed(std::uint64_t seed) {
 }
 
 bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
-                     std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error) {
+                     std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
+                     const control::reflex_config* reflex) {
   out = eval_summary{};
-  auto link = make_sim_link(w, r, seed, error);
+  std::unique_ptr<robot_link> link = make_sim_link(w, r, seed, error);
   if (!link) return false;
+  if (reflex != nullptr) link = std::make_unique<reflex_link>(std::move(link), *reflex);
   sim::simulator& sim = *link->simulator();
   session s(*link, ctrl);
   for (std::uint32_t ep = 0; ep < episodes; ++ep) {
@@ -95,8 +98,14 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
     out.error = std::string("band configuration: ") + core::describe_invalid(spec.bands);
     return out;
   }
-  auto link = make_sim_link(w, r, spec.seed, out.error);
+  std::unique_ptr<robot_link> link = make_sim_link(w, r, spec.seed, out.error);
   if (!link) return out;
+  const reflex_link* reflex = nullptr;
+  if (spec.safety_reflex) {
+    auto wrapped = std::make_unique<reflex_link>(std::move(link), spec.reflex);
+    reflex = wrapped.get();
+    link = std::move(wrapped);
+  }
 
   session s(*link, *ctrl);
   metrics_recorder metrics(spec.window, spec.tail);
@@ -122,13 +131,14 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
   out.final_rho = ctrl->rho_double();
   out.saturations = ctrl->saturations();
   out.table_crc = ctrl->table_crc();
+  out.reflex_overrides = reflex != nullptr ? reflex->reflex().counters().overrides : 0;
   out.image.resize(core::image_size<controller::encoder_type>());
   const auto n = core::save_image(*ctrl, 0, out.image.data(), out.image.size());
   out.image.resize(n.ok() ? n.value() : 0);
 
   if (spec.eval_episodes > 0 && !out.interrupted) {
     if (!evaluate_greedy(w, r, *ctrl, eval_seed(spec.seed), spec.eval_episodes, spec.eval_steps, out.eval,
-                         out.error)) {
+                         out.error, spec.safety_reflex ? &spec.reflex : nullptr)) {
       return out;
     }
   }

@@ -185,4 +185,19 @@ test_result mann_whitney_u(const std::vector<double>& x, const std::vector<doubl
   return res;
 }
 
+std::vector<double> holm_adjust(const std::vector<double>& p) {
+  const std::size_t m = p.size();
+  std::vector<std::size_t> order(m);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> adj(m, 1.0);
+  double running = 0.0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const double scaled = std::min(1.0, static_cast<double>(m - i) * p[order[i]]);
+    running = std::max(running, scaled);
+    adj[order[i]] = running;
+  }
+  return adj;
+}
+
 }  // namespace rprime::host

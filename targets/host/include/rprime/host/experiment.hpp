@@ -1,6 +1,7 @@
-// `rprime experiment`: arms (algorithms) x conditions x paired seeds, run
-// on a thread pool, written as runs.csv, windows.csv, summary.json and a
-// printed table (formats: docs/EXPERIMENTS.md).
+// `rprime experiment`: arms (variants, host/variants.hpp) x conditions x
+// paired seeds, run on a thread pool, written as runs.csv, windows.csv,
+// summary.json and a printed table (formats: docs/EXPERIMENTS.md), with the
+// issue's win rule computed per condition (win_verdict below).
 //
 // Results are independent of the thread count: each run is a pure function
 // of its (condition, arm, seed) and lands in its own slot; output is written
@@ -15,6 +16,7 @@
 
 #include "rprime/core/agent.hpp"
 #include "rprime/host/runner.hpp"
+#include "rprime/host/variants.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
 
@@ -31,9 +33,27 @@ struct condition {
   [[nodiscard]] std::string label() const;
 };
 
-// A sweep: every algorithm x every condition x `seeds` paired seeds.
+// The win rule (issue 9): a candidate arm wins on a condition when, on
+// `metric` (lower is better), its paired Wilcoxon p against the baseline,
+// Holm-adjusted across all candidates of that condition, is below `alpha`,
+// its mean is below the baseline's, and its mean learning forward fraction
+// and learning distance are each at least (1 - tolerance) x the baseline's.
+// The baseline is the better (lower mean `metric`) of the arms named "r"
+// and "q"; candidates are every other arm except "r", "q" and "+reflex"
+// arms (those are reported, never candidates).
+struct win_rule {
+  std::string metric = "learn_collisions_per_m";  // a run_metrics() name, lower is better
+  double alpha = 0.01;  // after Holm
+  double tolerance = 0.05;  // forward fraction and distance at most this far below the baseline
+  std::string validation_world = "holdout";  // the verdict that decides the default
+};
+
+// A sweep: every arm x every condition x `seeds` paired seeds.
 struct experiment_spec {
-  std::vector<core::algorithm> algos{core::algorithm::r, core::algorithm::rprime};  // the arms
+  // The arms when `arms` is empty (plain algorithms, named as core::to_string).
+  std::vector<core::algorithm> algos{core::algorithm::r, core::algorithm::rprime};
+  std::vector<arm_def> arms;  // the arms by variant; overrides `algos` when non-empty
+  win_rule win{};  // the verdict's settings
   std::vector<condition> conditions{condition{}};  // the conditions
   std::uint32_t seeds = 30;  // seeds per arm and condition
   std::uint64_t first_seed = 1;  // seeds first_seed .. first_seed + seeds - 1
@@ -52,11 +72,15 @@ struct metric_def {
 // Every per-run metric, in column order.
 const std::vector<metric_def>& run_metrics();
 
+// The arms of `spec`: `arms`, or one per entry of `algos`.
+std::vector<arm_def> arm_list(const experiment_spec& spec);
+
 // Which run an outcome belongs to.
 struct run_key {
   std::size_t condition = 0;  // index in experiment_spec::conditions
-  core::algorithm algo = core::algorithm::rprime;  // the arm
+  core::algorithm algo = core::algorithm::rprime;  // the arm's base algorithm
   std::uint64_t seed = 0;  // the run seed
+  std::size_t arm = 0;  // index in arm_list(spec)
 };
 
 // Every run of an experiment.
@@ -68,20 +92,50 @@ struct experiment_result {
   bool interrupted = false;  // Ctrl-C cut the experiment short
 };
 
-// Loads the worlds, validates every configuration, runs everything.
-// Returns false with `error` on bad input or a failed run.
-bool run_experiment(const experiment_spec& spec, experiment_result& out, std::string& error);
+// Loads the worlds, validates every configuration, runs everything (or,
+// with `only`, just those indices into the (condition, arm, seed) order;
+// the other outcomes stay default, ok = false). Returns false with `error`
+// on bad input or a failed run.
+bool run_experiment(const experiment_spec& spec, experiment_result& out, std::string& error,
+                    const std::vector<std::size_t>* only = nullptr);
+
+// Fills out.keys (all runs, in order) and out.worlds without running;
+// for --merge. Returns false with `error` on bad input.
+bool plan_experiment(const experiment_spec& spec, experiment_result& out, std::string& error);
+
+// Index of the run whose trajectory is recorded (condition 0, last arm, first seed).
+std::size_t trajectory_run(const experiment_spec& spec);
 
 // Writers (they write what they are given; the caller opens the files).
 void write_runs_csv(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
 // windows.csv: each run's learning-curve windows.
 void write_windows_csv(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
-// summary.json: schema "rprime-experiment/1" (docs/EXPERIMENTS.md).
+// summary.json: schema "rprime-experiment/2" (docs/EXPERIMENTS.md). A pure
+// function of the runs (no timing), so a merged sweep gives the same bytes.
 std::string summary_json(const experiment_spec& spec, const experiment_result& res);
 // The printed table: per condition, mean +/- sd per arm and the p-values.
 void print_summary(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
 
 // Builds the run spec of one (condition, algo, seed).
 run_spec make_run_spec(const experiment_spec& spec, const condition& c, core::algorithm a, std::uint64_t seed);
+// The same for an arm: the condition, then the arm's variant (and reflex).
+run_spec make_run_spec(const experiment_spec& spec, const condition& c, const arm_def& a, std::uint64_t seed);
+
+// One candidate's line of a verdict.
+struct win_candidate {
+  std::string arm;  // the candidate
+  double mean = 0.0, baseline_mean = 0.0;  // of the rule's metric
+  double p = 1.0, p_holm = 1.0;  // paired Wilcoxon against the baseline, raw and Holm-adjusted
+  double forward_ratio = 0.0, distance_ratio = 0.0;  // candidate / baseline learning means
+  bool win = false;  // every condition of the rule holds
+  std::string reason;  // why not (empty when win)
+};
+// The win rule applied to one condition.
+struct win_verdict {
+  bool applicable = false;  // false without an "r" or "q" arm, or without candidates
+  std::string baseline;  // "r" or "q"
+  std::vector<win_candidate> candidates;  // in arm order
+};
+win_verdict judge(const experiment_spec& spec, const experiment_result& res, std::size_t condition);
 
 }  // namespace rprime::host

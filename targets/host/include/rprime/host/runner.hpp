@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "rprime/control/safety_reflex.hpp"
 #include "rprime/core/agent.hpp"
 #include "rprime/core/fuzzy.hpp"
 #include "rprime/host/metrics.hpp"
@@ -32,7 +33,7 @@ std::uint64_t eval_seed(std::uint64_t seed);
 
 // One simulated run: teacher, learning and greedy evaluation phases.
 struct run_spec {
-  core::agent_config agent{};   // its seed is replaced by agent_seed(seed)
+  core::agent_config agent{};   // its seed is replaced by agent_seed(seed); holds every issue-9 variant field
   core::band_config bands{};  // fuzzy bands
   std::uint64_t seed = 1;  // run seed (simulator streams, agent, evaluation)
   std::uint32_t teacher_steps = 2000;  // teacher phase steps
@@ -43,6 +44,8 @@ struct run_spec {
   std::uint32_t tail = 2000;    // the late learning window
   teacher_config teacher{};  // the reactive teacher's thresholds
   bool record_trajectory = false;  // keep (phase, x, y, bump) of every teacher/learn step
+  bool safety_reflex = false;  // route the HAL through control::safety_reflex (learning and evaluation)
+  control::reflex_config reflex{};  // its settings
 };
 
 // Totals of the greedy evaluation episodes of a run.
@@ -87,6 +90,7 @@ struct run_outcome {
   double final_rho = 0.0;  // ρ after learning
   std::uint32_t saturations = 0;  // saturated fixed-point operations
   std::uint32_t table_crc = 0;  // CRC-32 of the final table
+  std::uint32_t reflex_overrides = 0;  // forward commands the safety reflex replaced (teacher + learning)
   eval_summary eval{};  // greedy evaluation
   std::vector<window_row> windows;  // the learning curve
   std::vector<trajectory_point> trajectory;  // with run_spec::record_trajectory
@@ -99,8 +103,10 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
 // Greedy evaluation of `ctrl` (unchanged: no learning): `episodes` fresh
 // start poses from a simulator seeded `seed`, `steps` each, stuck episodes
 // ended and counted separately.
+// With `reflex`, the HAL goes through control::safety_reflex.
 // Returns false and sets `error` if the simulator cannot be built.
 bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
-                     std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error);
+                     std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
+                     const control::reflex_config* reflex = nullptr);
 
 }  // namespace rprime::host

@@ -58,6 +58,13 @@ test_result mann_whitney_u(const std::vector<double>& x, const std::vector<doubl
 // scipy.stats.rankdata(method="average").
 std::vector<double> rank_average(const std::vector<double>& xs);
 
+// Holm-Bonferroni step-down adjustment of m p-values (family-wise error
+// control). Sorting p ascending, adjusted p_(i) = max over j <= i of
+// min(1, (m - j + 1) * p_(j)) (1-based i, j); returned in the input order.
+// Ties keep their input order. Matches
+// statsmodels.stats.multitest.multipletests(p, method="holm")[1].
+std::vector<double> holm_adjust(const std::vector<double>& p);
+
 // Upper tail of the standard normal, P(Z >= z).
 double normal_sf(double z);
 

@@ -1,0 +1,35 @@
+// A robot_link whose HAL goes through control::safety_reflex: the same
+// robot, with forward commands gated (rules: control/safety_reflex.hpp).
+#pragma once
+
+#include <memory>
+
+#include "rprime/control/safety_reflex.hpp"
+#include "rprime/host/robot_link.hpp"
+
+namespace rprime::host {
+
+// Wraps `inner` (not nullptr). The reflex's counters: reflex().
+class reflex_link final : public robot_link {
+ public:
+  explicit reflex_link(std::unique_ptr<robot_link> inner, control::reflex_config cfg = {});
+  ~reflex_link() override;
+
+  hal::sonar& sonar() override { return reflex_.sonar(); }
+  hal::motor& motor() override { return reflex_.motor(); }
+  hal::bump& bump() override { return reflex_.bump(); }
+  const hal::clock& clock() const override { return inner_->clock(); }
+  status next_period() override { return inner_->next_period(); }
+  void close() override { inner_->close(); }
+  std::string describe() const override { return inner_->describe() + " (safety reflex on)"; }
+  sim::simulator* simulator() override { return inner_->simulator(); }
+
+  // The supervisor (counters, settings).
+  [[nodiscard]] const control::safety_reflex& reflex() const { return reflex_; }
+
+ private:
+  std::unique_ptr<robot_link> inner_;
+  control::safety_reflex reflex_;
+};
+
+}  // namespace rprime::host

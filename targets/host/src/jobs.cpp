@@ -1,0 +1,200 @@
+#include "rprime/host/jobs.hpp"
+
+#include <fstream>
+#include <iterator>
+
+#include <nlohmann/json.hpp>
+
+namespace rprime::host {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json counts_json(const phase_counts& c) {
+  return {{"steps", c.steps},         {"collisions", c.collisions}, {"contacts", c.contacts},
+          {"forward", c.forward},     {"explored", c.explored},     {"distance_mm", c.distance_mm},
+          {"phi_sum", c.phi_sum},     {"phi_bump_sum", c.phi_bump_sum}, {"bump_states", c.bump_states},
+          {"rho_end", c.rho_end}};
+}
+
+void counts_from(const json& j, phase_counts& c) {
+  c.steps = j.at("steps").get<std::uint64_t>();
+  c.collisions = j.at("collisions").get<std::uint64_t>();
+  c.contacts = j.at("contacts").get<std::uint64_t>();
+  c.forward = j.at("forward").get<std::uint64_t>();
+  c.explored = j.at("explored").get<std::uint64_t>();
+  c.distance_mm = j.at("distance_mm").get<double>();
+  c.phi_sum = j.at("phi_sum").get<double>();
+  c.phi_bump_sum = j.at("phi_bump_sum").get<double>();
+  c.bump_states = j.at("bump_states").get<std::uint64_t>();
+  c.rho_end = j.at("rho_end").get<double>();
+}
+
+const char* phase_name(phase p) { return to_string(p); }
+
+bool phase_from(const std::string& s, phase& p) {
+  for (phase q : {phase::teacher, phase::learn, phase::eval, phase::run}) {
+    if (s == to_string(q)) {
+      p = q;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+std::string run_file_name(const run_key& k) {
+  return "runs/" + std::to_string(k.condition) + "-" + std::to_string(k.arm) + "-" + std::to_string(k.seed) + ".json";
+}
+
+std::string run_json(const experiment_spec& spec, const run_key& k, const run_outcome& o) {
+  const std::vector<arm_def> arms = arm_list(spec);
+  json j;
+  j["schema"] = "rprime-run/1";
+  j["condition"] = k.condition;
+  j["condition_label"] = k.condition < spec.conditions.size() ? spec.conditions[k.condition].label() : "";
+  j["arm"] = k.arm;
+  j["arm_name"] = k.arm < arms.size() ? arms[k.arm].name : "";
+  j["seed"] = k.seed;
+  j["teacher"] = counts_json(o.teacher);
+  j["learn"] = counts_json(o.learn);
+  j["learn_tail_collisions"] = o.learn_tail_collisions;
+  j["final_rho"] = o.final_rho;
+  j["saturations"] = o.saturations;
+  j["table_crc"] = o.table_crc;
+  j["reflex_overrides"] = o.reflex_overrides;
+  j["eval"] = {{"episodes", o.eval.episodes},     {"stuck", o.eval.stuck},
+               {"stuck_bumping", o.eval.stuck_bumping}, {"steps", o.eval.steps},
+               {"collisions", o.eval.collisions}, {"contacts", o.eval.contacts},
+               {"forward", o.eval.forward},       {"distance_mm", o.eval.distance_mm},
+               {"free_steps", o.eval.free_steps}, {"free_collisions", o.eval.free_collisions}};
+  json win = json::array();
+  for (const window_row& w : o.windows) {
+    win.push_back({phase_name(w.ph), w.step_begin, w.step_end, w.collisions, w.contacts, w.forward, w.distance_mm,
+                   w.rho, w.mean_phi, w.cumulative_collisions});
+  }
+  j["windows"] = win;
+  json traj = json::array();
+  for (const trajectory_point& t : o.trajectory) {
+    traj.push_back({phase_name(t.ph), t.x_mm, t.y_mm, t.bump});
+  }
+  j["trajectory"] = traj;
+  return j.dump() + "\n";
+}
+
+bool parse_run_json(const std::string& text, const run_key& expect, run_outcome& o, std::string& error) {
+  o = run_outcome{};
+  try {
+    const json j = json::parse(text);
+    if (j.at("schema") != "rprime-run/1") {
+      error = "not an rprime-run/1 file";
+      return false;
+    }
+    if (j.at("condition").get<std::size_t>() != expect.condition || j.at("arm").get<std::size_t>() != expect.arm ||
+        j.at("seed").get<std::uint64_t>() != expect.seed) {
+      error = "belongs to another run (condition/arm/seed do not match its name)";
+      return false;
+    }
+    counts_from(j.at("teacher"), o.teacher);
+    counts_from(j.at("learn"), o.learn);
+    o.learn_tail_collisions = j.at("learn_tail_collisions").get<std::uint64_t>();
+    o.final_rho = j.at("final_rho").get<double>();
+    o.saturations = j.at("saturations").get<std::uint32_t>();
+    o.table_crc = j.at("table_crc").get<std::uint32_t>();
+    o.reflex_overrides = j.at("reflex_overrides").get<std::uint32_t>();
+    const json& e = j.at("eval");
+    o.eval.episodes = e.at("episodes").get<std::uint32_t>();
+    o.eval.stuck = e.at("stuck").get<std::uint32_t>();
+    o.eval.stuck_bumping = e.at("stuck_bumping").get<std::uint32_t>();
+    o.eval.steps = e.at("steps").get<std::uint64_t>();
+    o.eval.collisions = e.at("collisions").get<std::uint64_t>();
+    o.eval.contacts = e.at("contacts").get<std::uint64_t>();
+    o.eval.forward = e.at("forward").get<std::uint64_t>();
+    o.eval.distance_mm = e.at("distance_mm").get<double>();
+    o.eval.free_steps = e.at("free_steps").get<std::uint64_t>();
+    o.eval.free_collisions = e.at("free_collisions").get<std::uint64_t>();
+    for (const json& w : j.at("windows")) {
+      window_row r;
+      if (!w.is_array() || w.size() != 10 || !phase_from(w.at(0).get<std::string>(), r.ph)) {
+        error = "malformed window row";
+        return false;
+      }
+      r.step_begin = w.at(1).get<std::uint64_t>();
+      r.step_end = w.at(2).get<std::uint64_t>();
+      r.collisions = w.at(3).get<std::uint64_t>();
+      r.contacts = w.at(4).get<std::uint64_t>();
+      r.forward = w.at(5).get<std::uint64_t>();
+      r.distance_mm = w.at(6).get<double>();
+      r.rho = w.at(7).get<double>();
+      r.mean_phi = w.at(8).get<double>();
+      r.cumulative_collisions = w.at(9).get<std::uint64_t>();
+      o.windows.push_back(r);
+    }
+    for (const json& t : j.at("trajectory")) {
+      trajectory_point p{};
+      if (!t.is_array() || t.size() != 4 || !phase_from(t.at(0).get<std::string>(), p.ph)) {
+        error = "malformed trajectory point";
+        return false;
+      }
+      p.x_mm = t.at(1).get<float>();
+      p.y_mm = t.at(2).get<float>();
+      p.bump = t.at(3).get<bool>();
+      o.trajectory.push_back(p);
+    }
+  } catch (const nlohmann::json::exception& ex) {
+    error = std::string("malformed: ") + ex.what();
+    return false;
+  }
+  o.ok = true;
+  return true;
+}
+
+bool load_runs(const std::string& dir, const experiment_spec& spec, experiment_result& plan, std::string& error) {
+  std::vector<std::string> problems;
+  std::size_t bad = 0;
+  plan.outcomes.assign(plan.keys.size(), run_outcome{});
+  for (std::size_t i = 0; i < plan.keys.size(); ++i) {
+    const std::string path = dir + "/" + run_file_name(plan.keys[i]);
+    std::ifstream f(path, std::ios::binary);
+    std::string why;
+    if (!f) {
+      why = "missing";
+    } else {
+      const std::string text{std::istreambuf_iterator<char>(f), {}};
+      if (!parse_run_json(text, plan.keys[i], plan.outcomes[i], why)) {
+        // why is set
+      }
+    }
+    if (!why.empty()) {
+      ++bad;
+      if (problems.size() < 3) problems.push_back(path + ": " + why);
+    }
+  }
+  (void)spec;
+  if (bad == 0) return true;
+  error = std::to_string(bad) + " of " + std::to_string(plan.keys.size()) + " run files missing or malformed";
+  for (const std::string& p : problems) error += "; " + p;
+  return false;
+}
+
+std::string shell_quote(const std::string& s) {
+  bool plain = !s.empty();
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                    c == '_' || c == '.' || c == '/' || c == ',' || c == '=' || c == '+' || c == ':';
+    plain = plain && ok;
+  }
+  if (plain) return s;
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+}  // namespace rprime::host
