@@ -1,6 +1,7 @@
 // rprime-sim: the simulated Pioneer 1 served as a robot on a link.
 //   rprime-sim --world corridor --pty --link /tmp/pioneer   # a serial robot
-//   rprime-sim --world corridor --tcp 8101                  # like MobileSim
+//   rprime-sim --world corridor --tcp 8101                  # like MobileSim, on 127.0.0.1
+//   rprime-sim --bind 0.0.0.0 --tcp 8101                    # reachable from the network
 //   rprime-sim --world corridor --pty --lockstep            # training speed
 // Transports: --pty and --tcp (PSOS, sim/psos). The CAN backend adds
 // --can IFACE in the "transports" block below.
@@ -31,10 +32,12 @@ extern "C" void on_signal(int) { g_stop = 1; }
 struct options {
   std::string world = "corridor";
   std::string robot;
+  bool allow_outside_includes = false;
   std::uint64_t seed = 0;
   bool pty = false;
   std::string link;
   std::optional<std::string> tcp;
+  std::string bind;
   std::string can;
   std::string can_trace;
   double speed = 1.0;
@@ -64,6 +67,8 @@ int main(int argc, char** argv) {
   CLI::App app{"rprime-sim: a simulated Pioneer 1 served as a PSOS robot on a pty or TCP"};
   app.add_option("--world", o.world, "shipped world name or .toml/.map path")->capture_default_str();
   app.add_option("--robot", o.robot, "robot file name or path (default: Pioneer 1)");
+  app.add_flag("--allow-outside-includes", o.allow_outside_includes,
+               "let the world file's `map = ...` include a file outside its directory");
   app.add_option("--seed", o.seed, "simulator seed (start pose, noise, people)")->capture_default_str();
   // transports
   app.add_flag("--pty", o.pty, "serve on a new pseudo-terminal; prints its slave path");
@@ -71,6 +76,9 @@ int main(int argc, char** argv) {
   app.add_option("--tcp", o.tcp, "serve on TCP [HOST:]PORT (default 127.0.0.1:8101; loopback unless a host is given)")
       ->expected(0, 1)
       ->default_str("8101");
+  app.add_option("--bind", o.bind,
+                 "with --tcp: listen on this address even if it is not loopback (e.g. 0.0.0.0: every interface); "
+                 "without it only 127.0.0.1/::1/localhost are accepted");
   app.add_option("--can", o.can, "serve as a CAN robot on this SocketCAN interface (e.g. vcan0; hal/can/rprime.dbc)");
   app.add_option("--can-trace", o.can_trace, "with --can: write every published cycle (pose, ranges) to this CSV");
   app.add_option("--speed", o.speed, "simulated time runs this many times faster (SIP period and watchdog scale)")
@@ -94,13 +102,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rprime-sim: choose one transport: --pty, --tcp or --can\n");
     return 2;
   }
+  if (!o.bind.empty() && (o.pty || !o.can.empty())) {
+    std::fprintf(stderr, "rprime-sim: --bind is for --tcp\n");
+    return 2;
+  }
   if (!o.can_trace.empty() && o.can.empty()) {
     std::fprintf(stderr, "rprime-sim: --can-trace needs --can\n");
     return 2;
   }
   if (!o.pty && !o.tcp && o.can.empty()) o.tcp = std::string("8101");
 
-  auto w = sim::open_world(o.world);
+  sim::load_options lo;
+  lo.allow_outside_includes = o.allow_outside_includes;
+  auto w = sim::open_world(o.world, lo);
   if (!w) {
     std::fprintf(stderr, "rprime-sim: %s\n", w.error().to_string().c_str());
     return 1;
@@ -164,15 +178,30 @@ int main(int argc, char** argv) {
     stream = std::move(p);
   } else {
     posix::endpoint ep;
-    if (posix::parse_endpoint(*o.tcp, ep, "127.0.0.1", true) != status::ok) {
+    if (posix::parse_endpoint(*o.tcp, ep, o.bind.empty() ? "127.0.0.1" : o.bind, true) != status::ok) {
       std::fprintf(stderr, "rprime-sim: bad --tcp '%s': want [HOST:]PORT, port 0..65535 (0 = any free port)\n", o.tcp->c_str());
       return 2;
     }
+    if (!o.bind.empty() && ep.host != o.bind) {
+      std::fprintf(stderr, "rprime-sim: --tcp %s names host '%s' but --bind is '%s': give the host once\n",
+                   o.tcp->c_str(), ep.host.c_str(), o.bind.c_str());
+      return 2;
+    }
+    const bool remote = !o.bind.empty();
+    if (!remote && !posix::is_loopback(ep)) {
+      std::fprintf(stderr,
+                   "rprime-sim: --tcp %s would listen beyond this machine (not a loopback address); "
+                   "to expose the robot, say so: --bind %s --tcp %u\n",
+                   o.tcp->c_str(), ep.host.c_str(), ep.port);
+      return 2;
+    }
     auto t = std::make_unique<posix::tcp_server>();
-    const status s = t->listen(ep);
+    const status s = t->listen(ep, remote);
     if (s != status::ok) {
       std::fprintf(stderr, "rprime-sim: cannot listen on %s:%u: %s\n", ep.host.c_str(), ep.port,
-                   s == status::not_found ? "unknown host" : "address in use or not permitted");
+                   s == status::not_found ? "unknown host"
+                   : s == status::invalid_argument ? "not a loopback address (use --bind)"
+                                                    : "address in use or not permitted");
       return 1;
     }
     std::printf("rprime-sim: listening on %s:%u\n", ep.host.c_str(), t->port());

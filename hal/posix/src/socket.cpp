@@ -31,6 +31,19 @@ status resolve(const endpoint& ep, sockaddr_storage& out, socklen_t& len, bool p
   return status::ok;
 }
 
+bool loopback_addr(const sockaddr* a) {
+  if (a->sa_family == AF_INET) {
+    const auto* in = reinterpret_cast<const sockaddr_in*>(a);
+    return (ntohl(in->sin_addr.s_addr) >> 24) == 127u;
+  }
+  if (a->sa_family == AF_INET6) {
+    const auto* in6 = reinterpret_cast<const sockaddr_in6*>(a);
+    if (IN6_IS_ADDR_LOOPBACK(&in6->sin6_addr)) return true;
+    return IN6_IS_ADDR_V4MAPPED(&in6->sin6_addr) && in6->sin6_addr.s6_addr[12] == 127u;
+  }
+  return false;
+}
+
 void no_delay(int fd) {
   const int one = 1;
   ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
@@ -56,6 +69,22 @@ status parse_endpoint(const std::string& text, endpoint& out, const std::string&
   out.host = host;
   out.port = static_cast<std::uint16_t>(p);
   return status::ok;
+}
+
+bool is_loopback(const endpoint& ep) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE;
+  addrinfo* res = nullptr;
+  const std::string port = std::to_string(ep.port);
+  if (ep.host.empty() || ::getaddrinfo(ep.host.c_str(), port.c_str(), &hints, &res) != 0 || res == nullptr) {
+    return false;
+  }
+  bool all = true;
+  for (const addrinfo* p = res; p != nullptr; p = p->ai_next) all = all && loopback_addr(p->ai_addr);
+  ::freeaddrinfo(res);
+  return all;
 }
 
 status tcp_client::open() {
@@ -112,10 +141,11 @@ tcp_server::~tcp_server() {
   if (listen_fd_ >= 0) ::close(listen_fd_);
 }
 
-status tcp_server::listen(const endpoint& ep) {
+status tcp_server::listen(const endpoint& ep, bool allow_remote) {
   sockaddr_storage addr{};
   socklen_t len = 0;
   if (const status s = resolve(ep, addr, len, true); s != status::ok) return s;
+  if (!allow_remote && !loopback_addr(reinterpret_cast<const sockaddr*>(&addr))) return status::invalid_argument;
   const int fd = ::socket(addr.ss_family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) return status::io_error;
   const int one = 1;

@@ -85,7 +85,7 @@ load_result<robot_config> parse_robot_toml(std::string_view text, std::string_vi
 load_result<robot_config> load_robot(const std::filesystem::path& path) {
   std::string text;
   load_error err;
-  if (!slurp(path, text, err)) return err;
+  if (!slurp(path, text, err, max_toml_bytes)) return err;
   return parse_robot_toml(text, path.string());
 }
 

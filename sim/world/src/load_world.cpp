@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
-#include <sstream>
 
 #include "rprime/sim/loader.hpp"
 #include "toml_reader.hpp"
@@ -186,7 +185,22 @@ void check_routes(const toml::table& root, const world& w) {
   }
 }
 
-world read_world(const toml::table& root, std::string_view source, const std::filesystem::path& base_dir) {
+// Where an include really is: `..` and symlinks resolved (as far as the
+// path exists). Throws std::filesystem_error on OS failures.
+std::filesystem::path resolved(const std::filesystem::path& p) {
+  return std::filesystem::weakly_canonical(std::filesystem::absolute(p));
+}
+
+// true when `p` is `dir` or below it (both resolved).
+bool inside(const std::filesystem::path& p, const std::filesystem::path& dir) {
+  const std::filesystem::path rel = p.lexically_relative(dir);
+  if (rel.empty() || rel.is_absolute()) return false;
+  const auto first = *rel.begin();
+  return first != "..";
+}
+
+world read_world(const toml::table& root, std::string_view source, const std::filesystem::path& base_dir,
+                 const load_options& opts) {
   only_keys(root, {"name", "description", "map", "home", "bounds", "sonar", "wall", "box", "circle", "person"},
             "the world file");
   world w;
@@ -194,7 +208,17 @@ world read_world(const toml::table& root, std::string_view source, const std::fi
     std::filesystem::path p(*m);
     if (p.is_relative()) p = base_dir / p;
     if (!ends_with_map(p)) fail(root.get("map")->source(), "map: must name an ARIA .map file (got '" + *m + "')");
-    load_result<world> imported = load_world(p);
+    if (!opts.allow_outside_includes) {
+      const std::filesystem::path dir = resolved(base_dir.empty() ? std::filesystem::path(".") : base_dir);
+      const std::filesystem::path real = resolved(p);
+      if (!inside(real, dir)) {
+        fail(root.get("map")->source(), "map: '" + *m + "' is '" + real.string() +
+                                            "', outside the world file's directory '" + dir.string() +
+                                            "' (includes are followed only inside it; "
+                                            "--allow-outside-includes lifts this)");
+      }
+    }
+    load_result<world> imported = load_world(p, opts);
     if (!imported.ok()) {
       fail(root.get("map")->source(), "map: cannot import '" + p.string() + "': " + imported.error().to_string());
     }
@@ -232,35 +256,68 @@ std::string load_error::to_string() const {
 }
 
 load_result<world> parse_world_toml(std::string_view text, std::string_view source,
-                                    const std::filesystem::path& base_dir) {
+                                    const std::filesystem::path& base_dir, const load_options& opts) {
   return guarded<world>(source, [&]() -> load_result<world> {
+    if (text.size() > max_toml_bytes) {
+      return load_error{std::string(source), 0, 0,
+                        "too large for a world file (" + std::to_string(text.size()) + " bytes, limit " +
+                            std::to_string(max_toml_bytes) + ")"};
+    }
     const toml::table root = toml::parse(text, source);
-    return read_world(root, source, base_dir);
+    return read_world(root, source, base_dir, opts);
   });
 }
 
 namespace detail {
 
-bool slurp(const std::filesystem::path& path, std::string& out, load_error& err) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    std::error_code ec;
-    const bool exists = std::filesystem::exists(path, ec);
-    err = {path.string(), 0, 0, exists ? "cannot open the file" : "no such file"};
+bool slurp(const std::filesystem::path& path, std::string& out, load_error& err, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) {
+    err = {path.string(), 0, 0, "no such file"};
     return false;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
+  if (!std::filesystem::is_regular_file(st)) {
+    err = {path.string(), 0, 0, "not a regular file (a directory, device or FIFO)"};
+    return false;
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > max_bytes) {
+    err = {path.string(), 0, 0,
+           "too large (" + std::to_string(size) + " bytes, limit " + std::to_string(max_bytes) + ")"};
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    err = {path.string(), 0, 0, "cannot open the file"};
+    return false;
+  }
+  // Read at most max_bytes + 1 whatever the size said (the file may grow).
+  out.clear();
+  char buf[65536];
+  while (in) {
+    in.read(buf, sizeof buf);
+    out.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (out.size() > max_bytes) {
+      err = {path.string(), 0, 0, "too large (over the limit of " + std::to_string(max_bytes) + " bytes)"};
+      return false;
+    }
+  }
+  if (in.bad()) {
+    err = {path.string(), 0, 0, "read error"};
+    return false;
+  }
   return true;
 }
 
 }  // namespace detail
 
-load_result<world> load_world(const std::filesystem::path& path) {
+load_result<world> load_world(const std::filesystem::path& path) { return load_world(path, load_options{}); }
+
+load_result<world> load_world(const std::filesystem::path& path, const load_options& opts) {
   std::string text;
   load_error err;
-  if (!detail::slurp(path, text, err)) return err;
+  if (!detail::slurp(path, text, err, ends_with_map(path) ? max_map_bytes : max_toml_bytes)) return err;
   if (ends_with_map(path)) {
     load_result<world> w = parse_map(text, path.string());
     if (!w.ok()) return w;
@@ -268,7 +325,7 @@ load_result<world> load_world(const std::filesystem::path& path) {
     if (out.name.empty()) out.name = path.stem().string();
     return out;
   }
-  return parse_world_toml(text, path.string(), path.parent_path());
+  return parse_world_toml(text, path.string(), path.parent_path(), opts);
 }
 
 }  // namespace rprime::sim

@@ -94,11 +94,13 @@ load_result<fs::path> find_robot(std::string_view name) {
   return find_in(name, robot_search_path(), "robot", {".toml"});
 }
 
-load_result<world> open_world(std::string_view spec) {
-  if (looks_like_path(spec)) return load_world(fs::path(std::string(spec)));
+load_result<world> open_world(std::string_view spec) { return open_world(spec, load_options{}); }
+
+load_result<world> open_world(std::string_view spec, const load_options& opts) {
+  if (looks_like_path(spec)) return load_world(fs::path(std::string(spec)), opts);
   load_result<fs::path> p = find_world(spec);
   if (!p.ok()) return p.error();
-  return load_world(p.value());
+  return load_world(p.value(), opts);
 }
 
 load_result<robot_config> open_robot(std::string_view spec) {

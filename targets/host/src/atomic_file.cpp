@@ -1,6 +1,8 @@
 #include "rprime/host/atomic_file.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -22,7 +24,39 @@ std::string dir_of(const std::string& path) {
   return path.substr(0, slash);
 }
 
+std::string base_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
 std::atomic<unsigned> temp_counter{0};
+
+// Removes "<name>.tmp.<pid>.<n>" files in `dir` left by processes that no
+// longer exist (killed mid-save). Best effort: a live or unknown pid, or
+// any other name, is left alone.
+void remove_stale_temps(const std::string& dir, const std::string& name) {
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return;
+  const std::string prefix = name + ".tmp.";
+  const pid_t self = ::getpid();
+  while (const dirent* e = ::readdir(d)) {
+    const std::string n = e->d_name;
+    if (n.size() <= prefix.size() || n.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = n.substr(prefix.size());
+    const auto dot = rest.find('.');
+    if (dot == 0 || dot == std::string::npos || dot > 9) continue;
+    long pid = 0;
+    bool digits = true;
+    for (std::size_t i = 0; i < dot; ++i) {
+      if (rest[i] < '0' || rest[i] > '9') digits = false;
+      pid = pid * 10 + (rest[i] - '0');
+    }
+    if (!digits || pid <= 0 || pid == self) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    ::unlinkat(::dirfd(d), n.c_str(), 0);
+  }
+  ::closedir(d);
+}
 
 }  // namespace
 
@@ -59,6 +93,7 @@ file_status write_file_atomic(const std::string& path, const std::vector<std::ui
     return s;
   }
   const std::string dir = dir_of(path);
+  remove_stale_temps(dir, base_of(path));
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd < 0) return file_status::failure(os_error("saved, but cannot open directory", dir));
   const bool synced = ::fsync(dfd) == 0;

@@ -67,6 +67,8 @@ void add_link_options(CLI::App* app, link_options& o) {
                   "simulated world: a shipped world's name (corridor, ...) or a .toml / ARIA .map file")
       ->capture_default_str();
   app->add_option("--robot", o.robot, "robot file (TOML: action velocities, limits, sonar poses); default Pioneer 1");
+  app->add_flag("--allow-outside-includes", o.allow_outside_includes,
+                "let a world file's `map = ...` include a file outside the world file's directory");
   app->add_option("--noise", o.noise_fraction, "sonar noise sigma as a fraction of the range (simulator), e.g. 0.01")
       ->check(CLI::Range(0.0, 1.0));
   app->add_option("--serial", o.serial, "drive a PSOS robot on this serial device instead of the simulator");
@@ -754,7 +756,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       ->check(CLI::ExistingFile);
   xtab->add_option("FILE", xt.out, "slot image to write; the C array goes to FILE.c")->required();
   CLI::Option* xt_gen = xtab->add_option("--generation", xt_generation,
-                                         "generation to stamp (the firmware boots the valid slot with the highest)");
+                                         "generation to stamp (the firmware boots the valid slot with the newest, modulo 2^32)");
   xtab->add_option("--slot-size", xt.slot_size, "flash slot (sector) size in bytes")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{16}, std::size_t{1} << 20));

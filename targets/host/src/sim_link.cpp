@@ -45,7 +45,9 @@ class sim_link final : public robot_link {
 }  // namespace
 
 bool load_sim_setup(const link_options& o, sim::world& w, sim::robot_config& r, std::string& error) {
-  auto world = sim::open_world(o.world);
+  sim::load_options lo;
+  lo.allow_outside_includes = o.allow_outside_includes;
+  auto world = sim::open_world(o.world, lo);
   if (!world) {
     error = "--world " + o.world + ": " + world.error().to_string();
     return false;

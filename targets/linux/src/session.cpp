@@ -1,5 +1,8 @@
 #include "rprime/linux/session.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -86,6 +89,9 @@ status save_policy(const std::string& path, const controller_type& c, std::uint3
     error = path + ": cannot build the policy image (" + to_string(n.error()) + ")";
     return n.error();
   }
+  // Crash-safe on an onboard computer that loses power: the bytes are on
+  // disk (fsync) before the rename makes them the table, and the rename is
+  // on disk (directory fsync) before success is reported.
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) {
@@ -93,12 +99,22 @@ status save_policy(const std::string& path, const controller_type& c, std::uint3
     return status::io_error;
   }
   const bool wrote = std::fwrite(bytes.data(), 1, n.value(), f) == n.value();
+  const bool synced = wrote && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
   const bool closed = std::fclose(f) == 0;
-  if (!wrote || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (!synced || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
     error = path + ": " + std::strerror(errno);
     std::remove(tmp.c_str());
     return status::io_error;
   }
+  const auto slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0 || ::fsync(dfd) != 0) {
+    error = path + ": saved, but the directory '" + dir + "' was not synced: " + std::strerror(errno);
+    if (dfd >= 0) ::close(dfd);
+    return status::io_error;
+  }
+  ::close(dfd);
   return status::ok;
 }
 

@@ -25,6 +25,12 @@ struct endpoint {
 status parse_endpoint(const std::string& text, endpoint& out, const std::string& fallback_host = "127.0.0.1",
                       bool allow_zero = false);
 
+// true when every address `ep.host` resolves to is a loopback address
+// (127.0.0.0/8, ::1, ::ffff:127.x.y.z): a listener there is reachable only
+// from this machine. false for wildcards (0.0.0.0, ::), other addresses
+// and names that do not resolve.
+bool is_loopback(const endpoint& ep);
+
 // A TCP client stream. read()/write() return link_down until connected;
 // after the peer closes it reconnects at most every `retry_ms` on `clock`.
 class tcp_client final : public fd_stream {
@@ -62,9 +68,13 @@ class tcp_server final : public fd_stream {
   tcp_server() = default;
   ~tcp_server() override;
 
-  // Binds and listens (SO_REUSEADDR). Returns: ok; not_found if the host
-  // does not resolve; io_error (e.g. the port is in use; last_errno()).
-  status listen(const endpoint& ep);
+  // Binds and listens (SO_REUSEADDR). Loopback only unless `allow_remote`
+  // (the caller's explicit choice, e.g. rprime-sim --bind): a robot's
+  // command port is not exposed to the network by default.
+  // Returns: ok; not_found if the host does not resolve; invalid_argument
+  // if it is not a loopback address and !allow_remote; io_error (e.g. the
+  // port is in use).
+  status listen(const endpoint& ep, bool allow_remote = false);
   // The bound port (useful after listening on port 0).
   [[nodiscard]] std::uint16_t port() const { return port_; }
   // The listening descriptor (for poll()), -1 before listen().

@@ -48,14 +48,31 @@ class [[nodiscard]] load_result {
   std::variant<T, load_error> v_;
 };
 
+// Largest file each loader reads, in bytes. Bigger files, and files that
+// are not regular files (FIFOs, devices such as /dev/zero), are refused
+// with a load_error before anything is parsed.
+inline constexpr std::uintmax_t max_toml_bytes = std::uintmax_t{4} << 20;  // world and robot TOML files
+inline constexpr std::uintmax_t max_map_bytes = std::uintmax_t{64} << 20;  // ARIA .map files
+
+// What a world file may make the loader read.
+struct load_options {
+  // Follow a TOML world's `map = ...` include that resolves (after `..`
+  // and symlinks) outside the world file's directory. Off by default: such
+  // an include is refused with an error naming both paths.
+  bool allow_outside_includes = false;
+};
+
 // Loads a world file: ".map" (any case) is read as an ARIA map, anything
 // else as TOML. A TOML world's `map = "x.map"` imports that map's LINES
-// (path relative to the TOML file) before its own shapes.
+// (path relative to the TOML file, and inside its directory unless
+// opts.allow_outside_includes) before its own shapes.
+load_result<world> load_world(const std::filesystem::path& path, const load_options& opts);
+// load_world(path, load_options{}): includes stay inside the file's directory.
 load_result<world> load_world(const std::filesystem::path& path);
 // The same from text. `source` names it in errors; `base_dir` resolves
-// a TOML world's `map` key.
+// a TOML world's `map` key (and contains it; "" = the working directory).
 load_result<world> parse_world_toml(std::string_view text, std::string_view source,
-                                    const std::filesystem::path& base_dir = {});
+                                    const std::filesystem::path& base_dir = {}, const load_options& opts = {});
 // ARIA map text: reads the LINES section (x1 y1 x2 y2 per line, mm) and
 // the "Cairn: RobotHome x y th ..." line (sets world::home). Ignores DATA
 // points, other sections and every other header line (bounds come from
@@ -85,6 +102,8 @@ load_result<std::filesystem::path> find_robot(std::string_view name);
 // `spec` is a path if it names an existing file or contains a '/' or ends
 // in .toml or .map; otherwise a shipped world's name. Loads it.
 load_result<world> open_world(std::string_view spec);
+// The same with explicit load options (e.g. --allow-outside-includes).
+load_result<world> open_world(std::string_view spec, const load_options& opts);
 // The same for a robot file or a shipped robot's name.
 load_result<robot_config> open_robot(std::string_view spec);
 

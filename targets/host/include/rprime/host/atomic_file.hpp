@@ -22,6 +22,8 @@ struct file_status {
 // directory ("<name>.tmp.<pid>.<n>"), write, fsync, rename over `path`,
 // fsync the directory. Either the old file or the complete new one exists
 // afterwards, whatever happens; on failure the temporary file is removed.
+// After the rename, temporaries of `path` left by processes that no longer
+// exist (killed mid-save) are removed too.
 file_status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
 
 // Reads the whole of `path` into `out` (cleared first).

@@ -28,6 +28,7 @@ namespace rprime::host {
 struct link_options {
   std::string world = "corridor";  // shipped world name, or a .toml/.map path
   std::string robot;               // robot file name/path; "" = Pioneer 1
+  bool allow_outside_includes = false;  // world file includes may leave its directory
   std::uint64_t seed = 1;          // simulator stream seed (start pose, noise, people)
   double noise_fraction = -1.0;    // >= 0 overrides the sonar noise (simulator only)
   std::string serial;              // PSOS robot on a serial device

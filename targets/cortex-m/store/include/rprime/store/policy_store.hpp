@@ -5,8 +5,11 @@
 // generation + 1, so a power cut at any byte leaves the previous image
 // intact and selectable: a save either happened completely or not at all.
 //
-// Generations compare as plain unsigned integers (2^32 saves before a
-// wrap: at one save a minute, ~8000 years).
+// Generations compare in serial-number arithmetic (RFC 1982): b is newer
+// than a when (int32)(b - a) > 0, so the save after generation 2^32 - 1
+// (which `rprime export-table --generation` can stamp) is generation 0 and
+// still wins. The two slots' generations differ by 1 after any save, far
+// inside that window.
 #pragma once
 
 #include <cstddef>
@@ -64,7 +67,12 @@ class policy_store {
     return {status::ok, info.value().generation};
   }
 
-  // Returns: the slot (0 or 1) with the valid image of the highest
+  // true when generation `b` is newer than `a` (serial-number order).
+  [[nodiscard]] static constexpr bool newer(std::uint32_t b, std::uint32_t a) {
+    return b != a && static_cast<std::uint32_t>(b - a) < 0x80000000u;
+  }
+
+  // Returns: the slot (0 or 1) with the valid image of the newest
   // generation (slot 0 on a tie); not_found if neither is valid.
   [[nodiscard]] result<std::uint8_t> best() const {
     const slot_state a = inspect(0);
@@ -72,7 +80,7 @@ class policy_store {
     if (a.check != status::ok && b.check != status::ok) return status::not_found;
     if (a.check != status::ok) return std::uint8_t{1};
     if (b.check != status::ok) return std::uint8_t{0};
-    return b.generation > a.generation ? std::uint8_t{1} : std::uint8_t{0};
+    return newer(b.generation, a.generation) ? std::uint8_t{1} : std::uint8_t{0};
   }
 
   // Loads the best slot into c (table and ρ; see core::load_image).
@@ -87,7 +95,7 @@ class policy_store {
   }
 
   // Saves c into the slot not holding the best image, generation = best + 1
-  // (1 when none is valid): before_erase(ctx), erase, program, verify.
+  // (modulo 2^32; 1 when none is valid): before_erase(ctx), erase, program, verify.
   // `scratch` holds the serialised image: image_bytes bytes at least.
   // Returns: the new generation; invalid_argument if scratch is too small;
   // the flash's error, or corrupt if the read-back does not verify (the
