@@ -18,9 +18,13 @@ endif()
 option(RPRIME_WERROR "Treat warnings as errors" OFF)
 option(RPRIME_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(RPRIME_BUILD_BENCH "Build the benchmarks in bench/" OFF)
+option(RPRIME_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; instruments every library)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RprimeWarnings)
+if(RPRIME_BUILD_FUZZ)
+  include(fuzz/instrument.cmake)  # before any target: the libraries get the fuzzer's instrumentation
+endif()
 
 add_subdirectory(core)
 add_subdirectory(hal)
@@ -38,6 +42,9 @@ endif()
 
 if(RPRIME_BUILD_BENCH AND NOT RPRIME_BARE_METAL)
   add_subdirectory(bench)
+endif()
+if(RPRIME_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(RPRIME_BUILD_BENCH AND RPRIME_BARE_METAL)
   add_subdirectory(bench/cortex-m)  # bench-only probes, run by bench/run
