@@ -13,3 +13,11 @@ target_compile_definitions(persist_kill_test PRIVATE RPRIME_DEFAULT_KILLS=50)
 rprime_add_test(persist_flash_test LABELS persist
   SOURCES flash_cut_test.cpp
   LIBS rprime::store rprime::core rprime::panic_host)
+
+if(TARGET rprime-sim)
+  rprime_add_test(persist_surface_test LABELS persist
+    SOURCES surface_test.cpp
+    LIBS rprime_host rprime::panic_host rprime::posix rprime::sim)
+  target_compile_definitions(persist_surface_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
+  add_dependencies(persist_surface_test rprime-sim)
+endif()
