@@ -27,6 +27,8 @@ status loop_base::begin_tick() {
   status failure = status::ok;
   std::uint32_t stale = 0;
   std::uint32_t invalid = 0;
+  bool any_read = false;
+  hal::millis freshest_ms = 0;
   for (std::uint8_t d = 0; d < sonar_count; ++d) {
     if (d >= channels) {
       ++invalid;
@@ -38,6 +40,8 @@ status loop_base::begin_tick() {
       break;
     }
     const hal::sonar_reading& reading = r.value();
+    if (!any_read || reading.age_ms < freshest_ms) freshest_ms = reading.age_ms;
+    any_read = true;
     obs.range_mm[d] = reading.range_mm;
     if (!reading.valid) {
       ++invalid;
@@ -64,6 +68,14 @@ status loop_base::begin_tick() {
   counters_.stale_readings += stale;
   counters_.invalid_readings += invalid;
   last_.obs = obs;
+  if (config_.on_stale == stale_policy::stop) {
+    const bool silent = any_read && freshest_ms > config_.max_silence_ms;
+    if (silent || stale > 0) {
+      ++(silent ? counters_.silent_ticks : counters_.stale_ticks);
+      fail(status::timeout);
+      return status::timeout;
+    }
+  }
   return status::ok;
 }
 

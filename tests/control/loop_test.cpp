@@ -17,9 +17,9 @@ struct rig {
   fakes::fake_bump bump;
   fakes::fake_motor motor;
   paper_controller ctrl;
-  control::loop<paper_controller> loop{ctrl, sonar, bump, motor, clock};
+  control::loop<paper_controller> loop;
 
-  rig() {
+  explicit rig(control::loop_config lcfg = {}) : loop{ctrl, sonar, bump, motor, clock, lcfg} {
     sonar.set_all(3000);
     agent_config cfg;
     cfg.epsilon = q30{};  // greedy: deterministic given the table
@@ -50,8 +50,10 @@ TEST_CASE("a tick reads all discs and the bump, steps and drives", "[control][lo
   CHECK(r.loop.counters().steps == 1);
 }
 
-TEST_CASE("stale and invalid readings are marked invalid", "[control][loop]") {
-  rig r;
+TEST_CASE("with stale_policy::invalid, stale and invalid readings are marked invalid", "[control][loop]") {
+  control::loop_config cfg;
+  cfg.on_stale = control::stale_policy::invalid;
+  rig r{cfg};
   r.sonar.set(0, 300, true, 300);   // exactly max age: still valid
   r.sonar.set(6, 300, true, 301);   // too old
   r.sonar.set(2, 300, false, 0);    // no echo
@@ -71,11 +73,75 @@ TEST_CASE("the max age is configurable", "[control][loop]") {
   fakes::fake_motor motor;
   static paper_controller ctrl;
   ctrl.reset();
-  control::loop<paper_controller> l{ctrl, sonar, bump, motor, clock, control::loop_config{50}};
+  control::loop<paper_controller> l{ctrl, sonar, bump, motor, clock,
+                                    control::loop_config{50, control::stale_policy::invalid}};
   sonar.set_all(600);
   sonar.set(0, 600, true, 51);
   REQUIRE(l.tick_eval() == status::ok);
   CHECK(l.last().obs.valid_mask == 0x7E);
+}
+
+TEST_CASE("a valid reading older than one sweep stops the robot: no step, no motion", "[control][loop][stale]") {
+  rig r;
+  r.sonar.set(0, 3000, true, 300);  // exactly max age: still fresh
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  REQUIRE(r.motor.log.size() == 1);
+  CHECK_FALSE(r.motor.log.back().stop);
+  r.sonar.set(4, 3000, true, 301);  // one disc missed its sweep
+  CHECK(r.loop.tick_learn() == status::timeout);
+  CHECK_FALSE(r.loop.last().stepped);
+  CHECK(r.loop.last().result == status::timeout);
+  REQUIRE(r.motor.log.size() == 2);
+  CHECK(r.motor.log.back().stop);  // stopped once
+  CHECK_FALSE(r.loop.driving());
+  CHECK(r.loop.tick_learn() == status::timeout);
+  CHECK(r.motor.log.size() == 2);  // and nothing more while stale
+  CHECK(r.loop.counters().stale_ticks == 2);
+  CHECK(r.loop.counters().stale_readings == 2);
+  CHECK(r.loop.counters().outages == 1);
+  CHECK(r.loop.counters().steps == 1);
+  CHECK(r.ctrl.counters().updates == 0);  // no update spans the gap either
+  // An invalid (no echo) disc with an old stamp does not stop it; only
+  // readings that claim to be valid must be fresh.
+  r.sonar.set(4, 5000, false, 900);
+  r.sonar.set(1, 5000, false, 250);
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  CHECK(r.loop.driving());
+  CHECK_FALSE(r.motor.log.back().stop);
+  CHECK(r.loop.counters().steps == 2);
+}
+
+TEST_CASE("no fresh reading for over two periods stops the robot", "[control][loop][stale]") {
+  rig r;
+  for (std::uint8_t d = 0; d < 7; ++d) r.sonar.set(d, 5000, false, 200);  // all no-echo, 2 periods old
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  for (std::uint8_t d = 0; d < 7; ++d) r.sonar.set(d, 5000, false, 201);
+  CHECK(r.loop.tick_learn() == status::timeout);
+  CHECK(r.loop.counters().silent_ticks == 1);
+  CHECK(r.loop.counters().stale_ticks == 0);
+  CHECK(r.motor.log.back().stop);
+  r.sonar.set(3, 1000, true, 0);  // one fresh packet
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  CHECK_FALSE(r.motor.log.back().stop);
+  CHECK(r.loop.counters().stops == 1);
+}
+
+TEST_CASE("max_silence_ms is configurable", "[control][loop][stale]") {
+  fakes::manual_clock clock;
+  fakes::fake_sonar sonar;
+  fakes::fake_bump bump;
+  fakes::fake_motor motor;
+  static paper_controller ctrl;
+  ctrl.reset();
+  control::loop_config cfg;
+  cfg.max_age_ms = 1000;
+  cfg.max_silence_ms = 500;
+  control::loop<paper_controller> l{ctrl, sonar, bump, motor, clock, cfg};
+  for (std::uint8_t d = 0; d < 7; ++d) sonar.set(d, 800, true, 500);
+  REQUIRE(l.tick_eval() == status::ok);
+  for (std::uint8_t d = 0; d < 7; ++d) sonar.set(d, 800, true, 501);
+  CHECK(l.tick_eval() == status::timeout);
+  CHECK(l.counters().silent_ticks == 1);
 }
 
 TEST_CASE("a sonar with fewer discs leaves the missing ones invalid", "[control][loop]") {
