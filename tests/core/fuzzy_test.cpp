@@ -133,6 +133,48 @@ TEST_CASE("the encoder agrees with a double evaluation over 0..6000 mm", "[core]
   SECTION("odd widths") { check_against_reference(band_config{{333, 1001, 2500}, {7, 1, 999}}); }
 }
 
+// The band search before the bisection (a linear scan of the bands, kept
+// here as the exact reference): classify must give the same set and the
+// same raw degree for every 16-bit reading.
+namespace {
+membership linear_scan(const band_config& c, std::uint16_t m) {
+  for (int i = 0; i < 3; ++i) {
+    const std::uint32_t b = c.boundary_mm[i];
+    const std::uint32_t w = c.half_width_mm[i];
+    if (m < b - w) return {static_cast<fuzzy_set>(i), q16::one()};
+    if (m <= b + w) {
+      const bool lower = m <= b;
+      const std::uint32_t mag = lower ? b - m : m - b;
+      const std::uint32_t r = (mag * detail::band_slope(c.half_width_mm[i]) + (1u << 15)) >> 16;
+      return {static_cast<fuzzy_set>(lower ? i : i + 1), q16::from_raw(static_cast<std::int32_t>((1u << 15) + r))};
+    }
+  }
+  return {fuzzy_set::farthest, q16::one()};
+}
+}  // namespace
+
+TEST_CASE("classify equals the linear band scan bit for bit on every 16-bit reading", "[core][fuzzy]") {
+  const band_config configs[] = {
+      band_config{},
+      {{450, 900, 1675}, {37, 75, 125}},
+      {{450, 900, 1675}, {150, 300, 475}},
+      {{333, 1001, 2500}, {7, 1, 999}},
+      {{450, 700, 1675}, {125, 125, 250}},  // touching bands: near is 1 at 575 only
+      {{201, 203, 4999}, {1, 1, 1}},        // narrowest bands at both ends of the range
+  };
+  for (const band_config& c : configs) {
+    const fuzzy_encoder e = fuzzy_encoder::make(c).value();
+    int differ = 0;
+    for (std::uint32_t mm = 0; mm <= 0xFFFF; ++mm) {
+      const auto m = static_cast<std::uint16_t>(mm);
+      const membership got = e.classify_reading(m);
+      const membership want = linear_scan(c, m);
+      differ += (got.set != want.set || got.degree.raw != want.degree.raw) ? 1 : 0;
+    }
+    CHECK(differ == 0);
+  }
+}
+
 TEST_CASE("band configurations are validated with a reason", "[core][fuzzy]") {
   CHECK(validate(band_config{}) == status::ok);
   CHECK(describe_invalid(band_config{}) == nullptr);

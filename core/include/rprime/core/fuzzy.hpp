@@ -135,24 +135,34 @@ class fuzzy_encoder {
   // needed, and 0xFFFF (invalid) is farthest with degree 1. The degree is
   // always 2^15 + r with r in [0, 2^15] (see the proof in the body).
   [[nodiscard, gnu::always_inline]] constexpr membership classify_reading(std::uint16_t m) const {
-    for (int i = 0; i < 3; ++i) {
-      if (m < lo_[i]) return {static_cast<fuzzy_set>(i), q16::one()};
-      if (m <= hi_[i]) {
-        const std::uint32_t b = config_.boundary_mm[i];
-        const std::uint32_t x = m;
-        const bool lower = x <= b;
-        const std::uint32_t mag = lower ? b - x : x - b;
-        // The winner's degree is 1/2 + mag/2w rounded: the lower set's
-        // 1 - (1/2 - r) below the boundary, the upper set's 1/2 + r above.
-        // 32-bit exact: mag <= w and slope <= 2^32/2w + 1/2, so
-        // mag * slope + 2^15 <= 2^31 + w/2 + 2^15 < 2^32, and
-        // r <= 2^15 + (w/2 + 2^15) / 2^16 < 2^15 + 1: no clamp needed.
-        const std::uint32_t r = (mag * slope_[i] + (1u << 15)) >> 16;
-        return {static_cast<fuzzy_set>(lower ? i : i + 1),
-                q16::from_raw(static_cast<std::int32_t>((1u << 15) + r))};
-      }
+    // Seven zones in mm order: nearest | band 0 | near | band 1 | far |
+    // band 2 | farthest. Beyond band 2 is tested first: it is most of the
+    // sonar's range (1926..5000 mm with the default bands) and where invalid
+    // discs (0xFFFF) fall; the other six zones by bisection, so at most four
+    // comparisons and no loop.
+    unsigned i = 0;  // the band m is in
+    if (m > hi_[2]) return {fuzzy_set::farthest, q16::one()};
+    if (m < lo_[1]) {
+      if (m < lo_[0]) return {fuzzy_set::nearest, q16::one()};
+      if (m > hi_[0]) return {fuzzy_set::near, q16::one()};
+    } else if (m <= hi_[1]) {
+      i = 1;
+    } else if (m < lo_[2]) {
+      return {fuzzy_set::far, q16::one()};
+    } else {
+      i = 2;
     }
-    return {fuzzy_set::farthest, q16::one()};
+    const std::uint32_t b = config_.boundary_mm[i];
+    const std::uint32_t x = m;
+    const bool lower = x <= b;
+    const std::uint32_t mag = lower ? b - x : x - b;
+    // The winner's degree is 1/2 + mag/2w rounded: the lower set's
+    // 1 - (1/2 - r) below the boundary, the upper set's 1/2 + r above.
+    // 32-bit exact: mag <= w and slope <= 2^32/2w + 1/2, so
+    // mag * slope + 2^15 <= 2^31 + w/2 + 2^15 < 2^32, and
+    // r <= 2^15 + (w/2 + 2^15) / 2^16 < 2^15 + 1: no clamp needed.
+    const std::uint32_t r = (mag * slope_[i] + (1u << 15)) >> 16;
+    return {static_cast<fuzzy_set>(lower ? i : i + 1), q16::from_raw(static_cast<std::int32_t>((1u << 15) + r))};
   }
 
  private:
