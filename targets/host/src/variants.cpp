@@ -16,6 +16,40 @@ void qprime_acted(run_spec& r) {
   r.agent.phi = core::phi_source::acted;
 }
 
+// Chosen a priori, never tuned on the holdout world (docs/EXPERIMENTS.md):
+// rho_init = the spin reward, what a policy that only spins safely earns;
+// beta_anneal tau = 1000 updates, so the paper's beta 0.001 falls to ~1e-4
+// by the end of 10000 steps (the rate session 1's beta sweep found better).
+constexpr double rho_init_value = 50.0;
+constexpr std::uint32_t beta_anneal_tau = 1000;
+
+void diffq(run_spec& r) { r.agent.algo = core::algorithm::diffq; }
+void diffqprime(run_spec& r) { r.agent.algo = core::algorithm::diffqprime; }
+void rprime_phi2(run_spec& r) {
+  algo_rprime(r);
+  r.agent.phi_power = 2;
+}
+void qprime_phi2(run_spec& r) {
+  algo_qprime(r);
+  r.agent.phi_power = 2;
+}
+void r_rho_init(run_spec& r) {
+  algo_r(r);
+  r.agent.rho_init = core::q16::from_double(rho_init_value);
+}
+void rprime_rho_init(run_spec& r) {
+  algo_rprime(r);
+  r.agent.rho_init = core::q16::from_double(rho_init_value);
+}
+void r_beta_anneal(run_spec& r) {
+  algo_r(r);
+  r.agent.beta_anneal = beta_anneal_tau;
+}
+void rprime_beta_anneal(run_spec& r) {
+  algo_rprime(r);
+  r.agent.beta_anneal = beta_anneal_tau;
+}
+
 constexpr std::string_view reflex_suffix = "+reflex";
 
 }  // namespace
@@ -28,6 +62,14 @@ const std::vector<variant_def>& variants() {
       {"qprime", "Q': Q with r' = phi * r, phi of the state reached", algo_qprime},
       {"rprime-acted", "R' with phi of the state acted in", rprime_acted},
       {"qprime-acted", "Q' with phi of the state acted in", qprime_acted},
+      {"rprime-phi2", "R' with r' = phi^2 * r", rprime_phi2},
+      {"qprime-phi2", "Q' with r' = phi^2 * r", qprime_phi2},
+      {"diffq", "Differential Q-learning (Wan, Naik & Sutton 2021): rho from the TD error", diffq},
+      {"diffqprime", "Differential Q with r' = phi * r", diffqprime},
+      {"r-rho-init", "R with rho starting at 50 (the spin reward) instead of 0", r_rho_init},
+      {"rprime-rho-init", "R' with rho starting at 50", rprime_rho_init},
+      {"r-beta-anneal", "R with the rho rate annealed: beta / (1 + t/1000)", r_beta_anneal},
+      {"rprime-beta-anneal", "R' with the rho rate annealed: beta / (1 + t/1000)", rprime_beta_anneal},
   };
   return defs;
 }
