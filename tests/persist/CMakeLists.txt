@@ -21,3 +21,8 @@ if(TARGET rprime-sim)
   target_compile_definitions(persist_surface_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
   add_dependencies(persist_surface_test rprime-sim)
 endif()
+
+# The thread-using code, also run under ThreadSanitizer (.ci/stages/22-tsan.sh).
+rprime_add_test(persist_threads_test LABELS persist threads
+  SOURCES threads_test.cpp
+  LIBS rprime_host rprime::panic_host)

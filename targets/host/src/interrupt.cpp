@@ -1,19 +1,25 @@
 #include "rprime/host/interrupt.hpp"
 
+#include <atomic>
 #include <csignal>
 
 namespace rprime::host {
 namespace {
 
-volatile std::sig_atomic_t g_interrupted = 0;
+// Set by the signal handler (or request_interrupt() on any thread), read by
+// every thread that polls interrupted() (the experiment's workers). A
+// lock-free atomic is both async-signal-safe and free of data races; a
+// volatile sig_atomic_t is only the former.
+std::atomic<int> g_interrupted{0};
+static_assert(std::atomic<int>::is_always_lock_free);
 
 extern "C" void on_signal(int sig) {
-  if (g_interrupted != 0) {
+  if (g_interrupted.load() != 0) {
     std::signal(sig, SIG_DFL);
     std::raise(sig);
     return;
   }
-  g_interrupted = 1;
+  g_interrupted.store(1);
 }
 
 }  // namespace
@@ -27,8 +33,8 @@ void install_interrupt_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-bool interrupted() { return g_interrupted != 0; }
-void clear_interrupt() { g_interrupted = 0; }
-void request_interrupt() { g_interrupted = 1; }
+bool interrupted() { return g_interrupted.load() != 0; }
+void clear_interrupt() { g_interrupted.store(0); }
+void request_interrupt() { g_interrupted.store(1); }
 
 }  // namespace rprime::host
