@@ -11,7 +11,13 @@ DIR/trajectory.csv and DIR/world.json when present, and writes:
     collisions.png  cumulative collision steps over steps, mean per arm
                     (band: +/- 1 sd), like the paper's Fig. 9;
     trajectory.png  one run's path over the world map, teacher and learning
-                    phases in different colours, collision steps marked.
+                    phases in different colours, collision steps marked;
+    variants.png    (experiments with summary.json) per condition, the win
+                    rule's metric per arm, mean +/- sd, the baseline and
+                    the winners marked.
+
+With several conditions, rho.png and collisions.png show the first
+condition only (its label is in the title).
 
 Needs Debian's python3-matplotlib (apt-get install python3-matplotlib).
 Exit status: 0 plots written, 1 bad input, 3 matplotlib missing.
@@ -84,6 +90,12 @@ def plot_windows(out_dir):
     rows = read_csv(path)
     if not rows:
         return []
+    labels = [r["condition"] for r in rows if "condition" in r]
+    title_extra = ""
+    if labels and len(set(labels)) > 1:
+        first = labels[0]
+        rows = [r for r in rows if r["condition"] == first]
+        title_extra = f"\n{first}"
     teach = teacher_steps_of(rows)
     n_seeds = len({(r["arm"], r["seed"]) for r in rows}) // max(1, len({r["arm"] for r in rows}))
     written = []
@@ -91,7 +103,7 @@ def plot_windows(out_dir):
     fig, ax = plt.subplots(figsize=(8, 4.5))
     band_plot(ax, per_arm_series(rows, "rho"), teach)
     ax.set_ylabel("average reward estimate rho")
-    ax.set_title(f"rho over steps (mean +/- sd over {n_seeds} seed(s))")
+    ax.set_title(f"rho over steps (mean +/- sd over {n_seeds} seed(s)){title_extra}")
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "rho.png"), dpi=110)
     plt.close(fig)
@@ -100,7 +112,7 @@ def plot_windows(out_dir):
     fig, ax = plt.subplots(figsize=(8, 4.5))
     band_plot(ax, per_arm_series(rows, "cumulative_collisions"), teach)
     ax.set_ylabel("cumulative collision steps")
-    ax.set_title(f"collisions over steps (mean +/- sd over {n_seeds} seed(s))")
+    ax.set_title(f"collisions over steps (mean +/- sd over {n_seeds} seed(s)){title_extra}")
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "collisions.png"), dpi=110)
     plt.close(fig)
@@ -168,6 +180,44 @@ def plot_trajectory(out_dir):
     return ["trajectory.png"]
 
 
+def plot_variants(out_dir):
+    path = os.path.join(out_dir, "summary.json")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        s = json.load(f)
+    if not str(s.get("schema", "")).startswith("rprime-experiment/") or "win_rule" not in s:
+        return []
+    metric = s["win_rule"]["metric"]
+    conds = s["conditions"]
+    if not conds or len(conds[0]["arms"]) < 2:
+        return []
+    fig, axes = plt.subplots(1, len(conds), figsize=(3.2 * len(conds) + 1.5, 0.32 * len(conds[0]["arms"]) + 1.6),
+                             sharey=True, squeeze=False)
+    for ax, c in zip(axes[0], conds):
+        arms = list(c["arms"])
+        means = [c["arms"][a][metric]["mean"] for a in arms]
+        sds = [c["arms"][a][metric]["sd"] for a in arms]
+        verdict = c.get("verdict", {})
+        wins = {x["arm"] for x in verdict.get("candidates", []) if x.get("win")}
+        base = verdict.get("baseline", "")
+        colours = ["tab:green" if a in wins else ("tab:gray" if a == base else "tab:blue") for a in arms]
+        y = list(range(len(arms)))
+        ax.barh(y, means, xerr=sds, color=colours, alpha=0.8, capsize=2)
+        ax.set_yticks(y)
+        ax.set_yticklabels(arms, fontsize=8)
+        ax.invert_yaxis()
+        ax.set_title(c["world"] + ("" if len({x["world"] for x in conds}) == len(conds) else "\n" + c["label"]),
+                     fontsize=9)
+        ax.set_xlabel(metric, fontsize=8)
+        ax.tick_params(axis="x", labelsize=8)
+    fig.suptitle(f"{metric}, mean +/- sd (grey: baseline, green: wins by the rule)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "variants.png"), dpi=110)
+    plt.close(fig)
+    return ["variants.png"]
+
+
 def main(argv):
     if len(argv) != 2 or argv[1] in ("-h", "--help"):
         print(__doc__.strip(), file=sys.stderr)
@@ -177,7 +227,7 @@ def main(argv):
         print(f"plot.py: '{out_dir}' is not a directory", file=sys.stderr)
         return 1
     try:
-        written = plot_windows(out_dir) + plot_trajectory(out_dir)
+        written = plot_windows(out_dir) + plot_trajectory(out_dir) + plot_variants(out_dir)
     except (KeyError, ValueError) as e:
         print(f"plot.py: malformed input in '{out_dir}': {e}", file=sys.stderr)
         return 1
