@@ -1,7 +1,8 @@
 // Fuzzy encoding against fuzzylite (Debian libfuzzylite-dev, 6.0): 7 sonar
 // readings -> (state, φ) for the paper's three-signal encoder, three ways,
 // on the same 4096 random observations (every disc valid, 0..6000 mm):
-//   BM_encode_rprime            core::three_signal_encoder::encode
+//   BM_encode_rprime            core::three_signal_encoder::encode (state,
+//                               φ, and each signal's set and degree)
 //   BM_encode_fl_highest        min of discs 1..5, then
 //                               InputVariable::highestMembership on left,
 //                               front and right (fuzzylite's cheapest path)
@@ -13,6 +14,13 @@
 //                               implication, SmallestOfMaximum; the winner
 //                               and its degree are the output's highest
 //                               activated term
+//   BM_state_rprime             7 readings -> state + φ only (the issue's
+//                               "encoding into state + φ"; what the
+//                               controller step uses):
+//                               three_signal_encoder::encode_state
+//   BM_state_fl_highest         the same two paths, returning state + φ
+//   BM_state_fl_terms           only (same computation; the compiler may
+//                               drop the per-signal stores on both sides)
 // All use the same four trapezoids (the default band_config: a set falls
 // 1 -> 0 across boundary ± half-width). Before timing, main() checks on
 // every observation that the three fuzzylite paths give the same classes
@@ -159,6 +167,13 @@ fl_encoded encode_engine(fl_model& m, const observation& o) {
   return finish(e);
 }
 
+// The state and φ of an encoding (the BM_state_* outputs).
+struct fl_state {
+  int state = 0;
+  double phi = 0;
+};
+fl_state state_of(const fl_encoded& e) { return {e.state, e.phi}; }
+
 fl_model g_model;
 const core::three_signal_encoder g_enc;
 
@@ -169,6 +184,8 @@ double worst_difference(const char* name, Encode&& encode) {
   double worst = 0;
   for (const observation& o : g_obs) {
     const core::encoded_state r = g_enc.encode(o);
+    const core::state_phi lean = g_enc.encode_state(o);
+    if (lean.state != r.state || lean.phi != r.phi) return -1;
     const fl_encoded f = encode(o);
     for (int v = 0; v < 3; ++v) {
       if (f.set[v] != static_cast<int>(r.set[v])) {
@@ -222,6 +239,36 @@ void BM_encode_fl_terms(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 BENCHMARK(BM_encode_fl_terms);
+
+void BM_state_rprime(benchmark::State& st) {
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(g_enc.encode_state(g_obs[i]));
+    i = (i + 1) & (n_obs - 1);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_state_rprime);
+
+void BM_state_fl_highest(benchmark::State& st) {
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(state_of(encode_highest(g_model, g_obs[i])));
+    i = (i + 1) & (n_obs - 1);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_state_fl_highest);
+
+void BM_state_fl_terms(benchmark::State& st) {
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(state_of(encode_terms(g_model, g_obs[i])));
+    i = (i + 1) & (n_obs - 1);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_state_fl_terms);
 
 void BM_encode_fl_engine(benchmark::State& st) {
   int i = 0;

@@ -145,3 +145,30 @@ TEST_CASE("the seven-signal encoder packs disc 0 into the top bits", "[core][sta
   o.bump = false;
   CHECK(enc.encode(o).state == 16383);
 }
+
+TEST_CASE("encode_state is encode's state, phi and bump, for both encoders", "[core][state]") {
+  // Readings over every zone and past 5000 mm, every valid mask, bumps.
+  const three_signal_encoder three(fuzzy_encoder::make(band_config{{333, 1001, 2500}, {7, 1, 999}}).value());
+  const three_signal_encoder paper;
+  const seven_signal_encoder seven;
+  std::uint32_t x = 12345;
+  int differ = 0;
+  for (int i = 0; i < 20000; ++i) {
+    observation o;
+    for (auto& mm : o.range_mm) {
+      x = x * 1664525u + 1013904223u;
+      mm = static_cast<std::uint16_t>((x >> 8) % 6500u);
+    }
+    o.valid_mask = static_cast<std::uint8_t>(i % 3 == 0 ? 0x7F : (x >> 3) & 0x7Fu);
+    o.bump = (x >> 20) % 7u == 0;
+    for (const three_signal_encoder* e : {&three, &paper}) {
+      const encoded_state full = e->encode(o);
+      const state_phi lean = e->encode_state(o);
+      differ += (lean.state != full.state || lean.phi != full.phi || lean.bump != full.bump) ? 1 : 0;
+    }
+    const encoded_state full = seven.encode(o);
+    const state_phi lean = seven.encode_state(o);
+    differ += (lean.state != full.state || lean.phi != full.phi || lean.bump != full.bump) ? 1 : 0;
+  }
+  CHECK(differ == 0);
+}

@@ -57,17 +57,17 @@ class controller : private detail::table_storage<Encoder::state_count>, public a
   // (bump reward when the new state is the collision state), update, choose
   // ε-greedy. Returns the action to drive for the next period.
   action learn_step(const observation& obs) {
-    const encoded_state e = encoder_.encode(obs);
+    const state_phi e = encoder_.encode_state(obs);
     return step(step_kind::learn, e.state, e.phi, e.bump, action::forward);
   }
   // Same update, but the teacher's action is taken and returned.
   action teach_step(const observation& obs, action teacher) {
-    const encoded_state e = encoder_.encode(obs);
+    const state_phi e = encoder_.encode_state(obs);
     return step(step_kind::teach, e.state, e.phi, e.bump, teacher);
   }
   // Greedy, no update, no exploration.
   action eval_step(const observation& obs) {
-    const encoded_state e = encoder_.encode(obs);
+    const state_phi e = encoder_.encode_state(obs);
     return step(step_kind::eval, e.state, e.phi, e.bump, action::forward);
   }
 

@@ -135,20 +135,32 @@ class fuzzy_encoder {
   // needed, and 0xFFFF (invalid) is farthest with degree 1. The degree is
   // always 2^15 + r with r in [0, 2^15] (see the proof in the body).
   [[nodiscard, gnu::always_inline]] constexpr membership classify_reading(std::uint16_t m) const {
+    const std::uint32_t p = classify_packed<24>(m);
+    return {static_cast<fuzzy_set>(p >> 24), q16::from_raw(static_cast<std::int32_t>(p & 0xFFFFFFu))};
+  }
+
+  // classify_reading(m) in one word: degree.raw | set << Shift (the degree
+  // is at most 2^16, so Shift >= 17 keeps the fields apart). Encoders add
+  // the words of several signals at distinct shifts: the low bits then sum
+  // the degrees and the high bits hold the state number.
+  template <unsigned Shift>
+  [[nodiscard, gnu::always_inline]] constexpr std::uint32_t classify_packed(std::uint16_t m) const {
+    static_assert(Shift >= 17 && Shift <= 30, "the set needs 2 bits above the 17-bit degree");
+    constexpr std::uint32_t one = 1u << 16;  // degree 1
     // Seven zones in mm order: nearest | band 0 | near | band 1 | far |
     // band 2 | farthest. Beyond band 2 is tested first: it is most of the
     // sonar's range (1926..5000 mm with the default bands) and where invalid
     // discs (0xFFFF) fall; the other six zones by bisection, so at most four
     // comparisons and no loop.
-    unsigned i = 0;  // the band m is in
-    if (m > hi_[2]) return {fuzzy_set::farthest, q16::one()};
+    std::uint32_t i = 0;  // the band m is in
+    if (m > hi_[2]) return (3u << Shift) | one;
     if (m < lo_[1]) {
-      if (m < lo_[0]) return {fuzzy_set::nearest, q16::one()};
-      if (m > hi_[0]) return {fuzzy_set::near, q16::one()};
+      if (m < lo_[0]) return one;  // nearest
+      if (m > hi_[0]) return (1u << Shift) | one;  // near
     } else if (m <= hi_[1]) {
       i = 1;
     } else if (m < lo_[2]) {
-      return {fuzzy_set::far, q16::one()};
+      return (2u << Shift) | one;  // far
     } else {
       i = 2;
     }
@@ -162,7 +174,7 @@ class fuzzy_encoder {
     // mag * slope + 2^15 <= 2^31 + w/2 + 2^15 < 2^32, and
     // r <= 2^15 + (w/2 + 2^15) / 2^16 < 2^15 + 1: no clamp needed.
     const std::uint32_t r = (mag * slope_[i] + (1u << 15)) >> 16;
-    return {static_cast<fuzzy_set>(lower ? i : i + 1), q16::from_raw(static_cast<std::int32_t>((1u << 15) + r))};
+    return ((lower ? i : i + 1) << Shift) | ((1u << 15) + r);
   }
 
  private:

@@ -7,6 +7,7 @@
 //   static constexpr std::uint8_t  signal_count;   // fuzzy signals per state
 //   static constexpr std::uint8_t  id;             // stored in policy images
 //   encoded_state encode(const observation&) const;
+//   state_phi encode_state(const observation&) const;  // encode's state, phi, bump
 //   const fuzzy_encoder& fuzzy() const;  status configure(const band_config&);
 //
 // Reading rules (both encoders):
@@ -42,6 +43,14 @@ struct encoded_state {
   q16 degree[max_signals]{};     // its degree
 };
 
+// What the agent reads of an encoded observation: encoded_state's state,
+// phi and bump (Encoder::encode_state).
+struct state_phi {
+  std::uint16_t state = 0;  // 0 .. Encoder::state_count - 1
+  q16 phi = q16::one();     // certainty, [0.5, 1]
+  bool bump = false;        // state == bump_state
+};
+
 // Mean of N q16 degrees whose raw sum is `sum`, rounded to nearest,
 // without division: floor((sum + N/2) / N) by multiply-shift.
 // Exact for sum <= 8 * 65536 (checked exhaustively in tests).
@@ -74,9 +83,11 @@ class three_signal_encoder {
   // The fuzzy encoder in use.
   [[nodiscard]] const fuzzy_encoder& fuzzy() const { return fuzzy_; }
 
-  // Pure, integer-only, ISR-safe. Always inlined (about 60 Cortex-M0
-  // instructions), so the controller step stores only what the agent reads.
+  // Pure, integer-only, ISR-safe. Always inlined.
   [[nodiscard, gnu::always_inline]] encoded_state encode(const observation& obs) const;
+  // encode(obs) without the per-signal sets and degrees: what the agent
+  // reads, for the controller step. Pure, integer-only, ISR-safe, inlined.
+  [[nodiscard, gnu::always_inline]] state_phi encode_state(const observation& obs) const;
 
   // The state of a class triple without bump.
   static constexpr std::uint16_t state_of(fuzzy_set l, fuzzy_set f, fuzzy_set r) {
@@ -85,11 +96,18 @@ class three_signal_encoder {
   }
 
  private:
+  struct packed_signals {
+    std::uint32_t left, front, right;  // classify_packed<28>, <26>, <24>
+  };
+  [[gnu::always_inline]] packed_signals classify(const observation& obs) const;
+  static constexpr q16 phi_of(std::uint32_t degree_sum);
+
   fuzzy_encoder fuzzy_{};
 };
 
-// Inline so that the controller step keeps only the fields the agent reads.
-inline encoded_state three_signal_encoder::encode(const observation& obs) const {
+// The three signals of `obs` as classify_packed words, at the shifts that
+// make their sum (set_l << 28 | set_f << 26 | set_r << 24) + degree sum.
+inline three_signal_encoder::packed_signals three_signal_encoder::classify(const observation& obs) const {
   // An invalid disc reads 0xFFFF (farthest, degree 1; see
   // fuzzy_encoder::classify_reading), so the front is the plain minimum of
   // discs 1..5: the nearest valid one, or farthest when none is valid.
@@ -104,27 +122,42 @@ inline encoded_state three_signal_encoder::encode(const observation& obs) const 
   }
   std::uint16_t front = v[1];
   for (unsigned d = 2; d <= 5; ++d) front = v[d] < front ? v[d] : front;
-  const membership l = fuzzy_.classify_reading(v[0]);
-  const membership f = fuzzy_.classify_reading(front);
-  const membership r = fuzzy_.classify_reading(v[6]);
-  // φ = mean_of<3>(sum) = floor((sum + 1) / 3). Every winning degree is
-  // 2^15 + r_i with 0 <= r_i <= 2^15, so y = sum + 1 - 3 * 2^15 is in
-  // [1, 98305] and floor((sum + 1) / 3) = 2^15 + floor(y / 3), where
-  // floor(y / 3) = (y * 43691) >> 17 for y < 2^17 and
-  // (y * 43691) >> 17 = (y * 21845 + (y >> 1)) >> 16 with y * 21845 +
-  // (y >> 1) < 2^31: 32-bit only (checked against mean_of<3> over every sum).
-  const auto y = static_cast<std::uint32_t>(l.degree.raw + f.degree.raw + r.degree.raw) - (3u << 15) + 1u;
+  return {fuzzy_.classify_packed<28>(v[0]), fuzzy_.classify_packed<26>(front), fuzzy_.classify_packed<24>(v[6])};
+}
+
+// φ = mean_of<3>(sum) = floor((sum + 1) / 3) of the three winning degrees'
+// raw sum. Every winning degree is 2^15 + r_i with 0 <= r_i <= 2^15, so
+// y = sum + 1 - 3 * 2^15 is in [1, 98305] and floor((sum + 1) / 3) =
+// 2^15 + floor(y / 3), where floor(y / 3) = (y * 43691) >> 17 for y < 2^17
+// and (y * 43691) >> 17 = (y * 21845 + (y >> 1)) >> 16 with y * 21845 +
+// (y >> 1) < 2^31: 32-bit only (checked against mean_of<3> over every sum).
+constexpr q16 three_signal_encoder::phi_of(std::uint32_t degree_sum) {
+  const std::uint32_t y = degree_sum - (3u << 15) + 1u;
+  return q16::from_raw(static_cast<std::int32_t>((1u << 15) + ((y * 21845u + (y >> 1)) >> 16)));
+}
+
+inline state_phi three_signal_encoder::encode_state(const observation& obs) const {
+  const packed_signals p = classify(obs);
+  const std::uint32_t sum = p.left + p.front + p.right;  // the fields do not overlap (see classify)
+  const auto state = static_cast<std::uint16_t>(sum >> 24);
+  return {obs.bump ? bump_state : state, phi_of(sum & 0xFFFFFFu), obs.bump};
+}
+
+inline encoded_state three_signal_encoder::encode(const observation& obs) const {
+  const packed_signals p = classify(obs);
+  constexpr std::uint32_t degree_mask = 0x1FFFFu;  // a packed word's degree
   encoded_state out{};
   out.signal_count = signal_count;
-  out.set[0] = l.set;
-  out.set[1] = f.set;
-  out.set[2] = r.set;
-  out.degree[0] = l.degree;
-  out.degree[1] = f.degree;
-  out.degree[2] = r.degree;
-  out.phi = q16::from_raw(static_cast<std::int32_t>((1u << 15) + ((y * 21845u + (y >> 1)) >> 16)));
+  out.set[0] = static_cast<fuzzy_set>(p.left >> 28);
+  out.set[1] = static_cast<fuzzy_set>(p.front >> 26);
+  out.set[2] = static_cast<fuzzy_set>(p.right >> 24);
+  out.degree[0] = q16::from_raw(static_cast<std::int32_t>(p.left & degree_mask));
+  out.degree[1] = q16::from_raw(static_cast<std::int32_t>(p.front & degree_mask));
+  out.degree[2] = q16::from_raw(static_cast<std::int32_t>(p.right & degree_mask));
+  const std::uint32_t sum = p.left + p.front + p.right;
+  out.phi = phi_of(sum & 0xFFFFFFu);
   out.bump = obs.bump;
-  out.state = obs.bump ? bump_state : state_of(l.set, f.set, r.set);
+  out.state = obs.bump ? bump_state : static_cast<std::uint16_t>(sum >> 24);
   return out;
 }
 
@@ -150,6 +183,11 @@ class seven_signal_encoder {
 
   // Pure, integer-only, ISR-safe.
   [[nodiscard]] encoded_state encode(const observation& obs) const;
+  // encode(obs)'s state, phi and bump.
+  [[nodiscard]] state_phi encode_state(const observation& obs) const {
+    const encoded_state e = encode(obs);
+    return {e.state, e.phi, e.bump};
+  }
 
  private:
   fuzzy_encoder fuzzy_{};
