@@ -71,6 +71,21 @@ constexpr std::int64_t wide_mul_q30(std::int64_t delta, q30 y) {
   return delta * y.raw;
 }
 
+// R/R': cell += round(α·delta) with delta = rp − rho16 + next_max − cell
+// (int64: up to 2^33 in magnitude), saturated to int32 (counted). The usual
+// case, delta and the sum within int32, is all 32-bit.
+[[gnu::always_inline]] inline std::int32_t r_update(std::int32_t cell, std::int32_t rp, std::int32_t rho16,
+                                                     std::int32_t next_max, q30 alpha, saturation_counter& sat) {
+  std::int32_t d = 0;
+  std::int32_t out = 0;
+  if (!__builtin_sub_overflow(rp, rho16, &d) && !__builtin_add_overflow(d, next_max, &d) &&
+      !__builtin_sub_overflow(d, cell, &d) && !__builtin_add_overflow(cell, detail::round_mul_q30(d, alpha.raw), &out)) {
+    return out;
+  }
+  const std::int64_t delta = std::int64_t{rp} - rho16 + next_max - cell;
+  return detail::saturate_i32(cell + detail::shift_round(wide_mul_q30(delta, alpha), 30), sat);
+}
+
 // Q/Q': Q(s,a) += α (r' + γ max Q(s') − Q(s,a)); |delta| < 2^33, so
 // delta·α < 2^63. Out of line: keeps the R/R' step's registers free.
 [[gnu::noinline]] void q_update(q16& cell, q16 rp, q16 next_max, const agent_config& c, saturation_counter& sat) {
@@ -226,8 +241,7 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
     } else {
       // R(s,a) += α (r' − ρ + max R(s') − R(s,a)).
       const q16 rho16 = rho_q16(rho_);
-      const std::int64_t delta = std::int64_t{rp.raw} - rho16.raw + next_max.raw - cell.raw;
-      cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(wide_mul_q30(delta, config_.alpha), 30), sat_)};
+      cell = q16{r_update(cell.raw, rp.raw, rho16.raw, next_max.raw, config_.alpha, sat_)};
       // Greedy test after the update (Fig. 2): a is greedy iff R(s,a) = max_b R(s,b).
       const q16 cur_max = row_max(prev_row);
       // The maximum of row s' after the update, for the choice below.

@@ -147,6 +147,35 @@ TEST_CASE("mul rounds to nearest against a double reference", "[core][fixed]") {
   CHECK(s.count == 0);
 }
 
+TEST_CASE("round_mul_q30 equals the 64-bit rounded product", "[core][fixed]") {
+  const auto reference = [](std::int32_t d, std::int32_t a) {
+    return static_cast<std::int32_t>((std::int64_t{d} * a + (std::int64_t{1} << 29)) >> 30);
+  };
+  // Edges of both operands, then a pseudo-random sweep.
+  const std::int32_t ds[] = {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::min() + 1,
+                             -65537, -65536, -65535, -32768, -2, -1, 0, 1, 2, 32767, 65535, 65536, 65537,
+                             std::numeric_limits<std::int32_t>::max() - 1, std::numeric_limits<std::int32_t>::max()};
+  const std::int32_t as[] = {0, 1, 2, 16383, 16384, 65535, 65536, 65537, 214748365, (1 << 29) - 1, 1 << 29,
+                             (1 << 30) - 1, 1 << 30};
+  int differ = 0;
+  for (const std::int32_t d : ds) {
+    for (const std::int32_t a : as) {
+      differ += detail::round_mul_q30_split(d, a) != reference(d, a) ? 1 : 0;
+      differ += detail::round_mul_q30(d, a) != reference(d, a) ? 1 : 0;
+    }
+  }
+  std::uint32_t x = 1;
+  for (int i = 0; i < 200000; ++i) {
+    x = x * 1664525u + 1013904223u;
+    const auto d = static_cast<std::int32_t>(x);
+    x = x * 1664525u + 1013904223u;
+    const auto a = static_cast<std::int32_t>(x % ((1u << 30) + 1u));
+    differ += detail::round_mul_q30_split(d, a) != reference(d, a) ? 1 : 0;
+    differ += detail::round_mul_q30(d, a) != reference(d, a) ? 1 : 0;
+  }
+  CHECK(differ == 0);
+}
+
 TEST_CASE("crc32 is incremental", "[core][crc]") {
   const std::uint8_t msg[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
   std::uint32_t st = crc32_init;

@@ -50,6 +50,42 @@ namespace detail {
   if (shift == 0) return v;
   return (v + (std::int64_t{1} << (shift - 1))) >> shift;
 }
+// round(d·a / 2^30) = floor((d·a + 2^29) / 2^30) for 0 <= a <= 2^30, in
+// 32-bit operations only (for cores without a 32x32 -> 64 multiply, e.g.
+// armv6-m). The result fits int32: |d·a| / 2^30 <= |d| < 2^31. With
+// d = dh 2^16 + dl and a = ah 2^16 + al (dh = d >> 16 in [-2^15, 2^15),
+// 0 <= dl, al < 2^16, 0 <= ah <= 2^14), d·a = 4 dh ah 2^30 +
+// (dh al + dl ah) 2^16 + dl al. Splitting dh al = q1 2^14 + r1,
+// dl ah = q2 2^14 + r2 (0 <= r1, r2 < 2^14) and dl al = q3 2^30 + r3
+// (0 <= r3 < 2^30):
+//   result = 4 dh ah + q1 + q2 + q3 + floor(((r1 + r2) 2^16 + r3 + 2^29) / 2^30),
+// where (r1 + r2) 2^16 + r3 + 2^29 < 2^31 + 2^30 + 2^29 < 2^32. The sum is
+// taken modulo 2^32, exact because the result fits int32 (tests compare it
+// with the 64-bit expression).
+[[gnu::always_inline]] constexpr std::int32_t round_mul_q30_split(std::int32_t d, std::int32_t a) {
+  const auto u = static_cast<std::uint32_t>(a);
+  const std::int32_t dh = d >> 16;
+  const std::uint32_t dl = static_cast<std::uint32_t>(d) & 0xFFFFu;
+  const std::uint32_t ah = u >> 16;
+  const std::uint32_t al = u & 0xFFFFu;
+  const std::int32_t m1 = dh * static_cast<std::int32_t>(al);  // |m1| < 2^31
+  const std::uint32_t m2 = dl * ah;                             // < 2^30
+  const std::uint32_t m3 = dl * al;                             // < 2^32
+  const std::uint32_t tail =
+      (((static_cast<std::uint32_t>(m1) & 0x3FFFu) + (m2 & 0x3FFFu)) << 16) + (m3 & 0x3FFFFFFFu) + (1u << 29);
+  const std::uint32_t sum = static_cast<std::uint32_t>(4 * dh * static_cast<std::int32_t>(ah)) +
+                            static_cast<std::uint32_t>(m1 >> 14) + (m2 >> 14) + (m3 >> 30) + (tail >> 30);
+  return static_cast<std::int32_t>(sum);
+}
+// round(d·a / 2^30) as above: the 32-bit split on armv6-m, one 64-bit
+// multiply elsewhere. pre: 0 <= a <= 2^30.
+[[gnu::always_inline]] constexpr std::int32_t round_mul_q30(std::int32_t d, std::int32_t a) {
+#if defined(__ARM_ARCH_6M__)
+  return round_mul_q30_split(d, a);
+#else
+  return static_cast<std::int32_t>((std::int64_t{d} * a + (std::int64_t{1} << 29)) >> 30);
+#endif
+}
 }  // namespace detail
 
 template <int F>
