@@ -104,6 +104,11 @@ constexpr std::int64_t wide_mul_q30(std::int64_t delta, q30 y) {
   rho = detail::rho_add(rho, detail::rho_step(delta, rate, sat), sat);
 }
 
+// For a 4-bit mask of tied actions: (number of set bits) << 4 | lowest set
+// bit (0 for the empty mask, which never occurs).
+constexpr std::uint8_t tie_info[16] = {0x00, 0x10, 0x11, 0x20, 0x12, 0x20, 0x21, 0x30,
+                                       0x13, 0x20, 0x21, 0x30, 0x22, 0x30, 0x31, 0x40};
+
 // (u * n) >> 32 for n <= 4 in 32-bit arithmetic: u = uh * 2^16 + ul gives
 // floor(u n / 2^32) = floor((uh n + floor(ul n / 2^16)) / 2^16) (checked
 // against the 64-bit product for every u and n).
@@ -251,8 +256,13 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
         // ρ += β (r' − ρ + max R(s') − max R(s)), both maxima read after the
         // R update as in Fig. 2: max R(s') changed only if s' = s, and then
         // it is cur_max (= best). Q16 term × Q30 β -> Q32.
-        const std::int64_t term = std::int64_t{rp.raw} - rho16.raw + best.raw - cur_max.raw;
-        const std::int32_t bounded = detail::saturate_i32(term, sat_);
+        // term = r' − ρ + max R(s') − max R(s), clamped to int32 (counted);
+        // 32-bit unless an intermediate sum overflows.
+        std::int32_t bounded = 0;
+        if (__builtin_sub_overflow(rp.raw, rho16.raw, &bounded) || __builtin_add_overflow(bounded, best.raw, &bounded) ||
+            __builtin_sub_overflow(bounded, cur_max.raw, &bounded)) {
+          bounded = detail::saturate_i32(std::int64_t{rp.raw} - rho16.raw + best.raw - cur_max.raw, sat_);
+        }
         const q30 beta =
             config_.beta_anneal == 0 ? config_.beta : detail::annealed(config_.beta, config_.beta_anneal, counters_.updates);
         std::int64_t next = rho_.raw + detail::shift_round(mul_wide(bounded, beta), 14);
@@ -291,24 +301,17 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
   const std::uint32_t u_action = action_rng_.next();
   const std::uint32_t u_tie = tie_rng_.next();
   if (!have_best) best = row_max(next_row);
-  std::uint32_t n = 0;
-  std::uint8_t greedy = 0;  // the first action with the maximum, then the k-th
-  for (std::uint8_t a = action_count; a-- > 0;) {
-    if (next_row[a] == best) {
-      ++n;
-      greedy = a;
-    }
-  }
+  // The actions whose value equals the row maximum (bit a), never empty.
+  const std::int32_t best_raw = best.raw;
+  const unsigned tied = (next_row[0].raw == best_raw ? 1u : 0u) | (next_row[1].raw == best_raw ? 2u : 0u) |
+                        (next_row[2].raw == best_raw ? 4u : 0u) | (next_row[3].raw == best_raw ? 8u : 0u);
+  unsigned greedy = tie_info[tied] & 0xFu;  // the first tied action, then the k-th
+  const unsigned n = tie_info[tied] >> 4;
   if (n > 1) {  // scale_draw(u_tie, 1) is 0: the first is the only choice
     std::uint32_t k = scale_draw(u_tie, n);  // the k-th (from 0) of the n tied actions
-    for (std::uint8_t a = 0; a < action_count; ++a) {
-      if (next_row[a] != best) continue;
-      if (k == 0) {
-        greedy = a;
-        break;
-      }
-      --k;
-    }
+    unsigned rest = tied;
+    for (; k > 0; --k) rest &= rest - 1u;  // drops the lowest tied action
+    greedy = tie_info[rest] & 0xFu;
   }
   // u < ε·2^32 iff floor(u / 4) < ε.raw (ε.raw is an integer in [0, 2^30]).
   const bool explore =
@@ -327,7 +330,7 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
   rec.bump = bump;
   rec.act = act;
   rec.explored = explore;
-  rec.greedy = next_row[index_of(act)] == best;
+  rec.greedy = ((tied >> index_of(act)) & 1u) != 0;
   rec.rho = rho_q16(rho_);
 
   prev_state_ = state;
