@@ -3,6 +3,7 @@
 
 #include "rprime/host/can_link.hpp"
 #include "rprime/host/psos_link.hpp"
+#include "rprime/host/reflex_link.hpp"
 #include "rprime/host/sim_link.hpp"
 
 namespace rprime::host {
@@ -13,9 +14,16 @@ std::unique_ptr<robot_link> open_robot_link(const link_options& o, std::string& 
     error = "choose one robot: --serial, --tcp and --can are mutually exclusive";
     return nullptr;
   }
-  if (!o.serial.empty() || !o.tcp.empty()) return open_psos_link(o, error);
-  if (!o.can.empty()) return open_can_link(o, error);
-  return open_sim_link(o, error);
+  std::unique_ptr<robot_link> link;
+  if (!o.serial.empty() || !o.tcp.empty()) {
+    link = open_psos_link(o, error);
+  } else if (!o.can.empty()) {
+    link = open_can_link(o, error);
+  } else {
+    link = open_sim_link(o, error);
+  }
+  if (link && o.safety_reflex) link = std::make_unique<reflex_link>(std::move(link));
+  return link;
 }
 
 }  // namespace rprime::host

@@ -35,6 +35,7 @@ struct link_options {
   std::uint32_t baud = 9600;  // serial rate
   std::string tcp;                 // PSOS robot at HOST:PORT
   std::string can;                 // CAN robot on a SocketCAN interface
+  bool safety_reflex = false;      // route the HAL through control::safety_reflex (off: the paper's setup)
 };
 
 // A robot (simulated, PSOS or CAN) as the HAL plus its control period.
