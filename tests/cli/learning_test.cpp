@@ -36,7 +36,7 @@ trained train(rprime::core::algorithm algo, std::uint64_t seed, double beta = 0.
   trained t;
   t.outcome = rprime::host::simulate_run(world.value(), rprime::sim::robot_config{}, spec);
   REQUIRE(t.outcome.ok);
-  REQUIRE(rprime::core::load_image(*t.ctrl, t.outcome.image.data(), t.outcome.image.size()) == rprime::status::ok);
+  REQUIRE(rprime::host::load_image(*t.ctrl, t.outcome.image.data(), t.outcome.image.size()) == rprime::status::ok);
   return t;
 }
 
@@ -57,10 +57,10 @@ TEST_CASE("Q-learning learns that contact costs and backing out of it pays, over
     const controller& c = *t.ctrl;
     CHECK(t.outcome.learn.collisions > 0);  // it met walls, so it had something to learn from
     // An untrained row is all zeros, where the first action (forward) wins.
-    CHECK(greedy(c, controller::bump_state) == action::backward);
-    CHECK(c.value(controller::bump_state, action::forward).raw < 0);
-    CHECK(c.value(controller::bump_state, action::spin_left).raw < 0);
-    CHECK(c.value(controller::bump_state, action::spin_right).raw < 0);
+    CHECK(greedy(c, c.bump_state()) == action::backward);
+    CHECK(c.value(c.bump_state(), action::forward).raw < 0);
+    CHECK(c.value(c.bump_state(), action::spin_left).raw < 0);
+    CHECK(c.value(c.bump_state(), action::spin_right).raw < 0);
   }
 }
 

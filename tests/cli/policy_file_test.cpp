@@ -64,7 +64,7 @@ TEST_CASE("a saved table loads back bit for bit") {
   REQUIRE(s.ok);
   CHECK(b->table_crc() == a->table_crc());
   CHECK(b->rho_raw().raw == a->rho_raw().raw);
-  CHECK(info.state_count == controller::state_count);
+  CHECK(info.state_count == a->state_count());
 }
 
 TEST_CASE("corrupt or foreign files are refused by name, and the controller is untouched") {

@@ -48,15 +48,30 @@ struct agent_opts {
   std::vector<int> half_widths{75, 150, 250};
   double band_scale = 1.0;
   std::vector<double> rewards{100, 50, 50, -50, -700};
+  // Issue-9 variants (defaults: the paper's behaviour).
+  int phi_power = 1;
+  double rho_init = 0.0;
+  std::uint32_t beta_anneal = 0;
+  double eta = 0.125;
+  bool interpolate = false;
+  int prune = 0;
+  std::string encoder = "three";
 };
 
-const std::vector<std::string> algo_names{"r", "rprime", "q", "qprime"};
+const std::vector<std::string> algo_names{"r", "rprime", "q", "qprime", "diffq", "diffqprime"};
 
 core::algorithm parse_algo(const std::string& s) {
   if (s == "r") return core::algorithm::r;
   if (s == "q") return core::algorithm::q;
   if (s == "qprime") return core::algorithm::qprime;
+  if (s == "diffq") return core::algorithm::diffq;
+  if (s == "diffqprime") return core::algorithm::diffqprime;
   return core::algorithm::rprime;
+}
+encoder_kind encoder_of(const agent_opts& a) {
+  encoder_kind e = encoder_kind::three;
+  (void)parse_encoder(a.encoder, e);  // CLI11 checked the name
+  return e;
 }
 core::phi_source parse_phi(const std::string& s) {
   return s == "acted" ? core::phi_source::acted : core::phi_source::reached;
@@ -79,9 +94,29 @@ void add_link_options(CLI::App* app, link_options& o) {
 
 void add_agent_options(CLI::App* app, agent_opts& a, bool with_algo_and_beta = true) {
   if (with_algo_and_beta) {
-    app->add_option("--algo", a.algo, "learning rule: r, rprime (the paper's R'), q, qprime")
+    app->add_option("--algo", a.algo,
+                    "learning rule: r, rprime (the paper's R'), q, qprime, diffq, diffqprime (Differential Q, Wan et al. 2021)")
         ->capture_default_str()
         ->check(CLI::IsMember(algo_names));
+    app->add_option("--encoder", a.encoder, "state encoder: three (the paper's left/front/right, 65 states) or seven "
+                                            "(every disc, 16385 states)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"three", "seven"}));
+    app->add_flag("--interpolate", a.interpolate,
+                  "fuzzy state interpolation: values and updates shared by the neighbouring states by membership");
+    app->add_option("--prune", a.prune, "with --interpolate: keep the K heaviest neighbour states (0: all)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 128));
+    app->add_option("--phi-power", a.phi_power, "weighted rules: r' = phi^K * r, K in 1..4 (1: the paper)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 4));
+    app->add_option("--rho-init", a.rho_init, "initial average reward rho (R/R'/DiffQ; 0: the paper)")
+        ->capture_default_str()
+        ->check(CLI::Range(-1000.0, 1000.0));
+    app->add_option("--beta-anneal", a.beta_anneal,
+                    "anneal the rho rate: beta / (1 + t/TAU), t = table updates (0: constant, the paper)")
+        ->capture_default_str();
+    app->add_option("--eta", a.eta, "DiffQ: rho += eta * alpha * delta, (0, 1]")->capture_default_str();
     app->add_option("--beta", a.beta, "rho learning rate beta (R/R'), (0, 1]")->capture_default_str();
     app->add_option("--phi", a.phi, "phi source for R'/Q': reached (paper Fig. 6) or acted")
         ->capture_default_str()
@@ -116,7 +151,18 @@ bool build_agent(const agent_opts& a, core::agent_config& ac, core::band_config&
   if (!in(a.beta, 1e-9, 1.0)) return err = "--beta " + format_double(a.beta) + ": must be in (0, 1]", false;
   if (!in(a.epsilon, 0.0, 1.0)) return err = "--epsilon " + format_double(a.epsilon) + ": must be in [0, 1]", false;
   if (!in(a.gamma, 0.0, 0.95)) return err = "--gamma " + format_double(a.gamma) + ": must be in [0, 0.95]", false;
+  if (!in(a.eta, 1e-9, 1.0)) return err = "--eta " + format_double(a.eta) + ": must be in (0, 1]", false;
+  if (a.phi_power < 1 || a.phi_power > 4) return err = "--phi-power must be 1..4", false;
+  if (!in(a.rho_init, -1000.0, 1000.0)) return err = "--rho-init must be within [-1000, 1000]", false;
+  if (a.prune < 0 || a.prune > 128) return err = "--prune must be 0..128", false;
+  if (a.prune != 0 && !a.interpolate) return err = "--prune needs --interpolate", false;
   ac = core::agent_config{};
+  ac.phi_power = static_cast<std::uint8_t>(a.phi_power);
+  ac.rho_init = core::q16::from_double(a.rho_init);
+  ac.beta_anneal = a.beta_anneal;
+  ac.eta = core::q30::from_double(a.eta);
+  ac.interpolate = a.interpolate;
+  ac.prune = static_cast<std::uint8_t>(a.prune);
   ac.algo = parse_algo(a.algo);
   ac.phi = parse_phi(a.phi);
   ac.alpha = core::q30::from_double(a.alpha);
@@ -226,14 +272,16 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   core::band_config bc;
   std::string problem;
   if (!build_agent(o.agent, ac, bc, problem)) return usage(err, problem);
-  auto ctrl = std::make_unique<controller>();
+  encoder_kind enc = encoder_of(o.agent);
   if (!o.table.empty()) {
     core::image_info info;
     const file_status s = inspect_policy(o.table, info);
     if (!s.ok) return usage(err, "--table " + s.message);
-    ac = info.config;  // a saved table runs with the configuration it was trained with
+    ac = info.config;  // a saved table runs with the configuration (and encoder) it was trained with
     bc = info.bands;
+    (void)encoder_of_id(info.encoder_id, enc);
   }
+  auto ctrl = std::make_unique<controller>(enc);
   ac.seed = agent_seed(o.link.seed);
   if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(bc) != status::ok) {
     return usage(err, "configuration refused by the controller");
@@ -294,7 +342,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   std::string problem;
   if (!build_agent(o.agent, ac, bc, problem)) return usage(err, problem);
   ac.seed = agent_seed(o.link.seed);
-  auto ctrl = std::make_unique<controller>();
+  auto ctrl = std::make_unique<controller>(encoder_of(o.agent));
   if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(bc) != status::ok) {
     return usage(err, "configuration refused by the controller");
   }
@@ -321,6 +369,14 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   }
   out << "rprime train: " << core::to_string(ac.algo) << " on " << link->describe() << ", seed " << o.link.seed
       << "\n";
+  if (ctrl->encoder() != encoder_kind::three || core::image_version_for(ac) != 1) {
+    out << "  variant: encoder " << to_string(ctrl->encoder()) << (ac.interpolate ? ", interpolated" : ", crisp");
+    if (ac.interpolate && ac.prune != 0) out << " (top " << unsigned{ac.prune} << ")";
+    out << ", phi^" << unsigned{ac.phi_power} << ", rho0 " << fixed(ac.rho_init.to_double(), 1);
+    if (ac.beta_anneal != 0) out << ", rho rate annealed tau " << ac.beta_anneal;
+    if (core::is_differential(ac.algo)) out << ", eta " << fixed(ac.eta.to_double(), 3);
+    out << "\n";
+  }
   out << "  " << o.teacher_steps << " teacher steps (scripted avoider) + " << o.steps << " learning steps"
       << (o.resume.empty() ? "" : ", resumed from " + o.resume) << "\n";
 
@@ -415,6 +471,13 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   nlohmann::ordered_json j;
   j["schema"] = "rprime-train/1";
   j["algo"] = core::to_string(ac.algo);
+  j["encoder"] = to_string(ctrl->encoder());
+  j["interpolate"] = ac.interpolate;
+  j["prune"] = ac.prune;
+  j["phi_power"] = ac.phi_power;
+  j["rho_init"] = ac.rho_init.to_double();
+  j["beta_anneal"] = ac.beta_anneal;
+  j["eta"] = ac.eta.to_double();
   j["world"] = c.world;
   j["seed"] = o.link.seed;
   j["teacher_steps"] = tp.steps;
@@ -448,7 +511,9 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   core::image_info info;
   const file_status s = inspect_policy(o.table, info);
   if (!s.ok) return usage(err, s.message);
-  auto ctrl = std::make_unique<controller>();
+  encoder_kind enc = encoder_kind::three;
+  (void)encoder_of_id(info.encoder_id, enc);  // inspect_policy accepted it
+  auto ctrl = std::make_unique<controller>(enc);  // the image's encoder and (below) whole configuration
   core::agent_config ac = info.config;
   ac.seed = agent_seed(o.link.seed);
   if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(info.bands) != status::ok) {
@@ -456,8 +521,8 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   }
   const file_status l = load_policy(o.table, *ctrl);
   if (!l.ok) return usage(err, l.message);
-  out << "rprime eval: " << o.table << " (" << core::to_string(info.config.algo) << ", rho "
-      << fixed(info.rho.to_double(), 3) << ")\n";
+  out << "rprime eval: " << o.table << " (" << core::to_string(info.config.algo) << ", encoder " << to_string(enc)
+      << (info.config.interpolate ? ", interpolated" : "") << ", rho " << fixed(info.rho.to_double(), 3) << ")\n";
 
   eval_summary sum;
   const bool real = !o.link.serial.empty() || !o.link.tcp.empty() || !o.link.can.empty();
@@ -508,9 +573,14 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
 
 // ---------------------------------------------------------------- inspect
 
-std::string state_name(std::uint16_t s) {
-  if (s == controller::bump_state) return "bump";
+std::string state_name(const controller& c, std::uint16_t s) {
+  if (s == c.bump_state()) return "bump";
   const char* n[4] = {"nearest", "near", "far", "farthest"};
+  if (c.encoder() == encoder_kind::seven) {
+    std::string out = "discs";
+    for (int d = 6; d >= 0; --d) out += std::string(" ") + n[(s >> (2 * d)) & 3][0] + n[(s >> (2 * d)) & 3][1];
+    return out;
+  }
   return std::string("L=") + n[(s >> 4) & 3] + " F=" + n[(s >> 2) & 3] + " R=" + n[s & 3];
 }
 
@@ -518,8 +588,8 @@ int do_inspect(const std::string& path, bool all, std::ostream& out, std::ostrea
   core::image_info info;
   const file_status s = inspect_policy(path, info);
   if (!s.ok) return usage(err, s.message);
-  auto ctrl = std::make_unique<controller>();
-  const file_status l = load_policy(path, *ctrl);
+  std::unique_ptr<controller> ctrl;
+  const file_status l = load_policy_as_saved(path, ctrl, info);
   if (!l.ok) return usage(err, l.message);
   const auto& c = info.config;
   out << path << ": rprime policy image, " << info.size << " bytes, generation " << info.generation << "\n"
@@ -533,13 +603,16 @@ int do_inspect(const std::string& path, bool all, std::ostream& out, std::ostrea
       << "  bands " << info.bands.boundary_mm[0] << "/" << info.bands.boundary_mm[1] << "/" << info.bands.boundary_mm[2]
       << " mm, half-widths " << info.bands.half_width_mm[0] << "/" << info.bands.half_width_mm[1] << "/"
       << info.bands.half_width_mm[2] << " mm\n"
-      << "  updates " << info.updates << ", rho " << fixed(info.rho.to_double(), 4) << "\n";
+      << "  updates " << info.updates << ", rho " << fixed(info.rho.to_double(), 4) << "\n"
+      << "  format version " << info.version << "; phi power " << unsigned{c.phi_power} << ", rho0 "
+      << c.rho_init.to_double() << ", rho-rate anneal tau " << c.beta_anneal << ", eta " << c.eta.to_double()
+      << ", " << (c.interpolate ? "interpolated" : "crisp") << ", prune " << unsigned{c.prune} << "\n";
   char line[160];
   std::snprintf(line, sizeof line, "  %-5s %-32s %9s %9s %9s %9s  %s\n", "state", "classes", "forward", "spin_r",
                 "spin_l", "backward", "greedy");
   out << line;
   std::size_t shown = 0;
-  for (std::uint16_t st = 0; st < controller::state_count; ++st) {
+  for (std::uint16_t st = 0; st < ctrl->state_count(); ++st) {
     bool touched = false;
     for (std::uint8_t a = 0; a < action_count; ++a) touched = touched || ctrl->value(st, static_cast<action>(a)).raw != 0;
     if (!touched && !all) continue;
@@ -547,14 +620,14 @@ int do_inspect(const std::string& path, bool all, std::ostream& out, std::ostrea
     for (std::uint8_t a = 1; a < action_count; ++a) {
       if (ctrl->value(st, static_cast<action>(a)) > ctrl->value(st, best)) best = static_cast<action>(a);
     }
-    std::snprintf(line, sizeof line, "  %-5u %-32s %9.2f %9.2f %9.2f %9.2f  %s\n", st, state_name(st).c_str(),
+    std::snprintf(line, sizeof line, "  %-5u %-32s %9.2f %9.2f %9.2f %9.2f  %s\n", st, state_name(*ctrl, st).c_str(),
                   ctrl->value_double(st, action::forward), ctrl->value_double(st, action::spin_right),
                   ctrl->value_double(st, action::spin_left), ctrl->value_double(st, action::backward),
                   touched ? to_string(best) : "-");
     out << line;
     ++shown;
   }
-  out << "  " << shown << " of " << controller::state_count << " states shown" << (all ? "" : " (states never updated are left out; --all shows them)") << "\n";
+  out << "  " << shown << " of " << ctrl->state_count() << " states shown" << (all ? "" : " (states never updated are left out; --all shows them)") << "\n";
   return exit_ok;
 }
 

@@ -13,11 +13,19 @@ std::uint16_t le16(const std::vector<std::uint8_t>& b, std::size_t off) {
   return static_cast<std::uint16_t>(b[off] | b[off + 1] << 8);
 }
 
-// Why a file the core refused is bad, as specifically as the bytes allow.
-std::string explain(const std::string& path, const std::vector<std::uint8_t>& b, status s) {
+// The encoder an image's bytes claim (the paper's when unreadable or unknown).
+encoder_kind claimed_encoder(const std::vector<std::uint8_t>& b) {
+  encoder_kind e = encoder_kind::three;
+  if (b.size() > 16) (void)encoder_of_id(b[16], e);
+  return e;
+}
+
+// Why a file the core refused for encoder `want` is bad, as specifically as the bytes allow.
+std::string explain(const std::string& path, const std::vector<std::uint8_t>& b, status s, encoder_kind want) {
   const std::string where = "'" + path + "': ";
-  constexpr std::size_t expected = core::image_size<controller::encoder_type>();
   const bool has_magic = b.size() >= 4 && le32(b, 0) == core::image_magic;
+  const auto want_id = static_cast<unsigned>(want);
+  const unsigned want_states = state_count_of(want);
   switch (s) {
     case status::truncated:
       if (!has_magic) return where + "not an rprime policy image (too short, no RPPI header)";
@@ -30,13 +38,13 @@ std::string explain(const std::string& path, const std::vector<std::uint8_t>& b,
       std::string what = "policy image made for another controller";
       if (b.size() >= 21) {
         const auto version = le16(b, 4);
-        if (version != core::image_version) {
-          what += ": format version " + std::to_string(version) + " (this rprime reads " +
+        if (version < 1 || version > core::image_version) {
+          what += ": format version " + std::to_string(version) + " (this rprime reads 1 to " +
                   std::to_string(core::image_version) + ")";
-        } else if (b[16] != controller::encoder_type::id || le16(b, 18) != controller::state_count) {
+        } else if (b[16] != want_id || le16(b, 18) != want_states) {
           what += ": encoder id " + std::to_string(b[16]) + " with " + std::to_string(le16(b, 18)) +
-                  " states (this rprime uses encoder " + std::to_string(controller::encoder_type::id) + " with " +
-                  std::to_string(controller::state_count) + " states)";
+                  " states (this controller uses encoder " + std::to_string(want_id) + " with " +
+                  std::to_string(want_states) + " states)";
         } else {
           what += ": action count or number format differs";
         }
@@ -45,14 +53,17 @@ std::string explain(const std::string& path, const std::vector<std::uint8_t>& b,
     }
     default: break;
   }
-  return where + "cannot load policy image (" + to_string(s) + "; expected " + std::to_string(expected) + " bytes)";
+  return where + "cannot load policy image (" + to_string(s) + ")";
 }
 
-file_status read_and_inspect(const std::string& path, std::vector<std::uint8_t>& bytes, core::image_info& info) {
+file_status read_and_inspect(const std::string& path, std::vector<std::uint8_t>& bytes, encoder_kind want,
+                             bool want_claimed, core::image_info& info, encoder_kind& used) {
   file_status f = read_file(path, bytes, 1u << 20);
   if (!f.ok) return f;
-  const auto r = core::inspect_image<controller::encoder_type>(bytes.data(), bytes.size());
-  if (!r.ok()) return file_status::failure(explain(path, bytes, r.error()));
+  used = want_claimed ? claimed_encoder(bytes) : want;
+  const auto r = core::detail::inspect_image(bytes.data(), bytes.size(), static_cast<std::uint8_t>(used),
+                                             state_count_of(used));
+  if (!r.ok()) return file_status::failure(explain(path, bytes, r.error(), used));
   info = r.value();
   return file_status::success();
 }
@@ -60,8 +71,8 @@ file_status read_and_inspect(const std::string& path, std::vector<std::uint8_t>&
 }  // namespace
 
 file_status save_policy(const std::string& path, const controller& c, std::uint32_t generation) {
-  std::vector<std::uint8_t> bytes(core::image_size<controller::encoder_type>());
-  const auto n = core::save_image(c, generation, bytes.data(), bytes.size());
+  std::vector<std::uint8_t> bytes(c.image_bytes());
+  const auto n = core::detail::save_image(c, c.bands(), c.encoder_id(), generation, bytes.data(), bytes.size());
   if (!n.ok()) return file_status::failure("'" + path + "': cannot build the policy image (" + to_string(n.error()) + ")");
   bytes.resize(n.value());
   return write_file_atomic(path, bytes);
@@ -69,17 +80,37 @@ file_status save_policy(const std::string& path, const controller& c, std::uint3
 
 file_status inspect_policy(const std::string& path, core::image_info& info) {
   std::vector<std::uint8_t> bytes;
-  return read_and_inspect(path, bytes, info);
+  encoder_kind used = encoder_kind::three;
+  return read_and_inspect(path, bytes, encoder_kind::three, true, info, used);
 }
 
 file_status load_policy(const std::string& path, controller& c, core::image_info* info) {
   std::vector<std::uint8_t> bytes;
   core::image_info tmp;
-  file_status f = read_and_inspect(path, bytes, tmp);
+  encoder_kind used = c.encoder();
+  file_status f = read_and_inspect(path, bytes, c.encoder(), false, tmp, used);
   if (!f.ok) return f;
-  const status s = core::load_image(c, bytes.data(), bytes.size());
-  if (s != status::ok) return file_status::failure(explain(path, bytes, s));
+  const status s = core::detail::load_image(c, bytes.data(), bytes.size(), c.encoder_id());
+  if (s != status::ok) return file_status::failure(explain(path, bytes, s, c.encoder()));
   if (info != nullptr) *info = tmp;
+  return file_status::success();
+}
+
+file_status load_policy_as_saved(const std::string& path, std::unique_ptr<controller>& out, core::image_info& info) {
+  if (file_status f = inspect_policy(path, info); !f.ok) return f;
+  encoder_kind e = encoder_kind::three;
+  (void)encoder_of_id(info.encoder_id, e);  // inspect_policy accepted the id
+  auto c = std::make_unique<controller>(e);
+  if (c->configure(info.config) != status::ok) {
+    return file_status::failure("'" + path + "': the image's configuration is invalid (" +
+                                core::describe_invalid(info.config) + ")");
+  }
+  if (c->configure_bands(info.bands) != status::ok) {
+    return file_status::failure("'" + path + "': the image's bands are invalid (" + core::describe_invalid(info.bands) +
+                                ")");
+  }
+  if (file_status f = load_policy(path, *c, nullptr); !f.ok) return f;
+  out = std::move(c);
   return file_status::success();
 }
 

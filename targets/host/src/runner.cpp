@@ -87,7 +87,7 @@ bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller
 
 run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const run_spec& spec) {
   run_outcome out;
-  auto ctrl = std::make_unique<controller>();
+  auto ctrl = std::make_unique<controller>(spec.encoder);
   core::agent_config ac = spec.agent;
   ac.seed = agent_seed(spec.seed);
   if (ctrl->configure(ac) != status::ok) {
@@ -132,8 +132,8 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
   out.saturations = ctrl->saturations();
   out.table_crc = ctrl->table_crc();
   out.reflex_overrides = reflex != nullptr ? reflex->reflex().counters().overrides : 0;
-  out.image.resize(core::image_size<controller::encoder_type>());
-  const auto n = core::save_image(*ctrl, 0, out.image.data(), out.image.size());
+  out.image.resize(ctrl->image_bytes());
+  const auto n = save_image(*ctrl, 0, out.image.data(), out.image.size());
   out.image.resize(n.ok() ? n.value() : 0);
 
   if (spec.eval_episodes > 0 && !out.interrupted) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "rprime/core/policy_image.hpp"
@@ -23,7 +24,14 @@ file_status save_policy(const std::string& path, const controller& c, std::uint3
 // receives what the image says about itself.
 file_status load_policy(const std::string& path, controller& c, core::image_info* info = nullptr);
 
-// Reads and validates only.
+// Reads and validates only, for the encoder the image says it was made
+// with (either of encoder_kind).
 file_status inspect_policy(const std::string& path, core::image_info& info);
+
+// Builds the controller the image was saved from (its encoder, its whole
+// agent_config including the variant fields, its bands) and loads the
+// table and ρ into it: what `rprime eval/run --table` replays. On failure
+// `out` is untouched and the message names the problem.
+file_status load_policy_as_saved(const std::string& path, std::unique_ptr<controller>& out, core::image_info& info);
 
 }  // namespace rprime::host

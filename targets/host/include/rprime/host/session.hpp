@@ -11,14 +11,11 @@
 #include "rprime/control/loop.hpp"
 #include "rprime/core/action.hpp"
 #include "rprime/core/agent.hpp"
-#include "rprime/core/controller.hpp"
+#include "rprime/host/controller.hpp"
 #include "rprime/host/robot_link.hpp"
 #include "rprime/host/teacher.hpp"
 
 namespace rprime::host {
-
-// The CLI's controller: the paper's 65-state R'.
-using controller = core::paper_controller;
 
 // The kind of steps a session runs.
 enum class phase : std::uint8_t { teacher, learn, eval, run };

@@ -1,0 +1,178 @@
+// The host's controller: one core::agent whose encoder (the paper's three
+// signals or seven independent discs) is chosen at run time and which
+// steps crisp (controller<Encoder>) or interpolated (fuzzy_controller<Encoder>)
+// as agent_config::interpolate says, so `rprime train|run|eval` and the
+// experiment runner run every issue-9 variant through one type. The table
+// is on the heap (host only). Stepping is bit-identical to the core type it
+// stands for: a paper configuration reproduces core::paper_controller's
+// table CRC, an interpolating one core::fuzzy_paper_controller's.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rprime/core/action.hpp"
+#include "rprime/core/agent.hpp"
+#include "rprime/core/fuzzy.hpp"
+#include "rprime/core/interpolating_agent.hpp"
+#include "rprime/core/policy_image.hpp"
+#include "rprime/core/state_encoder.hpp"
+
+namespace rprime::host {
+
+// The state encoder of a host controller; values are the core encoder ids
+// stored in policy images.
+enum class encoder_kind : std::uint8_t {
+  three = core::three_signal_encoder::id,  // the paper's: left, front, right (65 states)
+  seven = core::seven_signal_encoder::id,  // seven independent discs (16385 states)
+};
+// "three" or "seven". Never nullptr.
+const char* to_string(encoder_kind e);
+// Parses "three" / "seven". Returns false (out unchanged) otherwise.
+bool parse_encoder(const std::string& s, encoder_kind& out);
+// The encoder with core id `id`. Returns false (out unchanged) for other ids.
+bool encoder_of_id(std::uint8_t id, encoder_kind& out);
+// Table rows of encoder `e` (65 or 16385).
+std::uint16_t state_count_of(encoder_kind e);
+
+namespace detail {
+// The table, constructed before the agent base that points into it.
+struct heap_table {
+  explicit heap_table(std::size_t entries) : heap_values_(entries) {}
+  std::vector<core::q16> heap_values_;  // state_count × action_count values
+};
+}  // namespace detail
+
+// See above. Not copyable (the agent points into its own table).
+class controller : private detail::heap_table, public core::agent {
+ public:
+  // Zero table and ρ, default configuration and bands, encoder `e`.
+  explicit controller(encoder_kind e = encoder_kind::three);
+  controller(const controller&) = delete;
+  controller& operator=(const controller&) = delete;
+
+  // The encoder in use and its policy-image id.
+  [[nodiscard]] encoder_kind encoder() const { return enc_; }
+  // Its policy-image id (Encoder::id).
+  [[nodiscard]] std::uint8_t encoder_id() const { return static_cast<std::uint8_t>(enc_); }
+  // The collision state (64 or 16384).
+  [[nodiscard]] std::uint16_t bump_state() const;
+
+  // Reconfigures the fuzzy bands. Returns: ok; invalid_argument (unchanged).
+  status configure_bands(const core::band_config& c);
+  // The bands in use.
+  [[nodiscard]] const core::band_config& bands() const { return three_.fuzzy().config(); }
+
+  // One step with learning (ε-greedy), crisp or interpolated per config().
+  action learn_step(const observation& obs) { return run(core::step_kind::learn, obs, action::forward); }
+  // Same update; the teacher's action is taken and returned.
+  action teach_step(const observation& obs, action teacher) { return run(core::step_kind::teach, obs, teacher); }
+  // Greedy, no update, no exploration.
+  action eval_step(const observation& obs) { return run(core::step_kind::eval, obs, action::forward); }
+
+  // Interpolated steps: the last step's fuzzy state (count 0 after a crisp step).
+  [[nodiscard]] const core::fuzzy_neighbour* neighbours() const { return buf_[cur_]; }
+  // Its size (0 after a crisp step).
+  [[nodiscard]] std::uint8_t neighbour_count() const { return count_[cur_]; }
+
+  // Bytes of the policy image save_image writes for the configuration in force.
+  [[nodiscard]] std::size_t image_bytes() const;
+
+ private:
+  action run(core::step_kind kind, const observation& obs, action teacher);
+
+  encoder_kind enc_;
+  core::three_signal_encoder three_{};
+  core::seven_signal_encoder seven_{};
+  core::fuzzy_neighbour buf_[2][128]{};
+  std::uint8_t count_[2]{};
+  std::uint8_t cur_ = 0;
+  bool stepped_fuzzy_ = false;  // the previous step was interpolated
+};
+
+// The policy image of `c` (core/policy_image.hpp) into out[0, c.image_bytes()).
+// Returns: bytes written; out_of_range when capacity is too small.
+inline result<std::size_t> save_image(const controller& c, std::uint32_t generation, std::uint8_t* out,
+                                      std::size_t capacity) {
+  return core::detail::save_image(c, c.bands(), c.encoder_id(), generation, out, capacity);
+}
+// Validates an image for c's encoder, then replaces c's table and ρ.
+// Returns: ok; truncated, corrupt, mismatch (c untouched).
+inline status load_image(controller& c, const std::uint8_t* data, std::size_t len) {
+  return core::detail::load_image(c, data, len, c.encoder_id());
+}
+
+// ---- implementation (header-only: the host library needs no new source)
+
+inline const char* to_string(encoder_kind e) {
+  switch (e) {
+    case encoder_kind::three: return "three";
+    case encoder_kind::seven: return "seven";
+  }
+  return "?";
+}
+
+inline bool parse_encoder(const std::string& s, encoder_kind& out) {
+  if (s == "three") {
+    out = encoder_kind::three;
+    return true;
+  }
+  if (s == "seven") {
+    out = encoder_kind::seven;
+    return true;
+  }
+  return false;
+}
+
+inline bool encoder_of_id(std::uint8_t id, encoder_kind& out) {
+  if (id == core::three_signal_encoder::id) {
+    out = encoder_kind::three;
+    return true;
+  }
+  if (id == core::seven_signal_encoder::id) {
+    out = encoder_kind::seven;
+    return true;
+  }
+  return false;
+}
+
+inline std::uint16_t state_count_of(encoder_kind e) {
+  return e == encoder_kind::seven ? core::seven_signal_encoder::state_count : core::three_signal_encoder::state_count;
+}
+
+inline controller::controller(encoder_kind e)
+    : heap_table(std::size_t{state_count_of(e)} * action_count), agent(heap_values_.data(), state_count_of(e)), enc_(e) {}
+
+inline std::uint16_t controller::bump_state() const {
+  return enc_ == encoder_kind::seven ? core::seven_signal_encoder::bump_state : core::three_signal_encoder::bump_state;
+}
+
+inline status controller::configure_bands(const core::band_config& c) {
+  if (three_.configure(c) != status::ok) return status::invalid_argument;
+  return seven_.configure(c);  // the same rules: cannot fail after three_ accepted c
+}
+
+inline std::size_t controller::image_bytes() const { return core::image_size_for(config(), state_count()); }
+
+inline action controller::run(core::step_kind kind, const observation& obs, action teacher) {
+  const bool fuzzy = config().interpolate;
+  if (fuzzy != stepped_fuzzy_) {  // the previous state was stored the other way: no update spans the switch
+    reset_episode();
+    stepped_fuzzy_ = fuzzy;
+  }
+  const core::encoded_state e = enc_ == encoder_kind::seven ? seven_.encode(obs) : three_.encode(obs);
+  if (!fuzzy) {
+    count_[cur_] = 0;
+    return step(kind, e.state, e.phi, e.bump, teacher);
+  }
+  const auto next = static_cast<std::uint8_t>(cur_ ^ 1u);
+  count_[next] = enc_ == encoder_kind::seven ? core::fuzzy_neighbours(seven_, obs, config().prune, buf_[next])
+                                             : core::fuzzy_neighbours(three_, obs, config().prune, buf_[next]);
+  const action a = step_fuzzy(kind, e.state, e.phi, e.bump, teacher, buf_[next], count_[next], buf_[cur_], count_[cur_]);
+  cur_ = next;
+  return a;
+}
+
+}  // namespace rprime::host
