@@ -31,13 +31,16 @@ constexpr acc32 rho_add(acc32 rho, std::int64_t inc, saturation_counter& sat) {
 // __aeabi_uldivmod), natively elsewhere.
 constexpr std::uint64_t udiv64(std::uint64_t n, std::uint64_t d) {
 #if defined(__arm__)
+  // Constant shifts only (armv6-m would call __aeabi_llsl/llsr for variable ones).
   std::uint64_t q = 0;
   std::uint64_t r = 0;
-  for (int i = 63; i >= 0; --i) {
-    r = (r << 1) | ((n >> i) & 1u);
+  for (int i = 0; i < 64; ++i) {
+    r = (r << 1) | (n >> 63);
+    n <<= 1;
+    q <<= 1;
     if (r >= d) {
       r -= d;
-      q |= std::uint64_t{1} << i;
+      q |= 1u;
     }
   }
   return q;

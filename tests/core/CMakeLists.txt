@@ -12,6 +12,7 @@ rprime_add_test(core_image_test LABELS core SOURCES policy_image_test.cpp LIBS $
 rprime_add_test(core_variants_test LABELS core SOURCES variants_test.cpp LIBS ${core_test_libs})
 # 262 KB of table: its own executable so small targets can leave it out.
 rprime_add_test(core_seven_test LABELS core SOURCES seven_signal_test.cpp LIBS ${core_test_libs})
+rprime_add_test(core_fuzzy_seven_test LABELS core SOURCES fuzzy_seven_test.cpp LIBS ${core_test_libs})
 # Replaces the global allocator: keep it its own executable.
 rprime_add_test(core_alloc_test LABELS core SOURCES alloc_test.cpp LIBS ${core_test_libs})
 

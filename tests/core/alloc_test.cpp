@@ -10,6 +10,7 @@
 
 #include "core/scenario.hpp"
 #include "rprime/core/controller.hpp"
+#include "rprime/core/interpolating_agent.hpp"
 #include "rprime/core/policy_image.hpp"
 
 #if defined(__GNUC__) && !defined(__clang__)
@@ -72,7 +73,8 @@ using namespace rprime::core;
 
 namespace {
 paper_controller g_ctrl;
-std::uint8_t g_image[image_size<three_signal_encoder>()];
+fuzzy_paper_controller g_fuzzy;
+std::uint8_t g_image[image_size_max<three_signal_encoder>()];
 }  // namespace
 
 TEST_CASE("the counting allocator works (the test can fail)", "[core][alloc]") {
@@ -116,4 +118,37 @@ TEST_CASE("100,000 controller steps allocate nothing", "[core][alloc]") {
   CHECK(news == 0);
   CHECK(mallocs == 0);
   CHECK(g_ctrl.counters().steps == 100000);
+}
+
+TEST_CASE("100,000 steps of every issue-9 variant allocate nothing", "[core][alloc]") {
+  const algorithm algos[] = {algorithm::r, algorithm::rprime, algorithm::q,
+                             algorithm::qprime, algorithm::diffq, algorithm::diffqprime};
+  const std::size_t news_before = g_allocations;
+  const std::size_t mallocs_before = g_malloc_calls;
+  test::toy_world w(78);
+  for (int i = 0; i < 100000; ++i) {
+    if (i % 10000 == 0) {  // a new variant every 10,000 steps: interpolated, pruned, φ^k, ρ0, annealed
+      agent_config cfg;
+      cfg.algo = algos[(i / 10000) % 6];
+      cfg.interpolate = true;
+      cfg.prune = static_cast<std::uint8_t>((i / 10000) % 3 == 0 ? 4 : 0);
+      cfg.phi_power = static_cast<std::uint8_t>(1 + (i / 10000) % 4);
+      cfg.rho_init = q16::from_int(10);
+      cfg.beta_anneal = 500;
+      g_fuzzy.reset();
+      REQUIRE(g_fuzzy.configure(cfg) == status::ok);
+      REQUIRE(g_ctrl.configure(cfg) == status::ok);
+    }
+    const observation o = w.observe();
+    const action a = i % 10 == 0 ? g_fuzzy.teach_step(o, test::toy_world::teacher(o)) : g_fuzzy.learn_step(o);
+    (void)g_ctrl.learn_step(o);  // the crisp step of the same variant
+    w.apply(a);
+    if (i % 25000 == 0) {
+      (void)save_image(g_fuzzy, static_cast<std::uint32_t>(i), g_image, sizeof g_image);
+      (void)load_image(g_fuzzy, g_image, sizeof g_image);
+    }
+  }
+  CHECK(g_allocations - news_before == 0);
+  CHECK(g_malloc_calls - mallocs_before == 0);
+  CHECK(g_fuzzy.counters().steps == 10000);
 }
