@@ -303,22 +303,25 @@ class agent {
 
   void reseed();
 
+  // Ordered for the step: the fields it reads every time come first, at
+  // offsets that Thumb-1 loads and stores encode directly (bytes < 32,
+  // halfwords < 64, words < 128).
   q16* table_;
+  bool has_prev_ = false;
+  action prev_action_ = action::forward;
+  std::uint16_t prev_state_ = 0;
   std::uint16_t state_count_;
-  agent_config config_{};
-  acc32 rho_{};
+  q16 prev_phi_ = q16::one();
   rng_stream explore_rng_{};
   rng_stream action_rng_{};
   rng_stream tie_rng_{};
-  bool has_prev_ = false;
-  std::uint16_t prev_state_ = 0;
-  action prev_action_ = action::forward;
-  q16 prev_phi_ = q16::one();
+  acc32 rho_{};
   saturation_counter sat_{};
-  agent_counters counters_{};
-  step_record last_{};
   q16 reward_of_[action_count]{reward_table{}.forward, reward_table{}.spin_right, reward_table{}.spin_left,
                                reward_table{}.backward};  // config_.rewards.of(a), indexed by a
+  agent_counters counters_{};
+  agent_config config_{};
+  step_record last_{};
 };
 
 }  // namespace rprime::core

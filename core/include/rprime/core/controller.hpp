@@ -21,6 +21,12 @@ template <std::uint16_t States>
 struct table_storage {
   q16 table_storage_[std::size_t{States} * action_count]{};
 };
+// The encoder, first in a controller so that its fields sit at small
+// offsets from the object's address (Thumb-1 loads encode up to 62 bytes).
+template <class Encoder>
+struct encoder_storage {
+  Encoder encoder_{};
+};
 }  // namespace detail
 
 // RAM budgets (bytes) for a whole controller object, checked at compile time.
@@ -35,7 +41,9 @@ inline constexpr std::size_t controller_ram_budget<seven_signal_encoder> = 264 *
 
 template <class Encoder>
 // An agent with its Encoder and its table inside the object (see above).
-class controller : private detail::table_storage<Encoder::state_count>, public agent {  // storage first
+class controller : private detail::encoder_storage<Encoder>,
+                   private detail::table_storage<Encoder::state_count>,
+                   public agent {  // storage before the agent that zeroes it
  public:
   using encoder_type = Encoder;  // the state encoder
   static constexpr std::uint16_t state_count = Encoder::state_count;  // table rows
@@ -44,35 +52,34 @@ class controller : private detail::table_storage<Encoder::state_count>, public a
   // Default encoder bands and agent configuration; zero table and ρ.
   controller() : agent(this->table_storage_, state_count) {}
   // Same, with encoder `e` (e.g. other bands).
-  explicit controller(const Encoder& e) : agent(this->table_storage_, state_count), encoder_(e) {}
+  explicit controller(const Encoder& e)
+      : detail::encoder_storage<Encoder>{e}, agent(this->table_storage_, state_count) {}
   controller(const controller&) = delete;  // would alias the table
   controller& operator=(const controller&) = delete;
 
   // Reconfigures the fuzzy bands. Returns: ok; invalid_argument (unchanged).
-  status configure_bands(const band_config& c) { return encoder_.configure(c); }
+  status configure_bands(const band_config& c) { return this->encoder_.configure(c); }
   // The encoder in use.
-  [[nodiscard]] const Encoder& encoder() const { return encoder_; }
+  [[nodiscard]] const Encoder& encoder() const { return this->encoder_; }
 
   // The controller step with learning: encode, reward the previous action
   // (bump reward when the new state is the collision state), update, choose
   // ε-greedy. Returns the action to drive for the next period.
   action learn_step(const observation& obs) {
-    const state_phi e = encoder_.encode_state(obs);
+    const state_phi e = this->encoder_.encode_state(obs);
     return step(step_kind::learn, e.state, e.phi, e.bump, action::forward);
   }
   // Same update, but the teacher's action is taken and returned.
   action teach_step(const observation& obs, action teacher) {
-    const state_phi e = encoder_.encode_state(obs);
+    const state_phi e = this->encoder_.encode_state(obs);
     return step(step_kind::teach, e.state, e.phi, e.bump, teacher);
   }
   // Greedy, no update, no exploration.
   action eval_step(const observation& obs) {
-    const state_phi e = encoder_.encode_state(obs);
+    const state_phi e = this->encoder_.encode_state(obs);
     return step(step_kind::eval, e.state, e.phi, e.bump, action::forward);
   }
 
- private:
-  Encoder encoder_{};
 };
 
 // The paper's controller: 65 states x 4 actions.
