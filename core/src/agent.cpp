@@ -104,6 +104,26 @@ constexpr std::int64_t wide_mul_q30(std::int64_t delta, q30 y) {
   rho = detail::rho_add(rho, detail::rho_step(delta, rate, sat), sat);
 }
 
+// agent::rule_: what the step does for a configuration, decided once in
+// configure() instead of on every step.
+constexpr std::uint8_t rule_weighted = 1;    // R'/Q'/DiffQ': r' = φ^k r
+constexpr std::uint8_t rule_phi_acted = 2;   // φ of s (phi_source::acted)
+constexpr std::uint8_t rule_phi_power = 4;   // k > 1
+constexpr std::uint8_t rule_q = 8;           // Q/Q'
+constexpr std::uint8_t rule_diffq = 16;      // DiffQ/DiffQ'
+constexpr std::uint8_t rule_annealed = 32;   // R/R': β / (1 + t/τ)
+constexpr std::uint8_t rule_of(const agent_config& c) {
+  unsigned r = 0;
+  if (is_weighted(c.algo)) r |= rule_weighted;
+  if (c.phi == phi_source::acted) r |= rule_phi_acted;
+  if (c.phi_power > 1) r |= rule_phi_power;
+  if (is_q_learning(c.algo)) r |= rule_q;
+  if (is_differential(c.algo)) r |= rule_diffq;
+  if (c.beta_anneal != 0) r |= rule_annealed;
+  return static_cast<std::uint8_t>(r);
+}
+static_assert(rule_of(agent_config{}) == rule_weighted, "agent::rule_'s initial value is the default configuration's");
+
 // For a 4-bit mask of tied actions: (number of set bits) << 4 | lowest set
 // bit (0 for the empty mask, which never occurs).
 constexpr std::uint8_t tie_info[16] = {0x00, 0x10, 0x11, 0x20, 0x12, 0x20, 0x21, 0x30,
@@ -156,6 +176,7 @@ agent::agent(q16* table, std::uint16_t state_count) : table_(table), state_count
 status agent::configure(const agent_config& c) {
   if (validate(c) != status::ok) return status::invalid_argument;
   config_ = c;
+  rule_ = rule_of(c);
   if (counters_.updates == 0) rho_ = acc32::from_q32(c.rho_init);  // a fresh agent starts at ρ0
   reward_of_[index_of(action::forward)] = c.rewards.forward;
   reward_of_[index_of(action::spin_right)] = c.rewards.spin_right;
@@ -218,9 +239,10 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
     const q16 r = bump ? config_.rewards.bump : reward_of_[index_of(prev_action_)];
     q16 phi_used = q16::one();
     q16 rp = r;
-    if (is_weighted(config_.algo)) {
-      phi_used = config_.phi == phi_source::reached ? phi : prev_phi_;
-      if (config_.phi_power > 1) phi_used = detail::phi_pow(phi_used, config_.phi_power);
+    const unsigned rule = rule_;
+    if ((rule & rule_weighted) != 0) {
+      phi_used = (rule & rule_phi_acted) == 0 ? phi : prev_phi_;
+      if ((rule & rule_phi_power) != 0) phi_used = detail::phi_pow(phi_used, config_.phi_power);
       rp = weight_reward(r, phi_used, sat_);
     }
     q16* const prev_row = table_ + std::size_t{prev_state_} * action_count;
@@ -228,14 +250,14 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
     const q16 next_max = row_max(next_row);
     bool rho_updated = false;
 
-    if (is_q_learning(config_.algo)) {
+    if ((rule & rule_q) != 0) {
       q_update(cell, rp, next_max, config_, sat_);
       // Row s' is unchanged unless s' = s.
       if (state != prev_state_) {
         best = next_max;
         have_best = true;
       }
-    } else if (is_differential(config_.algo)) {
+    } else if ((rule & rule_diffq) != 0) {
       diffq_update(cell, rp, next_max, rho_, counters_.updates, config_, sat_);
       if (state != prev_state_) {
         best = next_max;
@@ -264,7 +286,8 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
           bounded = detail::saturate_i32(std::int64_t{rp.raw} - rho16.raw + best.raw - cur_max.raw, sat_);
         }
         const q30 beta =
-            config_.beta_anneal == 0 ? config_.beta : detail::annealed(config_.beta, config_.beta_anneal, counters_.updates);
+            (rule & rule_annealed) == 0 ? config_.beta
+                                        : detail::annealed(config_.beta, config_.beta_anneal, counters_.updates);
         std::int64_t next = rho_.raw + detail::shift_round(mul_wide(bounded, beta), 14);
         if (next > rho_max_raw) {
           sat_.hit();

@@ -311,6 +311,7 @@ class agent {
   action prev_action_ = action::forward;
   std::uint16_t prev_state_ = 0;
   std::uint16_t state_count_;
+  std::uint8_t rule_ = 1;  // the step's dispatch bits for config_ (agent.cpp, set by configure())
   q16 prev_phi_ = q16::one();
   rng_stream explore_rng_{};
   rng_stream action_rng_{};
