@@ -22,7 +22,8 @@ if(TARGET rprime-sim)
   add_dependencies(persist_surface_test rprime-sim)
 endif()
 
-# The thread-using code, also run under ThreadSanitizer (.ci/stages/22-tsan.sh).
-rprime_add_test(persist_threads_test LABELS persist threads
+# The thread-using code (label `threads`: one label only, catch_discover_tests
+# takes one), also run under ThreadSanitizer (.ci/stages/22-tsan.sh).
+rprime_add_test(persist_threads_test LABELS threads
   SOURCES threads_test.cpp
   LIBS rprime_host rprime::panic_host)
