@@ -33,6 +33,7 @@ std::int32_t interp_row(const q16* table, const fuzzy_neighbour* n, std::uint8_t
   for (std::uint8_t j = 0; j < count; ++j) {
     const q16* row = table + std::size_t{n[j].state} * action_count;
     const std::int64_t w = n[j].weight.raw;
+    // cppcheck-suppress constStatement ; false positive: sum[a] accumulates
     for (std::uint8_t a = 0; a < action_count; ++a) sum[a] += std::int64_t{row[a].raw} * w;
   }
   std::int32_t best = 0;

@@ -47,7 +47,8 @@ namespace rprime::core {
 
 template <class Encoder>
 // Most discrete states one fuzzy state of Encoder touches: 2^signal_count.
-inline constexpr std::uint8_t max_neighbours = static_cast<std::uint8_t>(1u << Encoder::signal_count);
+inline constexpr std::uint8_t max_neighbours =  // NOLINT(bugprone-dynamic-static-initializers): constexpr
+    static_cast<std::uint8_t>(1u << Encoder::signal_count);
 
 // The fuzzy state of `obs` under the paper's encoder (see above): writes
 // out[0, count) and returns count, 1..8. keep: 0 (all) or the K heaviest.
@@ -74,9 +75,11 @@ template <class Encoder>
 class fuzzy_controller : private detail::table_storage<Encoder::state_count>, public agent {
  public:
   using encoder_type = Encoder;  // the state encoder
-  static constexpr std::uint16_t state_count = Encoder::state_count;  // table rows
-  static constexpr std::uint16_t bump_state = Encoder::bump_state;  // the collision state
-  static constexpr std::uint8_t capacity = max_neighbours<Encoder>;  // neighbours per buffer
+  // Table rows, the collision state and neighbours per buffer (constexpr:
+  // NOLINTs below are for clang-tidy's dynamic-initialisation false positive).
+  static constexpr std::uint16_t state_count = Encoder::state_count;  // NOLINT(bugprone-dynamic-static-initializers)
+  static constexpr std::uint16_t bump_state = Encoder::bump_state;  // NOLINT(bugprone-dynamic-static-initializers)
+  static constexpr std::uint8_t capacity = max_neighbours<Encoder>;  // NOLINT(bugprone-dynamic-static-initializers)
 
   // Default encoder and configuration; zero table and ρ.
   fuzzy_controller() : agent(this->table_storage_, state_count) {}
@@ -84,6 +87,9 @@ class fuzzy_controller : private detail::table_storage<Encoder::state_count>, pu
   explicit fuzzy_controller(const Encoder& e) : agent(this->table_storage_, state_count), encoder_(e) {}
   fuzzy_controller(const fuzzy_controller&) = delete;
   fuzzy_controller& operator=(const fuzzy_controller&) = delete;
+  fuzzy_controller(fuzzy_controller&&) = delete;
+  fuzzy_controller& operator=(fuzzy_controller&&) = delete;
+  ~fuzzy_controller() = default;
 
   // Reconfigures the fuzzy bands. Returns: ok; invalid_argument (unchanged).
   status configure_bands(const band_config& c) { return encoder_.configure(c); }

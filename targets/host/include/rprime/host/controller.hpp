@@ -40,8 +40,8 @@ std::uint16_t state_count_of(encoder_kind e);
 namespace detail {
 // The table, constructed before the agent base that points into it.
 struct heap_table {
-  explicit heap_table(std::size_t entries) : heap_values_(entries) {}
-  std::vector<core::q16> heap_values_;  // state_count × action_count values
+  explicit heap_table(std::size_t entries) : heap_values(entries) {}
+  std::vector<core::q16> heap_values;  // state_count × action_count values
 };
 }  // namespace detail
 
@@ -52,6 +52,9 @@ class controller : private detail::heap_table, public core::agent {
   explicit controller(encoder_kind e = encoder_kind::three);
   controller(const controller&) = delete;
   controller& operator=(const controller&) = delete;
+  controller(controller&&) = delete;
+  controller& operator=(controller&&) = delete;
+  ~controller() = default;
 
   // The encoder in use and its policy-image id.
   [[nodiscard]] encoder_kind encoder() const { return enc_; }
@@ -143,7 +146,7 @@ inline std::uint16_t state_count_of(encoder_kind e) {
 }
 
 inline controller::controller(encoder_kind e)
-    : heap_table(std::size_t{state_count_of(e)} * action_count), agent(heap_values_.data(), state_count_of(e)), enc_(e) {}
+    : heap_table(std::size_t{state_count_of(e)} * action_count), agent(heap_values.data(), state_count_of(e)), enc_(e) {}
 
 inline std::uint16_t controller::bump_state() const {
   return enc_ == encoder_kind::seven ? core::seven_signal_encoder::bump_state : core::three_signal_encoder::bump_state;
