@@ -182,8 +182,13 @@ result<std::size_t> tcp_server::do_write(const std::uint8_t* data, std::size_t n
 }
 
 result<std::size_t> tcp_server::do_read(std::uint8_t* buf, std::size_t n) {
-  if (!has_client()) accept_one();
-  if (!has_client()) return std::size_t{0};
+  if (!has_client()) {
+    // The accepting read returns nothing: a caller that resets its protocol
+    // state when session() changes must see the change before the new
+    // client's first byte (tests/psos/tcp_session_test.cpp).
+    accept_one();
+    return std::size_t{0};
+  }
   const result<std::size_t> r = fd_stream::do_read(buf, n);
   if (!r.ok()) {
     reset(-1, fd_kind::socket);

@@ -62,7 +62,8 @@ class tcp_client final : public fd_stream {
 
 // Listens on an endpoint and serves one client at a time: read() returns 0
 // while nobody is connected; write() drops bytes then. A new client
-// increments session().
+// increments session(); the read() that accepts it returns 0, so a caller
+// checking session() between reads sees the change before its first byte.
 class tcp_server final : public fd_stream {
  public:
   tcp_server() = default;
