@@ -127,6 +127,7 @@ class float_controller {
     for (int a = 0; a < 4; ++a) {
       if (table_[s.state][a] == best) ties[n++] = a;
     }
+    // cppcheck-suppress shiftTooManyBits ; the product is 64-bit (std::uint64_t{u_tie} * n)
     action act = static_cast<action>(ties[(std::uint64_t{u_tie} * n) >> 32]);
     if (use_forced) {
       act = forced;

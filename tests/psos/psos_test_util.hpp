@@ -39,6 +39,7 @@ inline std::vector<sent_packet> packets_in(const std::vector<std::uint8_t>& byte
 inline std::vector<std::uint8_t> bytes_of(const frame& f) { return {f.data(), f.data() + f.size()}; }
 
 inline std::vector<std::uint8_t> packet_bytes(std::uint8_t type, const std::vector<std::uint8_t>& data) {
+  // cppcheck-suppress returnDanglingLifetime ; bytes_of copies the temporary's bytes before it dies
   return bytes_of(frame::make(type, data.data(), data.size()).value());
 }
 
@@ -61,6 +62,7 @@ inline std::vector<std::uint8_t> sip_bytes(std::vector<std::pair<std::uint8_t, s
   s.stall = stall;
   s.reading_count = static_cast<std::uint8_t>(readings.size());
   for (std::size_t i = 0; i < readings.size(); ++i) s.readings[i] = {readings[i].first, readings[i].second};
+  // cppcheck-suppress returnDanglingLifetime ; bytes_of copies the temporary's bytes before it dies
   return bytes_of(encode_sip(s).value());
 }
 

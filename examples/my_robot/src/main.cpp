@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   }
 
   my_robot::rover rover;
+  // cppcheck-suppress danglingLifetime ; rover outlives every panic(): the loop runs inside main()
   my_robot::panic_rover = &rover;
   my_robot::rover_clock clock(rover);
   my_robot::rover_sonar sonar(rover);

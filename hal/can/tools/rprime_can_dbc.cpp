@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
+  // cppcheck-suppress useClosedFile ; false positive: out is closed in this expression, never used after
   const bool closed = argc == 2 ? std::fclose(out) == 0 : std::fflush(out) == 0;
   if (!ok || !closed) {
     std::fprintf(stderr, "rprime-can-dbc: write failed\n");

@@ -120,6 +120,7 @@ inline three_signal_encoder::packed_signals three_signal_encoder::classify(const
     }
     v = masked;
   }
+  // cppcheck-suppress uninitvar ; v is masked only after the loop above filled every element
   std::uint16_t front = v[1];
   for (unsigned d = 2; d <= 5; ++d) front = v[d] < front ? v[d] : front;
   return {fuzzy_.classify_packed<28>(v[0]), fuzzy_.classify_packed<26>(front), fuzzy_.classify_packed<24>(v[6])};
