@@ -33,3 +33,8 @@ add_test(NAME cli_binary_help COMMAND rprime --help)
 add_test(NAME cli_binary_bad_flag COMMAND rprime train --no-such-flag)
 set_tests_properties(cli_binary_help PROPERTIES LABELS cli)
 set_tests_properties(cli_binary_bad_flag PROPERTIES LABELS cli WILL_FAIL TRUE)
+
+# Sweeps across machines: --emit-jobs -> GNU parallel -> --merge equals the
+# in-process sweep byte for byte.
+add_test(NAME cli_emit_parallel_merge COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/emit_merge_test.sh $<TARGET_FILE:rprime>)
+set_tests_properties(cli_emit_parallel_merge PROPERTIES LABELS cli SKIP_RETURN_CODE 77)

@@ -1,6 +1,7 @@
 #include "rprime/host/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include <cinttypes>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include "rprime/host/experiment.hpp"
 #include "rprime/host/export_table.hpp"
 #include "rprime/host/interrupt.hpp"
+#include "rprime/host/jobs.hpp"
 #include "rprime/host/metrics.hpp"
 #include "rprime/host/outputs.hpp"
 #include "rprime/host/policy_file.hpp"
@@ -90,6 +92,9 @@ void add_link_options(CLI::App* app, link_options& o) {
   app->add_option("--baud", o.baud, "serial baud rate")->capture_default_str()->check(CLI::PositiveNumber);
   app->add_option("--tcp", o.tcp, "drive a PSOS robot at HOST:PORT instead of the simulator");
   app->add_option("--can", o.can, "drive a CAN robot on this SocketCAN interface instead of the simulator");
+  app->add_flag("--safety-reflex", o.safety_reflex,
+                "HAL-side safety reflex: never drive forward when the front reads nearest (< 450 mm) and a bump "
+                "was seen in the last 1000 ms (backward instead); off by default, never part of the paper's setup");
 }
 
 void add_agent_options(CLI::App* app, agent_opts& a, bool with_algo_and_beta = true) {
@@ -652,9 +657,134 @@ struct experiment_opts {
   unsigned jobs = 0;
   std::string out = "rprime-out";
   bool no_plot = false;
+  std::vector<std::string> variants;  // arms by variant name (instead of --algo)
+  bool algo_given = false;
+  std::string validation_world = "holdout";
+  std::string win_metric = "learn_collisions_per_m";
+  std::string emit_jobs;  // write one command line per run to this file
+  std::string results;    // results folder of --emit-jobs / --job (default OUT/results)
+  long long job = -1;     // run only this run index, into the results folder
+  std::string merge;      // a results folder to merge into OUT
+  std::string load_runs;  // internal (--merge): load the runs from this folder instead of running
+  std::string program;    // the rprime executable the job lines name (default: this one)
 };
 
+// The sweep's arguments, canonical and complete: parsing them again gives
+// the same experiment_spec (doubles printed to round-trip exactly).
+std::vector<std::string> canonical_args(const experiment_opts& o, const experiment_spec& spec) {
+  auto d = [](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  auto join = [](const std::vector<std::string>& xs) {
+    std::string s;
+    for (const auto& x : xs) s += (s.empty() ? "" : ",") + x;
+    return s;
+  };
+  auto joind = [&](const std::vector<double>& xs) {
+    std::vector<std::string> t;
+    for (double x : xs) t.push_back(d(x));
+    return join(t);
+  };
+  auto joini = [&](const std::vector<int>& xs) {
+    std::vector<std::string> t;
+    for (int x : xs) t.push_back(std::to_string(x));
+    return join(t);
+  };
+  std::vector<std::string> arms;
+  for (const arm_def& a : arm_list(spec)) arms.push_back(a.name);
+  std::vector<std::string> a{"--sweep",
+                             "--seeds", std::to_string(o.seeds),
+                             "--first-seed", std::to_string(o.first_seed),
+                             "--variant", join(arms),
+                             "--phi", join(o.phis),
+                             "--beta", joind(o.betas),
+                             "--band-scale", joind(o.band_scales),
+                             "--noise", joind(o.noises),
+                             "--world", join(o.worlds),
+                             "--teacher-steps", std::to_string(o.teacher_steps),
+                             "--steps", std::to_string(o.steps),
+                             "--eval-episodes", std::to_string(o.eval_episodes),
+                             "--eval-steps", std::to_string(o.eval_steps),
+                             "--alpha", d(o.agent.alpha),
+                             "--epsilon", d(o.agent.epsilon),
+                             "--gamma", d(o.agent.gamma),
+                             "--boundaries", joini(o.agent.boundaries),
+                             "--half-widths", joini(o.agent.half_widths),
+                             "--rewards", joind(o.agent.rewards),
+                             "--validation-world", o.validation_world,
+                             "--win-metric", o.win_metric};
+  if (!o.robot.empty()) {
+    a.push_back("--robot");
+    a.push_back(o.robot);
+  }
+  return a;
+}
+
+std::string self_program() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return "rprime";
+  buf[n] = '\0';
+  return buf;
+}
+
+// Writes the sweep's outputs (CSVs, summary, trajectory, world, table, plots) into o.out.
+int write_experiment_outputs(const experiment_opts& o, const experiment_spec& spec, const experiment_result& res,
+                             std::size_t runs, std::ostream& out, std::ostream& err) {
+  std::ostringstream runs_csv, windows_csv;
+  write_runs_csv(runs_csv, spec, res);
+  write_windows_csv(windows_csv, spec, res);
+  std::vector<std::string> written;
+  bool ok = true;
+  auto put = [&](const std::string& name, const std::string& text) {
+    const file_status w = write_text(o.out, name, text);
+    if (w.ok) {
+      written.push_back(o.out + "/" + name);
+    } else {
+      ok = false;
+      err << "rprime: " << w.message << "\n";
+    }
+  };
+  put("runs.csv", runs_csv.str());
+  put("windows.csv", windows_csv.str());
+  put("summary.json", summary_json(spec, res));
+  const std::size_t traj_index = trajectory_run(spec);
+  if (traj_index < res.outcomes.size()) {
+    std::ostringstream t;
+    write_trajectory_csv(t, arm_list(spec)[res.keys[traj_index].arm].name, res.keys[traj_index].seed,
+                         res.outcomes[traj_index].trajectory);
+    put("trajectory.csv", t.str());
+    put("world.json", world_json(res.worlds[0]));
+  }
+  print_summary(out, spec, res);
+  out << "\n" << runs << " runs in " << fixed(res.elapsed_s, 1) << " s\n";
+  for (const auto& w : written) out << "wrote: " << w << "\n";
+  if (!o.no_plot) run_plots(o.out, out);
+  return ok ? exit_ok : exit_failure;
+}
+
+int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err);
+
+// --merge DIR: the sweep's arguments from DIR/sweep.args, the runs from DIR/runs/.
+int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
+  std::ifstream f(o.merge + "/sweep.args");
+  if (!f) return usage(err, "--merge " + o.merge + ": no sweep.args there (write it with --emit-jobs)");
+  std::vector<std::string> args{"rprime", "experiment"};
+  for (std::string line; std::getline(f, line);) {
+    if (!line.empty()) args.push_back(line);
+  }
+  args.insert(args.end(), {"--load-runs", o.merge, "--out", o.out});
+  if (o.no_plot) args.emplace_back("--no-plot");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  return run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
+}
+
 int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err) {
+  if (!o.merge.empty()) return do_merge(o, out, err);
+  if (o.algo_given && !o.variants.empty()) return usage(err, "give the arms with --algo or --variant, not both");
   if (!o.sweep) {
     auto one = [&](std::size_t n, const char* flag) -> std::string {
       return n == 1 ? std::string{} : std::string(flag) + " has " + std::to_string(n) + " values; add --sweep to sweep them";
@@ -681,6 +811,22 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
     for (auto x : spec.algos) dup = dup || x == al;
     if (dup) return usage(err, "--algo " + a + " given twice");
     spec.algos.push_back(al);
+  }
+  for (const auto& v : o.variants) {
+    arm_def d;
+    std::string why;
+    if (!parse_arm(v, d, why)) return usage(err, "--variant: " + why);
+    for (const arm_def& x : spec.arms) {
+      if (x.name == d.name) return usage(err, "--variant " + v + " given twice");
+    }
+    spec.arms.push_back(d);
+  }
+  spec.win.validation_world = o.validation_world;
+  spec.win.metric = o.win_metric;
+  {
+    bool known = false;
+    for (const auto& m : run_metrics()) known = known || o.win_metric == m.name;
+    if (!known) return usage(err, "--win-metric " + o.win_metric + ": not a metric of runs.csv");
   }
   core::agent_config ac;
   core::band_config bc;
@@ -711,9 +857,68 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
             c.noise = n;
             spec.conditions.push_back(c);
           }
+  const std::size_t arm_count = arm_list(spec).size();
+  const std::size_t runs = spec.conditions.size() * arm_count * spec.seeds;
+  const std::string results = o.results.empty() ? o.out + "/results" : o.results;
+  if (!o.emit_jobs.empty()) {
+    experiment_result plan;
+    std::string e;
+    if (!plan_experiment(spec, plan, e)) return usage(err, e);
+    if (const file_status d = make_dir(results + "/runs"); !d.ok) return usage(err, "--results: " + d.message);
+    const std::vector<std::string> args = canonical_args(o, spec);
+    std::string sweep;
+    for (const auto& a : args) sweep += a + "\n";
+    if (const file_status w = write_text(results, "sweep.args", sweep); !w.ok) return failure(err, w.message);
+    const std::string prog = o.program.empty() ? self_program() : o.program;
+    std::string common = shell_quote(prog) + " experiment";
+    for (const auto& a : args) common += " " + shell_quote(a);
+    std::string lines;
+    for (std::size_t i = 0; i < plan.keys.size(); ++i) {
+      lines += common + " --job " + std::to_string(i) + " --results " + shell_quote(results) + "\n";
+    }
+    const std::string::size_type slash = o.emit_jobs.find_last_of('/');
+    const std::string jdir = slash == std::string::npos ? "." : o.emit_jobs.substr(0, slash);
+    const std::string jname = slash == std::string::npos ? o.emit_jobs : o.emit_jobs.substr(slash + 1);
+    if (const file_status w = write_text(jdir, jname, lines); !w.ok) return failure(err, w.message);
+    out << "rprime experiment: wrote " << plan.keys.size() << " job lines to " << o.emit_jobs << " (results into "
+        << results << ")\n  run them, e.g.: parallel --jobs 2 < " << shell_quote(o.emit_jobs)
+        << "\n  then:          " << shell_quote(prog) << " experiment --merge " << shell_quote(results)
+        << " --out DIR\n";
+    return exit_ok;
+  }
+  if (o.job >= 0) {
+    experiment_result res;
+    std::string e;
+    spec.jobs = 1;
+    spec.progress = false;
+    const std::vector<std::size_t> only{static_cast<std::size_t>(o.job)};
+    if (!run_experiment(spec, res, e, &only)) {
+      if (res.interrupted) return exit_interrupted;
+      return res.outcomes.empty() ? usage(err, e) : failure(err, e);
+    }
+    const run_key& k = res.keys[only[0]];
+    const std::string name = run_file_name(k);
+    const std::string::size_type slash = name.find_last_of('/');
+    if (const file_status d = make_dir(results + "/" + name.substr(0, slash)); !d.ok) return usage(err, "--results: " + d.message);
+    if (const file_status w = write_text(results + "/" + name.substr(0, slash), name.substr(slash + 1),
+                                         run_json(spec, k, res.outcomes[only[0]]));
+        !w.ok) {
+      return failure(err, w.message);
+    }
+    out << "job " << o.job << ": " << arm_list(spec)[k.arm].name << " seed " << k.seed << " ("
+        << spec.conditions[k.condition].label() << ") -> " << results << "/" << name << "\n";
+    return exit_ok;
+  }
   if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
-  const std::size_t runs = spec.conditions.size() * spec.algos.size() * spec.seeds;
-  out << "rprime experiment: " << spec.conditions.size() << " condition(s) x " << spec.algos.size() << " arm(s) x "
+  if (!o.load_runs.empty()) {
+    experiment_result res;
+    std::string e;
+    if (!plan_experiment(spec, res, e)) return usage(err, e);
+    if (!load_runs(o.load_runs, spec, res, e)) return failure(err, "--merge " + o.load_runs + ": " + e);
+    out << "rprime experiment: merged " << res.keys.size() << " runs from " << o.load_runs << "\n";
+    return write_experiment_outputs(o, spec, res, runs, out, err);
+  }
+  out << "rprime experiment: " << spec.conditions.size() << " condition(s) x " << arm_count << " arm(s) x "
       << spec.seeds << " seed(s) = " << runs << " runs of " << o.teacher_steps << " teacher + " << o.steps
       << " learning steps, greedy evaluation " << o.eval_episodes << " x " << o.eval_steps << " steps\n";
   experiment_result res;
@@ -726,36 +931,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
     // Bad configuration is found before any run starts.
     return res.outcomes.empty() ? usage(err, e) : failure(err, e);
   }
-  std::ostringstream runs_csv, windows_csv;
-  write_runs_csv(runs_csv, spec, res);
-  write_windows_csv(windows_csv, spec, res);
-  std::vector<std::string> written;
-  bool ok = true;
-  auto put = [&](const std::string& name, const std::string& text) {
-    const file_status w = write_text(o.out, name, text);
-    if (w.ok) {
-      written.push_back(o.out + "/" + name);
-    } else {
-      ok = false;
-      err << "rprime: " << w.message << "\n";
-    }
-  };
-  put("runs.csv", runs_csv.str());
-  put("windows.csv", windows_csv.str());
-  put("summary.json", summary_json(spec, res));
-  const std::size_t traj_index = (spec.algos.size() - 1) * spec.seeds;
-  if (traj_index < res.outcomes.size()) {
-    std::ostringstream t;
-    write_trajectory_csv(t, core::to_string(res.keys[traj_index].algo), res.keys[traj_index].seed,
-                         res.outcomes[traj_index].trajectory);
-    put("trajectory.csv", t.str());
-    put("world.json", world_json(res.worlds[0]));
-  }
-  print_summary(out, spec, res);
-  out << "\n" << runs << " runs in " << fixed(res.elapsed_s, 1) << " s\n";
-  for (const auto& w : written) out << "wrote: " << w << "\n";
-  if (!o.no_plot) run_plots(o.out, out);
-  return ok ? exit_ok : exit_failure;
+  return write_experiment_outputs(o, spec, res, runs, out, err);
 }
 
 }  // namespace
@@ -838,7 +1014,24 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   CLI::App* exp = app.add_subcommand("experiment", "the paper's experiment: R vs R' over paired seeds, with statistics and plots");
   exp->add_option("--seeds", xo.seeds, "paired seeds per arm")->capture_default_str()->check(CLI::Range(1u, 100000u));
   exp->add_option("--first-seed", xo.first_seed, "seeds are first-seed, first-seed+1, ...")->capture_default_str();
-  exp->add_option("--algo", xo.algos, "arms (comma-separated): r, rprime, q, qprime")->delimiter(',')->capture_default_str();
+  CLI::Option* exp_algo =
+      exp->add_option("--algo", xo.algos, "arms (comma-separated): r, rprime, q, qprime")->delimiter(',')->capture_default_str();
+  std::string variant_help = "arms by variant (comma-separated, instead of --algo; each may end in +reflex): ";
+  for (const variant_def& v : variants()) variant_help += std::string("\n    ") + v.name + ": " + v.description;
+  exp->add_option("--variant", xo.variants, variant_help)->delimiter(',');
+  exp->add_option("--validation-world", xo.validation_world,
+                  "the world whose verdict decides a win (the win rule, docs/EXPERIMENTS.md)")
+      ->capture_default_str();
+  exp->add_option("--win-metric", xo.win_metric, "the win rule's metric (a runs.csv column; lower is better)")
+      ->capture_default_str();
+  exp->add_option("--emit-jobs", xo.emit_jobs,
+                  "do not run: write one self-contained command line per run to this file (for GNU parallel, Slurm)");
+  exp->add_option("--results", xo.results, "results folder of --emit-jobs and --job (default OUT/results)");
+  exp->add_option("--job", xo.job, "run only run number N of the sweep and write it into the results folder")
+      ->check(CLI::NonNegativeNumber);
+  exp->add_option("--merge", xo.merge, "do not run: merge a results folder's runs into --out (summary, tables, plots)");
+  exp->add_option("--load-runs", xo.load_runs, "internal (--merge): the runs' folder")->group("");
+  exp->add_option("--program", xo.program, "with --emit-jobs: the rprime executable the job lines name");
   exp->add_option("--phi", xo.phis, "phi source(s): reached, acted")->delimiter(',')->capture_default_str();
   exp->add_option("--beta", xo.betas, "rho learning rate(s)")->delimiter(',')->capture_default_str();
   exp->add_option("--band-scale", xo.band_scales, "band half-width multiplier(s)")->delimiter(',')->capture_default_str();
@@ -881,7 +1074,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     tel.agent.seed = agent_seed(tel.link.seed);
     return run_teleop(tel, out, err);
   }
-  if (*exp) return do_experiment(xo, out, err);
+  if (*exp) {
+    xo.algo_given = exp_algo->count() > 0;
+    return do_experiment(xo, out, err);
+  }
   if (*insp) return do_inspect(inspect_file, inspect_all, out, err);
   if (*xtab) {
     if (xt_gen->count() > 0) xt.generation = xt_generation;

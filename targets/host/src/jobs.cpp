@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -168,7 +169,12 @@ bool load_runs(const std::string& dir, const experiment_spec& spec, experiment_r
     }
     if (!why.empty()) {
       ++bad;
-      if (problems.size() < 3) problems.push_back(path + ": " + why);
+      if (problems.size() < 3) {
+        std::string line = path;
+        line += ": ";
+        line += why;
+        problems.push_back(std::move(line));
+      }
     }
   }
   (void)spec;

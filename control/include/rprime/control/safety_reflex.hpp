@@ -55,8 +55,11 @@ class safety_reflex {
  public:
   // Over the real HAL objects, which must outlive the supervisor.
   safety_reflex(hal::sonar& s, hal::bump& b, hal::motor& m, const hal::clock& clk, reflex_config cfg = {});
+  ~safety_reflex() = default;
   safety_reflex(const safety_reflex&) = delete;
   safety_reflex& operator=(const safety_reflex&) = delete;
+  safety_reflex(safety_reflex&&) = delete;
+  safety_reflex& operator=(safety_reflex&&) = delete;
 
   // The supervised HAL: give these to the control loop.
   [[nodiscard]] hal::sonar& sonar() { return sonar_; }

@@ -14,6 +14,10 @@ class reflex_link final : public robot_link {
  public:
   explicit reflex_link(std::unique_ptr<robot_link> inner, control::reflex_config cfg = {});
   ~reflex_link() override;
+  reflex_link(const reflex_link&) = delete;
+  reflex_link& operator=(const reflex_link&) = delete;
+  reflex_link(reflex_link&&) = delete;
+  reflex_link& operator=(reflex_link&&) = delete;
 
   hal::sonar& sonar() override { return reflex_.sonar(); }
   hal::motor& motor() override { return reflex_.motor(); }
