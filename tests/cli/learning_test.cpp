@@ -80,3 +80,144 @@ TEST_CASE("the teacher phase never collides and teaches forward in open space") 
     CHECK(o.teacher.distance_mm > 20000.0);
   }
 }
+
+// ---------------------------------------------------------------- issue-9 variants through the host
+
+#include <cstdio>
+#include <fstream>
+#include <unistd.h>
+
+#include "rprime/core/interpolating_agent.hpp"
+#include "rprime/host/policy_file.hpp"
+
+namespace {
+
+// A deterministic observation stream (LCG readings 150..4150 mm, 1 in 16 a bump).
+struct obs_stream {
+  std::uint32_t x = 7;
+  rprime::observation next() {
+    rprime::observation o;
+    o.valid_mask = 0x7F;
+    for (auto& r : o.range_mm) {
+      x = x * 1664525u + 1013904223u;
+      r = static_cast<std::uint16_t>(150 + (x >> 8) % 4000);
+    }
+    x = x * 1664525u + 1013904223u;
+    o.bump = (x >> 28) == 0;
+    return o;
+  }
+};
+
+template <class Core>
+void same_as_core(Core& core_ctrl, rprime::host::encoder_kind enc, bool interpolate) {
+  rprime::core::agent_config cfg;
+  cfg.algo = rprime::core::algorithm::diffqprime;
+  cfg.interpolate = interpolate;
+  cfg.prune = interpolate ? 6 : 0;
+  cfg.phi_power = 2;
+  cfg.seed = 42;
+  auto host_ctrl = std::make_unique<controller>(enc);
+  REQUIRE(host_ctrl->configure(cfg) == rprime::status::ok);
+  core_ctrl.reset();
+  REQUIRE(core_ctrl.configure(cfg) == rprime::status::ok);
+  obs_stream s;
+  int differ = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const rprime::observation o = s.next();
+    const action a = i < 500 ? host_ctrl->teach_step(o, action::spin_left) : host_ctrl->learn_step(o);
+    const action b = i < 500 ? core_ctrl.teach_step(o, action::spin_left) : core_ctrl.learn_step(o);
+    differ += a != b ? 1 : 0;
+  }
+  CHECK(differ == 0);
+  CHECK(host_ctrl->table_crc() == core_ctrl.table_crc());
+  CHECK(host_ctrl->rho_raw() == core_ctrl.rho_raw());
+  CHECK(host_ctrl->counters().updates == 4999);
+}
+
+rprime::core::fuzzy_seven_controller g_fuzzy_seven;
+rprime::core::seven_signal_controller g_seven;
+
+}  // namespace
+
+TEST_CASE("host::controller steps exactly as the core controller each configuration stands for") {
+  static rprime::core::paper_controller paper;
+  static rprime::core::fuzzy_paper_controller fuzzy_paper;
+  same_as_core(paper, rprime::host::encoder_kind::three, false);
+  same_as_core(fuzzy_paper, rprime::host::encoder_kind::three, true);
+  same_as_core(g_seven, rprime::host::encoder_kind::seven, false);
+  same_as_core(g_fuzzy_seven, rprime::host::encoder_kind::seven, true);
+}
+
+TEST_CASE("every variant runs through simulate_run and its saved table replays as saved") {
+  static const auto world = rprime::sim::open_world("corridor");
+  REQUIRE(world.ok());
+  struct variant {
+    const char* name;
+    rprime::core::algorithm algo;
+    rprime::host::encoder_kind enc;
+    bool interpolate;
+    std::uint8_t prune, phi_power;
+    double rho_init;
+    std::uint32_t anneal;
+  } variants[] = {
+      {"diffq", rprime::core::algorithm::diffq, rprime::host::encoder_kind::three, false, 0, 1, 0, 0},
+      {"rprime interpolated phi^2 rho0 annealed", rprime::core::algorithm::rprime, rprime::host::encoder_kind::three,
+       true, 0, 2, 40, 5000},
+      {"q seven interpolated top 8", rprime::core::algorithm::q, rprime::host::encoder_kind::seven, true, 8, 1, 0, 0},
+      {"diffqprime seven crisp", rprime::core::algorithm::diffqprime, rprime::host::encoder_kind::seven, false, 0, 3,
+       0, 0},
+  };
+  for (const variant& v : variants) {
+    INFO(v.name);
+    rprime::host::run_spec spec;
+    spec.agent.algo = v.algo;
+    spec.agent.interpolate = v.interpolate;
+    spec.agent.prune = v.prune;
+    spec.agent.phi_power = v.phi_power;
+    spec.agent.rho_init = rprime::core::q16::from_double(v.rho_init);
+    spec.agent.beta_anneal = v.anneal;
+    spec.encoder = v.enc;
+    spec.seed = 3;
+    spec.teacher_steps = 500;
+    spec.learn_steps = 1500;
+    spec.eval_episodes = 2;
+    spec.eval_steps = 300;
+    const rprime::host::run_outcome out = rprime::host::simulate_run(world.value(), rprime::sim::robot_config{}, spec);
+    REQUIRE(out.ok);
+    CHECK(out.learn.steps == 1500);
+    CHECK(out.saturations == 0);
+    CHECK(out.image.size() == rprime::core::image_size_for(spec.agent, rprime::host::state_count_of(v.enc)));
+
+    const std::string file = "/tmp/rprime-variant-" + std::to_string(::getpid()) + ".rpt";
+    {
+      std::ofstream f(file, std::ios::binary | std::ios::trunc);
+      f.write(reinterpret_cast<const char*>(out.image.data()), static_cast<std::streamsize>(out.image.size()));
+    }
+    std::unique_ptr<controller> back;
+    rprime::core::image_info info;
+    REQUIRE(rprime::host::load_policy_as_saved(file, back, info).ok);
+    std::remove(file.c_str());
+    CHECK(back->encoder() == v.enc);
+    CHECK(back->config().interpolate == v.interpolate);
+    CHECK(back->config().prune == v.prune);
+    CHECK(back->config().phi_power == v.phi_power);
+    CHECK(back->config().beta_anneal == v.anneal);
+    CHECK(back->table_crc() == out.table_crc);
+    // The replayed controller evaluates exactly as one built by hand from the
+    // run's spec (same encoder, interpolation, pruning, streams) with the image.
+    auto direct = std::make_unique<controller>(v.enc);
+    rprime::core::agent_config ac = spec.agent;
+    ac.seed = rprime::host::agent_seed(spec.seed);
+    REQUIRE(direct->configure(ac) == rprime::status::ok);
+    REQUIRE(rprime::host::load_image(*direct, out.image.data(), out.image.size()) == rprime::status::ok);
+    rprime::host::eval_summary a;
+    rprime::host::eval_summary b;
+    std::string err;
+    REQUIRE(rprime::host::evaluate_greedy(world.value(), rprime::sim::robot_config{}, *back, 77, 2, 300, a, err));
+    REQUIRE(rprime::host::evaluate_greedy(world.value(), rprime::sim::robot_config{}, *direct, 77, 2, 300, b, err));
+    CHECK(a.steps == b.steps);
+    CHECK(a.collisions == b.collisions);
+    CHECK(a.distance_mm == b.distance_mm);
+    CHECK(a.forward == b.forward);
+  }
+}

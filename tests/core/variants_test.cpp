@@ -373,7 +373,7 @@ TEST_CASE("DiffQ updates worked by hand, with and without an annealed rate", "[c
   CHECK(c.rho() == v(12.5 + 5.46875));
 }
 
-TEST_CASE("phi^k weights the reward, and k = 1 is the paper's R' exactly", "[core][variants]") {
+TEST_CASE("phi^k weights the reward and k = 1 is the paper's R' exactly", "[core][variants]") {
   agent_config cfg = test::golden_config();
   cfg.phi_power = 1;
   test::run_golden_scenario(g_crisp, cfg, [](int, const observation&, action) {});
