@@ -41,7 +41,9 @@ using cli_test::temp_dir;
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& out_file) {
   std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.reserve(args.size() + 1);
+  // posix_spawn takes char* const[] but does not write through it.
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));  // NOLINT(cppcoreguidelines-pro-type-const-cast)
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
@@ -123,7 +125,7 @@ TEST_CASE("SIGKILL during rprime train --checkpoint-every never corrupts or lose
   std::printf("kill test: start-up %ld us, checkpoint period %ld us: kill delays %ld..%ld us\n", startup_us,
               period_us, lo, hi);
 
-  std::mt19937 rng(12345);
+  std::mt19937 rng(12345);  // NOLINT(cert-msc51-cpp): the same delay sequence every run, for reproducibility
   std::vector<std::uint8_t> previous;  // F before this kill (empty: none yet)
   unsigned old_kept = 0, new_seen = 0, mid_write = 0, before_first = 0, inspected = 0;
   unsigned max_stale = 0;

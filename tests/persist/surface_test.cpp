@@ -46,7 +46,9 @@ int run_to_end(const std::vector<std::string>& args, std::string& output) {
   posix_spawn_file_actions_adddup2(&fa, fd, 1);
   posix_spawn_file_actions_adddup2(&fa, fd, 2);
   std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.reserve(args.size() + 1);
+  // posix_spawn takes char* const[] but does not write through it.
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));  // NOLINT(cppcoreguidelines-pro-type-const-cast)
   argv.push_back(nullptr);
   pid_t pid = -1;
   const int rc = ::posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
@@ -159,7 +161,7 @@ TEST_CASE("a world's include stays inside the world file's directory", "[persist
   fs::create_symlink(root / "worlds" / "maps" / "inside.map", root / "worlds" / "good_link.map");
 
   const auto world_with = [&](const std::string& name, const std::string& map) {
-    const fs::path p = root / "worlds" / name;
+    fs::path p = root / "worlds" / name;
     write(p, "map = \"" + map + "\"\n" + wall);
     return p;
   };
@@ -263,4 +265,16 @@ TEST_CASE("world, map and robot files are size-bounded; devices and FIFOs are re
   const auto insp = run_rprime({"inspect", (root / "big.rpt").string()});
   CHECK(insp.code == 2);
   CHECK_THAT(insp.err, Contains("too large"));
+}
+
+TEST_CASE("experiment sizes are bounded: worker threads and total runs", "[persist][bounds]") {
+  temp_dir t;
+  // Before: --jobs was unbounded (up to one thread per run).
+  const auto jobs = run_rprime({"experiment", "--jobs", "100000", "--out", t / "x", "--no-plot"});
+  CHECK(jobs.code == 2);
+  CHECK_THAT(jobs.err + jobs.out, Contains("--jobs"));
+  const auto runs = run_rprime({"experiment", "--sweep", "--seeds", "100000", "--beta", "0.001,0.002", "--out",
+                                t / "x", "--no-plot"});
+  CHECK(runs.code == 2);
+  CHECK_THAT(runs.err, Contains("at most 200000"));
 }

@@ -859,6 +859,13 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
           }
   const std::size_t arm_count = arm_list(spec).size();
   const std::size_t runs = spec.conditions.size() * arm_count * spec.seeds;
+  // Every run's outcome is kept in memory (~1 KB each): bound the total.
+  constexpr std::size_t max_runs = 200000;
+  if (runs > max_runs) {
+    return usage(err, std::to_string(runs) + " runs requested (" + std::to_string(spec.conditions.size()) +
+                          " condition(s) x " + std::to_string(arm_count) + " arm(s) x " + std::to_string(spec.seeds) +
+                          " seed(s)); at most " + std::to_string(max_runs) + " in one experiment");
+  }
   const std::string results = o.results.empty() ? o.out + "/results" : o.results;
   if (!o.emit_jobs.empty()) {
     experiment_result plan;
@@ -1044,7 +1051,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   exp->add_option("--eval-steps", xo.eval_steps, "steps per evaluation episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
   add_agent_options(exp, xo.agent, false);
   exp->add_option("--robot", xo.robot, "robot file; default Pioneer 1");
-  exp->add_option("--jobs", xo.jobs, "worker threads (default: all cores); results do not depend on it");
+  exp->add_option("--jobs", xo.jobs, "worker threads, 1..256 (default: all cores); results do not depend on it")
+      ->check(CLI::Range(0u, 256u));
   exp->add_option("--out", xo.out, "output directory")->capture_default_str();
   exp->add_flag("--no-plot", xo.no_plot, "do not run tools/plot.py");
 

@@ -15,8 +15,8 @@ static_assert(std::atomic<int>::is_always_lock_free);
 
 extern "C" void on_signal(int sig) {
   if (g_interrupted.load() != 0) {
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
+    (void)std::signal(sig, SIG_DFL);
+    (void)std::raise(sig);
     return;
   }
   g_interrupted.store(1);

@@ -103,7 +103,7 @@ status save_policy(const std::string& path, const controller_type& c, std::uint3
   const bool closed = std::fclose(f) == 0;
   if (!synced || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
     error = path + ": " + std::strerror(errno);
-    std::remove(tmp.c_str());
+    (void)std::remove(tmp.c_str());
     return status::io_error;
   }
   const auto slash = path.find_last_of('/');
