@@ -108,18 +108,22 @@ std::uint8_t detail::expand_neighbours(const set_degrees* sig, std::uint8_t n, s
     count = static_cast<std::uint8_t>(count * 2u);
   }
   if (keep == 0 || keep >= count) return finish_weights(out, count, 0);
-  // Top-K by selection (the first maximum each round), then renormalise.
-  std::uint64_t total = 0;
-  for (std::uint8_t k = 0; k < keep; ++k) {
-    std::uint8_t m = k;
-    for (std::uint8_t j = static_cast<std::uint8_t>(k + 1); j < count; ++j) {
-      if (out[j].weight.raw > out[m].weight.raw) m = j;
+  // Top-K in place: out[0, keep) sorted by weight, descending; an equal
+  // weight never displaces an earlier one (ties: enumeration order). Then
+  // renormalise.
+  for (std::uint8_t j = 1; j < count; ++j) {
+    // Before K are kept: insertion sort. After: replace the lightest kept.
+    std::uint8_t p = j < keep ? j : static_cast<std::uint8_t>(keep - 1);
+    if (j >= keep && out[j].weight.raw <= out[p].weight.raw) continue;
+    const fuzzy_neighbour t = out[j];
+    while (p > 0 && out[p - 1].weight.raw < t.weight.raw) {
+      out[p] = out[p - 1];
+      --p;
     }
-    const fuzzy_neighbour t = out[m];
-    for (std::uint8_t j = m; j > k; --j) out[j] = out[j - 1];  // keeps the rest in order
-    out[k] = t;
-    total += static_cast<std::uint32_t>(t.weight.raw);
+    out[p] = t;
   }
+  std::uint64_t total = 0;
+  for (std::uint8_t k = 0; k < keep; ++k) total += static_cast<std::uint32_t>(out[k].weight.raw);
   if (total == 0) total = 1;  // every kept weight rounded to 0: finish_weights gives the residue
   return finish_weights(out, keep, udiv64(std::uint64_t{1} << 46, total));
 }

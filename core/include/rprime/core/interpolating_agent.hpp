@@ -9,9 +9,9 @@
 // product of its per-signal degrees. Weights are rounded to q16 and the
 // rounding residue goes to the heaviest, so they sum to exactly one;
 // combinations that round to 0 are dropped. With `keep` = K > 0 only the K
-// heaviest are kept (ties: the earlier in enumeration order) and
-// renormalised to sum to one. A bump makes the fuzzy state the crisp
-// collision state (weight 1).
+// heaviest are kept (ties: the earlier in enumeration order), in
+// descending weight order, renormalised to sum to one. A bump makes the
+// fuzzy state the crisp collision state (weight 1).
 //
 // Enumeration order: signal 0 is the most significant digit; a signal with
 // two sets contributes its lower set first. State numbers are the
