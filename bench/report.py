@@ -63,7 +63,13 @@ if fz:
     add("fuzzy", "fuzzylite highestMembership x3 (+ min of 5)", fmt_ns(hi), f"{hi / r:.1f}x rprime")
     add("fuzzy", "fuzzylite per-term membership x12 (+ min of 5)", fmt_ns(te), f"{te / r:.1f}x rprime")
     add("fuzzy", "fuzzylite Engine::process (12 rules, SOM)", fmt_ns(en), f"{en / r:.0f}x rprime")
-    add("fuzzy", "ratio over fuzzylite's cheapest path", f"{cheapest / r:.1f}x", "goal >= 20x")
+    add("fuzzy", "ratio over fuzzylite's cheapest path (full encode)", f"{cheapest / r:.1f}x")
+    if "BM_state_rprime" in fz:
+        sr = ns(fz["BM_state_rprime"])
+        shi, ste = ns(fz["BM_state_fl_highest"]), ns(fz["BM_state_fl_terms"])
+        add("fuzzy", "rprime encode_state: 7 readings -> state + φ", fmt_ns(sr))
+        add("fuzzy", "fuzzylite state + φ: highestMembership / per-term", f"{fmt_ns(shi)} / {fmt_ns(ste)}")
+        add("fuzzy", "ratio over fuzzylite's cheapest path (state + φ)", f"{min(shi, ste) / sr:.1f}x", "goal >= 20x")
     m = re.search(r"highestMembership ([0-9.e+-]+), per-term membership ([0-9.e+-]+), Engine::process ([0-9.e+-]+)",
                   text("fuzzy_vs_fuzzylite_bench.txt"))
     if m:
