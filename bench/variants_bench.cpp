@@ -58,31 +58,31 @@ void learn_loop(benchmark::State& st, C& c, algorithm algo, std::uint8_t prune, 
   st.SetItemsProcessed(st.iterations());
 }
 
-void BM_crisp_three(benchmark::State& st) { learn_loop(st, g_paper, static_cast<algorithm>(st.range(0)), 0); }
-BENCHMARK(BM_crisp_three)->DenseRange(0, 5)->ArgName("algo");
+void bm_crisp_three(benchmark::State& st) { learn_loop(st, g_paper, static_cast<algorithm>(st.range(0)), 0); }
+BENCHMARK(bm_crisp_three)->DenseRange(0, 5)->ArgName("algo");
 
-void BM_interp_three(benchmark::State& st) { learn_loop(st, g_fuzzy, static_cast<algorithm>(st.range(0)), 0); }
-BENCHMARK(BM_interp_three)->DenseRange(0, 5)->ArgName("algo");
+void bm_interp_three(benchmark::State& st) { learn_loop(st, g_fuzzy, static_cast<algorithm>(st.range(0)), 0); }
+BENCHMARK(bm_interp_three)->DenseRange(0, 5)->ArgName("algo");
 
-void BM_crisp_seven(benchmark::State& st) { learn_loop(st, g_seven, algorithm::rprime, 0); }
-BENCHMARK(BM_crisp_seven);
+void bm_crisp_seven(benchmark::State& st) { learn_loop(st, g_seven, algorithm::rprime, 0); }
+BENCHMARK(bm_crisp_seven);
 
 // R' on the seven-signal encoder, interpolated, K = 8, 16, 128 (128 = all).
-void BM_interp_seven(benchmark::State& st) {
+void bm_interp_seven(benchmark::State& st) {
   learn_loop(st, g_fuzzy_seven, algorithm::rprime, static_cast<std::uint8_t>(st.range(0) == 128 ? 0 : st.range(0)));
 }
-BENCHMARK(BM_interp_seven)->Arg(8)->Arg(16)->Arg(128)->ArgName("K");
+BENCHMARK(bm_interp_seven)->Arg(8)->Arg(16)->Arg(128)->ArgName("K");
 
 // Worst case: every reading in a band (8 neighbours for three signals, 128 before pruning for seven).
-void BM_interp_three_banded(benchmark::State& st) {
+void bm_interp_three_banded(benchmark::State& st) {
   learn_loop(st, g_fuzzy, static_cast<algorithm>(st.range(0)), 0, g_banded);
 }
-BENCHMARK(BM_interp_three_banded)->DenseRange(0, 5)->ArgName("algo");
-void BM_interp_seven_banded(benchmark::State& st) {
+BENCHMARK(bm_interp_three_banded)->DenseRange(0, 5)->ArgName("algo");
+void bm_interp_seven_banded(benchmark::State& st) {
   learn_loop(st, g_fuzzy_seven, algorithm::rprime, static_cast<std::uint8_t>(st.range(0) == 128 ? 0 : st.range(0)),
              g_banded);
 }
-BENCHMARK(BM_interp_seven_banded)->Arg(8)->Arg(16)->Arg(128)->ArgName("K");
+BENCHMARK(bm_interp_seven_banded)->Arg(8)->Arg(16)->Arg(128)->ArgName("K");
 
 // Mean neighbour states per step of the toy-world stream (context for the timings).
 template <class C>
