@@ -278,3 +278,13 @@ TEST_CASE("experiment sizes are bounded: worker threads and total runs", "[persi
   CHECK(runs.code == 2);
   CHECK_THAT(runs.err, Contains("at most 200000"));
 }
+
+TEST_CASE("experiment --merge reads bounded, regular files only", "[persist][bounds]") {
+  temp_dir t;
+  const fs::path dir = t / "sweep";
+  fs::create_directories(dir / "runs");
+  fs::create_symlink("/dev/zero", dir / "sweep.args");  // before: read line by line forever
+  const auto r = run_rprime({"experiment", "--merge", dir.string(), "--out", t / "o", "--no-plot"});
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("not a regular file"));
+}

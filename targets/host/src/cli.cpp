@@ -769,8 +769,11 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
 
 // --merge DIR: the sweep's arguments from DIR/sweep.args, the runs from DIR/runs/.
 int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
-  std::ifstream f(o.merge + "/sweep.args");
-  if (!f) return usage(err, "--merge " + o.merge + ": no sweep.args there (write it with --emit-jobs)");
+  std::vector<std::uint8_t> bytes;
+  if (const file_status r = read_file(o.merge + "/sweep.args", bytes, std::size_t{1} << 20); !r.ok) {
+    return usage(err, "--merge " + o.merge + ": no readable sweep.args there (write it with --emit-jobs): " + r.message);
+  }
+  std::istringstream f(std::string(bytes.begin(), bytes.end()));
   std::vector<std::string> args{"rprime", "experiment"};
   for (std::string line; std::getline(f, line);) {
     if (!line.empty()) args.push_back(line);

@@ -1,13 +1,16 @@
 #include "rprime/host/jobs.hpp"
 
-#include <fstream>
-#include <iterator>
+#include <filesystem>
 #include <utility>
 
 #include <nlohmann/json.hpp>
 
+#include "rprime/host/atomic_file.hpp"
+
 namespace rprime::host {
 namespace {
+
+constexpr std::size_t max_run_file_bytes = std::size_t{16} << 20;  // one run's JSON file, read by --merge
 
 using json = nlohmann::ordered_json;
 
@@ -157,12 +160,16 @@ bool load_runs(const std::string& dir, const experiment_spec& spec, experiment_r
   plan.outcomes.assign(plan.keys.size(), run_outcome{});
   for (std::size_t i = 0; i < plan.keys.size(); ++i) {
     const std::string path = dir + "/" + run_file_name(plan.keys[i]);
-    std::ifstream f(path, std::ios::binary);
     std::string why;
-    if (!f) {
+    std::vector<std::uint8_t> bytes;
+    // A run file is a few KB (a trajectory run up to ~1 MB): bounded, regular files only.
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
       why = "missing";
+    } else if (const file_status r = read_file(path, bytes, max_run_file_bytes); !r.ok) {
+      why = r.message;
     } else {
-      const std::string text{std::istreambuf_iterator<char>(f), {}};
+      const std::string text(bytes.begin(), bytes.end());
       if (!parse_run_json(text, plan.keys[i], plan.outcomes[i], why)) {
         // why is set
       }
