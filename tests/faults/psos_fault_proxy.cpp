@@ -201,7 +201,7 @@ status psos_fault_proxy::controller_to_robot(hal::millis now) {
   if (controller_ == nullptr) {
     take_from_controller(end_.from_controller.data(), end_.from_controller.size(), now);
     end_.from_controller.clear();
-  } else {
+  } else if (!closed_) {  // closed: the controller's stream may be gone
     std::uint8_t buf[chunk];
     for (int i = 0; i < max_chunks; ++i) {
       const result<std::size_t> r = controller_->read(buf, sizeof buf);

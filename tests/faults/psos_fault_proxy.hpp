@@ -98,6 +98,12 @@ class psos_fault_proxy {
   void close();
   // Ends close().
   void reopen() { closed_ = false; }
+  // Ends close() on a new controller stream (between-streams constructor
+  // only; e.g. a new PTY). `controller` must outlive the proxy.
+  void reopen(hal::byte_stream& controller) {
+    controller_ = &controller;
+    closed_ = false;
+  }
   // Changes the fault probabilities from now on (counts are kept).
   void set_config(const psos_fault_config& cfg) { cfg_ = cfg; }
 

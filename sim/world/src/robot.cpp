@@ -25,6 +25,16 @@ std::string validate(const sonar_model& m) {
   if (!(m.dropout >= 0.0 && m.dropout <= 1.0)) {
     return "dropout: must be in [0, 1] (got " + std::to_string(m.dropout) + ")";
   }
+  const struct {
+    const char* name;
+    double v;
+  } rates[] = {{"stuck", m.stuck}, {"zero_reading", m.zero_reading}, {"all_max", m.all_max}};
+  for (const auto& r : rates) {
+    if (!(r.v >= 0.0 && r.v <= 1.0)) return std::string(r.name) + ": must be in [0, 1] (got " + std::to_string(r.v) + ")";
+  }
+  if (m.stuck_ms < 1 || m.stuck_ms > 600000) {
+    return "stuck_ms: must be 1..600000 (got " + std::to_string(m.stuck_ms) + ")";
+  }
   return {};
 }
 
@@ -37,6 +47,10 @@ void sonar_overrides::apply_to(sonar_model& m) const {
   if (specular) m.specular = *specular;
   if (specular_angle_deg) m.specular_angle_deg = *specular_angle_deg;
   if (dropout) m.dropout = *dropout;
+  if (stuck) m.stuck = *stuck;
+  if (stuck_ms) m.stuck_ms = *stuck_ms;
+  if (zero_reading) m.zero_reading = *zero_reading;
+  if (all_max) m.all_max = *all_max;
 }
 
 namespace {

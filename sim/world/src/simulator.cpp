@@ -81,6 +81,10 @@ void simulator::reset(const stream_seeds& seeds) {
   noise_rng_.reseed(seeds.noise);
   dynamics_rng_.reseed(seeds.dynamics);
   start_rng_.reseed(seeds.start);
+  std::uint64_t fault_seed = seeds.noise ^ 0x5EED'FA17'5EED'FA17ull;
+  fault_rng_.reseed(rng::splitmix(fault_seed));
+  stuck_until_ms_.fill(0);
+  stuck_valid_ = 0;
   time_ms_ = 0;
   odometry_mm_ = 0.0;
   cmd_ = {};
@@ -400,7 +404,36 @@ sonar_scan simulator::sense() {
     scan.range_mm[i] = out;
     if (echo) scan.valid_mask = static_cast<std::uint16_t>(scan.valid_mask | (1u << i));
   }
+  apply_faults(scan);
   return scan;
+}
+
+void simulator::apply_faults(sonar_scan& scan) {
+  const sonar_model& m = sonar_;
+  if (m.stuck > 0.0 || m.zero_reading > 0.0) {
+    for (std::size_t i = 0; i < scan.count; ++i) {
+      const auto bit = static_cast<std::uint16_t>(1u << i);
+      if (time_ms_ < stuck_until_ms_[i]) {  // repeats the reading it stuck at
+        scan.range_mm[i] = stuck_mm_[i];
+        scan.valid_mask = static_cast<std::uint16_t>((scan.valid_mask & ~bit) | (stuck_valid_ & bit));
+        continue;
+      }
+      if (m.stuck > 0.0 && fault_rng_.uniform() < m.stuck) {
+        stuck_until_ms_[i] = time_ms_ + m.stuck_ms;
+        stuck_mm_[i] = scan.range_mm[i];
+        stuck_valid_ = static_cast<std::uint16_t>((stuck_valid_ & ~bit) | (scan.valid_mask & bit));
+        continue;
+      }
+      if (m.zero_reading > 0.0 && fault_rng_.uniform() < m.zero_reading) {
+        scan.range_mm[i] = 0;
+        scan.valid_mask = static_cast<std::uint16_t>(scan.valid_mask | bit);
+      }
+    }
+  }
+  if (m.all_max > 0.0 && fault_rng_.uniform() < m.all_max) {
+    for (std::size_t i = 0; i < scan.count; ++i) scan.range_mm[i] = m.max_range_mm;
+    scan.valid_mask = static_cast<std::uint16_t>((1u << scan.count) - 1u);
+  }
 }
 
 sonar_scan simulator::sense_ideal() const {

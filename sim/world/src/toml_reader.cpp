@@ -135,7 +135,7 @@ std::optional<std::int64_t> opt_int(const toml::table& t, std::string_view key, 
 
 sonar_overrides read_sonar(const toml::table& t, const std::string& where) {
   only_keys(t, {"cone_half_angle_deg", "rays", "min_range_mm", "max_range_mm", "noise_fraction", "specular",
-                "specular_angle_deg", "dropout"},
+                "specular_angle_deg", "dropout", "stuck", "stuck_ms", "zero_reading", "all_max"},
             where);
   auto ranged = [&](std::string_view key, double lo, double hi, bool lo_open, bool hi_open) -> std::optional<double> {
     const auto v = opt_number(t, key, where + "." + std::string(key));
@@ -164,6 +164,10 @@ sonar_overrides read_sonar(const toml::table& t, const std::string& where) {
   o.specular = opt_bool(t, "specular", where + ".specular");
   o.specular_angle_deg = ranged("specular_angle_deg", 0.0, 90.0, true, false);
   o.dropout = ranged("dropout", 0.0, 1.0, false, false);
+  o.stuck = ranged("stuck", 0.0, 1.0, false, false);
+  if (auto r = opt_int(t, "stuck_ms", where + ".stuck_ms", 1, 600000)) o.stuck_ms = static_cast<std::uint32_t>(*r);
+  o.zero_reading = ranged("zero_reading", 0.0, 1.0, false, false);
+  o.all_max = ranged("all_max", 0.0, 1.0, false, false);
   return o;
 }
 

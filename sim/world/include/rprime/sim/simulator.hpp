@@ -128,7 +128,9 @@ class simulator {
   step_info advance(hal::millis dt);
 
   // One reading per disc at the current pose and time, with noise and
-  // dropouts from the noise stream.
+  // dropouts from the noise stream, then the sonar_model's fault models
+  // (stuck, zero_reading, all_max) from their own stream (derived from the
+  // noise seed; drawn only when a fault rate is > 0).
   sonar_scan sense();
   // The same without noise and dropouts (specular loss still applies);
   // consumes no random draws.
@@ -193,6 +195,7 @@ class simulator {
   void update_bump(bool blocked, vec2 blocked_dir);
   double true_range(std::size_t disc) const;   // nearest echo of a disc's cone, or no_hit
   double cast(const ray& r) const;  // nearest echo along r, or no_hit
+  void apply_faults(sonar_scan& scan);  // the sonar_model's fault models, from fault_rng_
 
   world world_;
   robot_config robot_;
@@ -206,6 +209,10 @@ class simulator {
   rng noise_rng_;
   rng dynamics_rng_;
   rng start_rng_;
+  rng fault_rng_;
+  std::array<std::uint64_t, max_sonars> stuck_until_ms_{};  // disc stuck while time_ms_ < this
+  std::array<std::uint16_t, max_sonars> stuck_mm_{};        // the reading a stuck disc repeats
+  std::uint16_t stuck_valid_ = 0;                           // bit i: that reading was valid
   pose pose_;
   hal::velocity cmd_;
   hal::bump_state bump_;

@@ -21,6 +21,13 @@ struct sonar_model {
   bool specular = false;              // rays hitting beyond specular_angle_deg get no echo
   double specular_angle_deg = 22.5;   // incidence from the normal, (0, 90]
   double dropout = 0.0;               // per-reading probability of no echo, [0, 1]
+  // Fault models, all off by default (docs/WORLDS.md, "Sonar faults"). They
+  // draw from their own random stream, so enabling them leaves the noise
+  // and dropout draws unchanged.
+  double stuck = 0.0;                 // per-reading probability that the disc sticks, [0, 1]
+  std::uint32_t stuck_ms = 2000;      // a stuck disc repeats its reading this long, 1..600000 ms
+  double zero_reading = 0.0;          // per-reading probability of a valid 0 mm reading, [0, 1]
+  double all_max = 0.0;               // per-scan probability that every disc reads max_range_mm, valid, [0, 1]
 };
 
 // Returns: "" if `m` is usable, otherwise what is wrong (names the field).
@@ -37,6 +44,10 @@ struct sonar_overrides {
   std::optional<bool> specular;  // replaces sonar_model::specular
   std::optional<double> specular_angle_deg;  // replaces sonar_model::specular_angle_deg
   std::optional<double> dropout;  // replaces sonar_model::dropout
+  std::optional<double> stuck;  // replaces sonar_model::stuck
+  std::optional<std::uint32_t> stuck_ms;  // replaces sonar_model::stuck_ms
+  std::optional<double> zero_reading;  // replaces sonar_model::zero_reading
+  std::optional<double> all_max;  // replaces sonar_model::all_max
 
   // Writes every engaged field into `m`.
   void apply_to(sonar_model& m) const;
