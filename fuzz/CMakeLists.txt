@@ -1,20 +1,39 @@
-# libFuzzer targets (issue 8), one executable per target: <name>_fuzz.
-# Configured only with RPRIME_BUILD_FUZZ (clang; fuzz/instrument.cmake has
-# already instrumented every library). Build and run them with fuzz/run.
+# libFuzzer targets (issue 8), one executable per target.
 #
-# `fuzz_all` builds every target. Each target's seed corpus is
-# fuzz/corpus/<name>/, its dictionary (if any) fuzz/dict/<name>.dict.
-add_custom_target(fuzz_all)
+# Two builds of the same target sources:
+#   RPRIME_BUILD_FUZZ (clang; fuzz/instrument.cmake has instrumented every
+#     library): <name>_fuzz, linked with libFuzzer. Build and run them with
+#     fuzz/run; `fuzz_all` builds every one.
+#   any host build with tests: <name>_replay, the same code with
+#     src/replay_main.cpp, and a ctest test per target (label fuzz) that
+#     replays the seeds fuzz/corpus/<name>/ and the saved crash inputs
+#     fuzz/regressions/<name>/ (under the asan preset: ASan + UBSan).
+# Each target's dictionary (if any) is fuzz/dict/<name>.dict.
+if(RPRIME_BUILD_FUZZ)
+  add_custom_target(fuzz_all)
+endif()
 
 set(_fuzz_include ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 
 function(rprime_add_fuzzer name)
   cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name}_fuzz src/${name}_fuzz.cpp ${F_SOURCES})
-  target_include_directories(${name}_fuzz PRIVATE ${_fuzz_include})
-  target_link_libraries(${name}_fuzz PRIVATE ${F_LIBS} rprime_warnings)
-  target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
-  add_dependencies(fuzz_all ${name}_fuzz)
+  if(RPRIME_BUILD_FUZZ)
+    set(exe ${name}_fuzz)
+    add_executable(${exe} src/${name}_fuzz.cpp ${F_SOURCES})
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_all ${exe})
+  else()
+    set(exe ${name}_replay)
+    add_executable(${exe} src/${name}_fuzz.cpp src/replay_main.cpp ${F_SOURCES})
+    set(dirs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+      list(APPEND dirs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    endif()
+    add_test(NAME fuzz_replay:${name} COMMAND ${exe} ${dirs})
+    set_tests_properties(fuzz_replay:${name} PROPERTIES LABELS fuzz)
+  endif()
+  target_include_directories(${exe} PRIVATE ${_fuzz_include})
+  target_link_libraries(${exe} PRIVATE ${F_LIBS} rprime_warnings)
 endfunction()
 
 rprime_add_fuzzer(psos_parser LIBS rprime::psos)
@@ -26,17 +45,23 @@ if(TARGET rprime_sim_world)
   rprime_add_fuzzer(world_toml LIBS rprime::sim rprime::panic_host)
   rprime_add_fuzzer(robot_toml LIBS rprime::sim rprime::panic_host)
   rprime_add_fuzzer(aria_map LIBS rprime::sim rprime::panic_host)
-  target_compile_definitions(world_toml_fuzz PRIVATE RPRIME_FUZZ_WORLDS_DIR="${PROJECT_SOURCE_DIR}/sim/worlds")
 endif()
-# The host's policy-file code without the rest of the CLI (its two sources
-# only: rprime_host would pull CLI11, JSON and every link into the build).
-rprime_add_fuzzer(policy_image
-  SOURCES ${PROJECT_SOURCE_DIR}/targets/host/src/policy_file.cpp ${PROJECT_SOURCE_DIR}/targets/host/src/atomic_file.cpp
-  LIBS rprime::core rprime::control rprime::hal rprime::panic_host)
-target_include_directories(policy_image_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/targets/host/include)
+if(TARGET rprime_sim_can)
+  rprime_add_fuzzer(can_robot LIBS rprime::sim_can rprime::can rprime::sim rprime::panic_host)
+  foreach(exe world_toml_fuzz world_toml_replay)
+    if(TARGET ${exe})
+      target_compile_definitions(${exe} PRIVATE RPRIME_FUZZ_WORLDS_DIR="${PROJECT_SOURCE_DIR}/sim/worlds")
+    endif()
+  endforeach()
+endif()
+# The host's policy files through rprime_host (its policy_file.cpp and
+# whatever it needs).
+if(TARGET rprime_host)
+  rprime_add_fuzzer(policy_image LIBS rprime_host rprime::core rprime::panic_host)
+endif()
 
 # Seed generator for the CAN targets (fuzz/tools/make_corpus.py runs it).
-if(TARGET rprime_sim_can)
+if(RPRIME_BUILD_FUZZ AND TARGET rprime_sim_can)
   add_executable(can_seeds src/can_seeds.cpp)
   target_include_directories(can_seeds PRIVATE ${_fuzz_include})
   target_link_libraries(can_seeds PRIVATE rprime::sim_can rprime::can rprime::sim rprime::panic_host rprime_warnings)

@@ -12,6 +12,7 @@
 #include "rprime/sim/loader.hpp"
 #include "sim_check.hpp"
 
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace rprime;
   const std::string_view text(reinterpret_cast<const char*>(data), size);

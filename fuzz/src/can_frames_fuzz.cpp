@@ -33,6 +33,7 @@ result<hal::can_frame> reencode(const can::message& m) {
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   can::sensor_assembler assembler;
   can::rx_counters rx;

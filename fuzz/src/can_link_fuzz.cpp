@@ -59,6 +59,7 @@ struct sent_watch {
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fakes::manual_clock clock(100);
   fakes::fake_can_port port;

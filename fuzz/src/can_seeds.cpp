@@ -2,7 +2,7 @@
 // simulator as a CAN robot (sim::can_robot) and the controller's link
 // (can::robot_link) on two fake ports, frames shuttled between them in
 // lock-step, 100 ms per cycle, the controller driving a scripted pattern.
-//   can_seeds OUT_DIR   writes OUT_DIR/can_link/* and OUT_DIR/can_frames/*
+//   can_seeds OUT_DIR   writes OUT_DIR/{can_link,can_frames,can_robot}/*
 // Run by fuzz/tools/make_corpus.py; the seeds are checked in.
 #include <cstdint>
 #include <cstdio>
@@ -47,7 +47,11 @@ sim::world room() {
 // link_script: the robot's frames per cycle as the can_link script (one
 // bytes record + a 100 ms advance, and a set_velocity action per cycle);
 // frames: every frame on the bus, both directions, as records.
-void exchange(int cycles, bool drop_some, std::vector<std::uint8_t>& link_script, std::vector<std::uint8_t>& frames) {
+// robot_script: the controller's frames per cycle as the can_robot script
+// (mode byte 1 = lock-step, one bytes record + a 100 ms advance per cycle).
+void exchange(int cycles, bool drop_some, std::vector<std::uint8_t>& link_script, std::vector<std::uint8_t>& frames,
+              std::vector<std::uint8_t>& robot_script) {
+  robot_script.assign(1, 1);
   fakes::manual_clock clock(1000);
   fakes::fake_can_port robot_port, ctl_port;
   sim::simulator s(room(), sim::robot_config{}, 5);
@@ -82,10 +86,17 @@ void exchange(int cycles, bool drop_some, std::vector<std::uint8_t>& link_script
     }
     (void)link.motor().set_velocity({v, w});
     if (k % 5 == 4) link_script.push_back(0xF3);  // read the sonars and the bumper
+    std::vector<std::uint8_t> to_robot;
     for (const hal::can_frame& f : ctl_port.sent) {
       put_record(frames, f);
       robot_port.incoming.push_back(f);
+      if (to_robot.size() + fuzz::can_record_size <= 128) put_record(to_robot, f);
     }
+    if (!to_robot.empty()) {
+      robot_script.push_back(static_cast<std::uint8_t>(to_robot.size() - 1));
+      robot_script.insert(robot_script.end(), to_robot.begin(), to_robot.end());
+    }
+    robot_script.push_back(0x93);  // +100 ms
     ctl_port.sent.clear();
     clock.advance(100);
     link_script.push_back(0x93);  // +100 ms
@@ -102,13 +113,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::filesystem::path out(argv[1]);
-  std::vector<std::uint8_t> script, frames;
-  exchange(12, false, script, frames);
+  std::vector<std::uint8_t> script, frames, robot;
+  exchange(12, false, script, frames, robot);
   write(out / "can_link" / "lockstep-12-cycles", script);
   write(out / "can_frames" / "bus-12-cycles", frames);
+  write(out / "can_robot" / "lockstep-12-cycles", robot);
   script.clear();
   frames.clear();
-  exchange(8, true, script, frames);
+  exchange(8, true, script, frames, robot);
+  // The controller goes quiet: 700 ms without a motor_cmd (the watchdog).
+  robot.insert(robot.end(), {0xB0, 0xB0, 0xB0});
+  write(out / "can_robot" / "then-silence", robot);
   // The link goes quiet: 400 ms of silence, then a read (link lost).
   script.insert(script.end(), {0xB0, 0xB0, 0xF3});
   write(out / "can_link" / "drops-then-silence", script);

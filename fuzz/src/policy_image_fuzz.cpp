@@ -30,7 +30,9 @@ namespace {
 using namespace rprime;
 using rprime::fuzz::check;
 using ctrl_t = core::paper_controller;
-constexpr std::size_t image_bytes = core::image_size<ctrl_t::encoder_type>();
+constexpr std::size_t table_bytes = std::size_t{ctrl_t::state_count} * action_count * 4;
+
+std::uint16_t le16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
 
 void put_le32(std::uint8_t* p, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
@@ -57,6 +59,7 @@ std::string temp_path() {
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   const std::uint8_t mode = data[0];
@@ -78,13 +81,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           "load_image returned an undocumented status");
     check(c.table_crc() == crc_before && c.rho_raw().raw == 0, "a failed load changed the controller");
   } else {
-    check(info.value().size == image_bytes && img.size() >= image_bytes, "a loaded image has another size");
-    std::vector<std::uint8_t> out(image_bytes);
+    const std::size_t header_in = le16(img.data() + 6);
+    check(info.value().size == header_in + table_bytes + 4 && img.size() >= info.value().size,
+          "a loaded image has another size than its header implies");
+    std::vector<std::uint8_t> out(core::image_size_max<ctrl_t::encoder_type>());
     const result<std::size_t> n = core::save_image(c, 0, out.data(), out.size());
-    check(n.ok() && n.value() == image_bytes, "save_image failed after a load");
-    check(std::memcmp(out.data() + 80, img.data() + 80, image_bytes - 84) == 0,
-          "load then save changed the table or rho bytes");
-    check(core::inspect_image<ctrl_t::encoder_type>(out.data(), out.size()).ok(), "a saved image does not inspect");
+    check(n.ok(), "save_image failed after a load");
+    const std::size_t header_out = le16(out.data() + 6);
+    check(n.value() == header_out + table_bytes + 4, "a saved image has another size than its header implies");
+    check(std::memcmp(out.data() + 80, img.data() + 80, 8) == 0, "load then save changed rho");
+    check(std::memcmp(out.data() + header_out, img.data() + header_in, table_bytes) == 0,
+          "load then save changed the table");
+    check(core::inspect_image<ctrl_t::encoder_type>(out.data(), n.value()).ok(), "a saved image does not inspect");
     for (std::uint32_t k = 0; k < 64; ++k) {
       const observation o = observation_at(k);
       const action a = (k & 1) != 0 ? c.learn_step(o) : c.eval_step(o);

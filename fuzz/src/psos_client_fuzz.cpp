@@ -60,6 +60,7 @@ struct wire_watch {
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fakes::manual_clock clock(1000);
   fakes::fake_byte_stream stream;

@@ -95,6 +95,7 @@ void check_packet(const psos::packet_view& p) {
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   psos::parser p;
   std::uint32_t packets = 0;

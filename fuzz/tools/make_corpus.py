@@ -137,7 +137,7 @@ def main():
     if args.can_seeds:
         with tempfile.TemporaryDirectory() as tmp:
             subprocess.run([args.can_seeds, tmp], check=True)
-            for target in ("can_link", "can_frames"):
+            for target in ("can_link", "can_frames", "can_robot"):
                 for f in sorted(pathlib.Path(tmp, target).iterdir()):
                     write(target, f"exchange-{f.name}", f.read_bytes())
 
