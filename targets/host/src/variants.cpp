@@ -50,6 +50,26 @@ void rprime_beta_anneal(run_spec& r) {
   r.agent.beta_anneal = beta_anneal_tau;
 }
 
+// Fuzzy state interpolation (Glorennec/Jouffe), all neighbour states.
+template <void (*Base)(run_spec&)>
+void interp(run_spec& r) {
+  Base(r);
+  r.agent.interpolate = true;
+}
+// The paper's future work: seven independent discs, 4^7 + 1 states.
+template <void (*Base)(run_spec&)>
+void seven(run_spec& r) {
+  Base(r);
+  r.encoder = encoder_kind::seven;
+}
+// Seven discs, interpolated over the 8 heaviest of up to 128 neighbours.
+template <void (*Base)(run_spec&)>
+void seven_interp8(run_spec& r) {
+  seven<Base>(r);
+  r.agent.interpolate = true;
+  r.agent.prune = 8;
+}
+
 constexpr std::string_view reflex_suffix = "+reflex";
 
 }  // namespace
@@ -62,6 +82,15 @@ const std::vector<variant_def>& variants() {
       {"qprime", "Q': Q with r' = phi * r, phi of the state reached", algo_qprime},
       {"rprime-acted", "R' with phi of the state acted in", rprime_acted},
       {"qprime-acted", "Q' with phi of the state acted in", qprime_acted},
+      {"r-interp", "R with fuzzy state interpolation (update and values shared by membership)", interp<algo_r>},
+      {"rprime-interp", "R' with fuzzy state interpolation", interp<algo_rprime>},
+      {"q-interp", "Q with fuzzy state interpolation", interp<algo_q>},
+      {"qprime-interp", "Q' with fuzzy state interpolation", interp<algo_qprime>},
+      {"diffq-interp", "Differential Q with fuzzy state interpolation", interp<diffq>},
+      {"rprime-seven", "R' on seven independent discs (4^7 + 1 states, host only)", seven<algo_rprime>},
+      {"q-seven", "Q on seven independent discs (4^7 + 1 states, host only)", seven<algo_q>},
+      {"rprime-seven-interp8", "R' on seven discs, interpolated over the 8 heaviest neighbour states", seven_interp8<algo_rprime>},
+      {"q-seven-interp8", "Q on seven discs, interpolated over the 8 heaviest neighbour states", seven_interp8<algo_q>},
       {"rprime-phi2", "R' with r' = phi^2 * r", rprime_phi2},
       {"qprime-phi2", "Q' with r' = phi^2 * r", qprime_phi2},
       {"diffq", "Differential Q-learning (Wan, Naik & Sutton 2021): rho from the TD error", diffq},
