@@ -119,6 +119,13 @@ TEST_CASE("invalid worlds: each mistake is reported at its line", "[sim][files]"
     CHECK(e.line == 11);
     CHECK_THAT(e.message, Contains("person[0].path[1]"));
   }
+  SECTION("a looping route that ends where it starts (a zero-length leg: the person froze there)") {
+    const load_error e = world_error(square + "\n[[person]]\npath = [[500, 500], [1500, 500],\n [500, 500]]\n");
+    CHECK(e.line == 8);
+    CHECK_THAT(e.message, Contains("person[0].path[2]: repeats path[0]"));
+    CHECK(parse_world_toml(square + "\n[[person]]\npath = [[500, 500], [1500, 500], [500, 500]]\nloop = false\n", "t")
+              .ok());
+  }
   SECTION("coordinates beyond 100 km, and nan") {
     CHECK_THAT(world_error("[[wall]]\npoints = [[0, 0], [1e12, 0]]\n").message, Contains("1e8"));
     CHECK(world_error(square + "\n[[circle]]\ncenter = [nan, 0]\nradius_mm = 5\n").line == 7);

@@ -116,6 +116,12 @@ void read_people(const toml::table& root, world& w) {
         d.waypoints.push_back(p);
       }
       d.loop = opt_bool(t, "loop", what + ".loop").value_or(true);
+      // A loop closes by itself: a last point equal to the first would be a
+      // zero-length leg, where the person stops for good.
+      if (d.loop && d.waypoints.back() == d.waypoints.front()) {
+        fail(arr->get(arr->size() - 1)->source(), what + ".path[" + std::to_string(arr->size() - 1) +
+                                                      "]: repeats path[0] (a loop closes by itself; or loop = false)");
+      }
     } else {
       if (t.contains("loop")) fail(t.get("loop")->source(), what + ".loop: only for a path");
       const std::string wn = what + ".random_walk";
