@@ -1,5 +1,5 @@
 // Real SocketCAN on vcan: kernel round trips, filters, error frames, a
-// missing interface, interface down/up, the controller against
+// missing interface, interface down/up (also under the running controller), the controller against
 // `rprime-sim --can` for 200+ steps, and killing the simulator. Each test
 // exits 77 (skipped, with the reason) where the kernel has no CAN.
 #include "vcan_util.hpp"
@@ -299,6 +299,89 @@ TEST_CASE("killing the simulator: link lost and the stop sent within 300 ms") {
   CHECK(after_last >= 300);
   CHECK(after_last <= 380);
   CHECK(after_kill <= 380);
+  std::remove(trace.c_str());
+  std::remove((trace + ".log").c_str());
+}
+TEST_CASE("fault: vcan0 taken down for 1 s under the running controller: stop, no motion, link regained") {
+  vcan_test::require_can(iface());
+  const std::string dev = iface();
+  const std::string trace = vcan_test::temp_path("down") + ".csv";
+  socketcan_port port, monitor;
+  REQUIRE(port.open_as(node::controller, dev.c_str()) == status::ok);
+  REQUIRE(monitor.open_as(node::robot, dev.c_str()) == status::ok);  // sees what the controller sends
+  vcan_test::child sim;
+  sim.spawn(sim_args(trace), trace + ".log");
+  struct bring_up {
+    std::string d;
+    ~bring_up() { (void)run_ip("link set up " + d); }
+  } up_again{dev};
+
+  posix::steady_clock clock;
+  robot_link link(port, clock);
+  core::paper_controller ctrl;
+  control::loop<core::paper_controller> loop(ctrl, link.sonar(), link.bump(), link.motor(), clock);
+  hal::millis last_tick = clock.now_ms();
+  // One control step per new sensor set; while none comes, a tick every
+  // 100 ms on the host's timer (so the loop's own freshness rules act).
+  const auto run_for = [&](hal::millis ms) {
+    const hal::millis start = clock.now_ms();
+    while (hal::elapsed_ms(start, clock.now_ms()) < ms) {
+      const auto c = link.wait_sensors(20);
+      if (c.ok() || hal::elapsed_ms(last_tick, clock.now_ms()) >= 100) {
+        last_tick = clock.now_ms();
+        (void)loop.tick_learn();
+      }
+    }
+  };
+  const hal::millis t0 = clock.now_ms();
+  while (loop.counters().steps < 30 && hal::elapsed_ms(t0, clock.now_ms()) < 20000) run_for(100);
+  REQUIRE(loop.counters().steps >= 30);
+  REQUIRE(link.link_up());
+  const auto losses0 = link.stats().link_losses;
+  const auto ups0 = link.stats().link_ups;
+
+  if (!run_ip("link set down " + dev)) {
+    std::printf("SKIP: cannot take %s down (needs root)\n", dev.c_str());
+    std::_Exit(77);
+  }
+  const hal::millis down_at = clock.now_ms();
+  run_for(450);
+  CHECK_FALSE(link.link_up());
+  CHECK(link.stats().link_losses >= losses0 + 1);
+  CHECK_FALSE(loop.driving());
+  const auto motor_frames_lost = link.stats().motor_frames;
+  const auto steps_lost = loop.counters().steps;
+  run_for(550);  // 1 s down in all
+  CHECK(link.stats().motor_frames == motor_frames_lost);  // nothing driven while down
+  CHECK(loop.counters().steps == steps_lost);
+  CHECK(link.stats().port_errors + link.stats().tx_failures > 0);  // the bus errors were seen
+  REQUIRE(run_ip("link set up " + dev));
+  const hal::millis up_at = clock.now_ms();
+  fixed_ring<hal::can_frame, 64> mon_rx;
+  (void)monitor.poll(mon_rx, 0);  // the ENETDOWN it was owed
+  mon_rx.clear();
+  run_for(3000);
+  CHECK(link.link_up());
+  CHECK(link.stats().link_ups - ups0 == link.stats().link_losses - losses0);  // every loss regained
+  CHECK(loop.counters().steps >= steps_lost + 15);
+  bool motion_seen = false;
+  for (int i = 0; i < 25 && !motion_seen; ++i) {
+    (void)monitor.poll(mon_rx, 20);
+    hal::can_frame f;
+    while (mon_rx.pop(f)) {
+      const auto d = decode(f);
+      motion_seen = motion_seen || (d.ok() && d.value().k == kind::motor_cmd);
+    }
+    (void)link.poll(0);
+    (void)loop.tick_learn();
+  }
+  CHECK(motion_seen);
+  CHECK(sim.stop() == 0);
+  std::printf("vcan down/up: down %u ms; link losses %u, link ups %u, loop steps %u (%u after the up), silent ticks %u, "
+              "link_down ticks %u, port errors %u, tx failures %u\n",
+              hal::elapsed_ms(down_at, up_at), link.stats().link_losses - losses0, link.stats().link_ups - ups0,
+              loop.counters().steps, loop.counters().steps - steps_lost, loop.counters().silent_ticks,
+              loop.counters().link_down, link.stats().port_errors, link.stats().tx_failures);
   std::remove(trace.c_str());
   std::remove((trace + ".log").c_str());
 }
