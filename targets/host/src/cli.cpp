@@ -1083,6 +1083,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     std::string problem;
     if (!build_agent(tel_agent, tel.agent, tel.bands, problem)) return usage(err, problem);
     tel.agent.seed = agent_seed(tel.link.seed);
+    tel.encoder = encoder_of(tel_agent);
     return run_teleop(tel, out, err);
   }
   if (*exp) {

@@ -151,7 +151,7 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
     err << "rprime: error: teleop reads the keyboard: run it in a terminal (stdin is not a tty)\n";
     return exit_usage;
   }
-  auto ctrl = std::make_unique<controller>();
+  auto ctrl = std::make_unique<controller>(o.encoder);
   if (ctrl->configure(o.agent) != status::ok || ctrl->configure_bands(o.bands) != status::ok) {
     err << "rprime: error: configuration refused by the controller\n";
     return exit_usage;

@@ -14,6 +14,7 @@
 
 #include "rprime/core/agent.hpp"
 #include "rprime/core/fuzzy.hpp"
+#include "rprime/host/controller.hpp"
 #include "rprime/host/robot_link.hpp"
 
 namespace rprime::host {
@@ -23,6 +24,7 @@ struct teleop_opts {
   link_options link;  // the robot
   core::agent_config agent{};  // the agent
   core::band_config bands{};  // the fuzzy bands
+  encoder_kind encoder = encoder_kind::three;  // the state encoder (--encoder)
   std::uint64_t steps = 100000;  // most steps
   std::string resume;  // policy file to start from ("": a zero table)
   std::string save = "teleop.rpt";  // policy file written at the end
