@@ -12,6 +12,9 @@
 namespace rprime::host {
 namespace {
 
+// Longest wait for a SIP before a period ends without one (2.5 SIP periods).
+constexpr hal::millis silent_period_ms = 250;
+
 class psos_link final : public robot_link {
  public:
   explicit psos_link(psos_link_options po) : po_(po) {}
@@ -48,6 +51,10 @@ class psos_link final : public robot_link {
       pump(5);
       if (bot_->link().connected() && bot_->link().sip_seq() != seen) return status::ok;
       const hal::millis waited = hal::elapsed_ms(start, clock_.now_ms());
+      // No SIP for 2.5 periods while still connected (the link times out at
+      // 1 s): end the period anyway, so the loop ticks on stale data, refuses
+      // to drive and stops the robot instead of leaving it on its last command.
+      if (bot_->link().connected() && waited >= silent_period_ms) return status::ok;
       if (bot_->link().connected() && waited >= 2000) return status::timeout;  // cannot happen: link timeout is 1 s
       if (!bot_->link().connected() && waited >= static_cast<hal::millis>(po_.reconnect_s * 1000)) {
         report("gave up reconnecting");
