@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <csignal>
+#include <exception>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -25,19 +26,19 @@ volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int /*sig*/) { g_stop = 1; }
 
 void print_counts(const rprime::faults::fault_counts& c) {
-  std::printf(
+  (void)std::printf(
       "counts: packets=%u sips=%u robot_rejects=%u sips_intact=%u dropped_sips=%u flipped=%u bad_checksums=%u "
       "junk_bursts=%u junk_bytes=%u stalls=%u stall_bytes=%u closes=%u closed_bytes=%u motion_commands=%u "
       "stop_commands=%u motion_without_sip=%u motion_with_stale_disc=%u\n",
       c.packets, c.sips, c.robot_rejects, c.sips_intact, c.dropped_sips, c.flipped, c.bad_checksums, c.junk_bursts,
       c.junk_bytes, c.stalls, c.stall_bytes, c.closes, c.closed_bytes, c.motion_commands, c.stop_commands,
       c.motion_without_sip, c.motion_with_stale_disc);
-  std::fflush(stdout);
+  (void)std::fflush(stdout);
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   using namespace rprime;
   CLI::App app{"PSOS fault-injecting proxy between a robot PTY and a controller PTY"};
   std::string robot_path;
@@ -65,24 +66,24 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "exit after this many seconds (0: until signalled)");
   CLI11_PARSE(app, argc, argv);
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::signal(SIGPIPE, SIG_IGN);
+  (void)std::signal(SIGINT, on_signal);
+  (void)std::signal(SIGTERM, on_signal);
+  (void)std::signal(SIGPIPE, SIG_IGN);
 
   posix::steady_clock clock;
   posix::serial_port robot;
   if (const status s = robot.open(robot_path); s != status::ok) {
-    std::fprintf(stderr, "rprime-fault-proxy: %s: %s\n", robot_path.c_str(), to_string(s));
+    (void)std::fprintf(stderr, "rprime-fault-proxy: %s: %s\n", robot_path.c_str(), to_string(s));
     return 1;
   }
   robot.set_auto_reopen(&clock, 100);
   auto pty = std::make_unique<posix::pty_pair>();
   if (const status s = pty->open(link); s != status::ok) {
-    std::fprintf(stderr, "rprime-fault-proxy: cannot create the PTY at %s: %s\n", link.c_str(), to_string(s));
+    (void)std::fprintf(stderr, "rprime-fault-proxy: cannot create the PTY at %s: %s\n", link.c_str(), to_string(s));
     return 1;
   }
-  std::printf("rprime-fault-proxy: link %s -> %s\n", link.c_str(), pty->slave_path().c_str());
-  std::fflush(stdout);
+  (void)std::printf("rprime-fault-proxy: link %s -> %s\n", link.c_str(), pty->slave_path().c_str());
+  (void)std::fflush(stdout);
 
   const auto ms = [](double s) { return static_cast<hal::millis>(s * 1000.0); };
   faults::psos_fault_proxy proxy(robot, *pty, clock, cfg);
@@ -106,7 +107,7 @@ int main(int argc, char** argv) {
       reopened = true;
       pty = std::make_unique<posix::pty_pair>();
       if (pty->open(link) != status::ok) {
-        std::fprintf(stderr, "rprime-fault-proxy: cannot recreate the PTY at %s\n", link.c_str());
+        (void)std::fprintf(stderr, "rprime-fault-proxy: cannot recreate the PTY at %s\n", link.c_str());
         return 1;
       }
       proxy.reopen(*pty);
@@ -123,4 +124,13 @@ int main(int argc, char** argv) {
   }
   print_counts(proxy.counts());
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    (void)std::fprintf(stderr, "rprime-fault-proxy: %s\n", e.what());
+    return 1;
+  }
 }
