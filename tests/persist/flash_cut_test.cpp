@@ -197,7 +197,7 @@ TEST_CASE("a power cut at every byte of a full-table save, with the byte in flig
   CHECK(f.bit_sets() == 0);
 }
 
-TEST_CASE("a power cut in the very first save leaves no image; the retry is generation 1", "[persist][flash]") {
+TEST_CASE("a power cut in the very first save leaves no image, and the retry is generation 1", "[persist][flash]") {
   g_new.reset();
   train(g_new, 21, 2000);
   for (const std::uint8_t fill : {std::uint8_t{0xFF}, std::uint8_t{0x00}}) {  // erased, or factory garbage

@@ -207,7 +207,7 @@ TEST_CASE("a world's include stays inside the world file's directory", "[persist
   CHECK_THAT(out, Contains("outside the world file's directory"));
 }
 
-TEST_CASE("world, map and robot files are size-bounded; devices and FIFOs are refused", "[persist][bounds]") {
+TEST_CASE("world, map and robot files are size-bounded, and devices and FIFOs are refused", "[persist][bounds]") {
   temp_dir t;
   const fs::path root = t.path;
   // One byte over the TOML limit, valid TOML all along (a long comment).
