@@ -32,14 +32,18 @@ status resolve(const endpoint& ep, sockaddr_storage& out, socklen_t& len, bool p
 }
 
 bool loopback_addr(const sockaddr* a) {
+  // Copied out, not cast: a sockaddr* carries sockaddr's 2-byte alignment
+  // only (armhf's -Wcast-align).
   if (a->sa_family == AF_INET) {
-    const auto* in = reinterpret_cast<const sockaddr_in*>(a);
-    return (ntohl(in->sin_addr.s_addr) >> 24) == 127u;
+    sockaddr_in in{};
+    __builtin_memcpy(&in, a, sizeof in);
+    return (ntohl(in.sin_addr.s_addr) >> 24) == 127u;
   }
   if (a->sa_family == AF_INET6) {
-    const auto* in6 = reinterpret_cast<const sockaddr_in6*>(a);
-    if (IN6_IS_ADDR_LOOPBACK(&in6->sin6_addr)) return true;
-    return IN6_IS_ADDR_V4MAPPED(&in6->sin6_addr) && in6->sin6_addr.s6_addr[12] == 127u;
+    sockaddr_in6 in6{};
+    __builtin_memcpy(&in6, a, sizeof in6);
+    if (IN6_IS_ADDR_LOOPBACK(&in6.sin6_addr)) return true;
+    return IN6_IS_ADDR_V4MAPPED(&in6.sin6_addr) && in6.sin6_addr.s6_addr[12] == 127u;
   }
   return false;
 }
