@@ -51,6 +51,7 @@ struct reflex_counters {
   std::uint32_t bump_reads = 0;   // bump reads that reported contact
 };
 
+// The supervisor: sonar(), bump() and motor() are the gated HAL.
 class safety_reflex {
  public:
   // Over the real HAL objects, which must outlive the supervisor.
@@ -61,9 +62,11 @@ class safety_reflex {
   safety_reflex(safety_reflex&&) = delete;
   safety_reflex& operator=(safety_reflex&&) = delete;
 
-  // The supervised HAL: give these to the control loop.
+  // The supervised sonar (records the front readings): give it to the control loop.
   [[nodiscard]] hal::sonar& sonar() { return sonar_; }
+  // The supervised bump sensor (records contact times).
   [[nodiscard]] hal::bump& bump() { return bump_; }
+  // The gated motor: forward is replaced while blocking().
   [[nodiscard]] hal::motor& motor() { return motor_; }
 
   // Returns: true when a forward command issued now would be replaced.

@@ -124,9 +124,12 @@ run_spec make_run_spec(const experiment_spec& spec, const condition& c, const ar
 // One candidate's line of a verdict.
 struct win_candidate {
   std::string arm;  // the candidate
-  double mean = 0.0, baseline_mean = 0.0;  // of the rule's metric
-  double p = 1.0, p_holm = 1.0;  // paired Wilcoxon against the baseline, raw and Holm-adjusted
-  double forward_ratio = 0.0, distance_ratio = 0.0;  // candidate / baseline learning means
+  double mean = 0.0;  // the candidate's mean of the rule's metric
+  double baseline_mean = 0.0;  // the baseline's mean of the rule's metric
+  double p = 1.0;  // paired two-sided Wilcoxon p against the baseline
+  double p_holm = 1.0;  // p, Holm-adjusted across the condition's candidates
+  double forward_ratio = 0.0;  // candidate / baseline mean learning forward fraction
+  double distance_ratio = 0.0;  // candidate / baseline mean learning distance
   bool win = false;  // every condition of the rule holds
   std::string reason;  // why not (empty when win)
 };
@@ -136,6 +139,7 @@ struct win_verdict {
   std::string baseline;  // "r" or "q"
   std::vector<win_candidate> candidates;  // in arm order
 };
+// Applies spec.win to condition `condition` of `res` (see win_rule).
 win_verdict judge(const experiment_spec& spec, const experiment_result& res, std::size_t condition);
 
 }  // namespace rprime::host

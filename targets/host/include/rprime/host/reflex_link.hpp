@@ -12,6 +12,7 @@ namespace rprime::host {
 // Wraps `inner` (not nullptr). The reflex's counters: reflex().
 class reflex_link final : public robot_link {
  public:
+  // Over `inner`, with the reflex's settings `cfg`.
   explicit reflex_link(std::unique_ptr<robot_link> inner, control::reflex_config cfg = {});
   ~reflex_link() override;
   reflex_link(const reflex_link&) = delete;
