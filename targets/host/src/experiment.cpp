@@ -25,16 +25,16 @@ double u(std::uint64_t v) { return static_cast<double>(v); }
 
 std::string fmt(double v, int prec) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
+  (void)std::snprintf(buf, sizeof buf, "%.*f", prec, v);
   return buf;
 }
 
 std::string fmt_p(double p) {
   char buf[32];
   if (p < 0.001) {
-    std::snprintf(buf, sizeof buf, "%.1e", p);
+    (void)std::snprintf(buf, sizeof buf, "%.1e", p);
   } else {
-    std::snprintf(buf, sizeof buf, "%.3f", p);
+    (void)std::snprintf(buf, sizeof buf, "%.3f", p);
   }
   return buf;
 }
@@ -275,7 +275,7 @@ void write_runs_csv(std::ostream& os, const experiment_spec& spec, const experim
     w.field(arms[k.arm].name).field(k.seed);
     for (const auto& m : run_metrics()) w.field(m.get(o));
     char crc[16];
-    std::snprintf(crc, sizeof crc, "%08x", o.table_crc);
+    (void)std::snprintf(crc, sizeof crc, "%08x", o.table_crc);
     w.field(o.eval.episodes).field(o.eval.steps).field(o.saturations).field(crc);
     w.end_row();
   }
@@ -468,6 +468,7 @@ std::string summary_json(const experiment_spec& spec, const experiment_result& r
   nlohmann::ordered_json winners = nlohmann::ordered_json::array();
   bool judged = false;
   std::vector<std::string> names;
+  names.reserve(arms.size());
   for (const arm_def& a : arms) names.push_back(a.name);
   std::vector<int> wins(arms.size(), 0);
   int validation_conditions = 0;
@@ -495,17 +496,17 @@ void print_summary(std::ostream& os, const experiment_spec& spec, const experime
   for (std::size_t ci = 0; ci < spec.conditions.size(); ++ci) {
     os << "\n== " << spec.conditions[ci].label() << "  (" << spec.seeds << " paired seeds, mean ± sd)\n";
     char line[256];
-    std::snprintf(line, sizeof line, "%-30s", "metric");
+    (void)std::snprintf(line, sizeof line, "%-30s", "metric");
     os << line;
     for (const arm_def& a : arms) {
-      std::snprintf(line, sizeof line, " %22s", a.name.c_str());
+      (void)std::snprintf(line, sizeof line, " %22s", a.name.c_str());
       os << line;
     }
     const bool pair = arms.size() >= 2;
     if (pair) os << "   Wilcoxon p  M-W U p";
     os << "\n";
     for (const auto& m : run_metrics()) {
-      std::snprintf(line, sizeof line, "%-30s", m.name);
+      (void)std::snprintf(line, sizeof line, "%-30s", m.name);
       os << line;
       const int prec = std::string(m.name).find("fraction") != std::string::npos ||
                                std::string(m.name).find("phi") != std::string::npos ||
@@ -515,13 +516,13 @@ void print_summary(std::ostream& os, const experiment_spec& spec, const experime
       for (std::size_t a = 0; a < arms.size(); ++a) {
         const summary_stats s = describe(values_of(res, ci, a, m));
         const std::string cell = fmt(s.mean, prec) + " ± " + fmt(s.sd, prec);
-        std::snprintf(line, sizeof line, " %22s", cell.c_str());
+        (void)std::snprintf(line, sizeof line, " %22s", cell.c_str());
         os << line;
       }
       if (pair) {
         const auto va = values_of(res, ci, 0, m);
         const auto vb = values_of(res, ci, 1, m);
-        std::snprintf(line, sizeof line, "   %10s %8s", fmt_p(wilcoxon_signed_rank(va, vb).p).c_str(),
+        (void)std::snprintf(line, sizeof line, "   %10s %8s", fmt_p(wilcoxon_signed_rank(va, vb).p).c_str(),
                       fmt_p(mann_whitney_u(va, vb).p).c_str());
         os << line;
       }
@@ -533,7 +534,7 @@ void print_summary(std::ostream& os, const experiment_spec& spec, const experime
          << v.baseline << ", forward and distance >= " << format_double(100.0 * (1.0 - spec.win.tolerance))
          << "% of it):\n";
       for (const win_candidate& c : v.candidates) {
-        std::snprintf(line, sizeof line, "  %-22s %9.3f vs %9.3f  p %-9s Holm %-9s fwd x%.2f dist x%.2f  %s\n",
+        (void)std::snprintf(line, sizeof line, "  %-22s %9.3f vs %9.3f  p %-9s Holm %-9s fwd x%.2f dist x%.2f  %s\n",
                       c.arm.c_str(), c.mean, c.baseline_mean, fmt_p(c.p).c_str(), fmt_p(c.p_holm).c_str(),
                       c.forward_ratio, c.distance_ratio, c.win ? "WIN" : c.reason.c_str());
         os << line;
