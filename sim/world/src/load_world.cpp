@@ -158,6 +158,7 @@ long blocked_waypoint(const world& w, const dynamic_obstacle& d) {
     return w.static_clearance(p) < d.radius_mm || w.inside_solid(p);
   };
   const std::size_t n = d.waypoints.size();
+  if (n == 0) return -1;  // a path has >= 2 points; random walks have none
   const std::size_t legs = d.loop ? n : n - 1;
   for (std::size_t k = 0; k < n; ++k) {
     if (touches(d.waypoints[k])) return static_cast<long>(k);
