@@ -13,8 +13,8 @@ constexpr std::uint32_t loop_iterations = 8192;  // 2 instructions each: subs, b
 // Runs exactly 2 * n + 1 instructions between the two counter reads
 // (movs is outside; subs/bne per iteration; ldr before and after).
 [[gnu::noinline]] std::uint32_t time_loop(std::uint32_t n) {
-  std::uint32_t t0;
-  std::uint32_t t1;
+  std::uint32_t t0;  // NOLINT(cppcoreguidelines-init-variables): written by the asm below
+  std::uint32_t t1;  // NOLINT(cppcoreguidelines-init-variables): written by the asm below
   asm volatile(
       "ldr %[t0], [%[cvr]]\n\t"
       "1:\n\t"

@@ -113,7 +113,7 @@ void put_hex(char* out, std::uint32_t v) {
 }
 
 [[gnu::always_inline]] inline std::uint32_t current_sp() {
-  std::uint32_t sp;
+  std::uint32_t sp;  // NOLINT(cppcoreguidelines-init-variables): written by the asm below
   asm volatile("mov %0, sp" : "=r"(sp));
   return sp;
 }
@@ -188,7 +188,7 @@ void rprime_reset_handler() {
 }
 
 void rprime_fault_report(const std::uint32_t* frame, std::uint32_t exc_return) {
-  std::uint32_t ipsr;
+  std::uint32_t ipsr;  // NOLINT(cppcoreguidelines-init-variables): written by the asm below
   asm volatile("mrs %0, ipsr" : "=r"(ipsr));
   static const char* const names[] = {"?", "reset", "NMI", "HardFault", "MemManage", "BusFault", "UsageFault"};
   const std::uint32_t n = ipsr & 0x1FFu;

@@ -3,7 +3,7 @@
 #include <cstdlib>
 
 int main() {
-  void* volatile p = std::malloc(16);
-  std::free(p);
+  void* volatile p = std::malloc(16);  // NOLINT(cppcoreguidelines-no-malloc): the point of this test
+  std::free(p);                       // NOLINT(cppcoreguidelines-no-malloc): see above
   return 0;
 }
