@@ -58,6 +58,7 @@ endif()
 # whatever it needs).
 if(TARGET rprime_host)
   rprime_add_fuzzer(policy_image LIBS rprime_host rprime::core rprime::panic_host)
+  rprime_add_fuzzer(run_json LIBS rprime_host rprime::panic_host)
 endif()
 
 # Seed generator for the CAN targets (fuzz/tools/make_corpus.py runs it).

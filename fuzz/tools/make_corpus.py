@@ -5,7 +5,8 @@ Sources, all real: PSOS captures of `rprime train --tcp` against
 `rprime-sim` (fuzz/tools/capture_psos.py, JSON lines), the byte examples of
 the PSOS facts doc (psos-protocol.md §1, §4), the CAN exchange written by
 the fuzz build's can_seeds, the shipped worlds, maps and robots (and the
-loader tests' data files), and policy images saved by `rprime train`.
+loader tests' data files), policy images saved by `rprime train`, and run
+files of `rprime experiment --emit-jobs` jobs.
 
   fuzz/tools/make_corpus.py --capture lockstep.jsonl:1 --capture realtime.jsonl:0 \\
       --can-seeds build/fuzz/fuzz/can_seeds --policy table.rpt [--policy ...]
@@ -114,6 +115,8 @@ def main():
     ap.add_argument("--capture", action="append", default=[], help="FILE.jsonl:MODE")
     ap.add_argument("--can-seeds", help="the fuzz build's can_seeds program")
     ap.add_argument("--policy", action="append", default=[], help="a policy image saved by rprime train")
+    ap.add_argument("--run-json", action="append", default=[],
+                    help="a run file written by an `rprime experiment --emit-jobs` job (results/runs/C-A-SEED.json)")
     args = ap.parse_args()
 
     for name, hexs in DOC_EXAMPLES.items():
@@ -153,6 +156,9 @@ def main():
         for mode in (0, 1, 2):
             write("policy_image", f"train-{i}-mode{mode}", bytes([mode]) + img)
         write("policy_image", f"train-{i}-truncated", bytes([0]) + img[:100])
+
+    for p in args.run_json:
+        write("run_json", "experiment-" + pathlib.Path(p).name, pathlib.Path(p).read_bytes())
 
     for d in sorted(CORPUS.iterdir()):
         files = list(d.iterdir())

@@ -1,0 +1,36 @@
+// Fuzz target: the experiment runner's run files (targets/host jobs:
+// `rprime experiment --merge DIR` reads DIR/runs/C-A-SEED.json, schema
+// "rprime-run/1"). The input is the file's text, read as the run
+// (condition 0, arm 0, seed 1). Checks beyond "no crash" (nlohmann::json
+// exceptions included): a refusal has a message; an accepted run writes
+// back (run_json) to text that parses to the same run, byte for byte.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "fuzz_util.hpp"
+#include "rprime/host/experiment.hpp"
+#include "rprime/host/jobs.hpp"
+
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace rprime;
+  static const host::experiment_spec spec{};
+  host::run_key key;
+  key.condition = 0;
+  key.arm = 0;
+  key.seed = 1;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  host::run_outcome o;
+  std::string error;
+  if (!host::parse_run_json(text, key, o, error)) {
+    fuzz::check(!error.empty(), "a refused run file without a message");
+    return 0;
+  }
+  const std::string again = host::run_json(spec, key, o);
+  host::run_outcome o2;
+  std::string error2;
+  fuzz::check(host::parse_run_json(again, key, o2, error2), "run_json wrote a run file parse_run_json refuses");
+  fuzz::check(host::run_json(spec, key, o2) == again, "a run file does not round-trip through parse_run_json");
+  return 0;
+}
