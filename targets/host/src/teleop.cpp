@@ -48,7 +48,7 @@ char poll_keys(int timeout_ms) {
   if (::poll(&p, 1, timeout_ms) <= 0) return 0;
   char buf[64];
   const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
-  return n > 0 ? decode_keys(buf, static_cast<std::size_t>(n)) : 0;
+  return n > 0 ? decode_keys(buf, static_cast<std::size_t>(n)) : '\0';
 }
 
 // The person at the keyboard as the teacher. Paces the session in real
