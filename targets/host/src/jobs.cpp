@@ -1,6 +1,7 @@
 #include "rprime/host/jobs.hpp"
 
 #include <filesystem>
+#include <limits>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +15,17 @@ constexpr std::size_t max_run_file_bytes = std::size_t{16} << 20;  // one run's 
 
 using json = nlohmann::ordered_json;
 
+// An unsigned integer field. A float, negative or too large value is
+// malformed: nlohmann's get<unsigned>() of 1e30 is an out-of-range
+// float-to-integer conversion, undefined behaviour (fuzz/src/run_json_fuzz.cpp).
+template <typename T>
+T uint_of(const json& v) {
+  if (!v.is_number_unsigned() || v.get<std::uint64_t>() > std::numeric_limits<T>::max()) {
+    throw json::type_error::create(302, "expected an unsigned integer", &v);
+  }
+  return static_cast<T>(v.get<std::uint64_t>());
+}
+
 json counts_json(const phase_counts& c) {
   return {{"steps", c.steps},         {"collisions", c.collisions}, {"contacts", c.contacts},
           {"forward", c.forward},     {"explored", c.explored},     {"distance_mm", c.distance_mm},
@@ -22,15 +34,15 @@ json counts_json(const phase_counts& c) {
 }
 
 void counts_from(const json& j, phase_counts& c) {
-  c.steps = j.at("steps").get<std::uint64_t>();
-  c.collisions = j.at("collisions").get<std::uint64_t>();
-  c.contacts = j.at("contacts").get<std::uint64_t>();
-  c.forward = j.at("forward").get<std::uint64_t>();
-  c.explored = j.at("explored").get<std::uint64_t>();
+  c.steps = uint_of<std::uint64_t>(j.at("steps"));
+  c.collisions = uint_of<std::uint64_t>(j.at("collisions"));
+  c.contacts = uint_of<std::uint64_t>(j.at("contacts"));
+  c.forward = uint_of<std::uint64_t>(j.at("forward"));
+  c.explored = uint_of<std::uint64_t>(j.at("explored"));
   c.distance_mm = j.at("distance_mm").get<double>();
   c.phi_sum = j.at("phi_sum").get<double>();
   c.phi_bump_sum = j.at("phi_bump_sum").get<double>();
-  c.bump_states = j.at("bump_states").get<std::uint64_t>();
+  c.bump_states = uint_of<std::uint64_t>(j.at("bump_states"));
   c.rho_end = j.at("rho_end").get<double>();
 }
 
@@ -95,44 +107,44 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
       error = "not an rprime-run/1 file";
       return false;
     }
-    if (j.at("condition").get<std::size_t>() != expect.condition || j.at("arm").get<std::size_t>() != expect.arm ||
-        j.at("seed").get<std::uint64_t>() != expect.seed) {
+    if (uint_of<std::size_t>(j.at("condition")) != expect.condition || uint_of<std::size_t>(j.at("arm")) != expect.arm ||
+        uint_of<std::uint64_t>(j.at("seed")) != expect.seed) {
       error = "belongs to another run (condition/arm/seed do not match its name)";
       return false;
     }
     counts_from(j.at("teacher"), o.teacher);
     counts_from(j.at("learn"), o.learn);
-    o.learn_tail_collisions = j.at("learn_tail_collisions").get<std::uint64_t>();
+    o.learn_tail_collisions = uint_of<std::uint64_t>(j.at("learn_tail_collisions"));
     o.final_rho = j.at("final_rho").get<double>();
-    o.saturations = j.at("saturations").get<std::uint32_t>();
-    o.table_crc = j.at("table_crc").get<std::uint32_t>();
-    o.reflex_overrides = j.at("reflex_overrides").get<std::uint32_t>();
+    o.saturations = uint_of<std::uint32_t>(j.at("saturations"));
+    o.table_crc = uint_of<std::uint32_t>(j.at("table_crc"));
+    o.reflex_overrides = uint_of<std::uint32_t>(j.at("reflex_overrides"));
     const json& e = j.at("eval");
-    o.eval.episodes = e.at("episodes").get<std::uint32_t>();
-    o.eval.stuck = e.at("stuck").get<std::uint32_t>();
-    o.eval.stuck_bumping = e.at("stuck_bumping").get<std::uint32_t>();
-    o.eval.steps = e.at("steps").get<std::uint64_t>();
-    o.eval.collisions = e.at("collisions").get<std::uint64_t>();
-    o.eval.contacts = e.at("contacts").get<std::uint64_t>();
-    o.eval.forward = e.at("forward").get<std::uint64_t>();
+    o.eval.episodes = uint_of<std::uint32_t>(e.at("episodes"));
+    o.eval.stuck = uint_of<std::uint32_t>(e.at("stuck"));
+    o.eval.stuck_bumping = uint_of<std::uint32_t>(e.at("stuck_bumping"));
+    o.eval.steps = uint_of<std::uint64_t>(e.at("steps"));
+    o.eval.collisions = uint_of<std::uint64_t>(e.at("collisions"));
+    o.eval.contacts = uint_of<std::uint64_t>(e.at("contacts"));
+    o.eval.forward = uint_of<std::uint64_t>(e.at("forward"));
     o.eval.distance_mm = e.at("distance_mm").get<double>();
-    o.eval.free_steps = e.at("free_steps").get<std::uint64_t>();
-    o.eval.free_collisions = e.at("free_collisions").get<std::uint64_t>();
+    o.eval.free_steps = uint_of<std::uint64_t>(e.at("free_steps"));
+    o.eval.free_collisions = uint_of<std::uint64_t>(e.at("free_collisions"));
     for (const json& w : j.at("windows")) {
       window_row r;
       if (!w.is_array() || w.size() != 10 || !phase_from(w.at(0).get<std::string>(), r.ph)) {
         error = "malformed window row";
         return false;
       }
-      r.step_begin = w.at(1).get<std::uint64_t>();
-      r.step_end = w.at(2).get<std::uint64_t>();
-      r.collisions = w.at(3).get<std::uint64_t>();
-      r.contacts = w.at(4).get<std::uint64_t>();
-      r.forward = w.at(5).get<std::uint64_t>();
+      r.step_begin = uint_of<std::uint64_t>(w.at(1));
+      r.step_end = uint_of<std::uint64_t>(w.at(2));
+      r.collisions = uint_of<std::uint64_t>(w.at(3));
+      r.contacts = uint_of<std::uint64_t>(w.at(4));
+      r.forward = uint_of<std::uint64_t>(w.at(5));
       r.distance_mm = w.at(6).get<double>();
       r.rho = w.at(7).get<double>();
       r.mean_phi = w.at(8).get<double>();
-      r.cumulative_collisions = w.at(9).get<std::uint64_t>();
+      r.cumulative_collisions = uint_of<std::uint64_t>(w.at(9));
       o.windows.push_back(r);
     }
     for (const json& t : j.at("trajectory")) {
