@@ -302,21 +302,9 @@ action agent::step(step_kind kind, std::uint16_t state, q16 phi, bool bump, acti
       }
     }
     ++counters_.updates;
-    rec.updated = true;
-    rec.prev_state = prev_state_;
-    rec.prev_action = prev_action_;
-    rec.reward = r;
-    rec.weighted_reward = rp;
-    rec.phi_used = phi_used;
-    rec.rho_updated = rho_updated;
+    detail::record_update(rec, prev_state_, prev_action_, r, rp, phi_used, rho_updated);
   } else {
-    rec.updated = false;
-    rec.prev_state = 0;
-    rec.prev_action = action::forward;
-    rec.reward = q16{};
-    rec.weighted_reward = q16{};
-    rec.phi_used = q16{};
-    rec.rho_updated = false;
+    detail::record_no_update(rec);
   }
 
   // 3. Choice in s': exactly one draw per stream per step, whatever happens.

@@ -10,6 +10,30 @@
 
 namespace rprime::core::detail {
 
+// Fills the update fields of a step record: the previous (s, a) was updated
+// with reward r (weighted rp, by phi_used). Inlined: the step's stores stay direct.
+[[gnu::always_inline]] inline void record_update(step_record& rec, std::uint16_t prev_state, action prev_action, q16 r,
+                                                 q16 rp, q16 phi_used, bool rho_updated) {
+  rec.updated = true;
+  rec.prev_state = prev_state;
+  rec.prev_action = prev_action;
+  rec.reward = r;
+  rec.weighted_reward = rp;
+  rec.phi_used = phi_used;
+  rec.rho_updated = rho_updated;
+}
+
+// Clears the update fields of a step record: nothing was updated this step.
+[[gnu::always_inline]] inline void record_no_update(step_record& rec) {
+  rec.updated = false;
+  rec.prev_state = 0;
+  rec.prev_action = action::forward;
+  rec.reward = q16{};
+  rec.weighted_reward = q16{};
+  rec.phi_used = q16{};
+  rec.rho_updated = false;
+}
+
 // ρ stays within the q16 range in Q32 (see agent.cpp).
 inline constexpr std::int64_t rho_max_raw = std::int64_t{std::numeric_limits<std::int32_t>::max()} << 16;
 inline constexpr std::int64_t rho_min_raw = std::int64_t{std::numeric_limits<std::int32_t>::min()} << 16;
