@@ -66,6 +66,7 @@ BENCHMARK(BM_decode_sonar);
 
 void BM_assemble_sensor_set(benchmark::State& st) {
   std::vector<std::vector<hal::can_frame>> sets;
+  sets.reserve(256);
   for (int c = 0; c < 256; ++c) sets.push_back(sensor_frames(static_cast<std::uint8_t>(c)));
   sensor_assembler a;
   rx_counters rx;

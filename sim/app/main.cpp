@@ -7,6 +7,7 @@
 // --can IFACE in the "transports" block below.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -61,7 +62,9 @@ void print_stats(const rprime::sim::psos_server& srv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   using namespace rprime;
   options o;
   CLI::App app{"rprime-sim: a simulated Pioneer 1 served as a PSOS robot on a pty or TCP"};
@@ -143,10 +146,10 @@ int main(int argc, char** argv) {
     co.robot.pacing = o.lockstep ? sim::can_pacing::lockstep : sim::can_pacing::realtime;
     // --speed: the cycle period and the watchdog shrink; each cycle is still one robot period of world time.
     const double period = static_cast<double>(robot.control_period_ms) / o.speed;
-    co.robot.period_ms = period < 1.0 ? 1 : static_cast<hal::millis>(period + 0.5);
-    co.robot.watchdog_ms = static_cast<hal::millis>(500.0 / o.speed + 0.5) < co.robot.period_ms
+    co.robot.period_ms = period < 1.0 ? 1 : static_cast<hal::millis>(std::lround(period));
+    co.robot.watchdog_ms = static_cast<hal::millis>(std::lround(500.0 / o.speed)) < co.robot.period_ms
                                ? co.robot.period_ms
-                               : static_cast<hal::millis>(500.0 / o.speed + 0.5);
+                               : static_cast<hal::millis>(std::lround(500.0 / o.speed));
     co.duration_ms = static_cast<std::uint32_t>(o.duration_s * 1000.0);
     std::printf("rprime-sim: world '%s', robot '%s', CAN on %s, speed %gx%s\n", w.value().name.c_str(),
                 robot.name.c_str(), o.can.c_str(), o.speed, o.lockstep ? ", lock-step" : "");
@@ -246,4 +249,19 @@ int main(int argc, char** argv) {
   }
   print_stats(server);
   return 0;
+}
+
+}  // namespace
+
+// An exception nothing else handled (e.g. std::bad_alloc) ends the program
+// with a message and exit status 1, not std::terminate.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rprime-sim: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "rprime-sim: unknown exception\n");
+  }
+  return 1;
 }

@@ -23,6 +23,8 @@ struct temp_dir {
     path = p;
   }
   ~temp_dir() { std::system(("rm -rf '" + path + "'").c_str()); }
+  temp_dir(const temp_dir&) = delete;  // would remove the directory twice
+  temp_dir& operator=(const temp_dir&) = delete;
   [[nodiscard]] std::size_t entries() const {
     std::size_t n = 0;
     DIR* d = ::opendir(path.c_str());

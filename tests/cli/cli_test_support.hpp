@@ -21,6 +21,7 @@ struct outcome {
 inline outcome run_rprime(std::vector<std::string> args) {
   args.insert(args.begin(), "rprime");
   std::vector<const char*> argv;
+  argv.reserve(args.size());
   for (const auto& a : args) argv.push_back(a.c_str());
   std::ostringstream out, err;
   outcome o;
@@ -37,6 +38,8 @@ struct temp_dir {
     if (::mkdtemp(tmpl) != nullptr) path = tmpl;
   }
   ~temp_dir() { std::system(("rm -rf '" + path + "'").c_str()); }
+  temp_dir(const temp_dir&) = delete;  // would remove the directory twice
+  temp_dir& operator=(const temp_dir&) = delete;
   [[nodiscard]] std::string operator/(const std::string& name) const { return path + "/" + name; }
 };
 

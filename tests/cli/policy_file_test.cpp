@@ -23,6 +23,8 @@ struct temp_dir {
     path = tmpl;
   }
   ~temp_dir() { std::system(("rm -rf '" + path + "'").c_str()); }
+  temp_dir(const temp_dir&) = delete;  // would remove the directory twice
+  temp_dir& operator=(const temp_dir&) = delete;
 };
 
 std::vector<std::uint8_t> slurp(const std::string& p) {

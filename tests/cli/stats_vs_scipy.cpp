@@ -3,6 +3,7 @@
 // zero differences. Exit 0 pass, 1 fail, 77 skip (no scipy).
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <random>
 #include <string>
@@ -32,7 +33,9 @@ std::vector<double> sample(std::mt19937_64& g, std::size_t n, bool integer, doub
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   if (argc != 2) {
     std::fprintf(stderr, "usage: cli_stats_vs_scipy CASES.json\n");
     return 2;
@@ -96,4 +99,19 @@ int main(int argc, char** argv) {
   }
   std::printf("%zu cases (%d exact), %d mismatches against scipy\n", cases.size(), exact, failures);
   return failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+// An exception nothing else handled (e.g. std::bad_alloc) ends the program
+// with a message and exit status 1, not std::terminate.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cli_stats_vs_scipy: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "cli_stats_vs_scipy: unknown exception\n");
+  }
+  return 1;
 }

@@ -101,7 +101,7 @@ TEST_CASE("100,000 controller steps allocate nothing", "[core][alloc]") {
   const std::size_t mallocs_before = g_malloc_calls;
   for (int i = 0; i < 100000; ++i) {
     const observation o = w.observe();
-    action a;
+    action a{};
     switch (i % 10) {
       case 0: a = g_ctrl.teach_step(o, test::toy_world::teacher(o)); break;
       case 1: a = g_ctrl.eval_step(o); break;

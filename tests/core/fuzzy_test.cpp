@@ -17,7 +17,7 @@ membership at(std::uint16_t mm, const fuzzy_encoder& e = fuzzy_encoder{}) { retu
 
 // Independent double evaluation of the documented trapezoids.
 struct reference_bands {
-  double lo[3], hi[3], b[3];
+  double lo[3]{}, hi[3]{}, b[3]{};
   explicit reference_bands(const band_config& c) {
     for (int i = 0; i < 3; ++i) {
       b[i] = c.boundary_mm[i];

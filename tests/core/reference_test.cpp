@@ -20,12 +20,11 @@ class reference_agent {
  public:
   explicit reference_agent(const agent_config& c)
       : algo_(c.algo), phi_src_(c.phi), alpha_(c.alpha.to_double()), beta_(c.beta.to_double()),
-        gamma_(c.gamma.to_double()) {
+        gamma_(c.gamma.to_double()), bump_reward_(c.rewards.bump.to_double()) {
     reward_[0] = c.rewards.forward.to_double();
     reward_[1] = c.rewards.spin_right.to_double();
     reward_[2] = c.rewards.spin_left.to_double();
     reward_[3] = c.rewards.backward.to_double();
-    bump_reward_ = c.rewards.bump.to_double();
   }
 
   // The controller encoded `s` (state, φ, bump) and took `a` there.

@@ -533,5 +533,5 @@ TEST_CASE("policy images: version 1 for paper configurations, version 2 round-tr
 TEST_CASE("the interpolating paper controller fits the 1.5 KB budget plus its two 8-neighbour buffers",
           "[core][variants]") {
   STATIC_REQUIRE(fuzzy_paper_controller::capacity == 8);
-  STATIC_REQUIRE(sizeof(fuzzy_paper_controller) <= controller_ram_budget<three_signal_encoder> + std::size_t{2 * 8 * 8 + 8});
+  STATIC_REQUIRE(sizeof(fuzzy_paper_controller) <= controller_ram_budget<three_signal_encoder> + std::size_t{2} * 8 * 8 + 8);
 }

@@ -20,6 +20,9 @@ namespace rprime::psos::test {
 
 class sim_process {
  public:
+  sim_process() = default;
+  sim_process(const sim_process&) = delete;  // owns a child and a pipe
+  sim_process& operator=(const sim_process&) = delete;
   // Starts `exe args...`; returns false if it could not be spawned.
   bool start(const std::string& exe, const std::vector<std::string>& args) {
     int out[2];
@@ -31,6 +34,7 @@ class sim_process {
     std::vector<std::string> all{exe};
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
+    argv.reserve(all.size() + 1);
     for (auto& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);
     const int rc = ::posix_spawn(&pid_, exe.c_str(), &fa, nullptr, argv.data(), environ);
@@ -43,7 +47,7 @@ class sim_process {
   std::string wait_line(const std::string& needle, int timeout_ms = 5000) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
     while (std::chrono::steady_clock::now() < end) {
-      std::size_t nl;
+      std::size_t nl = 0;
       while ((nl = buf_.find('\n')) != std::string::npos) {
         std::string line = buf_.substr(0, nl);
         buf_.erase(0, nl + 1);

@@ -83,6 +83,7 @@ TEST_CASE("the spatial grid finds exactly the brute-force nearest hit", "[sim][g
   rng r(77);
   std::vector<segment> edges;
   std::vector<circle> circles;
+  circles.reserve(40);
   for (int i = 0; i < 300; ++i) {
     const vec2 a{r.uniform(0, 20000), r.uniform(0, 15000)};
     edges.push_back({a, a + direction(r.uniform(-pi, pi)) * r.uniform(50, 4000)});

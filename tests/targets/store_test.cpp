@@ -138,7 +138,7 @@ TEST_CASE("policy store: a corrupt newest slot falls back to the older one", "[t
 }
 
 TEST_CASE("policy store: rejects bad geometry and a short scratch buffer", "[targets][store]") {
-  std::vector<std::uint8_t> mem(1024 * 4, 0xFF);
+  std::vector<std::uint8_t> mem(std::size_t{1024} * 4, 0xFF);
   nor_flash_fake small{mem.data(), 1024, 4};
   CHECK(paper_store{small, 0, 1}.valid() == status::invalid_argument);  // image is 1132 bytes
   std::vector<std::uint8_t> big(sector * sectors, 0xFF);

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <map>
+#include <string>
+#include <utility>
 
 #include "rprime/can/robot_link.hpp"
 #include "rprime/control/loop.hpp"
@@ -170,7 +172,10 @@ TEST_CASE("interface down and up: bus errors while down, traffic again when up")
   }
   struct cleanup {
     std::string d;
+    explicit cleanup(std::string dev_name) : d(std::move(dev_name)) {}
     ~cleanup() { run_ip("link del " + d); }
+    cleanup(const cleanup&) = delete;  // would delete the link twice
+    cleanup& operator=(const cleanup&) = delete;
   } del{dev};
   socketcan_port a, b;
   REQUIRE(a.open(dev.c_str(), nullptr, 0) == status::ok);
@@ -313,7 +318,10 @@ TEST_CASE("fault: vcan0 taken down for 1 s under the running controller: stop, n
   sim.spawn(sim_args(trace), trace + ".log");
   struct bring_up {
     std::string d;
+    explicit bring_up(std::string dev_name) : d(std::move(dev_name)) {}
     ~bring_up() { (void)run_ip("link set up " + d); }
+    bring_up(const bring_up&) = delete;
+    bring_up& operator=(const bring_up&) = delete;
   } up_again{dev};
 
   posix::steady_clock clock;

@@ -58,7 +58,9 @@ class child {
       std::FILE* f = std::freopen(log.c_str(), "w", stdout);
       if (f != nullptr) ::dup2(::fileno(stdout), 2);
       std::vector<char*> args;
-      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.reserve(argv.size() + 1);
+      // execv takes char* const[] but does not write through it.
+      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));  // NOLINT(cppcoreguidelines-pro-type-const-cast)
       args.push_back(nullptr);
       ::execv(args[0], args.data());
       std::_Exit(126);

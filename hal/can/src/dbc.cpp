@@ -1,5 +1,6 @@
 #include "rprime/can/dbc.hpp"
 
+#include <cinttypes>
 #include <cstdio>
 
 #include "rprime/can/message_set.hpp"
@@ -11,7 +12,7 @@ namespace {
 std::string scaled(std::int64_t raw, std::int32_t num, std::int32_t den) {
   char buf[48];
   if (den == 1) {
-    std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(raw * num));
+    std::snprintf(buf, sizeof buf, "%" PRId64, raw * num);
   } else {
     std::snprintf(buf, sizeof buf, "%.10g", static_cast<double>(raw * num) / den);
   }

@@ -59,7 +59,7 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
   out.say = d[17];
   out.reading_count = n;
   for (std::uint8_t i = 0; i < n; ++i) {
-    const std::uint8_t* r = d + 19 + 3 * i;
+    const std::uint8_t* r = d + 19 + std::size_t{3} * i;
     if (r[0] >= prof.sonar_count) {
       if (errors != nullptr) ++errors->bad_disc;
       return status::out_of_range;
@@ -68,7 +68,7 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
     const std::int32_t mm = scale(raw, prof.range_conv_e6, e6);
     out.readings[i] = {r[0], raw, static_cast<std::uint16_t>(mm > 0xFFFF ? 0xFFFF : mm)};
   }
-  const std::uint8_t* t = d + 19 + 3 * n;
+  const std::uint8_t* t = d + 19 + std::size_t{3} * n;
   out.timer = get_u16(t);
   out.analog = t[2];
   out.digin = t[3];

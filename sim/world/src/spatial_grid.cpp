@@ -145,7 +145,7 @@ ray_hit spatial_grid::cast(const ray& r, double max_distance) const {
   double best_t = no_hit;
   std::uint32_t best_item = 0;
   for (;;) {
-    const auto c = static_cast<std::size_t>(iy * nx_ + ix);
+    const auto c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix);
     for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) test_item(items_[k], r, best_t, best_item);
     const double exit = std::min(tx, ty);
     if (best_t <= exit || exit > max_distance) break;

@@ -15,6 +15,8 @@ class can_link final : public robot_link {
  public:
   explicit can_link(const can_link_options& co) : co_(co) {}
   ~can_link() override { close(); }
+  can_link(const can_link&) = delete;  // owns a descriptor
+  can_link& operator=(const can_link&) = delete;
 
   bool open(const std::string& iface, std::string& error) {
     iface_ = iface;

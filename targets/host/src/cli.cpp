@@ -684,11 +684,13 @@ std::vector<std::string> canonical_args(const experiment_opts& o, const experime
   };
   auto joind = [&](const std::vector<double>& xs) {
     std::vector<std::string> t;
+    t.reserve(xs.size());
     for (double x : xs) t.push_back(d(x));
     return join(t);
   };
   auto joini = [&](const std::vector<int>& xs) {
     std::vector<std::string> t;
+    t.reserve(xs.size());
     for (int x : xs) t.push_back(std::to_string(x));
     return join(t);
   };
@@ -781,6 +783,7 @@ int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
   args.insert(args.end(), {"--load-runs", o.merge, "--out", o.out});
   if (o.no_plot) args.emplace_back("--no-plot");
   std::vector<const char*> argv;
+  argv.reserve(args.size());
   for (const auto& a : args) argv.push_back(a.c_str());
   return run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
 }

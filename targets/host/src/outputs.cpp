@@ -114,7 +114,8 @@ bool run_plots(const std::string& dir, std::ostream& msg) {
     return false;
   }
   const std::string cmd = shell_quote(python) + " " + shell_quote(script) + " " + shell_quote(dir) + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
+  // The plotting script runs through the shell on purpose: every argument is shell_quote()d.
+  FILE* p = ::popen(cmd.c_str(), "r");  // NOLINT(cert-env33-c): quoted arguments, see above
   if (p == nullptr) {
     msg << "plots: cannot run " << script << "\n";
     return false;

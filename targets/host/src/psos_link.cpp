@@ -19,6 +19,8 @@ class psos_link final : public robot_link {
  public:
   explicit psos_link(psos_link_options po) : po_(po) {}
   ~psos_link() override { close(); }
+  psos_link(const psos_link&) = delete;  // owns a descriptor
+  psos_link& operator=(const psos_link&) = delete;
 
   // Opens the serial device or TCP endpoint `o` names. Returns false and
   // sets `error` on failure.

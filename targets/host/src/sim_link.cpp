@@ -15,6 +15,8 @@ class sim_link final : public robot_link {
     hal_.motor().set_profile(r.actions);
   }
   ~sim_link() override { close(); }
+  sim_link(const sim_link&) = delete;  // owns a descriptor
+  sim_link& operator=(const sim_link&) = delete;
 
   hal::sonar& sonar() override { return hal_.sonar(); }
   hal::motor& motor() override { return hal_.motor(); }

@@ -56,6 +56,7 @@ class controller : private detail::encoder_storage<Encoder>,
       : detail::encoder_storage<Encoder>{e}, agent(this->table_storage_, state_count) {}
   controller(const controller&) = delete;  // would alias the table
   controller& operator=(const controller&) = delete;
+  ~controller() = default;
 
   // Reconfigures the fuzzy bands. Returns: ok; invalid_argument (unchanged).
   status configure_bands(const band_config& c) { return this->encoder_.configure(c); }

@@ -74,6 +74,7 @@ class fixed_ring : private detail::ring_storage<T, N>, public ring<T> {  // stor
   fixed_ring() : ring<T>(this->storage_.data(), N) {}
   fixed_ring(const fixed_ring&) = delete;  // would alias storage
   fixed_ring& operator=(const fixed_ring&) = delete;
+  ~fixed_ring() = default;
 };
 
 }  // namespace rprime

@@ -221,7 +221,7 @@ void scripted_robot::send_sip() {
     const std::uint8_t disc = next_disc_;
     next_disc_ = static_cast<std::uint8_t>((next_disc_ + 1) % 7);
     const std::int32_t mm = ray_mm(disc_deg[disc]);
-    std::uint8_t* r = d + 19 + 3 * i;
+    std::uint8_t* r = d + 19 + std::size_t{3} * static_cast<std::size_t>(i);
     r[0] = disc;
     put_u16(r + 1, static_cast<std::uint32_t>(mm * 10000 / 1734));  // RangeConv 0.1734 mm/unit
   }

@@ -39,16 +39,16 @@ struct value_name {
 
 // One signal, Intel byte order. physical = raw * factor_num / factor_den.
 struct signal_def {
-  const char* name;  // signal name, as in the DBC
-  std::uint8_t start_bit;  // bit position of the LSB (byte * 8 + bit), 0..63
-  std::uint8_t length;     // bits, 1..16
-  bool is_signed;          // two's complement
-  std::int32_t factor_num;  // scale numerator
-  std::int32_t factor_den;  // > 0
-  std::int32_t raw_min;     // the range a decoder accepts (inclusive)
-  std::int32_t raw_max;  // largest raw value accepted
-  const char* unit;  // physical unit, "" if none
-  const char* comment;  // what it means
+  const char* name = nullptr;  // signal name, as in the DBC
+  std::uint8_t start_bit = 0;  // bit position of the LSB (byte * 8 + bit), 0..63
+  std::uint8_t length = 0;     // bits, 1..16
+  bool is_signed = false;      // two's complement
+  std::int32_t factor_num = 1;  // scale numerator
+  std::int32_t factor_den = 1;  // > 0
+  std::int32_t raw_min = 0;     // the range a decoder accepts (inclusive)
+  std::int32_t raw_max = 0;  // largest raw value accepted
+  const char* unit = "";  // physical unit, "" if none
+  const char* comment = "";  // what it means
   const value_name* values = nullptr;  // enumerated names, or nullptr
   std::uint8_t value_count = 0;  // entries in values
 };

@@ -64,6 +64,7 @@ class robot_link {
   robot_link(hal::can_port& port, const hal::clock& clock, const link_config& cfg = {});
   robot_link(const robot_link&) = delete;
   robot_link& operator=(const robot_link&) = delete;
+  ~robot_link() = default;
 
   // Receives what the port has (waiting at most timeout_ms for the first
   // frame), then runs the supervision and the heartbeat.

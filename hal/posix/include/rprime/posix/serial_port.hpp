@@ -62,6 +62,8 @@ class pty_pair final : public fd_stream {
  public:
   pty_pair() = default;
   ~pty_pair() override;
+  pty_pair(const pty_pair&) = delete;  // owns a descriptor
+  pty_pair& operator=(const pty_pair&) = delete;
 
   // Creates the pair; with a non-empty `link`, also a symlink link ->
   // slave path (an existing symlink there is replaced; any other file is

@@ -68,6 +68,8 @@ class tcp_server final : public fd_stream {
  public:
   tcp_server() = default;
   ~tcp_server() override;
+  tcp_server(const tcp_server&) = delete;  // owns a descriptor
+  tcp_server& operator=(const tcp_server&) = delete;
 
   // Binds and listens (SO_REUSEADDR). Loopback only unless `allow_remote`
   // (the caller's explicit choice, e.g. rprime-sim --bind): a robot's

@@ -66,6 +66,7 @@ class robot {
       : client_(stream, clock, cfg) {}
   robot(const robot&) = delete;
   robot& operator=(const robot&) = delete;
+  ~robot() = default;
 
   // The PSOS client: start(), poll(), close(), stats.
   psos::client& link() { return client_; }

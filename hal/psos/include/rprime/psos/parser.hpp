@@ -57,7 +57,7 @@ class parser {
   bool step(std::uint8_t b);
   bool drain();
   void rescan();
-  static constexpr std::size_t replay_capacity = 2 * (max_count + 1);
+  static constexpr std::size_t replay_capacity = std::size_t{2} * (std::size_t{max_count} + 1);
   std::array<std::uint8_t, replay_capacity> replay_{};  // bytes to run through step() again
   std::size_t rp_ = 0;  // next replay byte
   std::size_t rn_ = 0;  // end of replay bytes

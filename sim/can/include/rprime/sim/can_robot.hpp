@@ -62,6 +62,7 @@ class can_robot {
   can_robot(simulator& sim, hal::can_port& port, const hal::clock& clock, const can_robot_config& cfg = {});
   can_robot(const can_robot&) = delete;
   can_robot& operator=(const can_robot&) = delete;
+  ~can_robot() = default;
 
   // Publishes the first cycle (the current scan) and starts the period
   // timer. Returns: ok; the port's send error.

@@ -28,6 +28,7 @@ class sim_hal {
   explicit sim_hal(simulator& sim);
   sim_hal(const sim_hal&) = delete;
   sim_hal& operator=(const sim_hal&) = delete;
+  ~sim_hal() = default;
 
   // The simulated sonar ring (the last scan).
   [[nodiscard]] hal::sonar& sonar() { return sonar_; }

@@ -34,7 +34,7 @@ class spatial_grid {
     if (!cells_of(box, x0, x1, y0, y1)) return;
     for (int iy = y0; iy <= y1; ++iy) {
       for (int ix = x0; ix <= x1; ++ix) {
-        const auto c = static_cast<std::size_t>(iy * nx_ + ix);
+        const auto c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix);
         for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) f(items_[k]);
       }
     }

@@ -59,6 +59,7 @@ class app {
   app(hal::byte_stream& link, const hal::clock& clock, store::nor_flash& flash, const app_config& cfg = {});
   app(const app&) = delete;
   app& operator=(const app&) = delete;
+  ~app() = default;
 
   // Returns: ok; invalid_argument if the flash cannot hold the two slots.
   status boot();
