@@ -57,7 +57,7 @@ void check_sip(const psos::packet_view& p, const psos::robot_profile& prof) {
   check(f.ok(), "encode_sip refused a decoded SIP");
   const psos::packet_view back = f.value().view();
   check(back.type == p.type && back.size == p.size, "encode_sip: type or size differs");
-  std::uint8_t want[psos::max_data];
+  std::uint8_t want[psos::max_data]{};  // zeros past p.size (never compared)
   std::memcpy(want, d, p.size);
   want[1] &= 0x7F;  // positions go out masked to 15 bits
   want[3] &= 0x7F;
