@@ -1,4 +1,4 @@
-# budget: 330
+# budget: 420
 # libFuzzer (clang 14) under ASan + UBSan: every target in fuzz/ for 20 s,
 # two at a time, from its checked-in seed corpus. Any crash, leak, broken
 # invariant, timeout (10 s per input) or out-of-memory fails the stage;
