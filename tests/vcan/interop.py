@@ -74,6 +74,17 @@ class Sim:
         with open(self.trace) as f:
             return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
 
+    def last_row(self, timeout=5.0):
+        """The newest trace row, waiting for the first one: the simulator
+        publishes a cycle's frames before it writes the cycle's trace line."""
+        end = time.monotonic() + timeout
+        while True:
+            rows = self.rows()
+            if rows or time.monotonic() >= end:
+                check(bool(rows), 'the simulator traced at least one cycle')
+                return rows[-1]
+            time.sleep(0.1)
+
 
 class RawBus:
     """A plain AF_CAN raw socket (the python3-can peer is in test_candump;
@@ -142,7 +153,7 @@ def test_cansend(args, work):
     try:
         wait_for(bus, 'bump', db)
         time.sleep(0.3)
-        before = sim.rows()[-1]
+        before = sim.last_row()
         cansend(motor_frame(db, 200, 0))  # one frame: drive until the 500 ms watchdog
         bus.drain()
         status = wait_for(bus, 'robot_status', db)
@@ -242,7 +253,7 @@ def test_badinput(args, work):
     sim = Sim(args.sim, work)
     try:
         wait_for(bus, 'bump', db)
-        before = sim.rows()[-1]
+        before = sim.last_row()
         # CAN_ERR_FLAG | CAN_ERR_BUSOFF, and bus-error | controller-problem error frames.
         for _ in range(5):
             cansend('20000040#0000000000000000')
@@ -256,7 +267,7 @@ def test_badinput(args, work):
         time.sleep(0.6)
         bus.drain()
         status = wait_for(bus, 'robot_status', db)
-        after = sim.rows()[-1]
+        after = sim.last_row()
         alive = sim.proc.poll() is None
     finally:
         rc = sim.stop()
