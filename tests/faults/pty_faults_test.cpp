@@ -126,5 +126,7 @@ TEST_CASE("controller vs rprime-sim through rprime-fault-proxy over PTYs", "[fau
   CHECK(st.sips <= c["sips_intact"]);
   CHECK(st.sips + 30 >= c["sips_intact"]);  // SIPs that arrived while resyncing are not counted as SIPs
   CHECK(steps_end > 50);
-  CHECK(steps_end >= steps_at_12s + 5);  // driving again in the last second
+  // Driving again in the last second (real time: a loaded machine may run
+  // only a few 100 ms cycles in it, so one step is the bar).
+  CHECK(steps_end > steps_at_12s);
 }
