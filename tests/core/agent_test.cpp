@@ -4,20 +4,14 @@
 
 #include <cstring>
 
+#include "core/scenario.hpp"
 #include "rprime/core/controller.hpp"
 
 using namespace rprime;
 using namespace rprime::core;
 
 namespace {
-encoded_state es(std::uint16_t state, q16 phi, bool bump = false) {
-  encoded_state s{};
-  s.state = state;
-  s.phi = phi;
-  s.bump = bump;
-  s.signal_count = 3;
-  return s;
-}
+using test::es;
 const q16 one = q16::one();
 const q16 three_quarters = q16::from_ratio(3, 4);
 const q16 half = q16::from_ratio(1, 2);

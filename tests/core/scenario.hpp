@@ -125,4 +125,15 @@ inline core::agent_config golden_config() {
   return cfg;
 }
 
+// A hand-made encoded state of a three-signal encoder (the agent tests
+// step the agent on states directly, without an encoder).
+inline core::encoded_state es(std::uint16_t state, core::q16 phi, bool bump = false) {
+  core::encoded_state s{};
+  s.state = state;
+  s.phi = phi;
+  s.bump = bump;
+  s.signal_count = 3;
+  return s;
+}
+
 }  // namespace rprime::test

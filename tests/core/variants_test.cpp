@@ -56,14 +56,7 @@ void run_world(C& c, const agent_config& cfg, bool snap, F&& on_step) {
 paper_controller g_crisp;
 fuzzy_paper_controller g_fuzzy;
 
-encoded_state es(std::uint16_t state, q16 phi, bool bump = false) {
-  encoded_state s{};
-  s.state = state;
-  s.phi = phi;
-  s.bump = bump;
-  s.signal_count = 3;
-  return s;
-}
+using test::es;
 agent_config hand_config(algorithm algo) {
   agent_config c;
   c.algo = algo;
