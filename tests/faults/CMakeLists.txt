@@ -17,6 +17,8 @@ rprime_add_test(faults_can_test LABELS faults SOURCES can_faults_test.cpp LIBS $
 if(TARGET rprime_host)
   rprime_add_test(faults_sonar_test LABELS faults SOURCES sonar_faults_test.cpp
     LIBS rprime_host rprime::control rprime::core rprime::sim rprime::panic_host)
+  rprime_add_test(faults_dropout_effect_test LABELS faults SOURCES dropout_effect_test.cpp
+    LIBS rprime_host rprime::control rprime::core rprime::sim rprime::panic_host)
 endif()
 
 # The proxy as a program between two PTYs, and the real-PTY end-to-end test
