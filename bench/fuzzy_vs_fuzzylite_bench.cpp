@@ -1,8 +1,11 @@
 // Fuzzy encoding against fuzzylite (Debian libfuzzylite-dev, 6.0): 7 sonar
 // readings -> (state, φ) for the paper's three-signal encoder, three ways,
 // on the same 4096 random observations (every disc valid, 0..6000 mm):
-//   BM_encode_rprime            core::three_signal_encoder::encode (state,
-//                               φ, and each signal's set and degree)
+//   BM_encode_rprime            core::three_signal_table_encoder::encode
+//                               (state, φ, and each signal's set and
+//                               degree): the host controller's encoder
+//   BM_encode_rprime_computing  core::three_signal_encoder::encode, the
+//                               table-free encoder of the Cortex-M builds
 //   BM_encode_fl_highest        min of discs 1..5, then
 //                               InputVariable::highestMembership on left,
 //                               front and right (fuzzylite's cheapest path)
@@ -17,14 +20,16 @@
 //   BM_state_rprime             7 readings -> state + φ only (the issue's
 //                               "encoding into state + φ"; what the
 //                               controller step uses):
-//                               three_signal_encoder::encode_state
+//                               three_signal_table_encoder::encode_state
+//   BM_state_rprime_computing   three_signal_encoder::encode_state
 //   BM_state_fl_highest         the same two paths, returning state + φ
 //   BM_state_fl_terms           only (same computation; the compiler may
 //                               drop the per-signal stores on both sides)
 // All use the same four trapezoids (the default band_config: a set falls
 // 1 -> 0 across boundary ± half-width). Before timing, main() checks on
 // every observation that the three fuzzylite paths give the same classes
-// and degrees within 1/1024 as rprime, and prints the worst difference;
+// and degrees within 1/1024 as rprime's table encoder, that the table and
+// the computing encoder agree bit for bit, and prints the worst difference;
 // it exits 1 on disagreement.
 #include <benchmark/benchmark.h>
 #include <fl/Headers.h>
@@ -37,6 +42,7 @@
 
 #include "rprime/core/agent.hpp"
 #include "rprime/core/state_encoder.hpp"
+#include "rprime/core/table_encoder.hpp"
 
 using namespace rprime;
 
@@ -175,7 +181,15 @@ struct fl_state {
 fl_state state_of(const fl_encoded& e) { return {e.state, e.phi}; }
 
 fl_model g_model;
-const core::three_signal_encoder g_enc;
+const core::three_signal_table_encoder g_enc;  // the host's
+const core::three_signal_encoder g_computing;  // the Cortex-M builds'
+
+bool same(const core::encoded_state& a, const core::encoded_state& b) {
+  for (int v = 0; v < 3; ++v) {
+    if (a.set[v] != b.set[v] || a.degree[v] != b.degree[v]) return false;
+  }
+  return a.state == b.state && a.phi == b.phi && a.bump == b.bump && a.signal_count == b.signal_count;
+}
 
 // Worst |degree difference| over every observation and signal, or -1 when
 // a class or the state differs.
@@ -186,6 +200,11 @@ double worst_difference(const char* name, Encode&& encode) {
     const core::encoded_state r = g_enc.encode(o);
     const core::state_phi lean = g_enc.encode_state(o);
     if (lean.state != r.state || lean.phi != r.phi) return -1;
+    const core::state_phi lean_c = g_computing.encode_state(o);
+    if (!same(r, g_computing.encode(o)) || lean_c.state != lean.state || lean_c.phi != lean.phi) {
+      std::fprintf(stderr, "%s: the table and the computing encoder differ\n", name);
+      return -1;
+    }
     const fl_encoded f = encode(o);
     for (int v = 0; v < 3; ++v) {
       if (f.set[v] != static_cast<int>(r.set[v])) {
@@ -220,6 +239,16 @@ void BM_encode_rprime(benchmark::State& st) {
 }
 BENCHMARK(BM_encode_rprime);
 
+void BM_encode_rprime_computing(benchmark::State& st) {
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(g_computing.encode(g_obs[i]));
+    i = (i + 1) & (n_obs - 1);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_encode_rprime_computing);
+
 void BM_encode_fl_highest(benchmark::State& st) {
   int i = 0;
   for (auto _ : st) {
@@ -249,6 +278,16 @@ void BM_state_rprime(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 BENCHMARK(BM_state_rprime);
+
+void BM_state_rprime_computing(benchmark::State& st) {
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(g_computing.encode_state(g_obs[i]));
+    i = (i + 1) & (n_obs - 1);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_state_rprime_computing);
 
 void BM_state_fl_highest(benchmark::State& st) {
   int i = 0;

@@ -5,7 +5,9 @@
 // experiment runner run every issue-9 variant through one type. The table
 // is on the heap (host only). Stepping is bit-identical to the core type it
 // stands for: a paper configuration reproduces core::paper_controller's
-// table CRC, an interpolating one core::fuzzy_paper_controller's.
+// table CRC, an interpolating one core::fuzzy_paper_controller's. The
+// paper's encoder is the per-mm table form (core/table_encoder.hpp, 20 KB,
+// bit for bit the computing encoder the Cortex-M builds use).
 #pragma once
 
 #include <cstddef>
@@ -19,6 +21,7 @@
 #include "rprime/core/interpolating_agent.hpp"
 #include "rprime/core/policy_image.hpp"
 #include "rprime/core/state_encoder.hpp"
+#include "rprime/core/table_encoder.hpp"
 
 namespace rprime::host {
 
@@ -87,7 +90,7 @@ class controller : private detail::heap_table, public core::agent {
   action run(core::step_kind kind, const observation& obs, action teacher);
 
   encoder_kind enc_;
-  core::three_signal_encoder three_{};
+  core::three_signal_table_encoder three_{};
   core::seven_signal_encoder seven_{};
   core::fuzzy_neighbour buf_[2][128]{};
   std::uint8_t count_[2]{};
@@ -172,7 +175,7 @@ inline action controller::run(core::step_kind kind, const observation& obs, acti
   }
   const auto next = static_cast<std::uint8_t>(cur_ ^ 1u);
   count_[next] = enc_ == encoder_kind::seven ? core::fuzzy_neighbours(seven_, obs, config().prune, buf_[next])
-                                             : core::fuzzy_neighbours(three_, obs, config().prune, buf_[next]);
+                                             : core::fuzzy_neighbours(three_.computing(), obs, config().prune, buf_[next]);
   const action a = step_fuzzy(kind, e.state, e.phi, e.bump, teacher, buf_[next], count_[next], buf_[cur_], count_[cur_]);
   cur_ = next;
   return a;
