@@ -38,9 +38,15 @@ bool same_lean(const state_phi& a, const state_phi& b) {
   return a.state == b.state && a.phi == b.phi && a.bump == b.bump;
 }
 
-// Both encoders on `o`; 1 when they differ in any output.
+// Both encoders on `o`, the table one on both paths and the native one;
+// 1 when any output differs.
 int differs(const three_signal_table_encoder& t, const three_signal_encoder& c, const observation& o) {
-  return same(t.encode(o), c.encode(o)) && same_lean(t.encode_state(o), c.encode_state(o)) ? 0 : 1;
+  const encoded_state want = c.encode(o);
+  const state_phi want_lean = c.encode_state(o);
+  const bool eq = same(t.encode<table_path::scalar>(o), want) && same(t.encode<table_path::vector>(o), want) &&
+                  same(t.encode(o), want) && same_lean(t.encode_state<table_path::scalar>(o), want_lean) &&
+                  same_lean(t.encode_state<table_path::vector>(o), want_lean) && same_lean(t.encode_state(o), want_lean);
+  return eq ? 0 : 1;
 }
 
 observation obs_all(std::uint16_t mm, std::uint8_t valid_mask, bool bump) {
