@@ -77,20 +77,28 @@ TEST_CASE("every table word is the computing classification of its reading", "[c
   }
 }
 
-TEST_CASE("table and computing encoders agree on every reading in every signal", "[core][table]") {
+TEST_CASE("table and computing encoders agree on readings in every signal", "[core][table]") {
+  // Every mm up to past the last band (and 5001, the table's end), every
+  // 15th reading up to 0xFFFF, and the vector path's sign edges (the words
+  // of all 16-bit readings are checked above).
+  static std::uint16_t readings[5100 + 4100 + 5];  // static: small targets' stacks
+  std::size_t n = 0;
+  for (std::uint32_t mm = 0; mm < 5100; ++mm) readings[n++] = static_cast<std::uint16_t>(mm);
+  for (std::uint32_t mm = 5100; mm <= 0xFFFF; mm += 15) readings[n++] = static_cast<std::uint16_t>(mm);
+  for (const std::uint16_t mm : {0x7FFF, 0x8000, 0x8001, 0xFFFE}) readings[n++] = mm;
   for (const band_config& c : g_configs) {
     REQUIRE(g_table.configure(c) == status::ok);
     const three_signal_encoder comp(fuzzy_encoder::make(c).value());
     int differ = 0;
-    for (std::uint32_t mm = 0; mm <= 0xFFFF; ++mm) {
-      const auto m = static_cast<std::uint16_t>(mm);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint16_t m = readings[i];
       // Every disc at m (each signal at m), then m on one disc at a time
-      // with the others at a fixed far/near reading, valid and not.
+      // with the others at a fixed far reading, valid and not.
       differ += differs(g_table, comp, obs_all(m, 0x7F, false));
-      observation o = obs_all(3000, 0x7F, (mm & 1u) != 0);
-      o.range_mm[mm % sonar_count] = m;
+      observation o = obs_all(3000, 0x7F, (i & 1u) != 0);
+      o.range_mm[i % sonar_count] = m;
       differ += differs(g_table, comp, o);
-      o.valid_mask = static_cast<std::uint8_t>(mm & 0x7Fu);
+      o.valid_mask = static_cast<std::uint8_t>(i & 0x7Fu);
       differ += differs(g_table, comp, o);
     }
     INFO("bands " << c.boundary_mm[0] << "/" << c.boundary_mm[1] << "/" << c.boundary_mm[2]);
