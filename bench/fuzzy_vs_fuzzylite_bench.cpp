@@ -30,13 +30,15 @@
 // every observation that the three fuzzylite paths give the same classes
 // and degrees within 1/1024 as rprime's table encoder, that the table and
 // the computing encoder agree bit for bit, and prints the worst difference;
-// it exits 1 on disagreement.
+// it exits 1 on disagreement. --profile-encodes=N: see encode_loop below.
 #include <benchmark/benchmark.h>
 #include <fl/Headers.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string>
 
@@ -318,9 +320,57 @@ void BM_encode_fl_engine(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 BENCHMARK(BM_encode_fl_engine);
+
+// --profile-encodes=N: N encodes of the bench's observations per rprime
+// path, in one noinline loop per path (the BM_ loop, the result kept in
+// memory as DoNotOptimize does), so that callgrind's count of
+// encode_loop<profile_<path>...> / N is the instructions per encode, loop
+// included; profile_loop is the loop alone (command in
+// docs/PERFORMANCE.md, "Third pass").
+template <class Encode>
+[[gnu::noinline]] unsigned encode_loop(Encode&& encode, long n) {
+  unsigned sum = 0;
+  int i = 0;
+  for (long k = 0; k < n; ++k) {
+    const auto e = encode(g_obs[i]);
+    benchmark::DoNotOptimize(e);
+    sum += e.state;
+    i = (i + 1) & (n_obs - 1);
+  }
+  return sum;
+}
+[[gnu::noinline]] unsigned profile_state_table(long n) {
+  return encode_loop([](const observation& o) { return g_enc.encode_state(o); }, n);
+}
+[[gnu::noinline]] unsigned profile_state_computing(long n) {
+  return encode_loop([](const observation& o) { return g_computing.encode_state(o); }, n);
+}
+[[gnu::noinline]] unsigned profile_encode_table(long n) {
+  return encode_loop([](const observation& o) { return g_enc.encode(o); }, n);
+}
+[[gnu::noinline]] unsigned profile_encode_computing(long n) {
+  return encode_loop([](const observation& o) { return g_computing.encode(o); }, n);
+}
+[[gnu::noinline]] unsigned profile_loop(long n) {
+  return encode_loop([](const observation& o) { return core::state_phi{o.range_mm[0], core::q16::one(), o.bump}; }, n);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
+  long profile_encodes = 0;
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--profile-encodes=", 18) == 0) {
+      profile_encodes = std::strtol(argv[i] + 18, nullptr, 10);
+      if (profile_encodes < 1) {
+        std::fprintf(stderr, "fuzzy_vs_fuzzylite_bench: --profile-encodes needs a positive count\n");
+        return 2;
+      }
+    } else {
+      argv[out++] = argv[i];
+    }
+  }
+  argc = out;
   fill_observations();
   build_model(g_model);
   const double d_highest = worst_difference("highestMembership", [](const observation& o) { return encode_highest(g_model, o); });
@@ -333,6 +383,13 @@ int main(int argc, char** argv) {
   if (d_highest < 0 || d_terms < 0 || d_engine < 0 || d_highest > limit || d_terms > limit || d_engine > limit) {
     std::fprintf(stderr, "fuzzy_vs_fuzzylite_bench: the encoders disagree\n");
     return 1;
+  }
+  if (profile_encodes > 0) {
+    const unsigned r = profile_state_table(profile_encodes) + profile_state_computing(profile_encodes) +
+                       profile_encode_table(profile_encodes) + profile_encode_computing(profile_encodes) +
+                       profile_loop(profile_encodes);
+    std::printf("profile: %ld encodes per path (checksum %u)\n", profile_encodes, r);
+    return 0;
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
