@@ -59,7 +59,10 @@ if fz:
     r = ns(fz["BM_encode_rprime"])
     hi, te, en = ns(fz["BM_encode_fl_highest"]), ns(fz["BM_encode_fl_terms"]), ns(fz["BM_encode_fl_engine"])
     cheapest = min(hi, te)
-    add("fuzzy", "rprime three_signal_encoder::encode (7 readings)", fmt_ns(r))
+    add("fuzzy", "rprime encode (7 readings; host: three_signal_table_encoder)", fmt_ns(r))
+    if "BM_encode_rprime_computing" in fz:
+        add("fuzzy", "rprime three_signal_encoder::encode (Cortex-M builds' encoder)",
+            fmt_ns(ns(fz["BM_encode_rprime_computing"])))
     add("fuzzy", "fuzzylite highestMembership x3 (+ min of 5)", fmt_ns(hi), f"{hi / r:.1f}x rprime")
     add("fuzzy", "fuzzylite per-term membership x12 (+ min of 5)", fmt_ns(te), f"{te / r:.1f}x rprime")
     add("fuzzy", "fuzzylite Engine::process (12 rules, SOM)", fmt_ns(en), f"{en / r:.0f}x rprime")
@@ -67,7 +70,11 @@ if fz:
     if "BM_state_rprime" in fz:
         sr = ns(fz["BM_state_rprime"])
         shi, ste = ns(fz["BM_state_fl_highest"]), ns(fz["BM_state_fl_terms"])
-        add("fuzzy", "rprime encode_state: 7 readings -> state + φ", fmt_ns(sr))
+        add("fuzzy", "rprime encode_state: 7 readings -> state + φ (host: table encoder)", fmt_ns(sr))
+        if "BM_state_rprime_computing" in fz:
+            sc = ns(fz["BM_state_rprime_computing"])
+            add("fuzzy", "rprime three_signal_encoder::encode_state (Cortex-M builds')", fmt_ns(sc),
+                f"{min(ns(fz['BM_state_fl_highest']), ns(fz['BM_state_fl_terms'])) / sc:.1f}x fuzzylite's cheapest")
         add("fuzzy", "fuzzylite state + φ: highestMembership / per-term", f"{fmt_ns(shi)} / {fmt_ns(ste)}")
         add("fuzzy", "ratio over fuzzylite's cheapest path (state + φ)", f"{min(shi, ste) / sr:.1f}x", "goal >= 20x")
     m = re.search(r"highestMembership ([0-9.e+-]+), per-term membership ([0-9.e+-]+), Engine::process ([0-9.e+-]+)",
