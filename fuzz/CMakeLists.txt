@@ -8,6 +8,8 @@
 #     src/replay_main.cpp, and a ctest test per target (label fuzz) that
 #     replays the seeds fuzz/corpus/<name>/ and the saved crash inputs
 #     fuzz/regressions/<name>/ (under the asan preset: ASan + UBSan).
+#   both, when a fuzz build also has tests (preset sanitize, CI's one
+#     sanitizer build: its test suite and its fuzzers from one compile).
 # Each target's dictionary (if any) is fuzz/dict/<name>.dict.
 if(RPRIME_BUILD_FUZZ)
   add_custom_target(fuzz_all)
@@ -17,12 +19,15 @@ set(_fuzz_include ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 
 function(rprime_add_fuzzer name)
   cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
+  set(exes)
   if(RPRIME_BUILD_FUZZ)
     set(exe ${name}_fuzz)
     add_executable(${exe} src/${name}_fuzz.cpp ${F_SOURCES})
     target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
     add_dependencies(fuzz_all ${exe})
-  else()
+    list(APPEND exes ${exe})
+  endif()
+  if(NOT RPRIME_BUILD_FUZZ OR RPRIME_BUILD_TESTS)
     set(exe ${name}_replay)
     add_executable(${exe} src/${name}_fuzz.cpp src/replay_main.cpp ${F_SOURCES})
     set(dirs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
@@ -31,9 +36,12 @@ function(rprime_add_fuzzer name)
     endif()
     add_test(NAME fuzz_replay:${name} COMMAND ${exe} ${dirs})
     set_tests_properties(fuzz_replay:${name} PROPERTIES LABELS fuzz)
+    list(APPEND exes ${exe})
   endif()
-  target_include_directories(${exe} PRIVATE ${_fuzz_include})
-  target_link_libraries(${exe} PRIVATE ${F_LIBS} rprime_warnings)
+  foreach(exe IN LISTS exes)
+    target_include_directories(${exe} PRIVATE ${_fuzz_include})
+    target_link_libraries(${exe} PRIVATE ${F_LIBS} rprime_warnings)
+  endforeach()
 endfunction()
 
 rprime_add_fuzzer(psos_parser LIBS rprime::psos)
@@ -62,9 +70,13 @@ if(TARGET rprime_host)
 endif()
 
 # Seed generator for the CAN targets (fuzz/tools/make_corpus.py runs it).
-if(RPRIME_BUILD_FUZZ AND TARGET rprime_sim_can)
+# Also in every host build with tests, so the compile databases (and with
+# them tools/lint's clang-tidy) and the warnings-as-errors build cover it.
+if(TARGET rprime_sim_can)
   add_executable(can_seeds src/can_seeds.cpp)
   target_include_directories(can_seeds PRIVATE ${_fuzz_include})
   target_link_libraries(can_seeds PRIVATE rprime::sim_can rprime::can rprime::sim rprime::panic_host rprime_warnings)
-  add_dependencies(fuzz_all can_seeds)
+  if(RPRIME_BUILD_FUZZ)
+    add_dependencies(fuzz_all can_seeds)
+  endif()
 endif()
