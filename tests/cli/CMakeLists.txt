@@ -4,6 +4,10 @@ rprime_add_test(cli_units_test LABELS cli
           outputs_test.cpp verdict_test.cpp
   LIBS rprime_host rprime::panic_host)
 
+rprime_add_test(cli_eval_report_test LABELS cli
+  SOURCES eval_report_test.cpp
+  LIBS rprime_host rprime::panic_host)
+
 rprime_add_test(cli_e2e_test LABELS cli
   SOURCES cli_e2e_test.cpp
   LIBS rprime_host rprime::panic_host)

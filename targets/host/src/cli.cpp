@@ -554,7 +554,10 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
     sum.collisions = ep.collisions;
     sum.contacts = ep.contacts;
     sum.forward = ep.forward;
+    sum.distance_mm = ep.distance_mm;
+    sum.dither = ep.dither;
     sum.stuck = ep.stuck ? 1 : 0;
+    sum.stuck_bumping = ep.stuck_bumping ? 1 : 0;
     if (!ep.stuck) {
       sum.free_steps = ep.steps;
       sum.free_collisions = ep.collisions;
@@ -573,6 +576,8 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
       << " by 50 bump steps in a row, " << (sum.stuck - sum.stuck_bumping) << " by < 0.5 m in 500 steps)\n";
   out << "  distance travelled: " << fixed(sum.distance_mm / 1000.0, 1) << " m, forward "
       << fixed(sum.steps ? 100.0 * static_cast<double>(sum.forward) / static_cast<double>(sum.steps) : 0.0, 1) << "%\n";
+  out << "  collisions per metre: " << fixed(sum.collisions_per_m(), 2) << ", dither steps (spin reversing the last spin): "
+      << sum.dither << " (" << fixed(100.0 * sum.dither_fraction(), 1) << "%)\n";
   return exit_ok;
 }
 

@@ -63,6 +63,9 @@ const std::vector<metric_def>& run_metrics() {
       {"eval_distance_m", "greedy evaluation: path length over all episodes, m", [](const run_outcome& o) { return o.eval.distance_mm / 1000.0; }},
       {"eval_forward_fraction", "greedy evaluation: fraction of forward steps", [](const run_outcome& o) { return o.eval.steps ? u(o.eval.forward) / u(o.eval.steps) : 0.0; }},
       {"reflex_overrides", "forward commands the safety reflex replaced, teacher + learning (0 when off)", [](const run_outcome& o) { return u(o.reflex_overrides); }},
+      {"eval_collisions_per_m", "greedy evaluation: collision steps per metre travelled (all episodes)", [](const run_outcome& o) { return o.eval.collisions_per_m(); }},
+      {"eval_stuck_pinned", "greedy evaluation: episodes stuck by 50 collision steps in a row (pinned at an obstacle; of eval_stuck)", [](const run_outcome& o) { return u(o.eval.stuck_bumping); }},
+      {"eval_dither_fraction", "greedy evaluation: share of steps that reverse the previous step's spin (left/right dithering)", [](const run_outcome& o) { return o.eval.dither_fraction(); }},
   };
   return defs;
 }

@@ -84,7 +84,8 @@ std::string run_json(const experiment_spec& spec, const run_key& k, const run_ou
                {"stuck_bumping", o.eval.stuck_bumping}, {"steps", o.eval.steps},
                {"collisions", o.eval.collisions}, {"contacts", o.eval.contacts},
                {"forward", o.eval.forward},       {"distance_mm", o.eval.distance_mm},
-               {"free_steps", o.eval.free_steps}, {"free_collisions", o.eval.free_collisions}};
+               {"free_steps", o.eval.free_steps}, {"free_collisions", o.eval.free_collisions},
+               {"dither", o.eval.dither}};
   json win = json::array();
   for (const window_row& w : o.windows) {
     win.push_back({phase_name(w.ph), w.step_begin, w.step_end, w.collisions, w.contacts, w.forward, w.distance_mm,
@@ -130,6 +131,8 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
     o.eval.distance_mm = e.at("distance_mm").get<double>();
     o.eval.free_steps = uint_of<std::uint64_t>(e.at("free_steps"));
     o.eval.free_collisions = uint_of<std::uint64_t>(e.at("free_collisions"));
+    // Absent in run files written before session 3: no dither steps counted.
+    o.eval.dither = e.contains("dither") ? uint_of<std::uint64_t>(e.at("dither")) : 0;
     for (const json& w : j.at("windows")) {
       window_row r;
       if (!w.is_array() || w.size() != 10 || !phase_from(w.at(0).get<std::string>(), r.ph)) {

@@ -81,6 +81,11 @@ bool eval_recorder::on_step(const step_event& e) {
   ep_.collisions += e.bump_after ? 1 : 0;
   ep_.contacts += contact ? 1 : 0;
   ep_.forward += e.act == action::forward ? 1 : 0;
+  const bool reversal = (e.act == action::spin_left && prev_act_ == action::spin_right) ||
+                        (e.act == action::spin_right && prev_act_ == action::spin_left);
+  ep_.dither += has_prev_act_ && reversal ? 1 : 0;
+  prev_act_ = e.act;
+  has_prev_act_ = true;
   ep_.distance_mm += e.moved_mm;
   bump_streak_ = e.bump_after ? bump_streak_ + 1 : 0;
   if (bump_run_ > 0 && bump_streak_ >= bump_run_) {

@@ -72,6 +72,7 @@ bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller
     out.contacts += e.contacts;
     out.forward += e.forward;
     out.distance_mm += e.distance_mm;
+    out.dither += e.dither;
     if (e.stuck) {
       ++out.stuck;
       out.stuck_bumping += e.stuck_bumping ? 1 : 0;

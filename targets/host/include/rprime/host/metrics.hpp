@@ -92,12 +92,14 @@ struct eval_episode {
   double distance_mm = 0.0;  // path length
   bool stuck = false;  // ended as stuck (see eval_recorder)
   bool stuck_bumping = false;    // stuck by `bump_run` bump steps in a row (else by displacement)
+  std::uint64_t dither = 0;  // spin steps that reverse the previous step's spin (left after right, right after left)
 };
 
 // Stuck: `bump_run` consecutive collision steps, or (with ground truth)
 // under `min_displacement_mm` of net displacement over the last
 // `displacement_window` steps; spinning in place counts. on_step() returns
-// false when stuck, ending the episode there.
+// false when stuck, ending the episode there. Dither steps (a spin that
+// undoes the previous step's spin) are counted whether or not it gets stuck.
 class eval_recorder final : public step_sink {
  public:
   // With the stuck rules' thresholds (see above).
@@ -114,6 +116,8 @@ class eval_recorder final : public step_sink {
   eval_episode ep_{};
   std::uint32_t bump_streak_ = 0;
   bool prev_bump_ = false;
+  bool has_prev_act_ = false;
+  action prev_act_ = action::forward;
   std::vector<double> xs_, ys_;  // ring of the last window_ + 1 positions
   std::uint64_t seen_ = 0;
 };

@@ -61,14 +61,25 @@ struct eval_summary {
   double distance_mm = 0.0;  // path length
   std::uint64_t free_steps = 0;      // steps of episodes that did not get stuck
   std::uint64_t free_collisions = 0; // their collision steps
+  std::uint64_t dither = 0;          // spin steps reversing the previous spin (eval_episode::dither)
 
-  // Collision steps per 1000 steps.
+  // Collision steps per 1000 steps. A stuck episode ends where it got stuck,
+  // so an episode pinned at a wall adds 50 collision steps, not the rest of
+  // its steps: read it with stuck_bumping and collisions_per_m().
   [[nodiscard]] double collisions_per_1000() const {
     return steps ? 1000.0 * static_cast<double>(collisions) / static_cast<double>(steps) : 0.0;
   }
   // The same over the episodes that did not get stuck.
   [[nodiscard]] double free_collisions_per_1000() const {
     return free_steps ? 1000.0 * static_cast<double>(free_collisions) / static_cast<double>(free_steps) : 0.0;
+  }
+  // Collision steps per metre travelled (0 without distance).
+  [[nodiscard]] double collisions_per_m() const {
+    return distance_mm > 0.0 ? 1000.0 * static_cast<double>(collisions) / distance_mm : 0.0;
+  }
+  // Share of the steps that were dither steps, [0, 1].
+  [[nodiscard]] double dither_fraction() const {
+    return steps ? static_cast<double>(dither) / static_cast<double>(steps) : 0.0;
   }
 };
 

@@ -1,0 +1,99 @@
+// The greedy evaluation's report beyond collisions per 1000 steps (session
+// 3): dither steps (a spin that reverses the previous step's spin),
+// collisions per metre, pinned episodes, and the run file carrying them.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "rprime/host/jobs.hpp"
+#include "rprime/host/metrics.hpp"
+#include "rprime/host/runner.hpp"
+
+using rprime::action;
+using namespace rprime::host;
+
+namespace {
+
+step_event eval_step(action a, bool bump = false, double moved = 0.0, double x = 0.0) {
+  step_event e;
+  e.ph = phase::eval;
+  e.act = a;
+  e.bump_after = bump;
+  e.has_truth = true;
+  e.moved_mm = moved;
+  e.x_mm = x;
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("dither steps are spins that reverse the previous step's spin") {
+  eval_recorder r(50, 500, 500.0);
+  // L R L R: three reversals; the first step has no previous step
+  for (action a : {action::spin_left, action::spin_right, action::spin_left, action::spin_right}) {
+    REQUIRE(r.on_step(eval_step(a)));
+  }
+  CHECK(r.episode().dither == 3);
+  // L L, forward, R after forward, backward: no reversal
+  for (action a : {action::spin_right, action::spin_right, action::forward, action::spin_left, action::backward,
+                   action::spin_left}) {
+    REQUIRE(r.on_step(eval_step(a)));
+  }
+  CHECK(r.episode().dither == 3);
+  REQUIRE(r.on_step(eval_step(action::spin_right)));  // after spin_left
+  CHECK(r.episode().dither == 4);
+  CHECK(r.episode().steps == 11);
+}
+
+TEST_CASE("a frozen left/right dither in place is stuck by displacement and nearly all dither") {
+  eval_recorder r(50, 500, 500.0);
+  std::uint64_t n = 0;
+  while (r.on_step(eval_step(n % 2 == 0 ? action::spin_left : action::spin_right, false, 0.0, 1000.0))) ++n;
+  CHECK(r.episode().stuck);
+  CHECK_FALSE(r.episode().stuck_bumping);
+  CHECK(r.episode().steps == 501);
+  CHECK(r.episode().dither == 500);
+}
+
+TEST_CASE("an evaluation summary reports collisions per metre and the dither share") {
+  eval_summary s;
+  CHECK(s.collisions_per_m() == 0.0);  // no distance
+  CHECK(s.dither_fraction() == 0.0);   // no steps
+  s.steps = 2000;
+  s.collisions = 30;
+  s.distance_mm = 12000.0;
+  s.dither = 500;
+  CHECK(s.collisions_per_m() == Approx(2.5));
+  CHECK(s.dither_fraction() == Approx(0.25));
+  CHECK(s.collisions_per_1000() == Approx(15.0));
+}
+
+TEST_CASE("run files carry the dither count, and files written before it read as 0") {
+  experiment_spec spec;
+  run_key k;
+  k.condition = 0;
+  k.arm = 0;
+  k.seed = 3;
+  run_outcome o;
+  o.ok = true;
+  o.eval.episodes = 10;
+  o.eval.steps = 4000;
+  o.eval.dither = 1234;
+  o.eval.stuck = 9;
+  o.eval.stuck_bumping = 2;
+  const std::string text = run_json(spec, k, o);
+  run_outcome back;
+  std::string error;
+  REQUIRE(parse_run_json(text, k, back, error));
+  CHECK(back.eval.dither == 1234);
+  CHECK(back.eval.stuck_bumping == 2);
+
+  const std::string key = ",\"dither\":1234";
+  const std::size_t at = text.find(key);
+  REQUIRE(at != std::string::npos);
+  std::string old = text;
+  old.erase(at, key.size());
+  REQUIRE(parse_run_json(old, k, back, error));
+  CHECK(back.eval.dither == 0);
+  CHECK(back.eval.steps == 4000);
+}
