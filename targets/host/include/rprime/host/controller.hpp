@@ -168,7 +168,7 @@ inline action controller::run(core::step_kind kind, const observation& obs, acti
     reset_episode();
     stepped_fuzzy_ = fuzzy;
   }
-  const core::encoded_state e = enc_ == encoder_kind::seven ? seven_.encode(obs) : three_.encode(obs);
+  const core::state_phi e = enc_ == encoder_kind::seven ? seven_.encode_state(obs) : three_.encode_state(obs);
   if (!fuzzy) {
     count_[cur_] = 0;
     return step(kind, e.state, e.phi, e.bump, teacher);
