@@ -77,6 +77,18 @@ if fz:
                 f"{min(ns(fz['BM_state_fl_highest']), ns(fz['BM_state_fl_terms'])) / sc:.1f}x fuzzylite's cheapest")
         add("fuzzy", "fuzzylite state + φ: highestMembership / per-term", f"{fmt_ns(shi)} / {fmt_ns(ste)}")
         add("fuzzy", "ratio over fuzzylite's cheapest path (state + φ)", f"{min(shi, ste) / sr:.1f}x", "goal >= 20x")
+    cgf = text("callgrind.fuzzy.txt")
+    if cgf:
+        per = {}
+        for path in ("state_table", "state_computing", "encode_table", "encode_computing", "loop"):
+            m = re.search(r"^\s*([\d,]+) \([^)]*\)\s+.*encode_loop<.*profile_" + path + r"\(", cgf, re.M)
+            if m:
+                per[path] = int(m.group(1).replace(",", "")) / 100000
+        if len(per) == 5:
+            add("fuzzy", "callgrind instructions/encode state+φ table | computing (loop incl.)",
+                f"{per['state_table']:.1f} | {per['state_computing']:.1f}", f"loop alone {per['loop']:.1f}")
+            add("fuzzy", "callgrind instructions/encode full encode table | computing",
+                f"{per['encode_table']:.1f} | {per['encode_computing']:.1f}")
     m = re.search(r"highestMembership ([0-9.e+-]+), per-term membership ([0-9.e+-]+), Engine::process ([0-9.e+-]+)",
                   text("fuzzy_vs_fuzzylite_bench.txt"))
     if m:
