@@ -6,6 +6,8 @@ add_library(rprime_core STATIC
   src/fuzzy.cpp
   src/state_encoder.cpp
   src/agent.cpp
+  src/agent_counters.cpp
+  src/agent_none.cpp
   src/interpolating_agent.cpp
   src/policy_image.cpp)
 add_library(rprime::core ALIAS rprime_core)

@@ -205,6 +205,15 @@ struct step_record {
   q16 rho{};                     // ρ after the step, rounded to q16
 };
 
+// What a step records besides the learning itself, chosen at compile time
+// (controller<Encoder, Telemetry>). The table, ρ, the random draws, the
+// actions and the saturation count are bit-identical in every mode.
+enum class telemetry : std::uint8_t {
+  full = 0,      // last() and every counter, every step (the default)
+  counters = 1,  // every counter; last() is not written (stays as after reset())
+  none = 2,      // last() not written; of the counters only `updates` (the annealing clock)
+};
+
 // Running totals since reset().
 struct agent_counters {
   std::uint32_t steps = 0;        // learn + teach + eval calls
@@ -248,9 +257,10 @@ class agent {
   // Greedy action for s', no update, no exploration (draws still consumed).
   action evaluate(const encoded_state& s) { return step(step_kind::eval, s.state, s.phi, s.bump, action::forward); }
 
-  // What the last step did.
+  // What the last step did (telemetry::full steps only; the steps of a lean
+  // controller leave it as reset() made it).
   [[nodiscard]] const step_record& last() const { return last_; }
-  // Totals since reset().
+  // Totals since reset() (telemetry::none steps count `updates` only).
   [[nodiscard]] const agent_counters& counters() const { return counters_; }
   // Saturated fixed-point operations since reset() (0 in a healthy run).
   [[nodiscard]] std::uint32_t saturations() const { return sat_.count; }
@@ -288,7 +298,12 @@ class agent {
   // The step of learn/teach/evaluate from the fields of an encoded_state
   // that it reads (s'.state, s'.phi, s'.bump): controller<Encoder> calls it
   // with an inlined encode, so the rest of encoded_state is never stored.
-  action step(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher);
+  action step(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher) {
+    return step_as<telemetry::full>(kind, state, phi, bump, teacher);
+  }
+  // The same step keeping telemetry T (defined in agent.cpp for all three).
+  template <telemetry T>
+  action step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher);
   // The interpolated step (interpolating_agent.hpp; defined in
   // interpolating_agent.cpp): s' is next[0, next_count) and the previous
   // fuzzy state is prev[0, prev_count) (read only when an update is due).

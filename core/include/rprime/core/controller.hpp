@@ -39,8 +39,10 @@ template <>
 // The 16385-state controller: 264 KB (hosts and large targets).
 inline constexpr std::size_t controller_ram_budget<seven_signal_encoder> = 264 * 1024;
 
-template <class Encoder>
+template <class Encoder, telemetry Telemetry = telemetry::full>
 // An agent with its Encoder and its table inside the object (see above).
+// Telemetry (agent.hpp): what each step records besides learning; a build
+// that never reads last() (firmware) uses telemetry::counters or ::none.
 class controller : private detail::encoder_storage<Encoder>,
                    private detail::table_storage<Encoder::state_count>,
                    public agent {  // storage before the agent that zeroes it
@@ -48,6 +50,7 @@ class controller : private detail::encoder_storage<Encoder>,
   using encoder_type = Encoder;  // the state encoder
   static constexpr std::uint16_t state_count = Encoder::state_count;  // table rows
   static constexpr std::uint16_t bump_state = Encoder::bump_state;  // the collision state
+  static constexpr telemetry telemetry_mode = Telemetry;  // what its steps record
 
   // Default encoder bands and agent configuration; zero table and ρ.
   controller() : agent(this->table_storage_, state_count) {}
@@ -68,19 +71,18 @@ class controller : private detail::encoder_storage<Encoder>,
   // ε-greedy. Returns the action to drive for the next period.
   action learn_step(const observation& obs) {
     const state_phi e = this->encoder_.encode_state(obs);
-    return step(step_kind::learn, e.state, e.phi, e.bump, action::forward);
+    return step_as<Telemetry>(step_kind::learn, e.state, e.phi, e.bump, action::forward);
   }
   // Same update, but the teacher's action is taken and returned.
   action teach_step(const observation& obs, action teacher) {
     const state_phi e = this->encoder_.encode_state(obs);
-    return step(step_kind::teach, e.state, e.phi, e.bump, teacher);
+    return step_as<Telemetry>(step_kind::teach, e.state, e.phi, e.bump, teacher);
   }
   // Greedy, no update, no exploration.
   action eval_step(const observation& obs) {
     const state_phi e = this->encoder_.encode_state(obs);
-    return step(step_kind::eval, e.state, e.phi, e.bump, action::forward);
+    return step_as<Telemetry>(step_kind::eval, e.state, e.phi, e.bump, action::forward);
   }
-
 };
 
 // The paper's controller: 65 states x 4 actions.

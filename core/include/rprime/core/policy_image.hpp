@@ -108,8 +108,8 @@ status load_image(agent& a, const std::uint8_t* data, std::size_t len, std::uint
 // image_size<Encoder>() bytes for paper configurations, at most
 // image_size_max<Encoder>(). Returns: the number of bytes written;
 // out_of_range if capacity is too small (nothing written).
-template <class Encoder>
-result<std::size_t> save_image(const controller<Encoder>& c, std::uint32_t generation, std::uint8_t* out,
+template <class Encoder, telemetry T>
+result<std::size_t> save_image(const controller<Encoder, T>& c, std::uint32_t generation, std::uint8_t* out,
                                std::size_t capacity) {
   return detail::save_image(c, c.encoder().fuzzy().config(), Encoder::id, generation, out, capacity);
 }
@@ -123,8 +123,8 @@ result<image_info> inspect_image(const std::uint8_t* data, std::size_t len) {
 
 // Validates, then replaces c's table and ρ. Returns: ok; truncated,
 // corrupt, mismatch (c untouched).
-template <class Encoder>
-status load_image(controller<Encoder>& c, const std::uint8_t* data, std::size_t len) {
+template <class Encoder, telemetry T>
+status load_image(controller<Encoder, T>& c, const std::uint8_t* data, std::size_t len) {
   return detail::load_image(c, data, len, Encoder::id);
 }
 

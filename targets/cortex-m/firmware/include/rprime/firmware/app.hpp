@@ -26,8 +26,11 @@
 
 namespace rprime::firmware {
 
-// The firmware's controller: the paper's 65-state R'.
-using controller_type = core::paper_controller;
+// The firmware's controller: the paper's 65-state R', keeping its counters
+// (steps, updates, explorations, ρ updates, bumps) but no per-step record
+// (telemetry::counters: nothing here reads last(), so loop().last().step
+// stays default). It learns bit for bit as core::paper_controller does.
+using controller_type = core::controller<core::three_signal_encoder, core::telemetry::counters>;
 // Its two-slot flash store.
 using store_type = store::policy_store<controller_type::encoder_type>;
 

@@ -85,7 +85,8 @@ class policy_store {
 
   // Loads the best slot into c (table and ρ; see core::load_image).
   // Returns: its generation; not_found if no slot is valid (c untouched).
-  result<std::uint32_t> load(core::controller<Encoder>& c) const {
+  template <core::telemetry T>
+  result<std::uint32_t> load(core::controller<Encoder, T>& c) const {
     const auto slot = best();
     if (!slot.ok()) return slot.error();
     const std::uint8_t* p = flash_.map(sector_[slot.value()] * flash_.sector_size());
@@ -100,7 +101,8 @@ class policy_store {
   // Returns: the new generation; invalid_argument if scratch is too small;
   // the flash's error, or corrupt if the read-back does not verify (the
   // previous image is untouched in every failure case).
-  result<std::uint32_t> save(const core::controller<Encoder>& c, std::uint8_t* scratch, std::size_t scratch_size,
+  template <core::telemetry T>
+  result<std::uint32_t> save(const core::controller<Encoder, T>& c, std::uint8_t* scratch, std::size_t scratch_size,
                              before_erase_fn before_erase, void* ctx) {
     if (scratch == nullptr || scratch_size < image_bytes) return status::invalid_argument;
     const auto current = best();
