@@ -15,6 +15,7 @@
 #include "rprime/can/robot_link.hpp"
 #include "rprime/control/loop.hpp"
 #include "rprime/core/controller.hpp"
+#include "rprime/core/table_encoder.hpp"
 #include "rprime/hal/byte_stream.hpp"
 #include "rprime/hal/can_port.hpp"
 #include "rprime/hal/clock.hpp"
@@ -22,8 +23,10 @@
 
 namespace rprime::linux_target {
 
-// rprime-linux's controller: the paper's 65-state R'.
-using controller_type = core::paper_controller;
+// rprime-linux's controller: the paper's 65-state R', with the per-mm
+// table encoder (20 KB; same states, φ and policy images as the computing
+// encoder the Cortex-M firmware keeps).
+using controller_type = core::table_paper_controller;
 
 // learn: ε-greedy R' steps; eval: greedy, no learning.
 enum class run_mode : std::uint8_t { learn, eval };
