@@ -8,6 +8,7 @@
 #include "rprime/host/jobs.hpp"
 #include "rprime/host/metrics.hpp"
 #include "rprime/host/runner.hpp"
+#include "rprime/sim/loader.hpp"
 
 using rprime::action;
 using namespace rprime::host;
@@ -96,4 +97,59 @@ TEST_CASE("run files carry the dither count, and files written before it read as
   REQUIRE(parse_run_json(old, k, back, error));
   CHECK(back.eval.dither == 0);
   CHECK(back.eval.steps == 4000);
+}
+
+TEST_CASE("a full-length evaluation episode is marked stuck once and runs on, counting every collision") {
+  eval_recorder r(50, 500, 500.0, false);
+  // pinned: 80 collision steps in a row, then free driving
+  for (int i = 0; i < 80; ++i) REQUIRE(r.on_step(eval_step(action::forward, true, 0.0, 0.0)));
+  CHECK(r.episode().stuck);
+  CHECK(r.episode().stuck_bumping);
+  CHECK(r.episode().stuck_step == 50);
+  for (int i = 0; i < 1000; ++i) REQUIRE(r.on_step(eval_step(action::forward, false, 1.0, static_cast<double>(i))));
+  CHECK(r.episode().steps == 1080);
+  CHECK(r.episode().collisions == 80);
+  CHECK(r.episode().stuck_step == 50);  // the displacement rule does not fire again once stuck
+
+  eval_recorder cut(50, 500, 500.0);  // the default: the episode ends where it got stuck
+  bool more = true;
+  int n = 0;
+  for (; n < 80 && more; ++n) more = cut.on_step(eval_step(action::forward, true));
+  CHECK(n == 50);
+  CHECK(cut.episode().collisions == 50);
+  CHECK(cut.episode().stuck_step == 50);
+}
+
+TEST_CASE("a full-length greedy evaluation runs every episode to its last step") {
+  const auto w = rprime::sim::open_world("corridor");
+  REQUIRE(w.ok());
+  run_spec spec;
+  spec.seed = 2;
+  spec.teacher_steps = 500;
+  spec.learn_steps = 1500;
+  spec.eval_episodes = 3;
+  spec.eval_steps = 1500;
+  const run_outcome cut = simulate_run(w.value(), rprime::sim::robot_config{}, spec);
+  spec.eval_full_length = true;
+  const run_outcome full = simulate_run(w.value(), rprime::sim::robot_config{}, spec);
+  REQUIRE(cut.ok);
+  REQUIRE(full.ok);
+  CHECK(full.table_crc == cut.table_crc);  // learning is untouched
+  CHECK(full.eval.steps == std::uint64_t{4500});  // 3 episodes x 1500 steps
+  REQUIRE(cut.eval.stuck > 0);
+  CHECK(cut.eval.steps < full.eval.steps);
+
+  // One episode: the same steps up to where it got stuck, then more. (Later
+  // episodes differ: the evaluation simulator's noise stream has moved on.)
+  spec.eval_episodes = 1;
+  spec.eval_full_length = false;
+  const run_outcome cut1 = simulate_run(w.value(), rprime::sim::robot_config{}, spec);
+  spec.eval_full_length = true;
+  const run_outcome full1 = simulate_run(w.value(), rprime::sim::robot_config{}, spec);
+  REQUIRE(cut1.eval.stuck == 1);
+  CHECK(full1.eval.stuck == 1);
+  CHECK(full1.eval.stuck_bumping == cut1.eval.stuck_bumping);
+  CHECK(full1.eval.steps == 1500u);
+  CHECK(full1.eval.collisions >= cut1.eval.collisions);
+  CHECK(full1.eval.distance_mm >= cut1.eval.distance_mm);
 }

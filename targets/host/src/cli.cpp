@@ -510,6 +510,7 @@ struct eval_opts {
   std::string table;
   std::uint32_t episodes = 10;
   std::uint32_t steps = 2000;
+  bool full_length = false;  // stuck episodes run on to `steps`
 };
 
 int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
@@ -538,13 +539,15 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
     if (!load_sim_setup(o.link, w, rc, e)) return usage(err, e);
     out << "  world '" << w.name << "', " << o.episodes << " start poses x " << o.steps << " steps, seed "
         << o.link.seed << "\n";
-    if (!evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), o.episodes, o.steps, sum, e)) return failure(err, e);
+    if (!evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), o.episodes, o.steps, sum, e, nullptr, o.full_length)) {
+      return failure(err, e);
+    }
   } else {
     std::string e;
     auto link = open_robot_link(o.link, e);
     if (!link) return usage(err, e);
     session ss(*link, *ctrl);
-    eval_recorder rec;
+    eval_recorder rec(50, 500, 500.0, !o.full_length);
     const phase_result r = ss.run(phase::eval, o.steps, &rec);
     ss.stop_robot();
     link->close();
@@ -657,6 +660,7 @@ struct experiment_opts {
   std::uint32_t steps = 8000;
   std::uint32_t eval_episodes = 10;
   std::uint32_t eval_steps = 2000;
+  bool eval_full_length = false;
   agent_opts agent;
   std::string robot;
   unsigned jobs = 0;
@@ -722,6 +726,7 @@ std::vector<std::string> canonical_args(const experiment_opts& o, const experime
                              "--rewards", joind(o.agent.rewards),
                              "--validation-world", o.validation_world,
                              "--win-metric", o.win_metric};
+  if (o.eval_full_length) a.push_back("--eval-full-length");
   if (!o.robot.empty()) {
     a.push_back("--robot");
     a.push_back(o.robot);
@@ -850,6 +855,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
   spec.base.learn_steps = o.steps;
   spec.base.eval_episodes = o.eval_episodes;
   spec.base.eval_steps = o.eval_steps;
+  spec.base.eval_full_length = o.eval_full_length;
   spec.seeds = o.seeds;
   spec.first_seed = o.first_seed;
   spec.robot = o.robot;
@@ -938,7 +944,8 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
   }
   out << "rprime experiment: " << spec.conditions.size() << " condition(s) x " << arm_count << " arm(s) x "
       << spec.seeds << " seed(s) = " << runs << " runs of " << o.teacher_steps << " teacher + " << o.steps
-      << " learning steps, greedy evaluation " << o.eval_episodes << " x " << o.eval_steps << " steps\n";
+      << " learning steps, greedy evaluation " << o.eval_episodes << " x " << o.eval_steps << " steps"
+      << (o.eval_full_length ? " (full length)" : "") << "\n";
   experiment_result res;
   std::string e;
   if (!run_experiment(spec, res, e)) {
@@ -997,6 +1004,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   eval->add_option("--seed", eo.link.seed, "seed of the evaluation start poses and noise")->capture_default_str();
   eval->add_option("--episodes", eo.episodes, "start poses (simulator)")->capture_default_str()->check(CLI::Range(1u, 100000u));
   eval->add_option("--steps", eo.steps, "steps per episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
+  eval->add_flag("--full-length", eo.full_length, "run stuck episodes on to --steps (stuck still counted; the rates then include the time stuck)");
 
   teleop_opts tel;
   agent_opts tel_agent;
@@ -1060,6 +1068,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   exp->add_option("--steps", xo.steps, "learning steps per run")->capture_default_str()->check(CLI::Range(1u, 100000000u));
   exp->add_option("--eval-episodes", xo.eval_episodes, "greedy evaluation start poses per run (0: none)")->capture_default_str();
   exp->add_option("--eval-steps", xo.eval_steps, "steps per evaluation episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
+  exp->add_flag("--eval-full-length", xo.eval_full_length, "run stuck evaluation episodes on to --eval-steps (stuck still counted; the eval rates then include the time stuck)");
   add_agent_options(exp, xo.agent, false);
   exp->add_option("--robot", xo.robot, "robot file; default Pioneer 1");
   exp->add_option("--jobs", xo.jobs, "worker threads, 1..256 (default: all cores); results do not depend on it")

@@ -390,6 +390,7 @@ std::string summary_json(const experiment_spec& spec, const experiment_result& r
   j["learn_steps"] = spec.base.learn_steps;
   j["eval_episodes"] = spec.base.eval_episodes;
   j["eval_steps"] = spec.base.eval_steps;
+  j["eval_full_length"] = spec.base.eval_full_length;
   j["alpha"] = spec.base.agent.alpha.to_double();
   j["epsilon"] = spec.base.agent.epsilon.to_double();
   j["gamma"] = spec.base.agent.gamma.to_double();

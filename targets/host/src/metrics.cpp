@@ -67,10 +67,12 @@ std::uint64_t metrics_recorder::learn_tail_collisions() const {
   return c;
 }
 
-eval_recorder::eval_recorder(std::uint32_t bump_run, std::uint32_t displacement_window, double min_displacement_mm)
+eval_recorder::eval_recorder(std::uint32_t bump_run, std::uint32_t displacement_window, double min_displacement_mm,
+                             bool end_when_stuck)
     : bump_run_(bump_run),
       window_(displacement_window),
       min_disp_(min_displacement_mm),
+      end_when_stuck_(end_when_stuck),
       xs_(displacement_window + 1u),
       ys_(displacement_window + 1u) {}
 
@@ -88,10 +90,11 @@ bool eval_recorder::on_step(const step_event& e) {
   has_prev_act_ = true;
   ep_.distance_mm += e.moved_mm;
   bump_streak_ = e.bump_after ? bump_streak_ + 1 : 0;
-  if (bump_run_ > 0 && bump_streak_ >= bump_run_) {
+  if (!ep_.stuck && bump_run_ > 0 && bump_streak_ >= bump_run_) {
     ep_.stuck = true;
     ep_.stuck_bumping = true;
-    return false;
+    ep_.stuck_step = ep_.steps;
+    return !end_when_stuck_;
   }
   if (e.has_truth && window_ > 0) {
     const std::size_t slots = xs_.size();
@@ -101,9 +104,10 @@ bool eval_recorder::on_step(const step_event& e) {
     ++seen_;
     if (seen_ >= slots) {
       const std::size_t oldest = static_cast<std::size_t>(seen_ % slots);  // window_ steps ago
-      if (std::hypot(e.x_mm - xs_[oldest], e.y_mm - ys_[oldest]) < min_disp_) {
+      if (!ep_.stuck && std::hypot(e.x_mm - xs_[oldest], e.y_mm - ys_[oldest]) < min_disp_) {
         ep_.stuck = true;
-        return false;
+        ep_.stuck_step = ep_.steps;
+        return !end_when_stuck_;
       }
     }
   }

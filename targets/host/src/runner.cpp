@@ -51,7 +51,7 @@ std::uint64_t eval_seed(std::uint64_t seed) {
 
 bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
                      std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
-                     const control::reflex_config* reflex) {
+                     const control::reflex_config* reflex, bool full_length) {
   out = eval_summary{};
   std::unique_ptr<robot_link> link = make_sim_link(w, r, seed, error);
   if (!link) return false;
@@ -63,7 +63,7 @@ bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller
     if (p.ok()) (void)sim.set_pose(p.value().x_mm, p.value().y_mm, p.value().theta_rad);
     (void)link->next_period();  // settle: a fresh scan at the new pose
     s.restart_episode();
-    eval_recorder rec;
+    eval_recorder rec(50, 500, 500.0, !full_length);
     const phase_result pr = s.run(phase::eval, steps, &rec);
     const eval_episode& e = rec.episode();
     ++out.episodes;
@@ -139,7 +139,7 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
 
   if (spec.eval_episodes > 0 && !out.interrupted) {
     if (!evaluate_greedy(w, r, *ctrl, eval_seed(spec.seed), spec.eval_episodes, spec.eval_steps, out.eval,
-                         out.error, spec.safety_reflex ? &spec.reflex : nullptr)) {
+                         out.error, spec.safety_reflex ? &spec.reflex : nullptr, spec.eval_full_length)) {
       return out;
     }
   }

@@ -93,18 +93,21 @@ struct eval_episode {
   bool stuck = false;  // ended as stuck (see eval_recorder)
   bool stuck_bumping = false;    // stuck by `bump_run` bump steps in a row (else by displacement)
   std::uint64_t dither = 0;  // spin steps that reverse the previous step's spin (left after right, right after left)
+  std::uint64_t stuck_step = 0;  // steps run when it got stuck (0: never)
 };
 
 // Stuck: `bump_run` consecutive collision steps, or (with ground truth)
 // under `min_displacement_mm` of net displacement over the last
 // `displacement_window` steps; spinning in place counts. on_step() returns
-// false when stuck, ending the episode there. Dither steps (a spin that
-// undoes the previous step's spin) are counted whether or not it gets stuck.
+// false when stuck, ending the episode there, unless `end_when_stuck` is
+// false: then the episode is marked stuck (once, at stuck_step) and goes on
+// to its full length. Dither steps (a spin that undoes the previous step's
+// spin) are counted whether or not it gets stuck.
 class eval_recorder final : public step_sink {
  public:
   // With the stuck rules' thresholds (see above).
   eval_recorder(std::uint32_t bump_run = 50, std::uint32_t displacement_window = 500,
-                double min_displacement_mm = 500.0);
+                double min_displacement_mm = 500.0, bool end_when_stuck = true);
   bool on_step(const step_event& e) override;
   // The episode so far.
   [[nodiscard]] const eval_episode& episode() const { return ep_; }
@@ -113,6 +116,7 @@ class eval_recorder final : public step_sink {
   std::uint32_t bump_run_;
   std::uint32_t window_;
   double min_disp_;
+  bool end_when_stuck_;
   eval_episode ep_{};
   std::uint32_t bump_streak_ = 0;
   bool prev_bump_ = false;

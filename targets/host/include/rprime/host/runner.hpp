@@ -41,6 +41,7 @@ struct run_spec {
   std::uint32_t learn_steps = 8000;  // learning phase steps
   std::uint32_t eval_episodes = 10;  // greedy episodes (0: no evaluation)
   std::uint32_t eval_steps = 2000;  // steps per episode
+  bool eval_full_length = false;  // run stuck episodes on to eval_steps (eval_recorder's end_when_stuck = false)
   std::uint32_t window = 500;   // steps per windows.csv row
   std::uint32_t tail = 2000;    // the late learning window
   teacher_config teacher{};  // the reactive teacher's thresholds
@@ -54,7 +55,7 @@ struct eval_summary {
   std::uint32_t episodes = 0;  // episodes run
   std::uint32_t stuck = 0;           // episodes ended as stuck
   std::uint32_t stuck_bumping = 0;   // of those, by the 50-bump-steps rule
-  std::uint64_t steps = 0;           // steps run (stuck episodes end early)
+  std::uint64_t steps = 0;           // steps run (stuck episodes end early unless full length)
   std::uint64_t collisions = 0;  // collision steps
   std::uint64_t contacts = 0;  // contact events
   std::uint64_t forward = 0;  // forward steps
@@ -114,11 +115,12 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
 
 // Greedy evaluation of `ctrl` (unchanged: no learning): `episodes` fresh
 // start poses from a simulator seeded `seed`, `steps` each, stuck episodes
-// ended and counted separately.
-// With `reflex`, the HAL goes through control::safety_reflex.
+// counted separately and ended where they got stuck (with `full_length`,
+// run on to `steps`). With `reflex`, the HAL goes through
+// control::safety_reflex.
 // Returns false and sets `error` if the simulator cannot be built.
 bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
                      std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
-                     const control::reflex_config* reflex = nullptr);
+                     const control::reflex_config* reflex = nullptr, bool full_length = false);
 
 }  // namespace rprime::host
