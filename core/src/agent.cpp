@@ -51,7 +51,7 @@ status agent::configure(const agent_config& c) {
   if (validate(c) != status::ok) return status::invalid_argument;
   config_ = c;
   rule_ = rule_of(c);
-  if (counters_.updates == 0) rho_ = acc32::from_q32(c.rho_init);  // a fresh agent starts at ρ0
+  if (counters_.updates == 0) set_rho(acc32::from_q32(c.rho_init));  // a fresh agent starts at ρ0
   reward_of_[index_of(action::forward)] = c.rewards.forward;
   reward_of_[index_of(action::spin_right)] = c.rewards.spin_right;
   reward_of_[index_of(action::spin_left)] = c.rewards.spin_left;
@@ -68,15 +68,13 @@ void agent::reseed() {
 
 void agent::reset() {
   for (std::size_t i = 0; i < table_entries(); ++i) table_[i] = q16{};
-  rho_ = acc32::from_q32(config_.rho_init);
+  set_rho(acc32::from_q32(config_.rho_init));
   sat_ = saturation_counter{};
   counters_ = agent_counters{};
   last_ = step_record{};
   has_prev_ = false;
   reseed();
 }
-
-q16 agent::rho() const { return rho_q16(rho_); }
 
 q16 agent::max_value(std::uint16_t state) const {
   const q16* row = table_ + std::size_t{state} * action_count;

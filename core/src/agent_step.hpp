@@ -149,7 +149,6 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
   constexpr bool record = T == telemetry::full;   // last_ is written
   constexpr bool count = T != telemetry::none;    // every counter (updates always)
   if (state >= state_count_) panic("rprime::core::agent: encoded state out of range for this table");
-  if (index_of(teacher) >= action_count) panic("rprime::core::agent::teach: not an action");
   if constexpr (count) {
     ++counters_.steps;
     if (bump) ++counters_.bumps;
@@ -166,8 +165,11 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
     q16 rp = r;
     const unsigned rule = rule_;
     if ((rule & rule_weighted) != 0) {
-      phi_used = (rule & rule_phi_acted) == 0 ? phi : prev_phi_;
-      if ((rule & rule_phi_power) != 0) phi_used = detail::phi_pow(phi_used, config_.phi_power);
+      phi_used = phi;
+      if ((rule & (rule_phi_acted | rule_phi_power)) != 0) {  // one test for the paper's φ'
+        if ((rule & rule_phi_acted) != 0) phi_used = prev_phi_;
+        if ((rule & rule_phi_power) != 0) phi_used = detail::phi_pow(phi_used, config_.phi_power);
+      }
       rp = weight_reward(r, phi_used, sat_);
     }
     q16* const prev_row = table_ + std::size_t{prev_state_} * action_count;
@@ -175,24 +177,9 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
     const q16 next_max = row_max(next_row);
     bool rho_updated = false;
 
-    if ((rule & rule_q) != 0) {
-      q_update(cell, rp, next_max, config_, sat_);
-      // Row s' is unchanged unless s' = s.
-      if (state != prev_state_) {
-        best = next_max;
-        have_best = true;
-      }
-    } else if ((rule & rule_diffq) != 0) {
-      diffq_update(cell, rp, next_max, rho_, counters_.updates, config_, sat_);
-      if (state != prev_state_) {
-        best = next_max;
-        have_best = true;
-      }
-      rho_updated = true;
-      if constexpr (count) ++counters_.rho_updates;
-    } else {
+    if ((rule & (rule_q | rule_diffq)) == 0) {  // R/R': one test
       // R(s,a) += α (r' − ρ + max R(s') − R(s,a)).
-      const q16 rho16 = rho_q16(rho_);
+      const q16 rho16 = rho16_;
       cell = q16{r_update(cell.raw, rp.raw, rho16.raw, next_max.raw, config_.alpha, sat_)};
       // Greedy test after the update (Fig. 2): a is greedy iff R(s,a) = max_b R(s,b).
       const q16 cur_max = row_max(prev_row);
@@ -213,7 +200,7 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
         const q30 beta =
             (rule & rule_annealed) == 0 ? config_.beta
                                         : detail::annealed(config_.beta, config_.beta_anneal, counters_.updates);
-        std::int64_t next = rho_.raw + detail::shift_round(mul_wide(bounded, beta), 14);
+        std::int64_t next = rho_.raw + detail::round_mul_q30_q32(bounded, beta.raw);
         if (next > rho_max_raw) {
           sat_.hit();
           next = rho_max_raw;
@@ -221,10 +208,26 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
           sat_.hit();
           next = rho_min_raw;
         }
-        rho_.raw = next;
+        set_rho(acc32{next});
         rho_updated = true;
         if constexpr (count) ++counters_.rho_updates;
       }
+    } else if ((rule & rule_q) != 0) {
+      q_update(cell, rp, next_max, config_, sat_);
+      // Row s' is unchanged unless s' = s.
+      if (state != prev_state_) {
+        best = next_max;
+        have_best = true;
+      }
+    } else {  // DiffQ/DiffQ'
+      diffq_update(cell, rp, next_max, rho_, counters_.updates, config_, sat_);
+      set_rho(rho_);
+      if (state != prev_state_) {
+        best = next_max;
+        have_best = true;
+      }
+      rho_updated = true;
+      if constexpr (count) ++counters_.rho_updates;
     }
     ++counters_.updates;
     if constexpr (record) detail::record_update(rec, prev_state_, prev_action_, r, rp, phi_used, rho_updated);
@@ -268,7 +271,7 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
     rec.act = act;
     rec.explored = explore;
     rec.greedy = ((tied >> index_of(act)) & 1u) != 0;
-    rec.rho = rho_q16(rho_);
+    rec.rho = rho16_;
   }
 
   prev_state_ = state;

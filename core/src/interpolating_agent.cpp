@@ -203,7 +203,7 @@ action agent::step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump
     bool rho_updated = false;
     if (is_differential(config_.algo)) {
       const q30 rate = detail::annealed(detail::eta_alpha(config_), config_.beta_anneal, counters_.updates);
-      rho_ = detail::rho_add(rho_, detail::rho_step(delta, rate, sat_), sat_);
+      set_rho(detail::rho_add(rho_, detail::rho_step(delta, rate, sat_), sat_));
       rho_updated = true;
     } else if (!is_q_learning(config_.algo)) {
       std::int32_t vs[action_count];
@@ -212,7 +212,7 @@ action agent::step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump
         const std::int32_t after = interp_row(table_, next, next_count, vn, sat_);
         const std::int64_t term = std::int64_t{rp.raw} - rho16.raw + after - cur_max;
         const q30 beta = detail::annealed(config_.beta, config_.beta_anneal, counters_.updates);
-        rho_ = detail::rho_add(rho_, detail::rho_step(term, beta, sat_), sat_);
+        set_rho(detail::rho_add(rho_, detail::rho_step(term, beta, sat_), sat_));
         rho_updated = true;
       }
     }

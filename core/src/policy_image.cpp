@@ -72,7 +72,7 @@ struct image_access {
   static void apply(agent& a, const std::uint8_t* table_bytes, acc32 rho) {
     reader r(table_bytes);
     for (std::size_t i = 0; i < a.table_entries(); ++i) a.table_[i] = q16::from_raw(r.i32());
-    a.rho_ = rho;
+    a.set_rho(rho);
     a.reset_episode();
   }
 };

@@ -176,6 +176,35 @@ TEST_CASE("round_mul_q30 equals the 64-bit rounded product", "[core][fixed]") {
   CHECK(differ == 0);
 }
 
+TEST_CASE("round_mul_q30_q32 equals the 64-bit product rounded to Q32", "[core][fixed]") {
+  const auto reference = [](std::int32_t d, std::int32_t a) {
+    return detail::shift_round(std::int64_t{d} * a, 14);
+  };
+  const std::int32_t ds[] = {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::min() + 1,
+                             -65537, -65536, -65535, -32768, -8193, -8192, -2, -1, 0, 1, 2, 8191, 8192, 32767,
+                             65535, 65536, 65537, std::numeric_limits<std::int32_t>::max() - 1,
+                             std::numeric_limits<std::int32_t>::max()};
+  const std::int32_t as[] = {0, 1, 2, 16383, 16384, 65535, 65536, 65537, 1073742, 214748365, (1 << 29) - 1,
+                             1 << 29, (1 << 30) - 65536, (1 << 30) - 1, 1 << 30};
+  int differ = 0;
+  for (const std::int32_t d : ds) {
+    for (const std::int32_t a : as) {
+      differ += detail::round_mul_q30_q32_split(d, a) != reference(d, a) ? 1 : 0;
+      differ += detail::round_mul_q30_q32(d, a) != reference(d, a) ? 1 : 0;
+    }
+  }
+  std::uint32_t x = 7;
+  for (int i = 0; i < 200000; ++i) {
+    x = x * 1664525u + 1013904223u;
+    const auto d = static_cast<std::int32_t>(x);
+    x = x * 1664525u + 1013904223u;
+    const auto a = static_cast<std::int32_t>(x % ((1u << 30) + 1u));
+    differ += detail::round_mul_q30_q32_split(d, a) != reference(d, a) ? 1 : 0;
+    differ += detail::round_mul_q30_q32(d, a) != reference(d, a) ? 1 : 0;
+  }
+  CHECK(differ == 0);
+}
+
 TEST_CASE("crc32 is incremental", "[core][crc]") {
   const std::uint8_t msg[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
   std::uint32_t st = crc32_init;

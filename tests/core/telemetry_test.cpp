@@ -1,12 +1,14 @@
 // Compile-time telemetry (controller<Encoder, telemetry>): the lean modes
 // learn bit for bit as telemetry::full does (table, ρ, saturations,
-// actions), keep the counters they promise and never write last().
+// actions), keep the counters they promise and never write last(). Also
+// the agent's cached q16 ρ: rho() is rho_raw() rounded after every write.
 #include <catch2/catch.hpp>
 
 #include <cstring>
 
 #include "core/scenario.hpp"
 #include "rprime/core/controller.hpp"
+#include "rprime/core/interpolating_agent.hpp"
 #include "rprime/core/policy_image.hpp"
 
 using namespace rprime;
@@ -166,4 +168,53 @@ TEST_CASE("a lean controller saves and loads the same policy image", "[core][tel
   REQUIRE(load_image(g_none, b, nb.value()) == status::ok);
   CHECK(g_none.table_crc() == test::golden_table_crc);
   CHECK(g_none.rho_raw().raw == test::golden_rho_raw);
+}
+
+namespace {
+// ρ rounded to q16 from its accumulator.
+q16 rounded(const agent& a) { return q16::from_raw(static_cast<std::int32_t>(detail::shift_round(a.rho_raw().raw, 16))); }
+fuzzy_controller<three_signal_encoder> g_fuzzy;
+}  // namespace
+
+TEST_CASE("rho() is rho_raw() rounded after every write of rho", "[core][telemetry]") {
+  const algorithm algos[] = {algorithm::r, algorithm::rprime, algorithm::diffq, algorithm::diffqprime};
+  for (const algorithm algo : algos) {
+    CAPTURE(to_string(algo));
+    agent_config cfg;
+    cfg.algo = algo;
+    cfg.rho_init = q16::from_raw(-12345678);  // configure() on a fresh agent
+    cfg.beta = q_lit<30>(0.05);
+    g_full.reset();
+    g_fuzzy.reset();
+    REQUIRE(g_full.configure(cfg) == status::ok);
+    REQUIRE(g_fuzzy.configure(cfg) == status::ok);
+    CHECK(g_full.rho() == cfg.rho_init);
+    CHECK(g_fuzzy.rho() == cfg.rho_init);
+    test::toy_world w(5);
+    int wrong = 0;
+    for (int i = 0; i < 1500; ++i) {
+      const observation o = w.observe();
+      const action a = i < 300 ? g_full.teach_step(o, test::toy_world::teacher(o)) : g_full.learn_step(o);
+      (void)(i < 300 ? g_fuzzy.teach_step(o, test::toy_world::teacher(o)) : g_fuzzy.learn_step(o));
+      wrong += g_full.rho() != rounded(g_full) || g_full.last().rho != g_full.rho() ? 1 : 0;
+      wrong += g_fuzzy.rho() != rounded(g_fuzzy) || g_fuzzy.last().rho != g_fuzzy.rho() ? 1 : 0;
+      w.apply(a);
+    }
+    CHECK(wrong == 0);
+    CHECK(g_full.counters().rho_updates > 100);
+    CHECK(g_fuzzy.counters().rho_updates > 100);
+
+    // An image load replaces ρ; reset() returns it to ρ0.
+    static std::uint8_t image[image_size_max<three_signal_encoder>()];
+    const auto n = save_image(g_full, 1, image, sizeof image);
+    REQUIRE(n.ok());
+    g_none.reset();
+    REQUIRE(g_none.configure(cfg) == status::ok);
+    REQUIRE(load_image(g_none, image, n.value()) == status::ok);
+    CHECK(g_none.rho_raw() == g_full.rho_raw());
+    CHECK(g_none.rho() == g_full.rho());
+    g_none.reset();
+    CHECK(g_none.rho() == cfg.rho_init);
+    CHECK(g_none.rho() == rounded(g_none));
+  }
 }

@@ -266,7 +266,7 @@ class agent {
   [[nodiscard]] std::uint32_t saturations() const { return sat_.count; }
 
   // The average reward ρ (R/R'), rounded to q16; 0 for Q/Q'.
-  [[nodiscard]] q16 rho() const;
+  [[nodiscard]] q16 rho() const { return rho16_; }
   // ρ at full accumulator precision.
   [[nodiscard]] acc32 rho_raw() const { return rho_; }
   // pre: state < state_count().
@@ -299,9 +299,16 @@ class agent {
   // that it reads (s'.state, s'.phi, s'.bump): controller<Encoder> calls it
   // with an inlined encode, so the rest of encoded_state is never stored.
   action step(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher) {
+    check_teacher(teacher);
     return step_as<telemetry::full>(kind, state, phi, bump, teacher);
   }
-  // The same step keeping telemetry T (defined in agent.cpp for all three).
+  // panic() unless `teacher` is one of the four actions (inline: a constant
+  // teacher, as learn and evaluate pass, costs nothing).
+  static void check_teacher(action teacher) {
+    if (static_cast<std::uint8_t>(teacher) >= action_count) panic("rprime::core::agent::teach: not an action");
+  }
+  // The same step keeping telemetry T (agent.cpp, agent_counters.cpp,
+  // agent_none.cpp). pre: `teacher` passed check_teacher().
   template <telemetry T>
   action step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher);
   // The interpolated step (interpolating_agent.hpp; defined in
@@ -317,6 +324,11 @@ class agent {
   friend struct detail::image_access;
 
   void reseed();
+  // Every write of ρ: keeps rho16_ its rounding to q16 (what rho() returns).
+  void set_rho(acc32 r) {
+    rho_ = r;
+    rho16_ = q16::from_raw(static_cast<std::int32_t>(detail::shift_round(r.raw, 16)));
+  }
 
   // Ordered for the step: the fields it reads every time come first, at
   // offsets that Thumb-1 loads and stores encode directly (bytes < 32,
@@ -332,6 +344,7 @@ class agent {
   rng_stream action_rng_{};
   rng_stream tie_rng_{};
   acc32 rho_{};
+  q16 rho16_{};  // rho_ rounded to q16: the step reads it with one load (set_rho)
   saturation_counter sat_{};
   q16 reward_of_[action_count]{reward_table{}.forward, reward_table{}.spin_right, reward_table{}.spin_left,
                                reward_table{}.backward};  // config_.rewards.of(a), indexed by a

@@ -75,6 +75,7 @@ class controller : private detail::encoder_storage<Encoder>,
   }
   // Same update, but the teacher's action is taken and returned.
   action teach_step(const observation& obs, action teacher) {
+    check_teacher(teacher);
     const state_phi e = this->encoder_.encode_state(obs);
     return step_as<Telemetry>(step_kind::teach, e.state, e.phi, e.bump, teacher);
   }

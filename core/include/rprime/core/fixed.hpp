@@ -86,6 +86,35 @@ namespace detail {
   return static_cast<std::int32_t>((std::int64_t{d} * a + (std::int64_t{1} << 29)) >> 30);
 #endif
 }
+// round(d·a / 2^14) = floor((d·a + 2^13) / 2^14) for 0 <= a <= 2^30 (a
+// q16 times a q30 rounded to Q32, the ρ increment), in 32-bit multiplies
+// only. With d = dh 2^16 + dl and a = ah 2^16 + al as in
+// round_mul_q30_split, d·a = dh ah 2^32 + (dh al + dl ah) 2^16 + dl al;
+// the first two terms are multiples of 2^14, so
+//   result = dh ah 2^18 + 4 (dh al + dl ah) + ((dl al + 2^13) >> 14),
+// with dl al + 2^13 < 2^32, |dh al| < 2^31 and dl ah < 2^30 (their sum in
+// int64).
+[[gnu::always_inline]] constexpr std::int64_t round_mul_q30_q32_split(std::int32_t d, std::int32_t a) {
+  const auto u = static_cast<std::uint32_t>(a);
+  const std::int32_t dh = d >> 16;
+  const std::uint32_t dl = static_cast<std::uint32_t>(d) & 0xFFFFu;
+  const auto ah = static_cast<std::int32_t>(u >> 16);
+  const std::uint32_t al = u & 0xFFFFu;
+  const std::int64_t top = static_cast<std::int64_t>(dh * ah) * (std::int64_t{1} << 18);  // |dh ah| <= 2^29
+  const std::int32_t m1 = dh * static_cast<std::int32_t>(al);                     // |m1| < 2^31
+  const auto m2 = static_cast<std::int32_t>(dl * static_cast<std::uint32_t>(ah));  // < 2^30
+  const std::int64_t mid = (static_cast<std::int64_t>(m1) + m2) * 4;
+  return top + mid + ((dl * al + (1u << 13)) >> 14);
+}
+// round(d·a / 2^14) as above: the split on armv6-m, one 64-bit multiply
+// elsewhere. pre: 0 <= a <= 2^30.
+[[gnu::always_inline]] constexpr std::int64_t round_mul_q30_q32(std::int32_t d, std::int32_t a) {
+#if defined(__ARM_ARCH_6M__)
+  return round_mul_q30_q32_split(d, a);
+#else
+  return (std::int64_t{d} * a + (std::int64_t{1} << 13)) >> 14;
+#endif
+}
 }  // namespace detail
 
 template <int F>
