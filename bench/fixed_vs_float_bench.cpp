@@ -7,7 +7,9 @@
 // learning steps) on those observations and the program prints how often
 // the float/double agents chose the fixed-point agent's action and the
 // largest table difference, so the timed code is shown to compute the
-// same thing.
+// same thing. The fixed-point step is timed twice: with the full step
+// record (core::paper_controller) and with telemetry::counters (the
+// firmware's configuration; it must end with the same table).
 //
 // --transitions=<file>: also write the fixed-point run's transitions
 // (step, state s', φ' as q16 raw, bump, action taken) as CSV for
@@ -40,6 +42,7 @@ struct transition {
 std::vector<transition> g_transitions;
 
 core::paper_controller g_fixed;
+core::controller<core::three_signal_encoder, core::telemetry::counters> g_fixed_counters;
 bench::float_controller<double> g_double{test::golden_agent_seed};
 bench::float_controller<float> g_float{test::golden_agent_seed};
 
@@ -90,6 +93,14 @@ void check_agreement() {
   (void)g_fixed.configure(test::golden_config());
   run_schedule(g_fixed, fixed_acts);
   std::printf("fixed table crc 0x%08X (golden 0x%08X on the closed loop)\n", g_fixed.table_crc(), test::golden_table_crc);
+  static action counters_acts[n_steps];
+  g_fixed_counters.reset();
+  (void)g_fixed_counters.configure(test::golden_config());
+  run_schedule(g_fixed_counters, counters_acts);
+  int same = 0;
+  for (int i = 0; i < n_steps; ++i) same += counters_acts[i] == fixed_acts[i] ? 1 : 0;
+  std::printf("agreement counters: same action on %d/%d steps, table crc 0x%08X, rho %s\n", same, n_steps,
+              g_fixed_counters.table_crc(), g_fixed_counters.rho_raw() == g_fixed.rho_raw() ? "identical" : "DIFFERS");
   report_agreement("double", g_double, fixed_acts);
   report_agreement("float", g_float, fixed_acts);
 }
@@ -110,6 +121,13 @@ void BM_step_fixed(benchmark::State& st) {
   learn_loop(st, g_fixed);
 }
 BENCHMARK(BM_step_fixed);
+
+void BM_step_fixed_counters(benchmark::State& st) {
+  g_fixed_counters.reset();
+  (void)g_fixed_counters.configure(test::golden_config());
+  learn_loop(st, g_fixed_counters);
+}
+BENCHMARK(BM_step_fixed_counters);
 
 void BM_step_double(benchmark::State& st) {
   g_double.configure(test::golden_agent_seed);
@@ -151,6 +169,7 @@ template <class C>
   return sum;
 }
 [[gnu::noinline]] unsigned run_fixed(long n) { return run_steps(g_fixed, n); }
+[[gnu::noinline]] unsigned run_fixed_counters(long n) { return run_steps(g_fixed_counters, n); }
 [[gnu::noinline]] unsigned run_double(long n) { return run_steps(g_double, n); }
 [[gnu::noinline]] unsigned run_float(long n) { return run_steps(g_float, n); }
 
@@ -204,9 +223,12 @@ int main(int argc, char** argv) {
   if (profile_steps > 0) {
     g_fixed.reset();
     (void)g_fixed.configure(test::golden_config());
+    g_fixed_counters.reset();
+    (void)g_fixed_counters.configure(test::golden_config());
     g_double.configure(test::golden_agent_seed);
     g_float.configure(test::golden_agent_seed);
-    const unsigned r = run_fixed(profile_steps) + run_double(profile_steps) + run_float(profile_steps);
+    const unsigned r = run_fixed(profile_steps) + run_fixed_counters(profile_steps) + run_double(profile_steps) +
+                       run_float(profile_steps);
     std::printf("profile: %ld steps per variant (checksum %u)\n", profile_steps, r);
     return 0;
   }
