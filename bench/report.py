@@ -127,11 +127,15 @@ if cg:
 
 for t, label in (("m0", "Cortex-M0 (armv6-m, soft float)"), ("m4f", "Cortex-M4F (FPv4-SP, double soft)")):
     p = text(f"probe-{t}.txt")
-    v = dict(re.findall(r"fixed_float_probe: (\w+) mean (\d+)", p))
+    v = dict(re.findall(r"fixed_float_probe: ([\w-]+) mean (\d+)", p))
     if v:
         f, s, dd = int(v["fixed"]), int(v["float"]), int(v["double"])
         add("fixed/float MCU", f"{label}: instr/step fixed | float | double", f"{f} | {s} | {dd}",
             f"float/fixed {s / f:.2f}, double/fixed {dd / f:.2f}")
+        if "fixed-counters" in v:
+            c = int(v["fixed-counters"])
+            add("fixed/float MCU", f"{label}: instr/step fixed, telemetry::counters (firmware)", c,
+                f"float/fixed {s / c:.2f}, double/fixed {dd / c:.2f}")
         add("fixed/float MCU", f"{label}: fixed step at 168 MHz (mean, 1 instr/cycle)", f"{f / 168:.2f} µs")
         helpers = text(f"probe-{t}.helpers.txt").split()
         if helpers:
