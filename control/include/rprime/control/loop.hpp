@@ -72,7 +72,7 @@ struct tick_record {
   status result = status::ok;    // ok, or the failure that stopped the tick
   bool stepped = false;          // a controller step ran and its action was commanded
   observation obs{};             // what the controller saw (when stepped)
-  core::step_record step{};      // state, φ, reward, action, ρ (when stepped)
+  core::step_record step{};      // state, φ, reward, action, ρ (when stepped; default unless telemetry::full)
 };
 
 // Teacher callback for teach mode: the action to take for `obs`.
