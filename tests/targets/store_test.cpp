@@ -199,3 +199,40 @@ TEST_CASE("policy store: a power cut at every byte of a save loses nothing", "[t
   CHECK(old_wins == total);  // every interrupted save keeps generation 2
   CHECK(new_wins == 1);      // only the completed one switches to generation 3
 }
+
+TEST_CASE("policy store: a version-2 image (an issue-9 variant) saves and loads", "[targets][store]") {
+  static std::array<std::uint8_t, paper_store::image_bytes_max> big;
+  static_assert(paper_store::image_bytes_max > paper_store::image_bytes);
+  core::agent_config cfg;
+  cfg.algo = core::algorithm::diffq;  // needs the version-2 header
+  cfg.rho_init = core::q16::from_int(5);
+  REQUIRE(core::image_size_for(cfg, core::paper_controller::state_count) == paper_store::image_bytes_max);
+  std::vector<std::uint8_t> mem(sector * sectors, 0xFF);
+  nor_flash_fake f{mem.data(), sector, sectors};
+  paper_store s{f, 0, 1};
+  g_a.reset();
+  REQUIRE(g_a.configure(cfg) == status::ok);
+  train(g_a, 11, 300);
+  // The version-1 scratch is too small for it; nothing is erased.
+  CHECK(s.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr).error() == status::invalid_argument);
+  CHECK(f.erases() == 0);
+  const std::size_t ops_before = f.byte_ops();
+  REQUIRE(s.save(g_a, big.data(), big.size(), nullptr, nullptr).value() == 1);
+  CHECK(f.byte_ops() - ops_before == sector + paper_store::image_bytes_max);
+  g_b.reset();
+  REQUIRE(s.load(g_b).value() == 1);
+  CHECK(g_b.table_crc() == g_a.table_crc());
+  CHECK(g_b.rho_raw() == g_a.rho_raw());
+  const auto info = core::inspect_image<core::three_signal_encoder>(f.map(0), sector);  // slot 0 took generation 1
+  REQUIRE(info.ok());
+  CHECK(info.value().version == 2);
+  CHECK(info.value().config.algo == core::algorithm::diffq);
+
+  // A sector that holds a version-1 image but not this one: out_of_range, nothing erased.
+  std::vector<std::uint8_t> small_mem(paper_store::image_bytes * 2, 0xFF);
+  nor_flash_fake small{small_mem.data(), paper_store::image_bytes, 2};
+  paper_store t{small, 0, 1};
+  REQUIRE(t.valid() == status::ok);
+  CHECK(t.save(g_a, big.data(), big.size(), nullptr, nullptr).error() == status::out_of_range);
+  CHECK(small.erases() == 0);
+}

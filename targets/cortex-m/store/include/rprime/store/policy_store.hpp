@@ -42,7 +42,8 @@ template <class Encoder>
 // The two-slot store of controller<Encoder> tables on a nor_flash (see above).
 class policy_store {
  public:
-  static constexpr std::size_t image_bytes = core::image_size<Encoder>();  // bytes of one image
+  static constexpr std::size_t image_bytes = core::image_size<Encoder>();  // bytes of a version-1 (paper) image
+  static constexpr std::size_t image_bytes_max = core::image_size_max<Encoder>();  // the largest image (version 2)
 
   // Slots are sectors `sector_a` and `sector_b` of `flash`.
   // pre: distinct sectors, each at least image_bytes long (see valid()).
@@ -97,14 +98,19 @@ class policy_store {
 
   // Saves c into the slot not holding the best image, generation = best + 1
   // (modulo 2^32; 1 when none is valid): before_erase(ctx), erase, program, verify.
-  // `scratch` holds the serialised image: image_bytes bytes at least.
+  // `scratch` holds the serialised image: core::image_size_for(c.config())
+  // bytes at least (image_bytes for paper configurations, at most
+  // image_bytes_max for the issue-9 variants' version-2 images).
   // Returns: the new generation; invalid_argument if scratch is too small;
-  // the flash's error, or corrupt if the read-back does not verify (the
-  // previous image is untouched in every failure case).
+  // out_of_range if the image does not fit a sector; the flash's error, or
+  // corrupt if the read-back does not verify (the previous image is
+  // untouched in every failure case).
   template <core::telemetry T>
   result<std::uint32_t> save(const core::controller<Encoder, T>& c, std::uint8_t* scratch, std::size_t scratch_size,
                              before_erase_fn before_erase, void* ctx) {
-    if (scratch == nullptr || scratch_size < image_bytes) return status::invalid_argument;
+    const std::size_t needed = core::image_size_for(c.config(), Encoder::state_count);
+    if (scratch == nullptr || scratch_size < needed) return status::invalid_argument;
+    if (needed > flash_.sector_size()) return status::out_of_range;
     const auto current = best();
     std::uint8_t target = 0;
     std::uint32_t generation = 1;
