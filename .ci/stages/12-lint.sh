@@ -1,4 +1,4 @@
-# budget: 380
+# budget: 320
 # Static analysis (issue 8): tools/lint runs clang-tidy (.clang-tidy and
 # the per-area files in tests/, bench/, fuzz/, targets/host/,
 # targets/cortex-m/) and cppcheck (tools/cppcheck-suppressions.txt):

@@ -1,4 +1,4 @@
-# budget: 120
+# budget: 60
 # API documentation (issue 10): doxygen over the public headers (Doxyfile)
 # with warnings as errors, so an undocumented public class, function,
 # member or enum value fails CI. First a self-check that the same settings

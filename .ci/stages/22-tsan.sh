@@ -1,4 +1,4 @@
-# budget: 240
+# budget: 120
 # ThreadSanitizer (issue 8: "where threads exist, it runs under TSan too").
 # Threads in rprime: the experiment's worker pool (rprime experiment
 # --jobs) and the interrupt flag its workers poll while a signal handler

@@ -1,4 +1,4 @@
-# budget: 420
+# budget: 200
 # libFuzzer (clang 14) under ASan + UBSan: every target in fuzz/ for 20 s,
 # two at a time, from its checked-in seed corpus. The targets come from
 # stage 20-asan's build (preset sanitize, build/sanitize: -O0, so fewer

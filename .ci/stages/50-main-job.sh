@@ -1,4 +1,4 @@
-# budget: 480
+# budget: 240
 # The README's main job, as a newcomer runs it: tools/quickstart (install,
 # release build, `rprime train` in the corridor, summary and plots), then
 # the paper's experiment at its settings (`rprime experiment --seeds 30`,
