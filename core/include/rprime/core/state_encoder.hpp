@@ -89,6 +89,14 @@ class three_signal_encoder {
   // reads, for the controller step. Pure, integer-only, ISR-safe, inlined.
   [[nodiscard, gnu::always_inline]] state_phi encode_state(const observation& obs) const;
 
+  // The encoded_state of three packed signal words (left: set << 28 |
+  // degree, front: set << 26 | degree, right: set << 24 | degree; the
+  // fields do not overlap, so their sum is (L<<4 | F<<2 | R) << 24 plus the
+  // degree sum) with φ already taken from that degree sum. The layout
+  // three_signal_table_encoder's masked table words share. Pure, inlined.
+  [[nodiscard, gnu::always_inline]] static encoded_state unpack(std::uint32_t left, std::uint32_t front,
+                                                                std::uint32_t right, q16 phi, bool bump);
+
   // The state of a class triple without bump.
   static constexpr std::uint16_t state_of(fuzzy_set l, fuzzy_set f, fuzzy_set r) {
     return static_cast<std::uint16_t>((static_cast<unsigned>(l) << 4) |
@@ -144,22 +152,26 @@ inline state_phi three_signal_encoder::encode_state(const observation& obs) cons
   return {obs.bump ? bump_state : state, phi_of(sum & 0xFFFFFFu), obs.bump};
 }
 
-inline encoded_state three_signal_encoder::encode(const observation& obs) const {
-  const packed_signals p = classify(obs);
+inline encoded_state three_signal_encoder::unpack(std::uint32_t left, std::uint32_t front, std::uint32_t right,
+                                                  q16 phi, bool bump) {
   constexpr std::uint32_t degree_mask = 0x1FFFFu;  // a packed word's degree
   encoded_state out{};
   out.signal_count = signal_count;
-  out.set[0] = static_cast<fuzzy_set>(p.left >> 28);
-  out.set[1] = static_cast<fuzzy_set>(p.front >> 26);
-  out.set[2] = static_cast<fuzzy_set>(p.right >> 24);
-  out.degree[0] = q16::from_raw(static_cast<std::int32_t>(p.left & degree_mask));
-  out.degree[1] = q16::from_raw(static_cast<std::int32_t>(p.front & degree_mask));
-  out.degree[2] = q16::from_raw(static_cast<std::int32_t>(p.right & degree_mask));
-  const std::uint32_t sum = p.left + p.front + p.right;
-  out.phi = phi_of(sum & 0xFFFFFFu);
-  out.bump = obs.bump;
-  out.state = obs.bump ? bump_state : static_cast<std::uint16_t>(sum >> 24);
+  out.set[0] = static_cast<fuzzy_set>(left >> 28);
+  out.set[1] = static_cast<fuzzy_set>(front >> 26);
+  out.set[2] = static_cast<fuzzy_set>(right >> 24);
+  out.degree[0] = q16::from_raw(static_cast<std::int32_t>(left & degree_mask));
+  out.degree[1] = q16::from_raw(static_cast<std::int32_t>(front & degree_mask));
+  out.degree[2] = q16::from_raw(static_cast<std::int32_t>(right & degree_mask));
+  out.phi = phi;
+  out.bump = bump;
+  out.state = bump ? bump_state : static_cast<std::uint16_t>((left + front + right) >> 24);
   return out;
+}
+
+inline encoded_state three_signal_encoder::encode(const observation& obs) const {
+  const packed_signals p = classify(obs);
+  return unpack(p.left, p.front, p.right, phi_of((p.left + p.front + p.right) & 0xFFFFFFu), obs.bump);
 }
 
 // The paper's future work: all seven discs independent. Without a bump the

@@ -190,20 +190,8 @@ inline state_phi three_signal_table_encoder::encode_state(const observation& obs
 template <table_path Path>
 inline encoded_state three_signal_table_encoder::encode(const observation& obs) const {
   const masked_words w = classify<Path>(obs);
-  constexpr std::uint32_t degree_mask = 0x1FFFFu;
-  encoded_state out{};
-  out.signal_count = signal_count;
-  out.set[0] = static_cast<fuzzy_set>(w.left >> 28);
-  out.set[1] = static_cast<fuzzy_set>(w.front >> 26);
-  out.set[2] = static_cast<fuzzy_set>(w.right >> 24);
-  out.degree[0] = q16::from_raw(static_cast<std::int32_t>(w.left & degree_mask));
-  out.degree[1] = q16::from_raw(static_cast<std::int32_t>(w.front & degree_mask));
-  out.degree[2] = q16::from_raw(static_cast<std::int32_t>(w.right & degree_mask));
-  const std::uint32_t sum = w.left + w.front + w.right;
-  out.phi = phi_of(sum & 0xFFFFFFu);
-  out.bump = obs.bump;
-  out.state = obs.bump ? bump_state : static_cast<std::uint16_t>(sum >> 24);
-  return out;
+  const std::uint32_t degree_sum = (w.left + w.front + w.right) & 0xFFFFFFu;
+  return three_signal_encoder::unpack(w.left, w.front, w.right, phi_of(degree_sum), obs.bump);
 }
 
 // The paper's controller with the table encoder: the host configuration.
