@@ -97,6 +97,15 @@ class three_signal_encoder {
   [[nodiscard, gnu::always_inline]] static encoded_state unpack(std::uint32_t left, std::uint32_t front,
                                                                 std::uint32_t right, q16 phi, bool bump);
 
+  // The three signals' readings of `obs`, mm: left = disc 0, front = the
+  // minimum of discs 1..5, right = disc 6, an invalid disc read as 0xFFFF
+  // (farthest, degree 1; see fuzzy_encoder::classify_reading), so the front
+  // is the nearest valid disc, or 0xFFFF when none is. Pure, inlined.
+  struct signal_readings {
+    std::uint16_t left, front, right;
+  };
+  [[nodiscard, gnu::always_inline]] static signal_readings readings(const observation& obs);
+
   // The state of a class triple without bump.
   static constexpr std::uint16_t state_of(fuzzy_set l, fuzzy_set f, fuzzy_set r) {
     return static_cast<std::uint16_t>((static_cast<unsigned>(l) << 4) |
@@ -113,12 +122,7 @@ class three_signal_encoder {
   fuzzy_encoder fuzzy_{};
 };
 
-// The three signals of `obs` as classify_packed words, at the shifts that
-// make their sum (set_l << 28 | set_f << 26 | set_r << 24) + degree sum.
-inline three_signal_encoder::packed_signals three_signal_encoder::classify(const observation& obs) const {
-  // An invalid disc reads 0xFFFF (farthest, degree 1; see
-  // fuzzy_encoder::classify_reading), so the front is the plain minimum of
-  // discs 1..5: the nearest valid one, or farthest when none is valid.
+inline three_signal_encoder::signal_readings three_signal_encoder::readings(const observation& obs) {
   const std::uint16_t* v = obs.range_mm;  // the usual case: every disc valid
   std::uint16_t masked[sonar_count];
   if ((obs.valid_mask & 0x7Fu) != 0x7Fu) {  // ((bit - 1) & 0xFFFF) is 0 (valid) or 0xFFFF
@@ -131,7 +135,14 @@ inline three_signal_encoder::packed_signals three_signal_encoder::classify(const
   // cppcheck-suppress uninitvar ; v is masked only after the loop above filled every element
   std::uint16_t front = v[1];
   for (unsigned d = 2; d <= 5; ++d) front = v[d] < front ? v[d] : front;
-  return {fuzzy_.classify_packed<28>(v[0]), fuzzy_.classify_packed<26>(front), fuzzy_.classify_packed<24>(v[6])};
+  return {v[0], front, v[6]};
+}
+
+// The three signals of `obs` as classify_packed words, at the shifts that
+// make their sum (set_l << 28 | set_f << 26 | set_r << 24) + degree sum.
+inline three_signal_encoder::packed_signals three_signal_encoder::classify(const observation& obs) const {
+  const signal_readings m = readings(obs);
+  return {fuzzy_.classify_packed<28>(m.left), fuzzy_.classify_packed<26>(m.front), fuzzy_.classify_packed<24>(m.right)};
 }
 
 // φ = mean_of<3>(sum) = floor((sum + 1) / 3) of the three winning degrees'

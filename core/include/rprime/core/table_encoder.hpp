@@ -132,21 +132,9 @@ class three_signal_table_encoder {
 template <>
 inline three_signal_table_encoder::masked_words three_signal_table_encoder::classify<table_path::scalar>(
     const observation& obs) const {
-  // Invalid discs read 0xFFFF (index beyond_: farthest, degree 1), so the
-  // front is the plain minimum of discs 1..5, as in three_signal_encoder.
-  const std::uint16_t* v = obs.range_mm;
-  std::uint16_t masked[sonar_count];
-  if ((obs.valid_mask & 0x7Fu) != 0x7Fu) {
-    const unsigned valid = obs.valid_mask;
-    for (unsigned d = 0; d < sonar_count; ++d) {
-      masked[d] = static_cast<std::uint16_t>(obs.range_mm[d] | ((((valid >> d) & 1u) - 1u) & 0xFFFFu));
-    }
-    v = masked;
-  }
-  // cppcheck-suppress uninitvar ; v is masked only after the loop above filled every element
-  std::uint16_t front = v[1];
-  for (unsigned d = 2; d <= 5; ++d) front = v[d] < front ? v[d] : front;
-  return {word(v[0]) & left_mask, word(front) & front_mask, word(v[6]) & right_mask};
+  // Invalid discs read 0xFFFF: index beyond_, farthest with degree 1.
+  const three_signal_encoder::signal_readings m = three_signal_encoder::readings(obs);
+  return {word(m.left) & left_mask, word(m.front) & front_mask, word(m.right) & right_mask};
 }
 
 template <>
