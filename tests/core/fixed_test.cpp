@@ -2,6 +2,7 @@
 // cross compiler) plus runtime checks of the saturation counting.
 #include <catch2/catch.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -147,6 +148,34 @@ TEST_CASE("mul rounds to nearest against a double reference", "[core][fixed]") {
   CHECK(s.count == 0);
 }
 
+namespace {
+
+// How many of (d, a) over ds x as, then 200,000 pseudo-random pairs (d any
+// int32, a in [0, 2^30], an LCG from `seed`), give `split` or `fast` a
+// result other than `reference`.
+template <class Split, class Fast, class Reference, std::size_t Nd, std::size_t Na>
+int mismatches(const std::int32_t (&ds)[Nd], const std::int32_t (&as)[Na], std::uint32_t seed, Split split, Fast fast,
+               Reference reference) {
+  int differ = 0;
+  const auto check = [&](std::int32_t d, std::int32_t a) {
+    differ += split(d, a) != reference(d, a) ? 1 : 0;
+    differ += fast(d, a) != reference(d, a) ? 1 : 0;
+  };
+  for (const std::int32_t d : ds) {
+    for (const std::int32_t a : as) check(d, a);
+  }
+  std::uint32_t x = seed;
+  for (int i = 0; i < 200000; ++i) {
+    x = x * 1664525u + 1013904223u;
+    const auto d = static_cast<std::int32_t>(x);
+    x = x * 1664525u + 1013904223u;
+    check(d, static_cast<std::int32_t>(x % ((1u << 30) + 1u)));
+  }
+  return differ;
+}
+
+}  // namespace
+
 TEST_CASE("round_mul_q30 equals the 64-bit rounded product", "[core][fixed]") {
   const auto reference = [](std::int32_t d, std::int32_t a) {
     return static_cast<std::int32_t>((std::int64_t{d} * a + (std::int64_t{1} << 29)) >> 30);
@@ -157,23 +186,7 @@ TEST_CASE("round_mul_q30 equals the 64-bit rounded product", "[core][fixed]") {
                              std::numeric_limits<std::int32_t>::max() - 1, std::numeric_limits<std::int32_t>::max()};
   const std::int32_t as[] = {0, 1, 2, 16383, 16384, 65535, 65536, 65537, 214748365, (1 << 29) - 1, 1 << 29,
                              (1 << 30) - 1, 1 << 30};
-  int differ = 0;
-  for (const std::int32_t d : ds) {
-    for (const std::int32_t a : as) {
-      differ += detail::round_mul_q30_split(d, a) != reference(d, a) ? 1 : 0;
-      differ += detail::round_mul_q30(d, a) != reference(d, a) ? 1 : 0;
-    }
-  }
-  std::uint32_t x = 1;
-  for (int i = 0; i < 200000; ++i) {
-    x = x * 1664525u + 1013904223u;
-    const auto d = static_cast<std::int32_t>(x);
-    x = x * 1664525u + 1013904223u;
-    const auto a = static_cast<std::int32_t>(x % ((1u << 30) + 1u));
-    differ += detail::round_mul_q30_split(d, a) != reference(d, a) ? 1 : 0;
-    differ += detail::round_mul_q30(d, a) != reference(d, a) ? 1 : 0;
-  }
-  CHECK(differ == 0);
+  CHECK(mismatches(ds, as, 1, detail::round_mul_q30_split, detail::round_mul_q30, reference) == 0);
 }
 
 TEST_CASE("round_mul_q30_q32 equals the 64-bit product rounded to Q32", "[core][fixed]") {
@@ -186,23 +199,7 @@ TEST_CASE("round_mul_q30_q32 equals the 64-bit product rounded to Q32", "[core][
                              std::numeric_limits<std::int32_t>::max()};
   const std::int32_t as[] = {0, 1, 2, 16383, 16384, 65535, 65536, 65537, 1073742, 214748365, (1 << 29) - 1,
                              1 << 29, (1 << 30) - 65536, (1 << 30) - 1, 1 << 30};
-  int differ = 0;
-  for (const std::int32_t d : ds) {
-    for (const std::int32_t a : as) {
-      differ += detail::round_mul_q30_q32_split(d, a) != reference(d, a) ? 1 : 0;
-      differ += detail::round_mul_q30_q32(d, a) != reference(d, a) ? 1 : 0;
-    }
-  }
-  std::uint32_t x = 7;
-  for (int i = 0; i < 200000; ++i) {
-    x = x * 1664525u + 1013904223u;
-    const auto d = static_cast<std::int32_t>(x);
-    x = x * 1664525u + 1013904223u;
-    const auto a = static_cast<std::int32_t>(x % ((1u << 30) + 1u));
-    differ += detail::round_mul_q30_q32_split(d, a) != reference(d, a) ? 1 : 0;
-    differ += detail::round_mul_q30_q32(d, a) != reference(d, a) ? 1 : 0;
-  }
-  CHECK(differ == 0);
+  CHECK(mismatches(ds, as, 7, detail::round_mul_q30_q32_split, detail::round_mul_q30_q32, reference) == 0);
 }
 
 TEST_CASE("crc32 is incremental", "[core][crc]") {
