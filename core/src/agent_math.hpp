@@ -34,12 +34,23 @@ namespace rprime::core::detail {
   rec.rho_updated = false;
 }
 
+// An action's table column, 0..3.
+constexpr std::uint8_t index_of(action a) { return static_cast<std::uint8_t>(a); }
+
 // ρ stays within the q16 range in Q32 (see agent.cpp).
 inline constexpr std::int64_t rho_max_raw = std::int64_t{std::numeric_limits<std::int32_t>::max()} << 16;
 inline constexpr std::int64_t rho_min_raw = std::int64_t{std::numeric_limits<std::int32_t>::min()} << 16;
 
+// ρ rounded to q16, i.e. rho.to_q32<16>() without its saturation branch:
+// ρ stays in [rho_min_raw, rho_max_raw] (the step clamps it there; images
+// load |raw| < 2^47), so (raw + 2^15) >> 16 is in [-2^31, 2^31 - 1].
+constexpr q16 rho_q16(acc32 rho) {
+  return q16::from_raw(static_cast<std::int32_t>(detail::shift_round(rho.raw, 16)));
+}
+
 // ρ + inc (both Q32), clamped to [rho_min_raw, rho_max_raw] (counted).
-constexpr acc32 rho_add(acc32 rho, std::int64_t inc, saturation_counter& sat) {
+// Inlined: the crisp step's ρ update stays in registers.
+[[gnu::always_inline]] constexpr acc32 rho_add(acc32 rho, std::int64_t inc, saturation_counter& sat) {
   std::int64_t next = rho.raw + inc;
   if (next > rho_max_raw) {
     sat.hit();

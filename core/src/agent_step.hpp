@@ -16,17 +16,8 @@ namespace rprime::core {
 // Internal linkage on purpose: each including unit compiles its own copy,
 // and GCC -Os inlines a static helper that unit calls once.
 namespace {  // NOLINT(cert-dcl59-cpp): private header of three agent units (see above)
-constexpr std::int64_t rho_max_raw = std::int64_t{std::numeric_limits<std::int32_t>::max()} << 16;
-constexpr std::int64_t rho_min_raw = std::int64_t{std::numeric_limits<std::int32_t>::min()} << 16;
-
-constexpr std::uint8_t index_of(action a) { return static_cast<std::uint8_t>(a); }
-
-// ρ rounded to q16, i.e. rho.to_q32<16>() without its saturation branch:
-// ρ stays in [rho_min_raw, rho_max_raw] (the step clamps it there; images
-// load |raw| < 2^47), so (raw + 2^15) >> 16 is in [-2^31, 2^31 - 1].
-constexpr q16 rho_q16(acc32 rho) {
-  return q16::from_raw(static_cast<std::int32_t>(detail::shift_round(rho.raw, 16)));
-}
+using detail::index_of;
+using detail::rho_q16;
 
 // The largest of a table row's four values.
 [[gnu::always_inline]] constexpr q16 row_max(const q16* row) {
@@ -200,15 +191,7 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
         const q30 beta =
             (rule & rule_annealed) == 0 ? config_.beta
                                         : detail::annealed(config_.beta, config_.beta_anneal, counters_.updates);
-        std::int64_t next = rho_.raw + detail::round_mul_q30_q32(bounded, beta.raw);
-        if (next > rho_max_raw) {
-          sat_.hit();
-          next = rho_max_raw;
-        } else if (next < rho_min_raw) {
-          sat_.hit();
-          next = rho_min_raw;
-        }
-        set_rho(acc32{next});
+        set_rho(detail::rho_add(rho_, detail::round_mul_q30_q32(bounded, beta.raw), sat_));
         rho_updated = true;
         if constexpr (count) ++counters_.rho_updates;
       }

@@ -6,10 +6,7 @@ namespace rprime::core {
 
 namespace {
 
-constexpr std::uint8_t index_of(action a) { return static_cast<std::uint8_t>(a); }
-constexpr q16 rho_q16(acc32 rho) {
-  return q16::from_raw(static_cast<std::int32_t>(detail::shift_round(rho.raw, 16)));
-}
+using detail::index_of;
 constexpr bool valid_bit(const observation& obs, unsigned disc) { return ((obs.valid_mask >> disc) & 1u) != 0; }
 
 // Q30 weight of "one".
@@ -186,7 +183,7 @@ action agent::step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump
     const std::int32_t v_sa = interp(table_, prev, prev_count, a, sat_);
     std::int32_t vn[action_count];
     const std::int32_t next_max = interp_row(table_, next, next_count, vn, sat_);
-    const q16 rho16 = rho_q16(rho_);
+    const q16 rho16 = rho16_;
     std::int64_t delta = 0;
     if (is_q_learning(config_.algo)) {
       const std::int64_t discounted = detail::shift_round(std::int64_t{next_max} * config_.gamma.raw, 30);
@@ -258,7 +255,7 @@ action agent::step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump
   rec.act = act;
   rec.explored = explore;
   rec.greedy = v[index_of(act)] == best;
-  rec.rho = rho_q16(rho_);
+  rec.rho = rho16_;
 
   prev_state_ = state;
   prev_action_ = act;
