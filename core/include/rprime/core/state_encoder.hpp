@@ -102,7 +102,9 @@ class three_signal_encoder {
   // (farthest, degree 1; see fuzzy_encoder::classify_reading), so the front
   // is the nearest valid disc, or 0xFFFF when none is. Pure, inlined.
   struct signal_readings {
-    std::uint16_t left, front, right;
+    std::uint16_t left = 0;   // disc 0, mm (0xFFFF: invalid)
+    std::uint16_t front = 0;  // min of discs 1..5, mm (0xFFFF: none valid)
+    std::uint16_t right = 0;  // disc 6, mm (0xFFFF: invalid)
   };
   [[nodiscard, gnu::always_inline]] static signal_readings readings(const observation& obs);
 
