@@ -21,6 +21,7 @@
 
 using namespace rprime;
 using faults::can_fault_config;
+using faults::test::check_drives_again;
 
 namespace {
 
@@ -82,6 +83,18 @@ void check_oracle(const can_rig& r) {
   CHECK(r.port.counts().motion_without_set == 0);
 }
 
+// A cycle that lost a frame (drop or wrong DLC) delivers no set: every
+// damaged cycle's partial set is dropped as incomplete, except the ones a
+// link loss (three damaged cycles in a row) discards with the assembler's
+// history; each loss is followed by a link-up.
+void check_damaged_cycles(const can_rig& r) {
+  const auto& c = r.port.counts();
+  CHECK(r.link.stats().sensor_sets == r.robot.stats().cycles - c.damaged_cycles);
+  CHECK(r.rx().incomplete <= c.damaged_cycles);
+  CHECK(r.rx().incomplete + r.link.stats().link_losses >= c.damaged_cycles);
+  CHECK(r.link.stats().link_ups == r.link.stats().link_losses + 1);
+}
+
 }  // namespace
 
 TEST_CASE("CAN, no faults: every cycle is a set, every tick drives", "[faults][can]") {
@@ -96,20 +109,11 @@ TEST_CASE("CAN, no faults: every cycle is a set, every tick drives", "[faults][c
 }
 
 TEST_CASE("CAN, 3% dropped sensor frames: one incomplete set per damaged cycle", "[faults][can]") {
-  can_fault_config cfg;
-  cfg.seed = 21;
-  cfg.drop = 0.03;
-  can_rig r{cfg};
+  can_rig r{{.seed = 21, .drop = 0.03}};
   r.run_ms(300'000);
   const auto& c = r.port.counts();
   CHECK(c.dropped > 60);
-  CHECK(r.link.stats().sensor_sets == r.robot.stats().cycles - c.damaged_cycles);
-  // Every damaged cycle's partial set is dropped as incomplete, except the
-  // ones a link loss (three damaged cycles in a row) discards with the
-  // assembler's history.
-  CHECK(r.rx().incomplete <= c.damaged_cycles);
-  CHECK(r.rx().incomplete + r.link.stats().link_losses >= c.damaged_cycles);
-  CHECK(r.link.stats().link_ups == r.link.stats().link_losses + 1);
+  check_damaged_cycles(r);
   CHECK(r.link.stats().sensor_sets == c.sets_delivered);
   CHECK(r.rx().rejected() == 0);
   check_oracle(r);
@@ -119,10 +123,7 @@ TEST_CASE("CAN, 3% dropped sensor frames: one incomplete set per damaged cycle",
 }
 
 TEST_CASE("CAN, 5% duplicated frames: each duplicate is one stale frame, no set lost", "[faults][can]") {
-  can_fault_config cfg;
-  cfg.seed = 22;
-  cfg.duplicate = 0.05;
-  can_rig r{cfg};
+  can_rig r{{.seed = 22, .duplicate = 0.05}};
   r.run_ms(120'000);
   const auto& c = r.port.counts();
   CHECK(c.duplicated > 50);
@@ -135,10 +136,7 @@ TEST_CASE("CAN, 5% duplicated frames: each duplicate is one stale frame, no set 
 }
 
 TEST_CASE("CAN, 5% reordered frames: the assembler takes any order within a cycle", "[faults][can]") {
-  can_fault_config cfg;
-  cfg.seed = 23;
-  cfg.reorder = 0.05;
-  can_rig r{cfg};
+  can_rig r{{.seed = 23, .reorder = 0.05}};
   r.run_ms(120'000);
   const auto& c = r.port.counts();
   CHECK(c.reordered > 50);
@@ -149,30 +147,18 @@ TEST_CASE("CAN, 5% reordered frames: the assembler takes any order within a cycl
 }
 
 TEST_CASE("CAN, 3% wrong DLC: each is counted, its cycle's set is dropped", "[faults][can]") {
-  can_fault_config cfg;
-  cfg.seed = 24;
-  cfg.wrong_dlc = 0.03;
-  can_rig r{cfg};
+  can_rig r{{.seed = 24, .wrong_dlc = 0.03}};
   r.run_ms(300'000);
   const auto& c = r.port.counts();
   CHECK(c.wrong_dlc > 60);
   CHECK(r.rx().wrong_dlc == c.wrong_dlc);
-  CHECK(r.link.stats().sensor_sets == r.robot.stats().cycles - c.damaged_cycles);
-  // Every damaged cycle's partial set is dropped as incomplete, except the
-  // ones a link loss (three damaged cycles in a row) discards with the
-  // assembler's history.
-  CHECK(r.rx().incomplete <= c.damaged_cycles);
-  CHECK(r.rx().incomplete + r.link.stats().link_losses >= c.damaged_cycles);
-  CHECK(r.link.stats().link_ups == r.link.stats().link_losses + 1);
+  check_damaged_cycles(r);
   check_oracle(r);
   print_row("wrong DLC (3%)", c.wrong_dlc, "link wrong_dlc", r.rx().wrong_dlc);
 }
 
 TEST_CASE("CAN, 3% error frames: each counted (bus-off separately), no set lost", "[faults][can]") {
-  can_fault_config cfg;
-  cfg.seed = 25;
-  cfg.error_frame = 0.03;
-  can_rig r{cfg};
+  can_rig r{{.seed = 25, .error_frame = 0.03}};
   r.run_ms(120'000);
   const auto& c = r.port.counts();
   CHECK(c.error_frames > 20);
@@ -212,14 +198,8 @@ TEST_CASE("CAN, interface down for 1 s: link lost, no motion, robot stopped, lin
 }
 
 TEST_CASE("CAN, everything at once for 10 minutes: never moves without a fresh set", "[faults][can]") {
-  can_fault_config cfg;
-  cfg.seed = 26;
-  cfg.drop = 0.01;
-  cfg.duplicate = 0.01;
-  cfg.reorder = 0.01;
-  cfg.wrong_dlc = 0.01;
-  cfg.error_frame = 0.01;
-  can_rig r{cfg};
+  can_rig r{{.seed = 26, .drop = 0.01, .duplicate = 0.01, .reorder = 0.01, .wrong_dlc = 0.01,
+             .error_frame = 0.01}};
   r.run_ms(300'000);
   r.port.take_down(1500);
   r.run_ms(300'000);
@@ -231,9 +211,7 @@ TEST_CASE("CAN, everything at once for 10 minutes: never moves without a fresh s
   // The outage, plus any run of three damaged cycles (~8% of cycles are).
   CHECK(r.link.stats().link_losses >= 1);
   CHECK(r.link.stats().link_ups == r.link.stats().link_losses + 1);
-  const auto steps = r.loop.counters().steps;
-  r.run_ms(1000);
-  CHECK(r.loop.counters().steps >= steps + 5);
+  check_drives_again(r);
   check_oracle(r);
   std::printf("faults-table: can-mixed | frames %u: dropped %u, dup %u, reordered %u, wrong dlc %u, error frames %u, "
               "down 1 | link: sets %u of %u cycles, incomplete %u, stale %u, wrong_dlc %u, error_frames %u, losses %u "

@@ -14,6 +14,7 @@
 
 using namespace rprime;
 using faults::psos_fault_config;
+using faults::test::check_drives_again;
 using faults::test::psos_rig;
 
 namespace {
@@ -48,11 +49,7 @@ TEST_CASE("no faults: every SIP arrives, every tick drives, nothing is counted",
 }
 
 TEST_CASE("1% flipped bits and 1% bad checksums: each is one bad checksum, no good SIP is lost", "[faults][psos]") {
-  psos_fault_config cfg;
-  cfg.seed = 11;
-  cfg.flip_bit = 0.01;
-  cfg.bad_checksum = 0.01;
-  psos_rig r{cfg};
+  psos_rig r{{.seed = 11, .flip_bit = 0.01, .bad_checksum = 0.01}};
   REQUIRE(r.run_until_connected(2000));
   r.run_ms(300'000);  // 3000 SIPs
   const auto& c = r.proxy.counts();
@@ -73,12 +70,7 @@ TEST_CASE("1% flipped bits and 1% bad checksums: each is one bad checksum, no go
 }
 
 TEST_CASE("junk bursts without headers are counted byte for byte and cost no packet", "[faults][psos]") {
-  psos_fault_config cfg;
-  cfg.seed = 12;
-  cfg.junk_burst = 0.05;
-  cfg.junk_min = 1;
-  cfg.junk_max = 64;
-  psos_rig r{cfg};
+  psos_rig r{{.seed = 12, .junk_burst = 0.05, .junk_min = 1, .junk_max = 64}};
   REQUIRE(r.run_until_connected(2000));
   r.run_ms(120'000);
   const auto& c = r.proxy.counts();
@@ -96,13 +88,7 @@ TEST_CASE("junk bursts without headers are counted byte for byte and cost no pac
 
 TEST_CASE("junk bursts with fake FA FB headers: one rejection each, the rescan keeps every real SIP",
           "[faults][psos]") {
-  psos_fault_config cfg;
-  cfg.seed = 13;
-  cfg.junk_burst = 0.05;
-  cfg.junk_min = 3;
-  cfg.junk_max = 40;
-  cfg.junk_headers = true;
-  psos_rig r{cfg};
+  psos_rig r{{.seed = 13, .junk_burst = 0.05, .junk_min = 3, .junk_max = 40, .junk_headers = true}};
   REQUIRE(r.run_until_connected(2000));
   r.run_ms(120'000);
   const auto& c = r.proxy.counts();
@@ -116,10 +102,7 @@ TEST_CASE("junk bursts with fake FA FB headers: one rejection each, the rescan k
 }
 
 TEST_CASE("5% dropped SIPs: the loop refuses to drive on a disc older than one sweep", "[faults][psos]") {
-  psos_fault_config cfg;
-  cfg.seed = 14;
-  cfg.drop_sip = 0.05;
-  psos_rig r{cfg};
+  psos_rig r{{.seed = 14, .drop_sip = 0.05}};
   REQUIRE(r.run_until_connected(3000));
   r.run_ms(300'000);
   const auto& c = r.proxy.counts();
@@ -227,13 +210,7 @@ TEST_CASE("a closed controller stream: link lost at once, one stop attempt, reco
 }
 
 TEST_CASE("everything at once for 10 minutes: counters add up, never moves blind", "[faults][psos]") {
-  psos_fault_config cfg;
-  cfg.seed = 15;
-  cfg.flip_bit = 0.01;
-  cfg.bad_checksum = 0.01;
-  cfg.drop_sip = 0.02;
-  cfg.junk_burst = 0.02;
-  psos_rig r{cfg};
+  psos_rig r{{.seed = 15, .drop_sip = 0.02, .flip_bit = 0.01, .bad_checksum = 0.01, .junk_burst = 0.02}};
   REQUIRE(r.run_until_connected(3000));
   r.run_ms(200'000);
   r.proxy.stall(3000);
@@ -248,9 +225,7 @@ TEST_CASE("everything at once for 10 minutes: counters add up, never moves blind
   CHECK(r.bot.link().stats().connects == 3);
   CHECK(rx.junk_bytes >= c.junk_bytes);
   CHECK(rx.bad_checksum >= c.flipped + c.bad_checksums);
-  const auto steps = r.loop.counters().steps;
-  r.run_ms(1000);
-  CHECK(r.loop.counters().steps >= steps + 5);  // driving again
+  check_drives_again(r);
   check_oracle(r);
   std::printf("faults-table: psos-mixed | sips %u, dropped %u, flipped %u, bad checksum %u, junk bursts %u (%u B) | "
               "client: bad_checksum %u, junk %u B, sips %u, losses %u, connects %u | loop: ticks %u, steps %u, "

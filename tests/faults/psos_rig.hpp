@@ -26,6 +26,15 @@ inline sim::simulator corridor_sim(std::uint64_t seed) {
   return sim::simulator(w.value(), sim::robot_config{}, seed);
 }
 
+// After a faulty run, for either rig (a loop and run_ms): the loop takes at
+// least 5 steps in the next second (10 ticks), i.e. it drives again.
+template <class Rig>
+void check_drives_again(Rig& r) {
+  const auto steps = r.loop.counters().steps;
+  r.run_ms(1000);
+  CHECK(r.loop.counters().steps >= steps + 5);
+}
+
 struct psos_rig {
   static constexpr hal::millis step_ms = 10;     // simulation of the host's poll cadence
   static constexpr hal::millis tick_ms = 100;    // the controller's own period
