@@ -1,8 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "rprime/sim/loader.hpp"
 #include "rprime/sim/simulator.hpp"
@@ -14,18 +16,30 @@ namespace {
 
 const std::filesystem::path data_dir = RPRIME_TEST_DATA_DIR;
 
-// Parses `text` as a world and returns the error it must produce.
-load_error world_error(const std::string& text) {
-  const load_result<world> r = parse_world_toml(text, "w.toml");
+// The error of a load that must fail.
+template <class T>
+load_error error_of(const load_result<T>& r) {
   REQUIRE_FALSE(r.ok());
   return r.error();
 }
+
+// Parses `text` as a world and returns the error it must produce.
+load_error world_error(const std::string& text) { return error_of(parse_world_toml(text, "w.toml")); }
 
 const std::string square = R"(
 [[wall]]
 points = [[0, 0], [3000, 0], [3000, 3000], [0, 3000]]
 closed = true
 )";
+
+// A world text that must fail to load: at `line` (0: any line), with a
+// message that contains each of `says`.
+struct bad_world {
+  const char* what;
+  std::string text;
+  std::uint32_t line;
+  std::vector<std::string> says;
+};
 
 }  // namespace
 
@@ -65,75 +79,43 @@ TEST_CASE("errors name the file and the line", "[sim][files]") {
 }
 
 TEST_CASE("invalid worlds: each mistake is reported at its line", "[sim][files]") {
-  SECTION("TOML syntax") {
-    const load_error e = world_error(square + "\n[[box]]\ncenter = [1, 2\n");
-    CHECK(e.line == 7);
+  const std::vector<bad_world> cases = {
+      {"TOML syntax", square + "\n[[box]]\ncenter = [1, 2\n", 7, {}},
+      {"unknown key", square + "\n[[circle]]\ncenter = [1, 2]\nradius = 5\n", 8, {"unknown key 'radius'", "radius_mm"}},
+      {"wrong type", square + "\n[[circle]]\ncenter = [1, 2]\nradius_mm = \"big\"\n", 8, {"expected a number"}},
+      {"a point that is not [x, y]", square + "\n[[box]]\ncenter = [1, 2, 3]\nsize = [1, 1]\n", 7, {}},
+      {"missing required key", square + "\n[[box]]\ncenter = [1, 2]\n", 6, {"box[0].size: missing"}},
+      {"zero-length wall", "[[wall]]\npoints = [[0, 0], [0, 0]]\n", 2, {}},
+      {"sonar value out of range", square + "\n[sonar]\nrays = 0\n", 7, {"sonar.rays"}},
+      {"person with both a path and a random walk",
+       square + "\n[[person]]\npath = [[1, 1], [2, 2]]\nrandom_walk = { min = [0, 0], max = [900, 900] }\n", 6, {}},
+      {"random walk area too small for the person",
+       square + "\n[[person]]\nrandom_walk = { min = [0, 0], max = [400, 400] }\n", 7, {"too small"}},
+      {"a person's route through a wall",
+       square + "\n[[wall]]\npoints = [[1500, 0], [1500, 2000]]\n\n[[person]]\npath = [[500, 500],\n [2500, 500]]\n", 10,
+       {"person[0].path[0]"}},
+      {"a person starting inside a pillar",
+       square + "\n[[circle]]\ncenter = [500, 500]\nradius_mm = 100\n\n[[person]]\npath = [[2000, 2000], [500, 600]]\n"
+                "loop = false\n",
+       11, {"person[0].path[1]"}},
+      {"a looping route that ends where it starts (a zero-length leg: the person froze there)",
+       square + "\n[[person]]\npath = [[500, 500], [1500, 500],\n [500, 500]]\n", 8,
+       {"person[0].path[2]: repeats path[0]"}},
+      {"a coordinate beyond 100 km", "[[wall]]\npoints = [[0, 0], [1e12, 0]]\n", 0, {"1e8"}},
+      {"a nan coordinate", square + "\n[[circle]]\ncenter = [nan, 0]\nradius_mm = 5\n", 7, {}},
+      {"a radius beyond 100 km", square + "\n[[circle]]\ncenter = [0, 0]\nradius_mm = 1e300\n", 6, {}},
+      {"an empty world", "name = \"nothing\"\n", 0, {"no walls"}},
+  };
+  for (const bad_world& c : cases) {
+    DYNAMIC_SECTION(c.what) {
+      const load_error e = world_error(c.text);
+      if (c.line != 0) CHECK(e.line == c.line);
+      for (const std::string& part : c.says) CHECK_THAT(e.message, Contains(part));
+    }
   }
-  SECTION("unknown key") {
-    const load_error e = world_error(square + "\n[[circle]]\ncenter = [1, 2]\nradius = 5\n");
-    CHECK(e.line == 8);
-    CHECK_THAT(e.message, Contains("unknown key 'radius'"));
-    CHECK_THAT(e.message, Contains("radius_mm"));
-  }
-  SECTION("wrong type") {
-    const load_error e = world_error(square + "\n[[circle]]\ncenter = [1, 2]\nradius_mm = \"big\"\n");
-    CHECK(e.line == 8);
-    CHECK_THAT(e.message, Contains("expected a number"));
-  }
-  SECTION("a point that is not [x, y]") {
-    const load_error e = world_error(square + "\n[[box]]\ncenter = [1, 2, 3]\nsize = [1, 1]\n");
-    CHECK(e.line == 7);
-  }
-  SECTION("missing required key") {
-    const load_error e = world_error(square + "\n[[box]]\ncenter = [1, 2]\n");
-    CHECK(e.line == 6);
-    CHECK_THAT(e.message, Contains("box[0].size: missing"));
-  }
-  SECTION("zero-length wall") {
-    const load_error e = world_error("[[wall]]\npoints = [[0, 0], [0, 0]]\n");
-    CHECK(e.line == 2);
-  }
-  SECTION("sonar value out of range") {
-    const load_error e = world_error(square + "\n[sonar]\nrays = 0\n");
-    CHECK(e.line == 7);
-    CHECK_THAT(e.message, Contains("sonar.rays"));
-  }
-  SECTION("person with both a path and a random walk") {
-    const load_error e = world_error(square + "\n[[person]]\npath = [[1, 1], [2, 2]]\nrandom_walk = { min = [0, 0], max = [900, 900] }\n");
-    CHECK(e.line == 6);
-  }
-  SECTION("random walk area too small for the person") {
-    const load_error e = world_error(square + "\n[[person]]\nrandom_walk = { min = [0, 0], max = [400, 400] }\n");
-    CHECK(e.line == 7);
-    CHECK_THAT(e.message, Contains("too small"));
-  }
-  SECTION("a person's route through a wall") {
-    const load_error e = world_error(square + "\n[[wall]]\npoints = [[1500, 0], [1500, 2000]]\n\n[[person]]\n"
-                                              "path = [[500, 500],\n [2500, 500]]\n");
-    CHECK(e.line == 10);
-    CHECK_THAT(e.message, Contains("person[0].path[0]"));
-  }
-  SECTION("a person starting inside a pillar") {
-    const load_error e = world_error(square + "\n[[circle]]\ncenter = [500, 500]\nradius_mm = 100\n\n"
-                                              "[[person]]\npath = [[2000, 2000], [500, 600]]\nloop = false\n");
-    CHECK(e.line == 11);
-    CHECK_THAT(e.message, Contains("person[0].path[1]"));
-  }
-  SECTION("a looping route that ends where it starts (a zero-length leg: the person froze there)") {
-    const load_error e = world_error(square + "\n[[person]]\npath = [[500, 500], [1500, 500],\n [500, 500]]\n");
-    CHECK(e.line == 8);
-    CHECK_THAT(e.message, Contains("person[0].path[2]: repeats path[0]"));
+  SECTION("the same route without loop = false is valid") {
     CHECK(parse_world_toml(square + "\n[[person]]\npath = [[500, 500], [1500, 500], [500, 500]]\nloop = false\n", "t")
               .ok());
-  }
-  SECTION("coordinates beyond 100 km, and nan") {
-    CHECK_THAT(world_error("[[wall]]\npoints = [[0, 0], [1e12, 0]]\n").message, Contains("1e8"));
-    CHECK(world_error(square + "\n[[circle]]\ncenter = [nan, 0]\nradius_mm = 5\n").line == 7);
-    CHECK(world_error(square + "\n[[circle]]\ncenter = [0, 0]\nradius_mm = 1e300\n").line == 6);
-  }
-  SECTION("an empty world") {
-    const load_error e = world_error("name = \"nothing\"\n");
-    CHECK_THAT(e.message, Contains("no walls"));
   }
 }
 
@@ -193,11 +175,7 @@ TEST_CASE("a home inside the closed box confines start poses to it", "[sim][file
 }
 
 TEST_CASE("bad .map files are refused at the offending line", "[sim][files][map]") {
-  auto err = [](const std::string& text) {
-    const load_result<world> r = parse_map(text, "x.map");
-    REQUIRE_FALSE(r.ok());
-    return r.error();
-  };
+  auto err = [](const std::string& text) { return error_of(parse_map(text, "x.map")); };
   CHECK(err("not a map\nLINES\n0 0 1 1\n").line == 1);
   CHECK(err("2D-Map\nLINES\n0 0 1000 0\n0 0 1000\n").line == 4);
   CHECK(err("2D-Map\nLINES\n0 0 1000 zz\n").line == 3);
@@ -253,11 +231,7 @@ TEST_CASE("robot files: values, overrides and errors", "[sim][files][robot]") {
   CHECK(ok.value().sonars.size() == 1);
   CHECK(ok.value().sonar.noise_fraction == 0.0);
 
-  auto err = [](const std::string& text) {
-    const auto r = parse_robot_toml(text, "r.toml");
-    REQUIRE_FALSE(r.ok());
-    return r.error();
-  };
+  auto err = [](const std::string& text) { return error_of(parse_robot_toml(text, "r.toml")); };
   CHECK(err("radius_mm = 220\nmax_speed = 3\n").line == 2);
   CHECK(err("radius_mm = 220\n[actions]\nforward = { v_mm_s = 500 }\n").line == 3);
   CHECK_THAT(err("[[sonars]]\nx_mm = 500\ny_mm = 0\ntheta_deg = 0\n").message, Contains("outside the body"));
