@@ -32,6 +32,9 @@ points = [[0, 0], [3000, 0], [3000, 3000], [0, 3000]]
 closed = true
 )";
 
+// Inside small.map's closed box (x 2500..4500, y 2500..3800 mm, open bounds).
+bool in_small_map_box(const pose& p) { return p.x_mm > 2500 && p.x_mm < 4500 && p.y_mm > 2500 && p.y_mm < 3800; }
+
 // A world text that must fail to load: at `line` (0: any line), with a
 // message that contains each of `says`.
 struct bad_world {
@@ -144,20 +147,16 @@ TEST_CASE("start poses in a .map are reachable from home and never inside a clos
   for (int i = 0; i < 500; ++i) {
     const auto p = sim.sample_start_pose();
     REQUIRE(p.ok());
-    const vec2 c{p.value().x_mm, p.value().y_mm};
-    const bool in_box = c.x > 2500 && c.x < 4500 && c.y > 2500 && c.y < 3800;
-    REQUIRE_FALSE(in_box);
-    REQUIRE(c.x > 220);
-    REQUIRE(c.x < 4780);
+    REQUIRE_FALSE(in_small_map_box(p.value()));
+    REQUIRE(p.value().x_mm > 220);
+    REQUIRE(p.value().x_mm < 4780);
   }
   // Without a home the closed box is still excluded (largest inner region).
   world no_home = r.value();
   no_home.home.reset();
   simulator sim2(no_home, robot_config{}, 9);
   for (int i = 0; i < 200; ++i) {
-    const pose p = sim2.sample_start_pose().value();
-    const vec2 c{p.x_mm, p.y_mm};
-    REQUIRE_FALSE((c.x > 2500 && c.x < 4500 && c.y > 2500 && c.y < 3800));
+    REQUIRE_FALSE(in_small_map_box(sim2.sample_start_pose().value()));
   }
 }
 
@@ -168,9 +167,7 @@ TEST_CASE("a home inside the closed box confines start poses to it", "[sim][file
   w.home = vec2{3500, 3150};
   simulator sim(w, robot_config{}, 2);
   for (int i = 0; i < 100; ++i) {
-    const pose p = sim.sample_start_pose().value();
-    const vec2 c{p.x_mm, p.y_mm};
-    REQUIRE((c.x > 2500 && c.x < 4500 && c.y > 2500 && c.y < 3800));
+    REQUIRE(in_small_map_box(sim.sample_start_pose().value()));
   }
 }
 
