@@ -131,8 +131,11 @@ inline constexpr signal_def motor_signals[] = {
      "rotational velocity in 0.01 deg/s, + counter-clockwise; the robot clamps"},
     u8("cycle", 48, "cycle counter of the sensor set this command answers"),
 };
+// The cycle counter that makes sonar_a, sonar_b, sonar_c and bump one sensor
+// set: the same signal, first in each of the four.
+inline constexpr signal_def sensor_cycle = u8("cycle", 0, "robot cycle counter, shared by sonar_a/b/c and bump");
 inline constexpr signal_def sonar_a_signals[] = {
-    u8("cycle", 0, "robot cycle counter, shared by sonar_a/b/c and bump"),
+    sensor_cycle,
     bit("valid0", 8, "disc 0 has an echo"),
     bit("valid1", 9, "disc 1 has an echo"),
     bit("valid2", 10, "disc 2 has an echo"),
@@ -141,7 +144,7 @@ inline constexpr signal_def sonar_a_signals[] = {
     u16("range2", 48, "mm", "disc 2 (+15 deg)"),
 };
 inline constexpr signal_def sonar_b_signals[] = {
-    u8("cycle", 0, "robot cycle counter, shared by sonar_a/b/c and bump"),
+    sensor_cycle,
     bit("valid3", 8, "disc 3 has an echo"),
     bit("valid4", 9, "disc 4 has an echo"),
     bit("valid5", 10, "disc 5 has an echo"),
@@ -150,12 +153,12 @@ inline constexpr signal_def sonar_b_signals[] = {
     u16("range5", 48, "mm", "disc 5 (-30 deg)"),
 };
 inline constexpr signal_def sonar_c_signals[] = {
-    u8("cycle", 0, "robot cycle counter, shared by sonar_a/b/c and bump"),
+    sensor_cycle,
     bit("valid6", 8, "disc 6 has an echo"),
     u16("range6", 16, "mm", "disc 6 (right, -90 deg)"),
 };
 inline constexpr signal_def bump_signals[] = {
-    u8("cycle", 0, "robot cycle counter, shared by sonar_a/b/c and bump"),
+    sensor_cycle,
     bit("bump_left", 8, "contact on the left"),
     bit("bump_right", 9, "contact on the right"),
     bit("stall_left", 10, "left wheel stalled"),
