@@ -23,19 +23,12 @@
 #include "rprime/can/messages.hpp"
 #include "rprime/sim/can_robot.hpp"
 #include "rprime/sim/simulator.hpp"
+#include "sim_room.hpp"
 
 namespace {
 
 using namespace rprime;
 using rprime::fuzz::check;
-
-sim::world room() {
-  sim::world w;
-  w.name = "fuzz-room";
-  const sim::vec2 c[4] = {{0, 0}, {6000, 0}, {6000, 4000}, {0, 4000}};
-  for (int i = 0; i < 4; ++i) (void)w.add_segment({c[i], c[(i + 1) % 4]});
-  return w;
-}
 
 }  // namespace
 
@@ -44,7 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   fakes::manual_clock clock(100);
   fakes::fake_can_port port;
-  static sim::simulator world(room(), sim::robot_config{}, 9);  // built once: reset per input
+  // Built once: reset per input.
+  static sim::simulator world(fuzz::walled_room("fuzz-room", 6000, 4000), sim::robot_config{}, 9);
   world.reset(9);
   (void)world.set_pose(2000, 2000, 0);
   sim::can_robot_config cfg;

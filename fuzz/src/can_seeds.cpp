@@ -16,6 +16,7 @@
 #include "rprime/can/robot_link.hpp"
 #include "rprime/sim/can_robot.hpp"
 #include "rprime/sim/simulator.hpp"
+#include "sim_room.hpp"
 
 namespace {
 
@@ -35,14 +36,6 @@ void write(const std::filesystem::path& p, const std::vector<std::uint8_t>& byte
                                            static_cast<std::streamsize>(bytes.size()));
 }
 
-sim::world room() {
-  sim::world w;
-  w.name = "seed-room";
-  const sim::vec2 c[4] = {{0, 0}, {5000, 0}, {5000, 3000}, {0, 3000}};
-  for (int i = 0; i < 4; ++i) (void)w.add_segment({c[i], c[(i + 1) % 4]});
-  return w;
-}
-
 // `cycles` lock-step cycles; the controller drives forward, then turns.
 // link_script: the robot's frames per cycle as the can_link script (one
 // bytes record + a 100 ms advance, and a set_velocity action per cycle);
@@ -54,7 +47,7 @@ void exchange(int cycles, bool drop_some, std::vector<std::uint8_t>& link_script
   robot_script.assign(1, 1);
   fakes::manual_clock clock(1000);
   fakes::fake_can_port robot_port, ctl_port;
-  sim::simulator s(room(), sim::robot_config{}, 5);
+  sim::simulator s(fuzz::walled_room("seed-room", 5000, 3000), sim::robot_config{}, 5);
   (void)s.set_pose(1500, 1500, 0);
   sim::can_robot_config rc;
   rc.pacing = sim::can_pacing::lockstep;

@@ -22,6 +22,7 @@
 #include "rprime/psos/sip.hpp"
 #include "rprime/sim/psos_server.hpp"
 #include "rprime/sim/simulator.hpp"
+#include "sim_room.hpp"
 
 namespace {
 
@@ -31,10 +32,7 @@ using rprime::fuzz::check;
 // A 6 m x 4 m room with a pillar: cheap to build, and the robot can reach
 // a wall within a few seconds of fuzzed driving.
 sim::world room() {
-  sim::world w;
-  w.name = "fuzz-room";
-  const sim::vec2 c[4] = {{0, 0}, {6000, 0}, {6000, 4000}, {0, 4000}};
-  for (int i = 0; i < 4; ++i) (void)w.add_segment({c[i], c[(i + 1) % 4]});
+  sim::world w = fuzz::walled_room("fuzz-room", 6000, 4000);
   (void)w.add_circle({{4500, 2000}, 300});
   return w;
 }

@@ -10,23 +10,12 @@
 #include "fuzz_util.hpp"
 #include "rprime/sim/loader.hpp"
 #include "sim_check.hpp"
-
-namespace {
-
-rprime::sim::world room() {
-  rprime::sim::world w;
-  w.name = "fuzz-room";
-  const rprime::sim::vec2 c[4] = {{0, 0}, {8000, 0}, {8000, 6000}, {0, 6000}};
-  for (int i = 0; i < 4; ++i) (void)w.add_segment({c[i], c[(i + 1) % 4]});
-  return w;
-}
-
-}  // namespace
+#include "sim_room.hpp"
 
 // NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace rprime;
-  static const sim::world w = room();
+  static const sim::world w = fuzz::walled_room("fuzz-room", 8000, 6000);
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const sim::load_result<sim::robot_config> r = sim::parse_robot_toml(text, "fuzz.toml");
   if (!r.ok()) {
