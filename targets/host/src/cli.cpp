@@ -265,6 +265,16 @@ int interrupted_exit(std::ostream& out, std::ostream& err, const controller& c, 
   return exit_interrupted;
 }
 
+// --log: the per-step CSV sink for `path`, or none for an empty path. False,
+// with the reason in `problem`, when the file cannot be opened.
+bool open_log(const std::string& path, std::unique_ptr<csv_log_sink>& log, std::string& problem) {
+  if (path.empty()) return true;
+  log = std::make_unique<csv_log_sink>(path);
+  if (log->ok()) return true;
+  problem = log->error();
+  return false;
+}
+
 void print_phase(std::ostream& out, const char* name, const phase_counts& p, bool truth) {
   out << "  " << name << ": " << p.steps << " steps, " << p.collisions << " collision steps (" << p.contacts
       << " contacts)";
@@ -299,10 +309,7 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   auto link = open_robot_link(o.link, e);
   if (!link) return usage(err, e);
   std::unique_ptr<csv_log_sink> log;
-  if (!o.log.empty()) {
-    log = std::make_unique<csv_log_sink>(o.log);
-    if (!log->ok()) return usage(err, log->error());
-  }
+  if (!open_log(o.log, log, e)) return usage(err, e);
   out << "rprime run: " << link->describe() << (o.learn ? ", learning" : ", greedy") << "\n";
   session s(*link, *ctrl);
   metrics_recorder metrics;
@@ -368,10 +375,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   auto link = open_robot_link(o.link, e);
   if (!link) return usage(err, e);
   std::unique_ptr<csv_log_sink> log;
-  if (!o.log.empty()) {
-    log = std::make_unique<csv_log_sink>(o.log);
-    if (!log->ok()) return usage(err, log->error());
-  }
+  if (!open_log(o.log, log, e)) return usage(err, e);
   out << "rprime train: " << core::to_string(ac.algo) << " on " << link->describe() << ", seed " << o.link.seed
       << "\n";
   if (ctrl->encoder() != encoder_kind::three || core::image_version_for(ac) != 1) {
