@@ -37,6 +37,67 @@ namespace rprime::core::detail {
 // An action's table column, 0..3.
 constexpr std::uint8_t index_of(action a) { return static_cast<std::uint8_t>(a); }
 
+// For a 4-bit mask of tied actions: (number of set bits) << 4 | lowest set
+// bit (0 for the empty mask, which never occurs).
+inline constexpr std::uint8_t tie_info[16] = {0x00, 0x10, 0x11, 0x20, 0x12, 0x20, 0x21, 0x30,
+                                              0x13, 0x20, 0x21, 0x30, 0x22, 0x30, 0x31, 0x40};
+
+// (u * n) >> 32 for n <= 4 in 32-bit arithmetic: u = uh * 2^16 + ul gives
+// floor(u n / 2^32) = floor((uh n + floor(ul n / 2^16)) / 2^16) (checked
+// against the 64-bit product for every u and n).
+constexpr std::uint32_t scale_draw(std::uint32_t u, std::uint32_t n) {
+  return ((u >> 16) * n + (((u & 0xFFFFu) * n) >> 16)) >> 16;
+}
+
+// The actions whose value equals the row maximum `best` (bit a for action a).
+// pre: best is the maximum of the four, so the mask is never empty.
+[[gnu::always_inline]] inline unsigned tied_mask(std::int32_t v0, std::int32_t v1, std::int32_t v2, std::int32_t v3,
+                                                 std::int32_t best) {
+  return (v0 == best ? 1u : 0u) | (v1 == best ? 2u : 0u) | (v2 == best ? 4u : 0u) | (v3 == best ? 8u : 0u);
+}
+
+// The greedy action among the tied ones: the only one, or for n > 1 ties
+// the k-th from the lowest (k from 0), k = scale_draw(u_tie, n).
+[[gnu::always_inline]] inline unsigned greedy_of(unsigned tied, std::uint32_t u_tie) {
+  unsigned greedy = tie_info[tied] & 0xFu;
+  const unsigned n = tie_info[tied] >> 4;
+  if (n > 1) {  // scale_draw(u_tie, 1) is 0: the first is the only choice
+    std::uint32_t k = scale_draw(u_tie, n);
+    unsigned rest = tied;
+    for (; k > 0; --k) rest &= rest - 1u;  // drops the lowest tied action
+    greedy = tie_info[rest] & 0xFu;
+  }
+  return greedy;
+}
+
+// ε-greedy: a learn step explores iff u_explore < ε·2^32, i.e.
+// floor(u_explore / 4) < ε.raw (ε.raw is an integer in [0, 2^30]).
+[[gnu::always_inline]] inline bool explores(step_kind kind, std::uint32_t u_explore, q30 epsilon) {
+  return kind == step_kind::learn && (u_explore >> 2) < static_cast<std::uint32_t>(epsilon.raw);
+}
+
+// The action taken: the teacher's on a teach step, u_action's top two bits
+// when exploring, else the greedy one.
+[[gnu::always_inline]] inline action chosen(step_kind kind, bool explore, action teacher, unsigned greedy,
+                                            std::uint32_t u_action) {
+  if (kind == step_kind::teach) return teacher;
+  if (explore) return static_cast<action>(u_action >> 30);
+  return static_cast<action>(greedy);
+}
+
+// Fills the choice fields of a step record (`tied` as from tied_mask).
+[[gnu::always_inline]] inline void record_choice(step_record& rec, step_kind kind, std::uint16_t state, q16 phi,
+                                                 bool bump, action act, bool explore, unsigned tied, q16 rho) {
+  rec.kind = kind;
+  rec.state = state;
+  rec.phi = phi;
+  rec.bump = bump;
+  rec.act = act;
+  rec.explored = explore;
+  rec.greedy = ((tied >> index_of(act)) & 1u) != 0;
+  rec.rho = rho;
+}
+
 // ρ stays within the q16 range in Q32 (see agent.cpp).
 inline constexpr std::int64_t rho_max_raw = std::int64_t{std::numeric_limits<std::int32_t>::max()} << 16;
 inline constexpr std::int64_t rho_min_raw = std::int64_t{std::numeric_limits<std::int32_t>::min()} << 16;

@@ -122,17 +122,6 @@ constexpr std::uint8_t rule_of(const agent_config& c) {
 }
 static_assert(rule_of(agent_config{}) == rule_weighted, "agent::rule_'s initial value is the default configuration's");
 
-// For a 4-bit mask of tied actions: (number of set bits) << 4 | lowest set
-// bit (0 for the empty mask, which never occurs).
-constexpr std::uint8_t tie_info[16] = {0x00, 0x10, 0x11, 0x20, 0x12, 0x20, 0x21, 0x30,
-                                       0x13, 0x20, 0x21, 0x30, 0x22, 0x30, 0x31, 0x40};
-
-// (u * n) >> 32 for n <= 4 in 32-bit arithmetic: u = uh * 2^16 + ul gives
-// floor(u n / 2^32) = floor((uh n + floor(ul n / 2^16)) / 2^16) (checked
-// against the 64-bit product for every u and n).
-constexpr std::uint32_t scale_draw(std::uint32_t u, std::uint32_t n) {
-  return ((u >> 16) * n + (((u & 0xFFFFu) * n) >> 16)) >> 16;
-}
 }  // namespace
 
 template <telemetry T>
@@ -223,39 +212,16 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
   const std::uint32_t u_action = action_rng_.next();
   const std::uint32_t u_tie = tie_rng_.next();
   if (!have_best) best = row_max(next_row);
-  // The actions whose value equals the row maximum (bit a), never empty.
-  const std::int32_t best_raw = best.raw;
-  const unsigned tied = (next_row[0].raw == best_raw ? 1u : 0u) | (next_row[1].raw == best_raw ? 2u : 0u) |
-                        (next_row[2].raw == best_raw ? 4u : 0u) | (next_row[3].raw == best_raw ? 8u : 0u);
-  unsigned greedy = tie_info[tied] & 0xFu;  // the first tied action, then the k-th
-  const unsigned n = tie_info[tied] >> 4;
-  if (n > 1) {  // scale_draw(u_tie, 1) is 0: the first is the only choice
-    std::uint32_t k = scale_draw(u_tie, n);  // the k-th (from 0) of the n tied actions
-    unsigned rest = tied;
-    for (; k > 0; --k) rest &= rest - 1u;  // drops the lowest tied action
-    greedy = tie_info[rest] & 0xFu;
+  const unsigned tied = detail::tied_mask(next_row[0].raw, next_row[1].raw, next_row[2].raw, next_row[3].raw, best.raw);
+  const unsigned greedy = detail::greedy_of(tied, u_tie);
+  const bool explore = detail::explores(kind, u_explore, config_.epsilon);
+  const action act = detail::chosen(kind, explore, teacher, greedy, u_action);
+  if constexpr (count) {
+    // explore implies a learn step; spelled out, GCC -Os folds this test into
+    // chosen()'s (M0: 498 instructions per step, 500 without).
+    if (explore && kind != step_kind::teach) ++counters_.explorations;
   }
-  // u < ε·2^32 iff floor(u / 4) < ε.raw (ε.raw is an integer in [0, 2^30]).
-  const bool explore =
-      kind == step_kind::learn && (u_explore >> 2) < static_cast<std::uint32_t>(config_.epsilon.raw);
-  action act = static_cast<action>(greedy);
-  if (kind == step_kind::teach) {
-    act = teacher;
-  } else if (explore) {
-    act = static_cast<action>(u_action >> 30);
-    if constexpr (count) ++counters_.explorations;
-  }
-
-  if constexpr (record) {
-    rec.kind = kind;
-    rec.state = state;
-    rec.phi = phi;
-    rec.bump = bump;
-    rec.act = act;
-    rec.explored = explore;
-    rec.greedy = ((tied >> index_of(act)) & 1u) != 0;
-    rec.rho = rho16_;
-  }
+  if constexpr (record) detail::record_choice(rec, kind, state, phi, bump, act, explore, tied, rho16_);
 
   prev_state_ = state;
   prev_action_ = act;

@@ -41,11 +41,6 @@ std::int32_t interp_row(const q16* table, const fuzzy_neighbour* n, std::uint8_t
   return best;
 }
 
-// (u * n) >> 32 for n <= 4 in 32-bit arithmetic (as agent.cpp).
-constexpr std::uint32_t scale_draw(std::uint32_t u, std::uint32_t n) {
-  return ((u >> 16) * n + (((u & 0xFFFFu) * n) >> 16)) >> 16;
-}
-
 // Moves the weights (Q30 in weight.raw) to q16 summing to exactly one:
 // round each, give the residue to the first heaviest, drop zeros.
 std::uint8_t finish_weights(fuzzy_neighbour* out, std::uint8_t count, std::uint64_t inv) {
@@ -227,35 +222,11 @@ action agent::step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump
   const std::uint32_t u_tie = tie_rng_.next();
   std::int32_t v[action_count];
   const std::int32_t best = interp_row(table_, next, next_count, v, sat_);
-  std::uint32_t n = 0;
-  for (std::uint8_t b = 0; b < action_count; ++b) n += v[b] == best ? 1u : 0u;
-  std::uint32_t k = n > 1 ? scale_draw(u_tie, n) : 0;
-  std::uint8_t greedy = 0;
-  for (std::uint8_t b = 0; b < action_count; ++b) {
-    if (v[b] != best) continue;
-    if (k == 0) {
-      greedy = b;
-      break;
-    }
-    --k;
-  }
-  const bool explore =
-      kind == step_kind::learn && (u_explore >> 2) < static_cast<std::uint32_t>(config_.epsilon.raw);
-  action act = static_cast<action>(greedy);
-  if (kind == step_kind::teach) {
-    act = teacher;
-  } else if (explore) {
-    act = static_cast<action>(u_action >> 30);
-    ++counters_.explorations;
-  }
-  rec.kind = kind;
-  rec.state = state;
-  rec.phi = phi;
-  rec.bump = bump;
-  rec.act = act;
-  rec.explored = explore;
-  rec.greedy = v[index_of(act)] == best;
-  rec.rho = rho16_;
+  const unsigned tied = detail::tied_mask(v[0], v[1], v[2], v[3], best);
+  const bool explore = detail::explores(kind, u_explore, config_.epsilon);
+  const action act = detail::chosen(kind, explore, teacher, detail::greedy_of(tied, u_tie), u_action);
+  if (explore) ++counters_.explorations;
+  detail::record_choice(rec, kind, state, phi, bump, act, explore, tied, rho16_);
 
   prev_state_ = state;
   prev_action_ = act;
