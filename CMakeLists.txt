@@ -22,6 +22,7 @@ option(RPRIME_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; instrumen
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RprimeWarnings)
+include(RprimeLibrary)
 if(RPRIME_BUILD_FUZZ)
   include(fuzz/instrument.cmake)  # before any target: the libraries get the fuzzer's instrumentation
 endif()

@@ -1,11 +1,7 @@
 # rprime::control: the controller loop that ties the HAL to the core.
-add_library(rprime_control STATIC src/loop.cpp src/safety_reflex.cpp)
-add_library(rprime::control ALIAS rprime_control)
-target_include_directories(rprime_control PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-target_link_libraries(rprime_control PUBLIC rprime::hal rprime::core
-  PRIVATE rprime_freestanding_flags rprime_warnings)
+rprime_add_library(rprime_control ALIAS control FREESTANDING
+  SOURCES src/loop.cpp src/safety_reflex.cpp
+  PUBLIC rprime::hal rprime::core)
 
 # A hosted definition of rprime::panic (reason to stderr, then abort()):
 # for host programs and for test binaries, also under newlib with

@@ -1,19 +1,10 @@
 # rprime::can: the CAN message set, its codec, the sensor-set assembler and
 # the controller's HAL backend (robot_link). Portable and freestanding: it
-# builds for Cortex-M0 too.
-add_library(rprime_can STATIC
-  src/messages.cpp
-  src/sensor_assembler.cpp
-  src/robot_link.cpp)
-add_library(rprime::can ALIAS rprime_can)
-target_include_directories(rprime_can PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-target_link_libraries(rprime_can PUBLIC rprime::hal PRIVATE rprime_warnings)
-# Freestanding rules (cmake/RprimeWarnings.cmake: no RTTI on bare metal
-# only); the Cortex-M0 check test still compiles every source with
-# -fno-exceptions -fno-rtti.
-target_link_libraries(rprime_can PRIVATE rprime_freestanding_flags)
+# builds for Cortex-M0 too (the Cortex-M0 check test compiles every source
+# with -fno-exceptions -fno-rtti).
+rprime_add_library(rprime_can ALIAS can FREESTANDING
+  SOURCES src/messages.cpp src/sensor_assembler.cpp src/robot_link.cpp
+  PUBLIC rprime::hal)
 
 if(RPRIME_BARE_METAL)
   return()

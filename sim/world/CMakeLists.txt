@@ -3,27 +3,22 @@
 # nothing on the per-step path allocates.
 find_package(tomlplusplus REQUIRED)
 
-add_library(rprime_sim_world
-  src/geometry.cpp
-  src/world.cpp
-  src/robot.cpp
-  src/free_space.cpp
-  src/simulator.cpp
-  src/sim_hal.cpp
-  src/toml_reader.cpp
-  src/load_world.cpp
-  src/load_map.cpp
-  src/load_robot.cpp
-  src/search.cpp
-  src/spatial_grid.cpp)
-add_library(rprime::sim ALIAS rprime_sim_world)
-target_include_directories(rprime_sim_world PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-target_link_libraries(rprime_sim_world
+rprime_add_library(rprime_sim_world ALIAS sim
+  SOURCES
+    src/geometry.cpp
+    src/world.cpp
+    src/robot.cpp
+    src/free_space.cpp
+    src/simulator.cpp
+    src/sim_hal.cpp
+    src/toml_reader.cpp
+    src/load_world.cpp
+    src/load_map.cpp
+    src/load_robot.cpp
+    src/search.cpp
+    src/spatial_grid.cpp
   PUBLIC rprime::core rprime::hal
-  PRIVATE tomlplusplus::tomlplusplus rprime_warnings)
-target_compile_features(rprime_sim_world PUBLIC cxx_std_20)
+  PRIVATE tomlplusplus::tomlplusplus)
 # find_world()/find_robot() look in the source tree first (so a build tree
 # works from any directory), then beside the executable / install prefix.
 target_compile_definitions(rprime_sim_world PRIVATE
