@@ -198,8 +198,7 @@ TEST_CASE("CAN, interface down for 1 s: link lost, no motion, robot stopped, lin
 }
 
 TEST_CASE("CAN, everything at once for 10 minutes: never moves without a fresh set", "[faults][can]") {
-  can_rig r{{.seed = 26, .drop = 0.01, .duplicate = 0.01, .reorder = 0.01, .wrong_dlc = 0.01,
-             .error_frame = 0.01}};
+  can_rig r{{.seed = 26, .drop = 0.01, .duplicate = 0.01, .reorder = 0.01, .wrong_dlc = 0.01, .error_frame = 0.01}};
   r.run_ms(300'000);
   r.port.take_down(1500);
   r.run_ms(300'000);
