@@ -9,6 +9,7 @@
 #include "rprime/host/metrics.hpp"
 #include "rprime/host/runner.hpp"
 #include "rprime/sim/loader.hpp"
+#include "step_events.hpp"
 
 using rprime::action;
 using namespace rprime::host;
@@ -16,14 +17,7 @@ using namespace rprime::host;
 namespace {
 
 step_event eval_step(action a, bool bump = false, double moved = 0.0, double x = 0.0) {
-  step_event e;
-  e.ph = phase::eval;
-  e.act = a;
-  e.bump_after = bump;
-  e.has_truth = true;
-  e.moved_mm = moved;
-  e.x_mm = x;
-  return e;
+  return cli_test::truth_step(phase::eval, a, bump, moved, x);
 }
 
 }  // namespace

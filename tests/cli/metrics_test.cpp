@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "rprime/host/metrics.hpp"
+#include "step_events.hpp"
 
 using rprime::action;
 using rprime::host::eval_recorder;
@@ -15,17 +16,10 @@ struct feeder {
   rprime::core::step_record rec{};
   std::uint64_t step = 0;
   step_event make(phase p, bool bump, action a = action::forward, double moved = 10.0, double x = 0, double y = 0) {
-    step_event e;
+    step_event e = cli_test::truth_step(p, a, bump, moved, x, y);
     e.step = step++;
-    e.ph = p;
     e.obs = &obs;
     e.rec = &rec;
-    e.act = a;
-    e.bump_after = bump;
-    e.has_truth = true;
-    e.moved_mm = moved;
-    e.x_mm = x;
-    e.y_mm = y;
     return e;
   }
 };
