@@ -13,6 +13,7 @@
 #include "rprime/core/controller.hpp"
 #include "rprime/store/nor_flash.hpp"
 #include "rprime/store/policy_store.hpp"
+#include "targets/random_learning.hpp"
 
 using namespace rprime;
 using paper_store = store::policy_store<core::paper_controller::encoder_type>;
@@ -94,14 +95,7 @@ class torn_nor final : public store::nor_flash {
 // Deterministic learning over every region of the state space, so that
 // the table is full (almost every entry non-zero) and differs per seed.
 void train(core::paper_controller& c, std::uint32_t seed, int steps) {
-  core::rng_stream rng{seed, 5};
-  for (int i = 0; i < steps; ++i) {
-    observation o;
-    for (auto& r : o.range_mm) r = static_cast<std::uint16_t>(100 + rng.next() % 5000u);
-    o.valid_mask = 0x7F;
-    o.bump = rng.next() % 16u == 0;
-    (void)c.learn_step(o);
-  }
+  test::learn_randomly(c, seed, steps, {.stream = 5, .min_mm = 100, .span_mm = 5000, .bump_one_in = 16});
 }
 
 int nonzero_entries(const core::paper_controller& c) {

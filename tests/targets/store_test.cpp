@@ -7,6 +7,7 @@
 #include "rprime/core/controller.hpp"
 #include "rprime/store/nor_flash.hpp"
 #include "rprime/store/policy_store.hpp"
+#include "targets/random_learning.hpp"
 
 using namespace rprime;
 using store::nor_flash_fake;
@@ -19,14 +20,7 @@ constexpr std::size_t sectors = 4;
 
 // Some deterministic learning so that tables differ between runs.
 void train(core::paper_controller& c, std::uint32_t seed, int steps) {
-  core::rng_stream rng{seed, 3};
-  for (int i = 0; i < steps; ++i) {
-    observation o;
-    for (auto& r : o.range_mm) r = static_cast<std::uint16_t>(200 + rng.next() % 4000u);
-    o.valid_mask = 0x7F;
-    o.bump = rng.next() % 20u == 0;
-    (void)c.learn_step(o);
-  }
+  test::learn_randomly(c, seed, steps, {.stream = 3, .min_mm = 200, .span_mm = 4000, .bump_one_in = 20});
 }
 
 struct before_erase_probe {
@@ -97,17 +91,18 @@ TEST_CASE("policy store: saves alternate slots and the highest generation wins",
   paper_store s{f, 0, 3};
   before_erase_probe probe{&f};
   g_a.reset();
-  train(g_a, 1, 300);
-  auto g1 = s.save(g_a, g_scratch.data(), g_scratch.size(), before_erase_probe::hook, &probe);
-  REQUIRE(g1.ok());
-  CHECK(g1.value() == 1);
+  // 300 more learning steps, then a save with the probe: the generation written.
+  const auto train_and_save = [&](std::uint32_t seed) {
+    train(g_a, seed, 300);
+    const auto gen = s.save(g_a, g_scratch.data(), g_scratch.size(), before_erase_probe::hook, &probe);
+    REQUIRE(gen.ok());
+    return gen.value();
+  };
+  CHECK(train_and_save(1) == 1);
   CHECK(s.best().value() == 0);
   CHECK(probe.calls == 1);
   CHECK(probe.erases_seen == 0);  // the hook ran before the erase
-  train(g_a, 2, 300);
-  auto g2 = s.save(g_a, g_scratch.data(), g_scratch.size(), before_erase_probe::hook, &probe);
-  REQUIRE(g2.ok());
-  CHECK(g2.value() == 2);
+  CHECK(train_and_save(2) == 2);
   CHECK(s.best().value() == 1);
   CHECK(probe.erases_seen == 1);
   CHECK(f.bit_set_attempts() == 0);  // every program followed an erase
