@@ -14,18 +14,12 @@ using bytes = std::vector<std::uint8_t>;
 
 namespace {
 
-struct rig {
-  fakes::manual_clock clock{1000};
-  fakes::fake_byte_stream wire;
+struct rig : test::wire_rig {
+  rig() : wire_rig(1000) {}
+
   psos::robot bot{wire, clock};
   client& c = bot.link();
 
-  // Packets the client wrote since the last call.
-  std::vector<test::sent_packet> take() {
-    auto p = test::packets_in(wire.sent);
-    wire.sent.clear();
-    return p;
-  }
   std::vector<std::uint8_t> types() {
     std::vector<std::uint8_t> t;
     for (const auto& p : take()) t.push_back(p.type);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fakes/fake_hal.hpp"
 #include "rprime/psos/commands.hpp"
 #include "rprime/psos/parser.hpp"
 #include "rprime/psos/sip.hpp"
@@ -35,6 +36,22 @@ inline std::vector<sent_packet> packets_in(const std::vector<std::uint8_t>& byte
   if (stats != nullptr) *stats = p.stats();
   return out;
 }
+
+// The base of a PSOS test fixture: the side under test (client or server)
+// talks over `wire` on `clock`; take() reads back what it wrote.
+struct wire_rig {
+  explicit wire_rig(hal::millis start_ms) : clock{start_ms} {}
+
+  fakes::manual_clock clock;
+  fakes::fake_byte_stream wire;
+
+  // The packets written to the wire since the last call.
+  std::vector<sent_packet> take() {
+    auto p = packets_in(wire.sent);
+    wire.sent.clear();
+    return p;
+  }
+};
 
 inline std::vector<std::uint8_t> bytes_of(const frame& f) { return {f.data(), f.data() + f.size()}; }
 

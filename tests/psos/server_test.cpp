@@ -18,13 +18,11 @@ using bytes = std::vector<std::uint8_t>;
 
 namespace {
 
-struct srv_rig {
-  fakes::manual_clock clock{0};
-  fakes::fake_byte_stream wire;
+struct srv_rig : test::wire_rig {
   std::unique_ptr<sim::simulator> sim = test::make_room_sim();
   sim::psos_server srv;
 
-  explicit srv_rig(sim::psos_server_config cfg = {}) : srv(wire, *sim, clock, std::move(cfg)) {}
+  explicit srv_rig(sim::psos_server_config cfg = {}) : wire_rig(0), srv(wire, *sim, clock, std::move(cfg)) {}
 
   void send(const frame& f) {
     wire.push(test::bytes_of(f));
@@ -35,11 +33,6 @@ struct srv_rig {
       clock.advance(step);
       srv.poll();
     }
-  }
-  std::vector<test::sent_packet> take() {
-    auto p = test::packets_in(wire.sent);
-    wire.sent.clear();
-    return p;
   }
   std::vector<sip> sips() {
     std::vector<sip> out;
