@@ -26,6 +26,11 @@ if(TARGET rprime-sim AND TARGET rprime_posix AND TARGET rprime_control)
   target_compile_definitions(psos_tcp_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
   add_dependencies(psos_tcp_test rprime-sim)
 endif()
+if(TARGET rprime_host)
+  rprime_add_test(psos_stale_link_cli_test LABELS psos cli
+    SOURCES stale_link_cli_test.cpp
+    LIBS rprime_host rprime::posix rprime::panic_host)
+endif()
 
 # hal/psos is freestanding: it builds for a Cortex-M0 with no heap,
 # exceptions or floating point (skipped without arm-none-eabi-g++).

@@ -111,12 +111,11 @@ TEST_CASE("controller vs rprime-sim over a PTY: run, kill, reconnect", "[psos][p
   sim->kill_hard();
   // A killed simulator leaves its --link symlink behind, naming a /dev/pts
   // number the kernel hands to the next PTY anyone opens (under ctest -j,
-  // another test's simulator): the auto-reopening port would then attach to
-  // that robot, drive it and steal its bytes (seen in CI: 6 motion commands
-  // after the loss, and a "connected" client the restarted simulator never
-  // saw). A supervisor removes the stale link before restarting; so does
-  // this test. The restart below creates it afresh.
-  (void)::unlink(link.c_str());
+  // another test's simulator). The auto-reopening port refuses that stale
+  // link (the pty is newer than the link) instead of attaching to the other
+  // robot (seen in CI before it did: 6 motion commands after the loss, and a
+  // "connected" client the restarted simulator never saw); the restart
+  // below replaces the link.
   const auto killed = std::chrono::steady_clock::now();
   REQUIRE(pump([&] { return link_client.lost(); }, 3000));
   const auto lost_after = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - killed);

@@ -2,12 +2,16 @@
 #include "rprime/posix/serial_port.hpp"
 
 #include <fcntl.h>
+#include <linux/magic.h>
 #include <sys/stat.h>
+#include <sys/vfs.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
 #include <cstdlib>
+#include <cstring>
 
 namespace rprime::posix {
 namespace {
@@ -50,6 +54,58 @@ int make_raw(int fd, speed_t speed) {
   return ::tcsetattr(fd, TCSANOW, &t);
 }
 
+// Follows the symlinks from `path` (at most 40, the kernel's limit).
+// Returns: true if `path` is a readable symlink chain; then `target` is
+// the file it ends at and `made` the st_mtim of its last link (the one
+// naming `target`).
+bool last_link(const std::string& path, std::string& target, timespec& made) {
+  std::string at = path;
+  bool link = false;
+  for (int hops = 0; hops < 40; ++hops) {
+    struct stat st{};
+    if (::lstat(at.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) break;
+    char to[PATH_MAX];
+    const ssize_t n = ::readlink(at.c_str(), to, sizeof to);
+    if (n <= 0 || static_cast<std::size_t>(n) == sizeof to) return false;
+    link = true;
+    made = st.st_mtim;
+    const std::string next(to, static_cast<std::size_t>(n));
+    const std::size_t slash = at.rfind('/');
+    if (next[0] == '/' || slash == std::string::npos) {
+      at = next;
+    } else {
+      at.resize(slash + 1);  // a relative target is relative to the link's directory
+      at += next;
+    }
+  }
+  target = at;
+  return link;
+}
+
+// true if `a` is strictly later than `b`.
+bool later(const timespec& a, const timespec& b) {
+  return a.tv_sec != b.tv_sec ? a.tv_sec > b.tv_sec : a.tv_nsec > b.tv_nsec;
+}
+
+// true if `dev` is a character device on devpts whose inode changed after
+// `made` (so it is not the terminal a link made at `made` named).
+bool newer_pts(const struct stat& dev, const struct statfs& fs, const timespec& made) {
+  return S_ISCHR(dev.st_mode) && fs.f_type == DEVPTS_SUPER_MAGIC && later(dev.st_ctim, made);
+}
+
+// newer_pts() for the file at `path` / the open descriptor `fd`; false if
+// it cannot be examined.
+bool newer_pts(const std::string& path, const timespec& made) {
+  struct stat st{};
+  struct statfs fs{};
+  return ::stat(path.c_str(), &st) == 0 && ::statfs(path.c_str(), &fs) == 0 && newer_pts(st, fs, made);
+}
+bool newer_pts(int fd, const timespec& made) {
+  struct stat st{};
+  struct statfs fs{};
+  return ::fstat(fd, &st) == 0 && ::fstatfs(fd, &fs) == 0 && newer_pts(st, fs, made);
+}
+
 }  // namespace
 
 bool baud_supported(std::uint32_t baud) {
@@ -58,28 +114,61 @@ bool baud_supported(std::uint32_t baud) {
 }
 
 status serial_port::open(const std::string& path, std::uint32_t baud) {
+  stale_target_.clear();
+  bad_baud_ = 0;
   speed_t speed{};
-  if (!baud_code(baud, speed)) return status::invalid_argument;
+  if (!baud_code(baud, speed)) {
+    bad_baud_ = baud;
+    return status::invalid_argument;
+  }
   close();
   path_ = path;
   baud_ = baud;
+  // The link's time is read before the device is opened: if the link is
+  // replaced in between, the check below refuses a fresh device and the
+  // next open() attaches, never the other way round.
+  std::string target;
+  timespec made{};
+  const bool link = last_link(path, target, made);
+  if (link && newer_pts(target, made)) {
+    stale_target_ = target;
+    return status::not_found;
+  }
   const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
     const int e = errno;
-    reset(-1, fd_kind::tty);
+    set_errno(e);
     return e == ENOENT ? status::not_found : status::io_error;
+  }
+  if (link && newer_pts(fd, made)) {  // the link changed after last_link()
+    ::close(fd);
+    stale_target_ = target;
+    return status::not_found;
   }
   if (!::isatty(fd)) {
     ::close(fd);
     return status::invalid_argument;
   }
   if (make_raw(fd, speed) != 0) {
+    set_errno(errno);
     ::close(fd);
     return status::io_error;
   }
   ::tcflush(fd, TCIOFLUSH);
   reset(fd, fd_kind::tty);
   return status::ok;
+}
+
+std::string serial_port::open_failure(status s) const {
+  if (bad_baud_ != 0) return "baud rate " + std::to_string(bad_baud_) + " not supported";
+  if (!stale_target_.empty()) {
+    return "stale link: " + path_ + " -> " + stale_target_ +
+           " was made before that terminal existed (the simulator that made it is gone); remove it or restart "
+           "rprime-sim";
+  }
+  if (s == status::not_found) return "no such device";
+  if (s == status::invalid_argument) return "not a serial device or terminal";
+  return "cannot open (errno " + std::to_string(last_errno()) + ": " + std::strerror(last_errno()) + ")";
 }
 
 void serial_port::set_auto_reopen(const hal::clock* clock, hal::millis interval_ms) {

@@ -133,13 +133,10 @@ bool psos_link::open(const link_options& o, std::string& error) {
     auto port = std::make_unique<posix::serial_port>();
     const status s = port->open(o.serial, o.baud);
     if (s != status::ok) {
-      error = "--serial " + o.serial + ": " +
-              (s == status::not_found          ? std::string("no such device")
-               : s == status::invalid_argument ? std::string("not a serial device or terminal")
-                                               : "cannot open (errno " + std::to_string(port->last_errno()) + ")");
+      error = "--serial " + o.serial + ": " + port->open_failure(s);
       return false;
     }
-    port->set_auto_reopen(&clock_, 250);  // e.g. a USB adapter or rprime-sim's pty coming back
+    port->set_auto_reopen(&clock_, 250);  // e.g. a USB adapter or rprime-sim's pty coming back (never a stale link)
     where_ = o.serial + " at " + std::to_string(o.baud) + " baud";
     stream_ = std::move(port);
   } else {

@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     posix::serial_port port;
     const status st = port.open(o.serial, o.baud);
     if (st != status::ok) {
-      std::fprintf(stderr, "rprime-linux: %s: cannot open (%s)\n", o.serial.c_str(), to_string(st));
+      std::fprintf(stderr, "rprime-linux: %s: %s\n", o.serial.c_str(), port.open_failure(st).c_str());
       return 1;
     }
     port.set_auto_reopen(&clock);

@@ -9,7 +9,7 @@ set(expect ${PROJECT_SOURCE_DIR}/toolchain/expect-status)
 add_test(NAME linux:rprime-linux-rejects-bad-options
   COMMAND ${expect} 2 --output-contains "unknown option" -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:rprime-linux> --frobnicate)
 add_test(NAME linux:rprime-linux-reports-missing-device
-  COMMAND ${expect} 1 --output-contains "/no/such/tty: cannot open" --
+  COMMAND ${expect} 1 --output-contains "/no/such/tty: no such device" --
           ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:rprime-linux> --serial /no/such/tty)
 add_test(NAME linux:rprime-linux-help
   COMMAND ${expect} 0 --output-contains "usage: rprime-linux" -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:rprime-linux> --help)

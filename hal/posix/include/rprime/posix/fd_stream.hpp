@@ -40,6 +40,8 @@ class fd_stream : public hal::byte_stream {
   [[nodiscard]] bool hung_up() const { return hung_up_; }
 
  protected:
+  // Records `e` as last_errno() (e.g. of a failed open).
+  void set_errno(int e) { errno_ = e; }
   // write(2), non-blocking. Returns: bytes written (0 if it would block);
   // link_down after a hang-up; io_error otherwise (last_errno()).
   result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;

@@ -23,16 +23,41 @@ class serial_port final : public fd_stream {
 
   // Opens `path` non-blocking, raw 8N1, no flow control, at `baud`, and
   // discards stale input. UNCONFIRMED: a PSOS robot at any rate but 9600.
+  //
+  // Refuses a stale link: a symlink (or chain) whose last link names a
+  // device on devpts (/dev/pts/N) with st_ctim later than that link's
+  // st_mtim (nanoseconds) was made for an earlier pty with that number; its
+  // maker (e.g. a SIGKILLed rprime-sim) is gone and the kernel gave the
+  // number to someone else. The test is sound because devpts sets a slave's
+  // ctime when the master is opened (posix_openpt), grantpt/unlockpt run
+  // before ptsname() names it (so before any link to it), and tty reads and
+  // writes touch only atime/mtime: a link made for a pty is never older
+  // than the pty's ctime. It runs before open(2) and again on the opened
+  // descriptor, before any termios call or flush, so a foreign terminal is
+  // never changed. Also read as stale: a chmod/chown of the pty after the
+  // link was made (e.g. `mesg`), or the wall clock stepping back between
+  // the pty and the link (remake the link). Plain device paths and links to
+  // anything not on devpts open as before.
+  //
   // Returns: ok; invalid_argument for an unsupported baud or a path that
-  // is not a terminal; not_found if it does not exist; io_error otherwise
-  // (last_errno() says why).
+  // is not a terminal; not_found if it does not exist or is a stale link
+  // (stale_target() tells them apart); io_error otherwise (last_errno()
+  // says why).
   status open(const std::string& path, std::uint32_t baud = 9600);
+  // The device a stale link named (e.g. /dev/pts/7) when the last open()
+  // refused it; empty otherwise.
+  [[nodiscard]] const std::string& stale_target() const { return stale_target_; }
+  // Why the last open() returned `s` (not ok), as text to follow "PATH: ",
+  // e.g. "no such device" or "stale link: PATH -> /dev/pts/7 was made ...".
+  [[nodiscard]] std::string open_failure(status s) const;
   // Closes the device.
   void close() { reset(-1, fd_kind::tty); }
 
   // After a hang-up (e.g. the simulator owning the pty went away), read()
   // and write() try to reopen the same path at most every `interval_ms` on
-  // `clock`, returning link_down until it works. nullptr turns this off.
+  // `clock`, returning link_down until it works (a stale link is never
+  // attached: the reopen succeeds once its maker replaces it). nullptr
+  // turns this off.
   void set_auto_reopen(const hal::clock* clock, hal::millis interval_ms = 250);
   // Successful automatic reopens so far.
   [[nodiscard]] std::uint32_t reopens() const { return reopens_; }
@@ -47,6 +72,8 @@ class serial_port final : public fd_stream {
   bool ready();
 
   std::string path_;
+  std::string stale_target_;
+  std::uint32_t bad_baud_ = 0;  // the rate the last open() refused, 0 if none
   std::uint32_t baud_ = 9600;
   const hal::clock* clock_ = nullptr;
   hal::millis interval_ms_ = 250;
