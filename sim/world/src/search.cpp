@@ -43,6 +43,22 @@ std::vector<fs::path> search_path(const char* env, const char* baked, const char
   return out;
 }
 
+// The stems of the files in `dirs` with one of `exts`, sorted, unique.
+std::vector<std::string> names_in(const std::vector<fs::path>& dirs, std::initializer_list<const char*> exts) {
+  std::set<std::string> names;
+  for (const fs::path& d : dirs) {
+    std::error_code ec;
+    for (fs::directory_iterator it(d, ec), end; !ec && it != end; it.increment(ec)) {
+      const fs::path& p = it->path();
+      const std::string ext = p.extension().string();
+      if (std::any_of(exts.begin(), exts.end(), [&](const char* e) { return ext == e; })) {
+        names.insert(p.stem().string());
+      }
+    }
+  }
+  return {names.begin(), names.end()};
+}
+
 load_result<fs::path> find_in(std::string_view name, const std::vector<fs::path>& dirs, const char* what,
                               std::initializer_list<const char*> exts) {
   if (name.empty() || name.find('/') != std::string_view::npos) {
@@ -60,7 +76,11 @@ load_result<fs::path> find_in(std::string_view name, const std::vector<fs::path>
     }
   }
   std::string msg = "no shipped ";
-  msg.append(what).append(" by that name; searched:");
+  msg.append(what).append(" by that name");
+  const std::vector<std::string> known = names_in(dirs, exts);
+  for (std::size_t i = 0; i < known.size(); ++i) msg.append(i == 0 ? " (there are: " : ", ").append(known[i]);
+  if (!known.empty()) msg += ')';
+  msg += "; searched:";
   for (const fs::path& d : dirs) msg.append(1, ' ').append(d.lexically_normal().string());
   if (dirs.empty()) msg += " (nothing)";
   return load_error{std::string(name), 0, 0, msg};
@@ -110,16 +130,6 @@ load_result<robot_config> open_robot(std::string_view spec) {
   return load_robot(p.value());
 }
 
-std::vector<std::string> list_worlds() {
-  std::set<std::string> names;
-  for (const fs::path& d : world_search_path()) {
-    std::error_code ec;
-    for (fs::directory_iterator it(d, ec), end; !ec && it != end; it.increment(ec)) {
-      const fs::path& p = it->path();
-      if (p.extension() == ".toml" || p.extension() == ".map") names.insert(p.stem().string());
-    }
-  }
-  return {names.begin(), names.end()};
-}
+std::vector<std::string> list_worlds() { return names_in(world_search_path(), {".toml", ".map"}); }
 
 }  // namespace rprime::sim

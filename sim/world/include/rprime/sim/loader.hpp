@@ -93,8 +93,8 @@ std::vector<std::filesystem::path> world_search_path();
 std::vector<std::filesystem::path> robot_search_path();
 
 // Resolves a shipped world by name ("corridor" or "corridor.toml"; also
-// "<name>.map"). Returns: the file's path; a load_error listing the
-// directories searched if there is none.
+// "<name>.map"). Returns: the file's path; a load_error naming the shipped
+// worlds and the directories searched if there is none.
 load_result<std::filesystem::path> find_world(std::string_view name);
 // The same for a shipped robot ("pioneer1").
 load_result<std::filesystem::path> find_robot(std::string_view name);
