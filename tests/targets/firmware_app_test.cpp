@@ -34,6 +34,24 @@ struct rig {
   }
 };
 
+// The robot's serial cable through a switch: while `cut`, neither end hears
+// the other (the robot keeps running; its bytes and the app's are dropped).
+class cuttable_wire final : public hal::byte_stream {
+ public:
+  explicit cuttable_wire(hal::byte_stream& robot) : robot_(robot) {}
+  bool cut = false;  // the cable is pulled
+
+ private:
+  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override {
+    return cut ? result<std::size_t>{n} : robot_.write(data, n);
+  }
+  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override {
+    const result<std::size_t> r = robot_.read(buf, n);
+    return cut && r.ok() ? result<std::size_t>{std::size_t{0}} : r;
+  }
+  hal::byte_stream& robot_;
+};
+
 }  // namespace
 
 TEST_CASE("firmware app: one step per SIP, periodic verified saves, stop before erase", "[targets][firmware]") {
@@ -77,4 +95,40 @@ TEST_CASE("firmware app: boots the newest slot, and a power cut mid-save keeps t
   CHECK(rebooted.app.controller().table_crc() == saved_crc);
   rebooted.run_sips(60);
   CHECK(rebooted.app.save_now().value() == 2);  // into the slot the cut left half-written
+}
+
+TEST_CASE("firmware app: a link outage ends the episode, so no update spans it", "[targets][firmware]") {
+  fakes::manual_clock clock;
+  firmware::scripted_robot robot{clock};
+  cuttable_wire wire{robot};
+  std::vector<std::uint8_t> mem(2 * sector, 0xFF);
+  store::nor_flash_fake flash{mem.data(), sector, 2};
+  firmware::app app{wire, clock, flash, rig::config(0)};
+  REQUIRE(app.boot() == status::ok);
+  auto run_until_steps = [&](std::uint32_t steps) {
+    for (int guard = 0; app.stats().steps < steps && guard < 500000; ++guard) {
+      if (!app.run_once()) clock.advance(1);
+    }
+    REQUIRE(app.stats().steps == steps);
+  };
+  run_until_steps(50);
+  const std::uint32_t updates = app.controller().counters().updates;
+  REQUIRE(updates == 49);  // every step but the first updated the previous (s, a)
+
+  wire.cut = true;  // 1.5 s without SIPs: the client declares the link lost
+  for (int ms = 0; ms < 1500; ++ms) {
+    (void)app.run_once();
+    clock.advance(1);
+  }
+  wire.cut = false;
+  REQUIRE(app.robot().link().stats().link_losses == 1);
+  CHECK(app.stats().steps == 50);
+  CHECK_FALSE(app.loop().driving());
+
+  run_until_steps(51);  // the first step after the reconnect
+  CHECK(app.robot().link().stats().connects == 2);
+  CHECK(app.controller().counters().updates == updates);  // nothing learned across the outage
+  run_until_steps(52);
+  CHECK(app.controller().counters().updates == updates + 1);
+  CHECK(app.loop().driving());
 }

@@ -21,7 +21,10 @@ status app::boot() {
 }
 
 bool app::run_once() {
-  (void)robot_.link().poll();
+  // The loop ticks on SIPs only, so it never sees an outage: end the episode
+  // here, or the first step after the reconnect would update the last (s, a)
+  // before it with the new state's reward.
+  if (robot_.link().poll().link_lost) (void)loop_.halt();
   const std::uint32_t seq = robot_.link().sip_seq();
   if (seq == seen_sips_) return false;
   seen_sips_ = seq;

@@ -9,7 +9,8 @@
 // run_once(): polls the link; for each new SIP runs one learning step and
 // commands its action; every save_every_steps steps saves the table (the
 // motors are stopped and the stop flushed out before the erase, which
-// stalls the CPU).
+// stalls the CPU). A link loss (the client has sent its stop) halts the
+// loop: the episode ends, so no update spans the outage.
 // No heap; everything lives in the app object (place it in static storage).
 #pragma once
 
