@@ -104,7 +104,7 @@ inline constexpr std::int64_t rho_min_raw = std::int64_t{std::numeric_limits<std
 
 // ρ rounded to q16, i.e. rho.to_q32<16>() without its saturation branch:
 // ρ stays in [rho_min_raw, rho_max_raw] (the step clamps it there; images
-// load |raw| < 2^47), so (raw + 2^15) >> 16 is in [-2^31, 2^31 - 1].
+// outside it do not load), so (raw + 2^15) >> 16 is in [-2^31, 2^31 - 1].
 constexpr q16 rho_q16(acc32 rho) {
   return q16::from_raw(static_cast<std::int32_t>(detail::shift_round(rho.raw, 16)));
 }

@@ -1,5 +1,6 @@
 #include "rprime/core/policy_image.hpp"
 
+#include "agent_math.hpp"
 #include "rprime/core/crc32.hpp"
 
 namespace rprime::core {
@@ -7,7 +8,6 @@ namespace rprime::core {
 namespace {
 constexpr std::uint8_t value_frac_bits = 16;
 constexpr std::uint8_t rho_frac_bits = 32;
-constexpr std::int64_t rho_limit = std::int64_t{1} << 47;  // |ρ| < 32768 in Q31.32
 
 class writer {
  public:
@@ -185,7 +185,8 @@ result<image_info> detail::inspect_image(const std::uint8_t* data, std::size_t l
   for (std::uint16_t& h : info.bands.half_width_mm) h = r.u16();
   info.updates = r.u32();
   info.rho = acc32{r.i64()};
-  if (info.rho.raw >= rho_limit || info.rho.raw < -rho_limit) return status::corrupt;
+  // The range the step keeps ρ in: beyond it ρ's q16 rounding would wrap.
+  if (info.rho.raw > detail::rho_max_raw || info.rho.raw < detail::rho_min_raw) return status::corrupt;
   if (version == 2) {
     info.config.phi_power = r.u8();
     const std::uint8_t interpolate = r.u8();

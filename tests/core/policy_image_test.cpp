@@ -180,3 +180,29 @@ TEST_CASE("resume: learned values from the image, hyperparameters given now", "[
   g_dst.learn_step(observation{});
   CHECK_FALSE(g_dst.last().updated);
 }
+
+TEST_CASE("an image rho beyond the range the step keeps rho in is corrupt", "[core][image]") {
+  trained(g_src);
+  REQUIRE(save_image(g_src, 1, g_img, sizeof g_img).ok());
+  auto with_rho = [](std::int64_t raw) {  // g_img with rho (offset 80, int64) = raw, resealed
+    std::memcpy(g_bad, g_img, n);
+    const auto u = static_cast<std::uint64_t>(raw);
+    for (std::size_t i = 0; i < 8; ++i) g_bad[80 + i] = static_cast<std::uint8_t>(u >> (8 * i));
+    reseal(g_bad, n);
+  };
+  // The step clamps rho (acc32) to [-2^31, 2^31 - 1] x 2^16: the q16 range.
+  const std::int64_t top = std::int64_t{std::numeric_limits<std::int32_t>::max()} * 65536;
+  const std::int64_t bottom = std::int64_t{std::numeric_limits<std::int32_t>::min()} * 65536;
+  with_rho(top);
+  REQUIRE(load_image(g_dst, g_bad, n) == status::ok);
+  CHECK(g_dst.rho() == q16::max());
+  with_rho(bottom);
+  REQUIRE(load_image(g_dst, g_bad, n) == status::ok);
+  CHECK(g_dst.rho() == q16::min());
+  for (const std::int64_t raw : {top + 1, (std::int64_t{1} << 47) - 1, bottom - 1}) {
+    g_dst.reset();
+    with_rho(raw);
+    CHECK(load_image(g_dst, g_bad, n) == status::corrupt);
+    CHECK(g_dst.rho_raw() == acc32{});
+  }
+}
