@@ -36,8 +36,9 @@
 // Load checks, in order: shorter than 12 bytes or than its total size ->
 // truncated; bad magic, total size smaller than a header, CRC mismatch or
 // an impossible ρ (outside the q16 range in Q31.32, where the step clamps
-// it; or, in version 2, an interpolate byte other than 0/1) -> corrupt; an unknown format version, encoder, state count,
-// action count or number format -> mismatch.
+// it; or, in version 2, an interpolate byte other than 0/1) -> corrupt;
+// an unknown format version, encoder, state count, action count or number
+// format -> mismatch.
 //
 // Resume rule: a loaded image replaces the learned values only (table and
 // ρ). The hyperparameters, rewards, seed and bands in force are the ones the
