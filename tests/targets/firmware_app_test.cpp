@@ -1,10 +1,14 @@
 #include <catch2/catch.hpp>
 
+#include <iterator>
+#include <utility>
 #include <vector>
 
 #include "fakes/fake_hal.hpp"
 #include "rprime/firmware/app.hpp"
 #include "rprime/firmware/scripted_robot.hpp"
+#include "rprime/psos/commands.hpp"
+#include "rprime/psos/parser.hpp"
 #include "rprime/store/nor_flash.hpp"
 
 using namespace rprime;
@@ -131,4 +135,50 @@ TEST_CASE("firmware app: a link outage ends the episode, so no update spans it",
   run_until_steps(52);
   CHECK(app.controller().counters().updates == updates + 1);
   CHECK(app.loop().driving());
+}
+
+namespace {
+// The packets a PSOS parser finds in `bytes`.
+std::vector<std::pair<std::uint8_t, std::int32_t>> commands_in(const std::vector<std::uint8_t>& bytes) {
+  psos::parser p;
+  std::vector<std::pair<std::uint8_t, std::int32_t>> out;
+  auto take = [&] { out.emplace_back(p.packet().type, psos::decode_int_arg(p.packet()).value_or(-1)); };
+  for (const std::uint8_t b : bytes) {
+    if (p.feed(b)) take();
+    while (p.next()) take();
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("firmware panic stop: every byte of VEL 0 + RVEL 0 reaches a one-byte UART", "[targets][firmware]") {
+  const psos::frame vel0 = psos::vel(0);
+  const psos::frame rvel0 = psos::rvel(0);
+  std::vector<std::uint8_t> expected(vel0.data(), vel0.data() + vel0.size());
+  expected.insert(expected.end(), rvel0.data(), rvel0.data() + rvel0.size());
+  CHECK(std::vector<std::uint8_t>(std::begin(firmware::panic_stop_frames), std::end(firmware::panic_stop_frames)) ==
+        expected);
+
+  fakes::fake_byte_stream uart;
+  uart.write_capacity = 1;  // the CMSDK UART's holding register
+  // A VEL 250 the client had half written when the panic came.
+  const psos::frame moving = psos::vel(250);
+  uart.sent.assign(moving.data(), moving.data() + 4);
+  REQUIRE(firmware::send_panic_stop(uart) == status::ok);
+  const auto got = commands_in(uart.sent);
+  using cmd = std::pair<std::uint8_t, std::int32_t>;
+  const cmd stop_v{static_cast<std::uint8_t>(psos::command::vel), 0};
+  const cmd stop_w{static_cast<std::uint8_t>(psos::command::rvel), 0};
+  REQUIRE(got.size() >= 2);
+  CHECK(got[got.size() - 2] == stop_v);
+  CHECK(got.back() == stop_w);
+  CHECK(uart.sent.size() == 4 + 2 * sizeof firmware::panic_stop_frames);
+}
+
+TEST_CASE("firmware panic stop: a stuck transmitter times out, a dead one reports", "[targets][firmware]") {
+  fakes::fake_byte_stream uart;
+  uart.write_capacity = 0;
+  CHECK(firmware::send_panic_stop(uart, 100) == status::timeout);
+  uart.closed = true;
+  CHECK(firmware::send_panic_stop(uart) == status::link_down);
 }

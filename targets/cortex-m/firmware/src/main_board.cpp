@@ -30,10 +30,8 @@ firmware::cmsdk_uart* g_uart_for_panic = nullptr;
 }  // namespace
 
 extern "C" void rprime_target_on_panic() {
-  // Best effort: a PSOS VEL 0 + RVEL 0 straight to the UART.
-  static const std::uint8_t stop[] = {0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0x00, 0x00, 0x0B, 0x3B,
-                                      0xFA, 0xFB, 0x06, 0x15, 0x3B, 0x00, 0x00, 0x15, 0x3B};
-  if (g_uart_for_panic != nullptr) (void)g_uart_for_panic->write(stop, sizeof stop);
+  // Best effort: a PSOS VEL 0 + RVEL 0 straight to the UART, every byte.
+  if (g_uart_for_panic != nullptr) (void)firmware::send_panic_stop(*g_uart_for_panic);
 }
 
 int main() {

@@ -98,4 +98,18 @@ class app {
   app_stats stats_{};
 };
 
+// VEL 0 then RVEL 0 as PSOS frames (the bytes of psos::vel(0) and
+// psos::rvel(0)), prebuilt for a panic handler.
+inline constexpr std::uint8_t panic_stop_frames[18] = {0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0x00, 0x00, 0x0B, 0x3B,
+                                                       0xFA, 0xFB, 0x06, 0x15, 0x3B, 0x00, 0x00, 0x15, 0x3B};
+
+// For a panic or fault handler: writes panic_stop_frames to `link` twice,
+// every byte, busy-waiting while the transmitter is full (a UART takes one
+// byte per write). Twice because a frame the client had half sent when the
+// panic came swallows the start of the first copy at the robot's parser.
+// Uses no client state and no stack beyond a few words.
+// Returns: ok; the stream's error; timeout after max_idle_writes
+// consecutive writes that took nothing.
+status send_panic_stop(hal::byte_stream& link, std::uint32_t max_idle_writes = 1u << 20);
+
 }  // namespace rprime::firmware
