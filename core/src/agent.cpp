@@ -51,7 +51,7 @@ status agent::configure(const agent_config& c) {
   if (validate(c) != status::ok) return status::invalid_argument;
   config_ = c;
   rule_ = rule_of(c);
-  if (counters_.updates == 0) set_rho(acc32::from_q32(c.rho_init));  // a fresh agent starts at ρ0
+  if (counters_.updates == 0 && !rho_loaded_) set_rho(acc32::from_q32(c.rho_init));  // a fresh agent starts at ρ0
   reward_of_[index_of(action::forward)] = c.rewards.forward;
   reward_of_[index_of(action::spin_right)] = c.rewards.spin_right;
   reward_of_[index_of(action::spin_left)] = c.rewards.spin_left;
@@ -73,6 +73,7 @@ void agent::reset() {
   counters_ = agent_counters{};
   last_ = step_record{};
   has_prev_ = false;
+  rho_loaded_ = false;
   reseed();
 }
 

@@ -73,6 +73,7 @@ struct image_access {
     reader r(table_bytes);
     for (std::size_t i = 0; i < a.table_entries(); ++i) a.table_[i] = q16::from_raw(r.i32());
     a.set_rho(rho);
+    a.rho_loaded_ = true;
     a.reset_episode();
   }
 };

@@ -206,3 +206,23 @@ TEST_CASE("an image rho beyond the range the step keeps rho in is corrupt", "[co
     CHECK(g_dst.rho_raw() == acc32{});
   }
 }
+
+TEST_CASE("resume: configuring after the load keeps the loaded table and rho", "[core][image]") {
+  trained(g_src);
+  REQUIRE(g_src.rho_raw() != acc32{});
+  REQUIRE(save_image(g_src, 4, g_img, sizeof g_img).ok());
+  g_dst.reset();
+  REQUIRE(g_dst.configure(agent_config{}) == status::ok);
+  REQUIRE(load_image(g_dst, g_img, n) == status::ok);
+  agent_config now;
+  now.seed = 5;
+  now.rho_init = q16::from_int(3);
+  REQUIRE(g_dst.configure(now) == status::ok);
+  CHECK(same_learned(g_src, g_dst));
+  // An agent that has neither learned nor loaded since reset() starts at rho_init.
+  g_dst.reset();
+  REQUIRE(g_dst.configure(agent_config{}) == status::ok);
+  REQUIRE(g_dst.configure(now) == status::ok);
+  CHECK(g_dst.rho() == q16::from_int(3));
+  REQUIRE(g_dst.configure(agent_config{}) == status::ok);  // g_dst back to the defaults for later cases
+}

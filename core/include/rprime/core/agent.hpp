@@ -236,7 +236,9 @@ class agent {
 
   // Applies a configuration: the hyperparameters and rewards take effect
   // from the next step and the random streams are reseeded from c.seed. The
-  // table and ρ are kept. Returns: ok; invalid_argument (nothing changed).
+  // table and ρ are kept; only an agent that has neither updated nor loaded
+  // an image since reset() sets ρ to c.rho_init. Returns: ok;
+  // invalid_argument (nothing changed).
   status configure(const agent_config& c);
   // The configuration in force.
   [[nodiscard]] const agent_config& config() const { return config_; }
@@ -351,6 +353,7 @@ class agent {
   agent_counters counters_{};
   agent_config config_{};
   step_record last_{};
+  bool rho_loaded_ = false;  // ρ came from a policy image since reset(): configure() keeps it
 };
 
 }  // namespace rprime::core
