@@ -99,13 +99,16 @@ class fake_byte_stream final : public hal::byte_stream {
   std::deque<std::uint8_t> incoming;
   bool closed = false;
   std::size_t write_capacity = static_cast<std::size_t>(-1);  // bytes accepted per write()
+  std::size_t write_budget = static_cast<std::size_t>(-1);    // bytes accepted from now on, in all
 
   void push(const std::vector<std::uint8_t>& bytes) { incoming.insert(incoming.end(), bytes.begin(), bytes.end()); }
 
  private:
   result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override {
     if (closed) return status::link_down;
-    const std::size_t k = n < write_capacity ? n : write_capacity;
+    std::size_t k = n < write_capacity ? n : write_capacity;
+    k = k < write_budget ? k : write_budget;
+    if (write_budget != static_cast<std::size_t>(-1)) write_budget -= k;
     sent.insert(sent.end(), data, data + k);
     return k;
   }

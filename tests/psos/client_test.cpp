@@ -272,6 +272,37 @@ TEST_CASE("a slow stream keeps partial writes queued in order", "[psos][client]"
   CHECK(r.c.stats().tx_overflows >= 1);
 }
 
+TEST_CASE("a link loss or close() while a frame is half written finishes it before the stop", "[psos][client]") {
+  for (const bool by_close : {false, true}) {
+    DYNAMIC_SECTION((by_close ? "close()" : "link loss")) {
+      rig r;
+      r.connect();
+      (void)r.take();
+      r.wire.write_budget = 4;  // a slow UART: 4 of VEL 250's 9 bytes go out
+      REQUIRE(r.bot.motors().set_velocity({250, 30}) == status::ok);
+      REQUIRE(r.wire.sent.size() == 4);
+      r.wire.write_budget = static_cast<std::size_t>(-1);
+      if (by_close) {
+        CHECK(r.c.close() == status::ok);
+      } else {
+        r.clock.advance(1000);
+        REQUIRE(r.c.poll().link_lost);
+      }
+      parser_stats rx;
+      const auto sent = test::packets_in(r.wire.sent, &rx);
+      CHECK(rx.rejected() == 0);  // every frame reached the robot whole
+      REQUIRE(sent.size() == 4);  // VEL 250 (its rest), VEL 0, RVEL 0, then CLOSE or SYNC0 (RVEL 30 dropped)
+      CHECK(sent[0].type == 11);
+      CHECK(sent[0].int_arg() == 250);
+      CHECK(sent[1].type == 11);
+      CHECK(sent[1].int_arg() == 0);
+      CHECK(sent[2].type == 21);
+      CHECK(sent[2].int_arg() == 0);
+      CHECK(sent[3].type == (by_close ? 2 : 0));
+    }
+  }
+}
+
 TEST_CASE("backend: sonar latest per disc with age, stall bits, clamped motion", "[psos][backend]") {
   rig r;
   CHECK(r.bot.sonars().read(0).error() == status::link_down);

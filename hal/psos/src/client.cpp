@@ -72,6 +72,25 @@ bool client::queue(const frame& f) {
   return true;
 }
 
+// tx_head_ moves over n written bytes, keeping track of where the frame
+// being written ends (every queued frame is whole: its count byte is there).
+void client::sent(std::size_t n) {
+  while (n > 0) {
+    if (tx_frame_left_ == 0) tx_frame_left_ = std::size_t{3} + tx_[tx_head_ + 2];  // header, count, count bytes
+    const std::size_t k = n < tx_frame_left_ ? n : tx_frame_left_;
+    tx_head_ += k;
+    tx_frame_left_ -= k;
+    n -= k;
+  }
+}
+
+// Drops the queued frames but the rest of a partly written one: cut short,
+// it would swallow the start of the next frame at the robot's parser.
+void client::drop_queued() {
+  tx_len_ = tx_head_ + tx_frame_left_;
+  if (tx_len_ == tx_head_) tx_head_ = tx_len_ = 0;
+}
+
 status client::flush() {
   while (tx_head_ < tx_len_) {
     const result<std::size_t> w = stream_.write(tx_ + tx_head_, tx_len_ - tx_head_);
@@ -81,7 +100,7 @@ status client::flush() {
       return w.error();
     }
     if (w.value() == 0) return status::ok;  // transmit buffer full: later
-    tx_head_ += w.value();
+    sent(w.value());
   }
   tx_head_ = tx_len_ = 0;
   return status::ok;
@@ -113,7 +132,7 @@ status client::send_stop() { return send_velocity(0, 0); }
 
 status client::close() {
   if (state_ == link_state::connected || state_ == link_state::opening) {
-    tx_head_ = tx_len_ = 0;  // nothing stale goes out after the stop
+    drop_queued();  // nothing stale goes out after the stop
     (void)queue(vel(0));
     (void)queue(rvel(0));
     stats_.motion_commands += 2;
@@ -137,7 +156,7 @@ void client::lose_link(poll_events& ev) {
   ev.link_lost = true;
   // Drop anything still queued so no stale motion command goes out, then
   // the one best-effort stop.
-  tx_head_ = tx_len_ = 0;
+  drop_queued();
   (void)queue(vel(0));
   (void)queue(rvel(0));
   stats_.motion_commands += 2;

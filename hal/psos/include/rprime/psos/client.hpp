@@ -106,8 +106,10 @@ class client {
   status send(const frame& f);
 
   // Stops the motors and sends CLOSE (when the robot was open or opening),
-  // then goes idle. Keep calling flush() until tx_pending() is 0 to get the
-  // bytes out. Returns: ok.
+  // then goes idle. Queued frames are dropped, except the rest of one the
+  // stream has partly written (so the stop reaches the robot's parser
+  // whole). Keep calling flush() until tx_pending() is 0 to get the bytes
+  // out. Returns: ok.
   status close();
 
   // Writes queued bytes. Returns: ok; the stream's error otherwise.
@@ -158,6 +160,8 @@ class client {
   void lose_link(poll_events& ev);
   void run_timers(hal::millis now, poll_events& ev);
   bool queue(const frame& f);
+  void sent(std::size_t n);
+  void drop_queued();
 
   hal::byte_stream& stream_;
   const hal::clock& clock_;
@@ -184,6 +188,7 @@ class client {
   std::uint8_t tx_[tx_capacity]{};
   std::size_t tx_head_ = 0;
   std::size_t tx_len_ = 0;
+  std::size_t tx_frame_left_ = 0;  // bytes of the frame at tx_head_ not yet written (0: tx_head_ starts a frame)
   client_stats stats_{};
 };
 
