@@ -35,6 +35,7 @@ target_link_libraries(trap_catch_test PRIVATE rprime_catch_main ${RPRIME_CATCH2_
 if(RPRIME_BARE_METAL)
   target_link_libraries(trap_catch_test PRIVATE rprime_cortex_m_test_env)
   rprime_cortex_m_program(trap_panic SOURCES trap_panic.cpp)  # the firmware's panic
+  rprime_cortex_m_program(trap_fault_hook SOURCES trap_fault_hook.cpp)  # the firmware's fault stop
   rprime_trap(trap_abort rprime::panic_host)                  # the test programs' panic
 endif()
 
@@ -51,6 +52,8 @@ rprime_trap_test(catch-no-match-fails WANT nonzero
 if(RPRIME_BARE_METAL)
   rprime_trap_test(fault-fails WANT 254 CONTAINS "fault: exception" COMMAND $<TARGET_FILE:trap_fault>)
   rprime_trap_test(panic-fails WANT 253 CONTAINS "deliberate panic" COMMAND $<TARGET_FILE:trap_panic>)
+  rprime_trap_test(fault-runs-the-stop-hook WANT 254 CONTAINS "fault hook: motors stopped"
+    COMMAND $<TARGET_FILE:trap_fault_hook>)
   rprime_trap_test(host-panic-fails WANT nonzero CONTAINS "deliberate panic" COMMAND $<TARGET_FILE:trap_abort>)
 else()
   rprime_trap_test(fault-fails WANT 139 CONTAINS "signal 11" COMMAND $<TARGET_FILE:trap_fault>)

@@ -187,7 +187,11 @@ void rprime_reset_handler() {
       ".ltorg");
 }
 
+// The program supplies its own to stop the motors (runtime.hpp).
+[[gnu::weak]] void rprime_target_on_fault() {}
+
 void rprime_fault_report(const std::uint32_t* frame, std::uint32_t exc_return) {
+  rprime_target_on_fault();  // first: the report's semihosting may never return on a board
   std::uint32_t ipsr;  // NOLINT(cppcoreguidelines-init-variables): written by the asm below
   asm volatile("mrs %0, ipsr" : "=r"(ipsr));
   static const char* const names[] = {"?", "reset", "NMI", "HardFault", "MemManage", "BusFault", "UsageFault"};

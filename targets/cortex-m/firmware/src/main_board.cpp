@@ -34,6 +34,9 @@ extern "C" void rprime_target_on_panic() {
   if (g_uart_for_panic != nullptr) (void)firmware::send_panic_stop(*g_uart_for_panic);
 }
 
+// A CPU fault stops the motors the same way.
+extern "C" void rprime_target_on_fault() { rprime_target_on_panic(); }
+
 int main() {
   static firmware::cmsdk_uart uart{firmware::mps2_uart0, firmware::mps2_sysclk_hz, 9600};
   static firmware::systick_clock clock;

@@ -25,6 +25,10 @@ void rprime_target_fini(int status);
 // Called by rprime::panic before it reports and exits (e.g. stop the
 // motors). Must not panic itself.
 void rprime_target_on_panic();
+// Called by the fault handler (HardFault, NMI, ...) before it reports and
+// exits: stop the motors here. Runs in handler mode: no stdio, no heap, must
+// not fault. Weak default (startup.cpp): does nothing.
+void rprime_target_on_fault();
 // Buffer for the semihosting command line (argv points into it).
 extern char rprime_cmdline[];
 extern const std::size_t rprime_cmdline_size;  // bytes of rprime_cmdline
