@@ -87,7 +87,7 @@ struct sip {
   [[nodiscard]] constexpr bool moving() const { return type == sip_moving; }
   // false when the SIP type says the motors have no power.
   [[nodiscard]] constexpr bool motors_powered() const { return type != sip_no_power; }
-  // Body velocities from the wheel speeds (ARIA's rule): mm/s and mrad/s.
+  // Body translational velocity from the wheel speeds (ARIA's rule), mm/s.
   [[nodiscard]] constexpr std::int32_t v_mm_s() const { return (left_mm_s + right_mm_s) / 2; }
 };
 
