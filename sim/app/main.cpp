@@ -76,7 +76,7 @@ int run(int argc, char** argv) {
   // transports
   app.add_flag("--pty", o.pty, "serve on a new pseudo-terminal; prints its slave path");
   app.add_option("--link", o.link, "with --pty: also make this symlink to the slave (like socat)");
-  app.add_option("--tcp", o.tcp, "serve on TCP [HOST:]PORT (default 127.0.0.1:8101; loopback unless a host is given)")
+  app.add_option("--tcp", o.tcp, "serve on TCP [HOST:]PORT (default 127.0.0.1:8101; a non-loopback HOST needs --bind)")
       ->expected(0, 1)
       ->default_str("8101");
   app.add_option("--bind", o.bind,
