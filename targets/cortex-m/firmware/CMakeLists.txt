@@ -14,6 +14,11 @@ target_link_libraries(rprime_firmware_app
 # The app and the scripted robot are portable (host and Linux tests use
 # them too); the images are bare-metal only.
 if(RPRIME_BARE_METAL)
-  rprime_cortex_m_program(rprime_firmware SOURCES src/main_board.cpp src/board.cpp LIBS rprime_firmware_app)
+  # The MPS2 board drivers (UART, SysTick, watchdog, reset record), also
+  # linked by the watchdog tests (targets/cortex-m/tests).
+  add_library(rprime_firmware_board STATIC src/board.cpp)
+  target_link_libraries(rprime_firmware_board PUBLIC rprime_firmware_app
+    PRIVATE rprime_warnings rprime_freestanding_flags)
+  rprime_cortex_m_program(rprime_firmware SOURCES src/main_board.cpp LIBS rprime_firmware_board)
   rprime_cortex_m_program(rprime_firmware_qemu SOURCES src/main_qemu.cpp LIBS rprime_firmware_app)
 endif()

@@ -60,6 +60,16 @@ SECTIONS
     __bss_end = .;
   } > RAM
 
+  /* Neither loaded nor zeroed by the reset handler: survives a system reset
+     (e.g. the firmware's reset record, firmware/board.hpp). Undefined after
+     power-up: its users check their own magic word. */
+  .noinit (NOLOAD) :
+  {
+    . = ALIGN(4);
+    *(.noinit .noinit.*)
+    . = ALIGN(4);
+  } > RAM
+
   . = ALIGN(8);
   end = .;
   __end__ = .;

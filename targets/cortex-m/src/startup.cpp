@@ -34,6 +34,9 @@ void* __dso_handle = nullptr;
 // SysTick: a program that uses it (e.g. a millisecond clock) defines this;
 // otherwise a SysTick interrupt is a fault.
 void rprime_systick_handler();
+// NMI (the MPS2 watchdog's interrupt): the board firmware defines this;
+// otherwise an NMI is a fault.
+void rprime_nmi_handler();
 }
 
 namespace {
@@ -49,7 +52,7 @@ using handler = void (*)();
 // points at the fault handler so a stray interrupt fails a test run).
 [[gnu::used, gnu::section(".rprime_vectors")]] const handler vectors[15 + 32] = {
     rprime_reset_handler,  // 1 reset
-    rprime_fault_handler,  // 2 NMI
+    rprime_nmi_handler,    // 2 NMI
     rprime_fault_handler,  // 3 HardFault
     rprime_fault_handler,  // 4 MemManage
     rprime_fault_handler,  // 5 BusFault
@@ -181,6 +184,14 @@ void rprime_reset_handler() {
 
 // Default SysTick handler: a tail jump (LR still holds EXC_RETURN).
 [[gnu::weak, gnu::naked]] void rprime_systick_handler() {
+  asm volatile(
+      "ldr r0, =rprime_fault_handler\n\t"
+      "bx r0\n\t"
+      ".ltorg");
+}
+
+// Default NMI handler: a tail jump, as for SysTick.
+[[gnu::weak, gnu::naked]] void rprime_nmi_handler() {
   asm volatile(
       "ldr r0, =rprime_fault_handler\n\t"
       "bx r0\n\t"

@@ -1,5 +1,7 @@
 #include "rprime/firmware/board.hpp"
 
+#include "rprime/firmware/app.hpp"
+
 namespace rprime::firmware {
 namespace {
 
@@ -14,7 +16,30 @@ constexpr std::uint32_t state_tx_full = 1u << 0;
 constexpr std::uint32_t state_rx_full = 1u << 1;
 constexpr std::uint32_t state_rx_overrun = 1u << 3;
 
+// CMSDK APB watchdog registers.
+constexpr std::uintptr_t wdog_load = 0x000;
+constexpr std::uintptr_t wdog_control = 0x008;  // bit0 INTEN (counter and interrupt), bit1 RESEN
+constexpr std::uintptr_t wdog_intclr = 0x00C;   // any write: clear the interrupt, reload the counter
+constexpr std::uintptr_t wdog_ris = 0x010;      // bit0: the interrupt is raised
+constexpr std::uintptr_t wdog_lock = 0xC00;     // write wdog_unlock_key: registers writable; else locked
+constexpr std::uint32_t wdog_unlock_key = 0x1ACCE551u;
+constexpr std::uint32_t control_inten = 1u << 0;
+constexpr std::uint32_t control_resen = 1u << 1;
+
 volatile std::uint32_t g_ms = 0;
+
+// The reset record: magic, cause, watchdog resets since power-up, and the
+// complement of the magic (a half-written record after power-up fails).
+constexpr std::uint32_t record_magic = 0x52535431u;  // "RST1"
+struct record_words {
+  std::uint32_t magic;
+  std::uint32_t cause;
+  std::uint32_t watchdog_resets;
+  std::uint32_t check;
+};
+[[gnu::section(".noinit")]] volatile record_words g_record;
+
+bool record_valid() { return g_record.magic == record_magic && g_record.check == ~record_magic; }
 
 }  // namespace
 
@@ -50,6 +75,63 @@ void systick_clock::start(std::uint32_t clock_hz) {
 }
 
 hal::millis systick_clock::do_now_ms() const { return g_ms; }
+
+void cmsdk_watchdog::start(std::uint32_t clock_hz, std::uint32_t timeout_ms) const {
+  reg(base_ + wdog_lock) = wdog_unlock_key;
+  reg(base_ + wdog_load) = load_for(clock_hz, timeout_ms);  // also reloads the counter
+  reg(base_ + wdog_intclr) = 1;
+  reg(base_ + wdog_control) = control_inten | control_resen;
+  reg(base_ + wdog_lock) = 0;
+}
+
+void cmsdk_watchdog::feed() const {
+  reg(base_ + wdog_lock) = wdog_unlock_key;
+  reg(base_ + wdog_intclr) = 1;
+  reg(base_ + wdog_lock) = 0;
+}
+
+bool cmsdk_watchdog::interrupt_raised() const { return (reg(base_ + wdog_ris) & 1u) != 0; }
+
+void reset_record::note(reset_cause c) {
+  if (!record_valid()) {
+    g_record.watchdog_resets = 0;
+    g_record.magic = record_magic;
+    g_record.check = ~record_magic;
+  }
+  g_record.cause = static_cast<std::uint32_t>(c);
+  if (c == reset_cause::watchdog) g_record.watchdog_resets = g_record.watchdog_resets + 1;
+}
+
+reset_cause reset_record::take() {
+  if (!record_valid()) return reset_cause::power_on;
+  const std::uint32_t c = g_record.cause;
+  g_record.cause = static_cast<std::uint32_t>(reset_cause::power_on);
+  return c == static_cast<std::uint32_t>(reset_cause::watchdog) || c == static_cast<std::uint32_t>(reset_cause::panic)
+             ? static_cast<reset_cause>(c)
+             : reset_cause::power_on;
+}
+
+std::uint32_t reset_record::watchdog_resets() { return record_valid() ? g_record.watchdog_resets : 0; }
+
+void system_reset() {
+  asm volatile("dsb" ::: "memory");
+  reg(0xE000ED0Cu) = 0x05FA0004u;  // AIRCR: VECTKEY | SYSRESETREQ
+  asm volatile("dsb" ::: "memory");
+  for (;;) {
+  }
+}
+
+void on_watchdog_nmi(hal::byte_stream& link, const cmsdk_watchdog& wdog) {
+  const bool from_watchdog = wdog.interrupt_raised();
+  (void)send_panic_stop(link);
+  if (!from_watchdog) {
+    reset_record::note(reset_cause::panic);
+    system_reset();
+  }
+  reset_record::note(reset_cause::watchdog);
+  for (;;) {
+  }  // the second expiry resets
+}
 
 }  // namespace rprime::firmware
 

@@ -29,6 +29,9 @@ void rprime_target_on_panic();
 // exits: stop the motors here. Runs in handler mode: no stdio, no heap, must
 // not fault. Weak default (startup.cpp): does nothing.
 void rprime_target_on_fault();
+// The NMI handler (on MPS2, the CMSDK watchdog's interrupt): a program may
+// define it. Weak default (startup.cpp): the fault handler (exit_fault).
+void rprime_nmi_handler();
 // Buffer for the semihosting command line (argv points into it).
 extern char rprime_cmdline[];
 extern const std::size_t rprime_cmdline_size;  // bytes of rprime_cmdline

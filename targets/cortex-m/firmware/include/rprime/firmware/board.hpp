@@ -1,6 +1,8 @@
 // Board drivers of the firmware image (MPS2 / QEMU mps2-an385/an386):
-//   cmsdk_uart     hal::byte_stream over a CMSDK APB UART, polled
-//   systick_clock  hal::clock from a 1 kHz SysTick interrupt
+//   cmsdk_uart      hal::byte_stream over a CMSDK APB UART, polled
+//   systick_clock   hal::clock from a 1 kHz SysTick interrupt
+//   cmsdk_watchdog  the CMSDK APB watchdog: NMI, then a system reset
+//   reset_record    why the last reset happened, in no-init RAM
 #pragma once
 
 #include <cstddef>
@@ -13,6 +15,10 @@ namespace rprime::firmware {
 
 // MPS2 UART0 base address and system clock (QEMU and the FPGA images).
 inline constexpr std::uintptr_t mps2_uart0 = 0x40004000u;
+inline constexpr std::uintptr_t mps2_uart1 = 0x40005000u;
+// MPS2 CMSDK APB watchdog (AN385/AN386; QEMU wires its WDOGINT to the NMI
+// and its WDOGRES to a system reset). Clocked by the 25 MHz peripheral clock.
+inline constexpr std::uintptr_t mps2_watchdog = 0x40008000u;
 inline constexpr std::uint32_t mps2_sysclk_hz = 25000000u;  // MPS2 peripheral clock, Hz
 
 // A CMSDK APB UART, 8N1, polled: no interrupts, no buffering beyond the
@@ -46,5 +52,55 @@ class systick_clock final : public hal::clock {
  private:
   hal::millis do_now_ms() const override;
 };
+
+// The CMSDK APB watchdog (ARM DDI 0479): a 32-bit down-counter at clock_hz.
+// The first time it reaches zero it raises WDOGINT (the NMI on MPS2) and
+// reloads; if it reaches zero again before feed(), WDOGRES resets the
+// system. So a program that stops feeding gets the NMI after timeout_ms and
+// the reset timeout_ms later. Registers are write-locked except while
+// start() and feed() run. No state of its own: usable from any handler.
+class cmsdk_watchdog {
+ public:
+  explicit constexpr cmsdk_watchdog(std::uintptr_t base) : base_(base) {}
+  // Counter ticks for timeout_ms at clock_hz. pre: the result fits in 32 bits
+  // (at 25 MHz: timeout_ms <= 171798) and is > 0.
+  static constexpr std::uint32_t load_for(std::uint32_t clock_hz, std::uint32_t timeout_ms) {
+    return static_cast<std::uint32_t>(std::uint64_t{clock_hz} * timeout_ms / 1000u);
+  }
+  // Loads load_for(clock_hz, timeout_ms), clears a pending interrupt and
+  // enables the interrupt and the reset.
+  void start(std::uint32_t clock_hz, std::uint32_t timeout_ms) const;
+  // Reloads the counter and clears the interrupt (one full timeout_ms again).
+  void feed() const;
+  // True while the first expiry's interrupt is raised (WDOGRIS).
+  [[nodiscard]] bool interrupt_raised() const;
+
+ private:
+  std::uintptr_t base_;
+};
+
+// Why the board reset. Kept in no-init RAM (.noinit), so it survives the
+// system reset the firmware or the watchdog causes; after power-up its magic
+// word is wrong and it reads as power_on.
+enum class reset_cause : std::uint32_t { power_on = 0, watchdog = 1, panic = 2 };
+class reset_record {
+ public:
+  // Notes `c` as the cause of the reset about to happen. ISR-safe.
+  static void note(reset_cause c);
+  // The cause noted before the last reset (power_on if none), and clears it:
+  // call once at boot.
+  static reset_cause take();
+  // Watchdog resets since power-up.
+  [[nodiscard]] static std::uint32_t watchdog_resets();
+};
+
+// Requests a system reset (SCB AIRCR SYSRESETREQ) and waits for it.
+[[noreturn]] void system_reset();
+
+// The firmware's watchdog NMI: sends the panic stop (VEL 0 + RVEL 0, every
+// byte, busy-waiting) on `link`, notes reset_cause::watchdog, then waits for
+// the watchdog's second expiry to reset the system, which also bounds the
+// stop (it gets timeout_ms). An NMI that is not the watchdog's resets at once.
+[[noreturn]] void on_watchdog_nmi(hal::byte_stream& link, const cmsdk_watchdog& wdog);
 
 }  // namespace rprime::firmware
