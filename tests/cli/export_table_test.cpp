@@ -52,9 +52,11 @@ TEST_CASE("export-table matches the firmware tree's tools/export-table byte for 
     WARN("no /usr/bin/python3: cross-check against tools/export-table not run");
     return;
   }
+  // The paper's table is a version-1 image, a variant's (phi^2) a version-2 one: the firmware's slots hold either.
+  const std::string phi_power = GENERATE("1", "2");
   temp_dir d;
-  REQUIRE(run_rprime({"train", "--teacher-steps", "100", "--steps", "100", "--seed", "5", "--no-plot", "--out",
-                      d.path, "--save", d / "t.rpt"})
+  REQUIRE(run_rprime({"train", "--teacher-steps", "100", "--steps", "100", "--seed", "5", "--phi-power", phi_power,
+                      "--no-plot", "--out", d.path, "--save", d / "t.rpt"})
               .code == 0);
   REQUIRE(run_rprime({"export-table", d / "t.rpt", d / "cpp.bin", "--generation", "7"}).code == 0);
   const std::string py = std::string("/usr/bin/python3 ") + RPRIME_SOURCE_DIR + "/tools/export-table '" +
