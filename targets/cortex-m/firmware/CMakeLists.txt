@@ -19,6 +19,9 @@ if(RPRIME_BARE_METAL)
   add_library(rprime_firmware_board STATIC src/board.cpp)
   target_link_libraries(rprime_firmware_board PUBLIC rprime_firmware_app
     PRIVATE rprime_warnings rprime_freestanding_flags)
+  # The runtime's headers only: its objects come with the program's env.
+  target_include_directories(rprime_firmware_board
+    PRIVATE $<TARGET_PROPERTY:rprime_cortex_m_runtime,INTERFACE_INCLUDE_DIRECTORIES>)
   rprime_cortex_m_program(rprime_firmware SOURCES src/main_board.cpp LIBS rprime_firmware_board)
   rprime_cortex_m_program(rprime_firmware_qemu SOURCES src/main_qemu.cpp LIBS rprime_firmware_app)
 endif()

@@ -15,6 +15,7 @@ SECTIONS
     *(.rodata .rodata.*)
     KEEP(*(.eh_frame))
     . = ALIGN(4);
+    __text_end = .;
   } > FLASH
 
   .ARM.extab : { *(.ARM.extab* .gnu.linkonce.armextab.*) } > FLASH

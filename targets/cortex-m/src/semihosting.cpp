@@ -13,7 +13,10 @@ enum : std::uint32_t {
   adp_stopped_application_exit = 0x20026,
 };
 
+bool g_absent = false;
+
 std::uint32_t call(std::uint32_t op, const void* arg) {
+  if (g_absent) return 0xFFFFFFFFu;
   register std::uint32_t r0 asm("r0") = op;
   register const void* r1 asm("r1") = arg;
   asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
@@ -22,9 +25,14 @@ std::uint32_t call(std::uint32_t op, const void* arg) {
 
 }  // namespace
 
+bool present() { return !g_absent; }
+
+void mark_absent() { g_absent = true; }
+
 void write0(const char* s) { call(sys_write0, s); }
 
 std::size_t write_stdout(const char* s, std::size_t n) {
+  if (g_absent) return 0;
   const std::uint32_t block[3] = {1u, reinterpret_cast<std::uint32_t>(s), n};
   return n - call(sys_write, block);  // SYS_WRITE returns the bytes NOT written
 }

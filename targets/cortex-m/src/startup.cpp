@@ -29,7 +29,11 @@ void _fini() {}
 void* __dso_handle = nullptr;
 
 [[noreturn]] void rprime_reset_handler();
+extern std::uint32_t __vectors_start[];
+extern std::uint32_t __text_end[];
+
 [[noreturn]] void rprime_fault_handler();
+void rprime_fault_entry(std::uint32_t* frame, std::uint32_t exc_return);
 [[noreturn]] void rprime_fault_report(const std::uint32_t* frame, std::uint32_t exc_return);
 // SysTick: a program that uses it (e.g. a millisecond clock) defines this;
 // otherwise a SysTick interrupt is a fault.
@@ -115,6 +119,32 @@ void put_hex(char* out, std::uint32_t v) {
   }
 }
 
+std::uint32_t current_ipsr() {
+  std::uint32_t ipsr;  // NOLINT(cppcoreguidelines-init-variables): written by the asm below
+  asm volatile("mrs %0, ipsr" : "=r"(ipsr));
+  return ipsr & 0x1FFu;
+}
+
+// A HardFault on a semihosting BKPT 0xAB that nobody answered (a board
+// without a debugger): marks semihosting absent and resumes after the BKPT
+// with r0 = -1, the call's error. Reads the instruction only if the stacked
+// PC lies in .text, so a fault on a wild PC is reported, not made worse.
+bool absorb_semihosting_trap(std::uint32_t* frame) {
+  if (current_ipsr() != 3) return false;
+  const std::uint32_t pc = frame[6];
+  if (pc < reinterpret_cast<std::uint32_t>(__vectors_start) || pc + 2 > reinterpret_cast<std::uint32_t>(__text_end)) {
+    return false;
+  }
+  if (*reinterpret_cast<const volatile std::uint16_t*>(pc) != 0xBEABu) return false;
+#if defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__)
+  *reinterpret_cast<volatile std::uint32_t*>(0xE000ED2Cu) = 1u << 31;  // HFSR.DEBUGEVT, write-one-to-clear
+#endif
+  rprime::cortex_m::semihosting::mark_absent();
+  frame[0] = 0xFFFFFFFFu;
+  frame[6] = pc + 2;
+  return true;
+}
+
 [[gnu::always_inline]] inline std::uint32_t current_sp() {
   std::uint32_t sp;  // NOLINT(cppcoreguidelines-init-variables): written by the asm below
   asm volatile("mov %0, sp" : "=r"(sp));
@@ -143,12 +173,12 @@ void rprime_reset_handler() {
   char** const argv = argv_storage;
   int argc = 0;
   const auto line = rprime::cortex_m::semihosting::command_line(rprime_cmdline, rprime_cmdline_size);
-  if (!line.ok()) {
+  if (!line.ok() && rprime::cortex_m::semihosting::present()) {
     // Running with some arguments silently dropped could pass wrongly.
     rprime::cortex_m::semihosting::write0("startup: command line longer than rprime_cmdline\n");
     rprime::cortex_m::semihosting::exit(2);
   }
-  if (line.value() > 0) argc = parse_command_line(rprime_cmdline, argv);
+  if (line.value_or(0) > 0) argc = parse_command_line(rprime_cmdline, argv);
   if (argc < 0) {
     rprime::cortex_m::semihosting::write0("startup: more than 16 arguments\n");
     rprime::cortex_m::semihosting::exit(2);
@@ -165,7 +195,8 @@ void rprime_reset_handler() {
 }
 
 // Passes the stacked exception frame (MSP or PSP, per EXC_RETURN bit 2)
-// to rprime_fault_report. Thumb-1 only, so it assembles for armv6-m.
+// to rprime_fault_entry, with LR still EXC_RETURN (so its return is the
+// exception return). Thumb-1 only, so it assembles for armv6-m.
 [[gnu::naked]] void rprime_fault_handler() {
   asm volatile(
       "movs r0, #4\n\t"
@@ -177,9 +208,16 @@ void rprime_reset_handler() {
       "1:\n\t"
       "mrs r0, msp\n"
       "2:\n\t"
-      "ldr r2, =rprime_fault_report\n\t"
+      "ldr r2, =rprime_fault_entry\n\t"
       "bx r2\n\t"
       ".ltorg");
+}
+
+// Returns (the exception return) only after absorbing an unanswered
+// semihosting call; any other fault is reported.
+void rprime_fault_entry(std::uint32_t* frame, std::uint32_t exc_return) {
+  if (absorb_semihosting_trap(frame)) return;
+  rprime_fault_report(frame, exc_return);
 }
 
 // Default SysTick handler: a tail jump (LR still holds EXC_RETURN).
@@ -203,10 +241,8 @@ void rprime_reset_handler() {
 
 void rprime_fault_report(const std::uint32_t* frame, std::uint32_t exc_return) {
   rprime_target_on_fault();  // first: the report's semihosting may never return on a board
-  std::uint32_t ipsr;  // NOLINT(cppcoreguidelines-init-variables): written by the asm below
-  asm volatile("mrs %0, ipsr" : "=r"(ipsr));
   static const char* const names[] = {"?", "reset", "NMI", "HardFault", "MemManage", "BusFault", "UsageFault"};
-  const std::uint32_t n = ipsr & 0x1FFu;
+  const std::uint32_t n = current_ipsr();
   const char* name = n < 7 ? names[n] : "unexpected exception";
   char line[] = "\nfault: exception xxxxxxxx pc xxxxxxxx lr xxxxxxxx exc_return xxxxxxxx cfsr xxxxxxxx\n";
   put_hex(line + 18, n);

@@ -32,3 +32,24 @@ set_tests_properties(cortex_m:watchdog-fed-never-fires cortex_m:watchdog-slow-fe
   PROPERTIES ENVIRONMENT "RPRIME_QEMU_OPTS=-icount shift=7,align=off;RPRIME_QEMU_TIMEOUT=30")
 set_tests_properties(cortex_m:watchdog-nmi-stops-then-resets cortex_m:watchdog-fed-never-fires
   cortex_m:watchdog-slow-feed-fires PROPERTIES LABELS "cortex_m")
+
+# The board's panic and fault hooks: with QEMU's semihosting (a harness)
+# they stop the motors and the run reports as before; with no semihosting
+# (a board without a debugger) they stop the motors and reset.
+rprime_cortex_m_program(panic_reset SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/panic_reset.cpp LIBS rprime_firmware_board)
+rprime_cortex_m_program(panic_reset_fault SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/panic_reset.cpp LIBS rprime_firmware_board)
+target_compile_definitions(panic_reset_fault PRIVATE PANIC_RESET_FAULT)
+add_test(NAME cortex_m:panic-reports-under-semihosting
+  COMMAND ${expect} 253 --output-contains "deliberate panic from panic_reset" --
+          ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:panic_reset>)
+add_test(NAME cortex_m:fault-reports-under-semihosting
+  COMMAND ${expect} 254 --output-contains "fault: exception" --
+          ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:panic_reset> fault)
+add_test(NAME cortex_m:panic-resets-without-debugger
+  COMMAND ${here}/tests/panic-reset ${CMAKE_CURRENT_BINARY_DIR}/panic-reset ${RPRIME_QEMU_MACHINE}
+          $<TARGET_FILE:panic_reset>)
+add_test(NAME cortex_m:fault-resets-without-debugger
+  COMMAND ${here}/tests/panic-reset ${CMAKE_CURRENT_BINARY_DIR}/fault-reset ${RPRIME_QEMU_MACHINE}
+          $<TARGET_FILE:panic_reset_fault>)
+set_tests_properties(cortex_m:panic-reports-under-semihosting cortex_m:fault-reports-under-semihosting
+  cortex_m:panic-resets-without-debugger cortex_m:fault-resets-without-debugger PROPERTIES LABELS "cortex_m")

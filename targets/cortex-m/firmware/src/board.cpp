@@ -1,5 +1,6 @@
 #include "rprime/firmware/board.hpp"
 
+#include "rprime/cortex_m/semihosting.hpp"
 #include "rprime/firmware/app.hpp"
 
 namespace rprime::firmware {
@@ -119,6 +120,13 @@ void system_reset() {
   asm volatile("dsb" ::: "memory");
   for (;;) {
   }
+}
+
+void stop_then_reset_unless_debugged(hal::byte_stream* link) {
+  if (link != nullptr) (void)send_panic_stop(*link);
+  if (cortex_m::semihosting::present()) return;
+  reset_record::note(reset_cause::panic);
+  system_reset();
 }
 
 void on_watchdog_nmi(hal::byte_stream& link, const cmsdk_watchdog& wdog) {

@@ -39,12 +39,12 @@ firmware::cmsdk_uart* g_uart_for_panic = nullptr;
 
 }  // namespace
 
-extern "C" void rprime_target_on_panic() {
-  // Best effort: a PSOS VEL 0 + RVEL 0 straight to the UART, every byte.
-  if (g_uart_for_panic != nullptr) (void)firmware::send_panic_stop(*g_uart_for_panic);
-}
+// Best effort: a PSOS VEL 0 + RVEL 0 straight to the UART, every byte;
+// then, with no debugger attached, a reset (the semihosting report would
+// park the core).
+extern "C" void rprime_target_on_panic() { firmware::stop_then_reset_unless_debugged(g_uart_for_panic); }
 
-// A CPU fault stops the motors the same way.
+// A CPU fault stops the motors (and resets) the same way.
 extern "C" void rprime_target_on_fault() { rprime_target_on_panic(); }
 
 // The watchdog's first expiry: stop the motors, then its second expiry resets.
@@ -66,6 +66,7 @@ int main() {
     cortex_m::console::line("rprime: reset by the watchdog; watchdog resets since power-up ",
                             firmware::reset_record::watchdog_resets());
   }
+  if (cause == firmware::reset_cause::panic) cortex_m::console::put("rprime: reset after a panic or fault\n");
   if (app.boot() != status::ok) panic("flash slots do not fit the device");
   cortex_m::console::put(app.stats().boot_status == status::ok ? "rprime: table from flash, generation "
                                                                 : "rprime: no valid slot, zero table, generation ");

@@ -97,6 +97,14 @@ class reset_record {
 // Requests a system reset (SCB AIRCR SYSRESETREQ) and waits for it.
 [[noreturn]] void system_reset();
 
+// The firmware's panic and fault hooks (rprime_target_on_panic/_on_fault):
+// sends the panic stop on `link` (if not null); then, on a board with no
+// debugger (cortex_m::semihosting::present() false), notes
+// reset_cause::panic and resets instead of parking the core in the
+// report's semihosting exit. With a debugger or QEMU's semihosting it
+// returns, and the report and the exit status go on as before.
+void stop_then_reset_unless_debugged(hal::byte_stream* link);
+
 // The firmware's watchdog NMI: sends the panic stop (VEL 0 + RVEL 0, every
 // byte, busy-waiting) on `link`, notes reset_cause::watchdog, then waits for
 // the watchdog's second expiry to reset the system, which also bounds the
