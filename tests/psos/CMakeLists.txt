@@ -26,6 +26,13 @@ if(TARGET rprime-sim AND TARGET rprime_posix AND TARGET rprime_control)
   target_compile_definitions(psos_tcp_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
   add_dependencies(psos_tcp_test rprime-sim)
 endif()
+if(TARGET rprime-sim AND TARGET rprime_host)
+  rprime_add_test(psos_cli_eval_tcp_test LABELS psos
+    SOURCES cli_eval_tcp_test.cpp
+    LIBS rprime_host rprime::posix rprime::panic_host)
+  target_compile_definitions(psos_cli_eval_tcp_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
+  add_dependencies(psos_cli_eval_tcp_test rprime-sim)
+endif()
 if(TARGET rprime_host)
   rprime_add_test(psos_stale_link_cli_test LABELS psos cli
     SOURCES stale_link_cli_test.cpp

@@ -581,10 +581,13 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
       << fixed(sum.free_collisions_per_1000(), 2) << " (episodes not stuck)\n";
   out << "  stuck episodes: " << sum.stuck << " of " << sum.episodes << " (" << sum.stuck_bumping
       << " by 50 bump steps in a row, " << (sum.stuck - sum.stuck_bumping) << " by < 0.5 m in 500 steps)\n";
-  out << "  distance travelled: " << fixed(sum.distance_mm / 1000.0, 1) << " m, forward "
+  // A robot link gives no ground truth: the distance (and so per metre) is only known in the simulator.
+  const std::string not_measured = "not measured (no ground truth on a robot link)";
+  out << "  distance travelled: " << (real ? not_measured : fixed(sum.distance_mm / 1000.0, 1) + " m") << ", forward "
       << fixed(sum.steps ? 100.0 * static_cast<double>(sum.forward) / static_cast<double>(sum.steps) : 0.0, 1) << "%\n";
-  out << "  collisions per metre: " << fixed(sum.collisions_per_m(), 2) << ", dither steps (spin reversing the last spin): "
-      << sum.dither << " (" << fixed(100.0 * sum.dither_fraction(), 1) << "%)\n";
+  out << "  collisions per metre: " << (real ? std::string("not measured") : fixed(sum.collisions_per_m(), 2))
+      << ", dither steps (spin reversing the last spin): " << sum.dither << " ("
+      << fixed(100.0 * sum.dither_fraction(), 1) << "%)\n";
   return exit_ok;
 }
 
