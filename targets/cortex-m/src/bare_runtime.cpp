@@ -41,9 +41,9 @@ void operator delete(void*, std::size_t) noexcept { rprime::panic("operator dele
 namespace rprime {
 
 // The target's panic: stop the motors (rprime_target_on_panic), report
-// over semihosting, exit with exit_panic. On a board without a debugger
-// the report's BKPT escalates to HardFault; a production build replaces
-// the exit by a system reset.
+// over semihosting, exit with exit_panic. Without a debugger the
+// semihosting calls do nothing and the exit parks the core; the board
+// firmware's hook resets before that (firmware::stop_then_reset_unless_debugged).
 void panic(const char* reason) {
   rprime_target_on_panic();
   cortex_m::semihosting::write0("\npanic: ");
