@@ -27,7 +27,8 @@ status loop_base::begin_tick() {
   status failure = status::ok;
   std::uint32_t stale = 0;
   std::uint32_t invalid = 0;
-  bool any_read = false;
+  std::uint32_t unread = 0;
+  bool any_reported = false;  // some disc has a reading (valid or not) with an age
   hal::millis freshest_ms = 0;
   for (std::uint8_t d = 0; d < sonar_count; ++d) {
     if (d >= channels) {
@@ -40,9 +41,14 @@ status loop_base::begin_tick() {
       break;
     }
     const hal::sonar_reading& reading = r.value();
-    if (!any_read || reading.age_ms < freshest_ms) freshest_ms = reading.age_ms;
-    any_read = true;
     obs.range_mm[d] = reading.range_mm;
+    if (reading.unread()) {  // no age: says nothing about the sensor stream's freshness
+      ++unread;
+      ++invalid;
+      continue;
+    }
+    if (!any_reported || reading.age_ms < freshest_ms) freshest_ms = reading.age_ms;
+    any_reported = true;
     if (!reading.valid) {
       ++invalid;
     } else if (reading.age_ms > config_.max_age_ms) {
@@ -69,9 +75,16 @@ status loop_base::begin_tick() {
   counters_.invalid_readings += invalid;
   last_.obs = obs;
   if (config_.on_stale == stale_policy::stop) {
-    const bool silent = any_read && freshest_ms > config_.max_silence_ms;
-    if (silent || stale > 0) {
-      ++(silent ? counters_.silent_ticks : counters_.stale_ticks);
+    std::uint32_t* refused = nullptr;  // the counter of the reason not to drive, if any
+    if (any_reported && freshest_ms > config_.max_silence_ms) {
+      refused = &counters_.silent_ticks;
+    } else if (unread > 0) {
+      refused = &counters_.unread_ticks;
+    } else if (stale > 0) {
+      refused = &counters_.stale_ticks;
+    }
+    if (refused != nullptr) {
+      ++*refused;
       fail(status::timeout);
       return status::timeout;
     }

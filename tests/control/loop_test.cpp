@@ -126,6 +126,59 @@ TEST_CASE("no fresh reading for over two periods stops the robot", "[control][lo
   CHECK(r.loop.counters().stops == 1);
 }
 
+TEST_CASE("an unread front disc stops the robot until it reports", "[control][loop][unread]") {
+  rig r;
+  r.sonar.set(3, 0, false, hal::never);  // no report since the connect
+  CHECK(r.loop.tick_learn() == status::timeout);
+  CHECK_FALSE(r.loop.last().stepped);
+  REQUIRE(r.motor.log.size() == 1);
+  CHECK(r.motor.log.back().stop);  // stopped once
+  CHECK(r.loop.tick_learn() == status::timeout);
+  CHECK(r.motor.log.size() == 1);  // and nothing more while unread
+  CHECK(r.loop.counters().unread_ticks == 2);
+  CHECK(r.loop.counters().invalid_readings == 2);
+  CHECK(r.loop.counters().stale_ticks == 0);
+  CHECK(r.loop.counters().silent_ticks == 0);
+  CHECK(r.loop.counters().steps == 0);
+
+  r.sonar.set(3, 400, true, 0);  // it reported
+  REQUIRE(r.loop.tick_learn() == status::ok);
+  CHECK(r.loop.last().stepped);
+  CHECK_FALSE(r.motor.log.back().stop);
+  CHECK(r.loop.last().obs.valid_mask == 0x7F);
+  CHECK(r.loop.counters().unread_ticks == 2);
+  CHECK(r.loop.counters().steps == 1);
+}
+
+TEST_CASE("unread discs are not fresh: silence is seen while some discs are unread", "[control][loop][unread]") {
+  rig r;
+  for (std::uint8_t d = 0; d < 7; ++d) r.sonar.set(d, 0, false, hal::never);
+  CHECK(r.loop.tick_learn() == status::timeout);  // nothing reported yet: unread, not silent
+  CHECK(r.loop.counters().unread_ticks == 1);
+  CHECK(r.loop.counters().silent_ticks == 0);
+  for (std::uint8_t d = 0; d < 3; ++d) r.sonar.set(d, 2000, true, 201);  // one packet, 2+ periods ago
+  CHECK(r.loop.tick_learn() == status::timeout);
+  CHECK(r.loop.counters().silent_ticks == 1);
+  CHECK(r.loop.counters().unread_ticks == 1);
+  CHECK(r.motor.stops() == 1);
+  CHECK(r.loop.counters().steps == 0);
+}
+
+TEST_CASE("with stale_policy::invalid an unread disc is invalid (farthest) and the loop drives",
+          "[control][loop][unread]") {
+  control::loop_config cfg;
+  cfg.on_stale = control::stale_policy::invalid;
+  rig r{cfg};
+  r.sonar.set(3, 0, false, hal::never);
+  REQUIRE(r.loop.tick_eval() == status::ok);
+  CHECK(r.loop.last().stepped);
+  CHECK(r.loop.last().obs.valid_mask == (0x7F & ~(1u << 3)));
+  CHECK(r.loop.counters().invalid_readings == 1);
+  CHECK(r.loop.counters().unread_ticks == 0);
+  CHECK(r.loop.last().step.state ==
+        three_signal_encoder::state_of(fuzzy_set::farthest, fuzzy_set::farthest, fuzzy_set::farthest));
+}
+
 TEST_CASE("max_silence_ms is configurable", "[control][loop][stale]") {
   fakes::manual_clock clock;
   fakes::fake_sonar sonar;
@@ -156,6 +209,8 @@ TEST_CASE("a sonar with fewer discs leaves the missing ones invalid", "[control]
   REQUIRE(l.tick_eval() == status::ok);
   CHECK(l.last().obs.valid_mask == 0x1F);
   CHECK(l.counters().invalid_readings == 2);
+  CHECK(l.counters().unread_ticks == 0);  // missing discs never report: not unread, no stop
+  CHECK(l.last().stepped);
 }
 
 TEST_CASE("bump is read into the observation and gives the collision state", "[control][loop]") {

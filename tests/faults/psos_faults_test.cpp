@@ -33,7 +33,8 @@ void check_oracle(const psos_rig& r) {
 
 }  // namespace
 
-TEST_CASE("no faults: every SIP arrives, every tick drives, nothing is counted", "[faults][psos]") {
+TEST_CASE("no faults: every SIP arrives, every tick after the first sweep drives, nothing is counted",
+          "[faults][psos]") {
   psos_rig r{psos_fault_config{}};
   REQUIRE(r.run_until_connected(2000));
   r.run_ms(60'000);
@@ -42,7 +43,10 @@ TEST_CASE("no faults: every SIP arrives, every tick drives, nothing is counted",
   CHECK(r.bot.link().stats().sips == c.sips_intact);
   CHECK(r.bot.link().rx_stats().rejected() == 0);
   CHECK(r.bot.link().rx_stats().junk_bytes == 0);
-  CHECK(r.failed_ticks == 0);
+  // Only the 2 ticks after the connect, before the first full sweep (a SIP
+  // carries 3 of the 7 discs), refuse to drive: unread discs.
+  CHECK(r.loop.counters().unread_ticks == 2);
+  CHECK(r.failed_ticks == r.loop.counters().unread_ticks);
   CHECK(r.loop.counters().steps >= 595);
   CHECK(r.bot.link().stats().link_losses == 0);
   check_oracle(r);
@@ -80,7 +84,7 @@ TEST_CASE("junk bursts without headers are counted byte for byte and cost no pac
   CHECK(rx.rejected() == 0);
   CHECK(r.bot.link().stats().sips == c.sips_intact);
   CHECK(c.sips_intact == c.sips);
-  CHECK(r.failed_ticks == 0);
+  CHECK(r.failed_ticks == r.loop.counters().unread_ticks);  // the first sweep's
   check_oracle(r);
   print_row("junk burst, 1-64 bytes (5% of packets)", c.junk_bursts, "parser junk_bytes = injected bytes",
             rx.junk_bytes);
@@ -114,8 +118,8 @@ TEST_CASE("5% dropped SIPs: the loop refuses to drive on a disc older than one s
   CHECK(lc.stale_ticks > 0);
   // A dropped SIP leaves its three discs 2-3 cycles behind: 1..3 refused ticks.
   CHECK(lc.stale_ticks <= c.dropped_sips * 3);
-  CHECK(lc.steps + lc.stale_ticks + lc.silent_ticks + lc.link_down == lc.ticks);
-  CHECK(r.failed_ticks == lc.stale_ticks + lc.silent_ticks);
+  CHECK(lc.steps + lc.stale_ticks + lc.silent_ticks + lc.unread_ticks + lc.link_down == lc.ticks);
+  CHECK(r.failed_ticks == lc.stale_ticks + lc.silent_ticks + lc.unread_ticks);
   check_oracle(r);
   print_row("dropped SIP (5%)", c.dropped_sips, "client sips missing", c.sips - r.bot.link().stats().sips);
   print_row("ticks refused after drops", 0, "loop stale_ticks", lc.stale_ticks);

@@ -348,3 +348,39 @@ TEST_CASE("backend: sonar latest per disc with age, stall bits, clamped motion",
   CHECK(r.bot.motors().stop() == status::ok);
   CHECK(r.take().size() == 2);
 }
+
+TEST_CASE("backend: a disc no SIP carried since the (re)connect reads unread, not as a fresh no-echo",
+          "[psos][backend]") {
+  rig r;
+  r.connect();  // the first SIP carried no reading
+  for (std::uint8_t d = 0; d < 7; ++d) {
+    const auto s = r.bot.sonars().read(d);
+    REQUIRE(s.ok());
+    CHECK(s.value().unread());
+    CHECK(s.value().age_ms == hal::never);
+    CHECK(s.value().range_mm == 0);
+  }
+  r.reply(test::sip_bytes({{2, 2000}}));
+  r.clock.advance(100);
+  const auto s2 = r.bot.sonars().read(2);
+  REQUIRE(s2.ok());
+  CHECK_FALSE(s2.value().unread());
+  CHECK(s2.value().valid);
+  CHECK(s2.value().age_ms == 100);
+  CHECK(r.bot.sonars().read(1).value().unread());
+  CHECK(r.bot.sonars().read(3).value().unread());
+
+  // Lost and reconnected: the old session's readings do not carry over.
+  r.step(1000);
+  REQUIRE(r.c.lost());
+  r.reply(test::bytes_of(pulse()));
+  r.reply(test::bytes_of(open()));
+  r.reply(test::sync2_reply("a", "Pioneer", "psos1m"));
+  r.reply(test::sip_bytes());
+  REQUIRE(r.c.connected());
+  CHECK(r.c.stats().connects == 2);
+  CHECK(r.bot.sonars().read(2).value().unread());
+  r.reply(test::sip_bytes({{2, 3000}}));
+  CHECK(r.bot.sonars().read(2).value().valid);
+  CHECK(r.bot.sonars().read(2).value().age_ms == 0);
+}

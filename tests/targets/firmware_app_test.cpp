@@ -65,7 +65,7 @@ TEST_CASE("firmware app: one step per SIP, periodic verified saves, stop before 
   r.run_sips(200);
   const auto& st = r.app.stats();
   CHECK(st.steps >= 198);
-  CHECK(st.step_failures == 0);
+  CHECK(st.step_failures == 1);  // the first SIP carries 4 of the 7 discs: no step until all reported
   CHECK(st.saves == st.steps / 40);
   CHECK(st.failed_saves == 0);
   CHECK(st.stops_before_erase == st.saves);

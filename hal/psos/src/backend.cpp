@@ -20,10 +20,12 @@ result<hal::sonar_reading> sonar::do_read(std::uint8_t channel) {
   if (!client_.connected()) return status::link_down;
   hal::sonar_reading r;
   hal::millis stamp = 0;
-  if (client_.disc(channel, r.range_mm, stamp)) {
-    r.valid = true;
-    r.age_ms = hal::elapsed_ms(stamp, client_.clock().now_ms());
+  if (!client_.disc(channel, r.range_mm, stamp)) {
+    r.age_ms = hal::never;  // no SIP carried this disc since the connect
+    return r;
   }
+  r.valid = true;
+  r.age_ms = hal::elapsed_ms(stamp, client_.clock().now_ms());
   return r;
 }
 

@@ -6,18 +6,24 @@
 //  1. reads the sonar discs 0..6 and the bump state. A disc reading that
 //     the backend flags invalid gets its valid_mask bit cleared (the encoder
 //     then treats it as farthest); a missing disc (sonar with < 7 channels)
-//     is invalid too.
+//     is invalid too. An unread disc (hal::sonar_reading::unread(): no
+//     report since the link came up) is invalid, and has no age.
 //  2. If any read fails (link_down or another error) the loop stops the
 //     motors once (motor.stop()), forgets the controller's previous
 //     state/action (no update across an outage) and drives nothing until a
 //     later tick reads everything successfully. Every failing tick is
 //     counted; so is every outage (transition to stopped).
 //     Freshness (on_stale = stale_policy::stop, the default): a tick where
-//     a valid reading is older than max_age_ms (one full sonar sweep), or
-//     where even the freshest reading is older than max_silence_ms (no
-//     sensor packet for over two periods), is handled like a failed read
-//     with status::timeout: stop once, no step, no motion. With
-//     stale_policy::invalid an old reading only loses its valid bit.
+//     even the freshest reported reading is older than max_silence_ms (no
+//     sensor packet for over two periods; unread discs do not count as
+//     fresh), where a present disc is unread (after every (re)connect, until
+//     the first full sweep: a PSOS SIP carries 3 of the 7 discs), or where a
+//     valid reading is older than max_age_ms (one full sonar sweep), is
+//     handled like a failed read with status::timeout: stop once, no step,
+//     no motion, counted in silent_ticks, unread_ticks or stale_ticks (the
+//     first that applies, in that order). With stale_policy::invalid an old
+//     reading only loses its valid bit, and an unread disc is invalid (the
+//     encoder sees "farthest"), as is a missing one.
 //  3. Otherwise runs the controller step of the tick's mode (learn, teach
 //     with the teacher's action, eval) and commands motor.drive(action). A
 //     drive failure is counted and handled like a read failure.
@@ -36,7 +42,8 @@
 
 namespace rprime::control {
 
-// What a tick does with a reading older than loop_config::max_age_ms.
+// What a tick does with a reading older than loop_config::max_age_ms, and
+// with an unread disc.
 enum class stale_policy : std::uint8_t {
   stop,     // no motion: the tick fails with status::timeout (stop once, no step)
   invalid,  // clear the reading's valid bit and step (the encoder sees "farthest")
@@ -46,8 +53,9 @@ enum class stale_policy : std::uint8_t {
 struct loop_config {
   hal::millis max_age_ms = 300;  // older valid readings are stale (~ one full sonar sweep, 3 periods)
   stale_policy on_stale = stale_policy::stop;  // what a stale reading does
-  // stop policy only: no motion when the freshest reading (valid or not)
-  // is older than this (no sensor packet for over 2 periods of 100 ms).
+  // stop policy only: no motion when the freshest reading (valid or not;
+  // unread discs have none) is older than this (no sensor packet for over
+  // 2 periods of 100 ms).
   hal::millis max_silence_ms = 200;
 };
 
@@ -61,9 +69,10 @@ struct loop_counters {
   std::uint32_t outages = 0;           // transitions from driving to stopped
   std::uint32_t stops = 0;             // motor.stop() commands issued
   std::uint32_t stale_readings = 0;    // valid readings older than max_age_ms (dropped or stopping)
-  std::uint32_t invalid_readings = 0;  // readings the backend flagged invalid (or missing discs)
+  std::uint32_t invalid_readings = 0;  // readings the backend flagged invalid (or unread, or missing discs)
   std::uint32_t stale_ticks = 0;       // ticks not driven: a stale reading (stop policy)
   std::uint32_t silent_ticks = 0;      // ticks not driven: freshest reading > max_silence_ms
+  std::uint32_t unread_ticks = 0;      // ticks not driven: a present disc unread since the connect (stop policy)
 };
 
 // Everything about one tick, for logging.

@@ -12,8 +12,10 @@
 //   - a bump was "just seen": some bump read through this supervisor
 //     reported contact at most hold_ms (default 1000 ms, ten 100 ms control
 //     periods) before the command, by hal::clock.
-// Invalid readings, readings older than max_age_ms, and missing discs count
-// as far (never nearest), as in the encoder. Spins, backward and stop pass
+// Invalid readings (unread discs among them), readings older than
+// max_age_ms, and missing discs count as far (never nearest), as in the
+// encoder; the control loop's stop policy is what keeps an unread front
+// disc from being driven on. Spins, backward and stop pass
 // unchanged. The controller is not told: it learns from the action it
 // chose. Off unless the caller routes its HAL through it; the paper's
 // reproduction never does.

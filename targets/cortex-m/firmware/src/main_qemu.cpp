@@ -168,7 +168,9 @@ int main(int argc, char** argv) {
   check(link.stats().sip_rejects.total() == 0, "every SIP decoded");
   // One step per SIP: each decoded SIP after the first full sonar sweep ran a step.
   check(st.steps + 2 >= link.stats().sips && st.steps <= link.stats().sips, "one controller step per SIP");
-  check(st.step_failures == 0 && lc.read_failures == 0, "no failed controller tick");
+  // The first SIP carries 4 of the 7 discs: its tick waits for the rest (unread).
+  check(st.step_failures == 1 && lc.unread_ticks == 1 && lc.read_failures == 0,
+        "no failed controller tick but the first SIP's");
   check(g_robot.stats().vel_commands >= st.steps, "every step commanded the motors");
   check(st.saves == st.steps / cfg.save_every_steps + 1 && st.failed_saves == 0, "periodic saves all verified");
   check(g_flash.erases == st.saves && g_flash.erases_while_moving == 0, "motors stopped before every erase");

@@ -99,7 +99,10 @@ class robot_link {
   // Sends a stop frame (best effort, also when the link is down).
   status send_stop(stop_reason why);
 
-  // The sonar discs of the latest set, as a hal::sonar.
+  // The sonar discs of the latest set, as a hal::sonar: every disc of a
+  // complete set reported (valid: it had an echo; age: since the set
+  // arrived), so no reading is ever unread(); before the first set the
+  // link is down and reads return link_down.
   [[nodiscard]] hal::sonar& sonar() { return sonar_; }
   // The contact flags of the latest set, as a hal::bump.
   [[nodiscard]] hal::bump& bump() { return bump_; }

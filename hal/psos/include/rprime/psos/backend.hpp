@@ -21,9 +21,10 @@ class sonar final : public hal::sonar {
  private:
   // The profile's disc count (Pioneer 1: 7).
   std::uint8_t do_channel_count() const override;
-  // Returns: the disc's latest range and its age on the client's clock
-  // (valid false before its first reading in this session); link_down
-  // while the client is not connected.
+  // Returns: the disc's latest range (valid) and its age on the client's
+  // clock; unread() (age_ms hal::never) until a SIP of this session carried
+  // the disc (a Pioneer SIP carries a few discs: the first full sweep takes
+  // several SIPs); link_down while the client is not connected.
   result<hal::sonar_reading> do_read(std::uint8_t channel) override;
   const client& client_;
 };
