@@ -64,9 +64,11 @@ TEST_CASE("rprime-linux session: one learning step per SIP over PSOS", "[targets
   run_for(s, clock, robot, 120);
   CHECK(robot.stats().sips == 120);
   CHECK(s.link_up());
-  CHECK(s.stats().steps == s.stats().cycles);
-  CHECK(s.stats().steps >= 118);  // every SIP after the handshake
-  CHECK(s.stats().step_failures == 0);
+  // The scripted robot's first SIP carries 4 of the 7 discs: that cycle
+  // does not drive (unread discs); every later one steps.
+  CHECK(s.stats().steps + s.stats().step_failures == s.stats().cycles);
+  CHECK(s.stats().step_failures == 1);
+  CHECK(s.stats().steps >= 117);  // every SIP after the handshake and the first sweep
   CHECK(robot.stats().vel_commands >= s.stats().steps);
   CHECK(s.controller().counters().updates + 1 == s.stats().steps);
   CHECK(robot.rx_stats().rejected() == 0);

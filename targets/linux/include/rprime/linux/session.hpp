@@ -34,7 +34,7 @@ enum class run_mode : std::uint8_t { learn, eval };
 // What a session has done.
 struct session_stats {
   std::uint32_t steps = 0;          // controller steps (one per sensor cycle)
-  std::uint32_t step_failures = 0;  // cycles whose tick failed (link down, drive error)
+  std::uint32_t step_failures = 0;  // cycles whose tick failed (link down, unread or stale discs, drive error)
   std::uint32_t cycles = 0;         // sensor cycles seen (SIPs / sensor sets)
 };
 
