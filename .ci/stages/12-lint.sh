@@ -8,7 +8,7 @@
 # 243 s of the 565 s clang-tidy CPU, most of it Catch2) gets cppcheck here
 # and clang-tidy from a whole-tree `tools/lint` by hand. Any finding fails.
 set -euo pipefail
-tools/install-deps build cross lint
+tools/install-deps build cross lint bench  # bench/ is linted too (fuzzylite headers)
 start=$(date +%s)
 tools/lint -j"$(nproc)" --tidy-skip-tests
 echo "::: lint: clean in $(( $(date +%s) - start )) s"
