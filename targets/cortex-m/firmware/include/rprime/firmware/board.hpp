@@ -13,8 +13,10 @@
 
 namespace rprime::firmware {
 
-// MPS2 UART0 base address and system clock (QEMU and the FPGA images).
+// MPS2 UART0 base address (the robot's link in the board firmware).
 inline constexpr std::uintptr_t mps2_uart0 = 0x40004000u;
+// MPS2 UART1 base address (the watchdog tests' stop-byte channel: QEMU's
+// wrapper disables UART0).
 inline constexpr std::uintptr_t mps2_uart1 = 0x40005000u;
 // MPS2 CMSDK APB watchdog (AN385/AN386; QEMU wires its WDOGINT to the NMI
 // and its WDOGRES to a system reset). Clocked by the 25 MHz peripheral clock.
@@ -61,6 +63,7 @@ class systick_clock final : public hal::clock {
 // start() and feed() run. No state of its own: usable from any handler.
 class cmsdk_watchdog {
  public:
+  // The watchdog at `base` (mps2_watchdog on MPS2); touches no register.
   explicit constexpr cmsdk_watchdog(std::uintptr_t base) : base_(base) {}
   // Counter ticks for timeout_ms at clock_hz. pre: the result fits in 32 bits
   // (at 25 MHz: timeout_ms <= 171798) and is > 0.
@@ -83,6 +86,7 @@ class cmsdk_watchdog {
 // system reset the firmware or the watchdog causes; after power-up its magic
 // word is wrong and it reads as power_on.
 enum class reset_cause : std::uint32_t { power_on = 0, watchdog = 1, panic = 2 };
+// The reset record in .noinit: one per image, all static.
 class reset_record {
  public:
   // Notes `c` as the cause of the reset about to happen. ISR-safe.
