@@ -1,4 +1,4 @@
-# budget: 300
+# budget: 420
 # The vcan tests (ctest -L vcan: SocketCAN round trips, filters, error
 # frames, down/up, the controller against rprime-sim --can, can-utils and
 # python3-can interop) on a real vcan0. Where this kernel has CAN they run
