@@ -84,11 +84,15 @@ void client::sent(std::size_t n) {
   }
 }
 
-// Drops the queued frames but the rest of a partly written one: cut short,
-// it would swallow the start of the next frame at the robot's parser.
-void client::drop_queued() {
+// Replaces the queued frames by VEL 0 + RVEL 0, so no stale motion command
+// goes out after the stop. The rest of a partly written frame stays: cut
+// short, it would swallow the start of the stop at the robot's parser.
+void client::queue_only_stop() {
   tx_len_ = tx_head_ + tx_frame_left_;
   if (tx_len_ == tx_head_) tx_head_ = tx_len_ = 0;
+  (void)queue(vel(0));
+  (void)queue(rvel(0));
+  stats_.motion_commands += 2;
 }
 
 status client::flush() {
@@ -132,10 +136,7 @@ status client::send_stop() { return send_velocity(0, 0); }
 
 status client::close() {
   if (state_ == link_state::connected || state_ == link_state::opening) {
-    drop_queued();  // nothing stale goes out after the stop
-    (void)queue(vel(0));
-    (void)queue(rvel(0));
-    stats_.motion_commands += 2;
+    queue_only_stop();
     (void)queue(encode(command::close));
   }
   state_ = link_state::idle;
@@ -154,12 +155,7 @@ void client::lose_link(poll_events& ev) {
   ++stats_.link_losses;
   lost_ = true;
   ev.link_lost = true;
-  // Drop anything still queued so no stale motion command goes out, then
-  // the one best-effort stop.
-  drop_queued();
-  (void)queue(vel(0));
-  (void)queue(rvel(0));
-  stats_.motion_commands += 2;
+  queue_only_stop();  // the one best-effort stop
   loss_stop_sent_ = true;
   (void)flush();
   begin_sync(clock_.now_ms());

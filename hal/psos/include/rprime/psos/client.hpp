@@ -161,7 +161,7 @@ class client {
   void run_timers(hal::millis now, poll_events& ev);
   bool queue(const frame& f);
   void sent(std::size_t n);
-  void drop_queued();
+  void queue_only_stop();
 
   hal::byte_stream& stream_;
   const hal::clock& clock_;
