@@ -13,12 +13,14 @@ add_library(rprime_host STATIC
   src/export_table.cpp
   src/interrupt.cpp
   src/jobs.cpp
+  src/live_view.cpp
   src/metrics.cpp
   src/outputs.cpp
   src/policy_file.cpp
   src/progress.cpp
   src/psos_link.cpp
   src/reflex_link.cpp
+  src/replay.cpp
   src/robot_link.cpp
   src/runner.cpp
   src/session.cpp
@@ -31,7 +33,7 @@ add_library(rprime_host STATIC
 target_include_directories(rprime_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rprime_host
   PUBLIC rprime::core rprime::control rprime::hal rprime::sim rprime::psos rprime::socketcan rprime::posix rprime::panic_host
-         nlohmann_json::nlohmann_json Threads::Threads
+         rprime::sim_view nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE rprime_warnings CLI11::CLI11)
 target_compile_features(rprime_host PUBLIC cxx_std_20)
 target_compile_definitions(rprime_host PRIVATE

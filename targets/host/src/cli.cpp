@@ -20,9 +20,11 @@
 #include "rprime/host/export_table.hpp"
 #include "rprime/host/interrupt.hpp"
 #include "rprime/host/jobs.hpp"
+#include "rprime/host/live_view.hpp"
 #include "rprime/host/metrics.hpp"
 #include "rprime/host/outputs.hpp"
 #include "rprime/host/policy_file.hpp"
+#include "rprime/host/replay.hpp"
 #include "rprime/host/robot_link.hpp"
 #include "rprime/host/runner.hpp"
 #include "rprime/host/session.hpp"
@@ -235,6 +237,7 @@ struct run_opts {
   std::string log;
   std::string save;
   std::uint64_t checkpoint_every = 0;
+  view_options view;
 };
 
 struct train_opts {
@@ -249,6 +252,7 @@ struct train_opts {
   std::string log;
   bool no_plot = false;
   bool teacher_given = false;
+  view_options view;
 };
 
 // Saves a checkpoint after an interrupted run and reports it.
@@ -282,6 +286,18 @@ void print_phase(std::ostream& out, const char* name, const phase_counts& p, boo
   out << ", forward " << fixed(100.0 * p.forward_fraction(), 1) << "%\n";
 }
 
+// --view/--realtime on `link`: the in-process simulator only.
+bool start_view(const view_options& v, robot_link& link, const char* source, const controller& c, live_view& watch,
+                std::ostream& out, std::string& error) {
+  if (v.view.empty() && v.realtime <= 0.0 && v.bind.empty()) return true;
+  const sim::simulator* sim = link.simulator();
+  if (sim == nullptr) {
+    error = "--view and --realtime drive the in-process simulator; for a robot served by rprime-sim, use rprime-sim --view";
+    return false;
+  }
+  return watch.start(v, sim->get_world(), sim->robot(), source, c, out, error);
+}
+
 int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   core::agent_config ac;
   core::band_config bc;
@@ -311,10 +327,13 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   std::unique_ptr<csv_log_sink> log;
   if (!open_log(o.log, log, e)) return usage(err, e);
   out << "rprime run: " << link->describe() << (o.learn ? ", learning" : ", greedy") << "\n";
+  live_view watch;
+  if (!start_view(o.view, *link, "run", *ctrl, watch, out, e)) return usage(err, e);
   session s(*link, *ctrl);
   metrics_recorder metrics;
   progress_sink progress("run", o.steps);
   fanout_sink sinks;
+  sinks.add(watch.sink());
   sinks.add(&metrics);
   sinks.add(log.get());
   sinks.add(&progress);
@@ -389,11 +408,14 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   out << "  " << o.teacher_steps << " teacher steps (scripted avoider) + " << o.steps << " learning steps"
       << (o.resume.empty() ? "" : ", resumed from " + o.resume) << "\n";
 
+  live_view watch;
+  if (!start_view(o.view, *link, "train", *ctrl, watch, out, e)) return usage(err, e);
   session s(*link, *ctrl);
   metrics_recorder metrics;
   trajectory_capture traj;
   progress_sink progress("train", o.teacher_steps + o.steps);
   fanout_sink sinks;
+  sinks.add(watch.sink());
   sinks.add(&metrics);
   sinks.add(&traj);
   sinks.add(log.get());
@@ -515,6 +537,7 @@ struct eval_opts {
   std::uint32_t episodes = 10;
   std::uint32_t steps = 2000;
   bool full_length = false;  // stuck episodes run on to `steps`
+  view_options view;
 };
 
 int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
@@ -543,13 +566,18 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
     if (!load_sim_setup(o.link, w, rc, e)) return usage(err, e);
     out << "  world '" << w.name << "', " << o.episodes << " start poses x " << o.steps << " steps, seed "
         << o.link.seed << "\n";
-    if (!evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), o.episodes, o.steps, sum, e, nullptr, o.full_length)) {
+    live_view watch;
+    if (!watch.start(o.view, w, rc, "eval", *ctrl, out, e)) return usage(err, e);
+    if (!evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), o.episodes, o.steps, sum, e, nullptr, o.full_length,
+                         watch.sink())) {
       return failure(err, e);
     }
   } else {
     std::string e;
     auto link = open_robot_link(o.link, e);
     if (!link) return usage(err, e);
+    live_view watch;
+    if (!start_view(o.view, *link, "eval", *ctrl, watch, out, e)) return usage(err, e);
     session ss(*link, *ctrl);
     eval_recorder rec(50, 500, 500.0, !o.full_length);
     const phase_result r = ss.run(phase::eval, o.steps, &rec);
@@ -986,6 +1014,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   run->add_option("--log", ro.log, "write every step (readings, state, phi, action, reward, rho) to this CSV file");
   run->add_option("--save", ro.save, "with --learn: save the table here at the end (and on Ctrl-C)");
   run->add_option("--checkpoint-every", ro.checkpoint_every, "with --save: also save every N steps");
+  add_view_options(run, ro.view);
 
   train_opts to;
   CLI::App* train = app.add_subcommand("train", "teacher phase + learning, then save the table, summary and plots");
@@ -1003,6 +1032,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   train->add_option("--checkpoint-every", to.checkpoint_every, "also save the table every N steps");
   train->add_option("--log", to.log, "write every step to this CSV file");
   train->add_flag("--no-plot", to.no_plot, "do not run tools/plot.py");
+  add_view_options(train, to.view);
 
   eval_opts eo;
   CLI::App* eval = app.add_subcommand("eval", "run a saved table greedily and report collisions and distance");
@@ -1012,6 +1042,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   eval->add_option("--episodes", eo.episodes, "start poses (simulator)")->capture_default_str()->check(CLI::Range(1u, 100000u));
   eval->add_option("--steps", eo.steps, "steps per episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
   eval->add_flag("--full-length", eo.full_length, "run stuck episodes on to --steps (stuck still counted; the rates then include the time stuck)");
+  add_view_options(eval, eo.view);
+
+  replay_options rpo;
+  CLI::App* replay = add_replay_command(app, rpo);
 
   teleop_opts tel;
   agent_opts tel_agent;
@@ -1087,7 +1121,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     const std::string cmd = argv[1];
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == cmd;
-    if (!known) return usage(err, "unknown command '" + cmd + "' (commands: run, train, eval, teleop, inspect, export-table, experiment; see rprime --help)");
+    if (!known) return usage(err, "unknown command '" + cmd + "' (commands: run, train, eval, teleop, inspect, export-table, experiment, view; see rprime --help)");
   }
   try {
     app.parse(argc, argv);
@@ -1115,6 +1149,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     return do_experiment(xo, out, err);
   }
   if (*insp) return do_inspect(inspect_file, inspect_all, out, err);
+  if (*replay) return run_replay(rpo, out, err);
   if (*xtab) {
     if (xt_gen->count() > 0) xt.generation = xt_generation;
     std::uint32_t generation = 0;

@@ -51,7 +51,7 @@ std::uint64_t eval_seed(std::uint64_t seed) {
 
 bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
                      std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
-                     const control::reflex_config* reflex, bool full_length) {
+                     const control::reflex_config* reflex, bool full_length, step_sink* watch) {
   out = eval_summary{};
   std::unique_ptr<robot_link> link = make_sim_link(w, r, seed, error);
   if (!link) return false;
@@ -64,7 +64,8 @@ bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller
     (void)link->next_period();  // settle: a fresh scan at the new pose
     s.restart_episode();
     eval_recorder rec(50, 500, 500.0, !full_length);
-    const phase_result pr = s.run(phase::eval, steps, &rec);
+    tee_sink sink(&rec, watch);
+    const phase_result pr = s.run(phase::eval, steps, &sink);
     const eval_episode& e = rec.episode();
     ++out.episodes;
     out.steps += e.steps;

@@ -84,6 +84,7 @@ phase_result session::run(phase ph, std::uint64_t steps, step_sink* sink, action
       e.x_mm = p.x_mm;
       e.y_mm = p.y_mm;
       e.theta_rad = p.theta_rad;
+      e.truth = truth;
     }
     ++step_;
     ++res.steps;

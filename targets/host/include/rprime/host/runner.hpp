@@ -117,10 +117,12 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
 // start poses from a simulator seeded `seed`, `steps` each, stuck episodes
 // counted separately and ended where they got stuck (with `full_length`,
 // run on to `steps`). With `reflex`, the HAL goes through
-// control::safety_reflex.
+// control::safety_reflex. Every step also goes to `watch` (the live view),
+// when given.
 // Returns false and sets `error` if the simulator cannot be built.
 bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
                      std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
-                     const control::reflex_config* reflex = nullptr, bool full_length = false);
+                     const control::reflex_config* reflex = nullptr, bool full_length = false,
+                     step_sink* watch = nullptr);
 
 }  // namespace rprime::host

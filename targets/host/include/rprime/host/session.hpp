@@ -34,6 +34,7 @@ struct step_event {
   double moved_mm = 0.0;         // path length this period
   // Pose after the period (mm, mm, rad; with has_truth).
   double x_mm = 0.0, y_mm = 0.0, theta_rad = 0.0;  // pose after the period
+  const sim::simulator* truth = nullptr;  // the simulator behind the link (people, time), or nullptr
 };
 
 // Receives every step of a session (logs, metrics, checkpoints, ...).

@@ -1,0 +1,49 @@
+#include "rprime/host/replay.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <thread>
+
+#include "rprime/host/cli.hpp"
+#include "rprime/host/interrupt.hpp"
+#include "rprime/view/server.hpp"
+
+namespace rprime::host {
+
+CLI::App* add_replay_command(CLI::App& app, replay_options& o) {
+  CLI::App* cmd = app.add_subcommand("view", "replay a run's folder (world.json + trajectory.csv) in the browser");
+  cmd->add_option("DIR", o.dir, "a folder written by rprime train, eval or experiment")->required();
+  cmd->add_option("--view", o.view, "serve on [HOST:]PORT (loopback unless --bind)")->capture_default_str();
+  cmd->add_option("--bind", o.bind, "listen on this address even if it is not loopback (e.g. 0.0.0.0)");
+  cmd->add_option("--duration", o.duration_s, "exit after this many seconds (0: until Ctrl-C)")->check(CLI::NonNegativeNumber);
+  return cmd;
+}
+
+int run_replay(const replay_options& o, std::ostream& out, std::ostream& err) {
+  view::server_config cfg;
+  std::string error;
+  if (!view::parse_view_address(o.view, o.bind, cfg, error)) {
+    err << "rprime: error: " << error << "\n";
+    return exit_usage;
+  }
+  view::server srv;
+  if (!srv.serve_replay(o.dir, error)) {
+    err << "rprime: error: " << error << "\n";
+    return exit_usage;
+  }
+  if (!srv.start(cfg, error)) {
+    err << "rprime: " << error << "\n";
+    return exit_failure;
+  }
+  out << "rprime view: replaying " << o.dir << " at " << srv.url() << " (Ctrl-C to stop)" << std::endl;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                            std::chrono::duration<double>(o.duration_s));
+  while (!interrupted() && (o.duration_s <= 0.0 || std::chrono::steady_clock::now() < until)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  srv.stop();
+  return exit_ok;
+}
+
+}  // namespace rprime::host
