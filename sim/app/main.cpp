@@ -24,6 +24,7 @@
 #include "rprime/sim/paced_stream.hpp"
 #include "rprime/sim/psos_server.hpp"
 #include "rprime/sim/simulator.hpp"
+#include "view_hook.hpp"
 
 namespace {
 
@@ -47,6 +48,7 @@ struct options {
   double duration_s = 0.0;
   double stats_every_s = 0.0;
   std::uint32_t pace_baud = 0;
+  std::optional<std::string> view;
 };
 
 void print_stats(const rprime::sim::psos_server& srv) {
@@ -95,6 +97,9 @@ int run(int argc, char** argv) {
   app.add_option("--name", o.name, "robot name answered to SYNC2")->capture_default_str();
   app.add_option("--duration", o.duration_s, "exit after this many real seconds (0 = run until signalled)");
   app.add_option("--stats-every", o.stats_every_s, "print counters to stderr every N real seconds (0 = at exit only)");
+  app.add_option("--view", o.view, "serve a live web view on [HOST:]PORT (default 127.0.0.1:8090; docs/VIEW.md)")
+      ->expected(0, 1)
+      ->default_str("8090");
   CLI11_PARSE(app, argc, argv);
 
   if (!o.link.empty() && !o.pty) {
@@ -105,12 +110,16 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "rprime-sim: choose one transport: --pty, --tcp or --can\n");
     return 2;
   }
-  if (!o.bind.empty() && (o.pty || !o.can.empty())) {
-    std::fprintf(stderr, "rprime-sim: --bind is for --tcp\n");
+  if (!o.bind.empty() && (o.pty || !o.can.empty()) && !o.view) {
+    std::fprintf(stderr, "rprime-sim: --bind is for --tcp and --view\n");
     return 2;
   }
   if (!o.can_trace.empty() && o.can.empty()) {
     std::fprintf(stderr, "rprime-sim: --can-trace needs --can\n");
+    return 2;
+  }
+  if (o.view && !o.can.empty()) {
+    std::fprintf(stderr, "rprime-sim: --view serves --pty and --tcp robots\n");
     return 2;
   }
   if (!o.pty && !o.tcp && o.can.empty()) o.tcp = std::string("8101");
@@ -226,6 +235,18 @@ int run(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   std::signal(SIGPIPE, SIG_IGN);
 
+  sim_app::sim_view view;
+  std::string link_name;
+  if (o.view) {
+    std::string error;
+    if (const int rc = view.start(*o.view, o.bind, *simulator, error); rc != 0) {
+      std::fprintf(stderr, "rprime-sim: %s\n", error.c_str());
+      return rc;
+    }
+    std::fflush(stdout);
+    link_name = tcp != nullptr ? "tcp port " + std::to_string(tcp->port()) : "pty";
+  }
+
   const hal::millis started = real.now_ms();
   hal::millis last_stats = started;
   std::uint32_t session = 0;
@@ -241,12 +262,14 @@ int run(int argc, char** argv) {
     }
     server.poll();
     const hal::millis now = real.now_ms();
+    if (o.view) view.publish(*simulator, server, link_name, tcp == nullptr || tcp->has_client(), now);
     if (o.stats_every_s > 0 && hal::elapsed_ms(last_stats, now) >= static_cast<hal::millis>(o.stats_every_s * 1000)) {
       last_stats = now;
       print_stats(server);
     }
     if (o.duration_s > 0 && hal::elapsed_ms(started, now) >= static_cast<hal::millis>(o.duration_s * 1000)) break;
   }
+  view.stop();
   print_stats(server);
   return 0;
 }

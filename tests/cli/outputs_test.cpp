@@ -39,7 +39,17 @@ TEST_CASE("world_json carries every shape in mm") {
 
 TEST_CASE("trajectory csv has one row per point") {
   std::ostringstream out;
-  const std::vector<trajectory_point> pts{{phase::teacher, 1.5f, 2.0f, false}, {phase::learn, 3.0f, 4.0f, true}};
+  std::vector<trajectory_point> pts{{phase::teacher, 1.5f, 2.0f, false}, {phase::learn, 3.0f, 4.0f, true}};
+  pts[1].theta_deg = -90.0f;
+  pts[1].range_mm = {500, 600, 700, 800, 900, 1000, 5000};
+  pts[1].valid_mask = 0x3f;
+  pts[1].state = 64;
+  pts[1].phi = 0.5f;
+  pts[1].act = rprime::action::spin_left;
+  pts[1].reward = -700.0f;
   rprime::host::write_trajectory_csv(out, "rprime", 7, pts);
-  CHECK(out.str() == "arm,seed,step,phase,x_mm,y_mm,bump\nrprime,7,0,teacher,1.5,2,0\nrprime,7,1,learn,3,4,1\n");
+  CHECK(out.str() ==
+        "arm,seed,step,phase,x_mm,y_mm,bump,theta_deg,r0,r1,r2,r3,r4,r5,r6,valid_mask,state,phi,action,reward\n"
+        "rprime,7,0,teacher,1.5,2,0,0,0,0,0,0,0,0,0,0,0,0,forward,0\n"
+        "rprime,7,1,learn,3,4,1,-90,500,600,700,800,900,1000,5000,63,64,0.5,spin_left,-700\n");
 }

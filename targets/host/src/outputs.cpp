@@ -81,11 +81,16 @@ std::string world_json(const sim::world& w) {
 void write_trajectory_csv(std::ostream& out, const std::string& arm, std::uint64_t seed,
                           const std::vector<trajectory_point>& points) {
   csv_writer w(out);
-  w.header({"arm", "seed", "step", "phase", "x_mm", "y_mm", "bump"});
+  w.header({"arm", "seed", "step", "phase", "x_mm", "y_mm", "bump", "theta_deg", "r0", "r1", "r2", "r3", "r4", "r5",
+            "r6", "valid_mask", "state", "phi", "action", "reward"});
   std::uint64_t step = 0;
   for (const auto& p : points) {
     w.field(arm).field(seed).field(step++).field(to_string(p.ph));
     w.field(static_cast<double>(p.x_mm)).field(static_cast<double>(p.y_mm)).field(p.bump);
+    w.field(static_cast<double>(p.theta_deg));
+    for (const std::uint16_t r : p.range_mm) w.field(static_cast<unsigned>(r));
+    w.field(static_cast<unsigned>(p.valid_mask)).field(static_cast<unsigned>(p.state));
+    w.field(static_cast<double>(p.phi)).field(to_string(p.act)).field(static_cast<double>(p.reward));
     w.end_row();
   }
 }

@@ -1,6 +1,7 @@
 #include "rprime/host/runner.hpp"
 
 #include <memory>
+#include <numbers>
 
 #include "rprime/core/policy_image.hpp"
 #include "rprime/host/reflex_link.hpp"
@@ -15,7 +16,7 @@ class trajectory_sink final : public step_sink {
  public:
   explicit trajectory_sink(std::vector<trajectory_point>& out) : out_(&out) {}
   bool on_step(const step_event& e) override {
-    out_->push_back({e.ph, static_cast<float>(e.x_mm), static_cast<float>(e.y_mm), e.bump_after});
+    out_->push_back(trajectory_point_of(e));
     return true;
   }
 
@@ -38,6 +39,22 @@ class tee_sink final : public step_sink {
 };
 
 }  // namespace
+
+trajectory_point trajectory_point_of(const step_event& e) {
+  trajectory_point p{e.ph, static_cast<float>(e.x_mm), static_cast<float>(e.y_mm), e.bump_after};
+  p.theta_deg = static_cast<float>(e.theta_rad * 180.0 / std::numbers::pi);
+  if (e.obs != nullptr) {
+    for (std::size_t i = 0; i < p.range_mm.size(); ++i) p.range_mm[i] = e.obs->range_mm[i];
+    p.valid_mask = e.obs->valid_mask;
+  }
+  if (e.rec != nullptr) {
+    p.state = e.rec->state;
+    p.phi = static_cast<float>(e.rec->phi.to_double());
+    p.reward = static_cast<float>(e.rec->reward.to_double());
+  }
+  p.act = e.act;
+  return p;
+}
 
 std::uint32_t agent_seed(std::uint64_t seed) {
   std::uint64_t s = seed ^ 0xA6E27C0FFEEull;

@@ -18,7 +18,9 @@ namespace rprime::host {
 //  "circles": [[x,y,r]...], "dynamic_paths": [[[x,y]...]...], "bounds": [x0,y0,x1,y1]} (mm).
 std::string world_json(const sim::world& w);
 
-// trajectory.csv: arm, seed, step, phase, x_mm, y_mm, bump.
+// trajectory.csv: arm, seed, step, phase, x_mm, y_mm, bump, then theta_deg,
+// r0..r6 (mm), valid_mask, state, phi, action, reward (the step's readings,
+// encoded state, action and the reward given that step).
 void write_trajectory_csv(std::ostream& out, const std::string& arm, std::uint64_t seed,
                           const std::vector<trajectory_point>& points);
 

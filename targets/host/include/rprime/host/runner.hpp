@@ -11,6 +11,7 @@
 //                      and its noise.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -90,7 +91,18 @@ struct trajectory_point {
   // Position after the step, mm.
   float x_mm, y_mm;
   bool bump;  // the step ended in contact
+  float theta_deg = 0.0F;  // heading after the step, CCW from +x
+  std::array<std::uint16_t, sonar_count> range_mm{};  // the readings the controller got, mm
+  std::uint8_t valid_mask = 0;  // bit i: disc i had an echo
+  std::uint16_t state = 0;  // encoded state
+  float phi = 0.0F;  // its certainty
+  action act = action::forward;  // the action driven
+  float reward = 0.0F;  // the immediate reward given this step (to the previous action)
 };
+
+// The trajectory point of a step (pose from ground truth; the step's
+// readings, state, action and reward).
+trajectory_point trajectory_point_of(const step_event& e);
 
 // Everything a run produced.
 struct run_outcome {

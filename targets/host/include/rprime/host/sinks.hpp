@@ -82,7 +82,7 @@ class progress_sink final : public step_sink {
 class trajectory_capture final : public step_sink {
  public:
   bool on_step(const step_event& e) override {
-    if (e.has_truth) points.push_back({e.ph, static_cast<float>(e.x_mm), static_cast<float>(e.y_mm), e.bump_after});
+    if (e.has_truth) points.push_back(trajectory_point_of(e));
     return true;
   }
   std::vector<trajectory_point> points;  // one per step with ground truth
