@@ -1,6 +1,7 @@
 #include "rprime/view/server.hpp"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <atomic>
 #include <chrono>
@@ -19,6 +20,8 @@ namespace {
 // A stream with nothing new for this long gets an SSE comment, so proxies
 // and the browser see the connection alive.
 constexpr std::chrono::seconds keepalive_every{10};
+// How often a stream looks for a new frame.
+constexpr std::chrono::milliseconds poll_every{5};
 // Largest run-folder file replay serves, bytes.
 constexpr std::uintmax_t max_replay_file = std::uintmax_t{512} << 20;
 
@@ -138,6 +141,7 @@ void server::impl::events(httplib::Response& res) {
   struct stream_state {
     std::uint64_t last = 0;
     bool greeted = false;
+    std::chrono::steady_clock::time_point next_send{};
   };
   auto st = std::make_shared<stream_state>();
   res.set_chunked_content_provider(
@@ -148,8 +152,10 @@ void server::impl::events(httplib::Response& res) {
           const std::string hello = "retry: 1000\n\n";
           return sink.write(hello.data(), hello.size());
         }
-        const auto interval = std::chrono::milliseconds(cfg.stream_interval_ms);
+        // Poll often (a new frame goes out within poll_every), send at
+        // most one frame per stream_interval_ms.
         const auto give_up = std::chrono::steady_clock::now() + keepalive_every;
+        if (st->next_send > std::chrono::steady_clock::now()) std::this_thread::sleep_until(st->next_send);
         snapshot s;
         while (!stopping.load(std::memory_order_acquire)) {
           if (pub->read(s, st->last)) {
@@ -157,14 +163,14 @@ void server::impl::events(httplib::Response& res) {
             const std::string text = event_text(s);
             if (!sink.write(text.data(), text.size())) return false;
             events_sent.fetch_add(1, std::memory_order_relaxed);
-            std::this_thread::sleep_for(interval);
+            st->next_send = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg.stream_interval_ms);
             return true;
           }
           if (std::chrono::steady_clock::now() >= give_up) {
             const std::string ping = ": alive\n\n";
             return sink.write(ping.data(), ping.size());
           }
-          std::this_thread::sleep_for(interval);
+          std::this_thread::sleep_for(poll_every);
         }
         sink.done();
         return true;
@@ -214,6 +220,12 @@ bool server::start(const server_config& cfg, std::string& error) {
   m.http.set_read_timeout(3, 0);
   m.http.set_write_timeout(static_cast<time_t>(cfg.write_timeout_s), 0);
   m.http.set_payload_max_length(4096);
+  // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, which would let
+  // a second view share (and steal connections from) a port in use.
+  m.http.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    (void)::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   m.routes();
   int port = cfg.port;
   if (cfg.port == 0) {
@@ -230,6 +242,9 @@ bool server::start(const server_config& cfg, std::string& error) {
   m.stopping.store(false);
   m.thread = std::thread([&m] { (void)m.http.listen_after_bind(); });
   m.running = true;
+  // httplib's stop() does nothing before the loop runs: wait for it, so a
+  // stop() right after start() cannot leave the thread listening for ever.
+  for (int i = 0; i < 5000 && !m.http.is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   return true;
 }
 

@@ -209,6 +209,7 @@ function drawFrame(f) {
   ctx.lineTo(cx + R * cos, cy - R * sin);
   ctx.stroke();
   const rect = canvas.getBoundingClientRect();
+  V.project = (x, y) => ({ x: rect.left + px(x), y: rect.top + py(y) });
   V.frames++;
   V.drawn = {
     seq: f.seq, step: f.step, x_mm: f.x_mm, y_mm: f.y_mm, theta_deg: f.theta_deg, bump: !!f.bump,

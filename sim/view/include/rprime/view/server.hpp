@@ -28,7 +28,7 @@ struct server_config {
   std::uint16_t port = 8090;       // 0: any free port (see server::port())
   bool remote = false;             // allow a non-loopback host (--bind)
   std::uint32_t max_streams = 32;  // concurrent /events streams; more get 503
-  std::uint32_t stream_interval_ms = 50;  // a stream's poll period (20 Hz at most)
+  std::uint32_t stream_interval_ms = 40;  // a stream sends at most one frame per this (the publisher's gate is 20 Hz)
   std::uint32_t write_timeout_s = 2;      // a browser that takes no data this long is dropped
   std::string web_root;            // the page's folder; "" = find_web_root()
 };
