@@ -4,7 +4,7 @@ add_library(rprime_test_fakes INTERFACE)
 target_include_directories(rprime_test_fakes INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rprime_test_fakes INTERFACE rprime::hal)
 
-set(rprime_test_areas core hal control sim psos can cli targets lib persist faults)
+set(rprime_test_areas core hal control sim psos can cli targets lib persist faults loop)
 if(CMAKE_CROSSCOMPILING)
   # What runs on the targets (never sim or cli); the presets narrow it.
   set(RPRIME_CROSS_TEST_AREAS "core;hal;control;psos;can;targets" CACHE STRING "Test areas of a cross build")

@@ -283,6 +283,38 @@ TEST_CASE("server: lock-step advances one period per motion command", "[psos][se
   CHECK(r.sips().size() == 1);
 }
 
+TEST_CASE("server: lock-step waits for the RVEL that ends a VEL + RVEL pair", "[psos][server]") {
+  // A client on a byte-at-a-time link (a UART) delivers VEL and its RVEL
+  // in separate reads: one cycle, not two.
+  sim::psos_server_config cfg;
+  cfg.lockstep = true;
+  srv_rig r(cfg);
+  r.wire.push(test::bytes_of(pulse()));
+  r.wire.push(test::bytes_of(open()));
+  r.wire.push(test::bytes_of(close()));
+  r.wire.push(test::bytes_of(open()));
+  r.srv.poll();
+  REQUIRE(r.sips().size() == 1);
+  const std::uint64_t t0 = r.sim->time_ms();
+  for (int i = 0; i < 20; ++i) {
+    r.wire.push(test::bytes_of(vel(300)));
+    r.srv.poll();
+    CHECK(r.sips().empty());  // the VEL alone does not end the cycle
+    r.wire.push(test::bytes_of(rvel(10)));
+    r.srv.poll();
+    CHECK(r.sips().size() == 1);
+  }
+  CHECK(r.srv.stats().steps == 20);
+  CHECK(r.sim->time_ms() - t0 == 2000);
+  CHECK(r.srv.stats().motion_commands == 40);
+  r.wire.push(test::bytes_of(vel(300)));  // a VEL with no RVEL: the idle rule ends the cycle
+  r.srv.poll();
+  CHECK(r.sips().empty());
+  r.clock.advance(100);
+  r.srv.poll();
+  CHECK(r.sips().size() == 1);
+}
+
 TEST_CASE("server: the ARIA client sequence of §8, end to end", "[psos][server][aria]") {
   srv_rig r;
   std::size_t sips = 0;

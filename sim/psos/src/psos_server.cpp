@@ -166,10 +166,13 @@ void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
     out = r.value();
     return true;
   };
-  const auto motion = [&] {
+  // `ends_cycle`: in lock-step, the command completes the client's command
+  // for this cycle (RVEL after its VEL, VEL2, HEAD, DHEAD); a VEL alone
+  // waits for its RVEL (or the idle rule).
+  const auto motion = [&](bool ends_cycle = true) {
     ++stats_.motion_commands;
     watchdog_stopped_ = false;
-    motion_since_sip_ = true;
+    if (ends_cycle) motion_since_sip_ = true;
   };
   std::int32_t a = 0;
   switch (static_cast<command>(p.type)) {
@@ -185,7 +188,7 @@ void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
     case command::vel:
       if (!int_arg(a)) return;
       v_ = clamp_to(a, max_v_);
-      motion();
+      motion(false);
       break;
     case command::rvel:
       if (!int_arg(a)) return;

@@ -12,10 +12,23 @@ volatile std::uint32_t& reg(std::uintptr_t addr) { return *reinterpret_cast<vola
 constexpr std::uintptr_t uart_data = 0x00;
 constexpr std::uintptr_t uart_state = 0x04;  // bit0 TX full, bit1 RX full, bit3 RX overrun (write 1 clears)
 constexpr std::uintptr_t uart_ctrl = 0x08;   // bit0 TX enable, bit1 RX enable
+constexpr std::uintptr_t uart_intclear = 0x0C;  // bit1: clear the RX interrupt
 constexpr std::uintptr_t uart_bauddiv = 0x10;
+constexpr std::uint32_t ctrl_tx_rx = 0x3u;       // TX and RX enable
+constexpr std::uint32_t ctrl_rx_int = 1u << 3;   // RX interrupt enable
+constexpr std::uint32_t int_rx = 1u << 1;
+// NVIC: set-enable, clear-enable and clear-pending of IRQs 0..31.
+constexpr std::uintptr_t nvic_iser0 = 0xE000E100u;
+constexpr std::uintptr_t nvic_icer0 = 0xE000E180u;
+constexpr std::uintptr_t nvic_icpr0 = 0xE000E280u;
 constexpr std::uint32_t state_tx_full = 1u << 0;
 constexpr std::uint32_t state_rx_full = 1u << 1;
 constexpr std::uint32_t state_rx_overrun = 1u << 3;
+
+// CMSDK APB timer registers.
+constexpr std::uintptr_t timer_ctrl = 0x00;  // bit0 enable
+constexpr std::uintptr_t timer_value = 0x04;
+constexpr std::uintptr_t timer_reload = 0x08;
 
 // CMSDK APB watchdog registers.
 constexpr std::uintptr_t wdog_load = 0x000;
@@ -46,7 +59,22 @@ bool record_valid() { return g_record.magic == record_magic && g_record.check ==
 
 cmsdk_uart::cmsdk_uart(std::uintptr_t base, std::uint32_t clock_hz, std::uint32_t baud) : base_(base) {
   reg(base_ + uart_bauddiv) = clock_hz / baud;
-  reg(base_ + uart_ctrl) = 0x3u;
+  reg(base_ + uart_ctrl) = ctrl_tx_rx | ctrl_rx_int;
+}
+
+void cmsdk_uart::sleep_until_rx(std::uint32_t rx_irq) const {
+  const std::uint32_t bit = 1u << rx_irq;
+  asm volatile("cpsid i" ::: "memory");
+  reg(base_ + uart_intclear) = int_rx;  // a byte already read must not wake us
+  reg(nvic_icpr0) = bit;
+  if ((reg(base_ + uart_state) & state_rx_full) == 0) {
+    reg(nvic_iser0) = bit;
+    asm volatile("dsb\n\twfi" ::: "memory");
+    reg(nvic_icer0) = bit;
+    reg(base_ + uart_intclear) = int_rx;
+    reg(nvic_icpr0) = bit;
+  }
+  asm volatile("cpsie i" ::: "memory");
 }
 
 result<std::size_t> cmsdk_uart::do_write(const std::uint8_t* data, std::size_t n) {
@@ -76,6 +104,22 @@ void systick_clock::start(std::uint32_t clock_hz) {
 }
 
 hal::millis systick_clock::do_now_ms() const { return g_ms; }
+
+void timer_clock::start() {
+  reg(base_ + timer_ctrl) = 0;
+  reg(base_ + timer_reload) = 0xFFFFFFFFu;
+  reg(base_ + timer_value) = 0xFFFFFFFFu;
+  reg(base_ + timer_ctrl) = 1u;
+  last_ = 0xFFFFFFFFu;
+  ticks_ = 0;
+}
+
+hal::millis timer_clock::do_now_ms() const {
+  const std::uint32_t v = reg(base_ + timer_value);
+  ticks_ += static_cast<std::uint32_t>(last_ - v);  // counts down; wraps modulo 2^32
+  last_ = v;
+  return static_cast<hal::millis>(ticks_ / ticks_per_ms_);
+}
 
 void cmsdk_watchdog::start(std::uint32_t clock_hz, std::uint32_t timeout_ms) const {
   reg(base_ + wdog_lock) = wdog_unlock_key;

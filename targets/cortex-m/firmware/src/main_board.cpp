@@ -1,15 +1,23 @@
 // The firmware image for a board on the Pioneer's serial port: UART0 at
-// 9600 8N1, SysTick milliseconds, the R' loop forever, fed to the MPS2
+// 9600 8N1, milliseconds from a free-running timer (timer_clock), the R' loop forever, fed to the MPS2
 // watchdog once per completed pass (watchdog_timeout_ms: a pass that does
-// not return in time gets the NMI's motor stop, then a reset). Flash: under QEMU
-// the NOR fake in the NORFAKE region stands in for the part's flash (a
-// driver for a real part implements store::nor_flash the same way).
-// Try it against the simulator:
-//   rprime-sim --tcp 8101 &   (see sim/)
-//   qemu-system-arm -M mps2-an386 -nographic -kernel rprime_firmware
-//     -serial tcp:127.0.0.1:8101 -semihosting-config enable=on,target=native
-//   (one command line)
+// not return in time gets the NMI's motor stop, then a reset). Flash: under
+// QEMU the NOR fake in the NORFAKE region (PSRAM at 0x21000000, which
+// targets/cortex-m/run-board --flash backs with a file) stands in for the
+// part's flash (a driver for a real part implements store::nor_flash the
+// same way). Against the simulator: targets/cortex-m/run-board (docs/TARGETS.md).
+//
+// The console (semihosting: QEMU's stdout, or a debugger's) gets one line
+// per event: boot, connect, link loss, save, and every `report` steps.
+// Command line (semihosting only; a board without a debugger has none and
+// runs forever):
+//   seconds=N  after N s of SysTick time: save (the motors stopped first),
+//              CLOSE, print the totals, exit 0 if the run was clean
+//              (no failed save, no malformed packet, no unflushed stop,
+//              the stack inside its reserve, at least one step), else 1
+//   report=N   a progress line every N controller steps (default 100; 0: none)
 #include <cstdint>
+#include <cstring>
 
 #include "rprime/cortex_m/console.hpp"
 #include "rprime/cortex_m/runtime.hpp"
@@ -20,10 +28,11 @@
 namespace {
 
 using namespace rprime;
+namespace console = cortex_m::console;
 
-constexpr std::size_t nor_sector = 2048;
+constexpr std::size_t nor_sector = firmware::slot_bytes;
 constexpr std::size_t nor_sectors = 2;
-// The NORFAKE region of ld/firmware.ld (64 KiB, outside the RAM budget).
+// The NORFAKE region of ld/firmware.ld (outside the RAM budget).
 extern "C" std::uint8_t __nor_fake_start[];
 std::uint8_t* const g_nor = __nor_fake_start;
 
@@ -36,6 +45,76 @@ constexpr std::uint32_t watchdog_timeout_ms = 500;
 constexpr firmware::cmsdk_watchdog g_watchdog{firmware::mps2_watchdog};
 
 firmware::cmsdk_uart* g_uart_for_panic = nullptr;
+
+// "key=digits" -> digits as a number; `fallback` if argv[i] is another key.
+bool parse_arg(const char* arg, const char* key, std::uint32_t& out) {
+  const std::size_t k = std::strlen(key);
+  if (std::strncmp(arg, key, k) != 0 || arg[k] != '=' || arg[k + 1] == '\0') return false;
+  std::uint32_t v = 0;
+  for (const char* s = arg + k + 1; *s != '\0'; ++s) {
+    if (*s < '0' || *s > '9') return false;
+    v = v * 10u + static_cast<std::uint32_t>(*s - '0');
+  }
+  out = v;
+  return true;
+}
+
+void put_crc(const char* label, std::uint32_t crc) {
+  console::put(label);
+  console::put_hex(crc);
+}
+
+// Prints the link's and the loop's totals.
+void report_totals(firmware::app& a, const firmware::cmsdk_uart& uart) {
+  const auto& st = a.stats();
+  const auto& ls = a.robot().link().stats();
+  console::line("rprime: steps ", st.steps);
+  console::line("rprime: SIPs without a step ", st.step_failures);
+  const auto& lc = a.loop().counters();
+  console::line("rprime:   of which unread discs ", lc.unread_ticks);
+  console::line("rprime:   of which stale readings ", lc.stale_ticks);
+  console::line("rprime:   of which silent sonar ", lc.silent_ticks);
+  console::line("rprime: saves ", st.saves);
+  console::line("rprime: failed saves ", st.failed_saves);
+  console::line("rprime: newest generation ", st.last_generation);
+  console::line("rprime: connects ", ls.connects);
+  console::line("rprime: link losses ", ls.link_losses);
+  console::line("rprime: SIPs ", ls.sips);
+  console::line("rprime: rx rejected packets ", a.robot().link().rx_stats().rejected() + ls.sip_rejects.total());
+  console::line("rprime: uart overruns ", uart.rx_overruns());
+  console::line("rprime: unflushed stops ", st.unflushed_stops);
+  console::line("rprime: bumps ", a.controller().counters().bumps);
+  put_crc("rprime: table crc ", a.controller().table_crc());
+  console::put("\n");
+  console::put("rprime: stack high-water ");
+  console::put_u32(static_cast<std::uint32_t>(cortex_m::stack_high_water()));
+  console::put(" of ");
+  console::put_u32(static_cast<std::uint32_t>(cortex_m::stack_size()));
+  console::put(" bytes\n");
+}
+
+// The timed end (seconds=N): save, close, report. Returns: the exit status.
+int finish(firmware::app& a, const firmware::cmsdk_uart& uart, const hal::clock& clock) {
+  const auto saved = a.save_now();  // stops the motors and flushes first
+  if (saved.ok()) {
+    console::put("rprime: saved generation ");
+    console::put_u32(saved.value());
+    put_crc(", table crc ", a.controller().table_crc());
+    console::put("\n");
+  }
+  (void)a.robot().link().close();
+  const hal::millis deadline = clock.now_ms() + 200;
+  while (a.robot().link().tx_pending() > 0 && !hal::reached(clock.now_ms(), deadline)) {
+    if (a.robot().link().flush() != status::ok) break;
+  }
+  report_totals(a, uart);
+  const auto& st = a.stats();
+  const bool clean = st.steps > 0 && st.failed_saves == 0 && st.unflushed_stops == 0 &&
+                     a.robot().link().rx_stats().rejected() == 0 && a.robot().link().stats().sip_rejects.total() == 0 &&
+                     a.robot().link().tx_pending() == 0 && cortex_m::stack_high_water() < cortex_m::stack_size();
+  console::put(clean ? "rprime: ran cleanly\n" : "rprime: run NOT clean\n");
+  return clean ? 0 : 1;
+}
 
 }  // namespace
 
@@ -53,27 +132,81 @@ extern "C" void rprime_nmi_handler() {
   firmware::on_watchdog_nmi(*g_uart_for_panic, g_watchdog);
 }
 
-int main() {
+int main(int argc, char** argv) {
+  std::uint32_t seconds = 0;
+  std::uint32_t report_every = 100;
+  for (int i = 1; i < argc; ++i) {
+    if (!parse_arg(argv[i], "seconds", seconds) && !parse_arg(argv[i], "report", report_every)) {
+      console::put("rprime: unknown argument (want seconds=N report=N): ");
+      console::put(argv[i]);
+      console::put("\n");
+      return 2;
+    }
+  }
   static firmware::cmsdk_uart uart{firmware::mps2_uart0, firmware::mps2_sysclk_hz, 9600};
-  static firmware::systick_clock clock;
+  static firmware::timer_clock clock{firmware::mps2_timer0, firmware::mps2_sysclk_hz};
   static store::nor_flash_fake flash{g_nor, nor_sector, nor_sectors};
   static firmware::app app{uart, clock, flash};
   g_uart_for_panic = &uart;
   const firmware::reset_cause cause = firmware::reset_record::take();
   g_watchdog.start(firmware::mps2_sysclk_hz, watchdog_timeout_ms);
-  firmware::systick_clock::start(firmware::mps2_sysclk_hz);
+  clock.start();
+  firmware::systick_clock::start(firmware::mps2_sysclk_hz);  // wakes sleep_until_rx() every ms
   if (cause == firmware::reset_cause::watchdog) {
-    cortex_m::console::line("rprime: reset by the watchdog; watchdog resets since power-up ",
-                            firmware::reset_record::watchdog_resets());
+    console::line("rprime: reset by the watchdog; watchdog resets since power-up ",
+                  firmware::reset_record::watchdog_resets());
   }
-  if (cause == firmware::reset_cause::panic) cortex_m::console::put("rprime: reset after a panic or fault\n");
+  if (cause == firmware::reset_cause::panic) console::put("rprime: reset after a panic or fault\n");
   if (app.boot() != status::ok) panic("flash slots do not fit the device");
-  cortex_m::console::put(app.stats().boot_status == status::ok ? "rprime: table from flash, generation "
-                                                                : "rprime: no valid slot, zero table, generation ");
-  cortex_m::console::put_u32(app.stats().boot_generation);
-  cortex_m::console::put("\n");
+  console::put(app.stats().boot_status == status::ok ? "rprime: table from flash, generation "
+                                                      : "rprime: no valid slot, zero table, generation ");
+  console::put_u32(app.stats().boot_generation);
+  put_crc(", table crc ", app.controller().table_crc());
+  console::put("\n");
+
+  std::uint32_t connects = 0;
+  std::uint32_t losses = 0;
+  std::uint32_t saves = 0;
   for (;;) {
-    (void)app.run_once();
+    const bool stepped = app.run_once();
     g_watchdog.feed();
+    if (!stepped && app.robot().link().tx_pending() == 0) uart.sleep_until_rx(firmware::mps2_uart0_rx_irq);
+    const auto& ls = app.robot().link().stats();
+    if (ls.connects != connects) {
+      connects = ls.connects;
+      console::put("rprime: connected to ");
+      console::put(app.robot().link().robot_name());
+      console::put(" (");
+      console::put(app.robot().link().robot_subclass());
+      console::put("), connect ");
+      console::put_u32(connects);
+      console::line(", at ms ", clock.now_ms());
+    }
+    if (ls.link_losses != losses) {
+      losses = ls.link_losses;
+      console::line("rprime: link lost, motors stopped; reconnecting; steps so far ", app.stats().steps);
+    }
+    if (app.stats().saves != saves) {
+      saves = app.stats().saves;
+      console::put("rprime: saved generation ");
+      console::put_u32(app.stats().last_generation);
+      console::put(" at step ");
+      console::put_u32(app.stats().steps);
+      put_crc(", table crc ", app.controller().table_crc());
+      console::put("\n");
+    }
+    if (stepped && report_every != 0 && app.stats().steps % report_every == 0) {
+      console::put("rprime: step ");
+      console::put_u32(app.stats().steps);
+      console::put(", bumps ");
+      console::put_u32(app.controller().counters().bumps);
+      console::put(", explorations ");
+      console::put_u32(app.controller().counters().explorations);
+      console::put(", SIPs ");
+      console::put_u32(ls.sips);
+      put_crc(", table crc ", app.controller().table_crc());
+      console::put("\n");
+    }
+    if (seconds != 0 && clock.now_ms() >= seconds * 1000u) return finish(app, uart, clock);
   }
 }

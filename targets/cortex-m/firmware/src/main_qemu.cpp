@@ -2,7 +2,7 @@
 // image, with the scripted PSOS robot as the UART stand-in and a lockstep
 // clock (1 ms per idle main-loop pass), so the run is deterministic and
 // fast. Flash is the NOR fake in the NORFAKE region; a slot image may be
-// preloaded there (qemu -device loader,file=slot.bin,addr=0x20300000,
+// preloaded there (qemu -device loader,file=slot.bin,addr=0x21000000,
 // force-raw=on), e.g. one written by tools/export-table.
 //
 //   rprime_firmware_qemu [SIPS] [expect-boot] [dump=HOSTFILE]
@@ -26,7 +26,7 @@ namespace {
 using namespace rprime;
 namespace console = cortex_m::console;
 
-constexpr std::size_t nor_sector = 2048;
+constexpr std::size_t nor_sector = firmware::slot_bytes;
 constexpr std::size_t nor_sectors = 2;
 // The NORFAKE region of ld/firmware.ld (64 KiB, outside the RAM budget).
 extern "C" std::uint8_t __nor_fake_start[];
@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
                                                       : "firmware: no valid slot, zero table, generation ");
   console::put_u32(app.stats().boot_generation);
   console::put("\n");
+  console::line("firmware: flash slot bytes ", static_cast<std::uint32_t>(nor_sector));
   if (expect_boot) check(app.stats().boot_status == status::ok, "booted from the preloaded slot");
 
   const std::uint32_t max_passes = target_sips * 200u + 5000u;

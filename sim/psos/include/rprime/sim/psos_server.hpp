@@ -16,7 +16,10 @@
 // faster than real time (SIP period and watchdog scale with it). In
 // lock-step mode the simulator advances one SIP period per client motion
 // command instead (or after lockstep_idle_ms with none), as fast as the
-// client answers. Host-only; nothing in poll() allocates.
+// client answers. The contract: a cycle's command ends with RVEL, VEL2,
+// HEAD or DHEAD; a VEL waits for the RVEL that follows it (psos::motor
+// sends the pair), so a link that delivers the pair in two reads (a UART,
+// byte by byte) still gets one period per pair. Host-only; nothing in poll() allocates.
 #pragma once
 
 #include <array>

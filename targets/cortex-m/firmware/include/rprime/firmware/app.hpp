@@ -34,6 +34,13 @@ namespace rprime::firmware {
 using controller_type = core::controller<core::three_signal_encoder, core::telemetry::counters>;
 // Its two-slot flash store.
 using store_type = store::policy_store<controller_type::encoder_type>;
+// The unit flash slots are sized in (a NOR program page), bytes.
+inline constexpr std::size_t slot_page_bytes = 256;
+// Bytes of one flash slot: the controller's largest policy image (version 2)
+// rounded up to slot_page_bytes, so the slots follow the controller's table
+// size at compile time (1280 for the paper's 65 states).
+inline constexpr std::size_t slot_bytes =
+    (store_type::image_bytes_max + slot_page_bytes - 1) / slot_page_bytes * slot_page_bytes;
 
 // Save cadence, flash slots and flush timing of the app.
 struct app_config {

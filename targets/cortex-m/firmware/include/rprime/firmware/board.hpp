@@ -1,6 +1,7 @@
 // Board drivers of the firmware image (MPS2 / QEMU mps2-an385/an386):
 //   cmsdk_uart      hal::byte_stream over a CMSDK APB UART, polled
 //   systick_clock   hal::clock from a 1 kHz SysTick interrupt
+//   timer_clock     hal::clock read from a free-running CMSDK APB timer
 //   cmsdk_watchdog  the CMSDK APB watchdog: NMI, then a system reset
 //   reset_record    why the last reset happened, in no-init RAM
 #pragma once
@@ -15,6 +16,8 @@ namespace rprime::firmware {
 
 // MPS2 UART0 base address (the robot's link in the board firmware).
 inline constexpr std::uintptr_t mps2_uart0 = 0x40004000u;
+// MPS2 UART0's receive interrupt (IRQ 0 on AN385/AN386).
+inline constexpr std::uint32_t mps2_uart0_rx_irq = 0;
 // MPS2 UART1 base address (the watchdog tests' stop-byte channel: QEMU's
 // wrapper disables UART0).
 inline constexpr std::uintptr_t mps2_uart1 = 0x40005000u;
@@ -34,6 +37,14 @@ class cmsdk_uart final : public hal::byte_stream {
   cmsdk_uart(std::uintptr_t base, std::uint32_t clock_hz, std::uint32_t baud);
   // Receive overruns seen (bytes lost).
   [[nodiscard]] std::uint32_t rx_overruns() const { return rx_overruns_; }
+  // Sleeps (WFI) until this UART receives a byte or another enabled
+  // interrupt (SysTick) comes; returns at once if a byte is waiting.
+  // `rx_irq` is the UART's receive interrupt line (mps2_uart0_rx_irq).
+  // PRIMASK stays set while the line is enabled, so it only wakes the core
+  // and needs no handler. Frees the core of a busy poll: under QEMU the
+  // poll otherwise starves the emulator's own I/O (the robot's bytes reach
+  // the guest late: 65 of 100 SIPs decoded in 10 s on a loaded host).
+  void sleep_until_rx(std::uint32_t rx_irq) const;
 
  private:
   // Returns: the bytes the transmit holding register took (0 if busy).
@@ -53,6 +64,31 @@ class systick_clock final : public hal::clock {
 
  private:
   hal::millis do_now_ms() const override;
+};
+
+// MPS2 CMSDK APB timer 0 (AN385/AN386), clocked at mps2_sysclk_hz.
+inline constexpr std::uintptr_t mps2_timer0 = 0x40000000u;
+
+// Milliseconds since start(), read from a CMSDK APB timer counting down
+// from 0xFFFFFFFF at clock_hz (wraps every 171 s at 25 MHz): no interrupt,
+// so the time stays exact when interrupts come late. (Under QEMU without
+// -icount, a busy polling loop delays the timer callbacks: SysTick
+// interrupts counted 5 s while 15.7 s passed; the counter read stays right.)
+// Not ISR-safe (a read updates the running total); call now_ms() at least
+// once per wrap period.
+class timer_clock final : public hal::clock {
+ public:
+  // The timer at `base` (mps2_timer0), ticking at clock_hz (a multiple of 1000).
+  constexpr timer_clock(std::uintptr_t base, std::uint32_t clock_hz) : base_(base), ticks_per_ms_(clock_hz / 1000u) {}
+  // Starts the timer free-running from 0xFFFFFFFF; the time restarts at 0.
+  void start();
+
+ private:
+  hal::millis do_now_ms() const override;
+  std::uintptr_t base_;
+  std::uint32_t ticks_per_ms_;
+  mutable std::uint32_t last_ = 0xFFFFFFFFu;  // counter at the previous read
+  mutable std::uint64_t ticks_ = 0;          // ticks since start()
 };
 
 // The CMSDK APB watchdog (ARM DDI 0479): a 32-bit down-counter at clock_hz.
