@@ -54,10 +54,12 @@ void print_stats(const rprime::sim::psos_server& srv) {
   const auto& rx = srv.rx_stats();
   std::fprintf(stderr,
                "rprime-sim: %s, sips %u, packets %u, motion %u, watchdog stops %u, opens %u, closes %u, "
-               "rx junk %u, rx rejected %u, bad args %u, tx dropped %u\n",
+               "rx junk %u, rx rejected %u, bad args %u, tx dropped %u, command latency mean %.1f max %u ms\n",
                srv.state() == rprime::sim::psos_server_state::open ? "open" : "waiting", s.sips, s.packets,
                s.motion_commands, s.watchdog_stops, s.opens, s.closes, rx.junk_bytes, rx.rejected(), s.bad_args,
-               s.tx_dropped);
+               s.tx_dropped,
+               s.answered_sips == 0 ? 0.0 : static_cast<double>(s.latency_ms_sum) / s.answered_sips,
+               s.latency_ms_max);
 }
 
 }  // namespace

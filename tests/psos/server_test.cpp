@@ -315,6 +315,32 @@ TEST_CASE("server: lock-step waits for the RVEL that ends a VEL + RVEL pair", "[
   CHECK(r.sips().size() == 1);
 }
 
+TEST_CASE("server: counts the latency from a SIP to the command answering it", "[psos][server]") {
+  sim::psos_server_config cfg;
+  cfg.lockstep = true;
+  srv_rig r(cfg);
+  r.wire.push(test::bytes_of(pulse()));
+  r.wire.push(test::bytes_of(open()));
+  r.wire.push(test::bytes_of(close()));
+  r.wire.push(test::bytes_of(open()));
+  r.srv.poll();
+  REQUIRE(r.sips().size() == 1);
+  r.clock.advance(7);
+  r.send(vel(100));  // half of the answer: no latency yet
+  CHECK(r.srv.stats().answered_sips == 0);
+  r.clock.advance(2);
+  r.send(rvel(0));
+  CHECK(r.srv.stats().answered_sips == 1);
+  CHECK(r.srv.stats().latency_ms_max == 9);
+  r.clock.advance(3);
+  r.send(rvel(0));  // answers the SIP the RVEL above stepped to
+  r.clock.advance(50);
+  r.send(rvel(0));
+  CHECK(r.srv.stats().answered_sips == 3);
+  CHECK(r.srv.stats().latency_ms_sum == 9 + 3 + 50);
+  CHECK(r.srv.stats().latency_ms_max == 50);
+}
+
 TEST_CASE("server: the ARIA client sequence of §8, end to end", "[psos][server][aria]") {
   srv_rig r;
   std::size_t sips = 0;

@@ -82,6 +82,7 @@ void psos_server::open_session(hal::millis now) {
   last_step_ms_ = now;
   motion_since_sip_ = false;
   first_sip_ = true;
+  sip_unanswered_ = false;
 }
 
 void psos_server::send(const psos::frame& f) {
@@ -156,7 +157,6 @@ void psos_server::on_wait_packet(const psos::packet_view& p, hal::millis now) {
 }
 
 void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
-  (void)now;
   const auto int_arg = [&](std::int32_t& out) {
     const auto r = psos::decode_int_arg(p);
     if (!r.ok()) {
@@ -172,7 +172,15 @@ void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
   const auto motion = [&](bool ends_cycle = true) {
     ++stats_.motion_commands;
     watchdog_stopped_ = false;
-    if (ends_cycle) motion_since_sip_ = true;
+    if (!ends_cycle) return;
+    motion_since_sip_ = true;
+    if (sip_unanswered_) {
+      sip_unanswered_ = false;
+      const hal::millis lat = hal::elapsed_ms(sip_sent_ms_, now);
+      ++stats_.answered_sips;
+      stats_.latency_ms_sum += lat;
+      if (lat > stats_.latency_ms_max) stats_.latency_ms_max = lat;
+    }
   };
   std::int32_t a = 0;
   switch (static_cast<command>(p.type)) {
@@ -330,6 +338,8 @@ void psos_server::send_sip() {
   }
   send(psos::encode_sip(s).value());
   ++stats_.sips;
+  sip_unanswered_ = true;
+  sip_sent_ms_ = clock_.now_ms();
   motion_since_sip_ = false;
 }
 

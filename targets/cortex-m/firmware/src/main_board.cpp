@@ -15,7 +15,10 @@
 //              CLOSE, print the totals, exit 0 if the run was clean
 //              (no failed save, no malformed packet, no unflushed stop,
 //              the stack inside its reserve, at least one step), else 1
+//   steps=N    the same end after N controller steps
 //   report=N   a progress line every N controller steps (default 100; 0: none)
+//   seed=N     the agent's random seed (exploration; default 1), e.g. to
+//              compare with `rprime run --learn` on the same SIPs
 #include <cstdint>
 #include <cstring>
 
@@ -134,10 +137,16 @@ extern "C" void rprime_nmi_handler() {
 
 int main(int argc, char** argv) {
   std::uint32_t seconds = 0;
+  std::uint32_t max_steps = 0;
   std::uint32_t report_every = 100;
+  std::uint32_t seed = 0;
+  bool seeded = false;
   for (int i = 1; i < argc; ++i) {
-    if (!parse_arg(argv[i], "seconds", seconds) && !parse_arg(argv[i], "report", report_every)) {
-      console::put("rprime: unknown argument (want seconds=N report=N): ");
+    if (parse_arg(argv[i], "seed", seed)) {
+      seeded = true;
+    } else if (!parse_arg(argv[i], "seconds", seconds) && !parse_arg(argv[i], "steps", max_steps) &&
+               !parse_arg(argv[i], "report", report_every)) {
+      console::put("rprime: unknown argument (want seconds=N steps=N report=N seed=N): ");
       console::put(argv[i]);
       console::put("\n");
       return 2;
@@ -157,6 +166,11 @@ int main(int argc, char** argv) {
                   firmware::reset_record::watchdog_resets());
   }
   if (cause == firmware::reset_cause::panic) console::put("rprime: reset after a panic or fault\n");
+  if (seeded) {
+    core::agent_config c = app.controller().config();
+    c.seed = seed;
+    if (app.controller().configure(c) != status::ok) panic("agent seed refused");
+  }
   if (app.boot() != status::ok) panic("flash slots do not fit the device");
   console::put(app.stats().boot_status == status::ok ? "rprime: table from flash, generation "
                                                       : "rprime: no valid slot, zero table, generation ");
@@ -207,6 +221,8 @@ int main(int argc, char** argv) {
       put_crc(", table crc ", app.controller().table_crc());
       console::put("\n");
     }
-    if (seconds != 0 && clock.now_ms() >= seconds * 1000u) return finish(app, uart, clock);
+    if ((seconds != 0 && clock.now_ms() >= seconds * 1000u) || (max_steps != 0 && app.stats().steps >= max_steps)) {
+      return finish(app, uart, clock);
+    }
   }
 }

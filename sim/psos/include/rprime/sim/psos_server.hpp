@@ -65,6 +65,11 @@ struct psos_server_stats {
   std::uint32_t watchdog_stops = 0;  // stops for want of a command
   std::uint32_t tx_dropped = 0;       // frames dropped: the stream would not take them
   std::uint32_t steps = 0;            // lock-step advances
+  // Command latency: from a SIP being queued to the client's command that
+  // answers it (the RVEL/VEL2/HEAD/DHEAD ending its cycle), by the clock.
+  std::uint32_t answered_sips = 0;    // SIPs answered by a command
+  std::uint64_t latency_ms_sum = 0;   // sum of their latencies, ms
+  std::uint32_t latency_ms_max = 0;   // the largest, ms
 };
 
 // The simulator as a Pioneer 1 PSOS robot on a byte stream: answers the
@@ -118,6 +123,8 @@ class psos_server {
   bool watchdog_stopped_ = false;
   bool motion_since_sip_ = false;
   bool first_sip_ = false;  // lock-step: the SIP right after OPEN
+  bool sip_unanswered_ = false;  // a SIP went out and no command has answered it
+  hal::millis sip_sent_ms_ = 0;  // when that SIP was queued
   std::int16_t v_ = 0;            // setpoints, mm/s and deg/s
   std::int16_t w_ = 0;
   std::int16_t max_v_ = 400;
