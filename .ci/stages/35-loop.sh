@@ -4,9 +4,13 @@
 # (targets/cortex-m/run-board) against this tree's rprime-sim: it learns
 # >= 600 steps, saves to a flash file and resumes from it, stops and
 # reconnects when the simulator is killed, and keeps a real-time 9600 baud
-# link at 10 SIPs/s. RPRIME_LOOP_REQUIRED=1: a missing cross build fails
-# instead of skipping. The CAN case runs in stage 40's VM (label vcan).
-# Reuses the dev build tree of stage 10. About 70 s of tests, run serially.
+# link at 10 SIPs/s, and learns the same table as `rprime run --learn
+# --serial` on the same lock-step SIPs; rprime-linux of stage 30's armhf
+# and aarch64 builds runs under qemu-user against rprime-sim on a pty:
+# learn, save, restart, resume; the simulator killed, the link reopened.
+# RPRIME_LOOP_REQUIRED=1: a missing cross build fails instead of skipping.
+# The CAN case runs in stage 40's VM (label vcan). Reuses the dev build
+# tree of stage 10. About 100 s of tests, run serially.
 set -euo pipefail
 tools/install-deps build cross
 [ -f build/dev/build.ninja ] || cmake --preset dev >/dev/null

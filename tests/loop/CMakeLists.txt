@@ -18,3 +18,27 @@ foreach(scenario learn resume reconnect realtime parity)
   set_tests_properties(loop:firmware-${scenario} PROPERTIES
     LABELS loop SKIP_RETURN_CODE 77 RUN_SERIAL ON TIMEOUT 120)
 endforeach()
+
+# rprime-linux of the armhf and aarch64 builds under qemu-user.
+set(RPRIME_LOOP_LINUX_AARCH64 ${PROJECT_SOURCE_DIR}/build/aarch64/targets/linux/rprime-linux
+  CACHE FILEPATH "aarch64 rprime-linux the loop tests run under qemu-aarch64")
+set(RPRIME_LOOP_LINUX_ARMHF ${PROJECT_SOURCE_DIR}/build/armhf/targets/linux/rprime-linux
+  CACHE FILEPATH "armhf rprime-linux the loop tests run under qemu-arm")
+foreach(arch aarch64 armhf)
+  if(arch STREQUAL aarch64)
+    set(qemu qemu-aarch64)
+    set(sysroot /usr/aarch64-linux-gnu)
+    set(prog ${RPRIME_LOOP_LINUX_AARCH64})
+  else()
+    set(qemu qemu-arm)
+    set(sysroot /usr/arm-linux-gnueabihf)
+    set(prog ${RPRIME_LOOP_LINUX_ARMHF})
+  endif()
+  foreach(scenario resume reconnect)
+    add_test(NAME loop:linux-${arch}-${scenario}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/linux-loop ${scenario} $<TARGET_FILE:rprime-sim> ${qemu} ${sysroot} ${prog}
+              ${CMAKE_CURRENT_BINARY_DIR}/linux-${arch}-${scenario})
+    set_tests_properties(loop:linux-${arch}-${scenario} PROPERTIES
+      LABELS loop SKIP_RETURN_CODE 77 RUN_SERIAL ON TIMEOUT 120)
+  endforeach()
+endforeach()
