@@ -1,13 +1,14 @@
-# budget: 420
+# budget: 480
 # The vcan tests (ctest -L vcan: SocketCAN round trips, filters, error
 # frames, down/up, the controller against rprime-sim --can, can-utils and
-# python3-can interop) on a real vcan0. Where this kernel has CAN they run
+# python3-can interop, rprime-linux of stage 30's aarch64 build under
+# qemu-user against rprime-sim --can) on a real vcan0. Where this kernel has CAN they run
 # directly; otherwise (this CI machine) inside a QEMU VM booted from
 # Debian's kernel with the root shared over 9p (tests/vcan/run-in-vm).
 # RPRIME_VCAN_REQUIRED=1 turns a would-be skip into a failure: never a
 # silent pass. Reuses the dev build tree of stage 10.
 set -euo pipefail
-tools/install-deps build vcan
+tools/install-deps build vcan cross  # cross: qemu-aarch64 for rprime-linux
 [ -f build/dev/build.ninja ] || cmake --preset dev >/dev/null
 cmake --build build/dev --target can_vcan_test rprime-sim
 export RPRIME_VCAN_REQUIRED=1

@@ -39,3 +39,14 @@ if(TARGET rprime-sim AND TARGET rprime)
   set_tests_properties(vcan_cli_train PROPERTIES
     LABELS vcan SKIP_RETURN_CODE 77 RESOURCE_LOCK vcan0 TIMEOUT 180)
 endif()
+
+# rprime-linux of the aarch64 build under qemu-user on a CAN robot (labels
+# vcan and loop: it runs in the vcan VM of stage 40).
+if(TARGET rprime-sim)
+  set(RPRIME_LOOP_LINUX_AARCH64 ${PROJECT_SOURCE_DIR}/build/aarch64/targets/linux/rprime-linux
+    CACHE FILEPATH "aarch64 rprime-linux the loop tests run under qemu-aarch64")
+  add_test(NAME vcan_linux_aarch64_can
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/linux_can_loop.sh $<TARGET_FILE:rprime-sim> ${RPRIME_LOOP_LINUX_AARCH64})
+  set_tests_properties(vcan_linux_aarch64_can PROPERTIES
+    LABELS "vcan;loop" SKIP_RETURN_CODE 77 RESOURCE_LOCK vcan0 TIMEOUT 180)
+endif()

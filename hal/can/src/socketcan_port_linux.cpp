@@ -89,13 +89,21 @@ status socketcan_port::open(const char* ifname, const std::uint32_t* ids, std::s
     filters[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;  // exactly this standard data frame
   }
   const can_err_mask_t err_mask = CAN_ERR_MASK;
+  // ENOPROTOOPT: a socket layer without CAN_RAW options (qemu-user 7.2):
+  // the same filter in user space (do_poll), and no error frames.
+  kernel_filters_ = true;
+  user_count_ = count;
+  for (std::size_t i = 0; i < count; ++i) user_ids_[i] = ids[i];
   if (count > 0 && ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters,
                                 static_cast<socklen_t>(count * sizeof(can_filter))) != 0) {
     const int err = errno;
-    ::close(fd);
-    return fail(status::io_error, "setsockopt(CAN_RAW_FILTER)", err);
+    if (err != ENOPROTOOPT) {
+      ::close(fd);
+      return fail(status::io_error, "setsockopt(CAN_RAW_FILTER)", err);
+    }
+    kernel_filters_ = false;
   }
-  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0) {
+  if (kernel_filters_ && ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0) {
     const int err = errno;
     ::close(fd);
     return fail(status::io_error, "setsockopt(CAN_RAW_ERR_FILTER)", err);
@@ -113,6 +121,14 @@ status socketcan_port::open(const char* ifname, const std::uint32_t* ids, std::s
   }
   fd_ = fd;
   return status::ok;
+}
+
+bool socketcan_port::user_accepts(std::uint32_t can_id) const {
+  if ((can_id & (CAN_EFF_FLAG | CAN_ERR_FLAG)) != 0) return false;  // as the kernel filter: standard data frames only
+  for (std::size_t i = 0; i < user_count_; ++i) {
+    if ((can_id & CAN_SFF_MASK) == user_ids_[i]) return true;
+  }
+  return false;
 }
 
 status socketcan_port::open_as(node receiver, const char* ifname) {
@@ -175,6 +191,7 @@ result<std::size_t> socketcan_port::do_poll(ring<hal::can_frame>& rx, hal::milli
     }
     if (n != static_cast<ssize_t>(sizeof k)) continue;  // not a classic frame (CAN FD is off)
     if ((k.can_id & CAN_RTR_FLAG) != 0 && (k.can_id & CAN_ERR_FLAG) == 0) continue;  // rprime uses no RTR
+    if (!kernel_filters_ && user_count_ > 0 && !user_accepts(k.can_id)) continue;
     hal::can_frame f{};
     f.error = (k.can_id & CAN_ERR_FLAG) != 0;
     f.extended = !f.error && (k.can_id & CAN_EFF_FLAG) != 0;

@@ -63,13 +63,22 @@ class socketcan_port final : public hal::can_port {
   // (ENETDOWN: the interface went down) since open().
   [[nodiscard]] std::uint32_t bus_off_frames() const { return bus_off_; }
   [[nodiscard]] std::uint32_t down_events() const { return down_events_; }  // ENETDOWN receive errors
+  // false when the socket layer refused the receive filters with
+  // ENOPROTOOPT (qemu-user 7.2 does not translate SOL_CAN_RAW options):
+  // open() then succeeds, filters the ids in user space and gets no error
+  // frames (bus_off_frames() stays 0).
+  [[nodiscard]] bool kernel_filters() const { return kernel_filters_; }
 
  private:
   status do_send(const hal::can_frame& f) override;
   result<std::size_t> do_poll(ring<hal::can_frame>& rx, hal::millis timeout_ms) override;
   status fail(status s, const char* what, int err);
+  bool user_accepts(std::uint32_t can_id) const;  // the user-space filter of !kernel_filters_
 
   int fd_ = -1;
+  bool kernel_filters_ = true;
+  std::uint32_t user_ids_[max_filters]{};  // the ids kept when !kernel_filters_
+  std::size_t user_count_ = 0;
   std::uint32_t bus_off_ = 0;
   std::uint32_t down_events_ = 0;
   char name_[16]{};
