@@ -74,7 +74,7 @@ TEST_CASE("a frame carries the schema, the robot, the sonar and the agent") {
   CHECK(j["link"].is_null());
 }
 
-TEST_CASE("a frame without an agent or rho says null; a link is described") {
+TEST_CASE("a frame without an agent or rho says null and a link is described") {
   view::snapshot s;
   s.link.present = true;
   s.link.state.set("open");

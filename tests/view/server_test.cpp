@@ -101,7 +101,7 @@ std::vector<std::uint64_t> read_events(std::uint16_t port, std::size_t want) {
 
 }  // namespace
 
-TEST_CASE("--view addresses: loopback by default, another host only with --bind") {
+TEST_CASE("view addresses are loopback by default and another host needs bind") {
   view::server_config c;
   std::string e;
   REQUIRE(view::parse_view_address("8090", "", c, e));
@@ -120,7 +120,7 @@ TEST_CASE("--view addresses: loopback by default, another host only with --bind"
   CHECK_FALSE(view::parse_view_address("70000", "", c, e));
 }
 
-TEST_CASE("live: the page, the world and the stream are served; nothing else") {
+TEST_CASE("live mode serves the page, the world and the stream and nothing else") {
   writer w;
   view::server srv;
   srv.serve_live(w.pub, R"({"name":"room"})", "train");
@@ -174,11 +174,13 @@ TEST_CASE("twenty browsers at once each get the stream") {
     CHECK(seqs[0] < seqs[1]);
     CHECK(seqs[1] < seqs[2]);
   }
-  CHECK(srv.stats().events_sent >= 3 * browsers);
+  // Each stream counted its first two events before writing its third (the
+  // third's count may land after the browser hung up).
+  CHECK(srv.stats().events_sent >= 2 * browsers);
   srv.stop();
 }
 
-TEST_CASE("a browser that never reads blocks neither the writer nor the others") {
+TEST_CASE("a browser that never reads blocks neither the writer nor other browsers") {
   writer w;
   view::server srv;
   srv.serve_live(w.pub, "{}", "sim");

@@ -93,7 +93,8 @@ function drawAxes() {
     ctx.fillText((y / 1000).toFixed(step < 1000 ? 1 : 0), px(b[0]) - 5, py(y) + 4);
   }
   ctx.textAlign = 'left';
-  ctx.fillText('m', px(b[2]) + 4, py(b[1]) + 14);
+  ctx.fillText('x (m)', px(b[2]) + 14, py(b[1]) + 14);
+  ctx.fillText('y (m)', px(b[0]) - 30, py(b[3]) - 10);
   // Scale bar: one `step`, bottom left.
   const x0 = 12, y0 = view.h - 12, len = step * view.scale;
   ctx.strokeStyle = '#223';

@@ -58,6 +58,16 @@ bool phase_from(const std::string& s, phase& p) {
   return false;
 }
 
+bool action_from(const std::string& s, action& a) {
+  for (action b : {action::forward, action::spin_right, action::spin_left, action::backward}) {
+    if (s == to_string(b)) {
+      a = b;
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string run_file_name(const run_key& k) {
@@ -94,7 +104,8 @@ std::string run_json(const experiment_spec& spec, const run_key& k, const run_ou
   j["windows"] = win;
   json traj = json::array();
   for (const trajectory_point& t : o.trajectory) {
-    traj.push_back({phase_name(t.ph), t.x_mm, t.y_mm, t.bump});
+    traj.push_back({phase_name(t.ph), t.x_mm, t.y_mm, t.bump, t.theta_deg, t.range_mm, t.valid_mask, t.state, t.phi,
+                    to_string(t.act), t.reward});
   }
   j["trajectory"] = traj;
   return j.dump() + "\n";
@@ -152,13 +163,26 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
     }
     for (const json& t : j.at("trajectory")) {
       trajectory_point p{};
-      if (!t.is_array() || t.size() != 4 || !phase_from(t.at(0).get<std::string>(), p.ph)) {
+      // 4 fields (phase, x, y, bump), or 11 with the step's heading, readings, state, action and reward.
+      if (!t.is_array() || (t.size() != 4 && t.size() != 11) || !phase_from(t.at(0).get<std::string>(), p.ph)) {
         error = "malformed trajectory point";
         return false;
       }
       p.x_mm = t.at(1).get<float>();
       p.y_mm = t.at(2).get<float>();
       p.bump = t.at(3).get<bool>();
+      if (t.size() == 11) {
+        p.theta_deg = t.at(4).get<float>();
+        p.range_mm = t.at(5).get<std::array<std::uint16_t, sonar_count>>();
+        p.valid_mask = t.at(6).get<std::uint8_t>();
+        p.state = t.at(7).get<std::uint16_t>();
+        p.phi = t.at(8).get<float>();
+        if (!action_from(t.at(9).get<std::string>(), p.act)) {
+          error = "malformed trajectory point: unknown action";
+          return false;
+        }
+        p.reward = t.at(10).get<float>();
+      }
       o.trajectory.push_back(p);
     }
   } catch (const nlohmann::json::exception& ex) {
