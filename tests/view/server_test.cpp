@@ -164,10 +164,11 @@ TEST_CASE("twenty browsers at once each get the stream") {
   srv.serve_live(w.pub, "{}", "sim");
   std::string e;
   REQUIRE(srv.start(loopback_any_port(), e));
-  constexpr int browsers = 20;
+  constexpr std::size_t browsers = 20;
   std::vector<std::vector<std::uint64_t>> got(browsers);
   std::vector<std::thread> threads;
-  for (int i = 0; i < browsers; ++i) threads.emplace_back([&, i] { got[static_cast<std::size_t>(i)] = read_events(srv.port(), 3); });
+  threads.reserve(browsers);
+  for (std::size_t i = 0; i < browsers; ++i) threads.emplace_back([&, i] { got[i] = read_events(srv.port(), 3); });
   for (auto& t : threads) t.join();
   for (const auto& seqs : got) {
     REQUIRE(seqs.size() == 3);
