@@ -9,10 +9,21 @@ namespace {
 constexpr std::uint8_t value_frac_bits = 16;
 constexpr std::uint8_t rho_frac_bits = 32;
 
+// Little-endian fields, in order, into a flat buffer or, in chunks of
+// image_chunk_bytes, to an image_sink; keeps the CRC of what it wrote.
 class writer {
  public:
   explicit writer(std::uint8_t* p) : p_(p) {}
-  void u8(std::uint8_t v) { *p_++ = v; }
+  writer(image_sink sink, void* ctx) : sink_(sink), ctx_(ctx) {}
+  void u8(std::uint8_t v) {
+    crc_ = crc32_update(crc_, &v, 1);
+    if (p_ != nullptr) {
+      *p_++ = v;
+      return;
+    }
+    chunk_[used_++] = v;
+    if (used_ == sizeof chunk_) flush();
+  }
   void u16(std::uint16_t v) {
     u8(static_cast<std::uint8_t>(v));
     u8(static_cast<std::uint8_t>(v >> 8));
@@ -27,9 +38,27 @@ class writer {
     u32(static_cast<std::uint32_t>(u));
     u32(static_cast<std::uint32_t>(u >> 32));
   }
+  // The CRC-32 of every byte written so far.
+  [[nodiscard]] std::uint32_t crc() const { return crc32_final(crc_); }
+  // Hands the buffered bytes to the sink (sink mode); after a sink error
+  // nothing more is handed on.
+  void flush() {
+    if (p_ == nullptr && used_ > 0 && error_ == status::ok) error_ = sink_(ctx_, offset_, chunk_, used_);
+    offset_ += used_;
+    used_ = 0;
+  }
+  // ok, or the first error the sink returned.
+  [[nodiscard]] status error() const { return error_; }
 
  private:
-  std::uint8_t* p_;
+  std::uint8_t* p_ = nullptr;
+  image_sink sink_ = nullptr;
+  void* ctx_ = nullptr;
+  std::uint8_t chunk_[image_chunk_bytes]{};
+  std::size_t used_ = 0;
+  std::size_t offset_ = 0;
+  status error_ = status::ok;
+  std::uint32_t crc_ = crc32_init;
 };
 
 class reader {
@@ -91,14 +120,11 @@ std::size_t image_size_for(const agent_config& c, std::uint16_t state_count) {
   return size_for(state_count, header_for(image_version_for(c)));
 }
 
-result<std::size_t> detail::save_image(const agent& a, const band_config& bands, std::uint8_t encoder_id,
-                                       std::uint32_t generation, std::uint8_t* out, std::size_t capacity) {
+namespace {
+// The image of `a` through `w`: header, table, CRC (total bytes in all).
+void write_image(writer& w, const agent& a, const band_config& bands, std::uint8_t encoder_id,
+                 std::uint32_t generation, std::uint16_t version, std::size_t header, std::size_t total) {
   const agent_config& c = a.config();
-  const std::uint16_t version = image_version_for(c);
-  const std::size_t header = header_for(version);
-  const std::size_t total = size_for(a.state_count(), header);
-  if (out == nullptr || capacity < total) return status::out_of_range;
-  writer w(out);
   w.u32(image_magic);
   w.u16(version);
   w.u16(static_cast<std::uint16_t>(header));
@@ -136,7 +162,31 @@ result<std::size_t> detail::save_image(const agent& a, const band_config& bands,
   }
   const q16* t = a.table();
   for (std::size_t i = 0; i < a.table_entries(); ++i) w.i32(t[i].raw);
-  w.u32(crc32(out, total - 4));
+  w.u32(w.crc());
+}
+}  // namespace
+
+result<std::size_t> detail::save_image(const agent& a, const band_config& bands, std::uint8_t encoder_id,
+                                       std::uint32_t generation, std::uint8_t* out, std::size_t capacity) {
+  const std::uint16_t version = image_version_for(a.config());
+  const std::size_t header = header_for(version);
+  const std::size_t total = size_for(a.state_count(), header);
+  if (out == nullptr || capacity < total) return status::out_of_range;
+  writer w(out);
+  write_image(w, a, bands, encoder_id, generation, version, header, total);
+  return total;
+}
+
+result<std::size_t> detail::save_image_stream(const agent& a, const band_config& bands, std::uint8_t encoder_id,
+                                              std::uint32_t generation, image_sink sink, void* ctx) {
+  if (sink == nullptr) return status::invalid_argument;
+  const std::uint16_t version = image_version_for(a.config());
+  const std::size_t header = header_for(version);
+  const std::size_t total = size_for(a.state_count(), header);
+  writer w(sink, ctx);
+  write_image(w, a, bands, encoder_id, generation, version, header, total);
+  w.flush();
+  if (w.error() != status::ok) return w.error();
   return total;
 }
 

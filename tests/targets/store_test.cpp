@@ -166,13 +166,16 @@ TEST_CASE("policy store: a power cut at every byte of a save loses nothing", "[t
   const std::size_t total = f.byte_ops() - ops_before;
   CHECK(total == sector + paper_store::image_bytes);
 
+  // Both ways of saving: through the scratch buffer, and streamed.
+  for (const bool streamed : {false, true}) {
+  CAPTURE(streamed);
   std::size_t old_wins = 0, new_wins = 0, failures = 0;
   for (std::size_t k = 0; k <= total; ++k) {
     mem = before;
     nor_flash_fake g{mem.data(), sector, sectors};
     paper_store t{g, 0, 1};
     g.cut_power_after(k);
-    const auto r = t.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr);
+    const auto r = streamed ? t.save(g_a, nullptr, nullptr) : t.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr);
     CHECK(r.ok() == (k == total));
     g.restore_power();  // reboot
     paper_store after{g, 0, 1};
@@ -193,6 +196,75 @@ TEST_CASE("policy store: a power cut at every byte of a save loses nothing", "[t
   CHECK(failures == 0);
   CHECK(old_wins == total);  // every interrupted save keeps generation 2
   CHECK(new_wins == 1);      // only the completed one switches to generation 3
+  }
+}
+
+TEST_CASE("policy store: a streamed save writes the bytes a buffered one does, with no scratch", "[targets][store]") {
+  static std::array<std::uint8_t, paper_store::image_bytes_max> big;
+  for (const bool variant : {false, true}) {
+    CAPTURE(variant);
+    core::agent_config cfg;
+    if (variant) cfg.algo = core::algorithm::diffq;  // a version-2 image
+    g_a.reset();
+    REQUIRE(g_a.configure(cfg) == status::ok);
+    train(g_a, 21, 300);
+    std::vector<std::uint8_t> buffered_mem(sector * sectors, 0xFF);
+    std::vector<std::uint8_t> streamed_mem(sector * sectors, 0xFF);
+    nor_flash_fake fb{buffered_mem.data(), sector, sectors};
+    nor_flash_fake fs{streamed_mem.data(), sector, sectors};
+    paper_store sb{fb, 0, 1};
+    paper_store ss{fs, 0, 1};
+    before_erase_probe probe{&fs};
+    for (std::uint32_t gen = 1; gen <= 3; ++gen) {
+      REQUIRE(sb.save(g_a, big.data(), big.size(), nullptr, nullptr).value() == gen);
+      REQUIRE(ss.save(g_a, before_erase_probe::hook, &probe).value() == gen);
+      train(g_a, 21 + gen, 50);
+    }
+    CHECK(streamed_mem == buffered_mem);
+    CHECK(probe.calls == 3);
+    CHECK(probe.erases_seen == 2);  // the hook runs before each erase
+    CHECK(fs.bit_set_attempts() == 0);
+    g_b.reset();
+    REQUIRE(ss.load(g_b).value() == 3);
+  }
+  // A sector too small for the image: out_of_range before anything is erased.
+  std::vector<std::uint8_t> pair(2 * (paper_store::image_bytes + 8), 0xFF);
+  nor_flash_fake small{pair.data(), paper_store::image_bytes - 4, 2};
+  paper_store t{small, 0, 1};
+  g_a.reset();
+  CHECK(t.save(g_a, nullptr, nullptr).error() == status::out_of_range);
+  CHECK(small.erases() == 0);
+}
+
+TEST_CASE("core: save_image_stream hands the image in chunks and stops at a sink error", "[targets][store]") {
+  g_a.reset();
+  train(g_a, 31, 200);
+  struct collector {
+    std::vector<std::uint8_t> bytes;
+    std::size_t calls = 0;
+    std::size_t fail_at_call = 0;  // 0: never
+    static status sink(void* ctx, std::size_t offset, const std::uint8_t* data, std::size_t n) {
+      auto& c = *static_cast<collector*>(ctx);
+      ++c.calls;
+      if (c.fail_at_call == c.calls) return status::io_error;
+      if (offset != c.bytes.size() || n == 0 || n > core::image_chunk_bytes) return status::corrupt;
+      c.bytes.insert(c.bytes.end(), data, data + n);
+      return status::ok;
+    }
+  };
+  collector all;
+  const auto n = core::save_image_stream(g_a, 7, &collector::sink, &all);
+  REQUIRE(n.ok());
+  REQUIRE(n.value() == paper_store::image_bytes);
+  std::array<std::uint8_t, paper_store::image_bytes> flat{};
+  REQUIRE(core::save_image(g_a, 7, flat.data(), flat.size()).value() == flat.size());
+  CHECK(all.bytes == std::vector<std::uint8_t>(flat.begin(), flat.end()));
+  CHECK(all.calls == (flat.size() + core::image_chunk_bytes - 1) / core::image_chunk_bytes);
+  collector failing;
+  failing.fail_at_call = 3;
+  CHECK(core::save_image_stream(g_a, 7, &collector::sink, &failing).error() == status::io_error);
+  CHECK(failing.calls == 3);  // nothing after the error
+  CHECK(core::save_image_stream(g_a, 7, nullptr, nullptr).error() == status::invalid_argument);
 }
 
 TEST_CASE("policy store: a version-2 image (an issue-9 variant) saves and loads", "[targets][store]") {

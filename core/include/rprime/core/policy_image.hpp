@@ -84,6 +84,13 @@ std::uint16_t image_version_for(const agent_config& c);
 // Total bytes of the image save_image writes for `c` and `state_count` rows.
 std::size_t image_size_for(const agent_config& c, std::uint16_t state_count);
 
+// Receives a streamed image (save_image_stream) in order: `n` bytes (at
+// most image_chunk_bytes) that belong at `offset` of the image.
+// Returns: ok to go on; any other status ends the save with it.
+using image_sink = status (*)(void* ctx, std::size_t offset, const std::uint8_t* data, std::size_t n);
+// The largest chunk save_image_stream hands to a sink, bytes (its stack buffer).
+inline constexpr std::size_t image_chunk_bytes = 64;
+
 // What an image says about itself.
 struct image_info {
   std::uint16_t version = 0;  // format version (1 or 2)
@@ -100,6 +107,8 @@ struct image_info {
 namespace detail {
 result<std::size_t> save_image(const agent& a, const band_config& bands, std::uint8_t encoder_id,
                                std::uint32_t generation, std::uint8_t* out, std::size_t capacity);
+result<std::size_t> save_image_stream(const agent& a, const band_config& bands, std::uint8_t encoder_id,
+                                      std::uint32_t generation, image_sink sink, void* ctx);
 result<image_info> inspect_image(const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id,
                                  std::uint16_t state_count);
 status load_image(agent& a, const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id);
@@ -113,6 +122,16 @@ template <class Encoder, telemetry T>
 result<std::size_t> save_image(const controller<Encoder, T>& c, std::uint32_t generation, std::uint8_t* out,
                                std::size_t capacity) {
   return detail::save_image(c, c.encoder().fuzzy().config(), Encoder::id, generation, out, capacity);
+}
+
+// The same bytes as save_image, handed to `sink` in chunks instead of
+// written to a buffer (no image-sized buffer: a firmware programs them
+// straight into flash). Returns: the total bytes; invalid_argument for a
+// null sink; the sink's error (the chunks after it are not handed on).
+template <class Encoder, telemetry T>
+result<std::size_t> save_image_stream(const controller<Encoder, T>& c, std::uint32_t generation, image_sink sink,
+                                      void* ctx) {
+  return detail::save_image_stream(c, c.encoder().fuzzy().config(), Encoder::id, generation, sink, ctx);
 }
 
 // Validates an image for this encoder without applying it.

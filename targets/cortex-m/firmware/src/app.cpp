@@ -51,7 +51,7 @@ void app::before_erase(void* self) {
 }
 
 result<std::uint32_t> app::save_now() {
-  const auto g = store_.save(ctrl_, image_, sizeof image_, &app::before_erase, this);
+  const auto g = store_.save(ctrl_, &app::before_erase, this);
   if (g.ok()) {
     ++stats_.saves;
     stats_.last_generation = g.value();

@@ -100,7 +100,6 @@ class app {
   psos::robot robot_;
   control::loop<controller_type> loop_;
   store_type store_;
-  std::uint8_t image_[store_type::image_bytes_max]{};  // also the issue-9 variants' version-2 images
   std::uint32_t seen_sips_ = 0;
   app_stats stats_{};
 };

@@ -111,35 +111,73 @@ class policy_store {
     const std::size_t needed = core::image_size_for(c.config(), Encoder::state_count);
     if (scratch == nullptr || scratch_size < needed) return status::invalid_argument;
     if (needed > flash_.sector_size()) return status::out_of_range;
-    const auto current = best();
-    std::uint8_t target = 0;
-    std::uint32_t generation = 1;
-    if (current.ok()) {
-      target = current.value() == 0 ? 1 : 0;
-      generation = inspect(current.value()).generation + 1;
-    }
-    const auto n = core::save_image(c, generation, scratch, scratch_size);
+    const target_slot t = next_slot();
+    const auto n = core::save_image(c, t.generation, scratch, scratch_size);
     if (!n.ok()) return n.error();
     if (before_erase != nullptr) before_erase(ctx);
-    const std::size_t base = sector_[target] * flash_.sector_size();
-    status s = flash_.erase(sector_[target]);
-    if (s == status::ok) s = flash_.program(base, scratch, n.value());
+    status s = flash_.erase(sector_[t.slot]);
+    if (s == status::ok) s = flash_.program(sector_[t.slot] * flash_.sector_size(), scratch, n.value());
+    return finish(t, s);
+  }
+
+  // The same save without a scratch buffer: after before_erase(ctx) and the
+  // erase, the image is programmed in chunks as core::save_image_stream
+  // builds it (core::image_chunk_bytes of stack), so the caller needs no
+  // image-sized RAM. A failure part way leaves that slot invalid and the
+  // other (the previous image) untouched, as above.
+  // Returns: the new generation; out_of_range if the image does not fit a
+  // sector (nothing erased); the flash's error, or corrupt if the read-back
+  // does not verify.
+  template <core::telemetry T>
+  result<std::uint32_t> save(const core::controller<Encoder, T>& c, before_erase_fn before_erase, void* ctx) {
+    if (core::image_size_for(c.config(), Encoder::state_count) > flash_.sector_size()) return status::out_of_range;
+    const target_slot t = next_slot();
+    if (before_erase != nullptr) before_erase(ctx);
+    status s = flash_.erase(sector_[t.slot]);
     if (s == status::ok) {
-      const slot_state check = inspect(target);
-      if (check.check != status::ok || check.generation != generation) s = status::corrupt;
+      program_ctx p{flash_, sector_[t.slot] * flash_.sector_size()};
+      const auto n = core::save_image_stream(c, t.generation, &program_chunk, &p);
+      if (!n.ok()) s = n.error();
     }
-    if (s != status::ok) {
-      ++stats_.failed_saves;
-      return s;
-    }
-    ++stats_.saves;
-    return generation;
+    return finish(t, s);
   }
 
   // Save totals.
   [[nodiscard]] const store_stats& stats() const { return stats_; }
 
  private:
+  struct target_slot {
+    std::uint8_t slot;
+    std::uint32_t generation;
+  };
+  struct program_ctx {
+    nor_flash& flash;
+    std::size_t base;
+  };
+  // The slot a save writes (not the best one) and its generation (best + 1, or 1).
+  target_slot next_slot() const {
+    const auto current = best();
+    if (!current.ok()) return {0, 1};
+    return {static_cast<std::uint8_t>(current.value() == 0 ? 1 : 0), inspect(current.value()).generation + 1};
+  }
+  static status program_chunk(void* ctx, std::size_t offset, const std::uint8_t* data, std::size_t n) {
+    auto& p = *static_cast<program_ctx*>(ctx);
+    return p.flash.program(p.base + offset, data, n);
+  }
+  // Verifies the written slot and counts the save.
+  result<std::uint32_t> finish(const target_slot& t, status s) {
+    if (s == status::ok) {
+      const slot_state check = inspect(t.slot);
+      if (check.check != status::ok || check.generation != t.generation) s = status::corrupt;
+    }
+    if (s != status::ok) {
+      ++stats_.failed_saves;
+      return s;
+    }
+    ++stats_.saves;
+    return t.generation;
+  }
+
   nor_flash& flash_;
   std::size_t sector_[2];
   store_stats stats_{};
