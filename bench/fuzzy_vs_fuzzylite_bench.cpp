@@ -326,7 +326,7 @@ BENCHMARK(BM_encode_fl_engine);
 // memory as DoNotOptimize does), so that callgrind's count of
 // encode_loop<profile_<path>...> / N is the instructions per encode, loop
 // included; profile_loop is the loop alone (command in
-// docs/PERFORMANCE.md, "Third pass").
+// docs/PERFORMANCE.md, "How each figure is obtained").
 template <class Encode>
 [[gnu::noinline]] unsigned encode_loop(Encode&& encode, long n) {
   unsigned sum = 0;
