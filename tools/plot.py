@@ -12,6 +12,9 @@ DIR/trajectory.csv and DIR/world.json when present, and writes:
                     (band: +/- 1 sd), like the paper's Fig. 9;
     trajectory.png  one run's path over the world map, teacher and learning
                     phases in different colours, collision steps marked;
+                    for `rprime eval --out` (trajectory.csv with an
+                    `episode` column) every evaluation episode, one colour
+                    each, its start marked;
     variants.png    (experiments with summary.json) per condition, the win
                     rule's metric per arm, mean +/- sd, the baseline and
                     the winners marked.
@@ -133,6 +136,21 @@ def draw_world(ax, world):
         ax.plot(xs, ys, color="tab:purple", linestyle="--", linewidth=0.8, alpha=0.6)
 
 
+def plot_eval_episodes(ax, rows):
+    """Every evaluation episode of `rprime eval --out`: one line per episode."""
+    episodes = {}
+    for r in rows:
+        episodes.setdefault(int(r["episode"]), []).append(r)
+    cmap = plt.get_cmap("tab10")
+    for i, (ep, pts) in enumerate(sorted(episodes.items())):
+        colour = cmap(i % 10)
+        ax.plot([float(p["x_mm"]) for p in pts], [float(p["y_mm"]) for p in pts], color=colour, linewidth=0.7,
+                alpha=0.85, label=f"episode {ep}")
+        ax.scatter([float(pts[0]["x_mm"])], [float(pts[0]["y_mm"])], marker="*", s=90, color=colour,
+                   edgecolor="black", linewidth=0.5, zorder=4)
+    return len(episodes)
+
+
 def plot_trajectory(out_dir):
     path = os.path.join(out_dir, "trajectory.csv")
     if not os.path.exists(path):
@@ -148,6 +166,22 @@ def plot_trajectory(out_dir):
             world = json.load(f)
         draw_world(ax, world)
         title = f"trajectory in '{world.get('name', '?')}'"
+    if "episode" in rows[0]:
+        n = plot_eval_episodes(ax, rows)
+        bx = [float(r["x_mm"]) for r in rows if r["bump"] == "1"]
+        by = [float(r["y_mm"]) for r in rows if r["bump"] == "1"]
+        if bx:
+            ax.scatter(bx, by, s=6, color="red", zorder=3, label=f"collision steps ({len(bx)})")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("y (mm)")
+        ax.set_title(f"greedy evaluation{title[len('trajectory'):]}: {n} episodes (stars: start poses), "
+                     f"{len(rows)} steps", fontsize=10)
+        ax.legend(loc="upper right", fontsize=7, ncol=2)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out_dir, "trajectory.png"), dpi=110)
+        plt.close(fig)
+        return ["trajectory.png"]
     colours = {"teacher": "tab:green", "learn": "tab:blue", "eval": "tab:orange", "run": "tab:blue"}
     phases = []
     for r in rows:

@@ -19,4 +19,4 @@ echo "::: rprime experiment --seeds 30 took ${took_ms} ms (target: 60 s on 2 cor
 for f in runs.csv windows.csv summary.json rho.png collisions.png trajectory.png; do
   test -s "$out/$f" || { echo "experiment did not write $f" >&2; exit 1; }
 done
-/usr/bin/python3 -c "import json,sys; s=json.load(open('$out/summary.json')); assert s['schema']=='rprime-experiment/2'; print('summary.json ok:', len(s['conditions']), 'condition(s)')"
+/usr/bin/python3 -c "import json,sys; s=json.load(open('$out/summary.json')); assert s['schema']=='rprime-experiment/3'; print('summary.json ok:', len(s['conditions']), 'condition(s)')"

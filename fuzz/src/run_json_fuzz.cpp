@@ -1,6 +1,6 @@
 // Fuzz target: the experiment runner's run files (targets/host jobs:
 // `rprime experiment --merge DIR` reads DIR/runs/C-A-SEED.json, schema
-// "rprime-run/1"). The input is the file's text, read as the run
+// "rprime-run/2"). The input is the file's text, read as the run
 // (condition 0, arm 0, seed 1). Checks beyond "no crash" (nlohmann::json
 // exceptions included): a refusal has a message; an accepted run writes
 // back (run_json) to text that parses to the same run, byte for byte.

@@ -9,6 +9,7 @@ add_library(rprime_host STATIC
   src/can_link.cpp
   src/cli.cpp
   src/csv.cpp
+  src/eval_report.cpp
   src/experiment.cpp
   src/export_table.cpp
   src/interrupt.cpp

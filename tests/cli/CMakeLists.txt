@@ -5,7 +5,7 @@ rprime_add_test(cli_units_test LABELS cli
   LIBS rprime_host rprime::panic_host)
 
 rprime_add_test(cli_eval_report_test LABELS cli
-  SOURCES eval_report_test.cpp
+  SOURCES eval_report_test.cpp eval_metrics_test.cpp teacher_reference_test.cpp
   LIBS rprime_host rprime::panic_host)
 
 rprime_add_test(cli_e2e_test LABELS cli

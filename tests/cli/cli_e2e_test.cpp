@@ -129,7 +129,7 @@ TEST_CASE("experiment writes runs, windows and summary, and results do not depen
   CHECK(one.out.find("Wilcoxon p") != std::string::npos);
 
   const auto s = nlohmann::json::parse(slurp(d / "j1/summary.json"));
-  CHECK(s["schema"] == "rprime-experiment/2");
+  CHECK(s["schema"] == "rprime-experiment/3");
   REQUIRE(s["conditions"].size() == 1);
   const auto& c = s["conditions"][0];
   CHECK(c["arms"]["r"]["learn_collisions"]["n"] == 3);

@@ -1,6 +1,6 @@
-// The greedy evaluation's report beyond collisions per 1000 steps (session
-// 3): dither steps (a spin that reverses the previous step's spin),
-// collisions per metre, pinned episodes, and the run file carrying them.
+// The greedy evaluation's report beyond collisions per 1000 steps: dither
+// steps (a spin that reverses the previous step's spin), collisions per
+// metre, pinned episodes, the run file carrying them, and full length.
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -23,7 +23,7 @@ step_event eval_step(action a, bool bump = false, double moved = 0.0, double x =
 }  // namespace
 
 TEST_CASE("dither steps are spins that reverse the previous step's spin") {
-  eval_recorder r(50, 500, 500.0);
+  eval_recorder r;
   // L R L R: three reversals; the first step has no previous step
   for (action a : {action::spin_left, action::spin_right, action::spin_left, action::spin_right}) {
     REQUIRE(r.on_step(eval_step(a)));
@@ -40,14 +40,15 @@ TEST_CASE("dither steps are spins that reverse the previous step's spin") {
   CHECK(r.episode().steps == 11);
 }
 
-TEST_CASE("a frozen left/right dither in place is stuck by displacement and nearly all dither") {
-  eval_recorder r(50, 500, 500.0);
+TEST_CASE("a frozen left/right dither in place is parked and nearly all dither") {
+  eval_recorder r(eval_rules{}, true);
   std::uint64_t n = 0;
   while (r.on_step(eval_step(n % 2 == 0 ? action::spin_left : action::spin_right, false, 0.0, 1000.0))) ++n;
   CHECK(r.episode().stuck);
-  CHECK_FALSE(r.episode().stuck_bumping);
-  CHECK(r.episode().steps == 501);
-  CHECK(r.episode().dither == 500);
+  CHECK(r.episode().parked);
+  CHECK_FALSE(r.episode().pinned);
+  CHECK(r.episode().steps == 500);
+  CHECK(r.episode().dither == 499);
 }
 
 TEST_CASE("an evaluation summary reports collisions per metre and the dither share") {
@@ -63,7 +64,7 @@ TEST_CASE("an evaluation summary reports collisions per metre and the dither sha
   CHECK(s.collisions_per_1000() == Approx(15.0));
 }
 
-TEST_CASE("run files carry the dither count, and files written before it read as 0") {
+TEST_CASE("run files carry the evaluation's figures, and run files of the old rules are refused") {
   experiment_spec spec;
   run_key k;
   k.condition = 0;
@@ -75,37 +76,45 @@ TEST_CASE("run files carry the dither count, and files written before it read as
   o.eval.steps = 4000;
   o.eval.dither = 1234;
   o.eval.stuck = 9;
-  o.eval.stuck_bumping = 2;
+  o.eval.pinned = 2;
+  o.eval.parked = 8;
+  o.eval.coverage_cells = 321;
+  o.eval.longest_collision_run = 77;
+  o.learn_head_collisions = 55;
   const std::string text = run_json(spec, k, o);
   run_outcome back;
   std::string error;
   REQUIRE(parse_run_json(text, k, back, error));
   CHECK(back.eval.dither == 1234);
-  CHECK(back.eval.stuck_bumping == 2);
-
-  const std::string key = ",\"dither\":1234";
-  const std::size_t at = text.find(key);
-  REQUIRE(at != std::string::npos);
-  std::string old = text;
-  old.erase(at, key.size());
-  REQUIRE(parse_run_json(old, k, back, error));
-  CHECK(back.eval.dither == 0);
+  CHECK(back.eval.pinned == 2);
+  CHECK(back.eval.parked == 8);
+  CHECK(back.eval.coverage_cells == 321);
+  CHECK(back.eval.longest_collision_run == 77);
+  CHECK(back.learn_head_collisions == 55);
   CHECK(back.eval.steps == 4000);
+
+  std::string old = text;
+  const std::string v2 = "rprime-run/2";
+  old.replace(old.find(v2), v2.size(), "rprime-run/1");
+  CHECK_FALSE(parse_run_json(old, k, back, error));
+  CHECK(error.find("run its job again") != std::string::npos);
 }
 
 TEST_CASE("a full-length evaluation episode is marked stuck once and runs on, counting every collision") {
-  eval_recorder r(50, 500, 500.0, false);
+  eval_recorder r;  // the default: full length
   // pinned: 80 collision steps in a row, then free driving
   for (int i = 0; i < 80; ++i) REQUIRE(r.on_step(eval_step(action::forward, true, 0.0, 0.0)));
   CHECK(r.episode().stuck);
-  CHECK(r.episode().stuck_bumping);
+  CHECK(r.episode().pinned);
   CHECK(r.episode().stuck_step == 50);
   for (int i = 0; i < 1000; ++i) REQUIRE(r.on_step(eval_step(action::forward, false, 1.0, static_cast<double>(i))));
   CHECK(r.episode().steps == 1080);
   CHECK(r.episode().collisions == 80);
-  CHECK(r.episode().stuck_step == 50);  // the displacement rule does not fire again once stuck
+  CHECK(r.episode().parked);            // 80 + 420 steps within x = 0 .. 419 mm
+  CHECK(r.episode().parked_step == 500);
+  CHECK(r.episode().stuck_step == 50);  // stuck once, when pinned
 
-  eval_recorder cut(50, 500, 500.0);  // the default: the episode ends where it got stuck
+  eval_recorder cut(eval_rules{}, true);  // --eval-end-when-stuck: the episode ends where it got stuck
   bool more = true;
   int n = 0;
   for (; n < 80 && more; ++n) more = cut.on_step(eval_step(action::forward, true));
@@ -123,6 +132,8 @@ TEST_CASE("a full-length greedy evaluation runs every episode to its last step")
   spec.learn_steps = 1500;
   spec.eval_episodes = 3;
   spec.eval_steps = 1500;
+  CHECK(spec.eval_full_length);  // the default
+  spec.eval_full_length = false;
   const run_outcome cut = simulate_run(w.value(), rprime::sim::robot_config{}, spec);
   spec.eval_full_length = true;
   const run_outcome full = simulate_run(w.value(), rprime::sim::robot_config{}, spec);
@@ -142,7 +153,7 @@ TEST_CASE("a full-length greedy evaluation runs every episode to its last step")
   const run_outcome full1 = simulate_run(w.value(), rprime::sim::robot_config{}, spec);
   REQUIRE(cut1.eval.stuck == 1);
   CHECK(full1.eval.stuck == 1);
-  CHECK(full1.eval.stuck_bumping == cut1.eval.stuck_bumping);
+  CHECK(full1.eval.pinned >= cut1.eval.pinned);
   CHECK(full1.eval.steps == 1500u);
   CHECK(full1.eval.collisions >= cut1.eval.collisions);
   CHECK(full1.eval.distance_mm >= cut1.eval.distance_mm);

@@ -42,6 +42,7 @@ TEST_CASE("collision steps and contact events are counted separately") {
   CHECK(m.totals(phase::teacher).forward_fraction() == 1.0);
   CHECK(m.totals(phase::learn).distance_mm == Approx(60.0));
   CHECK(m.learn_tail_collisions() == 2);  // last 3 learn steps: bump, bump, clear
+  CHECK(m.learn_head_collisions() == 2);  // first 3 learn steps: bump, clear, bump
   CHECK(m.cumulative_collisions() == 6);
 }
 
@@ -65,8 +66,8 @@ TEST_CASE("windows split at the window size and at phase changes") {
   CHECK(w[3].cumulative_collisions == 1);
 }
 
-TEST_CASE("an evaluation episode is stuck after 50 bump steps in a row") {
-  eval_recorder r(50, 500, 500.0);
+TEST_CASE("an evaluation episode ending when stuck ends at 50 bump steps in a row") {
+  eval_recorder r(rprime::host::eval_rules{}, true);
   feeder f;
   int steps = 0;
   bool more = true;
@@ -74,26 +75,27 @@ TEST_CASE("an evaluation episode is stuck after 50 bump steps in a row") {
   CHECK(more);
   CHECK_FALSE(r.on_step(f.make(phase::eval, true, action::forward, 0.0, 5000.0)));
   CHECK(r.episode().stuck);
-  CHECK(r.episode().stuck_bumping);
+  CHECK(r.episode().pinned);
   CHECK(r.episode().collisions == 50);
   CHECK(r.episode().contacts == 1);
 }
 
-TEST_CASE("an evaluation episode is stuck when it spins in place for 500 steps") {
-  eval_recorder r(50, 500, 500.0);
+TEST_CASE("an evaluation episode ending when stuck ends when it spins in place for 500 steps") {
+  eval_recorder r(rprime::host::eval_rules{}, true);
   feeder f;
   std::uint64_t n = 0;
   while (r.on_step(f.make(phase::eval, false, action::spin_left, 0.0, 1000.0 + static_cast<double>(n % 3), 2000.0))) ++n;
-  CHECK(n == 500);  // the 501st position is compared with the 1st
+  CHECK(r.episode().steps == 500);  // the 500th position closes a 500-step window 2 mm wide
   CHECK(r.episode().stuck);
-  CHECK_FALSE(r.episode().stuck_bumping);
+  CHECK(r.episode().parked);
+  CHECK_FALSE(r.episode().pinned);
 }
 
 TEST_CASE("an evaluation episode that keeps moving is not stuck") {
-  eval_recorder r(50, 500, 500.0);
+  eval_recorder r;
   feeder f;
   for (int i = 0; i < 2000; ++i) REQUIRE(r.on_step(f.make(phase::eval, i % 100 == 0, action::forward, 2.0, i * 2.0)));
-  CHECK_FALSE(r.episode().stuck);
+  CHECK_FALSE(r.episode().stuck);  // 500 steps span 998 mm
   CHECK(r.episode().collisions == 20);
   CHECK(r.episode().distance_mm == Approx(4000.0));
 }

@@ -76,7 +76,7 @@ TEST_CASE("the win rule: Holm across candidates against the better of r and q, n
   CHECK(v.candidates[2].reason.find("forward") != std::string::npos);
 
   const auto j = nlohmann::json::parse(summary_json(spec, res));
-  CHECK(j["schema"] == "rprime-experiment/2");
+  CHECK(j["schema"] == "rprime-experiment/3");
   CHECK(j["decision"]["validation_world"] == "holdout");
   CHECK(j["decision"]["judged"] == true);
   REQUIRE(j["decision"]["winners"].size() == 1);

@@ -10,12 +10,14 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "rprime/core/policy_image.hpp"
 #include "rprime/host/csv.hpp"
+#include "rprime/host/eval_report.hpp"
 #include "rprime/host/experiment.hpp"
 #include "rprime/host/export_table.hpp"
 #include "rprime/host/interrupt.hpp"
@@ -514,7 +516,9 @@ struct eval_opts {
   std::string table;
   std::uint32_t episodes = 10;
   std::uint32_t steps = 2000;
-  bool full_length = false;  // stuck episodes run on to `steps`
+  bool full_length = false;     // accepted for old scripts: full length is the default
+  bool end_when_stuck = false;  // end an episode where it gets stuck
+  std::string out;              // write trajectory.csv, world.json, summary.json, trajectory.png here
 };
 
 int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
@@ -532,63 +536,65 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   const file_status l = load_policy(o.table, *ctrl);
   if (!l.ok) return usage(err, l.message);
   out << "rprime eval: " << o.table << " (" << core::to_string(info.config.algo) << ", encoder " << to_string(enc)
-      << (info.config.interpolate ? ", interpolated" : "") << ", rho " << fixed(info.rho.to_double(), 3) << ")\n";
+      << (info.config.interpolate ? ", interpolated" : "");
+  if (!core::is_q_learning(info.config.algo)) out << ", rho " << fixed(info.rho.to_double(), 3);  // Q has no rho
+  out << ")\n";
 
   eval_summary sum;
   const bool real = !o.link.serial.empty() || !o.link.tcp.empty() || !o.link.can.empty();
+  if (real && !o.out.empty()) return usage(err, "--out: the trajectory needs the simulator's ground truth (not a robot link)");
+  std::vector<eval_point> points;
+  sim::world w;
   if (!real) {
-    sim::world w;
     sim::robot_config rc;
     std::string e;
     if (!load_sim_setup(o.link, w, rc, e)) return usage(err, e);
-    out << "  world '" << w.name << "', " << o.episodes << " start poses x " << o.steps << " steps, seed "
-        << o.link.seed << "\n";
-    if (!evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), o.episodes, o.steps, sum, e, nullptr, o.full_length)) {
-      return failure(err, e);
+    if (!o.out.empty()) {
+      if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
     }
+    out << "  world '" << w.name << "', " << o.episodes << " start poses x " << o.steps << " steps, seed "
+        << o.link.seed << (o.end_when_stuck ? ", episodes end when stuck" : ", full length") << "\n";
+    eval_options eo;
+    eo.episodes = o.episodes;
+    eo.steps = o.steps;
+    eo.end_when_stuck = o.end_when_stuck;
+    eo.trajectory = o.out.empty() ? nullptr : &points;
+    if (!evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), eo, sum, e)) return failure(err, e);
   } else {
     std::string e;
     auto link = open_robot_link(o.link, e);
     if (!link) return usage(err, e);
     session ss(*link, *ctrl);
-    eval_recorder rec(50, 500, 500.0, !o.full_length);
+    eval_recorder rec(eval_rules{}, o.end_when_stuck);
     const phase_result r = ss.run(phase::eval, o.steps, &rec);
     ss.stop_robot();
     link->close();
-    const eval_episode& ep = rec.episode();
-    sum.episodes = 1;
-    sum.steps = ep.steps;
-    sum.collisions = ep.collisions;
-    sum.contacts = ep.contacts;
-    sum.forward = ep.forward;
-    sum.distance_mm = ep.distance_mm;
-    sum.dither = ep.dither;
-    sum.stuck = ep.stuck ? 1 : 0;
-    sum.stuck_bumping = ep.stuck_bumping ? 1 : 0;
-    if (!ep.stuck) {
-      sum.free_steps = ep.steps;
-      sum.free_collisions = ep.collisions;
-    }
+    sum.add(rec.episode());
     if (r.reason == stop_reason::link_down) return failure(err, "stopped: " + r.message);
   }
   if (interrupted()) {
     out << "interrupted; robot stopped\n";
     return exit_interrupted;
   }
-  out << "  steps: " << sum.steps << ", collision steps: " << sum.collisions << " (" << sum.contacts
-      << " contacts)\n";
-  out << "  collisions per 1000 steps: " << fixed(sum.collisions_per_1000(), 2) << " (all episodes), "
-      << fixed(sum.free_collisions_per_1000(), 2) << " (episodes not stuck)\n";
-  out << "  stuck episodes: " << sum.stuck << " of " << sum.episodes << " (" << sum.stuck_bumping
-      << " by 50 bump steps in a row, " << (sum.stuck - sum.stuck_bumping) << " by < 0.5 m in 500 steps)\n";
-  // A robot link gives no ground truth: the distance (and so per metre) is only known in the simulator.
-  const std::string not_measured = "not measured (no ground truth on a robot link)";
-  out << "  distance travelled: " << (real ? not_measured : fixed(sum.distance_mm / 1000.0, 1) + " m") << ", forward "
-      << fixed(sum.steps ? 100.0 * static_cast<double>(sum.forward) / static_cast<double>(sum.steps) : 0.0, 1) << "%\n";
-  out << "  collisions per metre: " << (real ? std::string("not measured") : fixed(sum.collisions_per_m(), 2))
-      << ", dither steps (spin reversing the last spin): " << sum.dither << " ("
-      << fixed(100.0 * sum.dither_fraction(), 1) << "%)\n";
-  return exit_ok;
+  print_eval_report(out, sum, !real);
+  if (o.out.empty()) return exit_ok;
+  std::ostringstream traj;
+  write_eval_trajectory_csv(traj, points);
+  bool ok = true;
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"trajectory.csv", traj.str()},
+                                   {"world.json", world_json(w)},
+                                   {"summary.json", eval_summary_json(sum, o.table, w.name, o.link.seed, o.steps,
+                                                                      !o.end_when_stuck)}}) {
+    const file_status f = write_text(o.out, name, text);
+    if (f.ok) {
+      out << "  wrote: " << o.out << "/" << name << "\n";
+    } else {
+      ok = false;
+      err << "rprime: " << f.message << "\n";
+    }
+  }
+  if (ok) run_plots(o.out, out);
+  return ok ? exit_ok : exit_failure;
 }
 
 // ---------------------------------------------------------------- inspect
@@ -667,7 +673,8 @@ struct experiment_opts {
   std::uint32_t steps = 8000;
   std::uint32_t eval_episodes = 10;
   std::uint32_t eval_steps = 2000;
-  bool eval_full_length = false;
+  bool eval_full_length = false;  // accepted for old scripts: full length is the default
+  bool eval_end_when_stuck = false;
   agent_opts agent;
   std::string robot;
   unsigned jobs = 0;
@@ -733,7 +740,7 @@ std::vector<std::string> canonical_args(const experiment_opts& o, const experime
                              "--rewards", joind(o.agent.rewards),
                              "--validation-world", o.validation_world,
                              "--win-metric", o.win_metric};
-  if (o.eval_full_length) a.push_back("--eval-full-length");
+  if (o.eval_end_when_stuck) a.push_back("--eval-end-when-stuck");
   if (!o.robot.empty()) {
     a.push_back("--robot");
     a.push_back(o.robot);
@@ -862,7 +869,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
   spec.base.learn_steps = o.steps;
   spec.base.eval_episodes = o.eval_episodes;
   spec.base.eval_steps = o.eval_steps;
-  spec.base.eval_full_length = o.eval_full_length;
+  spec.base.eval_full_length = !o.eval_end_when_stuck;
   spec.seeds = o.seeds;
   spec.first_seed = o.first_seed;
   spec.robot = o.robot;
@@ -952,7 +959,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
   out << "rprime experiment: " << spec.conditions.size() << " condition(s) x " << arm_count << " arm(s) x "
       << spec.seeds << " seed(s) = " << runs << " runs of " << o.teacher_steps << " teacher + " << o.steps
       << " learning steps, greedy evaluation " << o.eval_episodes << " x " << o.eval_steps << " steps"
-      << (o.eval_full_length ? " (full length)" : "") << "\n";
+      << (o.eval_end_when_stuck ? " (episodes end when stuck)" : " (full length)") << "\n";
   experiment_result res;
   std::string e;
   if (!run_experiment(spec, res, e)) {
@@ -1011,7 +1018,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   eval->add_option("--seed", eo.link.seed, "seed of the evaluation start poses and noise")->capture_default_str();
   eval->add_option("--episodes", eo.episodes, "start poses (simulator)")->capture_default_str()->check(CLI::Range(1u, 100000u));
   eval->add_option("--steps", eo.steps, "steps per episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
-  eval->add_flag("--full-length", eo.full_length, "run stuck episodes on to --steps (stuck still counted; the rates then include the time stuck)");
+  eval->add_flag("--full-length", eo.full_length, "every episode runs all --steps (the default; kept for old scripts)");
+  eval->add_flag("--end-when-stuck,--eval-end-when-stuck", eo.end_when_stuck,
+                 "end an episode where it gets stuck (pinned or parked), as rprime did before full length");
+  eval->add_option("--out", eo.out, "also write trajectory.csv, world.json, summary.json and trajectory.png (every episode over the map) here");
 
   teleop_opts tel;
   agent_opts tel_agent;
@@ -1075,7 +1085,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   exp->add_option("--steps", xo.steps, "learning steps per run")->capture_default_str()->check(CLI::Range(1u, 100000000u));
   exp->add_option("--eval-episodes", xo.eval_episodes, "greedy evaluation start poses per run (0: none)")->capture_default_str();
   exp->add_option("--eval-steps", xo.eval_steps, "steps per evaluation episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
-  exp->add_flag("--eval-full-length", xo.eval_full_length, "run stuck evaluation episodes on to --eval-steps (stuck still counted; the eval rates then include the time stuck)");
+  exp->add_flag("--eval-full-length", xo.eval_full_length, "every evaluation episode runs all --eval-steps (the default; kept for old scripts)");
+  exp->add_flag("--eval-end-when-stuck", xo.eval_end_when_stuck,
+                "end an evaluation episode where it gets stuck (pinned or parked), as rprime did before full length");
   add_agent_options(exp, xo.agent, false);
   exp->add_option("--robot", xo.robot, "robot file; default Pioneer 1");
   exp->add_option("--jobs", xo.jobs, "worker threads, 1..256 (default: all cores); results do not depend on it")

@@ -58,14 +58,19 @@ const std::vector<metric_def>& run_metrics() {
       {"learn_mean_phi", "mean certainty phi of the encoded states, learning phase", [](const run_outcome& o) { return o.learn.mean_phi(); }},
       {"final_rho", "rho after the last learning step", [](const run_outcome& o) { return o.final_rho; }},
       {"eval_collisions_per_1000", "greedy evaluation: collision steps per 1000 steps (all episodes)", [](const run_outcome& o) { return o.eval.collisions_per_1000(); }},
-      {"eval_free_collisions_per_1000", "greedy evaluation: collision steps per 1000 steps, episodes that did not get stuck", [](const run_outcome& o) { return o.eval.free_collisions_per_1000(); }},
-      {"eval_stuck", "greedy evaluation: stuck episodes (of eval_episodes)", [](const run_outcome& o) { return u(o.eval.stuck); }},
+      {"eval_free_collisions_per_1000", "greedy evaluation: collision steps per 1000 steps, episodes that did not get stuck (0 when every episode got stuck)", [](const run_outcome& o) { return o.eval.free_collisions_per_1000(); }},
+      {"eval_stuck", "greedy evaluation: stuck episodes, pinned or parked (of eval_episodes)", [](const run_outcome& o) { return u(o.eval.stuck); }},
       {"eval_distance_m", "greedy evaluation: path length over all episodes, m", [](const run_outcome& o) { return o.eval.distance_mm / 1000.0; }},
       {"eval_forward_fraction", "greedy evaluation: fraction of forward steps", [](const run_outcome& o) { return o.eval.steps ? u(o.eval.forward) / u(o.eval.steps) : 0.0; }},
       {"reflex_overrides", "forward commands the safety reflex replaced, teacher + learning (0 when off)", [](const run_outcome& o) { return u(o.reflex_overrides); }},
       {"eval_collisions_per_m", "greedy evaluation: collision steps per metre travelled (all episodes)", [](const run_outcome& o) { return o.eval.collisions_per_m(); }},
-      {"eval_stuck_pinned", "greedy evaluation: episodes stuck by 50 collision steps in a row (pinned at an obstacle; of eval_stuck)", [](const run_outcome& o) { return u(o.eval.stuck_bumping); }},
-      {"eval_dither_fraction", "greedy evaluation: share of steps that reverse the previous step's spin (left/right dithering)", [](const run_outcome& o) { return o.eval.dither_fraction(); }},
+      {"eval_pinned", "greedy evaluation: pinned episodes, 50 collision steps in a row (of eval_episodes)", [](const run_outcome& o) { return u(o.eval.pinned); }},
+      {"eval_dither_fraction", "greedy evaluation: share of steps that are a spin reversing the previous step's spin", [](const run_outcome& o) { return o.eval.dither_fraction(); }},
+      {"eval_metres_per_1000", "greedy evaluation: metres travelled per 1000 steps", [](const run_outcome& o) { return o.eval.metres_per_1000(); }},
+      {"eval_coverage_cells", "greedy evaluation: distinct 0.5 m x 0.5 m cells the centre visits, mean per episode", [](const run_outcome& o) { return o.eval.coverage_per_episode(); }},
+      {"eval_parked", "greedy evaluation: parked episodes, 500 steps within a 0.5 m x 0.5 m box (of eval_episodes)", [](const run_outcome& o) { return u(o.eval.parked); }},
+      {"eval_longest_collision_run", "greedy evaluation: most collision steps in a row in any episode", [](const run_outcome& o) { return u(o.eval.longest_collision_run); }},
+      {"learn_collisions_first2000", "collision steps in the first 2000 learning steps", [](const run_outcome& o) { return u(o.learn_head_collisions); }},
   };
   return defs;
 }
@@ -343,7 +348,7 @@ win_verdict judge(const experiment_spec& spec, const experiment_result& res, std
   const double bd = mean_of(values_of(res, ci, base, *dist));
   std::vector<double> raw;
   for (std::size_t a = 0; a < arms.size(); ++a) {
-    if (arms[a].name == "r" || arms[a].name == "q" || arms[a].reflex) continue;
+    if (arms[a].name == "r" || arms[a].name == "q" || arms[a].reflex || arms[a].is_reference()) continue;
     win_candidate c;
     c.arm = arms[a].name;
     const auto cm = values_of(res, ci, a, *metric);
@@ -378,12 +383,55 @@ win_verdict judge(const experiment_spec& spec, const experiment_result& res, std
 
 namespace {
 
+// The greedy figures of summary.json and the printed table, by run metric.
+struct greedy_figure {
+  const char* key;     // summary.json key
+  const char* metric;  // run_metrics() name
+  int prec;            // printed decimals
+};
+constexpr greedy_figure greedy_figures[] = {
+    {"collisions_per_1000", "eval_collisions_per_1000", 2}, {"metres_per_1000", "eval_metres_per_1000", 2},
+    {"coverage_cells", "eval_coverage_cells", 1},           {"pinned_episodes", "eval_pinned", 2},
+    {"dither_fraction", "eval_dither_fraction", 3},         {"stuck_episodes", "eval_stuck", 2},
+};
+
+// The reference (teacher) arm's index, or arms.size() without one.
+std::size_t reference_arm(const std::vector<arm_def>& arms) {
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    if (arms[a].is_reference() && !arms[a].reflex) return a;
+  }
+  return arms.size();
+}
+
+nlohmann::ordered_json greedy_json(const experiment_result& res, std::size_t ci, const std::vector<arm_def>& arms) {
+  nlohmann::ordered_json g;
+  const std::size_t ref = reference_arm(arms);
+  g["reference"] = ref < arms.size() ? nlohmann::ordered_json(arms[ref].name) : nlohmann::ordered_json(nullptr);
+  nlohmann::ordered_json per = nlohmann::ordered_json::object();
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    nlohmann::ordered_json aj = nlohmann::ordered_json::object();
+    for (const greedy_figure& f : greedy_figures) {
+      const metric_def* m = find_metric(f.metric);
+      const summary_stats s = describe(values_of(res, ci, a, *m));
+      nlohmann::ordered_json fj = {{"mean", s.mean}, {"sd", s.sd}, {"to_teacher", nullptr}};
+      if (ref < arms.size()) {
+        const double t = mean_of(values_of(res, ci, ref, *m));
+        if (t != 0.0) fj["to_teacher"] = s.mean / t;
+      }
+      aj[f.key] = fj;
+    }
+    per[arms[a].name] = aj;
+  }
+  g["arms"] = per;
+  return g;
+}
+
 }  // namespace
 
 std::string summary_json(const experiment_spec& spec, const experiment_result& res) {
   nlohmann::ordered_json j;
   const std::vector<arm_def> arms = arm_list(spec);
-  j["schema"] = "rprime-experiment/2";
+  j["schema"] = "rprime-experiment/3";
   j["seeds"] = spec.seeds;
   j["first_seed"] = spec.first_seed;
   j["teacher_steps"] = spec.base.teacher_steps;
@@ -421,6 +469,7 @@ std::string summary_json(const experiment_spec& spec, const experiment_result& r
       armj[arms[a].name] = aj;
     }
     cj["arms"] = armj;
+    cj["greedy"] = greedy_json(res, ci, arms);
     nlohmann::ordered_json tests = nlohmann::ordered_json::array();
     for (std::size_t x = 0; x < arms.size(); ++x) {
       for (std::size_t y = x + 1; y < arms.size(); ++y) {
@@ -495,6 +544,39 @@ std::string summary_json(const experiment_spec& spec, const experiment_result& r
   return j.dump(2) + "\n";
 }
 
+namespace {
+
+void print_greedy(std::ostream& os, const experiment_result& res, std::size_t ci, const std::vector<arm_def>& arms) {
+  const std::size_t ref = reference_arm(arms);
+  os << "greedy evaluation (" << (ref < arms.size() ? "x teacher: the arm's mean / the teacher arm's" : "add --variant teacher for ratios to the teacher") << "):\n";
+  char line[256];
+  (void)std::snprintf(line, sizeof line, "  %-22s", "arm");
+  os << line;
+  for (const greedy_figure& f : greedy_figures) {
+    (void)std::snprintf(line, sizeof line, " %21s", f.key);
+    os << line;
+  }
+  os << "\n";
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    (void)std::snprintf(line, sizeof line, "  %-22s", arms[a].name.c_str());
+    os << line;
+    for (const greedy_figure& f : greedy_figures) {
+      const metric_def* m = find_metric(f.metric);
+      const double mean = mean_of(values_of(res, ci, a, *m));
+      std::string cell = fmt(mean, f.prec);
+      if (ref < arms.size() && a != ref) {
+        const double t = mean_of(values_of(res, ci, ref, *m));
+        cell += t != 0.0 ? " (x" + fmt(mean / t, 2) + ")" : " (x -)";
+      }
+      (void)std::snprintf(line, sizeof line, " %21s", cell.c_str());
+      os << line;
+    }
+    os << "\n";
+  }
+}
+
+}  // namespace
+
 void print_summary(std::ostream& os, const experiment_spec& spec, const experiment_result& res) {
   const std::vector<arm_def> arms = arm_list(spec);
   for (std::size_t ci = 0; ci < spec.conditions.size(); ++ci) {
@@ -532,6 +614,7 @@ void print_summary(std::ostream& os, const experiment_spec& spec, const experime
       }
       os << "\n";
     }
+    print_greedy(os, res, ci, arms);
     const win_verdict v = judge(spec, res, ci);
     if (v.applicable) {
       os << "win rule (" << spec.win.metric << ", Holm p < " << format_double(spec.win.alpha) << " vs baseline "

@@ -67,7 +67,7 @@ std::string run_file_name(const run_key& k) {
 std::string run_json(const experiment_spec& spec, const run_key& k, const run_outcome& o) {
   const std::vector<arm_def> arms = arm_list(spec);
   json j;
-  j["schema"] = "rprime-run/1";
+  j["schema"] = "rprime-run/2";
   j["condition"] = k.condition;
   j["condition_label"] = k.condition < spec.conditions.size() ? spec.conditions[k.condition].label() : "";
   j["arm"] = k.arm;
@@ -76,16 +76,25 @@ std::string run_json(const experiment_spec& spec, const run_key& k, const run_ou
   j["teacher"] = counts_json(o.teacher);
   j["learn"] = counts_json(o.learn);
   j["learn_tail_collisions"] = o.learn_tail_collisions;
+  j["learn_head_collisions"] = o.learn_head_collisions;
   j["final_rho"] = o.final_rho;
   j["saturations"] = o.saturations;
   j["table_crc"] = o.table_crc;
   j["reflex_overrides"] = o.reflex_overrides;
-  j["eval"] = {{"episodes", o.eval.episodes},     {"stuck", o.eval.stuck},
-               {"stuck_bumping", o.eval.stuck_bumping}, {"steps", o.eval.steps},
-               {"collisions", o.eval.collisions}, {"contacts", o.eval.contacts},
-               {"forward", o.eval.forward},       {"distance_mm", o.eval.distance_mm},
-               {"free_steps", o.eval.free_steps}, {"free_collisions", o.eval.free_collisions},
-               {"dither", o.eval.dither}};
+  j["eval"] = {{"episodes", o.eval.episodes},
+               {"stuck", o.eval.stuck},
+               {"pinned", o.eval.pinned},
+               {"parked", o.eval.parked},
+               {"steps", o.eval.steps},
+               {"collisions", o.eval.collisions},
+               {"contacts", o.eval.contacts},
+               {"forward", o.eval.forward},
+               {"distance_mm", o.eval.distance_mm},
+               {"free_steps", o.eval.free_steps},
+               {"free_collisions", o.eval.free_collisions},
+               {"dither", o.eval.dither},
+               {"coverage_cells", o.eval.coverage_cells},
+               {"longest_collision_run", o.eval.longest_collision_run}};
   json win = json::array();
   for (const window_row& w : o.windows) {
     win.push_back({phase_name(w.ph), w.step_begin, w.step_end, w.collisions, w.contacts, w.forward, w.distance_mm,
@@ -104,8 +113,12 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
   o = run_outcome{};
   try {
     const json j = json::parse(text);
-    if (j.at("schema") != "rprime-run/1") {
-      error = "not an rprime-run/1 file";
+    if (j.at("schema") == "rprime-run/1") {
+      error = "an rprime-run/1 file, written before the evaluation's stuck/pinned rules changed: run its job again";
+      return false;
+    }
+    if (j.at("schema") != "rprime-run/2") {
+      error = "not an rprime-run/2 file";
       return false;
     }
     if (uint_of<std::size_t>(j.at("condition")) != expect.condition || uint_of<std::size_t>(j.at("arm")) != expect.arm ||
@@ -116,6 +129,7 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
     counts_from(j.at("teacher"), o.teacher);
     counts_from(j.at("learn"), o.learn);
     o.learn_tail_collisions = uint_of<std::uint64_t>(j.at("learn_tail_collisions"));
+    o.learn_head_collisions = uint_of<std::uint64_t>(j.at("learn_head_collisions"));
     o.final_rho = j.at("final_rho").get<double>();
     o.saturations = uint_of<std::uint32_t>(j.at("saturations"));
     o.table_crc = uint_of<std::uint32_t>(j.at("table_crc"));
@@ -123,7 +137,8 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
     const json& e = j.at("eval");
     o.eval.episodes = uint_of<std::uint32_t>(e.at("episodes"));
     o.eval.stuck = uint_of<std::uint32_t>(e.at("stuck"));
-    o.eval.stuck_bumping = uint_of<std::uint32_t>(e.at("stuck_bumping"));
+    o.eval.pinned = uint_of<std::uint32_t>(e.at("pinned"));
+    o.eval.parked = uint_of<std::uint32_t>(e.at("parked"));
     o.eval.steps = uint_of<std::uint64_t>(e.at("steps"));
     o.eval.collisions = uint_of<std::uint64_t>(e.at("collisions"));
     o.eval.contacts = uint_of<std::uint64_t>(e.at("contacts"));
@@ -131,8 +146,9 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
     o.eval.distance_mm = e.at("distance_mm").get<double>();
     o.eval.free_steps = uint_of<std::uint64_t>(e.at("free_steps"));
     o.eval.free_collisions = uint_of<std::uint64_t>(e.at("free_collisions"));
-    // Absent in run files written before session 3: no dither steps counted.
-    o.eval.dither = e.contains("dither") ? uint_of<std::uint64_t>(e.at("dither")) : 0;
+    o.eval.dither = uint_of<std::uint64_t>(e.at("dither"));
+    o.eval.coverage_cells = uint_of<std::uint64_t>(e.at("coverage_cells"));
+    o.eval.longest_collision_run = uint_of<std::uint64_t>(e.at("longest_collision_run"));
     for (const json& w : j.at("windows")) {
       window_row r;
       if (!w.is_array() || w.size() != 10 || !phase_from(w.at(0).get<std::string>(), r.ph)) {

@@ -67,14 +67,24 @@ std::uint64_t metrics_recorder::learn_tail_collisions() const {
   return c;
 }
 
-eval_recorder::eval_recorder(std::uint32_t bump_run, std::uint32_t displacement_window, double min_displacement_mm,
-                             bool end_when_stuck)
-    : bump_run_(bump_run),
-      window_(displacement_window),
-      min_disp_(min_displacement_mm),
-      end_when_stuck_(end_when_stuck),
-      xs_(displacement_window + 1u),
-      ys_(displacement_window + 1u) {}
+std::uint64_t metrics_recorder::learn_head_collisions() const {
+  const std::size_t n = learn_bumps_.size() < tail_ ? learn_bumps_.size() : tail_;
+  std::uint64_t c = 0;
+  for (std::size_t i = 0; i < n; ++i) c += learn_bumps_[i];
+  return c;
+}
+
+void eval_recorder::window_extreme::push(std::uint64_t at, double v, bool is_min) {
+  while (!q.empty() && (is_min ? q.back().v >= v : q.back().v <= v)) q.pop_back();
+  q.push_back({at, v});
+}
+
+void eval_recorder::window_extreme::expire(std::uint64_t first_kept) {
+  while (!q.empty() && q.front().at < first_kept) q.pop_front();
+}
+
+eval_recorder::eval_recorder(const eval_rules& rules, bool end_when_stuck)
+    : rules_(rules), end_when_stuck_(end_when_stuck) {}
 
 bool eval_recorder::on_step(const step_event& e) {
   ++ep_.steps;
@@ -89,27 +99,44 @@ bool eval_recorder::on_step(const step_event& e) {
   prev_act_ = e.act;
   has_prev_act_ = true;
   ep_.distance_mm += e.moved_mm;
+
   bump_streak_ = e.bump_after ? bump_streak_ + 1 : 0;
-  if (!ep_.stuck && bump_run_ > 0 && bump_streak_ >= bump_run_) {
-    ep_.stuck = true;
-    ep_.stuck_bumping = true;
-    ep_.stuck_step = ep_.steps;
-    return !end_when_stuck_;
+  if (bump_streak_ > ep_.longest_collision_run) ep_.longest_collision_run = bump_streak_;
+  if (!ep_.pinned && rules_.pinned_run > 0 && bump_streak_ >= rules_.pinned_run) {
+    ep_.pinned = true;
+    ep_.pinned_step = ep_.steps;
   }
-  if (e.has_truth && window_ > 0) {
-    const std::size_t slots = xs_.size();
-    const std::size_t at = static_cast<std::size_t>(seen_ % slots);
-    xs_[at] = e.x_mm;
-    ys_[at] = e.y_mm;
-    ++seen_;
-    if (seen_ >= slots) {
-      const std::size_t oldest = static_cast<std::size_t>(seen_ % slots);  // window_ steps ago
-      if (!ep_.stuck && std::hypot(e.x_mm - xs_[oldest], e.y_mm - ys_[oldest]) < min_disp_) {
-        ep_.stuck = true;
-        ep_.stuck_step = ep_.steps;
-        return !end_when_stuck_;
+
+  if (e.has_truth) {
+    const double cell = rules_.cell_mm > 0.0 ? rules_.cell_mm : 500.0;
+    const auto ix = static_cast<std::int64_t>(std::floor(e.x_mm / cell));
+    const auto iy = static_cast<std::int64_t>(std::floor(e.y_mm / cell));
+    const std::uint64_t key = (static_cast<std::uint64_t>(ix) << 32) ^ (static_cast<std::uint64_t>(iy) & 0xFFFFFFFFull);
+    cells_.insert(key);
+    ep_.coverage_cells = cells_.size();
+
+    const std::uint64_t at = truth_steps_++;
+    min_x_.push(at, e.x_mm, true);
+    max_x_.push(at, e.x_mm, false);
+    min_y_.push(at, e.y_mm, true);
+    max_y_.push(at, e.y_mm, false);
+    const std::uint64_t w = rules_.park_window;
+    if (w > 0 && at + 1 >= w) {
+      const std::uint64_t first = at + 1 - w;
+      for (window_extreme* q : {&min_x_, &max_x_, &min_y_, &max_y_}) q->expire(first);
+      const bool boxed = max_x_.value() - min_x_.value() <= rules_.park_extent_mm &&
+                         max_y_.value() - min_y_.value() <= rules_.park_extent_mm;
+      if (boxed && !ep_.parked) {
+        ep_.parked = true;
+        ep_.parked_step = ep_.steps;
       }
     }
+  }
+
+  if (!ep_.stuck && (ep_.pinned || ep_.parked)) {
+    ep_.stuck = true;
+    ep_.stuck_step = ep_.steps;
+    return !end_when_stuck_;
   }
   return true;
 }

@@ -23,6 +23,35 @@ class trajectory_sink final : public step_sink {
   std::vector<trajectory_point>* out_;
 };
 
+class eval_trajectory_sink final : public step_sink {
+ public:
+  eval_trajectory_sink(std::vector<eval_point>* out, std::uint32_t episode) : out_(out), episode_(episode) {}
+  bool on_step(const step_event& e) override {
+    if (out_ != nullptr) out_->push_back({episode_, static_cast<float>(e.x_mm), static_cast<float>(e.y_mm), e.bump_after});
+    return true;
+  }
+
+ private:
+  std::vector<eval_point>* out_;
+  std::uint32_t episode_;
+};
+
+// Passes every step on with its phase changed to `as` (the teacher arm's
+// learning phase is driven by the teacher but counted as learning).
+class relabel_sink final : public step_sink {
+ public:
+  relabel_sink(step_sink* inner, phase as) : inner_(inner), as_(as) {}
+  bool on_step(const step_event& e) override {
+    step_event c = e;
+    c.ph = as_;
+    return inner_->on_step(c);
+  }
+
+ private:
+  step_sink* inner_;
+  phase as_;
+};
+
 class tee_sink final : public step_sink {
  public:
   tee_sink(step_sink* a, step_sink* b) : a_(a), b_(b) {}
@@ -49,41 +78,65 @@ std::uint64_t eval_seed(std::uint64_t seed) {
   return sim::rng::splitmix(s);
 }
 
+void eval_summary::add(const eval_episode& e) {
+  ++episodes;
+  steps += e.steps;
+  collisions += e.collisions;
+  contacts += e.contacts;
+  forward += e.forward;
+  distance_mm += e.distance_mm;
+  dither += e.dither;
+  coverage_cells += e.coverage_cells;
+  if (e.longest_collision_run > longest_collision_run) longest_collision_run = e.longest_collision_run;
+  pinned += e.pinned ? 1 : 0;
+  parked += e.parked ? 1 : 0;
+  if (e.stuck) {
+    ++stuck;
+  } else {
+    free_steps += e.steps;
+    free_collisions += e.collisions;
+  }
+}
+
 bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
-                     std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
-                     const control::reflex_config* reflex, bool full_length) {
+                     const eval_options& o, eval_summary& out, std::string& error) {
   out = eval_summary{};
   std::unique_ptr<robot_link> link = make_sim_link(w, r, seed, error);
   if (!link) return false;
-  if (reflex != nullptr) link = std::make_unique<reflex_link>(std::move(link), *reflex);
+  if (o.reflex != nullptr) link = std::make_unique<reflex_link>(std::move(link), *o.reflex);
   sim::simulator& sim = *link->simulator();
   session s(*link, ctrl);
-  for (std::uint32_t ep = 0; ep < episodes; ++ep) {
+  reactive_teacher teacher(o.teacher);
+  for (std::uint32_t ep = 0; ep < o.episodes; ++ep) {
+    // Motors stopped first, so the settling period does not carry the last
+    // episode's command: every controller starts from exactly the sampled pose.
+    s.stop_robot();
     const auto p = sim.sample_start_pose();
     if (p.ok()) (void)sim.set_pose(p.value().x_mm, p.value().y_mm, p.value().theta_rad);
     (void)link->next_period();  // settle: a fresh scan at the new pose
     s.restart_episode();
-    eval_recorder rec(50, 500, 500.0, !full_length);
-    const phase_result pr = s.run(phase::eval, steps, &rec);
-    const eval_episode& e = rec.episode();
-    ++out.episodes;
-    out.steps += e.steps;
-    out.collisions += e.collisions;
-    out.contacts += e.contacts;
-    out.forward += e.forward;
-    out.distance_mm += e.distance_mm;
-    out.dither += e.dither;
-    if (e.stuck) {
-      ++out.stuck;
-      out.stuck_bumping += e.stuck_bumping ? 1 : 0;
-    } else {
-      out.free_steps += e.steps;
-      out.free_collisions += e.collisions;
-    }
+    teacher.reset();
+    eval_recorder rec(o.rules, o.end_when_stuck);
+    eval_trajectory_sink traj(o.trajectory, ep);
+    tee_sink sink(&rec, o.trajectory != nullptr ? &traj : nullptr);
+    const phase_result pr = o.teacher_drives ? s.run(phase::teacher, o.steps, &sink, &teacher)
+                                             : s.run(phase::eval, o.steps, &sink);
+    out.add(rec.episode());
     if (pr.reason == stop_reason::interrupted) break;
   }
   link->close();
   return true;
+}
+
+bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
+                     std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
+                     const control::reflex_config* reflex, bool full_length) {
+  eval_options o;
+  o.episodes = episodes;
+  o.steps = steps;
+  o.reflex = reflex;
+  o.end_when_stuck = !full_length;
+  return evaluate_greedy(w, r, ctrl, seed, o, out, error);
 }
 
 run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const run_spec& spec) {
@@ -116,7 +169,14 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
   reactive_teacher teacher(spec.teacher);
 
   phase_result pr = s.run(phase::teacher, spec.teacher_steps, &sink, &teacher);
-  if (pr.reason == stop_reason::completed) pr = s.run(phase::learn, spec.learn_steps, &sink);
+  if (pr.reason == stop_reason::completed) {
+    if (spec.teacher_drives) {
+      relabel_sink as_learning(&sink, phase::learn);
+      pr = s.run(phase::teacher, spec.learn_steps, &as_learning, &teacher);
+    } else {
+      pr = s.run(phase::learn, spec.learn_steps, &sink);
+    }
+  }
   s.stop_robot();
   link->close();
   metrics.finish();
@@ -128,6 +188,7 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
   out.teacher = metrics.totals(phase::teacher);
   out.learn = metrics.totals(phase::learn);
   out.learn_tail_collisions = metrics.learn_tail_collisions();
+  out.learn_head_collisions = metrics.learn_head_collisions();
   out.windows = metrics.windows();
   out.final_rho = ctrl->rho_double();
   out.saturations = ctrl->saturations();
@@ -138,8 +199,14 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
   out.image.resize(n.ok() ? n.value() : 0);
 
   if (spec.eval_episodes > 0 && !out.interrupted) {
-    if (!evaluate_greedy(w, r, *ctrl, eval_seed(spec.seed), spec.eval_episodes, spec.eval_steps, out.eval,
-                         out.error, spec.safety_reflex ? &spec.reflex : nullptr, spec.eval_full_length)) {
+    eval_options eo;
+    eo.episodes = spec.eval_episodes;
+    eo.steps = spec.eval_steps;
+    eo.end_when_stuck = !spec.eval_full_length;
+    eo.reflex = spec.safety_reflex ? &spec.reflex : nullptr;
+    eo.teacher_drives = spec.teacher_drives;
+    eo.teacher = spec.teacher;
+    if (!evaluate_greedy(w, r, *ctrl, eval_seed(spec.seed), eo, out.eval, out.error)) {
       return out;
     }
   }

@@ -70,6 +70,9 @@ void seven_interp8(run_spec& r) {
   r.agent.prune = 8;
 }
 
+// The reference arm: the teacher drives the learning phase and the evaluation.
+void teacher_arm(run_spec& r) { r.teacher_drives = true; }
+
 constexpr std::string_view reflex_suffix = "+reflex";
 
 }  // namespace
@@ -99,6 +102,7 @@ const std::vector<variant_def>& variants() {
       {"rprime-rho-init", "R' with rho starting at 50", rprime_rho_init},
       {"r-beta-anneal", "R with the rho rate annealed: beta / (1 + t/1000)", r_beta_anneal},
       {"rprime-beta-anneal", "R' with the rho rate annealed: beta / (1 + t/1000)", rprime_beta_anneal},
+      {"teacher", "reference arm: the scripted teacher drives learning and evaluation, from the same start poses", teacher_arm},
   };
   return defs;
 }
@@ -107,6 +111,8 @@ void arm_def::apply(run_spec& r) const {
   if (variant != nullptr) variant->apply(r);
   r.safety_reflex = reflex;
 }
+
+bool arm_def::is_reference() const { return variant != nullptr && std::string_view(variant->name) == "teacher"; }
 
 bool parse_arm(std::string_view name, arm_def& out, std::string& error) {
   out = arm_def{};

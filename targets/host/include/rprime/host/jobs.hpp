@@ -6,7 +6,7 @@
 // Results folder layout:
 //   DIR/sweep.args            the sweep's canonical arguments, one per line
 //   DIR/runs/C-A-SEED.json    one run: condition index C, arm index A, seed
-//                             (schema "rprime-run/1", every field of the
+//                             (schema "rprime-run/2", every field of the
 //                             run's outcome that the outputs use; doubles
 //                             round-trip exactly)
 #pragma once
@@ -22,7 +22,7 @@ namespace rprime::host {
 // The run file of key k, relative to the results folder: "runs/C-A-SEED.json".
 std::string run_file_name(const run_key& k);
 
-// The run as JSON text (schema "rprime-run/1").
+// The run as JSON text (schema "rprime-run/2").
 std::string run_json(const experiment_spec& spec, const run_key& k, const run_outcome& o);
 
 // Parses a run file. Returns false with `error` on malformed input or when

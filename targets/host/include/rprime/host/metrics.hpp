@@ -1,14 +1,16 @@
 // Per-run measurements, as step_sinks:
 //   metrics_recorder - totals per phase, per-window rows (default 500
-//                      steps) and the collisions of the last `tail` learning
-//                      steps;
-//   eval_recorder    - one greedy-evaluation episode with stuck detection.
-// Definitions (issue 3): a collision step is a step that ends in bump; a
+//                      steps) and the collisions of the first and the last
+//                      `tail` learning steps;
+//   eval_recorder    - one greedy-evaluation episode (eval_rules below).
+// Definitions: a collision step is a step that ends in bump; a
 // contact event is a bump onset (a collision step whose previous step did
 // not end in bump).
 #pragma once
 
 #include <cstdint>
+#include <deque>
+#include <unordered_set>
 #include <vector>
 
 #include "rprime/host/session.hpp"
@@ -64,6 +66,8 @@ class metrics_recorder final : public step_sink {
   [[nodiscard]] const phase_counts& totals(phase p) const { return totals_[static_cast<int>(p)]; }
   // Collision steps among the last `tail` learning steps (all of them if fewer).
   [[nodiscard]] std::uint64_t learn_tail_collisions() const;
+  // Collision steps among the first `tail` learning steps (all of them if fewer).
+  [[nodiscard]] std::uint64_t learn_head_collisions() const;
   // The closed windows, in order.
   [[nodiscard]] const std::vector<window_row>& windows() const { return windows_; }
   // Collision steps since the session began.
@@ -83,6 +87,32 @@ class metrics_recorder final : public step_sink {
   std::uint64_t cumulative_ = 0;
 };
 
+// The greedy-evaluation rules. Every metric is a function of the episode's
+// trajectory: per step, the action driven, whether the step ended in
+// contact, its path length and the centre's position after it.
+//   collision step  a step that ends in contact (bump);
+//   distance        path length, mm (forward and backward both count);
+//   coverage        distinct cells of a cell_mm x cell_mm grid aligned with
+//                   the world's axes (cell (floor(x / cell_mm), floor(y /
+//                   cell_mm))) that hold the centre's position at the end
+//                   of at least one step;
+//   dither step     a spin whose previous step was the opposite spin
+//                   (spin_left right after spin_right, or the reverse);
+//   pinned          at least pinned_run collision steps in a row;
+//   parked          for park_window consecutive steps, the centre's
+//                   positions fit in a park_extent_mm x park_extent_mm
+//                   axis-aligned box (spinning in place, or rocking against
+//                   a wall, for park_window x 100 ms);
+//   stuck           pinned or parked.
+// Without ground truth (a robot link) distance and coverage are 0 and an
+// episode is never parked.
+struct eval_rules {
+  std::uint32_t pinned_run = 50;     // collision steps in a row that pin an episode
+  std::uint32_t park_window = 500;   // steps of the parked window
+  double park_extent_mm = 500.0;     // side of the parked box, mm
+  double cell_mm = 500.0;            // side of a coverage cell, mm
+};
+
 // One greedy evaluation episode.
 struct eval_episode {
   std::uint64_t steps = 0;  // steps run
@@ -90,40 +120,51 @@ struct eval_episode {
   std::uint64_t contacts = 0;  // contact events
   std::uint64_t forward = 0;  // forward steps
   double distance_mm = 0.0;  // path length
-  bool stuck = false;  // ended as stuck (see eval_recorder)
-  bool stuck_bumping = false;    // stuck by `bump_run` bump steps in a row (else by displacement)
-  std::uint64_t dither = 0;  // spin steps that reverse the previous step's spin (left after right, right after left)
+  std::uint64_t dither = 0;  // dither steps
+  std::uint64_t coverage_cells = 0;  // distinct coverage cells visited
+  std::uint64_t longest_collision_run = 0;  // most collision steps in a row
+  bool pinned = false;  // pinned_run collision steps in a row happened
+  std::uint64_t pinned_step = 0;  // steps run when it got pinned (0: never)
+  bool parked = false;  // a parked window happened
+  std::uint64_t parked_step = 0;  // steps run when the first parked window closed (0: never)
+  bool stuck = false;  // pinned or parked
   std::uint64_t stuck_step = 0;  // steps run when it got stuck (0: never)
 };
 
-// Stuck: `bump_run` consecutive collision steps, or (with ground truth)
-// under `min_displacement_mm` of net displacement over the last
-// `displacement_window` steps; spinning in place counts. on_step() returns
-// false when stuck, ending the episode there, unless `end_when_stuck` is
-// false: then the episode is marked stuck (once, at stuck_step) and goes on
-// to its full length. Dither steps (a spin that undoes the previous step's
-// spin) are counted whether or not it gets stuck.
+// A step_sink that measures one evaluation episode by eval_rules. on_step()
+// returns false when the episode gets stuck if `end_when_stuck` (then the
+// episode ends there); otherwise the episode runs on to its full length and
+// every metric covers every step.
 class eval_recorder final : public step_sink {
  public:
-  // With the stuck rules' thresholds (see above).
-  eval_recorder(std::uint32_t bump_run = 50, std::uint32_t displacement_window = 500,
-                double min_displacement_mm = 500.0, bool end_when_stuck = true);
+  // With the thresholds `rules`; see above for `end_when_stuck`.
+  explicit eval_recorder(const eval_rules& rules = {}, bool end_when_stuck = false);
   bool on_step(const step_event& e) override;
   // The episode so far.
   [[nodiscard]] const eval_episode& episode() const { return ep_; }
 
  private:
-  std::uint32_t bump_run_;
-  std::uint32_t window_;
-  double min_disp_;
+  struct sample {
+    std::uint64_t at;  // step index (from 0)
+    double v;          // coordinate, mm
+  };
+  // Sliding-window extremes (monotonic queues) over the last park_window positions.
+  struct window_extreme {
+    std::deque<sample> q;
+    void push(std::uint64_t at, double v, bool is_min);
+    void expire(std::uint64_t first_kept);
+    [[nodiscard]] double value() const { return q.front().v; }
+  };
+  eval_rules rules_;
   bool end_when_stuck_;
   eval_episode ep_{};
-  std::uint32_t bump_streak_ = 0;
+  std::uint64_t bump_streak_ = 0;
   bool prev_bump_ = false;
   bool has_prev_act_ = false;
   action prev_act_ = action::forward;
-  std::vector<double> xs_, ys_;  // ring of the last window_ + 1 positions
-  std::uint64_t seen_ = 0;
+  std::unordered_set<std::uint64_t> cells_;
+  window_extreme min_x_, max_x_, min_y_, max_y_;
+  std::uint64_t truth_steps_ = 0;
 };
 
 }  // namespace rprime::host

@@ -41,38 +41,55 @@ struct run_spec {
   std::uint32_t learn_steps = 8000;  // learning phase steps
   std::uint32_t eval_episodes = 10;  // greedy episodes (0: no evaluation)
   std::uint32_t eval_steps = 2000;  // steps per episode
-  bool eval_full_length = false;  // run stuck episodes on to eval_steps (eval_recorder's end_when_stuck = false)
+  bool eval_full_length = true;  // false: end an evaluation episode where it gets stuck (--eval-end-when-stuck)
   std::uint32_t window = 500;   // steps per windows.csv row
   std::uint32_t tail = 2000;    // the late learning window
   teacher_config teacher{};  // the reactive teacher's thresholds
   bool record_trajectory = false;  // keep (phase, x, y, bump) of every teacher/learn step
   bool safety_reflex = false;  // route the HAL through control::safety_reflex (learning and evaluation)
   control::reflex_config reflex{};  // its settings
+  // The reference arm: the teacher drives the learning phase as well (its
+  // steps are counted as learning steps) and the greedy evaluation, from the
+  // same start poses as every arm.
+  bool teacher_drives = false;
 };
 
-// Totals of the greedy evaluation episodes of a run.
+// Totals of the greedy evaluation episodes of a run (rules: eval_rules,
+// host/metrics.hpp). Full length by default: every episode runs all its
+// steps, so the rates cover the time pinned or parked too.
 struct eval_summary {
   std::uint32_t episodes = 0;  // episodes run
-  std::uint32_t stuck = 0;           // episodes ended as stuck
-  std::uint32_t stuck_bumping = 0;   // of those, by the 50-bump-steps rule
-  std::uint64_t steps = 0;           // steps run (stuck episodes end early unless full length)
+  std::uint32_t stuck = 0;     // episodes that got stuck (pinned or parked)
+  std::uint32_t pinned = 0;    // episodes pinned (50 collision steps in a row)
+  std::uint32_t parked = 0;    // episodes parked (500 steps within a 0.5 m box)
+  std::uint64_t steps = 0;           // steps run (stuck episodes end early only with end_when_stuck)
   std::uint64_t collisions = 0;  // collision steps
   std::uint64_t contacts = 0;  // contact events
   std::uint64_t forward = 0;  // forward steps
   double distance_mm = 0.0;  // path length
   std::uint64_t free_steps = 0;      // steps of episodes that did not get stuck
   std::uint64_t free_collisions = 0; // their collision steps
-  std::uint64_t dither = 0;          // spin steps reversing the previous spin (eval_episode::dither)
+  std::uint64_t dither = 0;          // dither steps (eval_rules)
+  std::uint64_t coverage_cells = 0;  // coverage cells, summed over episodes
+  std::uint64_t longest_collision_run = 0;  // most collision steps in a row, over all episodes
 
-  // Collision steps per 1000 steps. A stuck episode ends where it got stuck,
-  // so an episode pinned at a wall adds 50 collision steps, not the rest of
-  // its steps: read it with stuck_bumping and collisions_per_m().
+  // Collision steps per 1000 steps (0 without steps).
   [[nodiscard]] double collisions_per_1000() const {
     return steps ? 1000.0 * static_cast<double>(collisions) / static_cast<double>(steps) : 0.0;
   }
-  // The same over the episodes that did not get stuck.
+  // The same over the episodes that did not get stuck (0 without such steps: see has_free()).
   [[nodiscard]] double free_collisions_per_1000() const {
     return free_steps ? 1000.0 * static_cast<double>(free_collisions) / static_cast<double>(free_steps) : 0.0;
+  }
+  // Some episode did not get stuck (free_collisions_per_1000() means something).
+  [[nodiscard]] bool has_free() const { return free_steps > 0; }
+  // Metres travelled per 1000 steps (0 without steps).
+  [[nodiscard]] double metres_per_1000() const {
+    return steps ? distance_mm / static_cast<double>(steps) : 0.0;
+  }
+  // Mean coverage cells per episode (0 without episodes).
+  [[nodiscard]] double coverage_per_episode() const {
+    return episodes ? static_cast<double>(coverage_cells) / static_cast<double>(episodes) : 0.0;
   }
   // Collision steps per metre travelled (0 without distance).
   [[nodiscard]] double collisions_per_m() const {
@@ -82,6 +99,28 @@ struct eval_summary {
   [[nodiscard]] double dither_fraction() const {
     return steps ? static_cast<double>(dither) / static_cast<double>(steps) : 0.0;
   }
+  // Adds one episode.
+  void add(const eval_episode& e);
+};
+
+// One evaluation step, for trajectory.png of `rprime eval --out`.
+struct eval_point {
+  std::uint32_t episode;  // episode index, from 0
+  // Position after the step, mm.
+  float x_mm, y_mm;
+  bool bump;  // the step ended in contact
+};
+
+// How evaluate_greedy runs.
+struct eval_options {
+  std::uint32_t episodes = 10;  // start poses
+  std::uint32_t steps = 2000;   // steps per episode
+  bool end_when_stuck = false;  // end an episode where it gets stuck (else full length)
+  eval_rules rules{};           // the metrics' thresholds
+  const control::reflex_config* reflex = nullptr;  // route the HAL through control::safety_reflex
+  bool teacher_drives = false;  // the reactive teacher (teacher_config below) drives instead of the table
+  teacher_config teacher{};     // its thresholds
+  std::vector<eval_point>* trajectory = nullptr;  // when set, every step is appended
 };
 
 // One step of trajectory.csv.
@@ -100,6 +139,7 @@ struct run_outcome {
   phase_counts teacher{};  // teacher phase totals
   phase_counts learn{};  // learning phase totals
   std::uint64_t learn_tail_collisions = 0;  // collision steps in the late learning window
+  std::uint64_t learn_head_collisions = 0;  // collision steps in the early learning window (the first `tail` steps)
   double final_rho = 0.0;  // ρ after learning
   std::uint32_t saturations = 0;  // saturated fixed-point operations
   std::uint32_t table_crc = 0;  // CRC-32 of the final table
@@ -113,14 +153,19 @@ struct run_outcome {
 // Runs teacher + learning (+ evaluation if eval_episodes > 0).
 run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const run_spec& spec);
 
-// Greedy evaluation of `ctrl` (unchanged: no learning): `episodes` fresh
-// start poses from a simulator seeded `seed`, `steps` each, stuck episodes
-// counted separately and ended where they got stuck (with `full_length`,
-// run on to `steps`). With `reflex`, the HAL goes through
-// control::safety_reflex.
-// Returns false and sets `error` if the simulator cannot be built.
+// Greedy evaluation of `ctrl` (unchanged: no learning): `o.episodes` fresh
+// start poses from a simulator seeded `seed` (the same poses for every
+// controller given the same seed), `o.steps` each. With o.teacher_drives
+// the reactive teacher (reset at each start pose) chooses the actions and
+// the controller only follows (its table learns from them; use a throwaway
+// controller). Returns false and sets `error` if the simulator cannot be
+// built.
+bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
+                     const eval_options& o, eval_summary& out, std::string& error);
+
+// The same with the default rules: full length unless !full_length.
 bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
                      std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
-                     const control::reflex_config* reflex = nullptr, bool full_length = false);
+                     const control::reflex_config* reflex = nullptr, bool full_length = true);
 
 }  // namespace rprime::host

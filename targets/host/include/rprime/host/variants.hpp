@@ -34,6 +34,9 @@ struct arm_def {
   bool reflex = false;  // "+reflex" suffix
   // Applies the variant (and the reflex) to `r`.
   void apply(run_spec& r) const;
+  // The reference arm "teacher": the scripted teacher drives every phase;
+  // never a win-rule candidate.
+  [[nodiscard]] bool is_reference() const;
 };
 
 // Returns: true and `out` for a known name (with optional "+reflex");
