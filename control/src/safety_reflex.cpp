@@ -14,11 +14,13 @@ safety_reflex::safety_reflex(hal::sonar& s, hal::bump& b, hal::motor& m, const h
   motor_.set_profile(m.profile());
 }
 
-std::uint16_t safety_reflex::front_mm() const {
+std::uint16_t safety_reflex::front_mm() const { return nearest_mm(config_.front_mask); }
+
+std::uint16_t safety_reflex::nearest_mm(std::uint16_t mask) const {
   std::uint16_t best = 0xFFFF;
   const hal::millis now = clock_->now_ms();
   for (std::uint8_t d = 0; d < max_channels; ++d) {
-    if ((config_.front_mask & (1u << d)) == 0 || !usable_[d]) continue;
+    if ((mask & (1u << d)) == 0 || !usable_[d]) continue;
     if (hal::elapsed_ms(read_at_[d], now) > config_.max_age_ms) continue;
     if (range_mm_[d] < best) best = range_mm_[d];
   }
@@ -47,21 +49,44 @@ result<hal::sonar_reading> safety_reflex::sonar_tap::do_read(std::uint8_t channe
 
 result<hal::bump_state> safety_reflex::bump_tap::do_read() {
   const result<hal::bump_state> b = r_->real_bump_->read();
-  if (b.ok() && b.value().any()) {
+  if (!b.ok()) return b;
+  if (b.value().any()) {
     r_->bump_seen_ = true;
     r_->bump_at_ = r_->clock_->now_ms();
     ++r_->counters_.bump_reads;
+    if (r_->override_pending_) {
+      ++r_->failed_in_row_;
+      ++r_->counters_.failed_overrides;
+    }
+  } else {
+    // Contact ended: armed again, backward first.
+    r_->failed_in_row_ = 0;
+    r_->escape_ = 0;
   }
+  r_->override_pending_ = false;
   return b;
 }
 
 status safety_reflex::motor_gate::do_set_velocity(hal::velocity cmd) {
-  ++r_->counters_.commands;
-  if (cmd.v_mm_s > 0 && r_->blocking()) {
-    ++r_->counters_.overrides;
-    cmd = r_->config_.replace_with_backward ? profile().backward : r_->config_.replacement;
+  safety_reflex& r = *r_;
+  ++r.counters_.commands;
+  if (cmd.v_mm_s > 0 && r.blocking()) {
+    if (r.failed_in_row_ >= r.config_.max_failed_overrides) {
+      ++r.counters_.released;  // every override failed: never hold the robot
+    } else if (r.failed_in_row_ > 0) {
+      // Away from the nearer side (left on a tie), kept until contact ends.
+      if (r.escape_ == 0) r.escape_ = r.nearest_mm(r.config_.left_mask) < r.nearest_mm(r.config_.right_mask) ? -1 : 1;
+      ++r.counters_.overrides;
+      ++r.counters_.escape_spins;
+      r.override_pending_ = true;
+      cmd = r.escape_ > 0 ? profile().spin_left : profile().spin_right;
+    } else {
+      ++r.counters_.overrides;
+      r.override_pending_ = true;
+      cmd = r.config_.replace_with_backward ? profile().backward : r.config_.replacement;
+    }
   }
-  return r_->real_motor_->set_velocity(cmd);
+  return r.real_motor_->set_velocity(cmd);
 }
 
 status safety_reflex::motor_gate::do_stop() { return r_->real_motor_->stop(); }

@@ -117,3 +117,73 @@ TEST_CASE("the reflex forwards stop, failures and the profile, and a custom repl
   CHECK(free_reflex.motor().drive(action::forward) == status::ok);
   CHECK(motor.last() == hal::velocity{300, 0});
 }
+
+// The deadlock: a wall behind, a box ahead. The front reads nearest, so
+// every forward becomes backward; the wall blocks backward, so the bump
+// stays set, and so does "just seen". The reflex must not hold the robot
+// there: after an override that left the bump set, it replaces forward with
+// a spin (away from the nearer side, one direction until the bump clears);
+// after max_failed_overrides such overrides in a row it lets the command
+// through until a bump read reports no contact.
+TEST_CASE("an override that did not clear the bump lets a spin through, then the command itself") {
+  rig r;
+  r.sonar.set_all(3000);
+  r.sonar.set(3, 160);  // box ahead
+  r.sonar.set(4, 300);  // the right side is nearer: escape to the left
+  r.bump.state.left = true;  // the wall behind: backward cannot clear it
+  r.sense();
+  REQUIRE(r.reflex.blocking());
+  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.motor.last() == hal::velocity{-150, 0});  // first: backward, as before
+  r.sense();  // still in contact: that override failed
+  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.motor.last() == hal::velocity{0, 60});  // a spin, away from the nearer (right) side
+  r.sonar.set(4, 3000);
+  r.sonar.set(2, 200);  // the left now reads nearer: the escape keeps its direction
+  r.sense();
+  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.motor.last() == hal::velocity{0, 60});
+  CHECK(r.reflex.counters().overrides == 3);
+  CHECK(r.reflex.counters().failed_overrides == 2);
+
+  // Up to max_failed_overrides (default 60: a full turn at 6 degrees a
+  // period) failed overrides in a row; then forward goes through.
+  const std::uint32_t limit = r.reflex.config().max_failed_overrides;
+  REQUIRE(limit == 60);
+  for (;;) {
+    r.sense();
+    if (r.reflex.counters().failed_overrides >= limit) break;
+    CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+    REQUIRE(r.motor.last() == hal::velocity{0, 60});
+  }
+  CHECK(r.reflex.counters().escape_spins == limit - 1);  // every failed override but the first backward
+  CHECK(r.reflex.blocking());  // the rule still holds, but it has failed `limit` times: released
+  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.motor.last() == hal::velocity{250, 0});
+  CHECK(r.reflex.counters().released == 1);
+  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.motor.last() == hal::velocity{250, 0});
+
+  // Contact ends: the reflex is armed again, and overrides with backward.
+  r.bump.state.left = false;
+  r.sense();
+  r.bump.state.right = true;
+  r.sense();
+  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.motor.last() == hal::velocity{-150, 0});
+}
+
+TEST_CASE("an override that cleared the bump keeps the next one a backward") {
+  rig r;
+  r.sonar.set_all(3000);
+  r.sonar.set(3, 300);
+  r.bump.state.left = true;
+  r.sense();
+  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.motor.last() == hal::velocity{-150, 0});
+  r.bump.state.left = false;  // backing off worked
+  r.sense();
+  CHECK(r.reflex.motor().drive(action::forward) == status::ok);  // still "just seen": backward again
+  CHECK(r.motor.last() == hal::velocity{-150, 0});
+  CHECK(r.reflex.counters().failed_overrides == 0);
+}

@@ -16,7 +16,19 @@
 // max_age_ms, and missing discs count as far (never nearest), as in the
 // encoder; the control loop's stop policy is what keeps an unread front
 // disc from being driven on. Spins, backward and stop pass
-// unchanged. The controller is not told: it learns from the action it
+// unchanged.
+//
+// It never holds the robot where every override fails (a wall behind, a
+// box ahead: backward is blocked, and spinning in contact keeps the bump
+// set, so "just seen" never expires). An override has failed when the next
+// bump read through the supervisor still reports contact. After a failed
+// override, forward is replaced by a spin instead of backward: away from
+// the nearer side (the smaller of the fresh, valid left_mask and
+// right_mask readings; left on a tie), the same direction until a bump
+// read reports no contact. After max_failed_overrides failed overrides in
+// a row the supervisor lets commands through unchanged (counted as
+// released) until a bump read reports no contact; then it is armed again,
+// with backward first. The controller is not told: it learns from the action it
 // chose. Off unless the caller routes its HAL through it; the paper's
 // reproduction never does.
 //
@@ -44,6 +56,11 @@ struct reflex_config {
   std::uint16_t front_mask = 0x3E;    // bit i: disc i is a front disc (discs 1..5)
   bool replace_with_backward = true;  // true: backward of the profile; false: `replacement`
   hal::velocity replacement{0, 0};    // used when !replace_with_backward
+  std::uint16_t left_mask = 0x07;     // bit i: disc i looks left (Pioneer 1: discs 0..2)
+  std::uint16_t right_mask = 0x70;    // bit i: disc i looks right (discs 4..6)
+  // Failed overrides in a row before commands pass unchanged (60: a full
+  // turn at the Pioneer's 60 deg/s spin and 100 ms periods).
+  std::uint32_t max_failed_overrides = 60;
 };
 
 // Totals since construction.
@@ -51,6 +68,9 @@ struct reflex_counters {
   std::uint32_t commands = 0;     // velocity commands seen
   std::uint32_t overrides = 0;    // forward commands replaced
   std::uint32_t bump_reads = 0;   // bump reads that reported contact
+  std::uint32_t failed_overrides = 0;  // overrides after which the next bump read still reported contact
+  std::uint32_t escape_spins = 0;  // overrides that were a spin (after a failed one)
+  std::uint32_t released = 0;  // forward commands let through because overrides kept failing
 };
 
 // The supervisor: sonar(), bump() and motor() are the gated HAL.
@@ -75,6 +95,8 @@ class safety_reflex {
   [[nodiscard]] bool blocking() const;
   // Smallest fresh valid front range, mm (0xFFFF when none).
   [[nodiscard]] std::uint16_t front_mm() const;
+  // Smallest fresh valid range of the discs in `mask`, mm (0xFFFF when none).
+  [[nodiscard]] std::uint16_t nearest_mm(std::uint16_t mask) const;
   // Totals since construction.
   [[nodiscard]] const reflex_counters& counters() const { return counters_; }
   // The settings in use.
@@ -120,6 +142,9 @@ class safety_reflex {
   hal::millis read_at_[max_channels]{};
   bool bump_seen_ = false;
   hal::millis bump_at_ = 0;
+  bool override_pending_ = false;  // an override awaits the next bump read
+  std::uint32_t failed_in_row_ = 0;  // failed overrides since contact last ended
+  std::int8_t escape_ = 0;  // +1 spin left, -1 spin right, 0 none chosen
   reflex_counters counters_{};
 };
 
