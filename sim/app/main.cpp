@@ -1,4 +1,5 @@
-// rprime-sim: the simulated Pioneer 1 served as a robot on a link.
+// rprime-sim: the simulated Pioneer 1 (or a P2OS-family model, --model)
+// served as a robot on a link.
 //   rprime-sim --world corridor --pty --link /tmp/pioneer   # a serial robot
 //   rprime-sim --world corridor --tcp 8101                  # like MobileSim, on 127.0.0.1
 //   rprime-sim --bind 0.0.0.0 --tcp 8101                    # reachable from the network
@@ -44,20 +45,34 @@ struct options {
   double speed = 1.0;
   bool lockstep = false;
   std::string name = "rprime-sim";
+  std::string model = "psos1m";
+  double idle_drop_s = 5.0;
+  bool motors_off = false;
   double duration_s = 0.0;
   double stats_every_s = 0.0;
   std::uint32_t pace_baud = 0;
 };
 
-void print_stats(const rprime::sim::psos_server& srv) {
+// TCP sessions the main loop ended or refused.
+struct tcp_counts {
+  std::uint32_t refused = 0;  // second clients accepted and closed at once
+  std::uint32_t idle_drops = 0;  // sessions dropped for sending no valid packet
+};
+
+void print_stats(const rprime::sim::psos_server& srv, const rprime::posix::tcp_server* tcp, const tcp_counts& t) {
   const auto& s = srv.stats();
   const auto& rx = srv.rx_stats();
   std::fprintf(stderr,
                "rprime-sim: %s, sips %u, packets %u, motion %u, watchdog stops %u, opens %u, closes %u, "
-               "rx junk %u, rx rejected %u, bad args %u, tx dropped %u\n",
+               "rx junk %u, rx rejected %u, bad args %u, tx dropped %u",
                srv.state() == rprime::sim::psos_server_state::open ? "open" : "waiting", s.sips, s.packets,
                s.motion_commands, s.watchdog_stops, s.opens, s.closes, rx.junk_bytes, rx.rejected(), s.bad_args,
                s.tx_dropped);
+  if (tcp != nullptr) {
+    std::fprintf(stderr, ", sessions %u, client gone stops %u, hangups %u, refused %u, idle drops %u",
+                 tcp->session(), s.client_gone_stops, s.hangups, t.refused, t.idle_drops);
+  }
+  std::fprintf(stderr, "\n");
 }
 
 }  // namespace
@@ -92,7 +107,22 @@ int run(int argc, char** argv) {
   app.add_option("--pace", o.pace_baud,
                  "PSOS: pace the robot's output to this serial rate, e.g. 9600 (real time; 0 = as fast as the link)")
       ->capture_default_str();
-  app.add_option("--name", o.name, "robot name answered to SYNC2")->capture_default_str();
+  app.add_option("--name", o.name,
+                 "robot name answered to SYNC2 (ARIA treats a robot named MobileSim as a simulator: "
+                 "--name MobileSim keeps it from probing for battery and sonar boards)")
+      ->capture_default_str();
+  app.add_option("--model", o.model,
+                 "robot model served: psos1m (Pioneer 1, PSOS layout; default) or a P2OS-family model "
+                 "(p3dx, p3at, p2dx, p2at, amigo, pionat): its SYNC2 subclass, factors, P2OS SIP layout, "
+                 "motors off until ENABLE, CLOSE ends the connection")
+      ->capture_default_str();
+  app.add_flag("--motors-off", o.motors_off,
+               "with a P2OS --model: the motor button is off (or the e-stop pressed): ENABLE leaves the motors "
+               "disabled and the SIP Flags say so");
+  app.add_option("--idle-drop", o.idle_drop_s,
+                 "TCP: drop a client that sends no valid packet for this many seconds (0 = never)")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
   app.add_option("--duration", o.duration_s, "exit after this many real seconds (0 = run until signalled)");
   app.add_option("--stats-every", o.stats_every_s, "print counters to stderr every N real seconds (0 = at exit only)");
   CLI11_PARSE(app, argc, argv);
@@ -122,6 +152,14 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "rprime-sim: %s\n", w.error().to_string().c_str());
     return 1;
   }
+  const psos::robot_profile* model = psos::find_profile(o.model.c_str());
+  if (model == nullptr) {
+    std::fprintf(stderr, "rprime-sim: --model '%s': not a known model; known: %s\n", o.model.c_str(),
+                 psos::known_subclasses);
+    return 2;
+  }
+  // A P2OS model's ring comes from its shipped robot file (e.g. p3dx: 16 discs) unless --robot says otherwise.
+  if (o.robot.empty() && model != &psos::pioneer1) o.robot = model->subclass;
   sim::robot_config robot;
   if (!o.robot.empty()) {
     auto r = sim::open_robot(o.robot);
@@ -130,6 +168,11 @@ int run(int argc, char** argv) {
       return 1;
     }
     robot = r.value();
+  }
+  if (robot.sonars.size() > model->sonar_count) {
+    std::fprintf(stderr, "rprime-sim: robot '%s' has %zu sonar discs; model %s reports at most %u\n",
+                 robot.name.c_str(), robot.sonars.size(), model->subclass, model->sonar_count);
+    return 2;
   }
   std::unique_ptr<sim::simulator> simulator;
   try {
@@ -218,6 +261,13 @@ int run(int argc, char** argv) {
   sim::psos_server_config cfg;
   cfg.name = o.name;
   cfg.lockstep = o.lockstep;
+  cfg.profile = model;
+  cfg.motors_locked_off = o.motors_off;
+  if (o.motors_off && model == &psos::pioneer1) {
+    std::fprintf(stderr, "rprime-sim: --motors-off needs a P2OS --model (PSOS has no motors flag)\n");
+    return 2;
+  }
+  if (model != &psos::pioneer1) cfg.subclass = o.model;
   std::unique_ptr<sim::paced_stream> paced;
   if (o.pace_baud > 0) paced = std::make_unique<sim::paced_stream>(*stream, real, o.pace_baud);
   sim::psos_server server(paced ? static_cast<hal::byte_stream&>(*paced) : *stream, *simulator, clock, cfg);
@@ -229,25 +279,68 @@ int run(int argc, char** argv) {
   const hal::millis started = real.now_ms();
   hal::millis last_stats = started;
   std::uint32_t session = 0;
+  std::uint32_t ended = 0;
+  tcp_counts counts;
+  hal::millis last_activity = started;  // real time of the session's accept or its last valid packet
+  std::uint32_t seen_packets = 0;
+  const auto idle_drop_ms = static_cast<hal::millis>(o.idle_drop_s * 1000.0);
+  // TCP: a client that closed stops the robot at once (no 2 s watchdog run).
+  const auto check_ended = [&] {
+    if (tcp == nullptr || tcp->ended() == ended) return;
+    ended = tcp->ended();
+    const bool was_open = server.state() == sim::psos_server_state::open;
+    server.client_gone();
+    std::fprintf(stderr, "rprime-sim: TCP client of session %u closed the connection%s\n", session,
+                 was_open ? ": robot stopped" : "");
+  };
   while (g_stop == 0) {
     const int fds[2] = {stream->fd(), tcp != nullptr ? tcp->listen_fd() : -1};
     // Sleep until input arrives or ~1 ms before the next SIP is due.
     const double period_real = 100.0 / o.speed;
     const int wait_ms = o.lockstep ? 5 : static_cast<int>(period_real < 10.0 ? 1.0 : period_real / 10.0);
     (void)posix::wait_readable(fds, 2, wait_ms);
+    check_ended();
     if (tcp != nullptr && tcp->session() != session) {
       session = tcp->session();
       server.reset_session();
+      last_activity = real.now_ms();
+      std::fprintf(stderr, "rprime-sim: TCP session %u: client %s\n", session, tcp->peer().c_str());
+    }
+    if (tcp != nullptr && tcp->has_client()) {
+      std::string who;
+      if (const std::uint32_t n = tcp->refuse_waiting(&who); n > 0) {
+        counts.refused += n;
+        std::fprintf(stderr, "rprime-sim: refused %u more TCP client%s (last %s): one client at a time, session %u "
+                     "with %s is open\n", n, n == 1 ? "" : "s", who.c_str(), session, tcp->peer().c_str());
+      }
     }
     server.poll();
+    check_ended();
     const hal::millis now = real.now_ms();
+    if (tcp != nullptr) {
+      if (server.stats().packets != seen_packets) {
+        seen_packets = server.stats().packets;
+        last_activity = now;
+      }
+      if (server.take_hangup() && tcp->has_client()) {
+        tcp->drop_client();
+        server.reset_session();
+        std::fprintf(stderr, "rprime-sim: CLOSE ends TCP session %u (as MobileSim does)\n", session);
+      } else if (idle_drop_ms > 0 && tcp->has_client() && hal::elapsed_ms(last_activity, now) >= idle_drop_ms) {
+        ++counts.idle_drops;
+        std::fprintf(stderr, "rprime-sim: dropped TCP client %s of session %u: no valid packet for %.1f s\n",
+                     tcp->peer().c_str(), session, o.idle_drop_s);
+        tcp->drop_client();
+        server.client_gone();
+      }
+    }
     if (o.stats_every_s > 0 && hal::elapsed_ms(last_stats, now) >= static_cast<hal::millis>(o.stats_every_s * 1000)) {
       last_stats = now;
-      print_stats(server);
+      print_stats(server, tcp, counts);
     }
     if (o.duration_s > 0 && hal::elapsed_ms(started, now) >= static_cast<hal::millis>(o.duration_s * 1000)) break;
   }
-  print_stats(server);
+  print_stats(server, tcp, counts);
   return 0;
 }
 

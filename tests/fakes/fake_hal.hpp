@@ -100,10 +100,19 @@ class fake_byte_stream final : public hal::byte_stream {
   bool closed = false;
   std::size_t write_capacity = static_cast<std::size_t>(-1);  // bytes accepted per write()
   std::size_t write_budget = static_cast<std::size_t>(-1);    // bytes accepted from now on, in all
+  bool reopenable = false;  // reopen() succeeds (a new connection: closed cleared, nothing incoming)
+  int reopens = 0;          // successful reopen() calls
 
   void push(const std::vector<std::uint8_t>& bytes) { incoming.insert(incoming.end(), bytes.begin(), bytes.end()); }
 
  private:
+  status do_reopen() override {
+    if (!reopenable) return status::unsupported;
+    ++reopens;
+    closed = false;
+    incoming.clear();
+    return status::ok;
+  }
   result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override {
     if (closed) return status::link_down;
     std::size_t k = n < write_capacity ? n : write_capacity;

@@ -142,10 +142,10 @@ TEST_CASE("no SIP after OPEN: sync again", "[psos][client]") {
   r.c.start();
   r.reply(test::bytes_of(pulse()));
   r.reply(test::bytes_of(open()));
-  r.reply(test::sync2_reply("", "", ""));
+  r.reply(test::sync2_reply("", "Pioneer", "psos1x"));
   (void)r.take();
   CHECK(r.c.state() == link_state::opening);
-  CHECK(&r.c.profile() == &profiles[0]);  // unknown subclass: Pioneer 1
+  CHECK(&r.c.profile() == &profiles[0]);
   r.step(1000);
   CHECK(r.c.stats().open_timeouts == 1);
   CHECK(r.types() == std::vector<std::uint8_t>{0});
@@ -383,4 +383,142 @@ TEST_CASE("backend: a disc no SIP carried since the (re)connect reads unread, no
   r.reply(test::sip_bytes({{2, 3000}}));
   CHECK(r.bot.sonars().read(2).value().valid);
   CHECK(r.bot.sonars().read(2).value().age_ms == 0);
+}
+
+namespace {
+
+// Syncs `r` up to the SYNC2 reply naming `subclass` (nothing else taken).
+void sync_as(rig& r, const std::string& name, const std::string& subclass) {
+  r.c.start();
+  r.reply(test::bytes_of(pulse()));
+  r.reply(test::bytes_of(open()));
+  r.reply(test::sync2_reply(name, "Pioneer", subclass));
+}
+
+}  // namespace
+
+TEST_CASE("an unknown SYNC2 subclass is refused by name, never decoded with a guessed scale", "[psos][client]") {
+  rig r;
+  sync_as(r, "AMRISim", "p3dx-sh-lms9");
+  CHECK(r.c.state() == link_state::refused);
+  CHECK(std::string(to_string(r.c.state())).find("unknown robot subclass") != std::string::npos);
+  const auto sent = r.take();
+  CHECK(count_type(sent, 1) == 1);  // SYNC1 only: no OPEN went out
+  r.reply(test::p2os_sip_bytes({{3, 2000}}));
+  r.step(2000);
+  CHECK_FALSE(r.c.connected());
+  CHECK(r.c.stats().sips == 0);
+  CHECK(r.take().empty());  // refused is final: no resync, no traffic
+  CHECK(std::string(known_subclasses).find("p3dx") != std::string::npos);
+}
+
+TEST_CASE("a forced profile decodes whatever the subclass says", "[psos][client]") {
+  fakes::manual_clock clock{1000};
+  fakes::fake_byte_stream wire;
+  client_config cfg;
+  cfg.profile = &p3dx;
+  psos::robot bot(wire, clock, cfg);
+  bot.link().start();
+  wire.push(test::bytes_of(pulse()));
+  (void)bot.link().poll();
+  wire.push(test::bytes_of(open()));
+  (void)bot.link().poll();
+  wire.push(test::sync2_reply("lab", "Pioneer", "p3dx-sh-lms9"));
+  (void)bot.link().poll();
+  CHECK(bot.link().state() == link_state::opening);
+  wire.push(test::p2os_sip_bytes({{12, 3000}}));
+  (void)bot.link().poll();
+  CHECK(bot.link().connected());
+  CHECK(&bot.link().profile() == &p3dx);
+}
+
+TEST_CASE("P2OS robot: ENABLE after OPEN, and motors off means no readings for the learner", "[psos][client][backend]") {
+  rig r;
+  sync_as(r, "MobileSim", "p3dx");
+  auto sent = r.take();
+  REQUIRE(sent.size() >= 2);
+  CHECK(sent[sent.size() - 2].type == 1);  // OPEN
+  CHECK(sent.back().type == 4);            // ENABLE 1
+  CHECK(sent.back().int_arg() == 1);
+  CHECK(r.c.stats().enables == 1);
+  std::vector<std::pair<std::uint8_t, std::uint16_t>> all;
+  for (std::uint8_t d = 0; d < 16; ++d) all.emplace_back(d, static_cast<std::uint16_t>(500 + 100 * d));
+  r.reply(test::p2os_sip_bytes(all, false));  // still off
+  REQUIRE(r.c.connected());
+  CHECK_FALSE(r.c.motors_enabled());
+  CHECK(r.bot.sonars().read(0).error() == status::unsupported);
+  CHECK(r.bot.bumper().read().error() == status::unsupported);
+  r.step(500);
+  r.reply(test::p2os_sip_bytes(all, false));
+  CHECK(r.c.stats().enables == 1);  // at most one per enable_retry_ms
+  r.step(500);
+  r.reply(test::p2os_sip_bytes(all, false));
+  CHECK(r.c.stats().enables == 2);
+  r.reply(test::p2os_sip_bytes(all, true));
+  CHECK(r.c.motors_enabled());
+  // The encoder's channels from the P3-DX ring: 0 = disc 0, 3 = nearer of 3 and 4, 6 = disc 7.
+  CHECK(r.bot.sonars().channel_count() == 7);
+  CHECK(r.bot.sonars().read(0).value().range_mm == 500);
+  CHECK(r.bot.sonars().read(3).value().range_mm == 800);
+  CHECK(r.bot.sonars().read(5).value().range_mm == 1100);
+  CHECK(r.bot.sonars().read(6).value().range_mm == 1200);
+}
+
+TEST_CASE("a PSOS robot gets no ENABLE, and the Pioneer 1 channels are its discs", "[psos][client][backend]") {
+  rig r;
+  r.connect();
+  r.reply(test::sip_bytes({{0, 1000}, {1, 2000}, {2, 3000}, {3, 4000}, {4, 5000}, {5, 6000}, {6, 7000}}));
+  CHECK(r.c.stats().enables == 0);
+  for (std::uint8_t d = 0; d < 7; ++d) {
+    const std::uint32_t raw = 1000u * (d + 1u);
+    CHECK(r.bot.sonars().read(d).value().range_mm == (raw * 173400u + 500000u) / 1000000u);  // x 0.1734
+  }
+}
+
+TEST_CASE("odometry that does not move while driven counts as a stall", "[psos][client][backend]") {
+  rig r;
+  r.connect();
+  REQUIRE(r.bot.motors().set_velocity({250, 0}) == status::ok);
+  for (int i = 0; i < 4; ++i) r.reply(test::sip_bytes());
+  CHECK_FALSE(r.c.odometry_stalled());
+  r.reply(test::sip_bytes());
+  CHECK(r.c.odometry_stalled());
+  CHECK(r.c.stats().odometry_stalls == 1);
+  const auto b = r.bot.bumper().read();
+  REQUIRE(b.ok());
+  CHECK(b.value().left);
+  CHECK(b.value().right);
+  REQUIRE(r.bot.motors().stop() == status::ok);  // a stop is not "driven"
+  r.reply(test::sip_bytes());
+  CHECK_FALSE(r.c.odometry_stalled());
+}
+
+TEST_CASE("the robot ends the session on CLOSE: the client reopens the connection and reconnects",
+          "[psos][client]") {
+  rig r;
+  r.wire.reopenable = true;
+  r.c.start();
+  (void)r.take();
+  r.reply(test::sip_bytes());  // a SIP answers SYNC0: the robot is still open
+  CHECK(r.c.state() == link_state::closing_stale);
+  CHECK(count_type(r.take(), 2) == 1);  // CLOSE
+  // MobileSim/AMRISim end the session on CLOSE: this connection is dead.
+  CHECK(r.wire.reopens == 1);
+  CHECK(r.c.stats().reopens == 1);
+  r.step(300);
+  CHECK(r.types() == std::vector<std::uint8_t>{0});  // SYNC0 on the new connection
+  r.reply(test::bytes_of(pulse()));
+  r.reply(test::bytes_of(open()));
+  r.reply(test::sync2_reply("MobileSim", "Pioneer", "pion1x"));
+  r.reply(test::sip_bytes());
+  CHECK(r.c.connected());
+}
+
+TEST_CASE("a sync round with no answer reopens a stream that can", "[psos][client]") {
+  rig r;
+  r.wire.reopenable = true;
+  r.c.start();
+  for (int i = 0; i < 3; ++i) r.step(500);  // SYNC0 and two resends unanswered
+  CHECK(r.wire.reopens == 1);
+  CHECK(r.c.stats().sync_attempts == 2);
 }

@@ -164,7 +164,8 @@ TEST_CASE("profiles are selected by SYNC2 subclass, case-insensitively", "[psos]
     CHECK(find_profile(name) == &profiles[0]);
   }
   CHECK(find_profile("pionat") == &profiles[1]);
-  CHECK(find_profile("p3dx") == nullptr);
+  CHECK(find_profile("P3DX") == &p3dx);
+  CHECK(find_profile("p3dx-sh") == nullptr);
   CHECK(find_profile("psos1") == nullptr);
   CHECK(find_profile(nullptr) == nullptr);
   CHECK(profiles[0].sonar_count == 7);

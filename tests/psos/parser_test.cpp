@@ -177,13 +177,23 @@ TEST_CASE("truncated SIPs and wrong sonar counts are rejected and counted", "[ps
   }
   CHECK(err.bad_length == good.size);
 
-  // The count says 4 readings but 3 are there: truncated. Says 2: mismatch.
+  // The count says 4 readings but 3 are there: truncated. Says 2: for a
+  // model whose SIPs always end at Digout (PSOS only), mismatch; a Pioneer 1
+  // may be served in the P2OS layout (MobileSim, AMRISim), whose fields
+  // after Digout are ignored.
   bytes d(good.data, good.data + good.size);
   d[18] = 4;
   CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, pioneer1, s, &err) == status::truncated);
   d[18] = 2;
-  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, pioneer1, s, &err) == status::mismatch);
+  robot_profile psos_only = pioneer1;
+  psos_only.layouts = layout_psos;
+  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, psos_only, s, &err) == status::mismatch);
   CHECK(err.bad_length == good.size + 2);
+  CHECK(err.last_length == good.size);
+  CHECK(err.last_expected == good.size - 3);
+  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, pioneer1, s, &err) == status::ok);
+  CHECK(s.layout == layout_p2os);
+  CHECK(s.trailer == 3);
 
   // A disc number past the profile's count.
   d[18] = 3;

@@ -83,4 +83,21 @@ inline std::vector<std::uint8_t> sip_bytes(std::vector<std::pair<std::uint8_t, s
   return bytes_of(encode_sip(s).value());
 }
 
+// A P2OS-layout SIP: the Flags word (bit 0 motors enabled) in bytes 15-16
+// and `trailer` bytes after Digout, heading/position as given.
+inline std::vector<std::uint8_t> p2os_sip_bytes(std::vector<std::pair<std::uint8_t, std::uint16_t>> readings = {},
+                                                bool motors_on = true, std::uint16_t x = 0,
+                                                std::uint8_t trailer = 7) {
+  sip_raw s;
+  s.type = sip_stopped;
+  s.battery_dv = 130;
+  s.x = x;
+  s.ptu = motors_on ? 1 : 0;
+  s.reading_count = static_cast<std::uint8_t>(readings.size());
+  for (std::size_t i = 0; i < readings.size(); ++i) s.readings[i] = {readings[i].first, readings[i].second};
+  s.trailer_len = trailer;
+  // cppcheck-suppress returnDanglingLifetime ; bytes_of copies the temporary's bytes before it dies
+  return bytes_of(encode_sip(s).value());
+}
+
 }  // namespace rprime::psos::test

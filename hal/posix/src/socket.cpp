@@ -10,6 +10,7 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <string>
 
 #include "rprime/posix/tcp.hpp"
 
@@ -46,6 +47,24 @@ bool loopback_addr(const sockaddr* a) {
     return IN6_IS_ADDR_V4MAPPED(&in6.sin6_addr) && in6.sin6_addr.s6_addr[12] == 127u;
   }
   return false;
+}
+
+// "HOST:PORT" of a peer address.
+std::string describe(const sockaddr_storage& a) {
+  char host[INET6_ADDRSTRLEN] = "?";
+  std::uint16_t port = 0;
+  if (a.ss_family == AF_INET) {
+    sockaddr_in in{};
+    __builtin_memcpy(&in, &a, sizeof in);
+    ::inet_ntop(AF_INET, &in.sin_addr, host, sizeof host);
+    port = ntohs(in.sin_port);
+  } else if (a.ss_family == AF_INET6) {
+    sockaddr_in6 in6{};
+    __builtin_memcpy(&in6, &a, sizeof in6);
+    ::inet_ntop(AF_INET6, &in6.sin6_addr, host, sizeof host);
+    port = ntohs(in6.sin6_port);
+  }
+  return std::string(host) + ":" + std::to_string(port);
 }
 
 void no_delay(int fd) {
@@ -100,6 +119,7 @@ status tcp_client::open() {
   if (fd < 0) return status::io_error;
   no_delay(fd);
   if (::connect(fd, reinterpret_cast<const sockaddr*>(&addr), len) != 0 && errno != EINPROGRESS) {
+    refused_ = errno == ECONNREFUSED;
     ::close(fd);
     reset(-1, fd_kind::socket);
     return status::io_error;
@@ -118,9 +138,11 @@ bool tcp_client::ready() {
     socklen_t len = sizeof err;
     if (::getsockopt(fd(), SOL_SOCKET, SO_ERROR, &err, &len) == 0 && err == 0) {
       connecting_ = false;
+      refused_ = false;
       ++connects_;
       return true;
     }
+    refused_ = err == ECONNREFUSED;
     reset(-1, fd_kind::socket);
   }
   if (hal::elapsed_ms(last_try_ms_, clock_.now_ms()) >= retry_ms_) (void)open();
@@ -134,6 +156,12 @@ result<std::size_t> tcp_client::do_write(const std::uint8_t* data, std::size_t n
   if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return std::size_t{0};
   reset(-1, fd_kind::socket);
   return status::link_down;
+}
+
+status tcp_client::do_reopen() {
+  reset(-1, fd_kind::socket);
+  connecting_ = false;
+  return open();
 }
 
 result<std::size_t> tcp_client::do_read(std::uint8_t* buf, std::size_t n) {
@@ -154,7 +182,7 @@ status tcp_server::listen(const endpoint& ep, bool allow_remote) {
   if (fd < 0) return status::io_error;
   const int one = 1;
   ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), len) != 0 || ::listen(fd, 1) != 0) {
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), len) != 0 || ::listen(fd, listen_backlog) != 0) {
     ::close(fd);
     return status::io_error;
   }
@@ -169,11 +197,42 @@ status tcp_server::listen(const endpoint& ep, bool allow_remote) {
 
 void tcp_server::accept_one() {
   if (listen_fd_ < 0) return;
-  const int c = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+  sockaddr_storage a{};
+  socklen_t len = sizeof a;
+  const int c = ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len, SOCK_NONBLOCK | SOCK_CLOEXEC);
   if (c < 0) return;
   no_delay(c);
   reset(c, fd_kind::socket);
+  peer_ = describe(a);
   ++sessions_;
+}
+
+std::uint32_t tcp_server::refuse_waiting(std::string* last_peer) {
+  if (listen_fd_ < 0 || !has_client()) return 0;
+  std::uint32_t n = 0;
+  for (;;) {
+    sockaddr_storage a{};
+    socklen_t len = sizeof a;
+    const int c = ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    if (c < 0) break;
+    ::close(c);
+    ++n;
+    if (last_peer != nullptr) *last_peer = describe(a);
+  }
+  refused_ += n;
+  return n;
+}
+
+void tcp_server::client_gone() {
+  reset(-1, fd_kind::socket);
+  peer_.clear();
+  ++ended_;
+}
+
+void tcp_server::drop_client() {
+  if (!is_open()) return;
+  reset(-1, fd_kind::socket);
+  peer_.clear();
 }
 
 result<std::size_t> tcp_server::do_write(const std::uint8_t* data, std::size_t n) {
@@ -181,21 +240,25 @@ result<std::size_t> tcp_server::do_write(const std::uint8_t* data, std::size_t n
   const ssize_t w = ::send(fd(), data, n, MSG_NOSIGNAL);
   if (w >= 0) return static_cast<std::size_t>(w);
   if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return std::size_t{0};
-  reset(-1, fd_kind::socket);
+  client_gone();
   return n;
 }
 
 result<std::size_t> tcp_server::do_read(std::uint8_t* buf, std::size_t n) {
-  if (!has_client()) {
+  if (!is_open()) {
     // The accepting read returns nothing: a caller that resets its protocol
     // state when session() changes must see the change before the new
     // client's first byte (tests/psos/tcp_session_test.cpp).
     accept_one();
     return std::size_t{0};
   }
+  if (hung_up()) {
+    client_gone();
+    return std::size_t{0};
+  }
   const result<std::size_t> r = fd_stream::do_read(buf, n);
-  if (!r.ok()) {
-    reset(-1, fd_kind::socket);
+  if (!r.ok() || hung_up()) {
+    client_gone();
     return std::size_t{0};
   }
   return r;

@@ -11,29 +11,37 @@ std::int16_t clamp16(std::int16_t v, std::int16_t limit) {
 
 }  // namespace
 
-std::uint8_t sonar::do_channel_count() const {
-  const std::uint8_t n = client_.profile().sonar_count;
-  return n < client::max_discs ? n : static_cast<std::uint8_t>(client::max_discs);
-}
+std::uint8_t sonar::do_channel_count() const { return static_cast<std::uint8_t>(signal_channels); }
 
 result<hal::sonar_reading> sonar::do_read(std::uint8_t channel) {
   if (!client_.connected()) return status::link_down;
+  if (!client_.motors_enabled()) return status::unsupported;
   hal::sonar_reading r;
-  hal::millis stamp = 0;
-  if (!client_.disc(channel, r.range_mm, stamp)) {
-    r.age_ms = hal::never;  // no SIP carried this disc since the connect
-    return r;
+  const std::uint16_t discs = client_.profile().signal_discs[channel];
+  const hal::millis now = client_.clock().now_ms();
+  bool any = false;
+  for (std::uint8_t d = 0; d < client::max_discs; ++d) {
+    if ((discs & (1u << d)) == 0) continue;
+    std::uint16_t mm = 0;
+    hal::millis stamp = 0;
+    if (!client_.disc(d, mm, stamp)) return hal::sonar_reading{0, false, hal::never};  // a disc not carried since the connect
+    const hal::millis age = hal::elapsed_ms(stamp, now);
+    if (!any || mm < r.range_mm) r.range_mm = mm;
+    if (!any || age > r.age_ms) r.age_ms = age;
+    any = true;
   }
+  if (!any) return hal::sonar_reading{0, false, hal::never};  // a profile channel with no disc: never driven on
   r.valid = true;
-  r.age_ms = hal::elapsed_ms(stamp, client_.clock().now_ms());
   return r;
 }
 
 result<hal::bump_state> bump::do_read() {
   if (!client_.connected()) return status::link_down;
+  if (!client_.motors_enabled()) return status::unsupported;
   if (client_.sip_seq() == 0) return hal::bump_state{};
   const sip& s = client_.latest_sip();
-  return hal::bump_state{s.stall_left, s.stall_right};
+  const bool stalled = client_.odometry_stalled();
+  return hal::bump_state{s.stall_left || stalled, s.stall_right || stalled};
 }
 
 status motor::do_set_velocity(hal::velocity cmd) {

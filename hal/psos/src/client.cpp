@@ -25,6 +25,7 @@ const char* to_string(link_state s) {
     case link_state::closing_stale: return "closing stale session";
     case link_state::opening: return "opening";
     case link_state::connected: return "connected";
+    case link_state::refused: return "refused: unknown robot subclass";
   }
   return "?";
 }
@@ -88,6 +89,8 @@ void client::sent(std::size_t n) {
 // goes out after the stop. The rest of a partly written frame stays: cut
 // short, it would swallow the start of the stop at the robot's parser.
 void client::queue_only_stop() {
+  commanded_motion_ = false;
+  still_sips_ = 0;
   tx_len_ = tx_head_ + tx_frame_left_;
   if (tx_len_ == tx_head_) tx_head_ = tx_len_ = 0;
   (void)queue(vel(0));
@@ -128,6 +131,7 @@ status client::send_velocity(std::int16_t v_mm_s, std::int16_t omega_deg_s) {
   (void)queue(a);
   (void)queue(b);
   stats_.motion_commands += 2;
+  commanded_motion_ = v_mm_s != 0 || omega_deg_s != 0;
   (void)flush();
   return status::ok;
 }
@@ -151,9 +155,32 @@ bool client::disc(std::uint8_t d, std::uint16_t& range_mm, hal::millis& stamp_ms
   return true;
 }
 
-void client::lose_link(poll_events& ev) {
+// A TCP robot that ended the session (MobileSim and AMRISim do on CLOSE)
+// may keep the socket open but answer nothing more on it: start afresh on
+// a new connection. A stream that cannot reopen keeps going as it is.
+void client::reopen_stream() {
+  if (stream_.reopen() == status::ok) {
+    ++stats_.reopens;
+    tx_head_ = tx_len_ = tx_frame_left_ = 0;  // nothing queued belongs to the new connection
+    parser_.reset();
+  }
+}
+
+void client::request_enable(hal::millis now) {
+  if (!cfg_.enable_motors) return;
+  if (enable_sent_ && hal::elapsed_ms(last_enable_ms_, now) < cfg_.enable_retry_ms) return;
+  const result<frame> f = encode_int(command::enable, 1);
+  if (f.ok() && queue(f.value())) {
+    ++stats_.enables;
+    enable_sent_ = true;
+    last_enable_ms_ = now;
+  }
+}
+
+void client::lose_link(poll_events& ev, bool by_stream) {
   ++stats_.link_losses;
   lost_ = true;
+  lost_by_stream_ = by_stream;
   ev.link_lost = true;
   queue_only_stop();  // the one best-effort stop
   loss_stop_sent_ = true;
@@ -169,16 +196,30 @@ void client::read_identity(const packet_view& p) {
   copy_field(q, end, subclass_, name_capacity);
   if (cfg_.profile == nullptr) {
     const robot_profile* found = find_profile(subclass_);
-    profile_ = found != nullptr ? found : &pioneer1;
+    if (found == nullptr) {
+      state_ = link_state::refused;  // never guess a scale
+      return;
+    }
+    profile_ = found;
   }
 }
 
 void client::on_sip(const packet_view& p, hal::millis now, poll_events& ev) {
   if (decode_sip(p, *profile_, scratch_, &stats_.sip_rejects) != status::ok) return;
+  const bool still = stats_.sips > 0 && state_ == link_state::connected && commanded_motion_ &&
+                     scratch_.left_mm_s == 0 && scratch_.right_mm_s == 0 && scratch_.x_raw == sip_.x_raw &&
+                     scratch_.y_raw == sip_.y_raw && scratch_.th_raw == sip_.th_raw;
+  if (!still) {
+    still_sips_ = 0;
+  } else if (still_sips_ < 0xFF) {
+    ++still_sips_;
+    if (cfg_.stall_sips > 0 && still_sips_ == cfg_.stall_sips) ++stats_.odometry_stalls;
+  }
   sip_ = scratch_;
   ++stats_.sips;
   last_sip_ms_ = now;
   ev.sip = true;
+  if (sip_.layout == layout_p2os && !sip_.motors_enabled()) request_enable(now);
   for (std::uint8_t i = 0; i < sip_.reading_count; ++i) {
     const sonar_sample& r = sip_.readings[i];
     if (r.disc >= max_discs) continue;
@@ -191,6 +232,7 @@ void client::on_sip(const packet_view& p, hal::millis now, poll_events& ev) {
 void client::on_packet(const packet_view& p, hal::millis now, poll_events& ev) {
   switch (state_) {
     case link_state::idle:
+    case link_state::refused:
     case link_state::closing_stale:
       return;  // a stale session's SIPs while CLOSE settles
     case link_state::syncing:
@@ -201,7 +243,10 @@ void client::on_packet(const packet_view& p, hal::millis now, poll_events& ev) {
           send_sync(now);
         } else {
           read_identity(p);
+          if (state_ == link_state::refused) return;
           (void)queue(encode(command::open));
+          enable_sent_ = false;
+          if (profile_->layouts == layout_p2os) request_enable(now);  // P2OS robots start with the motors off
           state_ = link_state::opening;
           deadline_ = now + cfg_.open_timeout_ms;
         }
@@ -210,6 +255,8 @@ void client::on_packet(const packet_view& p, hal::millis now, poll_events& ev) {
         // only; closing on 0x33 too lets a moving robot be recovered).
         ++stats_.still_open;
         (void)queue(encode(command::close));
+        (void)flush();
+        reopen_stream();  // a simulator ends the session on CLOSE
         state_ = link_state::closing_stale;
         deadline_ = now + cfg_.close_settle_ms;
       } else {
@@ -221,6 +268,8 @@ void client::on_packet(const packet_view& p, hal::millis now, poll_events& ev) {
       if (!is_sip_type(p.type)) return;
       on_sip(p, now, ev);
       if (ev.sip) {
+        still_sips_ = 0;
+        commanded_motion_ = false;
         state_ = link_state::connected;
         ++stats_.connects;
         lost_ = false;
@@ -241,6 +290,7 @@ void client::on_packet(const packet_view& p, hal::millis now, poll_events& ev) {
 void client::run_timers(hal::millis now, poll_events& ev) {
   switch (state_) {
     case link_state::idle:
+    case link_state::refused:
       return;
     case link_state::syncing:
       if (hal::reached(now, deadline_)) {
@@ -249,6 +299,9 @@ void client::run_timers(hal::millis now, poll_events& ev) {
           ++sync_tries_;
           send_sync(now);
         } else {
+          // A whole round unanswered: the robot may have ended the session
+          // and be ignoring this connection.
+          reopen_stream();
           begin_sync(now);
         }
       }
@@ -264,7 +317,7 @@ void client::run_timers(hal::millis now, poll_events& ev) {
       return;
     case link_state::connected:
       if (hal::elapsed_ms(last_sip_ms_, now) >= cfg_.link_timeout_ms) {
-        lose_link(ev);
+        lose_link(ev, false);
         return;
       }
       if (hal::elapsed_ms(last_tx_ms_, now) >= cfg_.pulse_idle_ms) {
@@ -276,7 +329,7 @@ void client::run_timers(hal::millis now, poll_events& ev) {
 
 poll_events client::poll() {
   poll_events ev;
-  if (state_ == link_state::idle) {
+  if (state_ == link_state::idle || state_ == link_state::refused) {
     (void)flush();
     return ev;
   }
@@ -298,7 +351,7 @@ poll_events client::poll() {
     }
     if (r.value() < sizeof buf) break;
   }
-  if (stream_down && state_ == link_state::connected) lose_link(ev);
+  if (stream_down && state_ == link_state::connected) lose_link(ev, true);
   run_timers(clock_.now_ms(), ev);
   (void)flush();
   return ev;

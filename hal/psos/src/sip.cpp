@@ -18,10 +18,12 @@ constexpr std::int64_t e6 = 1000000;
 
 const robot_profile* find_profile(const char* subclass) {
   if (subclass == nullptr) return nullptr;
-  for (const char* p1 : {"pion1m", "pion1x", "psos1m", "psos1x", "psos43m"}) {
-    if (iequal(subclass, p1)) return &profiles[0];
+  for (const char* p1 : {"pion1m", "pion1x", "psos1x", "psos43m"}) {
+    if (iequal(subclass, p1)) return &pioneer1;
   }
-  if (iequal(subclass, "pionat")) return &profiles[1];
+  for (const robot_profile& p : profiles) {
+    if (iequal(subclass, p.subclass)) return &p;
+  }
   return nullptr;
 }
 
@@ -30,16 +32,23 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
     if (errors != nullptr) ++errors->bad_type;
     return status::invalid_argument;
   }
-  if (p.size < 24) {
-    if (errors != nullptr) ++errors->bad_length;
-    return status::truncated;
-  }
+  const auto bad_length = [&](std::size_t expected, status why) {
+    if (errors != nullptr) {
+      ++errors->bad_length;
+      errors->last_length = static_cast<std::uint8_t>(p.size);
+      errors->last_expected = static_cast<std::uint8_t>(expected > 0xFF ? 0xFF : expected);
+    }
+    return why;
+  };
+  if (p.size < 24) return bad_length(24, status::truncated);
   const std::uint8_t* d = p.data;
   const std::uint8_t n = d[18];
-  if (p.size != 24u + 3u * n) {
-    if (errors != nullptr) ++errors->bad_length;
-    return p.size < 24u + 3u * n ? status::truncated : status::mismatch;
-  }
+  const std::size_t core_len = 24u + 3u * n;  // both layouts: up to Digout
+  if (p.size < core_len) return bad_length(core_len, status::truncated);
+  const bool longer = p.size > core_len;
+  if (longer && (prof.layouts & layout_p2os) == 0) return bad_length(core_len, status::mismatch);
+  out.layout = (longer || (prof.layouts & layout_psos) == 0) ? layout_p2os : layout_psos;
+  out.trailer = static_cast<std::uint8_t>(p.size - core_len);
   out.type = p.type;
   // ARIA masks positions to 15 bits.
   out.x_raw = static_cast<std::uint16_t>(get_u16(d) & 0x7FFF);
@@ -61,7 +70,10 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
   for (std::uint8_t i = 0; i < n; ++i) {
     const std::uint8_t* r = d + 19 + std::size_t{3} * i;
     if (r[0] >= prof.sonar_count) {
-      if (errors != nullptr) ++errors->bad_disc;
+      if (errors != nullptr) {
+        ++errors->bad_disc;
+        errors->last_disc = r[0];
+      }
       return status::out_of_range;
     }
     const std::uint16_t raw = get_u16(r + 1);
@@ -77,7 +89,10 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
 }
 
 result<frame> encode_sip(const sip_raw& s) {
-  if (s.reading_count > max_sip_readings) return status::invalid_argument;
+  if (s.reading_count > max_sip_readings || s.trailer_len > sizeof s.trailer ||
+      24u + 3u * s.reading_count + s.trailer_len > max_data) {
+    return status::invalid_argument;
+  }
   std::uint8_t d[max_data];
   std::size_t k = 0;
   auto u8 = [&](std::uint32_t v) { d[k++] = static_cast<std::uint8_t>(v & 0xFF); };
@@ -105,6 +120,7 @@ result<frame> encode_sip(const sip_raw& s) {
   u8(s.analog);
   u8(s.digin);
   u8(s.digout);
+  for (std::uint8_t i = 0; i < s.trailer_len; ++i) u8(s.trailer[i]);
   return frame::make(s.type, d, k);
 }
 

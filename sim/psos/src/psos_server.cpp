@@ -10,11 +10,17 @@ namespace {
 
 using psos::command;
 constexpr double k_pi = 3.14159265358979323846;
-constexpr const psos::robot_profile& p1 = psos::pioneer1;
+double dist_conv(const psos::robot_profile& p) { return static_cast<double>(p.dist_conv_e6) / 1e6; }    // mm per unit
+double vel_conv(const psos::robot_profile& p) { return static_cast<double>(p.vel_conv_e6) / 1e6; }      // mm/s per unit
+double range_conv(const psos::robot_profile& p) { return static_cast<double>(p.range_conv_e6) / 1e6; }  // mm per unit
 
-double dist_conv() { return static_cast<double>(p1.dist_conv_e6) / 1e6; }     // mm per unit
-double vel_conv() { return static_cast<double>(p1.vel_conv_e6) / 1e6; }       // mm/s per unit
-double range_conv() { return static_cast<double>(p1.range_conv_e6) / 1e6; }   // mm per unit
+// P2OS Flags word (psos-protocol.md §4, item 9): bit 0 motors enabled.
+constexpr std::uint16_t flag_motors = 0x0001;
+// The fields a P2OS SIP carries after Digout here: battery x 10 (u16),
+// charge state (u8), rotational velocity (s16), fault flags (u16).
+// UNCONFIRMED: the exact trailer of a real ARCOS (AMRISim sends 11 bytes);
+// clients ignore what they do not use, as ARIA reads fields only if present.
+constexpr std::uint8_t p2os_trailer_len = 7;
 
 std::int16_t clamp_to(std::int32_t v, std::int16_t limit) {
   return static_cast<std::int16_t>(std::clamp<std::int32_t>(v, -limit, limit));
@@ -45,10 +51,25 @@ psos_server::psos_server(hal::byte_stream& stream, simulator& sim, const hal::cl
   if (cfg_.readings_per_sip == 0) cfg_.readings_per_sip = 1;
   if (cfg_.sip_period_ms == 0) cfg_.sip_period_ms = 1;
   if (cfg_.max_substep_ms == 0) cfg_.max_substep_ms = 1;
+  if (cfg_.profile == nullptr) cfg_.profile = &psos::pioneer1;
+  p2os_ = cfg_.profile->layouts == psos::layout_p2os;
+  motors_enabled_ = !p2os_;
+}
+
+void psos_server::client_gone() {
+  if (state_ == psos_server_state::open) ++stats_.client_gone_stops;
+  reset_session();
+}
+
+bool psos_server::take_hangup() {
+  const bool h = hangup_;
+  hangup_ = false;
+  return h;
 }
 
 void psos_server::reset_session() {
   stop_motion();
+  if (p2os_) motors_enabled_ = false;
   state_ = psos_server_state::wait;
   expect_sync_ = 0;
   parser_.reset();
@@ -70,8 +91,8 @@ double psos_server::odo_heading_deg() const {
 void psos_server::open_session(hal::millis now) {
   state_ = psos_server_state::open;
   ++stats_.opens;
-  max_v_ = std::min<std::int16_t>(p1.max_vel_mm_s, sim_.robot().max_speed_mm_s);
-  max_w_ = std::min<std::int16_t>(p1.max_rot_deg_s, sim_.robot().max_turn_deg_s);
+  max_v_ = std::min<std::int16_t>(cfg_.profile->max_vel_mm_s, sim_.robot().max_speed_mm_s);
+  max_w_ = std::min<std::int16_t>(cfg_.profile->max_rot_deg_s, sim_.robot().max_turn_deg_s);
   stop_motion();
   watchdog_stopped_ = false;
   set_origin();
@@ -181,7 +202,19 @@ void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
       stop_motion();
       state_ = psos_server_state::wait;
       expect_sync_ = 0;
+      if (p2os_) {
+        motors_enabled_ = false;
+        hangup_ = true;  // MobileSim: "Got CLOSE command, closing connection."
+        ++stats_.hangups;
+      }
       return;
+    case command::enable:
+      if (!p2os_) break;  // PSOS has no ENABLE: accepted and ignored
+      if (!int_arg(a)) return;
+      ++stats_.enables;
+      motors_enabled_ = a != 0 && !cfg_.motors_locked_off;
+      if (!motors_enabled_) stop_motion();
+      break;
     case command::vel:
       if (!int_arg(a)) return;
       v_ = clamp_to(a, max_v_);
@@ -208,8 +241,8 @@ void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
     case command::vel2: {
       if (!int_arg(a)) return;
       const auto word = static_cast<std::uint16_t>(a);  // the 16-bit word, two's complement
-      const double left = static_cast<std::int8_t>(word >> 8) * static_cast<double>(p1.vel2_divisor);
-      const double right = static_cast<std::int8_t>(word & 0xFF) * static_cast<double>(p1.vel2_divisor);
+      const double left = static_cast<std::int8_t>(word >> 8) * static_cast<double>(cfg_.profile->vel2_divisor);
+      const double right = static_cast<std::int8_t>(word & 0xFF) * static_cast<double>(cfg_.profile->vel2_divisor);
       v_ = clamp_to(static_cast<std::int32_t>(std::lround((left + right) / 2.0)), max_v_);
       const double omega_rad = (right - left) / (2.0 * sim_.robot().wheel_offset_mm);
       w_ = clamp_to(static_cast<std::int32_t>(std::lround(omega_rad * 180.0 / k_pi)), max_w_);
@@ -222,12 +255,12 @@ void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
       return;
     case command::setv:
       if (!int_arg(a)) return;
-      max_v_ = static_cast<std::int16_t>(std::clamp<std::int32_t>(a, 0, std::min<std::int16_t>(p1.max_vel_mm_s, sim_.robot().max_speed_mm_s)));
+      max_v_ = static_cast<std::int16_t>(std::clamp<std::int32_t>(a, 0, std::min<std::int16_t>(cfg_.profile->max_vel_mm_s, sim_.robot().max_speed_mm_s)));
       v_ = clamp_to(v_, max_v_);
       break;
     case command::setrv:
       if (!int_arg(a)) return;
-      max_w_ = static_cast<std::int16_t>(std::clamp<std::int32_t>(a, 0, std::min<std::int16_t>(p1.max_rot_deg_s, sim_.robot().max_turn_deg_s)));
+      max_w_ = static_cast<std::int16_t>(std::clamp<std::int32_t>(a, 0, std::min<std::int16_t>(cfg_.profile->max_rot_deg_s, sim_.robot().max_turn_deg_s)));
       w_ = clamp_to(w_, max_w_);
       break;
     case command::polling: {
@@ -252,14 +285,34 @@ void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
       return;
     }
     default:
-      ++stats_.ignored;  // SAY, DIGOUT, PTUPOS, TTY2, ENABLE, CONFIG, 62, ...
+      break;
+  }
+  if (p.type == static_cast<std::uint8_t>(command::enable) && p2os_) {
+    apply_command();
+    return;
+  }
+  switch (static_cast<command>(p.type)) {
+    case command::vel:
+    case command::rvel:
+    case command::head:
+    case command::dhead:
+    case command::vel2:
+    case command::setv:
+    case command::setrv:
+      apply_command();
+      return;
+    default:
+      ++stats_.ignored;  // SAY, DIGOUT, PTUPOS, TTY2, ENABLE (PSOS), CONFIG, 62, ...
       return;
   }
-  apply_command();
 }
 
 void psos_server::apply_command() {
   if (watchdog_stopped_) return;
+  if (!motors_enabled_) {
+    sim_.command(hal::velocity{0, 0});  // the setpoints wait for ENABLE 1
+    return;
+  }
   sim_.command(hal::velocity{v_, w_});
 }
 
@@ -303,25 +356,40 @@ void psos_server::send_sip() {
   const double dy = now.y_mm - origin_.y_mm;
   const double c = std::cos(origin_.theta_rad);
   const double sn = std::sin(origin_.theta_rad);
-  s.x = wrap15((c * dx + sn * dy) / dist_conv());
-  s.y = wrap15((-sn * dx + c * dy) / dist_conv());
+  const psos::robot_profile& prof = *cfg_.profile;
+  s.x = wrap15((c * dx + sn * dy) / dist_conv(prof));
+  s.y = wrap15((-sn * dx + c * dy) / dist_conv(prof));
   const double th = std::fmod(now.theta_rad - origin_.theta_rad + 4 * k_pi, 2 * k_pi);
-  s.th = static_cast<std::int16_t>(std::lround(th / (2 * k_pi) * p1.heading_units) % p1.heading_units);
-  s.left = to_s16(wh.left_mm_s / vel_conv());
-  s.right = to_s16(wh.right_mm_s / vel_conv());
+  s.th = static_cast<std::int16_t>(std::lround(th / (2 * k_pi) * prof.heading_units) % prof.heading_units);
+  s.left = to_s16(wh.left_mm_s / vel_conv(prof));
+  s.right = to_s16(wh.right_mm_s / vel_conv(prof));
   s.battery_dv = cfg_.battery_dv;
   const hal::bump_state b = sim_.bump_state();
   s.stall = static_cast<std::uint16_t>((b.left ? 0x0001 : 0) | (b.right ? 0x0100 : 0));
-  s.control = static_cast<std::int16_t>(std::lround(wrap_deg(heading_target_deg_) / 360.0 * p1.heading_units));
-  s.ptu = 0;  // UNCONFIRMED: what a real PSOS reports in PTU and Say (§6)
+  s.control = static_cast<std::int16_t>(std::lround(wrap_deg(heading_target_deg_) / 360.0 * prof.heading_units));
+  // PSOS: the PTU pulse width, 0 with no PTUPOS (UNCONFIRMED: what a real
+  // PSOS reports in PTU and Say, §6; ARIA reads bit 0 as "motors enabled").
+  // P2OS: the Flags word.
+  s.ptu = p2os_ && motors_enabled_ ? flag_motors : 0;
   s.say = 0;
+  if (p2os_) {
+    s.trailer_len = p2os_trailer_len;
+    const auto batt = static_cast<std::uint16_t>(cfg_.battery_dv * 10u);  // 0.01 V
+    s.trailer[0] = static_cast<std::uint8_t>(batt & 0xFF);
+    s.trailer[1] = static_cast<std::uint8_t>(batt >> 8);
+    const auto rot = static_cast<std::uint16_t>(to_s16(sim_.commanded().omega_deg_s * 10.0));
+    s.trailer[3] = static_cast<std::uint8_t>(rot & 0xFF);
+    s.trailer[4] = static_cast<std::uint8_t>(rot >> 8);
+  }
   if (order_len_ > 0) {
     const sonar_scan scan = sim_.sense();
-    const std::uint8_t n = std::min<std::uint8_t>(cfg_.readings_per_sip, order_len_);
+    // A P2OS model reports every disc each cycle (as MobileSim does).
+    const std::uint8_t per_sip = p2os_ ? order_len_ : cfg_.readings_per_sip;
+    const std::uint8_t n = std::min<std::uint8_t>(per_sip, order_len_);
     for (std::uint8_t i = 0; i < n; ++i) {
       const std::uint8_t disc = order_[order_pos_];
       order_pos_ = static_cast<std::uint8_t>((order_pos_ + 1) % order_len_);
-      const double raw = scan.range_mm[disc] / range_conv();
+      const double raw = scan.range_mm[disc] / range_conv(prof);
       s.readings[s.reading_count++] = {disc, static_cast<std::uint16_t>(std::min(std::lround(raw), 0xFFFFL))};
     }
   }

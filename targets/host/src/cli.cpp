@@ -91,6 +91,9 @@ void add_link_options(CLI::App* app, link_options& o) {
   app->add_option("--serial", o.serial, "drive a PSOS robot on this serial device instead of the simulator");
   app->add_option("--baud", o.baud, "serial baud rate")->capture_default_str()->check(CLI::PositiveNumber);
   app->add_option("--tcp", o.tcp, "drive a PSOS robot at HOST:PORT instead of the simulator");
+  app->add_option("--robot-profile", o.robot_profile,
+                  "with --serial/--tcp: decode the robot as this model whatever its SYNC2 subclass says "
+                  "(psos1m, pionat, p2dx, p2at, p3dx, p3at, amigo); default: by the subclass, refusing unknown ones");
   app->add_option("--can", o.can, "drive a CAN robot on this SocketCAN interface instead of the simulator");
   app->add_flag("--safety-reflex", o.safety_reflex,
                 "HAL-side safety reflex: never drive forward when the front reads nearest (< 450 mm) and a bump "

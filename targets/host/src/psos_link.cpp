@@ -14,6 +14,31 @@ namespace {
 
 // Longest wait for a SIP before a period ends without one (2.5 SIP periods).
 constexpr hal::millis silent_period_ms = 250;
+// SIPs in a row reporting the motors disabled (after ENABLE was sent)
+// before the run stops: 2 s of a robot's 100 ms cycle, and fewer than the
+// session's 30 failing periods, so this message is the one a user sees.
+constexpr std::uint32_t motors_off_sips = 20;
+
+// Why the SIPs were refused, e.g. "data 56 bytes; expected 45 for psos1m".
+std::string refusal_detail(const psos::client& c) {
+  const psos::sip_errors& e = c.stats().sip_rejects;
+  std::string d;
+  if (e.bad_length > 0) {
+    d += std::to_string(e.bad_length) + " by length: data " + std::to_string(e.last_length) + " bytes; expected " +
+         std::to_string(e.last_expected) + (e.last_length > e.last_expected ? " (a layout that ends at Digout)" : "") +
+         " for " + c.profile().subclass;
+  }
+  if (e.bad_disc > 0) {
+    if (!d.empty()) d += "; ";
+    d += std::to_string(e.bad_disc) + " by disc number: disc " + std::to_string(e.last_disc) + " out of range for " +
+         c.profile().subclass + " (discs 0.." + std::to_string(c.profile().sonar_count - 1) + ")";
+  }
+  if (e.bad_type > 0) {
+    if (!d.empty()) d += "; ";
+    d += std::to_string(e.bad_type) + " by type";
+  }
+  return d;
+}
 
 class psos_link final : public robot_link {
  public:
@@ -33,15 +58,35 @@ class psos_link final : public robot_link {
 
   // Starts the handshake and waits for the first SIP.
   bool connect(std::string& error) {
-    bot_->link().start();
+    psos::client& c = bot_->link();
+    c.start();
     const hal::millis start = clock_.now_ms();
     const auto limit = static_cast<hal::millis>(po_.connect_timeout_s * 1000);
-    while (!bot_->link().connected() && hal::elapsed_ms(start, clock_.now_ms()) < limit) pump(20);
-    if (bot_->link().connected()) return true;
-    const auto& s = bot_->link().stats();
+    while (!c.connected() && c.state() != psos::link_state::refused &&
+           hal::elapsed_ms(start, clock_.now_ms()) < limit) {
+      if (tcp_ != nullptr && tcp_->refused() && tcp_->connects() == 0) {
+        error = "--tcp " + tcp_text_ + ": connection refused (nothing listens on " + where_.substr(4) + ")";
+        return false;
+      }
+      pump(20);
+    }
+    if (c.connected()) return true;
+    if (c.state() == psos::link_state::refused) {
+      error = "robot '" + std::string(c.robot_name()) + "' (" + c.robot_class() + "/" + c.robot_subclass() + ") on " +
+              where_ + ": unknown robot subclass '" + c.robot_subclass() + "'; known: " + psos::known_subclasses +
+              "; if it is one of these models, say so with --robot-profile NAME";
+      return false;
+    }
+    const auto& s = c.stats();
+    if (s.sip_rejects.total() > 0) {
+      error = "robot '" + std::string(c.robot_name()) + "' (" + c.robot_class() + "/" + c.robot_subclass() + ") on " +
+              where_ + " answered: " + std::to_string(s.sip_rejects.total()) + " SIPs refused (" + refusal_detail(c) +
+              ")";
+      return false;
+    }
     error = "no PSOS robot answered on " + where_ + " within " + std::to_string(po_.connect_timeout_s) +
-            " s (state " + psos::to_string(bot_->link().state()) + ", " + std::to_string(s.sync_attempts) +
-            " sync attempts, " + std::to_string(bot_->link().rx_stats().bytes) + " bytes received)";
+            " s (state " + psos::to_string(c.state()) + ", " + std::to_string(s.sync_attempts) +
+            " sync attempts, " + std::to_string(c.rx_stats().bytes) + " bytes received)";
     return false;
   }
 
@@ -51,7 +96,7 @@ class psos_link final : public robot_link {
     for (;;) {
       if (bot_->link().state() == psos::link_state::idle) return status::link_down;
       pump(5);
-      if (bot_->link().connected() && bot_->link().sip_seq() != seen) return status::ok;
+      if (bot_->link().connected() && bot_->link().sip_seq() != seen) return motors_check();
       const hal::millis waited = hal::elapsed_ms(start, clock_.now_ms());
       // No SIP for 2.5 periods while still connected (the link times out at
       // 1 s): end the period anyway, so the loop ticks on stale data, refuses
@@ -77,6 +122,22 @@ class psos_link final : public robot_link {
     report("closed");
   }
 
+  // Counts SIPs in a row with the motors reported disabled; after
+  // motors_off_sips of them (ENABLE having been sent) the run stops.
+  status motors_check() {
+    const psos::client& c = bot_->link();
+    if (c.motors_enabled()) {
+      motors_off_ = 0;
+      return status::ok;
+    }
+    if (++motors_off_ < motors_off_sips) return status::ok;
+    std::fprintf(stderr,
+                 "rprime: motors disabled on the robot (motor button or e-stop): %u SIPs in a row report them off "
+                 "after %u ENABLE; nothing was learned or driven meanwhile. Enable the motors and run again.\n",
+                 motors_off_, c.stats().enables);
+    return status::unsupported;
+  }
+
   std::string describe() const override {
     const psos::client& c = bot_->link();
     return std::string("PSOS robot '") + c.robot_name() + "' (" + c.robot_class() + "/" + c.robot_subclass() +
@@ -89,7 +150,12 @@ class psos_link final : public robot_link {
     (void)posix::wait_readable(&fd, 1, wait_ms);
     const psos::poll_events ev = bot_->link().poll();
     if (ev.connected) report(bot_->link().stats().connects > 1 ? "reconnected" : "connected");
-    if (ev.link_lost) report("LINK LOST (no SIP for 1 s): motors stopped, reconnecting");
+    if (ev.link_lost) {
+      report(bot_->link().lost_by_stream()
+                 ? (tcp_ != nullptr ? "LINK LOST (the robot closed the connection): motors stopped, reconnecting"
+                                    : "LINK LOST (the serial line hung up): motors stopped, reconnecting")
+                 : "LINK LOST (no SIP for 1 s): motors stopped, reconnecting");
+    }
     const hal::millis now = clock_.now_ms();
     if (po_.stats_every_s > 0 && hal::elapsed_ms(last_report_ms_, now) >= static_cast<hal::millis>(po_.stats_every_s * 1000)) {
       report(nullptr);
@@ -106,10 +172,11 @@ class psos_link final : public robot_link {
     const double rate = span > 0 ? 1000.0 * (s.sips - last_sips_) / span : 0.0;
     std::fprintf(stderr,
                  "[psos %s] %s | SIP %.1f/s (%u total) | rx junk %u, bad checksum %u, bad count %u, bad SIP %u | "
-                 "losses %u, reconnects %u, stream errors %u\n",
+                 "losses %u, reconnects %u, stream errors %u%s\n",
                  where_.c_str(), event != nullptr ? event : psos::to_string(c.state()), rate, s.sips, rx.junk_bytes, rx.bad_checksum,
                  rx.count_too_large + rx.count_too_small, s.sip_rejects.total(), s.link_losses,
-                 s.connects > 0 ? s.connects - 1 : 0, s.stream_errors);
+                 s.connects > 0 ? s.connects - 1 : 0, s.stream_errors,
+                 s.sip_rejects.total() > 0 ? (" | refused SIPs: " + refusal_detail(c)).c_str() : "");
     last_report_ms_ = now;
     last_sips_ = s.sips;
   }
@@ -119,6 +186,9 @@ class psos_link final : public robot_link {
   std::string where_;
   psos_link_options po_;
   std::unique_ptr<psos::robot> bot_;
+  posix::tcp_client* tcp_ = nullptr;  // the stream, when it is TCP
+  std::string tcp_text_;
+  std::uint32_t motors_off_ = 0;
   bool closed_ = false;
   hal::millis last_report_ms_ = 0;
   std::uint32_t last_sips_ = 0;
@@ -152,9 +222,19 @@ bool psos_link::open(const link_options& o, std::string& error) {
       return false;
     }
     where_ = "tcp " + ep.host + ":" + std::to_string(ep.port);
+    tcp_ = t.get();
+    tcp_text_ = o.tcp;
     stream_ = std::move(t);
   }
-  bot_ = std::make_unique<psos::robot>(*stream_, clock_);
+  psos::client_config cfg;
+  if (!o.robot_profile.empty()) {
+    cfg.profile = psos::find_profile(o.robot_profile.c_str());
+    if (cfg.profile == nullptr) {
+      error = "--robot-profile '" + o.robot_profile + "': not a known robot model; known: " + psos::known_subclasses;
+      return false;
+    }
+  }
+  bot_ = std::make_unique<psos::robot>(*stream_, clock_, cfg);
   return true;
 }
 

@@ -30,7 +30,15 @@ class byte_stream {
     return do_read(buf, n);
   }
 
+  // Drops the connection and opens it again (a TCP client reconnects, a
+  // serial port reopens its device), for a peer that ended the session but
+  // may not have closed it. Bytes in flight are lost.
+  // Returns: ok (maybe still connecting); unsupported if the stream cannot
+  // (a UART, a pipe); its open error otherwise.
+  status reopen() { return do_reopen(); }
+
  private:
+  virtual status do_reopen() { return status::unsupported; }
   virtual result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) = 0;
   virtual result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) = 0;
 };

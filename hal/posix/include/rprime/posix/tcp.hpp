@@ -46,10 +46,14 @@ class tcp_client final : public fd_stream {
   [[nodiscard]] bool connected() const { return is_open() && !connecting_ && !hung_up(); }
   // Connections made so far (reconnects included).
   [[nodiscard]] std::uint32_t connects() const { return connects_; }
+  // true when the last connect attempt was refused (nobody listens there).
+  [[nodiscard]] bool refused() const { return refused_; }
 
  private:
   result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
   result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+  // Closes the connection and connects again at once.
+  status do_reopen() override;
   bool ready();
 
   endpoint ep_;
@@ -57,6 +61,7 @@ class tcp_client final : public fd_stream {
   hal::millis retry_ms_;
   hal::millis last_try_ms_ = 0;
   bool connecting_ = false;
+  bool refused_ = false;
   std::uint32_t connects_ = 0;
 };
 
@@ -64,8 +69,15 @@ class tcp_client final : public fd_stream {
 // while nobody is connected; write() drops bytes then. A new client
 // increments session(); the read() that accepts it returns 0, so a caller
 // checking session() between reads sees the change before its first byte.
+// A client that closes (EOF, reset) increments ended() at once. While one
+// client is connected, refuse_waiting() accepts and closes any other at
+// once, so no second client waits in silence and no connection is kept
+// for later (its bytes are never read).
 class tcp_server final : public fd_stream {
  public:
+  // Pending connections the kernel keeps while the server is busy.
+  static constexpr int listen_backlog = 64;
+
   tcp_server() = default;
   ~tcp_server() override;
   tcp_server(const tcp_server&) = delete;  // owns a descriptor
@@ -84,17 +96,35 @@ class tcp_server final : public fd_stream {
   [[nodiscard]] int listen_fd() const { return listen_fd_; }
   // Clients accepted so far.
   [[nodiscard]] std::uint32_t session() const { return sessions_; }
+  // Sessions that ended because the client closed (EOF or reset).
+  [[nodiscard]] std::uint32_t ended() const { return ended_; }
+  // Clients accepted and closed at once because one was connected.
+  [[nodiscard]] std::uint32_t refused() const { return refused_; }
   // true while a client is connected.
   [[nodiscard]] bool has_client() const { return is_open() && !hung_up(); }
+  // "HOST:PORT" of the connected client ("" when none).
+  [[nodiscard]] const std::string& peer() const { return peer_; }
+
+  // While a client is connected: accepts every waiting connection and
+  // closes it. Returns: how many were refused now; `last_peer` (if given)
+  // gets the address of the last one.
+  std::uint32_t refuse_waiting(std::string* last_peer = nullptr);
+  // Closes the connected client (the server ended the session); the next
+  // read() accepts the next one. Not counted in ended().
+  void drop_client();
 
  private:
   result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
   result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
   void accept_one();
+  void client_gone();
 
   int listen_fd_ = -1;
   std::uint16_t port_ = 0;
   std::uint32_t sessions_ = 0;
+  std::uint32_t ended_ = 0;
+  std::uint32_t refused_ = 0;
+  std::string peer_;
 };
 
 }  // namespace rprime::posix

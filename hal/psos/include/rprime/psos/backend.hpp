@@ -1,6 +1,7 @@
-// The HAL over a PSOS robot: hal::sonar (latest reading per disc with its
-// age), hal::bump (the wheel stall bits: a Pioneer 1 has no bumpers) and
-// hal::motor (VEL + RVEL), all backed by one psos::client. No heap.
+// The HAL over a PSOS robot: hal::sonar (the encoder's seven channels from
+// the robot's ring, per the profile's signal_discs), hal::bump (the wheel
+// stall bits, or odometry that does not move while driven) and hal::motor
+// (VEL + RVEL), all backed by one psos::client. No heap.
 #pragma once
 
 #include <cstdint>
@@ -12,19 +13,24 @@
 
 namespace rprime::psos {
 
-// hal::sonar over a client: the latest range of each disc from the SIPs.
+// hal::sonar over a client: channel k (0 left, 1..5 front, 6 right) is
+// the nearest latest range of the profile's signal_discs[k] (a Pioneer 1:
+// disc k itself; a P3-DX: disc 0, 1, 2, the nearer of 3 and 4, 5, 6, 7).
 class sonar final : public hal::sonar {
  public:
   // Over client `c`, which must outlive it.
   explicit sonar(const client& c) : client_(c) {}
 
  private:
-  // The profile's disc count (Pioneer 1: 7).
+  // Always signal_channels (7).
   std::uint8_t do_channel_count() const override;
-  // Returns: the disc's latest range (valid) and its age on the client's
-  // clock; unread() (age_ms hal::never) until a SIP of this session carried
-  // the disc (a Pioneer SIP carries a few discs: the first full sweep takes
-  // several SIPs); link_down while the client is not connected.
+  // Returns: the nearest latest range of the channel's discs (valid), aged
+  // by its oldest disc on the client's clock; unread() (age_ms hal::never)
+  // until a SIP of this session carried every disc of the channel (a
+  // Pioneer SIP carries a few discs: the first full sweep takes several
+  // SIPs); link_down while the client is not connected; unsupported while
+  // the robot reports its motors disabled (client::motors_enabled()), so
+  // that nothing learns from a robot that cannot move.
   result<hal::sonar_reading> do_read(std::uint8_t channel) override;
   const client& client_;
 };
@@ -36,8 +42,9 @@ class bump final : public hal::bump {
   explicit bump(const client& c) : client_(c) {}
 
  private:
-  // Returns: the stall bits of the latest SIP (false before the first);
-  // link_down while not connected.
+  // Returns: the stall bits of the latest SIP (false before the first),
+  // both set while client::odometry_stalled(); link_down while not
+  // connected; unsupported while the motors are reported disabled.
   result<hal::bump_state> do_read() override;
   const client& client_;
 };

@@ -19,9 +19,22 @@ namespace rprime::psos {
 
 // Connection timing and decoding settings of a client.
 struct client_config {
-  // Factors to decode SIPs with. nullptr: pick by the SYNC2 subclass
-  // (find_profile), falling back to pioneer1 for an unknown subclass.
+  // Factors to decode SIPs with, whatever the robot's SYNC2 subclass says
+  // (a user's forced profile). nullptr: pick by the SYNC2 subclass
+  // (find_profile); an unknown subclass is refused (link_state::refused),
+  // never decoded with a guessed scale.
   const robot_profile* profile = nullptr;
+  // Send ENABLE 1 where the protocol has it: after OPEN to a P2OS-only
+  // model, and whenever a P2OS-layout SIP reports the motors disabled (at
+  // most every enable_retry_ms). PSOS has no ENABLE and gets none.
+  bool enable_motors = true;
+  // Shortest time between two ENABLEs for motors that stay disabled.
+  hal::millis enable_retry_ms = 1000;
+  // Odometry stall: this many SIPs in a row with a non-zero motion command
+  // in force, both wheel speeds 0 and x, y, heading unchanged count as a
+  // stall (odometry_stalled()). PSOS has no motors flag; this is what shows
+  // a robot that is driven but does not move. 0 turns it off.
+  std::uint8_t stall_sips = 5;
   // Wait for each SYNC reply. ARIA waits up to 1000 ms, CARMEN 200 ms.
   hal::millis sync_timeout_ms = 500;
   // Resends of one SYNC after a timeout before restarting at SYNC0.
@@ -43,6 +56,7 @@ enum class link_state : std::uint8_t {
   closing_stale,  // a still-open robot answered the sync: CLOSE sent, settling
   opening,        // OPEN sent, waiting for the first SIP
   connected,      // SIPs flowing
+  refused,        // SYNC2 named a subclass no profile covers (and none was forced): stopped
 };
 // Name of a state, for logs. Never returns nullptr.
 const char* to_string(link_state s);
@@ -62,6 +76,9 @@ struct client_stats {
   std::uint32_t tx_overflows = 0;     // a frame did not fit the transmit buffer
   std::uint32_t pulses = 0;           // keep-alive PULSEs sent
   std::uint32_t motion_commands = 0;  // VEL/RVEL frames queued (including stops)
+  std::uint32_t enables = 0;          // ENABLE 1 frames queued
+  std::uint32_t reopens = 0;          // the stream was reopened (the robot ended the session)
+  std::uint32_t odometry_stalls = 0;  // times odometry_stalled() became true
   sip_errors sip_rejects{};           // SIPs dropped by decode_sip
 };
 
@@ -123,6 +140,19 @@ class client {
   [[nodiscard]] bool connected() const { return state_ == link_state::connected; }
   // true after a link loss until the next connect.
   [[nodiscard]] bool lost() const { return lost_; }
+  // true when the last link loss was the stream failing (a hang-up, the
+  // peer closing), false when it was link_timeout_ms without a SIP.
+  [[nodiscard]] bool lost_by_stream() const { return lost_by_stream_; }
+  // false while connected to a robot whose latest SIP reports its motors
+  // disabled (sip::motors_enabled(): P2OS Flags bit 0, or a 0x31 SIP);
+  // true otherwise (also before the first SIP and over PSOS, which has no
+  // such flag).
+  [[nodiscard]] bool motors_enabled() const {
+    return !connected() || stats_.sips == 0 || sip_.motors_enabled();
+  }
+  // true while the robot has been commanded to move for stall_sips SIPs
+  // and its odometry has not moved (client_config::stall_sips).
+  [[nodiscard]] bool odometry_stalled() const { return cfg_.stall_sips > 0 && still_sips_ >= cfg_.stall_sips; }
 
   // The latest valid SIP; meaningful once sip_seq() > 0.
   [[nodiscard]] const sip& latest_sip() const { return sip_; }
@@ -141,7 +171,7 @@ class client {
   [[nodiscard]] const char* robot_class() const { return class_; }
   // Robot subclass from SYNC2 (NUL-terminated, maybe empty).
   [[nodiscard]] const char* robot_subclass() const { return subclass_; }
-  // The conversion factors in use.
+  // The conversion factors in use (Pioneer 1 until SYNC2 picked one).
   [[nodiscard]] const robot_profile& profile() const { return *profile_; }
 
   // Connection totals.
@@ -157,11 +187,13 @@ class client {
   void on_packet(const packet_view& p, hal::millis now, poll_events& ev);
   void on_sip(const packet_view& p, hal::millis now, poll_events& ev);
   void read_identity(const packet_view& p);
-  void lose_link(poll_events& ev);
+  void lose_link(poll_events& ev, bool by_stream);
   void run_timers(hal::millis now, poll_events& ev);
   bool queue(const frame& f);
   void sent(std::size_t n);
   void queue_only_stop();
+  void reopen_stream();
+  void request_enable(hal::millis now);
 
   hal::byte_stream& stream_;
   const hal::clock& clock_;
@@ -170,6 +202,7 @@ class client {
   parser parser_{};
   link_state state_ = link_state::idle;
   bool lost_ = false;
+  bool lost_by_stream_ = false;
   bool loss_stop_sent_ = false;
   bool stream_up_ = true;
   std::uint8_t sync_step_ = 0;
@@ -177,6 +210,10 @@ class client {
   hal::millis deadline_ = 0;
   hal::millis last_tx_ms_ = 0;
   hal::millis last_sip_ms_ = 0;
+  hal::millis last_enable_ms_ = 0;
+  bool enable_sent_ = false;  // an ENABLE went out this session
+  bool commanded_motion_ = false;  // the last VEL/RVEL pair was not 0, 0
+  std::uint8_t still_sips_ = 0;    // SIPs in a row driven but not moving
   sip sip_{};
   sip scratch_{};
   std::uint16_t disc_mm_[max_discs]{};

@@ -1,5 +1,10 @@
-// The simulator as a Pioneer 1 PSOS robot on any hal::byte_stream (a pty,
-// a TCP connection, an in-memory pipe), per psos-protocol.md §6 and §8:
+// The simulator as a Pioneer PSOS robot on any hal::byte_stream (a pty,
+// a TCP connection, an in-memory pipe), per psos-protocol.md §6 and §8.
+// With a P2OS-family profile (e.g. psos::p3dx, rprime-sim --model p3dx) it
+// serves that model instead: SYNC2 subclass and factors of the profile, the
+// P2OS SIP layout (Flags word, fields after Digout), every disc in every
+// SIP, motors off until ENABLE 1, and CLOSE ending the connection as
+// MobileSim does (hangup_requested()). The Pioneer 1 default:
 //   wait state: echo SYNC0/SYNC1, answer SYNC2 with name / "Pioneer" /
 //     "psos1m", restart at SYNC0 on an out-of-order SYNC; OPEN (with or
 //     without an argument) opens;
@@ -36,6 +41,12 @@ struct psos_server_config {
   std::string name = "rprime-sim";      // SYNC2 robot name
   std::string robot_class = "Pioneer";  // SYNC2 class (ARIA checks it)
   std::string subclass = "psos1m";      // UNCONFIRMED: the strings a real PSOS sends (§2)
+  // The model served: its factors, limits and SIP layout. A profile whose
+  // layouts are P2OS only gets the P2OS behaviour above.
+  const psos::robot_profile* profile = &psos::pioneer1;
+  // P2OS model: the motor button is off / the e-stop is pressed: ENABLE is
+  // executed but the motors stay disabled (Flags bit 0 clear).
+  bool motors_locked_off = false;
   hal::millis sip_period_ms = 100;      // clock time between SIPs
   hal::millis watchdog_ms = 2000;       // UNCONFIRMED: PSOS's value; P2OS's default is 2 s
   std::uint8_t readings_per_sip = 3;    // discs fired per cycle. UNCONFIRMED: the real firing rate (ARCOS: 1 disc / 40 ms)
@@ -62,6 +73,9 @@ struct psos_server_stats {
   std::uint32_t watchdog_stops = 0;  // stops for want of a command
   std::uint32_t tx_dropped = 0;       // frames dropped: the stream would not take them
   std::uint32_t steps = 0;            // lock-step advances
+  std::uint32_t client_gone_stops = 0;  // sessions ended (robot stopped) because the client went away (TCP EOF)
+  std::uint32_t hangups = 0;          // P2OS model: connections ended on CLOSE
+  std::uint32_t enables = 0;          // ENABLE commands executed (P2OS model)
 };
 
 // The simulator as a Pioneer 1 PSOS robot on a byte stream: answers the
@@ -77,6 +91,18 @@ class psos_server {
 
   // Back to the wait state with the motors stopped (e.g. a new TCP client).
   void reset_session();
+  // The client went away (a TCP EOF): stop at once, back to the wait state,
+  // counted in client_gone_stops. A PTY has no EOF: its watchdog stays.
+  void client_gone();
+  // true once after a CLOSE to a P2OS model (MobileSim ends the
+  // connection): the caller closes the connection. Clears the request.
+  bool take_hangup();
+  // Clock time of the last well-formed packet (for an idle-session drop).
+  [[nodiscard]] hal::millis last_packet_ms() const { return last_rx_ms_; }
+  // false while a P2OS model's motors are off (until ENABLE 1).
+  [[nodiscard]] bool motors_enabled() const { return motors_enabled_; }
+  // true when serving the P2OS layout.
+  [[nodiscard]] bool p2os() const { return p2os_; }
 
   // Where the session is.
   [[nodiscard]] psos_server_state state() const { return state_; }
@@ -120,6 +146,9 @@ class psos_server {
   std::int16_t max_v_ = 400;
   std::int16_t max_w_ = 100;
   bool heading_mode_ = false;
+  bool p2os_ = false;
+  bool motors_enabled_ = true;
+  bool hangup_ = false;
   double heading_target_deg_ = 0.0;
   pose origin_{};
   hal::millis last_rx_ms_ = 0;

@@ -34,6 +34,7 @@ struct link_options {
   std::string serial;              // PSOS robot on a serial device
   std::uint32_t baud = 9600;  // serial rate
   std::string tcp;                 // PSOS robot at HOST:PORT
+  std::string robot_profile;       // PSOS: decode with this profile (a SYNC2 subclass, e.g. p3dx) whatever the robot says; "" = by SYNC2
   std::string can;                 // CAN robot on a SocketCAN interface
   bool safety_reflex = false;      // route the HAL through control::safety_reflex (off: the paper's setup)
 };
