@@ -20,6 +20,11 @@ if(TARGET rprime-sim AND TARGET rprime_posix AND TARGET rprime_control)
     LIBS rprime::psos rprime::posix rprime::control rprime::core rprime::panic_host rprime_test_fakes)
   target_compile_definitions(psos_pty_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
   add_dependencies(psos_pty_test rprime-sim)
+  rprime_add_test(psos_tcp_server_test LABELS psos sim
+    SOURCES tcp_server_test.cpp
+    LIBS rprime::psos rprime::posix rprime_test_fakes)
+  target_compile_definitions(psos_tcp_server_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
+  add_dependencies(psos_tcp_server_test rprime-sim)
   rprime_add_test(psos_tcp_test LABELS psos
     SOURCES tcp_integration_test.cpp
     LIBS rprime::psos rprime::posix rprime_test_fakes)
@@ -32,6 +37,11 @@ if(TARGET rprime-sim AND TARGET rprime_host)
     LIBS rprime_host rprime::posix rprime::panic_host)
   target_compile_definitions(psos_cli_eval_tcp_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
   add_dependencies(psos_cli_eval_tcp_test rprime-sim)
+  rprime_add_test(psos_cli_p2os_tcp_test LABELS psos cli
+    SOURCES cli_p2os_tcp_test.cpp
+    LIBS rprime_host rprime::posix rprime::panic_host)
+  target_compile_definitions(psos_cli_p2os_tcp_test PRIVATE RPRIME_SIM_EXE="$<TARGET_FILE:rprime-sim>")
+  add_dependencies(psos_cli_p2os_tcp_test rprime-sim)
 endif()
 if(TARGET rprime_host)
   rprime_add_test(psos_stale_link_cli_test LABELS psos cli

@@ -23,13 +23,15 @@ class sim_process {
   sim_process() = default;
   sim_process(const sim_process&) = delete;  // owns a child and a pipe
   sim_process& operator=(const sim_process&) = delete;
-  // Starts `exe args...`; returns false if it could not be spawned.
-  bool start(const std::string& exe, const std::vector<std::string>& args) {
+  // Starts `exe args...` (its stderr too on the same pipe with
+  // `merge_stderr`); returns false if it could not be spawned.
+  bool start(const std::string& exe, const std::vector<std::string>& args, bool merge_stderr = false) {
     int out[2];
     if (::pipe(out) != 0) return false;
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+    if (merge_stderr) posix_spawn_file_actions_adddup2(&fa, out[1], 2);
     posix_spawn_file_actions_addclose(&fa, out[0]);
     std::vector<std::string> all{exe};
     all.insert(all.end(), args.begin(), args.end());
@@ -62,6 +64,10 @@ class sim_process {
       }
     }
     return {};
+  }
+  // Sends `sig` (e.g. SIGSTOP / SIGCONT to freeze and resume it).
+  void signal(int sig) {
+    if (pid_ > 0) ::kill(pid_, sig);
   }
   void kill_hard() {
     if (pid_ > 0) {

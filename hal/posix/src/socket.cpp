@@ -209,6 +209,10 @@ void tcp_server::accept_one() {
 
 std::uint32_t tcp_server::refuse_waiting(std::string* last_peer) {
   if (listen_fd_ < 0 || !has_client()) return 0;
+  // A client that has already closed (its EOF not read yet) is no reason
+  // to refuse the next one: the next read() ends its session, then accepts.
+  pollfd p{fd(), POLLRDHUP, 0};
+  if (::poll(&p, 1, 0) > 0 && (p.revents & (POLLRDHUP | POLLHUP | POLLERR)) != 0) return 0;
   std::uint32_t n = 0;
   for (;;) {
     sockaddr_storage a{};
