@@ -103,6 +103,7 @@ void psos_server::open_session(hal::millis now) {
   last_step_ms_ = now;
   motion_since_sip_ = false;
   first_sip_ = true;
+  sip_unanswered_ = false;
 }
 
 void psos_server::send(const psos::frame& f) {
@@ -177,7 +178,6 @@ void psos_server::on_wait_packet(const psos::packet_view& p, hal::millis now) {
 }
 
 void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
-  (void)now;
   const auto int_arg = [&](std::int32_t& out) {
     const auto r = psos::decode_int_arg(p);
     if (!r.ok()) {
@@ -187,10 +187,21 @@ void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
     out = r.value();
     return true;
   };
-  const auto motion = [&] {
+  // `ends_cycle`: in lock-step, the command completes the client's command
+  // for this cycle (RVEL after its VEL, VEL2, HEAD, DHEAD); a VEL alone
+  // waits for its RVEL (or the idle rule).
+  const auto motion = [&](bool ends_cycle = true) {
     ++stats_.motion_commands;
     watchdog_stopped_ = false;
+    if (!ends_cycle) return;
     motion_since_sip_ = true;
+    if (sip_unanswered_) {
+      sip_unanswered_ = false;
+      const hal::millis lat = hal::elapsed_ms(sip_sent_ms_, now);
+      ++stats_.answered_sips;
+      stats_.latency_ms_sum += lat;
+      if (lat > stats_.latency_ms_max) stats_.latency_ms_max = lat;
+    }
   };
   std::int32_t a = 0;
   switch (static_cast<command>(p.type)) {
@@ -218,7 +229,7 @@ void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
     case command::vel:
       if (!int_arg(a)) return;
       v_ = clamp_to(a, max_v_);
-      motion();
+      motion(false);
       break;
     case command::rvel:
       if (!int_arg(a)) return;
@@ -395,6 +406,8 @@ void psos_server::send_sip() {
   }
   send(psos::encode_sip(s).value());
   ++stats_.sips;
+  sip_unanswered_ = true;
+  sip_sent_ms_ = clock_.now_ms();
   motion_since_sip_ = false;
 }
 
