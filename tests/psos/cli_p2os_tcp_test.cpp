@@ -119,7 +119,7 @@ TEST_CASE("rprime train --tcp with the robot's motors off learns nothing and exi
   (void)std::system(("rm -rf '" + dir + "'").c_str());
 }
 
-TEST_CASE("--robot-profile naming no model is refused with the known ones", "[psos][cli][p2os]") {
+TEST_CASE("a --robot-profile naming no model is refused with the known ones", "[psos][cli][p2os]") {
   psos::test::sim_process sim;
   const std::string where = start_sim(sim, {"--model", "p3dx"});
   std::string out, err;
