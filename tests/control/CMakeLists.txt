@@ -9,7 +9,3 @@ rprime_add_test(control_safety_reflex_test LABELS control
 rprime_add_test(control_psos_loop_test LABELS control psos
   SOURCES psos_loop_test.cpp
   LIBS rprime::control rprime::psos rprime::panic_host rprime_test_fakes)
-
-rprime_add_test(control_reflex_deadlock_sim_test LABELS control sim
-  SOURCES reflex_deadlock_sim_test.cpp
-  LIBS rprime::control rprime::sim rprime::panic_host)

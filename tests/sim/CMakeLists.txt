@@ -13,3 +13,6 @@ rprime_add_test(sim_control_loop_test LABELS sim SOURCES control_loop_test.cpp
   LIBS ${sim_test_libs} rprime::control rprime::core rprime::panic_host)
 rprime_add_test(sim_fuzz_test LABELS sim SOURCES fuzz_test.cpp LIBS ${sim_test_libs})
 target_compile_definitions(sim_fuzz_test PRIVATE RPRIME_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# The safety reflex in the geometry where it used to hold the robot for ever.
+rprime_add_test(sim_reflex_deadlock_test LABELS sim control SOURCES reflex_deadlock_test.cpp
+  LIBS ${sim_test_libs} rprime::control rprime::panic_host)

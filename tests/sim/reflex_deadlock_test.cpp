@@ -27,7 +27,7 @@ sim::world wall_behind_box_ahead() {
 
 }  // namespace
 
-TEST_CASE("the reflex does not hold a robot with a wall behind and a box ahead", "[control][sim]") {
+TEST_CASE("the reflex does not hold a robot with a wall behind and a box ahead", "[sim][control]") {
   sim::robot_config rc;
   rc.sonar.noise_fraction = 0.0;
   rc.sonar.dropout = 0.0;
