@@ -130,3 +130,12 @@ TEST_CASE("a --robot-profile naming no model is refused with the known ones", "[
   CHECK_THAT(err, Catch::Contains("--robot-profile 'p3dx-lms': not a known robot model; known: "));
   CHECK_THAT(err, Catch::Contains("p3dx"));
 }
+
+TEST_CASE("--tcp to a port nobody listens on says connection refused", "[psos][cli]") {
+  std::string out, err;
+  const int rc = run_rprime({"train", "--tcp", "127.0.0.1:1", "--steps", "10", "--no-plot", "--out", "/tmp/rprime-never"},
+                            out, err);
+  CHECK(rc != 0);
+  CHECK_THAT(err, Catch::Contains("--tcp 127.0.0.1:1: connection refused"));
+  CHECK_THAT(err, !Catch::Contains("no PSOS robot answered"));
+}

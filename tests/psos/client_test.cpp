@@ -522,3 +522,21 @@ TEST_CASE("a sync round with no answer reopens a stream that can", "[psos][clien
   CHECK(r.wire.reopens == 1);
   CHECK(r.c.stats().sync_attempts == 2);
 }
+
+TEST_CASE("a link lost to the stream failing says so, a silent one says no SIP", "[psos][client]") {
+  rig r;
+  r.connect();
+  r.wire.closed = true;  // the peer hung up
+  r.step(1);
+  REQUIRE(r.c.lost());
+  CHECK(r.c.lost_by_stream());
+  r.wire.closed = false;
+  r.reply(test::bytes_of(pulse()));
+  r.reply(test::bytes_of(open()));
+  r.reply(test::sync2_reply("a", "Pioneer", "psos1m"));
+  r.reply(test::sip_bytes());
+  REQUIRE(r.c.connected());
+  r.step(1000);  // silent
+  REQUIRE(r.c.lost());
+  CHECK_FALSE(r.c.lost_by_stream());
+}

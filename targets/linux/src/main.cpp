@@ -36,6 +36,11 @@ int run(session& s, const options& o) {
   }
   int rc = 0;
   while (g_stop == 0 && (o.steps == 0 || s.stats().steps < o.steps)) {
+    if (const char* sub = s.refused_subclass(); sub != nullptr) {
+      std::fprintf(stderr, "rprime-linux: unknown robot subclass '%s'; known: %s\n", sub, psos::known_subclasses);
+      rc = 1;
+      break;
+    }
     if (!s.run_once()) {
       idle_1ms();
       continue;

@@ -65,6 +65,10 @@ status session::shutdown() {
   return s;
 }
 
+const char* session::refused_subclass() const {
+  return psos_ && psos_->link().state() == psos::link_state::refused ? psos_->link().robot_subclass() : nullptr;
+}
+
 bool session::link_up() const { return psos_ ? psos_->link().connected() : can_->link_up(); }
 
 std::string session::link_summary() const {

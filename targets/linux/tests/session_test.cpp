@@ -2,11 +2,13 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "fakes/fake_hal.hpp"
 #include "rprime/firmware/scripted_robot.hpp"
 #include "rprime/linux/options.hpp"
 #include "rprime/linux/session.hpp"
+#include "rprime/psos/packet.hpp"
 
 using namespace rprime;
 using namespace rprime::linux_target;
@@ -115,4 +117,24 @@ TEST_CASE("rprime-linux policy files round-trip and reject junk", "[targets][lin
   CHECK(err.find("not a policy image") != std::string::npos);
   CHECK(load_policy("no/such/file.rppi", t.controller(), err) == status::not_found);
   std::remove(path.c_str());
+}
+
+TEST_CASE("rprime-linux session: a robot of an unknown model is refused, not decoded as a Pioneer 1",
+          "[targets][linux]") {
+  fakes::manual_clock clock;
+  fakes::fake_byte_stream wire;
+  session s{wire, clock, run_mode::learn};
+  const auto push = [&](std::uint8_t type, const std::vector<std::uint8_t>& data) {
+    const auto f = psos::frame::make(type, data.data(), data.size()).value();
+    wire.push(std::vector<std::uint8_t>(f.data(), f.data() + f.size()));
+    for (int i = 0; i < 3; ++i) (void)s.run_once();
+  };
+  push(0, {});
+  push(1, {});
+  const std::string ident = std::string("lab") + '\0' + "Pioneer" + '\0' + "peoplebot" + '\0';
+  push(2, std::vector<std::uint8_t>(ident.begin(), ident.end()));
+  REQUIRE(s.refused_subclass() != nullptr);
+  CHECK(std::string(s.refused_subclass()) == "peoplebot");
+  CHECK_FALSE(s.link_up());
+  CHECK(s.stats().steps == 0);
 }

@@ -65,6 +65,9 @@ class session {
   [[nodiscard]] const control::loop<controller_type>& loop() const { return *loop_; }
   // true while the robot link is up.
   [[nodiscard]] bool link_up() const;
+  // PSOS: the robot's SYNC2 subclass (when no profile covers it, so the
+  // session stopped: psos::link_state::refused), else nullptr.
+  [[nodiscard]] const char* refused_subclass() const;
   // "psos" or "can" link counters in one line, for logs.
   [[nodiscard]] std::string link_summary() const;
 
