@@ -131,7 +131,7 @@ TEST_CASE("a --robot-profile naming no model is refused with the known ones", "[
   CHECK_THAT(err, Catch::Contains("p3dx"));
 }
 
-TEST_CASE("--tcp to a port nobody listens on says connection refused", "[psos][cli]") {
+TEST_CASE("rprime train with --tcp to a port nobody listens on says connection refused", "[psos][cli]") {
   std::string out, err;
   const int rc = run_rprime({"train", "--tcp", "127.0.0.1:1", "--steps", "10", "--no-plot", "--out", "/tmp/rprime-never"},
                             out, err);
