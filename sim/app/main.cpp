@@ -365,7 +365,6 @@ int run(int argc, char** argv) {
     if (o.duration_s > 0 && hal::elapsed_ms(started, now) >= static_cast<hal::millis>(o.duration_s * 1000)) break;
   }
   view.stop();
-  print_stats(server);
   print_stats(server, tcp, counts);
   return 0;
 }

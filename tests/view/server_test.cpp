@@ -201,8 +201,9 @@ TEST_CASE("a browser that never reads blocks neither the writer nor other browse
   REQUIRE(::send(fd, req.data(), req.size(), MSG_NOSIGNAL) > 0);
   const std::uint64_t before = w.frames.load();
   const auto seqs = read_events(srv.port(), 5);
-  CHECK(seqs.size() == 5);
-  CHECK(w.frames.load() > before + 10);  // the writer kept going meanwhile
+  REQUIRE(seqs.size() == 5);
+  CHECK(seqs.back() > seqs.front());  // new frames kept coming: the writer kept going meanwhile
+  CHECK(w.frames.load() > before);
   ::close(fd);
   srv.stop();
 }

@@ -17,7 +17,7 @@
 #include "rprime/view/publisher.hpp"
 #include "rprime/view/server.hpp"
 
-namespace CLI {
+namespace CLI {  // NOLINT(readability-identifier-naming): CLI11's namespace
 class App;
 }
 
