@@ -119,8 +119,8 @@ int run(int argc, char** argv) {
                  "motors off until ENABLE, CLOSE ends the connection")
       ->capture_default_str();
   app.add_flag("--motors-off", o.motors_off,
-               "with a P2OS --model: the motor button is off (or the e-stop pressed): ENABLE leaves the motors "
-               "disabled and the SIP Flags say so");
+               "the motor power is off: a P2OS --model keeps its motors disabled after ENABLE (the SIP Flags "
+               "say so); a Pioneer 1 accepts motion commands and does not move (PSOS has no such flag)");
   app.add_option("--idle-drop", o.idle_drop_s,
                  "TCP: drop a client that sends no valid packet for this many seconds (0 = never)")
       ->check(CLI::Range(0.0, 3600.0))
@@ -265,10 +265,7 @@ int run(int argc, char** argv) {
   cfg.lockstep = o.lockstep;
   cfg.profile = model;
   cfg.motors_locked_off = o.motors_off;
-  if (o.motors_off && model == &psos::pioneer1) {
-    std::fprintf(stderr, "rprime-sim: --motors-off needs a P2OS --model (PSOS has no motors flag)\n");
-    return 2;
-  }
+
   if (model != &psos::pioneer1) cfg.subclass = o.model;
   std::unique_ptr<sim::paced_stream> paced;
   if (o.pace_baud > 0) paced = std::make_unique<sim::paced_stream>(*stream, real, o.pace_baud);

@@ -119,6 +119,19 @@ TEST_CASE("rprime train --tcp with the robot's motors off learns nothing and exi
   (void)std::system(("rm -rf '" + dir + "'").c_str());
 }
 
+TEST_CASE("a Pioneer 1 (PSOS, no motors flag) that does not move while driven stops the run", "[psos][cli]") {
+  psos::test::sim_process sim;
+  const std::string where = start_sim(sim, {"--motors-off"});
+  std::string out, err;
+  const int rc = run_rprime({"train", "--tcp", where, "--teacher-steps", "200", "--steps", "600", "--no-plot",
+                             "--out", "/tmp/rprime-never"},
+                            out, err);
+  INFO(out << err);
+  CHECK(rc != 0);
+  CHECK_THAT(err, Catch::Contains("the robot does not move while driven"));
+  CHECK_THAT(out, !Catch::Contains("learning phase: 600 steps"));
+}
+
 TEST_CASE("a --robot-profile naming no model is refused with the known ones", "[psos][cli][p2os]") {
   psos::test::sim_process sim;
   const std::string where = start_sim(sim, {"--model", "p3dx"});

@@ -53,7 +53,7 @@ psos_server::psos_server(hal::byte_stream& stream, simulator& sim, const hal::cl
   if (cfg_.max_substep_ms == 0) cfg_.max_substep_ms = 1;
   if (cfg_.profile == nullptr) cfg_.profile = &psos::pioneer1;
   p2os_ = cfg_.profile->layouts == psos::layout_p2os;
-  motors_enabled_ = !p2os_;
+  motors_enabled_ = !p2os_ && !cfg_.motors_locked_off;
 }
 
 void psos_server::client_gone() {

@@ -126,6 +126,18 @@ class psos_link final : public robot_link {
   // motors_off_sips of them (ENABLE having been sent) the run stops.
   status motors_check() {
     const psos::client& c = bot_->link();
+    // PSOS has no motors flag: driven and not moving for as long means the same.
+    if (c.odometry_stalled()) {
+      if (++stalled_ >= motors_off_sips) {
+        std::fprintf(stderr,
+                     "rprime: the robot does not move while driven: odometry unchanged and wheel speeds 0 for %u "
+                     "SIPs in a row (motor power off, or the wheels blocked). Check the robot and run again.\n",
+                     stalled_);
+        return status::unsupported;
+      }
+    } else {
+      stalled_ = 0;
+    }
     if (c.motors_enabled()) {
       motors_off_ = 0;
       return status::ok;
@@ -189,6 +201,7 @@ class psos_link final : public robot_link {
   posix::tcp_client* tcp_ = nullptr;  // the stream, when it is TCP
   std::string tcp_text_;
   std::uint32_t motors_off_ = 0;
+  std::uint32_t stalled_ = 0;  // SIPs in a row with client::odometry_stalled()
   bool closed_ = false;
   hal::millis last_report_ms_ = 0;
   std::uint32_t last_sips_ = 0;

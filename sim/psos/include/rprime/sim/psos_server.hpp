@@ -47,8 +47,9 @@ struct psos_server_config {
   // The model served: its factors, limits and SIP layout. A profile whose
   // layouts are P2OS only gets the P2OS behaviour above.
   const psos::robot_profile* profile = &psos::pioneer1;
-  // P2OS model: the motor button is off / the e-stop is pressed: ENABLE is
-  // executed but the motors stay disabled (Flags bit 0 clear).
+  // The motor power is off (P2OS: the motor button or e-stop; ENABLE is
+  // executed but the motors stay disabled, Flags bit 0 clear). PSOS has no
+  // flag: motion commands are accepted and the robot does not move.
   bool motors_locked_off = false;
   hal::millis sip_period_ms = 100;      // clock time between SIPs
   hal::millis watchdog_ms = 2000;       // UNCONFIRMED: PSOS's value; P2OS's default is 2 s
