@@ -9,5 +9,7 @@ rprime_add_library(rprime_core ALIAS core FREESTANDING
     src/agent.cpp
     src/agent_counters.cpp
     src/agent_none.cpp
+    src/agent_shielded.cpp
+    src/turn_encoder.cpp
     src/interpolating_agent.cpp
     src/policy_image.cpp)

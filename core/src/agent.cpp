@@ -17,6 +17,9 @@ const char* describe_invalid(const agent_config& c) {
   if (!in_unit(c.alpha) || c.alpha.raw == 0) return "alpha must be in (0, 1]";
   if (!in_unit(c.beta) || c.beta.raw == 0) return "beta must be in (0, 1]";
   if (!in_unit(c.epsilon)) return "epsilon must be in [0, 1]";
+  if (!in_unit(c.epsilon_final) || (c.epsilon_decay != 0 && c.epsilon_final.raw > c.epsilon.raw)) {
+    return "final epsilon must be in [0, epsilon]";
+  }
   if (c.phi_power < 1 || c.phi_power > 4) return "phi power must be in [1, 4]";
   if (c.rho_init.raw == std::numeric_limits<std::int32_t>::min() || abs_raw(c.rho_init) > max_abs_reward * q16::one_raw) {
     return "initial rho must be within [-1000, 1000]";
@@ -56,8 +59,19 @@ status agent::configure(const agent_config& c) {
   reward_of_[index_of(action::spin_right)] = c.rewards.spin_right;
   reward_of_[index_of(action::spin_left)] = c.rewards.spin_left;
   reward_of_[index_of(action::backward)] = c.rewards.backward;
+  restart_epsilon();
   reseed();
   return status::ok;
+}
+
+void agent::restart_epsilon() {
+  epsilon_now_ = config_.epsilon.raw;
+  epsilon_left_ = config_.epsilon_decay;
+  // A division at configuration time, never in a step.
+  epsilon_drop_ = config_.epsilon_decay == 0
+                      ? 0
+                      : static_cast<std::int32_t>(static_cast<std::uint32_t>(config_.epsilon.raw - config_.epsilon_final.raw) /
+                                                  config_.epsilon_decay);
 }
 
 void agent::reseed() {
@@ -74,6 +88,8 @@ void agent::reset() {
   last_ = step_record{};
   has_prev_ = false;
   rho_loaded_ = false;
+  prev_allowed_ = 0xF;
+  restart_epsilon();
   reseed();
 }
 

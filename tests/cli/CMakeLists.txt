@@ -47,3 +47,10 @@ set_tests_properties(cli_emit_parallel_merge PROPERTIES LABELS cli SKIP_RETURN_C
 rprime_add_test(cli_learning_curve_test LABELS cli
   SOURCES learning_curve_test.cpp
   LIBS rprime_host rprime::panic_host)
+
+# The recommended learner's behaviour goals on the validation world (fresh
+# seeds, thresholds in the file). A behaviour test: CI's release-speed test
+# stage runs it; the sanitizer stage skips it (20-asan.sh).
+rprime_add_test(cli_roaming_test LABELS learning
+  SOURCES roaming_test.cpp
+  LIBS rprime_host rprime::panic_host)

@@ -53,14 +53,14 @@ TEST_CASE("train saves a table, eval runs it, train --resume continues from it")
 
   const auto insp = run_rprime({"inspect", d / "resumed.rpt"});
   CHECK(insp.code == 0);
-  CHECK(insp.out.find("algo rprime") != std::string::npos);
+  CHECK(insp.out.find("algo qprime") != std::string::npos);  // the default learner (--variant default)
 }
 
 TEST_CASE("a whole train run is bit-identical for a seed and differs across seeds") {
   temp_dir d;
-  const auto a = run_rprime(with({"train", "--out", d / "a", "--seed", "7", "--algo", "r"}, short_train));
-  const auto b = run_rprime(with({"train", "--out", d / "b", "--seed", "7", "--algo", "r"}, short_train));
-  const auto c = run_rprime(with({"train", "--out", d / "c", "--seed", "8", "--algo", "r"}, short_train));
+  const auto a = run_rprime(with({"train", "--paper", "--out", d / "a", "--seed", "7", "--algo", "r"}, short_train));
+  const auto b = run_rprime(with({"train", "--paper", "--out", d / "b", "--seed", "7", "--algo", "r"}, short_train));
+  const auto c = run_rprime(with({"train", "--paper", "--out", d / "c", "--seed", "8", "--algo", "r"}, short_train));
   REQUIRE(a.code == 0);
   REQUIRE(b.code == 0);
   REQUIRE(c.code == 0);
@@ -157,4 +157,32 @@ TEST_CASE("experiment --sweep runs every combination") {
   std::size_t rows = 0;
   for (char ch : slurp(d / "runs.csv")) rows += ch == '\n' ? 1 : 0;
   CHECK(rows == 1 + 4 * 2 * 2);
+}
+
+TEST_CASE("train runs the default learner unless --paper, which reproduces the paper table, and learner options need --paper") {
+  temp_dir d;
+  REQUIRE(!d.path.empty());
+  // The paper's R' at its settings, seed 1 (2000 teacher + 8000 learning steps).
+  const auto p = run_rprime({"train", "--paper", "--seed", "1", "--out", d / "p", "--no-plot"});
+  INFO(p.out << p.err);
+  REQUIRE(p.code == 0);
+  CHECK(p.out.find("table CRC 107bcb1b") != std::string::npos);
+  CHECK(p.out.find("2000 teacher steps (scripted avoider) + 8000 learning steps") != std::string::npos);
+  CHECK(nlohmann::json::parse(slurp(d / "p/summary.json"))["learner"] == "paper");
+
+  const auto q = run_rprime(with({"train", "--seed", "1", "--out", d / "q"}, short_train));
+  INFO(q.out << q.err);
+  REQUIRE(q.code == 0);
+  CHECK(q.out.find("learner: --variant default") != std::string::npos);
+  CHECK(q.out.find("encoder turn") != std::string::npos);
+  CHECK(nlohmann::json::parse(slurp(d / "q/summary.json"))["learner"] == "default");
+
+  const auto bad = run_rprime({"train", "--epsilon", "0.2", "--out", d / "x", "--no-plot"});
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("--epsilon sets the paper's learner: add --paper") != std::string::npos);
+  const auto both = run_rprime({"train", "--paper", "--variant", "q", "--out", d / "y", "--no-plot"});
+  CHECK(both.code == 2);
+  const auto unknown = run_rprime({"train", "--variant", "sarsa", "--out", d / "z", "--no-plot"});
+  CHECK(unknown.code == 2);
+  CHECK(unknown.err.find("sarsa") != std::string::npos);
 }

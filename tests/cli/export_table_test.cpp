@@ -20,7 +20,7 @@ std::vector<std::uint8_t> bytes_of(const std::string& path) {
 
 TEST_CASE("export-table writes a slot the firmware's loader accepts, with the generation stamped") {
   temp_dir d;
-  REQUIRE(run_rprime({"train", "--teacher-steps", "200", "--steps", "300", "--seed", "3", "--no-plot", "--out",
+  REQUIRE(run_rprime({"train", "--paper", "--teacher-steps", "200", "--steps", "300", "--seed", "3", "--no-plot", "--out",
                       d.path, "--save", d / "t.rpt"})
               .code == 0);
   const auto r = run_rprime({"export-table", d / "t.rpt", d / "slot.bin", "--generation", "100"});
@@ -55,7 +55,7 @@ TEST_CASE("export-table matches the firmware tree's tools/export-table byte for 
   // The paper's table is a version-1 image, a variant's (phi^2) a version-2 one: the firmware's slots hold either.
   const std::string phi_power = GENERATE("1", "2");
   temp_dir d;
-  REQUIRE(run_rprime({"train", "--teacher-steps", "100", "--steps", "100", "--seed", "5", "--phi-power", phi_power,
+  REQUIRE(run_rprime({"train", "--paper", "--teacher-steps", "100", "--steps", "100", "--seed", "5", "--phi-power", phi_power,
                       "--no-plot", "--out", d.path, "--save", d / "t.rpt"})
               .code == 0);
   REQUIRE(run_rprime({"export-table", d / "t.rpt", d / "cpp.bin", "--generation", "7"}).code == 0);
@@ -67,7 +67,7 @@ TEST_CASE("export-table matches the firmware tree's tools/export-table byte for 
 
 TEST_CASE("export-table refuses damaged tables and slots too small, naming the file") {
   temp_dir d;
-  REQUIRE(run_rprime({"train", "--teacher-steps", "50", "--steps", "50", "--no-plot", "--out", d.path, "--save",
+  REQUIRE(run_rprime({"train", "--paper", "--teacher-steps", "50", "--steps", "50", "--no-plot", "--out", d.path, "--save",
                       d / "t.rpt"})
               .code == 0);
   std::string bytes = slurp(d / "t.rpt");

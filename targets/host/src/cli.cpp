@@ -249,6 +249,10 @@ struct train_opts {
   std::string log;
   bool no_plot = false;
   bool teacher_given = false;
+  bool paper = false;             // --paper: the paper's learner, as the learner options say
+  std::string variant = "default";  // otherwise this registered variant (host/variants.hpp)
+  bool steps_given = false;
+  std::string learner_option;     // a learner option given on the command line ("" if none)
 };
 
 // Saves a checkpoint after an interrupted run and reports it.
@@ -353,8 +357,28 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   core::band_config bc;
   std::string problem;
   if (!build_agent(o.agent, ac, bc, problem)) return usage(err, problem);
+  encoder_kind enc = encoder_of(o.agent);
+  const variant_def* variant = nullptr;
+  if (!o.paper) {
+    if (!o.learner_option.empty()) {
+      return usage(err, o.learner_option + " sets the paper's learner: add --paper (the default learner is --variant " +
+                            o.variant + ")");
+    }
+    arm_def arm;
+    std::string why;
+    if (!parse_arm(o.variant, arm, why) || arm.reflex) return usage(err, "--variant: " + (why.empty() ? o.variant + ": +reflex is for rprime experiment" : why));
+    variant = arm.variant;
+    run_spec rs;
+    rs.agent = ac;
+    rs.bands = bc;
+    variant->apply(rs);
+    ac = rs.agent;
+    bc = rs.bands;
+    enc = rs.encoder;
+    if (!o.steps_given) o.steps = 20000;  // the recommended learner's length (the paper's is 8000)
+  }
   ac.seed = agent_seed(o.link.seed);
-  auto ctrl = std::make_unique<controller>(encoder_of(o.agent));
+  auto ctrl = std::make_unique<controller>(enc);
   if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(bc) != status::ok) {
     return usage(err, "configuration refused by the controller");
   }
@@ -377,6 +401,9 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   std::unique_ptr<csv_log_sink> log;
   if (!open_log(o.log, log, e)) return usage(err, e);
   out << "rprime train: " << core::to_string(ac.algo) << " on " << link->describe() << ", seed " << o.link.seed
+      << "\n";
+  out << "  learner: " << (variant != nullptr ? std::string("--variant ") + variant->name + " (" + variant->description + ")"
+                                              : std::string("--paper (Faria & Romero's setup)"))
       << "\n";
   if (ctrl->encoder() != encoder_kind::three || core::image_version_for(ac) != 1) {
     out << "  variant: encoder " << to_string(ctrl->encoder()) << (ac.interpolate ? ", interpolated" : ", crisp");
@@ -479,6 +506,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   }
   nlohmann::ordered_json j;
   j["schema"] = "rprime-train/1";
+  j["learner"] = variant != nullptr ? variant->name : "paper";
   j["algo"] = core::to_string(ac.algo);
   j["encoder"] = to_string(ctrl->encoder());
   j["interpolate"] = ac.interpolate;
@@ -996,7 +1024,24 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                                       "steps driven by the scripted avoider (the paper's keyboard); 0 with --resume")
                         ->capture_default_str()
                         ->check(CLI::Range(0ull, 100000000ull));
-  train->add_option("--steps", to.steps, "learning steps after the teacher")->capture_default_str()->check(CLI::Range(0ull, 100000000ull));
+  auto* train_steps = train->add_option("--steps", to.steps, "learning steps after the teacher (default 20000; 8000 with --paper)")
+                          ->check(CLI::Range(0ull, 100000000ull));
+  auto* paper_flag = train->add_flag("--paper", to.paper,
+                                     "the paper's learner (R', 65 states, its rewards, 8000 steps): the learner options "
+                                     "below describe it; without --paper they are refused");
+  std::string train_variants = "the learner (without --paper): ";
+  for (const variant_def& v : variants()) train_variants += std::string("\n    ") + v.name + ": " + v.description;
+  train->add_option("--variant", to.variant, train_variants)->capture_default_str()->excludes(paper_flag);
+  // The learner options add_agent_options() registered: only with --paper.
+  std::vector<CLI::Option*> train_learner_opts;
+  for (CLI::Option* opt : train->get_options()) {
+    const std::string n = opt->get_name();
+    for (const char* l : {"--algo", "--encoder", "--interpolate", "--prune", "--phi-power", "--rho-init", "--beta-anneal",
+                          "--eta", "--beta", "--phi", "--band-scale", "--alpha", "--epsilon", "--gamma", "--boundaries",
+                          "--half-widths", "--rewards"}) {
+      if (n == l) train_learner_opts.push_back(opt);
+    }
+  }
   train->add_option("--save", to.save, "where to save the table (default OUT/table.rpt)");
   train->add_option("--resume", to.resume, "continue from this saved table")->check(CLI::ExistingFile);
   train->add_option("--out", to.out, "output directory: table, windows.csv, trajectory.csv, summary.json, plots")->capture_default_str();
@@ -1100,6 +1145,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   if (*run) return do_run(ro, out, err);
   if (*train) {
     to.teacher_given = teach_opt->count() > 0;
+    to.steps_given = train_steps->count() > 0;
+    for (const CLI::Option* opt : train_learner_opts) {
+      if (opt->count() > 0 && to.learner_option.empty()) to.learner_option = opt->get_name();
+    }
     return do_train(to, out, err);
   }
   if (*eval) return do_eval(eo, out, err);

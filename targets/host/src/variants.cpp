@@ -70,12 +70,32 @@ void seven_interp8(run_spec& r) {
   r.agent.prune = 8;
 }
 
+// The recommended learner (docs/EXPERIMENTS.md, "A learner that roams"):
+// Q' (r' = phi * r, gamma 0.9) on the paper's three signals plus the turn
+// in progress (195 states), every step shielded (no forward into a nearest
+// front, backward only on a bump, no spin reversing the turn), spins
+// rewarded 0 instead of 50 (a safe spin must not pay for ever), epsilon
+// falling from 0.1 to 0.01 over 20000 learning steps. The other rewards,
+// alpha, gamma and the bands are the paper's.
+void recommended(run_spec& r) {
+  r.encoder = encoder_kind::turn;
+  r.agent.algo = core::algorithm::qprime;
+  r.agent.rewards.spin_right = core::q16{};
+  r.agent.rewards.spin_left = core::q16{};
+  r.agent.epsilon_final = core::q30::from_double(0.01);
+  r.agent.epsilon_decay = 20000;
+}
+
 constexpr std::string_view reflex_suffix = "+reflex";
 
 }  // namespace
 
 const std::vector<variant_def>& variants() {
   static const std::vector<variant_def> defs{
+      {"default",
+       "the recommended learner: Q' on the three signals + turn memory (195 states), shielded steps, spins "
+       "rewarded 0, epsilon 0.1 -> 0.01 over 20000 steps",
+       recommended},
       {"r", "R-learning (average reward), as published", algo_r},
       {"rprime", "R'-learning: R with r' = phi * r, phi of the state reached (the paper's, Fig. 6)", algo_rprime},
       {"q", "Q-learning (discounted, gamma), as published", algo_q},

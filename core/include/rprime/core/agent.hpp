@@ -143,6 +143,14 @@ struct agent_config {
   // images so a host rebuilds the controller type that learned the table.
   bool interpolate = false;
   std::uint8_t prune = 0;         // interpolation: keep the K heaviest neighbours, 0 = all
+  // Decaying exploration, read by the shielded step only (step_shielded,
+  // roaming_controller): ε falls linearly from `epsilon` towards
+  // `epsilon_final` over the first `epsilon_decay` learn steps since reset()
+  // or configure(),
+  // by floor((ε − ε_final) / epsilon_decay) per learn step, then stays;
+  // 0 = constant ε. Not recorded in policy images (only learning reads it).
+  q30 epsilon_final{};
+  std::uint32_t epsilon_decay = 0;
   // Field-wise equality.
   friend constexpr bool operator==(const agent_config&, const agent_config&) = default;
 };
@@ -321,11 +329,21 @@ class agent {
   action step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher,
                     const fuzzy_neighbour* next, std::uint8_t next_count, const fuzzy_neighbour* prev,
                     std::uint8_t prev_count);
+  // The shielded step (agent_shielded.cpp): the crisp step's rules, rewards,
+  // draws and tie rule, restricted to the actions whose bit is set in
+  // `allowed` (bit a for action a) in s': the update's max over s' and the
+  // greedy choice range over them only, and an exploring draw of a
+  // forbidden action takes the greedy one instead. A teach step takes the
+  // teacher's action whatever the mask. ε decays as agent_config says.
+  // pre: state < state_count(), allowed & 0xF != 0, else panic().
+  action step_shielded(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher, std::uint8_t allowed);
 
  private:
   friend struct detail::image_access;
 
   void reseed();
+  // ε back to config().epsilon, its decay restarted (reset, configure).
+  void restart_epsilon();
   // Every write of ρ: keeps rho16_ its rounding to q16 (what rho() returns).
   void set_rho(acc32 r) {
     rho_ = r;
@@ -354,6 +372,12 @@ class agent {
   agent_config config_{};
   step_record last_{};
   bool rho_loaded_ = false;  // ρ came from a policy image since reset(): configure() keeps it
+  // The shielded step's state: the previous step's mask, ε now (q30 raw),
+  // its per-learn-step decrement and the learn steps it still falls for.
+  std::uint8_t prev_allowed_ = 0xF;
+  std::int32_t epsilon_now_ = 0;
+  std::int32_t epsilon_drop_ = 0;
+  std::uint32_t epsilon_left_ = 0;
 };
 
 }  // namespace rprime::core

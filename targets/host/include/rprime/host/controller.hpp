@@ -22,6 +22,7 @@
 #include "rprime/core/policy_image.hpp"
 #include "rprime/core/state_encoder.hpp"
 #include "rprime/core/table_encoder.hpp"
+#include "rprime/core/turn_encoder.hpp"
 
 namespace rprime::host {
 
@@ -30,14 +31,15 @@ namespace rprime::host {
 enum class encoder_kind : std::uint8_t {
   three = core::three_signal_encoder::id,  // the paper's: left, front, right (65 states)
   seven = core::seven_signal_encoder::id,  // seven independent discs (16385 states)
+  turn = core::turn_memory_encoder::id,    // the paper's three + turn memory, shielded steps (195 states)
 };
-// "three" or "seven". Never nullptr.
+// "three", "seven" or "turn". Never nullptr.
 const char* to_string(encoder_kind e);
-// Parses "three" / "seven". Returns false (out unchanged) otherwise.
+// Parses "three" / "seven" / "turn". Returns false (out unchanged) otherwise.
 bool parse_encoder(const std::string& s, encoder_kind& out);
 // The encoder with core id `id`. Returns false (out unchanged) for other ids.
 bool encoder_of_id(std::uint8_t id, encoder_kind& out);
-// Table rows of encoder `e` (65 or 16385).
+// Table rows of encoder `e` (65, 16385 or 195).
 std::uint16_t state_count_of(encoder_kind e);
 
 namespace detail {
@@ -63,7 +65,7 @@ class controller : private detail::heap_table, public core::agent {
   [[nodiscard]] encoder_kind encoder() const { return enc_; }
   // Its policy-image id (Encoder::id).
   [[nodiscard]] std::uint8_t encoder_id() const { return static_cast<std::uint8_t>(enc_); }
-  // The collision state (64 or 16384).
+  // The collision state (64, 16384, or 192 for turn: 192..194).
   [[nodiscard]] std::uint16_t bump_state() const;
 
   // Reconfigures the fuzzy bands. Returns: ok; invalid_argument (unchanged).
@@ -77,6 +79,17 @@ class controller : private detail::heap_table, public core::agent {
   action teach_step(const observation& obs, action teacher) { return run(core::step_kind::teach, obs, teacher); }
   // Greedy, no update, no exploration.
   action eval_step(const observation& obs) { return run(core::step_kind::eval, obs, action::forward); }
+
+  // Forgets the previous state/action (agent::reset_episode) and the turn memory.
+  void reset_episode() {
+    core::agent::reset_episode();
+    turn_.forget();
+  }
+  // Zeroes the table, ρ and counters (agent::reset) and forgets the turn memory.
+  void reset() {
+    core::agent::reset();
+    turn_.forget();
+  }
 
   // Interpolated steps: the last step's fuzzy state (count 0 after a crisp step).
   [[nodiscard]] const core::fuzzy_neighbour* neighbours() const { return buf_[cur_]; }
@@ -92,6 +105,7 @@ class controller : private detail::heap_table, public core::agent {
   encoder_kind enc_;
   core::three_signal_table_encoder three_{};
   core::seven_signal_encoder seven_{};
+  core::turn_memory_encoder turn_{};
   core::fuzzy_neighbour buf_[2][128]{};
   std::uint8_t count_[2]{};
   std::uint8_t cur_ = 0;
@@ -116,6 +130,7 @@ inline const char* to_string(encoder_kind e) {
   switch (e) {
     case encoder_kind::three: return "three";
     case encoder_kind::seven: return "seven";
+    case encoder_kind::turn: return "turn";
   }
   return "?";
 }
@@ -127,6 +142,10 @@ inline bool parse_encoder(const std::string& s, encoder_kind& out) {
   }
   if (s == "seven") {
     out = encoder_kind::seven;
+    return true;
+  }
+  if (s == "turn") {
+    out = encoder_kind::turn;
     return true;
   }
   return false;
@@ -141,28 +160,50 @@ inline bool encoder_of_id(std::uint8_t id, encoder_kind& out) {
     out = encoder_kind::seven;
     return true;
   }
+  if (id == core::turn_memory_encoder::id) {
+    out = encoder_kind::turn;
+    return true;
+  }
   return false;
 }
 
 inline std::uint16_t state_count_of(encoder_kind e) {
-  return e == encoder_kind::seven ? core::seven_signal_encoder::state_count : core::three_signal_encoder::state_count;
+  switch (e) {
+    case encoder_kind::three: break;
+    case encoder_kind::seven: return core::seven_signal_encoder::state_count;
+    case encoder_kind::turn: return core::turn_memory_encoder::state_count;
+  }
+  return core::three_signal_encoder::state_count;
 }
 
 inline controller::controller(encoder_kind e)
     : heap_table(std::size_t{state_count_of(e)} * action_count), agent(heap_values.data(), state_count_of(e)), enc_(e) {}
 
 inline std::uint16_t controller::bump_state() const {
-  return enc_ == encoder_kind::seven ? core::seven_signal_encoder::bump_state : core::three_signal_encoder::bump_state;
+  switch (enc_) {
+    case encoder_kind::three: break;
+    case encoder_kind::seven: return core::seven_signal_encoder::bump_state;
+    case encoder_kind::turn: return core::turn_memory_encoder::bump_state;
+  }
+  return core::three_signal_encoder::bump_state;
 }
 
 inline status controller::configure_bands(const core::band_config& c) {
   if (three_.configure(c) != status::ok) return status::invalid_argument;
-  return seven_.configure(c);  // the same rules: cannot fail after three_ accepted c
+  (void)turn_.configure(c);  // the same rules: cannot fail after three_ accepted c
+  return seven_.configure(c);
 }
 
 inline std::size_t controller::image_bytes() const { return core::image_size_for(config(), state_count()); }
 
 inline action controller::run(core::step_kind kind, const observation& obs, action teacher) {
+  if (enc_ == encoder_kind::turn) {  // core::roaming_controller's step (interpolation is not offered)
+    const core::shielded_state e = turn_.encode_shielded(obs);
+    const action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, e.allowed);
+    turn_.note(a);
+    count_[cur_] = 0;
+    return a;
+  }
   const bool fuzzy = config().interpolate;
   if (fuzzy != stepped_fuzzy_) {  // the previous state was stored the other way: no update spans the switch
     reset_episode();

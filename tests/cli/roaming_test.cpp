@@ -1,0 +1,108 @@
+// The recommended learner (`--variant default`) learns to roam without
+// collisions: greedy, full-length evaluation on the validation world
+// `holdout`, on seeds no experiment behind docs/EXPERIMENTS.md used.
+//
+// Thresholds, fixed before the first run (the collision and distance goals
+// of the learner's specification), over 10 seeds 9001..9010, each 2000
+// teacher + 20000 learning steps, then 10 start poses x 2000 steps:
+//   - mean collision steps per 1000 evaluation steps <= 2;
+//   - no evaluation episode pinned (50 collision steps in a row);
+//   - distance >= 70% of the scripted teacher's from the same start poses
+//     (summed over the seeds).
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "rprime/host/runner.hpp"
+#include "rprime/host/sim_link.hpp"
+#include "rprime/host/teacher.hpp"
+#include "rprime/host/variants.hpp"
+#include "rprime/sim/loader.hpp"
+#include "rprime/sim/simulator.hpp"
+
+namespace {
+
+using namespace rprime::host;
+
+constexpr std::uint32_t episodes = 10;
+constexpr std::uint32_t episode_steps = 2000;
+
+struct totals {
+  std::uint64_t steps = 0;
+  std::uint64_t collisions = 0;
+  std::uint32_t pinned = 0;  // episodes with 50 collision steps in a row
+  double distance_mm = 0.0;
+};
+
+// Full-length episodes from evaluate_greedy's start poses for run seed
+// `seed` (the same simulator seed, the same pose draws), driven greedily by
+// `ctrl`, or by the scripted teacher when `teacher` is set (ctrl then only
+// watches).
+totals drive(const rprime::sim::world& w, controller& ctrl, std::uint64_t seed, bool teacher) {
+  std::string error;
+  std::unique_ptr<robot_link> link = make_sim_link(w, rprime::sim::robot_config{}, eval_seed(seed), error);
+  REQUIRE(link);
+  rprime::sim::simulator& sim = *link->simulator();
+  session s(*link, ctrl);
+  totals t;
+  for (std::uint32_t ep = 0; ep < episodes; ++ep) {
+    const auto p = sim.sample_start_pose();
+    if (p.ok()) (void)sim.set_pose(p.value().x_mm, p.value().y_mm, p.value().theta_rad);
+    (void)link->next_period();
+    s.restart_episode();
+    reactive_teacher avoider;
+    eval_recorder rec(50, 0, 0.0, false);  // the 50-collision-steps rule only, never ends early
+    (void)s.run(teacher ? phase::teacher : phase::eval, episode_steps, &rec, &avoider);
+    t.steps += rec.episode().steps;
+    t.collisions += rec.episode().collisions;
+    t.pinned += rec.episode().stuck_bumping ? 1 : 0;
+    t.distance_mm += rec.episode().distance_mm;
+  }
+  link->close();
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("the default learner roams holdout greedily: <= 2 collisions per 1000 steps, none pinned, >= 70% of the "
+          "teacher's distance",
+          "[learning]") {
+  const auto world = rprime::sim::open_world("holdout");
+  REQUIRE(world.ok());
+  arm_def arm;
+  std::string why;
+  REQUIRE(parse_arm("default", arm, why));
+  double collisions_per_1000 = 0.0;
+  double learner_mm = 0.0;
+  double teacher_mm = 0.0;
+  std::uint32_t pinned = 0;
+  constexpr std::uint64_t first_seed = 9001;
+  constexpr int seeds = 10;
+  for (int i = 0; i < seeds; ++i) {
+    run_spec spec;
+    arm.apply(spec);
+    spec.seed = first_seed + static_cast<std::uint64_t>(i);
+    spec.learn_steps = 20000;
+    spec.eval_episodes = 0;
+    const run_outcome out = simulate_run(world.value(), rprime::sim::robot_config{}, spec);
+    REQUIRE(out.ok);
+    controller learned(spec.encoder);
+    REQUIRE(load_image(learned, out.image.data(), out.image.size()) == rprime::status::ok);
+    const totals g = drive(world.value(), learned, spec.seed, false);
+    controller watcher;
+    const totals t = drive(world.value(), watcher, spec.seed, true);
+    REQUIRE(g.steps == std::uint64_t{episodes} * episode_steps);
+    collisions_per_1000 += 1000.0 * static_cast<double>(g.collisions) / static_cast<double>(g.steps);
+    pinned += g.pinned;
+    learner_mm += g.distance_mm;
+    teacher_mm += t.distance_mm;
+  }
+  collisions_per_1000 /= seeds;
+  INFO("mean collision steps per 1000: " << collisions_per_1000 << "; distance " << learner_mm / 1000.0
+                                         << " m vs the teacher's " << teacher_mm / 1000.0 << " m");
+  CHECK(collisions_per_1000 <= 2.0);
+  CHECK(pinned == 0);
+  CHECK(learner_mm >= 0.7 * teacher_mm);
+}
