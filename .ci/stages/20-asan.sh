@@ -22,7 +22,7 @@
 #   sim_fuzz_test mutated .map files: the aria_map fuzzer (stage 25)
 set -euo pipefail
 tools/install-deps build fuzz
-skip="^(faults_pty_test:controller vs rprime-sim through rprime-fault-proxy|persist_kill_test:SIGKILL during rprime train|faults_dropout_effect_test:without state perturbations|faults_sonar_test:R' still converges in the corridor|cli_learning_curve_test:rprime-seven-interp8 collides less|persist_flash_test:a power cut at every byte of a full-table save|cli_emit_parallel_merge$|sim_fuzz_test:mutated \.map files|cli_roaming_test:the default learner roams holdout)"
+skip="^(faults_pty_test:controller vs rprime-sim through rprime-fault-proxy|persist_kill_test:SIGKILL during rprime train|faults_dropout_effect_test:without state perturbations|faults_sonar_test:R' still converges in the corridor|cli_learning_curve_test:rprime-seven-interp8 collides less|persist_flash_test:a power cut at every byte of a full-table save|cli_emit_parallel_merge$|sim_fuzz_test:mutated \.map files|cli_roaming_test:the default learner)"
 start=$(date +%s)
 cmake --preset sanitize >/dev/null
 cmake --build --preset sanitize -j"$(nproc)"

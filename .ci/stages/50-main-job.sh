@@ -1,15 +1,22 @@
 # budget: 240
 # The README's main job, as a newcomer runs it: tools/quickstart (install,
-# release build, `rprime train` in the corridor, summary and plots), then
+# release build, the default learner and the paper's R' trained from one
+# seed in the corridor and evaluated greedily, summaries side by side,
+# plots), then
 # the paper's experiment at its settings (`rprime experiment --seeds 30`,
 # issue 3's timing target: within 60 s on a 2-core machine), then a check
 # that every output exists and summary.json parses.
 set -euo pipefail
-tools/quickstart
-for f in table.rpt windows.csv trajectory.csv world.json summary.json rho.png collisions.png trajectory.png; do
-  test -s "rprime-out/quickstart/$f" || { echo "quickstart did not write $f" >&2; exit 1; }
+mkdir -p rprime-out
+tools/quickstart | tee rprime-out/quickstart.txt
+for arm in default paper; do
+  for f in table.rpt windows.csv trajectory.csv world.json summary.json rho.png collisions.png trajectory.png \
+           eval/summary.json eval/trajectory.csv eval/trajectory.png; do
+    test -s "rprime-out/quickstart/$arm/$f" || { echo "quickstart did not write $arm/$f" >&2; exit 1; }
+  done
 done
-build/release/targets/host/rprime eval rprime-out/quickstart/table.rpt
+grep -q "greedy: collision steps per 1000" rprime-out/quickstart.txt || { echo "quickstart printed no side-by-side summary" >&2; exit 1; }
+/usr/bin/python3 -c "import json; s=json.load(open('rprime-out/quickstart/default/summary.json')); assert s['learner']=='default', s['learner']; p=json.load(open('rprime-out/quickstart/paper/summary.json')); assert p['learner']=='paper'; print('quickstart: default and paper summaries ok')"
 out=rprime-out/ci-experiment
 rm -rf "$out"
 start=$(date +%s%N)

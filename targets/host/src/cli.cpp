@@ -368,7 +368,9 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
     }
     arm_def arm;
     std::string why;
-    if (!parse_arm(o.variant, arm, why) || arm.reflex) return usage(err, "--variant: " + (why.empty() ? o.variant + ": +reflex is for rprime experiment" : why));
+    if (!parse_arm(o.variant, arm, why) || arm.reflex || arm.is_reference()) {
+      return usage(err, "--variant: " + (why.empty() ? o.variant + ": a learner variant without +reflex (the reference arm and the reflex are for rprime experiment)" : why));
+    }
     variant = arm.variant;
     run_spec rs;
     rs.agent = ac;
@@ -378,6 +380,15 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
     bc = rs.bands;
     enc = rs.encoder;
     if (!o.steps_given) o.steps = 20000;  // the recommended learner's length (the paper's is 8000)
+    if (!o.resume.empty()) {
+      core::image_info info;
+      const file_status s = inspect_policy(o.resume, info);
+      if (!s.ok) return usage(err, "--resume " + s.message);
+      if (info.encoder_id != static_cast<std::uint8_t>(enc)) {
+        return usage(err, "--resume " + o.resume + ": trained by another learner (encoder id " +
+                              std::to_string(unsigned{info.encoder_id}) + "); a table of the paper's learner resumes with --paper");
+      }
+    }
   }
   ac.seed = agent_seed(o.link.seed);
   auto ctrl = std::make_unique<controller>(enc);
