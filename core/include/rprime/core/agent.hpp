@@ -150,7 +150,7 @@ struct agent_config {
   // by floor((ε − ε_final) / epsilon_decay) per learn step, then stays;
   // 0 = constant ε. Not recorded in policy images (only learning reads it).
   q30 epsilon_final{};
-  std::uint32_t epsilon_decay = 0;
+  std::uint32_t epsilon_decay = 0;  // learn steps over which ε falls to epsilon_final; 0 = constant
   // Field-wise equality.
   friend constexpr bool operator==(const agent_config&, const agent_config&) = default;
 };
