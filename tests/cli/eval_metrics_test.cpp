@@ -84,7 +84,7 @@ TEST_CASE("a small circle inside one cell is parked: moving, but within a 0.5 m 
   CHECK(r.episode().coverage_cells == 1);
   CHECK(r.episode().parked);
   CHECK(r.episode().parked_step == 500);
-  CHECK(r.episode().stuck_step == 500);
+  CHECK_FALSE(r.episode().stuck);  // parked is reported, stuck means pinned
   CHECK_FALSE(r.episode().pinned);
 }
 
@@ -118,7 +118,7 @@ TEST_CASE("pinned: 50 collision steps in a row, not 49") {
   CHECK(cut.episode().pinned_step == 50);
 }
 
-TEST_CASE("a dither: left/right in place for 600 steps is 599 dither steps, parked at step 500") {
+TEST_CASE("a dither: left/right in place for 600 steps is 599 dither steps, parked at step 500, not stuck") {
   eval_recorder r;
   for (int i = 0; i < 600; ++i) {
     REQUIRE(r.on_step(at(i % 2 == 0 ? action::spin_left : action::spin_right, false, 0.0, 1250.0, 1250.0)));
@@ -133,11 +133,11 @@ TEST_CASE("a dither: left/right in place for 600 steps is 599 dither steps, park
   eval_summary s;
   s.add(e);
   CHECK(s.dither_fraction() == Approx(599.0 / 600.0));
-  CHECK(s.stuck == 1);
+  CHECK(s.stuck == 0);
   CHECK(s.parked == 1);
   CHECK(s.pinned == 0);
   CHECK(s.metres_per_1000() == 0.0);
-  CHECK_FALSE(s.has_free());
+  CHECK(s.has_free());
 
   // Turning one way, or turns separated by forward, are not dither.
   eval_recorder turns;

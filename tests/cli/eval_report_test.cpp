@@ -40,15 +40,16 @@ TEST_CASE("dither steps are spins that reverse the previous step's spin") {
   CHECK(r.episode().steps == 11);
 }
 
-TEST_CASE("a frozen left/right dither in place is parked and nearly all dither") {
+TEST_CASE("a frozen left/right dither in place is parked and nearly all dither, and runs on when ending when stuck") {
   eval_recorder r(eval_rules{}, true);
-  std::uint64_t n = 0;
-  while (r.on_step(eval_step(n % 2 == 0 ? action::spin_left : action::spin_right, false, 0.0, 1000.0))) ++n;
-  CHECK(r.episode().stuck);
+  for (int n = 0; n < 700; ++n) {
+    REQUIRE(r.on_step(eval_step(n % 2 == 0 ? action::spin_left : action::spin_right, false, 0.0, 1000.0)));
+  }
+  CHECK_FALSE(r.episode().stuck);  // stuck means pinned
   CHECK(r.episode().parked);
   CHECK_FALSE(r.episode().pinned);
-  CHECK(r.episode().steps == 500);
-  CHECK(r.episode().dither == 499);
+  CHECK(r.episode().steps == 700);
+  CHECK(r.episode().dither == 699);
 }
 
 TEST_CASE("an evaluation summary reports collisions per metre and the dither share") {
@@ -128,8 +129,16 @@ TEST_CASE("a full-length greedy evaluation runs every episode to its last step")
   REQUIRE(w.ok());
   run_spec spec;
   spec.seed = 2;
-  spec.teacher_steps = 500;
+  // A table taught to love forward, in contact too (forward +100, every
+  // other action -700, a bump no penalty): every episode drives into a
+  // wall and is pinned there.
+  spec.teacher_steps = 0;
   spec.learn_steps = 1500;
+  spec.agent.rewards.forward = rprime::core::q16::from_double(100.0);
+  spec.agent.rewards.spin_left = rprime::core::q16::from_double(-700.0);
+  spec.agent.rewards.spin_right = rprime::core::q16::from_double(-700.0);
+  spec.agent.rewards.backward = rprime::core::q16::from_double(-700.0);
+  spec.agent.rewards.bump = rprime::core::q16::from_double(0.0);
   spec.eval_episodes = 3;
   spec.eval_steps = 1500;
   CHECK(spec.eval_full_length);  // the default

@@ -80,14 +80,15 @@ TEST_CASE("an evaluation episode ending when stuck ends at 50 bump steps in a ro
   CHECK(r.episode().contacts == 1);
 }
 
-TEST_CASE("an evaluation episode ending when stuck ends when it spins in place for 500 steps") {
+TEST_CASE("spinning in place for 500 steps is parked, not stuck: the episode goes on") {
   eval_recorder r(rprime::host::eval_rules{}, true);
   feeder f;
-  std::uint64_t n = 0;
-  while (r.on_step(f.make(phase::eval, false, action::spin_left, 0.0, 1000.0 + static_cast<double>(n % 3), 2000.0))) ++n;
-  CHECK(r.episode().steps == 500);  // the 500th position closes a 500-step window 2 mm wide
-  CHECK(r.episode().stuck);
+  for (int n = 0; n < 600; ++n) {
+    REQUIRE(r.on_step(f.make(phase::eval, false, action::spin_left, 0.0, 1000.0 + static_cast<double>(n % 3), 2000.0)));
+  }
   CHECK(r.episode().parked);
+  CHECK(r.episode().parked_step == 500);  // the 500th position closes a 500-step window 2 mm wide
+  CHECK_FALSE(r.episode().stuck);
   CHECK_FALSE(r.episode().pinned);
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.hpp"
+#include "rprime/host/experiment.hpp"
 #include "rprime/host/runner.hpp"
 #include "rprime/sim/loader.hpp"
 
@@ -59,7 +60,7 @@ TEST_CASE("the teacher and a table are evaluated from the same start poses") {
   CHECK(b.forward > a.forward / 2);  // the teacher drove (the untrained table's ties pick forward too)
 }
 
-TEST_CASE("the scripted teacher is never pinned, parked or stuck in the shipped worlds", "[teacher]") {
+TEST_CASE("the scripted teacher is never pinned or stuck in the shipped worlds", "[teacher]") {
   for (const char* name : {"corridor", "cluttered", "people", "validation", "holdout", "lab"}) {
     const auto w = rprime::sim::open_world(name);
     REQUIRE(w.ok());
@@ -75,8 +76,8 @@ TEST_CASE("the scripted teacher is never pinned, parked or stuck in the shipped 
               << s.coverage_per_episode() << ", dither " << s.dither);
     CHECK(s.steps == 20000);
     CHECK(s.pinned == 0);
-    CHECK(s.parked == 0);
     CHECK(s.stuck == 0);
+    CHECK(s.longest_collision_run < 50);
     CHECK(s.dither == 0);
     CHECK(s.collisions_per_1000() <= 1.0);
     CHECK(s.metres_per_1000() >= 10.0);
@@ -98,7 +99,7 @@ TEST_CASE("experiment --variant teacher reports every arm's greedy figures as ra
   CHECK(c["greedy"]["reference"] == "teacher");
   const auto& g = c["greedy"]["arms"];
   for (const char* key : {"collisions_per_1000", "metres_per_1000", "coverage_cells", "pinned_episodes",
-                          "dither_fraction", "stuck_episodes"}) {
+                          "dither_fraction", "parked_episodes"}) {
     INFO(key);
     CHECK(g["q"].contains(key));
     CHECK(g["teacher"][key].contains("to_teacher"));
@@ -127,4 +128,50 @@ TEST_CASE("without a teacher arm the ratios are null, and the table says how to 
   const auto s = nlohmann::json::parse(cli_test::slurp(d / "summary.json"));
   CHECK(s["conditions"][0]["greedy"]["reference"].is_null());
   CHECK(s["conditions"][0]["greedy"]["arms"]["q"]["metres_per_1000"]["to_teacher"].is_null());
+}
+
+TEST_CASE("the goals: collisions, pinned, distance and coverage against the teacher, learning over seeds") {
+  // Arm 0 the teacher, arm 1 a learner; 6 seeds each, values set by hand.
+  experiment_result res;
+  for (std::size_t arm = 0; arm < 2; ++arm) {
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      res.keys.push_back({0, rprime::core::algorithm::rprime, seed, arm});
+      run_outcome o;
+      o.ok = true;
+      o.eval.episodes = 10;
+      o.eval.steps = 20000;
+      o.eval.distance_mm = arm == 0 ? 400000.0 : 300000.0;  // 20 vs 15 m per 1000 steps: x0.75
+      o.eval.coverage_cells = arm == 0 ? 500 : 280;       // 50 vs 28 cells per episode: x0.56
+      o.eval.collisions = arm == 0 ? 0 : 30;              // 1.5 per 1000
+      o.eval.pinned = 0;
+      o.learn_head_collisions = 10;
+      o.learn_tail_collisions = seed <= 5 ? 3 : 12;  // 5 of 6 seeds improve
+      res.outcomes.push_back(o);
+    }
+  }
+  const goal_check g = check_goals(res, 0, 1, 0, goal_rule{});
+  CHECK(g.seeds == 6);
+  CHECK(g.collisions_per_1000 == Approx(1.5));
+  CHECK(g.collisions);
+  CHECK(g.no_pinned);
+  CHECK(g.has_reference);
+  CHECK(g.distance_ratio == Approx(0.75));
+  CHECK(g.distance);
+  CHECK(g.coverage_ratio == Approx(0.56));
+  CHECK_FALSE(g.coverage);  // below 60% of the teacher's
+  CHECK(g.improved_seeds == 5);
+  CHECK(g.learning);  // 5/6 = 25/30
+  CHECK_FALSE(g.all);
+
+  res.outcomes[10].learn_tail_collisions = 10;  // seed 5: not below its first 2000, no longer improved
+  res.outcomes[9].eval.pinned = 1;
+  const goal_check h = check_goals(res, 0, 1, 0, goal_rule{});
+  CHECK(h.improved_seeds == 4);
+  CHECK_FALSE(h.learning);
+  CHECK(h.pinned_episodes == 1);
+  CHECK_FALSE(h.no_pinned);
+
+  const goal_check none = check_goals(res, 0, 1, static_cast<std::size_t>(-1), goal_rule{});
+  CHECK_FALSE(none.has_reference);
+  CHECK_FALSE(none.all);
 }

@@ -1020,7 +1020,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   eval->add_option("--steps", eo.steps, "steps per episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
   eval->add_flag("--full-length", eo.full_length, "every episode runs all --steps (the default; kept for old scripts)");
   eval->add_flag("--end-when-stuck,--eval-end-when-stuck", eo.end_when_stuck,
-                 "end an episode where it gets stuck (pinned or parked), as rprime did before full length");
+                 "end an episode where it gets stuck (pinned: 50 collision steps in a row)");
   eval->add_option("--out", eo.out, "also write trajectory.csv, world.json, summary.json and trajectory.png (every episode over the map) here");
 
   teleop_opts tel;
@@ -1087,7 +1087,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   exp->add_option("--eval-steps", xo.eval_steps, "steps per evaluation episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
   exp->add_flag("--eval-full-length", xo.eval_full_length, "every evaluation episode runs all --eval-steps (the default; kept for old scripts)");
   exp->add_flag("--eval-end-when-stuck", xo.eval_end_when_stuck,
-                "end an evaluation episode where it gets stuck (pinned or parked), as rprime did before full length");
+                "end an evaluation episode where it gets stuck (pinned: 50 collision steps in a row)");
   add_agent_options(exp, xo.agent, false);
   exp->add_option("--robot", xo.robot, "robot file; default Pioneer 1");
   exp->add_option("--jobs", xo.jobs, "worker threads, 1..256 (default: all cores); results do not depend on it")

@@ -26,10 +26,10 @@ void print_eval_report(std::ostream& out, const eval_summary& s, bool truth) {
   out << "  steps: " << s.steps << ", collision steps: " << s.collisions << " (" << s.contacts << " contacts)\n";
   out << "  collisions per 1000 steps: " << rate(any, s.collisions_per_1000(), 2) << " (all episodes), "
       << rate(s.has_free(), s.free_collisions_per_1000(), 2) << " (episodes not stuck)\n";
-  out << "  pinned episodes (50 collision steps in a row): " << s.pinned << " of " << s.episodes
+  out << "  stuck episodes (pinned: 50 collision steps in a row): " << s.stuck << " of " << s.episodes
       << ", longest collision run: " << s.longest_collision_run << " steps\n";
-  out << "  stuck episodes: " << s.stuck << " of " << s.episodes << " (pinned, or parked: 500 steps within a 0.5 m box";
-  out << (truth ? ": " + std::to_string(s.parked) + " parked)\n" : "; parked not measured)\n");
+  out << "  parked episodes (500 steps within a 0.5 m box): "
+      << (truth ? std::to_string(s.parked) + " of " + std::to_string(s.episodes) : std::string("not measured")) << "\n";
   out << "  distance travelled: " << (truth ? fixed(s.distance_mm / 1000.0, 1) + " m" : not_measured);
   if (truth) out << ", " << rate(any, s.metres_per_1000(), 2) << " m per 1000 steps";
   out << ", forward " << rate(any, any ? 100.0 * static_cast<double>(s.forward) / static_cast<double>(s.steps) : 0.0, 1)

@@ -1,5 +1,6 @@
 #include "rprime/host/experiment.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -59,7 +60,7 @@ const std::vector<metric_def>& run_metrics() {
       {"final_rho", "rho after the last learning step", [](const run_outcome& o) { return o.final_rho; }},
       {"eval_collisions_per_1000", "greedy evaluation: collision steps per 1000 steps (all episodes)", [](const run_outcome& o) { return o.eval.collisions_per_1000(); }},
       {"eval_free_collisions_per_1000", "greedy evaluation: collision steps per 1000 steps, episodes that did not get stuck (0 when every episode got stuck)", [](const run_outcome& o) { return o.eval.free_collisions_per_1000(); }},
-      {"eval_stuck", "greedy evaluation: stuck episodes, pinned or parked (of eval_episodes)", [](const run_outcome& o) { return u(o.eval.stuck); }},
+      {"eval_stuck", "greedy evaluation: stuck episodes, i.e. pinned (of eval_episodes)", [](const run_outcome& o) { return u(o.eval.stuck); }},
       {"eval_distance_m", "greedy evaluation: path length over all episodes, m", [](const run_outcome& o) { return o.eval.distance_mm / 1000.0; }},
       {"eval_forward_fraction", "greedy evaluation: fraction of forward steps", [](const run_outcome& o) { return o.eval.steps ? u(o.eval.forward) / u(o.eval.steps) : 0.0; }},
       {"reflex_overrides", "forward commands the safety reflex replaced, teacher + learning (0 when off)", [](const run_outcome& o) { return u(o.reflex_overrides); }},
@@ -392,7 +393,7 @@ struct greedy_figure {
 constexpr greedy_figure greedy_figures[] = {
     {"collisions_per_1000", "eval_collisions_per_1000", 2}, {"metres_per_1000", "eval_metres_per_1000", 2},
     {"coverage_cells", "eval_coverage_cells", 1},           {"pinned_episodes", "eval_pinned", 2},
-    {"dither_fraction", "eval_dither_fraction", 3},         {"stuck_episodes", "eval_stuck", 2},
+    {"dither_fraction", "eval_dither_fraction", 3},         {"parked_episodes", "eval_parked", 2},
 };
 
 // The reference (teacher) arm's index, or arms.size() without one.
@@ -402,6 +403,50 @@ std::size_t reference_arm(const std::vector<arm_def>& arms) {
   }
   return arms.size();
 }
+
+// The learning goal's seeds: runs whose last 2000 learning steps had fewer
+// collision steps than their first 2000.
+std::size_t improved_seeds(const experiment_result& res, std::size_t ci, std::size_t arm) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < res.keys.size(); ++i) {
+    if (res.keys[i].condition != ci || res.keys[i].arm != arm) continue;
+    n += res.outcomes[i].learn_tail_collisions < res.outcomes[i].learn_head_collisions ? 1 : 0;
+  }
+  return n;
+}
+
+}  // namespace
+
+goal_check check_goals(const experiment_result& res, std::size_t ci, std::size_t arm, std::size_t reference,
+                       const goal_rule& rule) {
+  goal_check g;
+  const metric_def* coll = find_metric("eval_collisions_per_1000");
+  const metric_def* pinned = find_metric("eval_pinned");
+  const metric_def* metres = find_metric("eval_metres_per_1000");
+  const metric_def* cells = find_metric("eval_coverage_cells");
+  const std::vector<double> c = values_of(res, ci, arm, *coll);
+  g.seeds = c.size();
+  g.collisions_per_1000 = mean_of(c);
+  for (double v : values_of(res, ci, arm, *pinned)) g.pinned_episodes += static_cast<std::uint64_t>(v);
+  g.improved_seeds = improved_seeds(res, ci, arm);
+  g.collisions = g.collisions_per_1000 <= rule.max_collisions_per_1000;
+  g.no_pinned = g.pinned_episodes == 0;
+  g.learning = g.seeds > 0 && static_cast<double>(g.improved_seeds) >= rule.min_improved_share * static_cast<double>(g.seeds) - 1e-9;
+  g.has_reference = reference != arm && reference != static_cast<std::size_t>(-1) &&
+                    std::any_of(res.keys.begin(), res.keys.end(), [&](const run_key& k) { return k.arm == reference; });
+  if (g.has_reference) {
+    const double tm = mean_of(values_of(res, ci, reference, *metres));
+    const double tc = mean_of(values_of(res, ci, reference, *cells));
+    g.distance_ratio = tm > 0.0 ? mean_of(values_of(res, ci, arm, *metres)) / tm : 0.0;
+    g.coverage_ratio = tc > 0.0 ? mean_of(values_of(res, ci, arm, *cells)) / tc : 0.0;
+    g.distance = g.distance_ratio >= rule.min_distance_to_teacher;
+    g.coverage = g.coverage_ratio >= rule.min_coverage_to_teacher;
+  }
+  g.all = g.collisions && g.no_pinned && g.learning && g.has_reference && g.distance && g.coverage;
+  return g;
+}
+
+namespace {
 
 nlohmann::ordered_json greedy_json(const experiment_result& res, std::size_t ci, const std::vector<arm_def>& arms) {
   nlohmann::ordered_json g;
@@ -419,6 +464,19 @@ nlohmann::ordered_json greedy_json(const experiment_result& res, std::size_t ci,
         if (t != 0.0) fj["to_teacher"] = s.mean / t;
       }
       aj[f.key] = fj;
+    }
+    if (a != ref) {
+      const goal_check gc = check_goals(res, ci, a, ref < arms.size() ? ref : static_cast<std::size_t>(-1), goal_rule{});
+      auto ratio_ok = [&](bool ok) { return gc.has_reference ? nlohmann::ordered_json(ok) : nlohmann::ordered_json(nullptr); };
+      aj["goals"] = {{"collisions", gc.collisions},
+                     {"no_pinned", gc.no_pinned},
+                     {"pinned_episodes", gc.pinned_episodes},
+                     {"distance", ratio_ok(gc.distance)},
+                     {"coverage", ratio_ok(gc.coverage)},
+                     {"learning", gc.learning},
+                     {"improved_seeds", gc.improved_seeds},
+                     {"seeds", gc.seeds},
+                     {"all", gc.all}};
     }
     per[arms[a].name] = aj;
   }
@@ -446,6 +504,14 @@ std::string summary_json(const experiment_spec& spec, const experiment_result& r
                    {"alpha", spec.win.alpha},
                    {"tolerance", spec.win.tolerance},
                    {"validation_world", spec.win.validation_world}};
+  {
+    const goal_rule gr{};
+    j["goal_rule"] = {{"max_collisions_per_1000", gr.max_collisions_per_1000},
+                      {"max_pinned_episodes", 0},
+                      {"min_distance_to_teacher", gr.min_distance_to_teacher},
+                      {"min_coverage_to_teacher", gr.min_coverage_to_teacher},
+                      {"min_improved_share", gr.min_improved_share}};
+  }
   nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
   for (const auto& m : run_metrics()) metrics[m.name] = m.description;
   j["metrics"] = metrics;
@@ -556,7 +622,7 @@ void print_greedy(std::ostream& os, const experiment_result& res, std::size_t ci
     (void)std::snprintf(line, sizeof line, " %21s", f.key);
     os << line;
   }
-  os << "\n";
+  os << "  goals (coll<=2 pinned=0 dist>=0.7 cov>=0.6 learn>=25/30)\n";
   for (std::size_t a = 0; a < arms.size(); ++a) {
     (void)std::snprintf(line, sizeof line, "  %-22s", arms[a].name.c_str());
     os << line;
@@ -570,6 +636,13 @@ void print_greedy(std::ostream& os, const experiment_result& res, std::size_t ci
       }
       (void)std::snprintf(line, sizeof line, " %21s", cell.c_str());
       os << line;
+    }
+    if (a != ref) {
+      const goal_check g = check_goals(res, ci, a, ref < arms.size() ? ref : static_cast<std::size_t>(-1), goal_rule{});
+      auto mark = [](bool ok) { return ok ? "ok" : "NO"; };
+      os << "  " << mark(g.collisions) << " " << mark(g.no_pinned) << " "
+         << (g.has_reference ? mark(g.distance) : "-") << " " << (g.has_reference ? mark(g.coverage) : "-") << " "
+         << mark(g.learning) << " (" << g.improved_seeds << "/" << g.seeds << ")" << (g.all ? "  ALL MET" : "");
     }
     os << "\n";
   }

@@ -133,7 +133,7 @@ bool eval_recorder::on_step(const step_event& e) {
     }
   }
 
-  if (!ep_.stuck && (ep_.pinned || ep_.parked)) {
+  if (!ep_.stuck && ep_.pinned) {
     ep_.stuck = true;
     ep_.stuck_step = ep_.steps;
     return !end_when_stuck_;

@@ -110,7 +110,7 @@ std::size_t trajectory_run(const experiment_spec& spec);
 void write_runs_csv(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
 // windows.csv: each run's learning-curve windows.
 void write_windows_csv(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
-// summary.json: schema "rprime-experiment/2" (docs/EXPERIMENTS.md). A pure
+// summary.json: schema "rprime-experiment/3" (docs/EXPERIMENTS.md). A pure
 // function of the runs (no timing), so a merged sweep gives the same bytes.
 std::string summary_json(const experiment_spec& spec, const experiment_result& res);
 // The printed table: per condition, mean +/- sd per arm and the p-values.
@@ -141,5 +141,34 @@ struct win_verdict {
 };
 // Applies spec.win to condition `condition` of `res` (see win_rule).
 win_verdict judge(const experiment_spec& spec, const experiment_result& res, std::size_t condition);
+
+// The goal a learned policy must meet in greedy full-length evaluation,
+// against the teacher arm from the same start poses (docs/EXPERIMENTS.md).
+struct goal_rule {
+  double max_collisions_per_1000 = 2.0;  // mean over seeds, at most
+  double min_distance_to_teacher = 0.7;  // metres per 1000 steps / the teacher's, at least
+  double min_coverage_to_teacher = 0.6;  // coverage cells / the teacher's, at least
+  double min_improved_share = 25.0 / 30.0;  // share of seeds whose last 2000 learning steps collide less than the first 2000
+};
+// One arm's standing against goal_rule on one condition.
+struct goal_check {
+  std::size_t seeds = 0;  // runs of the arm on the condition
+  double collisions_per_1000 = 0.0;  // mean eval_collisions_per_1000
+  std::uint64_t pinned_episodes = 0;  // pinned episodes over every seed
+  std::size_t improved_seeds = 0;  // seeds with fewer collisions late than early in learning
+  bool has_reference = false;  // a teacher arm ran: the ratios below mean something
+  double distance_ratio = 0.0;  // mean metres per 1000 steps / the teacher's
+  double coverage_ratio = 0.0;  // mean coverage cells / the teacher's
+  bool collisions = false;  // collisions_per_1000 <= max
+  bool no_pinned = false;  // pinned_episodes == 0
+  bool distance = false;  // distance_ratio >= min (with a reference)
+  bool coverage = false;  // coverage_ratio >= min (with a reference)
+  bool learning = false;  // improved_seeds >= min share of seeds
+  bool all = false;  // every goal met (needs a reference)
+};
+// Checks arm `arm` of condition `condition` against `rule`, the ratios
+// against arm `reference` (pass SIZE_MAX without a teacher arm).
+goal_check check_goals(const experiment_result& res, std::size_t condition, std::size_t arm, std::size_t reference,
+                       const goal_rule& rule);
 
 }  // namespace rprime::host

@@ -103,7 +103,10 @@ class metrics_recorder final : public step_sink {
 //                   positions fit in a park_extent_mm x park_extent_mm
 //                   axis-aligned box (spinning in place, or rocking against
 //                   a wall, for park_window x 100 ms);
-//   stuck           pinned or parked.
+//   stuck           pinned. Parked is reported but is not stuck: the
+//                   scripted teacher itself parks in 0-3% of its episodes
+//                   in the shipped worlds (tight spots it turns its way
+//                   out of), and is never pinned.
 // Without ground truth (a robot link) distance and coverage are 0 and an
 // episode is never parked.
 struct eval_rules {
@@ -127,7 +130,7 @@ struct eval_episode {
   std::uint64_t pinned_step = 0;  // steps run when it got pinned (0: never)
   bool parked = false;  // a parked window happened
   std::uint64_t parked_step = 0;  // steps run when the first parked window closed (0: never)
-  bool stuck = false;  // pinned or parked
+  bool stuck = false;  // pinned (see eval_rules)
   std::uint64_t stuck_step = 0;  // steps run when it got stuck (0: never)
 };
 

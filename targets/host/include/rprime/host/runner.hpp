@@ -59,7 +59,7 @@ struct run_spec {
 // steps, so the rates cover the time pinned or parked too.
 struct eval_summary {
   std::uint32_t episodes = 0;  // episodes run
-  std::uint32_t stuck = 0;     // episodes that got stuck (pinned or parked)
+  std::uint32_t stuck = 0;     // episodes that got stuck (= pinned, see eval_rules)
   std::uint32_t pinned = 0;    // episodes pinned (50 collision steps in a row)
   std::uint32_t parked = 0;    // episodes parked (500 steps within a 0.5 m box)
   std::uint64_t steps = 0;           // steps run (stuck episodes end early only with end_when_stuck)
