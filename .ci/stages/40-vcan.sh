@@ -9,7 +9,7 @@
 set -euo pipefail
 tools/install-deps build vcan
 [ -f build/dev/build.ninja ] || cmake --preset dev >/dev/null
-cmake --build build/dev --target can_vcan_test rprime-sim
+cmake --build build/dev --target can_vcan_test rprime-sim rprime
 export RPRIME_VCAN_REQUIRED=1
 if { ip link show vcan0 || { ip link add dev vcan0 type vcan && ip link set up vcan0; }; } >/dev/null 2>&1; then
   echo "40-vcan: this kernel has CAN: running on the host's vcan0"

@@ -140,8 +140,8 @@ result<std::size_t> detail::save_image(const agent& a, const band_config& bands,
   return total;
 }
 
-result<image_info> detail::inspect_image(const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id,
-                                         std::uint16_t state_count) {
+result<image_info> detail::read_image_fields(const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id,
+                                             std::uint16_t state_count) {
   if (data == nullptr || len < image_prefix_size) return status::truncated;
   reader r(data);
   if (r.u32() != image_magic) return status::corrupt;
@@ -198,6 +198,18 @@ result<image_info> detail::inspect_image(const std::uint8_t* data, std::size_t l
     info.config.rho_init = q16::from_raw(r.i32());
     info.config.beta_anneal = r.u32();
     info.config.eta = q30::from_raw(r.i32());
+  }
+  return info;
+}
+
+result<image_info> detail::inspect_image(const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id,
+                                         std::uint16_t state_count) {
+  const result<image_info> info = read_image_fields(data, len, encoder_id, state_count);
+  if (!info.ok()) return info;
+  // One validation for every reader (host, rprime-linux, firmware): an image
+  // no controller could be configured with is not a policy.
+  if (validate(info.value().config) != status::ok || validate(info.value().bands) != status::ok) {
+    return status::corrupt;
   }
   return info;
 }

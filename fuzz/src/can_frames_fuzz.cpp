@@ -3,8 +3,9 @@
 // Checks beyond "no crash": a frame that decodes re-encodes to exactly the
 // same id, DLC and payload (the codec is a bijection on valid frames);
 // every rejection maps to one rx counter; a completed sensor set has all
-// four frames of one cycle, strictly newer than the previous set, and only
-// the seven valid bits.
+// four frames of one cycle, is not the previous set's cycle nor one of the
+// stale_window cycles before it, and has only the seven valid bits. Frames
+// arrive 10 ms apart, so the one-period rule is exercised too.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -40,7 +41,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::uint32_t failures = 0;
   bool have_set = false;
   std::uint8_t last_cycle = 0;
-  for (std::size_t off = 0; off + fuzz::can_record_size <= size; off += fuzz::can_record_size) {
+  hal::millis now = 0;
+  for (std::size_t off = 0; off + fuzz::can_record_size <= size; off += fuzz::can_record_size, now += 10) {
     const hal::can_frame f = fuzz::can_record(data + off);
     const result<can::message> m = can::decode(f);
     if (!m.ok()) {
@@ -62,9 +64,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     bool completed = false;
     if (m.value().k == can::kind::sonar) {
       check(m.value().sonar.part < can::sonar_frame_count, "sonar frame part out of range");
-      completed = assembler.feed(m.value().sonar, rx);
+      completed = assembler.feed(m.value().sonar, now, rx);
     } else if (m.value().k == can::kind::bump) {
-      completed = assembler.feed(m.value().bump, rx);
+      completed = assembler.feed(m.value().bump, now, rx);
     }
     if (completed) {
       const can::sensor_set& s = assembler.latest();
@@ -72,8 +74,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check((s.valid_mask & 0x80) == 0, "valid_mask has a bit past disc 6");
       check(s.bump.cycle == s.cycle, "sensor set's bump frame is from another cycle");
       if (have_set) {
-        check(static_cast<std::int8_t>(static_cast<std::uint8_t>(s.cycle - last_cycle)) > 0,
-              "a sensor set not newer than the previous one");
+        check(static_cast<std::uint8_t>(last_cycle - s.cycle) > can::assembler_config{}.stale_window,
+              "a sensor set of the previous set's cycle or a stale one");
       }
       have_set = true;
       last_cycle = s.cycle;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <optional>
@@ -64,6 +65,17 @@ void print_stats(const rprime::sim::psos_server& srv) {
 
 namespace {
 
+// --duration: finite, 0 .. 2e6 s (a hal::millis deadline is wrap-safe to
+// 2^31 ms, 24.8 days). "" when fine, else CLI11's error text.
+std::string duration_range(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || v < 0.0 || v > 2.0e6) {
+    return "must be a number of seconds from 0 to 2000000, not '" + text + "'";
+  }
+  return {};
+}
+
 int run(int argc, char** argv) {
   using namespace rprime;
   options o;
@@ -93,9 +105,16 @@ int run(int argc, char** argv) {
                  "PSOS: pace the robot's output to this serial rate, e.g. 9600 (real time; 0 = as fast as the link)")
       ->capture_default_str();
   app.add_option("--name", o.name, "robot name answered to SYNC2")->capture_default_str();
-  app.add_option("--duration", o.duration_s, "exit after this many real seconds (0 = run until signalled)");
+  app.add_option("--duration", o.duration_s,
+                 "exit after this many real seconds, 0 to 2000000 (0 = run until signalled)")
+      ->check(duration_range);
   app.add_option("--stats-every", o.stats_every_s, "print counters to stderr every N real seconds (0 = at exit only)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help/--version exit 0; every usage error exits 2, like the checks below.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   if (!o.link.empty() && !o.pty) {
     std::fprintf(stderr, "rprime-sim: --link needs --pty\n");
@@ -136,6 +155,10 @@ int run(int argc, char** argv) {
     simulator = std::make_unique<sim::simulator>(w.value(), robot, o.seed);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rprime-sim: world '%s': %s\n", o.world.c_str(), e.what());
+    return 1;
+  }
+  if (const std::string why = sim::describe_unplaceable(*simulator); !why.empty()) {
+    std::fprintf(stderr, "rprime-sim: %s\n", why.c_str());
     return 1;
   }
 

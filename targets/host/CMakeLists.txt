@@ -16,6 +16,7 @@ add_library(rprime_host STATIC
   src/metrics.cpp
   src/outputs.cpp
   src/policy_file.cpp
+  src/preflight.cpp
   src/progress.cpp
   src/psos_link.cpp
   src/reflex_link.cpp

@@ -1,6 +1,21 @@
 // rprime: train, evaluate and run R'-learning collision avoidance.
+#include <exception>
 #include <iostream>
+#include <new>
 
 #include "rprime/host/cli.hpp"
 
-int main(int argc, char** argv) { return rprime::host::run_cli(argc, argv, std::cout, std::cerr); }
+// Running out of memory (e.g. a huge .map world) or any exception nothing
+// else handled ends the program with a message and exit status 1, not
+// std::terminate.
+int main(int argc, char** argv) {
+  try {
+    return rprime::host::run_cli(argc, argv, std::cout, std::cerr);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "rprime: out of memory: the world (or the run) needs more memory than this machine gives it; "
+                 "try a smaller .map (docs/WORLDS.md gives the limits)\n";
+  } catch (const std::exception& e) {
+    std::cerr << "rprime: " << e.what() << "\n";
+  }
+  return 1;
+}

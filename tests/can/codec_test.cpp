@@ -45,14 +45,14 @@ TEST_CASE("sonar_a layout: cycle, valid bits, three u16 ranges") {
   sonar_msg m;
   m.part = 0;
   m.cycle = 7;
-  m.valid_bits = 0b101;
+  m.valid_bits = 0b011;
   m.range_mm[0] = 0x1234;
   m.range_mm[1] = 5000;
-  m.range_mm[2] = 0xFFFF;
+  m.range_mm[2] = 0xFFFF;  // no echo: not a reading, so not range-checked
   const hal::can_frame f = must_encode(encode(m));
   CHECK(f.id == 0x200);
   CHECK(f.dlc == 8);
-  const std::uint8_t want[8] = {7, 0b101, 0x34, 0x12, 0x88, 0x13, 0xFF, 0xFF};
+  const std::uint8_t want[8] = {7, 0b011, 0x34, 0x12, 0x88, 0x13, 0xFF, 0xFF};
   for (int i = 0; i < 8; ++i) CHECK(f.data[i] == want[i]);
 }
 
@@ -95,7 +95,7 @@ TEST_CASE("every message round-trips through encode and decode") {
       m.part = part;
       m.cycle = static_cast<std::uint8_t>(200 + part);
       m.valid_bits = part == 2 ? 1 : 0b110;
-      for (std::uint8_t i = 0; i < m.count(); ++i) m.range_mm[i] = static_cast<std::uint16_t>(1000 * part + i);
+      for (std::uint8_t i = 0; i < m.count(); ++i) m.range_mm[i] = static_cast<std::uint16_t>(1000 * part + 200 + i);
       const hal::can_frame f = must_encode(encode(m));
       CHECK(f.id == 0x200u + part);
       CHECK(f.dlc == (part == 2 ? 4 : 8));
@@ -206,8 +206,16 @@ TEST_CASE("values outside a signal's range and stray bits are rejected") {
   CHECK(decode(frame(0x210, {0, 0x10})).error() == status::out_of_range);                   // bump bit 4
   CHECK(decode(frame(0x300, {0, 4, 0, 0, 0, 0, 0, 0})).error() == status::out_of_range);    // robot state
   CHECK(decode(frame(0x301, {0, 2, 0, 0, 0, 0, 0, 0})).error() == status::out_of_range);    // controller state
+  // An echo outside the sonar's 200..5000 mm is impossible; a range without an echo is not read.
+  CHECK(decode(frame(0x202, {1, 1, 0x00, 0x00})).error() == status::out_of_range);          // 0 mm, valid
+  CHECK(decode(frame(0x202, {1, 1, 0xC7, 0x00})).error() == status::out_of_range);          // 199 mm
+  CHECK(decode(frame(0x202, {1, 1, 0x89, 0x13})).error() == status::out_of_range);          // 5001 mm
+  CHECK(decode(frame(0x202, {1, 1, 0xFF, 0xFF})).error() == status::out_of_range);          // 65535 mm
+  CHECK(decode(frame(0x202, {1, 1, 0xC8, 0x00})).ok());                                     // 200 mm
+  CHECK(decode(frame(0x202, {1, 0, 0x00, 0x00})).ok());                                     // no echo
+  CHECK(decode(frame(0x202, {1, 0, 0xFF, 0xFF})).ok());
   // Bytes past the DLC are not part of the frame and do not matter.
-  hal::can_frame f = frame(0x202, {1, 1, 0x10, 0x27});
+  hal::can_frame f = frame(0x202, {1, 1, 0x88, 0x13});
   f.data[5] = 0xAA;
   CHECK(decode(f).ok());
 }

@@ -2,6 +2,10 @@
 // sets, motor frames, the heartbeat, link supervision, and bad input.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <deque>
+#include <utility>
+
 #include "can_test_util.hpp"
 #include "fakes/fake_hal.hpp"
 #include "rprime/can/robot_link.hpp"
@@ -126,12 +130,112 @@ TEST_CASE("no sensor set for 300 ms: link down, stop and zero velocity sent once
   // motor.stop() is always attempted.
   CHECK(r.link.motor().stop() == status::ok);
   CHECK(r.stop_frames().size() == 2);
-  // The robot comes back (it may have restarted: an older cycle is fine).
-  r.deliver(0);
-  REQUIRE(r.link.poll() == status::ok);
-  CHECK(r.link.link_up());
+  // The robot comes back (it may have restarted: an older cycle is fine),
+  // but only its third advancing set brings the link up.
+  for (std::uint8_t c = 0; c < 3; ++c) {
+    r.clock.advance(100);
+    r.deliver(c);
+    REQUIRE(r.link.poll() == status::ok);
+    CHECK(r.link.link_up() == (c == 2));
+  }
   CHECK(r.link.stats().link_ups == 2);
   CHECK(r.link.motor().drive(action::forward) == status::ok);
+}
+
+TEST_CASE("after a link loss, a robot re-sending one old set never drives again") {
+  rig r;
+  for (std::uint8_t c = 160; c <= 163; ++c) {
+    r.deliver(c);
+    REQUIRE(r.link.poll() == status::ok);
+    r.clock.advance(100);
+  }
+  REQUIRE(r.link.link_up());
+  const std::size_t before = r.motor_frames().size();
+  for (int loss = 0; loss < 4; ++loss) {
+    r.clock.advance(300);  // silent: the link is lost
+    REQUIRE(r.link.poll() == status::ok);
+    CHECK_FALSE(r.link.link_up());
+    for (int k = 0; k < 5; ++k) {  // then the same cycle 163, again and again
+      r.deliver(163);
+      REQUIRE(r.link.poll() == status::ok);
+      CHECK_FALSE(r.link.link_up());
+      CHECK(r.link.motor().drive(action::forward) == status::link_down);
+      r.clock.advance(50);
+    }
+  }
+  CHECK(r.link.stats().link_losses >= 1);
+  CHECK(r.link.stats().link_ups == 1);
+  const auto m = r.motor_frames();
+  for (std::size_t i = before; i < m.size(); ++i) CHECK(m[i].motor.v_mm_s == 0);  // only the loss's zero command
+}
+
+TEST_CASE("after a link loss, a frame from a future cycle neither blinds the link nor reaches the motors") {
+  rig r;
+  for (std::uint8_t c = 1; c <= 5; ++c) {
+    r.deliver(c);
+    REQUIRE(r.link.poll() == status::ok);
+    r.clock.advance(100);
+  }
+  r.clock.advance(300);
+  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE_FALSE(r.link.link_up());
+  test::cycle_data ghost;
+  ghost.cycle = 5 + 30;
+  ghost.range_mm = {1111, 2222, 3333, 3000, 3000, 3000, 3000};
+  r.port.incoming.push_back(test::cycle_frames(ghost)[0]);
+  REQUIRE(r.link.poll() == status::ok);
+  int up_after = -1;
+  for (std::uint8_t c = 6; c < 6 + 35; ++c) {
+    r.clock.advance(100);
+    r.deliver(c);
+    REQUIRE(r.link.poll() == status::ok);
+    if (r.link.link_up() && up_after < 0) up_after = c - 5;
+    if (r.link.link_up()) {
+      CHECK(r.link.sonar().read(0).value().range_mm == 1000);
+      CHECK(r.link.sensors().cycle == c);
+    }
+  }
+  CHECK(up_after == 3);  // the third fresh set, not 29 sets later
+  CHECK(r.link.stats().rx.stale == 0);
+}
+
+TEST_CASE("sonar readings outside the sensor's 200..5000 mm are bad values: the frame is dropped") {
+  rig r;
+  for (std::uint16_t mm : {0, 199, 5001, 65535}) {
+    test::cycle_data c;
+    c.cycle = 1;
+    c.range_mm.fill(mm);
+    std::vector<hal::can_frame> frames;
+    for (std::uint8_t part = 0; part < sonar_frame_count; ++part) {  // hand-packed: the encoder refuses them
+      hal::can_frame f{};
+      f.id = static_cast<std::uint32_t>(id::sonar_a + part);
+      f.dlc = part < 2 ? 8 : 4;
+      f.data[0] = 1;
+      f.data[1] = part < 2 ? 0x07 : 0x01;
+      for (int i = 0; i < (part < 2 ? 3 : 1); ++i) {
+        f.data[2 + 2 * i] = static_cast<std::uint8_t>(mm & 0xFF);
+        f.data[3 + 2 * i] = static_cast<std::uint8_t>(mm >> 8);
+      }
+      CHECK(decode(f).error() == status::out_of_range);
+      frames.push_back(f);
+    }
+    const std::uint32_t bad = r.link.stats().rx.bad_value;
+    for (const auto& f : frames) r.port.incoming.push_back(f);
+    r.port.incoming.push_back(test::cycle_frames(1)[3]);  // its bump frame
+    REQUIRE(r.link.poll() == status::ok);
+    CHECK(r.link.stats().rx.bad_value == bad + 3);
+    CHECK_FALSE(r.link.link_up());
+    CHECK(r.link.stats().sensor_sets == 0);
+  }
+  // A disc without an echo carries no range: 0 there is fine.
+  test::cycle_data quiet;
+  quiet.cycle = 2;
+  quiet.range_mm.fill(0);
+  quiet.valid_mask = 0;
+  r.deliver(quiet);
+  REQUIRE(r.link.poll() == status::ok);
+  CHECK(r.link.link_up());
+  CHECK_FALSE(r.link.sonar().read(3).value().valid);
 }
 
 TEST_CASE("supervision runs in the HAL reads too, without a poll") {
@@ -266,4 +370,66 @@ TEST_CASE("wait_sensors returns each new set once, and times out without one") {
   CHECK(r.link.wait_sensors(0).value() == 5);
   r.port.poll_reply = status::io_error;
   CHECK(r.link.wait_sensors(100).error() == status::io_error);
+}
+
+namespace {
+
+// A port on the manual clock that really waits: poll(timeout) advances the
+// clock to the next scheduled frame or by the timeout, whichever is first,
+// and records when each frame was sent.
+class timed_port final : public hal::can_port {
+ public:
+  explicit timed_port(fakes::manual_clock& c) : clock_(&c) {}
+  std::deque<std::pair<hal::millis, hal::can_frame>> schedule;  // ascending times
+  std::vector<std::pair<hal::millis, hal::can_frame>> sent;
+
+ private:
+  status do_send(const hal::can_frame& f) override {
+    sent.emplace_back(clock_->now_ms(), f);
+    return status::ok;
+  }
+  result<std::size_t> do_poll(ring<hal::can_frame>& rx, hal::millis timeout_ms) override {
+    const hal::millis now = clock_->now_ms();
+    if (!schedule.empty() && hal::elapsed_ms(now, schedule.front().first) <= timeout_ms) {
+      if (!hal::reached(now, schedule.front().first)) clock_->set(schedule.front().first);
+    } else {
+      clock_->advance(timeout_ms);
+    }
+    std::size_t n = 0;
+    while (!schedule.empty() && hal::reached(clock_->now_ms(), schedule.front().first) && !rx.full()) {
+      rx.push(schedule.front().second);
+      schedule.pop_front();
+      ++n;
+    }
+    return n;
+  }
+  fakes::manual_clock* clock_;
+};
+
+}  // namespace
+
+TEST_CASE("the heartbeat keeps its 100 ms period while the controller waits for sensor sets") {
+  // Sets arrive every 100 ms, each just before a heartbeat is due: the
+  // waits must not sleep past it.
+  fakes::manual_clock clock{1000};
+  timed_port port{clock};
+  robot_link link{port, clock};
+  for (int k = 0; k < 100; ++k) {
+    for (const auto& f : test::cycle_frames(static_cast<std::uint8_t>(k))) {
+      port.schedule.emplace_back(static_cast<hal::millis>(1000 + 99 + 100 * k), f);
+    }
+  }
+  int sets = 0;
+  while (hal::elapsed_ms(1000, clock.now_ms()) < 10000) {
+    if (link.wait_sensors(300).ok()) ++sets;
+  }
+  CHECK(sets == 100);
+  std::vector<hal::millis> at;
+  for (const auto& [t, f] : port.sent) {
+    if (f.id == id::controller_status && hal::elapsed_ms(1000, t) <= 10000) at.push_back(t);
+  }
+  CHECK(at.size() == 101);  // t = 0, 100, ..., 10000 ms
+  hal::millis worst = 0;
+  for (std::size_t i = 1; i < at.size(); ++i) worst = std::max(worst, hal::elapsed_ms(at[i - 1], at[i]));
+  CHECK(worst <= 100);
 }

@@ -10,11 +10,18 @@ using namespace rprime::can;
 
 namespace {
 
-// Feeds one encoded frame. Returns whether it completed a set.
-bool feed(sensor_assembler& a, const hal::can_frame& f, rx_counters& rx) {
+// Feeds one encoded frame, received at `now_ms`. Returns whether it completed a set.
+bool feed(sensor_assembler& a, const hal::can_frame& f, rx_counters& rx, hal::millis now_ms = 0) {
   const auto d = decode(f);
   REQUIRE(d.ok());
-  return d.value().k == kind::bump ? a.feed(d.value().bump, rx) : a.feed(d.value().sonar, rx);
+  return d.value().k == kind::bump ? a.feed(d.value().bump, now_ms, rx) : a.feed(d.value().sonar, now_ms, rx);
+}
+
+// Feeds a whole cycle at `now_ms`. Returns whether its last frame completed a set.
+bool feed_cycle(sensor_assembler& a, const test::cycle_data& c, rx_counters& rx, hal::millis now_ms) {
+  bool done = false;
+  for (const auto& f : test::cycle_frames(c)) done = feed(a, f, rx, now_ms);
+  return done;
 }
 
 }  // namespace
@@ -106,11 +113,84 @@ TEST_CASE("reset() accepts any cycle next (a restarted robot)") {
   sensor_assembler a;
   rx_counters rx;
   for (const auto& f : test::cycle_frames(100)) feed(a, f, rx);
-  for (const auto& f : test::cycle_frames(50)) CHECK_FALSE(feed(a, f, rx));
+  for (const auto& f : test::cycle_frames(97)) CHECK_FALSE(feed(a, f, rx));  // late frames
   a.reset();
   CHECK_FALSE(a.has_set());
+  CHECK(a.run() == 0);
   bool done = false;
-  for (const auto& f : test::cycle_frames(50)) done = feed(a, f, rx);
+  for (const auto& f : test::cycle_frames(97)) done = feed(a, f, rx);
   CHECK(done);
-  CHECK(a.latest().cycle == 50);
+  CHECK(a.latest().cycle == 97);
+}
+
+TEST_CASE("a frame from a future cycle starts a new epoch: it never blinds, and is never combined") {
+  // After a loss, one in-spec sonar_a 30 cycles ahead, then the robot's own
+  // cycles go on at 100 ms.
+  sensor_assembler a;
+  rx_counters rx;
+  hal::millis t = 0;
+  for (std::uint8_t c = 1; c <= 5; ++c, t += 100) REQUIRE(feed_cycle(a, test::cycle_data{c}, rx, t));
+  a.reset();
+  test::cycle_data ghost;
+  ghost.cycle = 5 + 30;
+  ghost.range_mm = {1111, 2222, 3333, 3000, 3000, 3000, 3000};
+  CHECK_FALSE(feed(a, test::cycle_frames(ghost)[0], rx, t));
+  std::uint32_t sets = 0;
+  for (std::uint8_t c = 6; c < 6 + 40; ++c) {
+    t += 100;
+    test::cycle_data d;
+    d.cycle = c;
+    if (feed_cycle(a, d, rx, t)) {
+      ++sets;
+      CHECK(a.latest().cycle == c);
+      CHECK(a.latest().range_mm[0] == 1000);  // never the ghost's 1111
+    }
+  }
+  CHECK(sets == 40);  // the first cycle after it is already a set
+  CHECK(rx.stale == 0);
+  CHECK(rx.incomplete == 1);  // the ghost's partial set, abandoned
+  CHECK(a.run() == 40);
+}
+
+TEST_CASE("frames received more than one period apart are never one set") {
+  sensor_assembler a;
+  rx_counters rx;
+  test::cycle_data c;
+  c.cycle = 9;
+  c.range_mm[0] = 1234;
+  const auto old = test::cycle_frames(c);
+  CHECK_FALSE(feed(a, old[0], rx, 1000));  // sonar_a of cycle 9 ...
+  c.range_mm[0] = 1000;
+  const auto fresh = test::cycle_frames(c);
+  CHECK_FALSE(feed(a, fresh[1], rx, 1101));  // ... and the rest of cycle 9 just over 100 ms later
+  CHECK_FALSE(feed(a, fresh[2], rx, 1101));
+  CHECK_FALSE(feed(a, fresh[3], rx, 1101));
+  CHECK_FALSE(a.has_set());
+  CHECK(rx.incomplete == 1);
+  // Within one period it is a set.
+  sensor_assembler b;
+  CHECK_FALSE(feed(b, fresh[0], rx, 1000));
+  CHECK_FALSE(feed(b, fresh[1], rx, 1050));
+  CHECK_FALSE(feed(b, fresh[2], rx, 1080));
+  CHECK(feed(b, fresh[3], rx, 1100));
+}
+
+TEST_CASE("a cycle that jumps is a new epoch, and a repeated set never advances the run") {
+  sensor_assembler a;
+  rx_counters rx;
+  hal::millis t = 0;
+  for (std::uint8_t c = 10; c < 13; ++c, t += 100) REQUIRE(feed_cycle(a, test::cycle_data{c}, rx, t));
+  CHECK(a.run() == 3);
+  REQUIRE(feed_cycle(a, test::cycle_data{200}, rx, t));  // the robot restarted its counter
+  CHECK(a.latest().cycle == 200);
+  CHECK(a.run() == 1);
+  t += 100;
+  CHECK_FALSE(feed_cycle(a, test::cycle_data{200}, rx, t));  // the same set again
+  CHECK(rx.stale == 4);
+  CHECK(a.run() == 1);
+  a.reset();
+  for (int k = 0; k < 5; ++k, t += 100) feed_cycle(a, test::cycle_data{163}, rx, t);  // one set, re-sent
+  CHECK(a.run() == 1);
+  REQUIRE(feed_cycle(a, test::cycle_data{164}, rx, t));
+  CHECK(a.run() == 2);
 }

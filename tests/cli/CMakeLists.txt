@@ -47,3 +47,19 @@ set_tests_properties(cli_emit_parallel_merge PROPERTIES LABELS cli SKIP_RETURN_C
 rprime_add_test(cli_learning_curve_test LABELS cli
   SOURCES learning_curve_test.cpp
   LIBS rprime_host rprime::panic_host)
+
+# Signals on real links (rprime-sim over a pty and TCP): SIGHUP/SIGTERM stop,
+# CLOSE and save with exit 129/143; Ctrl-C while the link is down exits at
+# once; rprime-linux's SIGHUP and a FIFO --load.
+if(TARGET rprime-sim AND TARGET rprime-linux)
+  add_test(NAME cli_signals
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh $<TARGET_FILE:rprime> $<TARGET_FILE:rprime-sim>
+            $<TARGET_FILE:rprime-linux>)
+  set_tests_properties(cli_signals PROPERTIES LABELS "cli;linux" TIMEOUT 120 RUN_SERIAL TRUE)
+endif()
+
+# A careless user's inputs (FIFOs, unplaceable worlds, unwritable or
+# clashing outputs, impossible tables, misleading flags).
+rprime_add_test(cli_careless_user_test LABELS cli persist
+  SOURCES careless_user_test.cpp
+  LIBS rprime_host rprime::panic_host)

@@ -226,3 +226,29 @@ TEST_CASE("resume: configuring after the load keeps the loaded table and rho", "
   CHECK(g_dst.rho() == q16::from_int(3));
   REQUIRE(g_dst.configure(agent_config{}) == status::ok);  // g_dst back to the defaults for later cases
 }
+
+TEST_CASE("an intact image whose configuration no controller accepts is corrupt for every reader", "[core][image]") {
+  trained(g_src);
+  REQUIRE(save_image(g_src, 1, g_img, sizeof g_img).ok());
+  // Offsets: 21 algorithm, 24 alpha (q30), 32 epsilon (q30), 64 first band boundary.
+  struct patch {
+    std::size_t off;
+    std::uint32_t value;
+    unsigned width;
+  };
+  for (const patch p : {patch{21, 99, 1}, patch{24, 0, 4}, patch{32, 2u << 30, 4}}) {
+    std::memcpy(g_bad, g_img, n);
+    for (unsigned i = 0; i < p.width; ++i) g_bad[p.off + i] = static_cast<std::uint8_t>(p.value >> (8 * i));
+    reseal(g_bad, n);
+    CHECK(inspect_image<three_signal_encoder>(g_bad, n).error() == status::corrupt);
+    g_dst.reset();
+    CHECK(load_image(g_dst, g_bad, n) == status::corrupt);
+    // The fields are still readable, for naming what is wrong.
+    CHECK(detail::read_image_fields(g_bad, n, three_signal_encoder::id, 65).ok());
+  }
+  // Zero bands.
+  std::memcpy(g_bad, g_img, n);
+  for (std::size_t i = 64; i < 76; ++i) g_bad[i] = 0;
+  reseal(g_bad, n);
+  CHECK(inspect_image<three_signal_encoder>(g_bad, n).error() == status::corrupt);
+}

@@ -58,8 +58,8 @@ void can_fault_port::deliver(const hal::can_frame& f) {
   const result<can::message> m = can::decode(f);
   if (!m.ok()) return;
   bool done = false;
-  if (m.value().k == can::kind::sonar) done = oracle_.feed(m.value().sonar, oracle_rx_);
-  if (m.value().k == can::kind::bump) done = oracle_.feed(m.value().bump, oracle_rx_);
+  if (m.value().k == can::kind::sonar) done = oracle_.feed(m.value().sonar, clock_.now_ms(), oracle_rx_);
+  if (m.value().k == can::kind::bump) done = oracle_.feed(m.value().bump, clock_.now_ms(), oracle_rx_);
   if (done) {
     ++counts_.sets_delivered;
     any_set_ = true;

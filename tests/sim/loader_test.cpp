@@ -189,6 +189,23 @@ TEST_CASE("bad .map files are refused at the offending line", "[sim][files][map]
   CHECK(parse_map("2D-Map-Ex2\r\nLINES\r\n0 0 1000 0\r\n", "crlf.map").ok());
 }
 
+TEST_CASE("a bare word in a .map's LINES is an error at its line, never a new section", "[sim][files][map]") {
+  auto err = [](const std::string& text) { return error_of(parse_map(text, "x.map")); };
+  const std::string walls = "0 0 4000 0\n4000 0 4000 4000\n4000 4000 0 4000\n0 4000 0 0\n";
+  const load_error garbage = err("2D-Map\nLINES\n0 0 4000 0\ngarbage\n4000 0 4000 4000\n");
+  CHECK(garbage.line == 4);
+  CHECK_THAT(garbage.message, Contains("'garbage'"));
+  CHECK(err("2D-Map\nLINES\n0 0 4000 0\n" + std::string(1, '\0') + "\n4000 0 4000 4000\n").line == 4);
+  CHECK(err("2D-Map\nLINES\n0 0 4000 0\n" + std::string(3u << 20, 'x') + "\n" + walls).line == 4);
+  // Outside LINES, only ARIA's section names start a section.
+  CHECK_THAT(err("2D-Map\nWALLS\n" + walls).message, Contains("not a map section"));
+  CHECK(err("2D-Map\nLINES\n" + walls + "DATA\n1 1\nrubbish\n").line == 9);
+  // ARIA's own sections are read: every wall of LINES, DATA and a scan type's sections skipped.
+  const auto ok = parse_map("2D-Map-Ex2\nDATA\n1 1\nSICK_DATA\n2 2\nLINES\n" + walls + "SENSOR_LINES\n5 5 6 6\n", "ok.map");
+  REQUIRE(ok.ok());
+  CHECK(ok.value().edges().size() == 4);
+}
+
 TEST_CASE("a TOML world can import a .map and add to it", "[sim][files][map]") {
   const load_result<world> r = load_world(data_dir / "imports_map.toml");
   REQUIRE(r.ok());

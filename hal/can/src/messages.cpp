@@ -34,6 +34,10 @@ std::uint64_t payload(const hal::can_frame& f) {
   return v;
 }
 
+// true when s carries no value: its gate bit (signal_def::gate) is 0.
+// pre: raws holds the message's raw values.
+bool gated_off(const signal_def& s, const std::int32_t* raws) { return s.gate >= 0 && raws[s.gate] == 0; }
+
 // Packs raws[i] into signal i of m. Returns invalid_argument when one is
 // outside its range.
 result<hal::can_frame> pack(const message_def& m, const std::int32_t* raws) {
@@ -42,7 +46,7 @@ result<hal::can_frame> pack(const message_def& m, const std::int32_t* raws) {
   f.dlc = m.dlc;
   for (std::size_t i = 0; i < m.signal_count; ++i) {
     const signal_def& s = m.signals[i];
-    if (raws[i] < s.raw_min || raws[i] > s.raw_max) return status::invalid_argument;
+    if (!gated_off(s, raws) && (raws[i] < s.raw_min || raws[i] > s.raw_max)) return status::invalid_argument;
     set_raw(f, s, raws[i]);
   }
   return f;
@@ -58,7 +62,10 @@ status unpack(const hal::can_frame& f, const message_def& m, std::int32_t* raws)
   for (std::size_t i = 0; i < m.signal_count; ++i) {
     const signal_def& s = m.signals[i];
     raws[i] = get_raw(f, s);
-    if (raws[i] < s.raw_min || raws[i] > s.raw_max) return status::out_of_range;
+  }
+  for (std::size_t i = 0; i < m.signal_count; ++i) {
+    const signal_def& s = m.signals[i];
+    if (!gated_off(s, raws) && (raws[i] < s.raw_min || raws[i] > s.raw_max)) return status::out_of_range;
   }
   return status::ok;
 }

@@ -18,7 +18,11 @@ std::uint16_t low16(std::uint32_t v) { return static_cast<std::uint16_t>(v & 0xF
 }  // namespace
 
 robot_link::robot_link(hal::can_port& port, const hal::clock& clock, const link_config& cfg)
-    : port_(port), clock_(clock), cfg_(cfg), next_status_ms_(clock.now_ms()) {}
+    : port_(port),
+      clock_(clock),
+      cfg_(cfg),
+      asm_(assembler_config{cfg.sensor_period_ms, assembler_config{}.stale_window}),
+      next_status_ms_(clock.now_ms()) {}
 
 void robot_link::handle(const hal::can_frame& f, hal::millis now) {
   inc(stats_.rx.frames);
@@ -30,8 +34,8 @@ void robot_link::handle(const hal::can_frame& f, hal::millis now) {
   const message& m = r.value();
   bool completed = false;
   switch (m.k) {
-    case kind::sonar: completed = asm_.feed(m.sonar, stats_.rx); break;
-    case kind::bump: completed = asm_.feed(m.bump, stats_.rx); break;
+    case kind::sonar: completed = asm_.feed(m.sonar, now, stats_.rx); break;
+    case kind::bump: completed = asm_.feed(m.bump, now, stats_.rx); break;
     case kind::robot_status:
       robot_status_ = m.status;
       inc(stats_.robot_status);
@@ -43,7 +47,10 @@ void robot_link::handle(const hal::can_frame& f, hal::millis now) {
   if (completed) {
     inc(stats_.sensor_sets);
     set_ms_ = now;
-    if (!up_) {
+    // The first set brings the link up; after a loss, only a run of fresh,
+    // advancing cycles does.
+    const std::uint32_t needed = stats_.link_losses == 0 ? 1u : cfg_.recover_sets;
+    if (!up_ && asm_.run() >= needed) {
       up_ = true;
       inc(stats_.link_ups);
     }
@@ -59,7 +66,9 @@ void robot_link::supervise(hal::millis now) {
     (void)send_frame(encode(velocity_command(0, 0, 0)));
   }
   if (hal::reached(now, next_status_ms_)) {
-    next_status_ms_ = now + cfg_.status_period_ms;
+    // On schedule; a caller that fell more than a period behind restarts it.
+    next_status_ms_ += cfg_.status_period_ms;
+    if (hal::reached(now, next_status_ms_)) next_status_ms_ = now + cfg_.status_period_ms;
     status_msg s;
     s.seq = status_seq_++;
     s.state = static_cast<std::uint8_t>(up_ ? controller_state::link_up : controller_state::link_down);
@@ -98,16 +107,20 @@ result<std::uint8_t> robot_link::wait_sensors(hal::millis timeout_ms) {
       const hal::millis to_loss = since >= cfg_.link_timeout_ms ? 0 : cfg_.link_timeout_ms - since;
       if (to_loss < slice) slice = to_loss;
     }
+    // ... nor past the heartbeat's due time, so it goes out on its period.
+    const hal::millis to_status =
+        hal::reached(before_ms, next_status_ms_) ? 0 : hal::elapsed_ms(before_ms, next_status_ms_);
+    if (to_status < slice) slice = to_status;
     const std::uint32_t frames_before = stats_.rx.frames;
     const status s = poll(slice);
-    if (stats_.sensor_sets != waited_sets_) {
+    if (stats_.sensor_sets != waited_sets_ && up_) {
       waited_sets_ = stats_.sensor_sets;
       return asm_.latest().cycle;
     }
     if (s != status::ok) return s;
     // Done when the time is up, or when nothing arrived and no time passed
     // (a port that cannot wait, e.g. a fake: looping would spin).
-    const bool idle = stats_.rx.frames == frames_before && clock_.now_ms() == before_ms;
+    const bool idle = slice > 0 && stats_.rx.frames == frames_before && clock_.now_ms() == before_ms;
     if (left == 0 || idle) return up_ ? status::timeout : status::link_down;
   }
 }

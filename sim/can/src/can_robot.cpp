@@ -55,7 +55,12 @@ status can_robot::publish() {
       const auto disc = static_cast<std::uint8_t>(m.first_disc() + i);
       const bool present = disc < scan_.count;
       m.range_mm[i] = present ? scan_.range_mm[disc] : 0;
-      if (present && scan_.valid(disc)) m.valid_bits = static_cast<std::uint8_t>(m.valid_bits | (1u << i));
+      if (present && scan_.valid(disc)) {
+        // The wire carries the DBC's physical range; a world's sonar model may reach further.
+        if (m.range_mm[i] < can::sonar_min_mm) m.range_mm[i] = can::sonar_min_mm;
+        if (m.range_mm[i] > can::sonar_max_mm) m.range_mm[i] = can::sonar_max_mm;
+        m.valid_bits = static_cast<std::uint8_t>(m.valid_bits | (1u << i));
+      }
     }
     keep(send(can::encode(m)));
   }

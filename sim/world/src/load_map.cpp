@@ -35,6 +35,27 @@ bool to_double(std::string_view t, double& out) {
 
 enum class section : std::uint8_t { header, lines, other_data };
 
+// A data section name ARIA writes: LINES, DATA, or a scan type's
+// TYPE_LINES / TYPE_DATA (2D-Map-Ex2; TYPE in A-Z, 0-9, _).
+bool is_section_name(std::string_view w) {
+  if (w == "LINES" || w == "DATA") return true;
+  for (const std::string_view suffix : {std::string_view("_LINES"), std::string_view("_DATA")}) {
+    if (w.size() <= suffix.size() || w.substr(w.size() - suffix.size()) != suffix) continue;
+    const std::string_view type = w.substr(0, w.size() - suffix.size());
+    bool ok = true;
+    for (const char c : type) ok = ok && ((c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_');
+    if (ok) return true;
+  }
+  return false;
+}
+
+// A line's first bytes, printable, for an error message.
+std::string excerpt(std::string_view s) {
+  std::string out;
+  for (const char c : s.substr(0, 32)) out += (c >= 0x20 && c < 0x7F) ? c : '?';
+  return s.size() > 32 ? out + "..." : out;
+}
+
 }  // namespace
 
 load_result<world> parse_map(std::string_view text, std::string_view source) {
@@ -59,20 +80,25 @@ load_result<world> parse_map(std::string_view text, std::string_view source) {
       intro = true;
       continue;
     }
-    // A data section intro is a bare word (no ':'): LINES, DATA, or a
-    // 2D-Map-Ex2 variant such as SENSOR_LINES / SENSOR_DATA.
-    if (line.find(':') == std::string_view::npos && line.find(' ') == std::string_view::npos &&
-        !line.empty() && (line.front() < '0' || line.front() > '9') && line.front() != '-') {
-      const bool is_lines = line == "LINES";
-      sec = is_lines ? section::lines : section::other_data;
+    // A data section intro is one of ARIA's section names on its own line.
+    // Any other word there is an error at that line, never a new section:
+    // inside LINES it would silently drop the walls after it.
+    if (is_section_name(line)) {
+      sec = line == "LINES" ? section::lines : section::other_data;
       continue;
+    }
+    if (sec != section::lines && line.find(':') == std::string_view::npos &&
+        line.find_first_of(" \t") == std::string_view::npos) {
+      return error(line_no, "'" + excerpt(line) +
+                                "' is not a map section (ARIA's are LINES, DATA and a scan type's TYPE_LINES / "
+                                "TYPE_DATA) nor a 'Key: value' header line");
     }
     if (sec == section::lines) {
       const auto t = tokens(line);
       double v[4] = {};
       if (t.size() != 4) {
         return error(line_no, "LINES: expected 4 numbers 'x1 y1 x2 y2' in mm, got " + std::to_string(t.size()) +
-                                  " fields");
+                                  " field" + (t.size() == 1 ? "" : "s") + " ('" + excerpt(line) + "')");
       }
       for (std::size_t k = 0; k < 4; ++k) {
         if (!to_double(t[k], v[k])) return error(line_no, "LINES: '" + std::string(t[k]) + "' is not a number");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace rprime::sim {
@@ -449,6 +450,23 @@ sonar_scan simulator::sense_ideal() const {
     if (echo) scan.valid_mask = static_cast<std::uint16_t>(scan.valid_mask | (1u << i));
   }
   return scan;
+}
+
+std::string describe_unplaceable(const simulator& s) {
+  const world& w = s.get_world();
+  char radius[32];
+  std::snprintf(radius, sizeof radius, "%.0f mm", s.robot().radius_mm);
+  if (w.home && s.free().home_blocked()) {
+    char at[64];
+    std::snprintf(at, sizeof at, "(%.0f, %.0f) mm", w.home->x, w.home->y);
+    return "world '" + w.name + "': home " + at + " is not a free place for robot '" + s.robot().name +
+           "' (radius " + radius + "): it is inside a wall or box, or outside the world";
+  }
+  if (!s.start_pose_found()) {
+    return "world '" + w.name + "': no free start pose with " + radius + " clearance (robot '" + s.robot().name +
+           "' fits nowhere in it)";
+  }
+  return {};
 }
 
 }  // namespace rprime::sim

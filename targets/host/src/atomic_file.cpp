@@ -102,9 +102,56 @@ file_status write_file_atomic(const std::string& path, const std::vector<std::ui
   return synced ? file_status::success() : file_status::failure(sync_error);
 }
 
+file_status check_writable(const std::string& path) {
+  if (path.empty()) return file_status::failure("cannot write: empty file name");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    return file_status::failure("cannot write '" + path + "': " +
+                                (S_ISDIR(st.st_mode) ? "it is a directory" : "it is not a regular file"));
+  }
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(temp_counter++);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return file_status::failure(os_error("cannot write: cannot create", tmp));
+  ::close(fd);
+  ::unlink(tmp.c_str());
+  return file_status::success();
+}
+
+namespace {
+
+// `p` without "./" components and repeated slashes.
+std::string tidy(const std::string& p) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < p.size()) {
+    const std::size_t slash = p.find('/', i);
+    const std::string part = p.substr(i, slash == std::string::npos ? std::string::npos : slash - i);
+    if (part != "." && !part.empty()) {
+      if (!out.empty() || p[0] == '/') out += '/';
+      out += part;
+    }
+    if (slash == std::string::npos) break;
+    i = slash + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa {};
+  struct stat sb {};
+  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0) {
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  }
+  return tidy(a) == tidy(b);
+}
+
 file_status read_file(const std::string& path, std::vector<std::uint8_t>& out, std::size_t max_bytes) {
   out.clear();
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO (or a device) must not wait for a writer;
+  // such a file is refused below, before any read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return file_status::failure(os_error("cannot open", path));
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
@@ -114,7 +161,8 @@ file_status read_file(const std::string& path, std::vector<std::uint8_t>& out, s
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    return file_status::failure("'" + path + "' is not a regular file");
+    return file_status::failure("'" + path + "' is not a regular file" +
+                                (S_ISFIFO(st.st_mode) ? " (a FIFO)" : S_ISDIR(st.st_mode) ? " (a directory)" : ""));
   }
   if (static_cast<std::size_t>(st.st_size) > max_bytes) {
     ::close(fd);

@@ -6,10 +6,20 @@
 
 #include "rprime/can/robot_link.hpp"
 #include "rprime/can/socketcan_port.hpp"
+#include "rprime/host/interrupt.hpp"
 #include "rprime/posix/steady_clock.hpp"
 
 namespace rprime::host {
 namespace {
+
+// Longest single wait for a sensor set: bounds how late a signal is seen.
+constexpr hal::millis wait_slice_ms = 50;
+
+std::string seconds(double s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g s", s);
+  return b;
+}
 
 class can_link final : public robot_link {
  public:
@@ -31,7 +41,7 @@ class can_link final : public robot_link {
   bool connect(std::string& error) {
     const hal::millis start = clock_.now_ms();
     const auto limit = static_cast<hal::millis>(co_.connect_timeout_s * 1000);
-    while (!link_->link_up() && hal::elapsed_ms(start, clock_.now_ms()) < limit) (void)link_->poll(20);
+    while (!link_->link_up() && !interrupted() && hal::elapsed_ms(start, clock_.now_ms()) < limit) (void)link_->poll(20);
     if (link_->link_up()) {
       report("connected");
       return true;
@@ -53,7 +63,10 @@ class can_link final : public robot_link {
     hal::millis lost_at = clock_.now_ms();
     bool was_up = link_->link_up();
     for (;;) {
-      const result<std::uint8_t> c = link_->wait_sensors(link_->config().link_timeout_ms);
+      // Ctrl-C, SIGTERM, SIGHUP: return at once (the caller stops the robot
+      // and closes the link); the wait below is one short slice.
+      if (interrupted()) return status::link_down;
+      const result<std::uint8_t> c = link_->wait_sensors(wait_slice_ms);
       periodic();
       if (c.ok()) {
         if (!was_up) report("robot back");
@@ -67,7 +80,7 @@ class can_link final : public robot_link {
       }
       if (!link_->link_up() &&
           hal::elapsed_ms(lost_at, clock_.now_ms()) >= static_cast<hal::millis>(co_.reconnect_s * 1000)) {
-        report("gave up waiting for the robot");
+        report(("gave up waiting for the robot after " + seconds(co_.reconnect_s) + " (--give-up)").c_str());
         return status::link_down;
       }
     }

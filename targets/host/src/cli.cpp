@@ -23,6 +23,7 @@
 #include "rprime/host/metrics.hpp"
 #include "rprime/host/outputs.hpp"
 #include "rprime/host/policy_file.hpp"
+#include "rprime/host/preflight.hpp"
 #include "rprime/host/robot_link.hpp"
 #include "rprime/host/runner.hpp"
 #include "rprime/host/session.hpp"
@@ -79,6 +80,12 @@ core::phi_source parse_phi(const std::string& s) {
   return s == "acted" ? core::phi_source::acted : core::phi_source::reached;
 }
 
+// An unsigned option's text: CLI11 would wrap "-1" to 2^64 - 1.
+std::string no_minus_sign(const std::string& text) {
+  if (text.find('-') != std::string::npos) return "must be a non-negative integer, not '" + text + "'";
+  return {};
+}
+
 void add_link_options(CLI::App* app, link_options& o) {
   app->add_option("--world", o.world,
                   "simulated world: a shipped world's name (corridor, ...) or a .toml / ARIA .map file")
@@ -89,9 +96,13 @@ void add_link_options(CLI::App* app, link_options& o) {
   app->add_option("--noise", o.noise_fraction, "sonar noise sigma as a fraction of the range (simulator), e.g. 0.01")
       ->check(CLI::Range(0.0, 1.0));
   app->add_option("--serial", o.serial, "drive a PSOS robot on this serial device instead of the simulator");
-  app->add_option("--baud", o.baud, "serial baud rate")->capture_default_str()->check(CLI::PositiveNumber);
+  app->add_option("--baud", o.baud, "serial baud rate, 50 to 4000000")->capture_default_str()->check(CLI::Range(50u, 4000000u));
   app->add_option("--tcp", o.tcp, "drive a PSOS robot at HOST:PORT instead of the simulator");
   app->add_option("--can", o.can, "drive a CAN robot on this SocketCAN interface instead of the simulator");
+  app->add_option("--give-up", o.give_up_s,
+                  "--serial/--tcp/--can: after a link loss, wait this many seconds for the robot, then stop (exit 1)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 86400.0));
   app->add_flag("--safety-reflex", o.safety_reflex,
                 "HAL-side safety reflex: never drive forward when the front reads nearest (< 450 mm) and a bump "
                 "was seen in the last 1000 ms (backward instead); off by default, never part of the paper's setup");
@@ -187,8 +198,14 @@ bool build_agent(const agent_opts& a, core::agent_config& ac, core::band_config&
   if (const char* why = core::describe_invalid(ac)) return err = std::string("agent configuration: ") + why, false;
   for (int i = 0; i < 3; ++i) {
     const double hw = std::round(a.half_widths[static_cast<std::size_t>(i)] * a.band_scale);
-    if (!fits_u16(a.boundaries[static_cast<std::size_t>(i)]) || !(hw >= 0 && hw <= 65535)) {
-      return err = "--boundaries/--half-widths: values must be 0..65535 mm", false;
+    if (!fits_u16(a.boundaries[static_cast<std::size_t>(i)])) {
+      return err = "--boundaries: values must be 0..65535 mm", false;
+    }
+    if (!(hw >= 0 && hw <= 65535)) {
+      char scale[40];
+      std::snprintf(scale, sizeof scale, "--band-scale %g x ", a.band_scale);
+      return err = std::string(a.band_scale != 1.0 ? scale : "") + "--half-widths: each half-width must be 0..65535 mm",
+             false;
     }
     bc.boundary_mm[i] = static_cast<std::uint16_t>(a.boundaries[static_cast<std::size_t>(i)]);
     bc.half_width_mm[i] = static_cast<std::uint16_t>(hw);
@@ -255,14 +272,14 @@ struct train_opts {
 int interrupted_exit(std::ostream& out, std::ostream& err, const controller& c, const std::string& path,
                      std::uint64_t steps, std::uint32_t generation = 0) {
   out << "interrupted after " << steps << " steps; robot stopped\n";
-  if (path.empty()) return exit_interrupted;
+  if (path.empty()) return interrupted_exit_code();
   const file_status s = save_policy(path, c, generation);
   if (s.ok) {
     out << "checkpoint saved: " << path << "\n";
   } else {
     err << "rprime: checkpoint not saved: " << s.message << "\n";
   }
-  return exit_interrupted;
+  return interrupted_exit_code();
 }
 
 // --log: the per-step CSV sink for `path`, or none for an empty path. False,
@@ -305,6 +322,9 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
     const file_status s = load_policy(o.table, *ctrl);
     if (!s.ok) return usage(err, "--table " + s.message);
   }
+  const run_files files{{{"--table", o.table}},
+                        {{"--save", o.learn ? o.save : std::string{}, false, true}, {"--log", o.log, true}}};
+  if (const file_status f = check_run_files(files); !f.ok) return usage(err, f.message);
   std::string e;
   auto link = open_robot_link(o.link, e);
   if (!link) return usage(err, e);
@@ -330,7 +350,8 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   link->close();
   progress.finish();
   metrics.finish();
-  if (log && !log->close()) err << "rprime: " << log->error() << "\n";
+  const bool log_failed = log && !log->close();
+  if (log_failed) err << "rprime: " << log->error() << "\n";
   if (r.reason == stop_reason::interrupted) {
     return interrupted_exit(out, err, *ctrl, o.learn ? o.save : std::string{}, r.steps);
   }
@@ -344,6 +365,7 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
     if (!fs.ok) return failure(err, fs.message);
     out << "  saved table: " << o.save << "\n";
   }
+  if (log_failed) return failure(err, "the --log file '" + o.log + "' is incomplete");
   if (!o.log.empty()) out << "  log: " << o.log << "\n";
   return exit_ok;
 }
@@ -370,6 +392,9 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   }
   if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
   if (o.save.empty()) o.save = o.out + "/table.rpt";
+  const run_files files{{{"--resume", o.resume}},
+                        {{"--save", o.save, false, true}, {"--out", o.out + "/summary.json"}, {"--log", o.log, true}}};
+  if (const file_status f = check_run_files(files); !f.ok) return usage(err, f.message);
 
   std::string e;
   auto link = open_robot_link(o.link, e);
@@ -410,13 +435,15 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   link->close();
   progress.finish();
   metrics.finish();
-  if (log && !log->close()) err << "rprime: " << log->error() << "\n";
+  bool lost_output = log && !log->close();  // something asked for was not (fully) written: exit 1
+  if (lost_output) err << "rprime: " << log->error() << "\n";
   if (ckpt && !ckpt->last_error().empty()) err << "rprime: checkpoint failed: " << ckpt->last_error() << "\n";
   // Checkpoints count generations 1, 2, ...; the final save is the next one.
   const std::uint32_t generation = ckpt ? ckpt->saved() + 1 : 0;
   if (r.reason == stop_reason::interrupted) return interrupted_exit(out, err, *ctrl, o.save, s.steps(), generation);
   if (r.reason == stop_reason::link_down) {
-    (void)save_policy(o.save, *ctrl, generation);
+    const file_status saved = save_policy(o.save, *ctrl, generation);
+    if (!saved.ok) return failure(err, "stopped: " + r.message + " (checkpoint not saved: " + saved.message + ")");
     return failure(err, "stopped: " + r.message + " (checkpoint saved to " + o.save + ")");
   }
 
@@ -468,6 +495,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
       written.push_back(o.out + "/" + name);
     } else {
       err << "rprime: " << w.message << "\n";
+      lost_output = true;
     }
   };
   put("windows.csv", windows.str());
@@ -504,7 +532,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   put("summary.json", j.dump(2) + "\n");
   for (const auto& w : written) out << "  wrote: " << w << "\n";
   if (!o.no_plot) run_plots(o.out, out);
-  return exit_ok;
+  return lost_output ? exit_failure : exit_ok;
 }
 
 // ---------------------------------------------------------------- eval
@@ -573,7 +601,7 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   }
   if (interrupted()) {
     out << "interrupted; robot stopped\n";
-    return exit_interrupted;
+    return interrupted_exit_code();
   }
   out << "  steps: " << sum.steps << ", collision steps: " << sum.collisions << " (" << sum.contacts
       << " contacts)\n";
@@ -924,7 +952,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
     spec.progress = false;
     const std::vector<std::size_t> only{static_cast<std::size_t>(o.job)};
     if (!run_experiment(spec, res, e, &only)) {
-      if (res.interrupted) return exit_interrupted;
+      if (res.interrupted) return interrupted_exit_code();
       return res.outcomes.empty() ? usage(err, e) : failure(err, e);
     }
     const run_key& k = res.keys[only[0]];
@@ -958,7 +986,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
   if (!run_experiment(spec, res, e)) {
     if (res.interrupted) {
       out << e << "\n";
-      return exit_interrupted;
+      return interrupted_exit_code();
     }
     // Bad configuration is found before any run starts.
     return res.outcomes.empty() ? usage(err, e) : failure(err, e);
@@ -979,7 +1007,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   CLI::App* run = app.add_subcommand("run", "the plain controller loop, as an onboard computer runs it");
   add_link_options(run, ro.link);
   add_agent_options(run, ro.agent);
-  run->add_option("--seed", ro.link.seed, "seed of the simulator and the controller's random streams")->capture_default_str();
+  run->add_option("--seed", ro.link.seed, "seed of the simulator and the controller's random streams")->capture_default_str()->check(no_minus_sign);
   run->add_option("--table", ro.table, "policy image to run (its saved configuration is used)")->check(CLI::ExistingFile);
   run->add_flag("--learn", ro.learn, "keep learning (epsilon-greedy) instead of running greedily");
   run->add_option("--steps", ro.steps, "control steps (100 ms each)")->capture_default_str()->check(CLI::Range(1ull, 100000000ull));
@@ -991,7 +1019,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   CLI::App* train = app.add_subcommand("train", "teacher phase + learning, then save the table, summary and plots");
   add_link_options(train, to.link);
   add_agent_options(train, to.agent);
-  train->add_option("--seed", to.link.seed, "seed of the simulator and the controller's random streams")->capture_default_str();
+  train->add_option("--seed", to.link.seed, "seed of the simulator and the controller's random streams")->capture_default_str()->check(no_minus_sign);
   auto* teach_opt = train->add_option("--teacher-steps", to.teacher_steps,
                                       "steps driven by the scripted avoider (the paper's keyboard); 0 with --resume")
                         ->capture_default_str()
@@ -1008,7 +1036,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   CLI::App* eval = app.add_subcommand("eval", "run a saved table greedily and report collisions and distance");
   eval->add_option("FILE", eo.table, "policy image")->required()->check(CLI::ExistingFile);
   add_link_options(eval, eo.link);
-  eval->add_option("--seed", eo.link.seed, "seed of the evaluation start poses and noise")->capture_default_str();
+  eval->add_option("--seed", eo.link.seed, "seed of the evaluation start poses and noise")->capture_default_str()->check(no_minus_sign);
   eval->add_option("--episodes", eo.episodes, "start poses (simulator)")->capture_default_str()->check(CLI::Range(1u, 100000u));
   eval->add_option("--steps", eo.steps, "steps per episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
   eval->add_flag("--full-length", eo.full_length, "run stuck episodes on to --steps (stuck still counted; the rates then include the time stuck)");
@@ -1018,7 +1046,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   CLI::App* teleop = app.add_subcommand("teleop", "drive with the keyboard; the steps are recorded as teacher steps");
   add_link_options(teleop, tel.link);
   add_agent_options(teleop, tel_agent);
-  teleop->add_option("--seed", tel.link.seed, "simulator seed")->capture_default_str();
+  teleop->add_option("--seed", tel.link.seed, "simulator seed")->capture_default_str()->check(no_minus_sign);
   teleop->add_option("--steps", tel.steps, "stop after this many steps")->capture_default_str()->check(CLI::Range(1ull, 100000000ull));
   teleop->add_option("--resume", tel.resume, "start from this saved table")->check(CLI::ExistingFile);
   teleop->add_option("--save", tel.save, "save the table here when done")->capture_default_str();

@@ -4,6 +4,7 @@
 
 #include "rprime/core/crc32.hpp"
 #include "rprime/host/policy_file.hpp"
+#include "rprime/host/preflight.hpp"
 
 namespace rprime::host {
 namespace {
@@ -51,6 +52,8 @@ std::string slot_as_c_array(const std::vector<std::uint8_t>& slot, const std::st
 }
 
 file_status export_table(const export_options& o, std::uint32_t& generation) {
+  const run_files files{{{"POLICY", o.policy}}, {{"OUT", o.out}, {"OUT.c", o.out + ".c"}}};
+  if (file_status s = check_run_files(files); !s.ok) return s;
   std::vector<std::uint8_t> slot;
   if (file_status s = build_slot_image(o, slot, generation); !s.ok) return s;
   if (file_status s = write_file_atomic(o.out, slot); !s.ok) return s;

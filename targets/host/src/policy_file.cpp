@@ -31,9 +31,17 @@ std::string explain(const std::string& path, const std::vector<std::uint8_t>& b,
       if (!has_magic) return where + "not an rprime policy image (too short, no RPPI header)";
       return where + "truncated policy image (" + std::to_string(b.size()) + " bytes; its header says " +
              (b.size() >= 12 ? std::to_string(le32(b, 8)) : std::string("more")) + ")";
-    case status::corrupt:
+    case status::corrupt: {
       if (!has_magic) return where + "not an rprime policy image (bad magic; expected \"RPPI\")";
+      // Intact bytes with values no controller accepts: name the field.
+      const auto f = core::detail::read_image_fields(b.data(), b.size(), static_cast<std::uint8_t>(want_id), want_states);
+      if (f.ok()) {
+        const char* why = core::describe_invalid(f.value().config);
+        if (why == nullptr) why = core::describe_invalid(f.value().bands);
+        if (why != nullptr) return where + "invalid policy image: its configuration is impossible (" + why + ")";
+      }
       return where + "corrupt policy image (CRC-32 mismatch or impossible values): the file is damaged";
+    }
     case status::mismatch: {
       std::string what = "policy image made for another controller";
       if (b.size() >= 21) {

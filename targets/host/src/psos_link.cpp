@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "rprime/host/interrupt.hpp"
 #include "rprime/posix/serial_port.hpp"
 #include "rprime/posix/steady_clock.hpp"
 #include "rprime/posix/tcp.hpp"
@@ -36,7 +37,7 @@ class psos_link final : public robot_link {
     bot_->link().start();
     const hal::millis start = clock_.now_ms();
     const auto limit = static_cast<hal::millis>(po_.connect_timeout_s * 1000);
-    while (!bot_->link().connected() && hal::elapsed_ms(start, clock_.now_ms()) < limit) pump(20);
+    while (!bot_->link().connected() && !interrupted() && hal::elapsed_ms(start, clock_.now_ms()) < limit) pump(20);
     if (bot_->link().connected()) return true;
     const auto& s = bot_->link().stats();
     error = "no PSOS robot answered on " + where_ + " within " + std::to_string(po_.connect_timeout_s) +
@@ -49,6 +50,9 @@ class psos_link final : public robot_link {
     const std::uint32_t seen = bot_->link().sip_seq();
     const hal::millis start = clock_.now_ms();
     for (;;) {
+      // Ctrl-C, SIGTERM, SIGHUP: return within one pump (the caller stops
+      // the robot and closes the link).
+      if (interrupted()) return status::link_down;
       if (bot_->link().state() == psos::link_state::idle) return status::link_down;
       pump(5);
       if (bot_->link().connected() && bot_->link().sip_seq() != seen) return status::ok;
@@ -59,7 +63,9 @@ class psos_link final : public robot_link {
       if (bot_->link().connected() && waited >= silent_period_ms) return status::ok;
       if (bot_->link().connected() && waited >= 2000) return status::timeout;  // cannot happen: link timeout is 1 s
       if (!bot_->link().connected() && waited >= static_cast<hal::millis>(po_.reconnect_s * 1000)) {
-        report("gave up reconnecting");
+        char why[80];
+        std::snprintf(why, sizeof why, "gave up reconnecting after %g s (--give-up)", po_.reconnect_s);
+        report(why);
         return status::link_down;
       }
     }

@@ -14,11 +14,19 @@ std::unique_ptr<robot_link> open_robot_link(const link_options& o, std::string& 
     error = "choose one robot: --serial, --tcp and --can are mutually exclusive";
     return nullptr;
   }
+  if (chosen == 1 && (o.world != link_options{}.world || !o.robot.empty() || o.noise_fraction >= 0.0)) {
+    error = "--world, --robot and --noise set up the simulator: they do nothing with --serial, --tcp or --can";
+    return nullptr;
+  }
   std::unique_ptr<robot_link> link;
   if (!o.serial.empty() || !o.tcp.empty()) {
-    link = open_psos_link(o, error);
+    psos_link_options po;
+    po.reconnect_s = o.give_up_s;
+    link = open_psos_link(o, error, po);
   } else if (!o.can.empty()) {
-    link = open_can_link(o, error);
+    can_link_options co;
+    co.reconnect_s = o.give_up_s;
+    link = open_can_link(o, error, co);
   } else {
     link = open_sim_link(o, error);
   }

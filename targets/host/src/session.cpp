@@ -60,6 +60,7 @@ phase_result session::run(phase ph, std::uint64_t steps, step_sink* sink, action
       case phase::run: s = loop_.tick_eval(); break;
     }
     const status paced = link_->next_period();
+    if (paced != status::ok && interrupted()) return stop(stop_reason::interrupted);
     if (paced != status::ok) return stop(stop_reason::link_down, std::string("robot link: ") + to_string(paced));
     if (s != status::ok) {
       if (++failed >= max_failed_) {

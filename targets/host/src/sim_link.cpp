@@ -76,12 +76,16 @@ bool load_sim_setup(const link_options& o, sim::world& w, sim::robot_config& r, 
 
 std::unique_ptr<robot_link> make_sim_link(const sim::world& w, const sim::robot_config& r, std::uint64_t seed,
                                           std::string& error) {
+  std::unique_ptr<robot_link> link;
   try {
-    return std::make_unique<sim_link>(w, r, seed);
+    link = std::make_unique<sim_link>(w, r, seed);
   } catch (const std::exception& e) {
     error = std::string("simulator: ") + e.what();
     return nullptr;
   }
+  error = sim::describe_unplaceable(*link->simulator());
+  if (!error.empty()) return nullptr;
+  return link;
 }
 
 std::unique_ptr<robot_link> open_sim_link(const link_options& o, std::string& error) {

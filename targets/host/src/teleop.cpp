@@ -202,7 +202,7 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
     err << "rprime: stopped: " << r.message << "\n";
     return exit_failure;
   }
-  return interrupted() ? exit_interrupted : exit_ok;
+  return interrupted() ? interrupted_exit_code() : exit_ok;
 }
 
 }  // namespace rprime::host

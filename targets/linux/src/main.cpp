@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <memory>
 #include <string>
 
 #include "rprime/can/socketcan_port.hpp"
@@ -16,8 +17,30 @@ namespace {
 using namespace rprime;
 using namespace rprime::linux_target;
 
+// The signal that asked to stop (SIGINT, SIGTERM or SIGHUP: a dropped
+// terminal or SSH session), 0 while running. A second one kills at once.
 volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
+extern "C" void on_signal(int sig) {
+  if (g_stop != 0) {
+    (void)std::signal(sig, SIG_DFL);
+    (void)std::raise(sig);
+    return;
+  }
+  g_stop = sig;
+}
+
+// No SA_RESTART: a blocking call returns EINTR and the loop sees the flag.
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+}
+
+const char* signal_name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : "a signal";
+}
 
 void idle_1ms() {
   const timespec ts{0, 1000000};
@@ -52,6 +75,7 @@ int run(session& s, const options& o) {
       std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
     }
   }
+  if (g_stop != 0) std::fprintf(stderr, "rprime-linux: %s: stopping the robot\n", signal_name(g_stop));
   (void)s.shutdown();
   if (!o.save.empty()) {
     if (save_policy(o.save, s.controller(), ++generation, err) != status::ok) {
@@ -79,8 +103,14 @@ int main(int argc, char** argv) {
     std::fputs(usage, stdout);
     return 0;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  install_stop_handlers();
+  if (!o.load.empty()) {  // a bad --load is refused before the robot's port is opened
+    auto probe = std::make_unique<controller_type>();
+    if (load_policy(o.load, *probe, err) != status::ok) {
+      std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
+      return 1;
+    }
+  }
   posix::steady_clock clock;
   if (!o.serial.empty()) {
     posix::serial_port port;

@@ -1,6 +1,7 @@
 #include "rprime/linux/session.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -119,16 +120,45 @@ status save_policy(const std::string& path, const controller_type& c, std::uint3
 }
 
 status load_policy(const std::string& path, controller_type& c, std::string& error) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) {
-    error = path + ": " + std::strerror(errno);
-    return errno == ENOENT ? status::not_found : status::io_error;
+  // O_NONBLOCK: a FIFO or device must not block the open (a FIFO without a
+  // writer would hang before any signal handler can help); only a regular
+  // file is read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) {
+    const int e = errno;
+    error = path + ": " + std::strerror(e);
+    return e == ENOENT ? status::not_found : status::io_error;
   }
-  std::vector<std::uint8_t> bytes(core::image_size<controller_type::encoder_type>() + 1);
-  const std::size_t n = std::fread(bytes.data(), 1, bytes.size(), f);
-  std::fclose(f);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    error = path + ": not a regular file (a policy image must be a file, not a FIFO, device or directory)";
+    ::close(fd);
+    return status::invalid_argument;
+  }
+  // Room for the largest image this controller reads (format version 2),
+  // plus one byte to tell a longer file.
+  constexpr std::size_t most = core::image_size_max<controller_type::encoder_type>();
+  std::vector<std::uint8_t> bytes(most + 1);
+  std::size_t n = 0;
+  while (n < bytes.size()) {
+    const ssize_t got = ::read(fd, bytes.data() + n, bytes.size() - n);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      error = path + ": " + std::strerror(errno);
+      ::close(fd);
+      return status::io_error;
+    }
+    if (got == 0) break;
+    n += static_cast<std::size_t>(got);
+  }
+  ::close(fd);
   const status s = core::load_image(c, bytes.data(), n);
-  if (s != status::ok) error = path + ": not a policy image for the 65-state controller (" + to_string(s) + ")";
+  if (s != status::ok) {
+    const char* why = s == status::truncated ? "truncated"
+                      : s == status::mismatch ? "made for another controller (format, encoder or state count)"
+                                              : "corrupt, or a configuration no controller accepts";
+    error = path + ": not a policy image for the 65-state controller (" + to_string(s) + ": " + why + ")";
+  }
   return s;
 }
 

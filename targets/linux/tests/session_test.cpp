@@ -1,9 +1,13 @@
+#include <sys/stat.h>
+
 #include <catch2/catch.hpp>
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "fakes/fake_hal.hpp"
+#include "rprime/core/policy_image.hpp"
 #include "rprime/firmware/scripted_robot.hpp"
 #include "rprime/linux/options.hpp"
 #include "rprime/linux/session.hpp"
@@ -115,4 +119,34 @@ TEST_CASE("rprime-linux policy files round-trip and reject junk", "[targets][lin
   CHECK(err.find("not a policy image") != std::string::npos);
   CHECK(load_policy("no/such/file.rppi", t.controller(), err) == status::not_found);
   std::remove(path.c_str());
+}
+
+TEST_CASE("rprime-linux reads a version-2 image and refuses a FIFO at once", "[targets][linux]") {
+  controller_type c;
+  core::agent_config cfg;
+  cfg.phi_power = 2;  // a version-2 field: the image is the larger format 2
+  REQUIRE(c.configure(cfg) == status::ok);
+  REQUIRE(core::image_version_for(cfg) == 2);
+  std::vector<std::uint8_t> bytes(core::image_size_max<controller_type::encoder_type>());
+  const auto n = core::save_image(c, 3, bytes.data(), bytes.size());
+  REQUIRE(n.ok());
+  REQUIRE(n.value() > core::image_size<controller_type::encoder_type>());
+  const std::string path = "linux_session_test_v2.rppi";
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  REQUIRE(f != nullptr);
+  REQUIRE(std::fwrite(bytes.data(), 1, n.value(), f) == n.value());
+  std::fclose(f);
+  controller_type d;
+  std::string err;
+  CHECK(load_policy(path, d, err) == status::ok);  // was "truncated": only the version-1 size was read
+  INFO(err);
+  CHECK(d.table_crc() == c.table_crc());
+  std::remove(path.c_str());
+
+  const std::string fifo = "linux_session_test.fifo";
+  std::remove(fifo.c_str());
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK(load_policy(fifo, d, err) == status::invalid_argument);  // used to block in open(2)
+  CHECK(err.find("not a regular file") != std::string::npos);
+  std::remove(fifo.c_str());
 }

@@ -36,7 +36,9 @@
 // Load checks, in order: shorter than 12 bytes or than its total size ->
 // truncated; bad magic, total size smaller than a header, CRC mismatch or
 // an impossible ρ (outside the q16 range in Q31.32, where the step clamps
-// it; or, in version 2, an interpolate byte other than 0/1) -> corrupt;
+// it; or, in version 2, an interpolate byte other than 0/1), or a
+// configuration or bands that validate() refuses (e.g. alpha 0, epsilon > 1,
+// an unknown algorithm, zero bands) -> corrupt;
 // an unknown format version, encoder, state count, action count or number
 // format -> mismatch.
 //
@@ -102,6 +104,10 @@ result<std::size_t> save_image(const agent& a, const band_config& bands, std::ui
                                std::uint32_t generation, std::uint8_t* out, std::size_t capacity);
 result<image_info> inspect_image(const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id,
                                  std::uint16_t state_count);
+// inspect_image without the validate() checks of the configuration and
+// bands: for naming the field an image gets wrong.
+result<image_info> read_image_fields(const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id,
+                                     std::uint16_t state_count);
 status load_image(agent& a, const std::uint8_t* data, std::size_t len, std::uint8_t encoder_id);
 }  // namespace detail
 

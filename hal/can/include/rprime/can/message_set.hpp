@@ -51,7 +51,16 @@ struct signal_def {
   const char* comment = "";  // what it means
   const value_name* values = nullptr;  // enumerated names, or nullptr
   std::uint8_t value_count = 0;  // entries in values
+  // Index (in its message) of the 1-bit signal that says whether this one
+  // carries a value, or -1. While that bit is 0 the signal's bits are
+  // ignored: its range is checked only when the bit is 1.
+  std::int8_t gate = -1;
 };
+
+// The sonar's physical range (the Pioneer 1's, sim/robots/pioneer1.toml):
+// an echo outside it is impossible, so a frame claiming one is a bad value.
+inline constexpr std::uint16_t sonar_min_mm = 200;
+inline constexpr std::uint16_t sonar_max_mm = 5000;
 
 // One message of the set: id, layout, sender, period.
 struct message_def {
@@ -104,6 +113,10 @@ constexpr signal_def u8(const char* name, std::uint8_t start, const char* commen
 constexpr signal_def u16(const char* name, std::uint8_t start, const char* unit, const char* comment) {
   return {name, start, 16, false, 1, 1, 0, 65535, unit, comment};
 }
+// A disc's range, valid only while its valid bit (signal index `gate`) is 1.
+constexpr signal_def sonar_range(const char* name, std::uint8_t start, const char* comment, std::int8_t gate) {
+  return {name, start, 16, false, 1, 1, sonar_min_mm, sonar_max_mm, "mm", comment, nullptr, 0, gate};
+}
 constexpr signal_def bit(const char* name, std::uint8_t start, const char* comment) {
   return {name, start, 1, false, 1, 1, 0, 1, "", comment};
 }
@@ -139,23 +152,23 @@ inline constexpr signal_def sonar_a_signals[] = {
     bit("valid0", 8, "disc 0 has an echo"),
     bit("valid1", 9, "disc 1 has an echo"),
     bit("valid2", 10, "disc 2 has an echo"),
-    u16("range0", 16, "mm", "disc 0 (left, +90 deg)"),
-    u16("range1", 32, "mm", "disc 1 (+30 deg)"),
-    u16("range2", 48, "mm", "disc 2 (+15 deg)"),
+    sonar_range("range0", 16, "disc 0 (left, +90 deg); read only while valid0 is 1", 1),
+    sonar_range("range1", 32, "disc 1 (+30 deg); read only while valid1 is 1", 2),
+    sonar_range("range2", 48, "disc 2 (+15 deg); read only while valid2 is 1", 3),
 };
 inline constexpr signal_def sonar_b_signals[] = {
     sensor_cycle,
     bit("valid3", 8, "disc 3 has an echo"),
     bit("valid4", 9, "disc 4 has an echo"),
     bit("valid5", 10, "disc 5 has an echo"),
-    u16("range3", 16, "mm", "disc 3 (0 deg)"),
-    u16("range4", 32, "mm", "disc 4 (-15 deg)"),
-    u16("range5", 48, "mm", "disc 5 (-30 deg)"),
+    sonar_range("range3", 16, "disc 3 (0 deg); read only while valid3 is 1", 1),
+    sonar_range("range4", 32, "disc 4 (-15 deg); read only while valid4 is 1", 2),
+    sonar_range("range5", 48, "disc 5 (-30 deg); read only while valid5 is 1", 3),
 };
 inline constexpr signal_def sonar_c_signals[] = {
     sensor_cycle,
     bit("valid6", 8, "disc 6 has an echo"),
-    u16("range6", 16, "mm", "disc 6 (right, -90 deg)"),
+    sonar_range("range6", 16, "disc 6 (right, -90 deg); read only while valid6 is 1", 1),
 };
 inline constexpr signal_def bump_signals[] = {
     sensor_cycle,
@@ -244,6 +257,7 @@ constexpr bool well_formed() {
       const std::int32_t hi =
           g.is_signed ? (std::int32_t{1} << (g.length - 1)) - 1 : (std::int32_t{1} << g.length) - 1;
       if (g.raw_min < lo || g.raw_max > hi) return false;
+      if (g.gate >= 0 && (g.gate >= m.signal_count || m.signals[g.gate].length != 1)) return false;
       const std::uint64_t mask = ((std::uint64_t{1} << g.length) - 1) << g.start_bit;
       if ((used & mask) != 0) return false;
       used |= mask;

@@ -13,7 +13,13 @@
 // no complete set has arrived for link_timeout_ms (default 300). Going down
 // sends a stop frame (reason link_lost) and a zero motor command, counts a
 // link loss, and from then on sonar/bump reads return link_down and
-// set_velocity sends nothing and returns link_down, until a new set arrives.
+// set_velocity sends nothing and returns link_down. After a loss the link
+// comes back only with recover_sets (default 3) consecutive sets of
+// advancing cycles (sensor_assembler::run()): a robot re-sending one old
+// set never drives again.
+//
+// The controller_status heartbeat goes out every status_period_ms, on its
+// own schedule: wait_sensors() never sleeps past its due time.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +40,8 @@ namespace rprime::can {
 struct link_config {
   hal::millis link_timeout_ms = 300;   // no complete sensor set for this long: link down
   hal::millis status_period_ms = 100;  // controller_status heartbeat period
+  hal::millis sensor_period_ms = 100;  // the robot's cycle: one set's frames arrive within this
+  std::uint8_t recover_sets = 3;       // advancing sets that bring the link back after a loss (>= 1)
   std::int16_t max_v_mm_s = 400;       // set_velocity clamps |v| to this (Pioneer 1)
   std::int16_t max_omega_deg_s = 100;  // ... and |omega| to this
 };
@@ -146,7 +154,7 @@ class robot_link {
   const hal::clock& clock_;
   link_config cfg_;
   fixed_ring<hal::can_frame, rx_capacity> rx_{};
-  sensor_assembler asm_{};
+  sensor_assembler asm_;
   status_msg robot_status_{};
   link_stats stats_{};
   hal::millis set_ms_ = 0;

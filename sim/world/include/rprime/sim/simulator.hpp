@@ -224,4 +224,11 @@ class simulator {
   bool start_found_ = false;
 };
 
+// Why `s`'s world cannot host its robot, or "" when it can: a home
+// (world::home) where the robot does not fit (inside a wall or box, or
+// outside the world), or no free start pose at all (a room smaller than
+// the robot, zero-size bounds, a huge radius). Commands refuse such worlds
+// instead of placing the robot inside an obstacle.
+std::string describe_unplaceable(const simulator& s);
+
 }  // namespace rprime::sim

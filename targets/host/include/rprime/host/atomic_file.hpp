@@ -26,6 +26,18 @@ struct file_status {
 // exist (killed mid-save) are removed too.
 file_status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
 
+// Checks, before a long run, that write_file_atomic(path, ...) can succeed:
+// `path` is not a directory (nor another non-regular file), and a
+// temporary file can be created (then removed) in its directory. A symlink
+// at `path` is fine: the save replaces the link itself, not its target.
+// Fails with a message naming the file and the reason.
+file_status check_writable(const std::string& path);
+
+// true when `a` and `b` name the same file: the same existing inode (links
+// and other spellings included), or, when either does not exist yet, the
+// same path after "./" and "//" are removed.
+bool same_file(const std::string& a, const std::string& b);
+
 // Reads the whole of `path` into `out` (cleared first).
 // Fails (naming the file) when it is missing, unreadable, or larger than
 // `max_bytes`.

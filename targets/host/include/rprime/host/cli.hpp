@@ -14,7 +14,7 @@ namespace rprime::host {
 inline constexpr int exit_ok = 0;  // success
 inline constexpr int exit_failure = 1;  // a runtime failure
 inline constexpr int exit_usage = 2;  // bad input
-inline constexpr int exit_interrupted = 130;  // Ctrl-C
+inline constexpr int exit_interrupted = 130;  // Ctrl-C (SIGTERM: 143, SIGHUP: 129; interrupted_exit_code())
 
 // Runs the `rprime` command line argv[0..argc). Returns: an exit code above.
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err);

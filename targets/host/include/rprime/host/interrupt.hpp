@@ -1,17 +1,25 @@
-// Ctrl-C / SIGTERM handling for long runs: the first signal sets a flag
-// that loops poll between control steps (so the robot is stopped, the link
-// closed and a checkpoint saved by normal code, not in the handler); a
-// second signal restores the default action so a stuck program can still be
-// killed.
+// SIGINT / SIGTERM / SIGHUP handling for long runs: the first signal sets a
+// flag that loops poll between control steps and in every wait for the
+// robot (so the robot is stopped, the link closed and a checkpoint saved by
+// normal code, not in the handler); a second signal restores the default
+// action so a stuck program can still be killed. A terminal or SSH session
+// that drops sends SIGHUP: it is handled like SIGTERM.
 #pragma once
 
 namespace rprime::host {
 
-// Installs the SIGINT/SIGTERM handlers. Idempotent.
+// Installs the SIGINT/SIGTERM/SIGHUP handlers. Idempotent.
 void install_interrupt_handlers();
 
-// true once SIGINT or SIGTERM arrived (async-signal-safe flag).
+// true once SIGINT, SIGTERM or SIGHUP arrived (async-signal-safe flag).
 bool interrupted();
+
+// The signal that interrupted (SIGINT for request_interrupt()), 0 if none.
+int interrupt_signal();
+
+// The shell's exit status for the interrupting signal: 128 + its number
+// (130 SIGINT, 143 SIGTERM, 129 SIGHUP); 130 when none arrived.
+int interrupted_exit_code();
 
 // For tests and for resetting between runs: clears the flag / sets it.
 void clear_interrupt();

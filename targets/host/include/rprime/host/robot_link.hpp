@@ -35,6 +35,7 @@ struct link_options {
   std::uint32_t baud = 9600;  // serial rate
   std::string tcp;                 // PSOS robot at HOST:PORT
   std::string can;                 // CAN robot on a SocketCAN interface
+  double give_up_s = 10.0;         // PSOS/CAN: after a link loss, wait this long for the robot (s, > 0)
   bool safety_reflex = false;      // route the HAL through control::safety_reflex (off: the paper's setup)
 };
 

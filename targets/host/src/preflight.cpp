@@ -1,0 +1,45 @@
+#include "rprime/host/preflight.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace rprime::host {
+namespace {
+
+// A stream output: an existing file (or device, FIFO) must be writable and
+// not a directory; a new one needs a writable directory.
+file_status check_stream(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) return file_status::failure("cannot write '" + path + "': it is a directory");
+    if (::access(path.c_str(), W_OK) != 0) return file_status::failure("cannot write '" + path + "': permission denied");
+    return file_status::success();
+  }
+  return check_writable(path);
+}
+
+}  // namespace
+
+file_status check_run_files(const run_files& f) {
+  const auto& outs = f.outputs;
+  for (std::size_t i = 0; i < outs.size(); ++i) {
+    const run_output& o = outs[i];
+    if (o.path.empty()) continue;
+    for (std::size_t j = 0; j < i; ++j) {
+      if (!outs[j].path.empty() && same_file(outs[j].path, o.path)) {
+        return file_status::failure(outs[j].flag + " and " + o.flag + " name the same file '" + o.path +
+                                    "': one would overwrite the other");
+      }
+    }
+    for (const auto& [in_flag, in_path] : f.inputs) {
+      if (!o.may_replace_input && !in_path.empty() && same_file(in_path, o.path)) {
+        return file_status::failure(o.flag + " '" + o.path + "' is the " + in_flag + " input: writing it would destroy it");
+      }
+    }
+    const file_status w = o.in_place ? check_stream(o.path) : check_writable(o.path);
+    if (!w.ok) return file_status::failure(o.flag + ": " + w.message);
+  }
+  return file_status::success();
+}
+
+}  // namespace rprime::host
