@@ -71,8 +71,16 @@ class Sim:
             return f.read()
 
     def rows(self):
+        out = []
         with open(self.trace) as f:
-            return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+            for r in csv.DictReader(f):
+                try:
+                    out.append({k: float(v) for k, v in r.items()})
+                except (TypeError, ValueError):
+                    # A line read while half written: the VM's 9p mount
+                    # (cache=loose) can show the file mid-update.
+                    continue
+        return out
 
     def last_row(self, timeout=5.0):
         """The newest trace row, waiting for the first one: the simulator
