@@ -63,3 +63,10 @@ endif()
 rprime_add_test(cli_careless_user_test LABELS cli persist
   SOURCES careless_user_test.cpp
   LIBS rprime_host rprime::panic_host)
+
+# The recommended learner's behaviour goals on the validation world (fresh
+# seeds, thresholds in the file). A behaviour test: CI's release-speed test
+# stage runs it; the sanitizer stage skips it (20-asan.sh).
+rprime_add_test(cli_roaming_test LABELS learning
+  SOURCES roaming_test.cpp
+  LIBS rprime_host rprime::panic_host)
