@@ -167,8 +167,9 @@ TEST_CASE("SIGKILL during rprime train --checkpoint-every never corrupts or lose
     // The image is the g-th checkpoint of its run: 50 g steps in, and every
     // step but the first (which has no previous state) updated the table.
     CHECK(info.updates == 50u * info.generation - 1u);
-    auto c = std::make_unique<rprime::host::controller>();
-    REQUIRE(rprime::host::load_policy(table, *c).ok);
+    std::unique_ptr<rprime::host::controller> c;  // the variant the image was saved from (train's default)
+    rprime::core::image_info saved;
+    REQUIRE(rprime::host::load_policy_as_saved(table, c, saved).ok);
     // Every 10th kill, and every kill that landed mid-write, also through
     // the CLI a user would run.
     if (k % 10 == 0 || !temps.empty()) {
