@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "rprime/host/interrupt.hpp"
 #include "rprime/posix/serial_port.hpp"
 #include "rprime/posix/steady_clock.hpp"
 #include "rprime/posix/tcp.hpp"
@@ -62,7 +63,7 @@ class psos_link final : public robot_link {
     c.start();
     const hal::millis start = clock_.now_ms();
     const auto limit = static_cast<hal::millis>(po_.connect_timeout_s * 1000);
-    while (!c.connected() && c.state() != psos::link_state::refused &&
+    while (!c.connected() && !interrupted() && c.state() != psos::link_state::refused &&
            hal::elapsed_ms(start, clock_.now_ms()) < limit) {
       if (tcp_ != nullptr && tcp_->refused() && tcp_->connects() == 0) {
         error = "--tcp " + tcp_text_ + ": connection refused (nothing listens on " + where_.substr(4) + ")";
@@ -94,6 +95,9 @@ class psos_link final : public robot_link {
     const std::uint32_t seen = bot_->link().sip_seq();
     const hal::millis start = clock_.now_ms();
     for (;;) {
+      // Ctrl-C, SIGTERM, SIGHUP: return within one pump (the caller stops
+      // the robot and closes the link).
+      if (interrupted()) return status::link_down;
       if (bot_->link().state() == psos::link_state::idle) return status::link_down;
       pump(5);
       if (bot_->link().connected() && bot_->link().sip_seq() != seen) return motors_check();
@@ -104,7 +108,9 @@ class psos_link final : public robot_link {
       if (bot_->link().connected() && waited >= silent_period_ms) return status::ok;
       if (bot_->link().connected() && waited >= 2000) return status::timeout;  // cannot happen: link timeout is 1 s
       if (!bot_->link().connected() && waited >= static_cast<hal::millis>(po_.reconnect_s * 1000)) {
-        report("gave up reconnecting");
+        char why[80];
+        std::snprintf(why, sizeof why, "gave up reconnecting after %g s (--give-up)", po_.reconnect_s);
+        report(why);
         return status::link_down;
       }
     }
