@@ -1,4 +1,4 @@
-// Issue-9 variants: the learning step of every variant (crisp and
+// Variants beyond the paper: the learning step of every variant (crisp and
 // interpolated, three and seven signals, pruned to K) over the toy world's
 // observations, and the static RAM of each controller type (printed first).
 #include <benchmark/benchmark.h>

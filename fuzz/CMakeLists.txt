@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 8), one executable per target.
+# libFuzzer targets, one executable per target.
 #
 # Two builds of the same target sources:
 #   RPRIME_BUILD_FUZZ (clang; fuzz/instrument.cmake has instrumented every

@@ -1,5 +1,5 @@
 # budget: 320
-# Static analysis (issue 8): tools/lint runs clang-tidy (.clang-tidy and
+# Static analysis: tools/lint runs clang-tidy (.clang-tidy and
 # the per-area files in tests/, bench/, fuzz/, targets/host/,
 # targets/cortex-m/) and cppcheck (tools/cppcheck-suppressions.txt):
 # host code, benchmarks and fuzz targets through a configure-only build's

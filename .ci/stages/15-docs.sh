@@ -1,5 +1,5 @@
 # budget: 60
-# API documentation (issue 10): doxygen over the public headers (Doxyfile)
+# API documentation: doxygen over the public headers (Doxyfile)
 # with warnings as errors, so an undocumented public class, function,
 # member or enum value fails CI. First a self-check that the same settings
 # do fail on an undocumented declaration (no false pass).
@@ -16,6 +16,14 @@ if (cat Doxyfile; echo "INPUT = $probe/include/rprime"; echo "OUTPUT_DIRECTORY =
   echo "15-docs: doxygen passed a header with an undocumented struct" >&2; cat "$probe/log" >&2; exit 1
 fi
 grep -q "undocumented is not documented" "$probe/log" && grep -q "undocumented_function() (function)" "$probe/log" || { echo "15-docs: probe failed for another reason:" >&2; cat "$probe/log" >&2; exit 1; }
+
+# No session or issue numbers anywhere in the tree (history lives in git
+# and CHANGELOG.md), with a self-check that a hit does fail the check.
+printf 'as decided in %s 9\n' issue >"$probe/history.txt"
+if tools/check-history-words "$probe/history.txt" >/dev/null 2>&1; then
+  echo "15-docs: tools/check-history-words passed a file naming an issue number" >&2; exit 1
+fi
+tools/check-history-words
 
 version=$(sed -n 's/^project(rprime VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 grep -q "^PROJECT_NUMBER *= *$version\$" Doxyfile || { echo "15-docs: Doxyfile PROJECT_NUMBER is not $version" >&2; exit 1; }

@@ -1,5 +1,5 @@
 # budget: 120
-# ThreadSanitizer (issue 8: "where threads exist, it runs under TSan too").
+# ThreadSanitizer: wherever rprime runs threads, they run under TSan too.
 # Threads in rprime: the experiment's worker pool (rprime experiment
 # --jobs) and the interrupt flag its workers poll while a signal handler
 # or another thread sets it. Builds only their test (preset tsan, -O1:

@@ -4,7 +4,7 @@
 # seed in the corridor and evaluated greedily, summaries side by side,
 # plots), then
 # the paper's experiment at its settings (`rprime experiment --seeds 30`,
-# issue 3's timing target: within 60 s on a 2-core machine), then a check
+# whose target is 60 s on a 2-core machine), then a check
 # that every output exists and summary.json parses.
 set -euo pipefail
 mkdir -p rprime-out

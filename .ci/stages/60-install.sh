@@ -1,5 +1,5 @@
 # budget: 120
-# rprime as a library (issue 10): install the release build into a
+# rprime as a library: install the release build into a
 # temporary prefix, then build and run examples/my_robot against it twice,
 # through find_package(rprime) and through pkg-config (rprime.pc), and
 # check that the installed tree is relocatable. Reuses build/release from

@@ -43,7 +43,7 @@ set_tests_properties(cli_binary_bad_flag PROPERTIES LABELS cli WILL_FAIL TRUE)
 add_test(NAME cli_emit_parallel_merge COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/emit_merge_test.sh $<TARGET_FILE:rprime>)
 set_tests_properties(cli_emit_parallel_merge PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 
-# Issue 3's learning-curve criterion, on seeds the sweep never used.
+# The learning-curve criterion, on seeds the sweep never used.
 rprime_add_test(cli_learning_curve_test LABELS cli
   SOURCES learning_curve_test.cpp
   LIBS rprime_host rprime::panic_host)

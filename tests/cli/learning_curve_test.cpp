@@ -1,4 +1,4 @@
-// Issue 3's open criterion: for a configuration that learns, collisions in
+// The learning-curve criterion: for a configuration that learns, collisions in
 // the late learning window fall clearly below the early window.
 //
 // The configuration, R' on the seven-disc encoder interpolated over the 8

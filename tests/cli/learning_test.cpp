@@ -81,7 +81,7 @@ TEST_CASE("the teacher phase never collides and teaches forward in open space") 
   }
 }
 
-// ---------------------------------------------------------------- issue-9 variants through the host
+// ---------------------------------------------------------------- variants through the host
 
 #include <cstdio>
 #include <fstream>

@@ -1,4 +1,4 @@
-// The issue-9 win rule (experiment.hpp: win_rule, judge) on hand-made runs.
+// The variants' win rule (experiment.hpp: win_rule, judge) on hand-made runs.
 #include <catch2/catch.hpp>
 
 #include <nlohmann/json.hpp>

@@ -10,7 +10,7 @@ rprime_add_test(core_agent_test LABELS core
 rprime_add_test(core_image_test LABELS core SOURCES policy_image_test.cpp LIBS ${core_test_libs})
 # controller<Encoder, telemetry>: the lean modes learn bit for bit as the full one.
 rprime_add_test(core_telemetry_test LABELS core SOURCES telemetry_test.cpp LIBS ${core_test_libs})
-# Issue-9 variants on the paper's encoder (interpolation, DiffQ, phi^k, rho0, annealing, v2 images).
+# Variants beyond the paper on the paper's encoder (interpolation, DiffQ, phi^k, rho0, annealing, v2 images).
 rprime_add_test(core_variants_test LABELS core SOURCES variants_test.cpp LIBS ${core_test_libs})
 # The host's per-mm table encoder against the computing one (20 KB object).
 rprime_add_test(core_table_encoder_test LABELS core SOURCES table_encoder_test.cpp LIBS ${core_test_libs})

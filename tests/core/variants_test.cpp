@@ -1,4 +1,4 @@
-// Issue-9 variants on the paper's encoder: fuzzy state interpolation
+// Variants beyond the paper on the paper's encoder: fuzzy state interpolation
 // (weights, crisp equivalence, a double reference), Differential Q, φ^k,
 // ρ0, the annealed ρ rate, validation, and version-2 policy images.
 #include <catch2/catch.hpp>

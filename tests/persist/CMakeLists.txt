@@ -1,4 +1,4 @@
-# Crash safety and input hardening (issue 8), label `persist`: SIGKILL of
+# Crash safety and input hardening, label `persist`: SIGKILL of
 # checkpointing `rprime train`, power cuts in the two-slot flash store,
 # the TCP bind address, world-include containment and input-size bounds.
 rprime_add_test(persist_kill_test LABELS persist

@@ -1,4 +1,4 @@
-// The firmware's two-slot flash store under power cuts (issue 8), beyond
+// The firmware's two-slot flash store under power cuts, beyond
 // tests/targets/store_test.cpp: the byte in flight at the cut is left
 // half-done (an interrupted NOR erase or program leaves some of its bits
 // changed, not all), a cut in the very first save, cuts in several saves

@@ -1,4 +1,4 @@
-// Crash-safe checkpoints (issue 8): `rprime train --save F
+// Crash-safe checkpoints: `rprime train --save F
 // --checkpoint-every 50` is killed with SIGKILL at random moments, again
 // and again on the same F. After every kill F must be the previous valid
 // table (byte for byte) or a newer valid one written by the killed run

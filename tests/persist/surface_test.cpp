@@ -1,4 +1,4 @@
-// The network surface and input bounds (issue 8): TCP listeners are
+// The network surface and input bounds: TCP listeners are
 // loopback-only unless the user says --bind; a world file's include never
 // leaves the world file's directory (`..`, absolute paths, symlinks)
 // unless --allow-outside-includes; every file rprime reads has a size

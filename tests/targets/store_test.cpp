@@ -267,7 +267,7 @@ TEST_CASE("core: save_image_stream hands the image in chunks and stops at a sink
   CHECK(core::save_image_stream(g_a, 7, nullptr, nullptr).error() == status::invalid_argument);
 }
 
-TEST_CASE("policy store: a version-2 image (an issue-9 variant) saves and loads", "[targets][store]") {
+TEST_CASE("policy store: a version-2 image (a learning variant) saves and loads", "[targets][store]") {
   static std::array<std::uint8_t, paper_store::image_bytes_max> big;
   static_assert(paper_store::image_bytes_max > paper_store::image_bytes);
   core::agent_config cfg;

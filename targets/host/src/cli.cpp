@@ -53,7 +53,7 @@ struct agent_opts {
   std::vector<int> half_widths{75, 150, 250};
   double band_scale = 1.0;
   std::vector<double> rewards{100, 50, 50, -50, -700};
-  // Issue-9 variants (defaults: the paper's behaviour).
+  // Variants beyond the paper (defaults: the paper's behaviour).
   int phi_power = 1;
   double rho_init = 0.0;
   std::uint32_t beta_anneal = 0;

@@ -19,7 +19,7 @@ void qprime_acted(run_spec& r) {
 // Chosen a priori, never tuned on the holdout world (docs/EXPERIMENTS.md):
 // rho_init = the spin reward, what a policy that only spins safely earns;
 // beta_anneal tau = 1000 updates, so the paper's beta 0.001 falls to ~1e-4
-// by the end of 10000 steps (the rate session 1's beta sweep found better).
+// by the end of 10000 steps (the rate the beta sweep found better).
 constexpr double rho_init_value = 50.0;
 constexpr std::uint32_t beta_anneal_tau = 1000;
 

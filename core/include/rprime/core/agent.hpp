@@ -131,7 +131,7 @@ struct agent_config {
   std::uint32_t seed = 1;         // seeds the three random streams
   reward_table rewards{};  // immediate rewards
   phi_source phi = phi_source::reached;  // R'/Q'/DiffQ': whose φ weights r
-  // Beyond the paper (issue 9); the defaults are the paper's behaviour.
+  // Beyond the paper; the defaults are the paper's behaviour.
   std::uint8_t phi_power = 1;     // weighted rules: r' = φ^k·r, k in [1, 4]
   q16 rho_init{};                 // ρ after reset() (R/R'/DiffQ), |ρ0| <= 1000
   // ρ step annealing: the ρ rate (β for R/R', η·α for DiffQ) is divided by

@@ -2,7 +2,7 @@
 // signals or seven independent discs) is chosen at run time and which
 // steps crisp (controller<Encoder>) or interpolated (fuzzy_controller<Encoder>)
 // as agent_config::interpolate says, so `rprime train|run|eval` and the
-// experiment runner run every issue-9 variant through one type. The table
+// experiment runner run every learning variant through one type. The table
 // is on the heap (host only). Stepping is bit-identical to the core type it
 // stands for: a paper configuration reproduces core::paper_controller's
 // table CRC, an interpolating one core::fuzzy_paper_controller's. The

@@ -33,7 +33,7 @@ struct condition {
   [[nodiscard]] std::string label() const;
 };
 
-// The win rule (issue 9): a candidate arm wins on a condition when, on
+// The win rule: a candidate arm wins on a condition when, on
 // `metric` (lower is better), its paired Wilcoxon p against the baseline,
 // Holm-adjusted across all candidates of that condition, is below `alpha`,
 // its mean is below the baseline's, and its mean learning forward fraction

@@ -33,7 +33,7 @@ std::uint64_t eval_seed(std::uint64_t seed);
 
 // One simulated run: teacher, learning and greedy evaluation phases.
 struct run_spec {
-  core::agent_config agent{};   // its seed is replaced by agent_seed(seed); holds every issue-9 variant field
+  core::agent_config agent{};   // its seed is replaced by agent_seed(seed); holds every variant field
   encoder_kind encoder = encoder_kind::three;  // state encoder: the paper's three signals or seven discs
   core::band_config bands{};  // fuzzy bands
   std::uint64_t seed = 1;  // run seed (simulator streams, agent, evaluation)

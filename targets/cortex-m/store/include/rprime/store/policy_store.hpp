@@ -100,7 +100,7 @@ class policy_store {
   // (modulo 2^32; 1 when none is valid): before_erase(ctx), erase, program, verify.
   // `scratch` holds the serialised image: core::image_size_for(c.config())
   // bytes at least (image_bytes for paper configurations, at most
-  // image_bytes_max for the issue-9 variants' version-2 images).
+  // image_bytes_max for the variants' version-2 images).
   // Returns: the new generation; invalid_argument if scratch is too small;
   // out_of_range if the image does not fit a sector; the flash's error, or
   // corrupt if the read-back does not verify (the previous image is

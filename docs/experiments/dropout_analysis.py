@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Session 3 analysis (docs/EXPERIMENTS.md, "Session 3: sonar dropouts and
+"""Dropout analysis (docs/EXPERIMENTS.md, "Sonar dropouts and
 evaluation"): reads step logs written by the rprime CLI, prints means.
 
   trap DIR...   each DIR from `rprime train --out DIR --log DIR/log.csv`
