@@ -60,7 +60,7 @@ struct signal_def {
 // The sonar's physical range (the Pioneer 1's, sim/robots/pioneer1.toml):
 // an echo outside it is impossible, so a frame claiming one is a bad value.
 inline constexpr std::uint16_t sonar_min_mm = 200;
-inline constexpr std::uint16_t sonar_max_mm = 5000;
+inline constexpr std::uint16_t sonar_max_mm = 5000;  // the farthest echo, mm
 
 // One message of the set: id, layout, sender, period.
 struct message_def {

@@ -48,6 +48,7 @@ struct assembler_config {
 // Collects the frames of one sensor cycle into a sensor_set. No heap.
 class sensor_assembler {
  public:
+  // An assembler with the given limits; no cycle seen yet.
   explicit sensor_assembler(const assembler_config& cfg = {}) : cfg_(cfg) {}
 
   // Feeds one frame of the robot's cycle, received at `now_ms`; counts
