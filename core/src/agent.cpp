@@ -12,33 +12,23 @@ constexpr std::int32_t abs_raw(q16 v) { return v.raw < 0 ? -v.raw : v.raw; }
 }  // namespace
 
 const char* describe_invalid(const agent_config& c) {
-  if (static_cast<std::uint8_t>(c.algo) > static_cast<std::uint8_t>(algorithm::diffqprime)) return "unknown algorithm";
+  const algorithm_info* info = find_algorithm(c.algo);
+  if (info == nullptr) return "unknown algorithm";
   if (static_cast<std::uint8_t>(c.phi) > static_cast<std::uint8_t>(phi_source::acted)) return "unknown phi source";
   if (!in_unit(c.alpha) || c.alpha.raw == 0) return "alpha must be in (0, 1]";
-  if (!in_unit(c.beta) || c.beta.raw == 0) return "beta must be in (0, 1]";
   if (!in_unit(c.epsilon)) return "epsilon must be in [0, 1]";
   if (c.phi_power < 1 || c.phi_power > 4) return "phi power must be in [1, 4]";
   if (c.rho_init.raw == std::numeric_limits<std::int32_t>::min() || abs_raw(c.rho_init) > max_abs_reward * q16::one_raw) {
     return "initial rho must be within [-1000, 1000]";
   }
-  if (!in_unit(c.eta) || c.eta.raw == 0) return "eta must be in (0, 1]";
   const q16 rewards[] = {c.rewards.forward, c.rewards.spin_right, c.rewards.spin_left, c.rewards.backward,
                          c.rewards.bump};
-  std::int32_t max_abs = 0;
   for (const q16 r : rewards) {
     if (r.raw == std::numeric_limits<std::int32_t>::min() || abs_raw(r) > max_abs_reward * q16::one_raw) {
       return "every reward must be within [-1000, 1000]";
     }
-    if (abs_raw(r) > max_abs) max_abs = abs_raw(r);
   }
-  if (is_q_learning(c.algo)) {
-    if (c.gamma.raw < 0 || c.gamma > max_gamma) return "gamma must be in [0, 0.95] for Q-learning";
-    // max|r| / (1 - gamma) <= max_abs_q, in integers: q16 * 2^30 vs q16 * q30.
-    const std::int64_t lhs = std::int64_t{max_abs} << 30;
-    const std::int64_t rhs = std::int64_t{max_abs_q} * q16::one_raw * (q30::one_raw - c.gamma.raw);
-    if (lhs > rhs) return "max |reward| / (1 - gamma) exceeds 30000: Q values would not fit";
-  }
-  return nullptr;
+  return rules::all_rules::describe_invalid(c, info->rule);
 }
 
 status validate(const agent_config& c) {

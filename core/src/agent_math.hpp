@@ -111,8 +111,8 @@ constexpr q16 rho_q16(acc32 rho) {
 
 // ρ + inc (both Q32), clamped to [rho_min_raw, rho_max_raw] (counted).
 // Inlined: the crisp step's ρ update stays in registers.
-[[gnu::always_inline]] constexpr acc32 rho_add(acc32 rho, std::int64_t inc, saturation_counter& sat) {
-  std::int64_t next = rho.raw + inc;
+[[gnu::always_inline]] constexpr acc32 rho_add(acc32 rho, acc32 inc, saturation_counter& sat) {
+  std::int64_t next = rho.raw + inc.raw;
   if (next > rho_max_raw) {
     sat.hit();
     next = rho_max_raw;
@@ -145,13 +145,16 @@ constexpr std::uint64_t udiv64(std::uint64_t n, std::uint64_t d) {
 #endif
 }
 
-// rate / (1 + t/τ) = floor(rate·τ / (τ + t)); `rate` itself when τ = 0.
-// pre: 0 <= rate.raw <= 2^30.
-constexpr q30 annealed(q30 rate, std::uint32_t tau, std::uint32_t t) {
-  if (tau == 0) return rate;
+// rate / (1 + t/τ) = floor(rate·τ / (τ + t)) for τ > 0. pre: 0 <= rate.raw <= 2^30.
+[[gnu::noinline]] constexpr q30 annealed_by(q30 rate, std::uint32_t tau, std::uint32_t t) {
   const std::uint64_t num = static_cast<std::uint64_t>(rate.raw) * tau;  // < 2^62
   const std::uint64_t den = std::uint64_t{tau} + t;
   return q30::from_raw(static_cast<std::int32_t>(udiv64(num, den)));
+}
+// The annealed rate: `rate` itself when τ = 0 (one test inline), else
+// annealed_by(). pre: 0 <= rate.raw <= 2^30.
+[[gnu::always_inline]] constexpr q30 annealed(q30 rate, std::uint32_t tau, std::uint32_t t) {
+  return tau == 0 ? rate : annealed_by(rate, tau, t);
 }
 
 // φ^k for φ in [0, 1] (q16) and k >= 1; never saturates.
@@ -159,18 +162,6 @@ constexpr q16 phi_pow(q16 phi, std::uint8_t k) {
   std::int64_t p = phi.raw;
   for (std::uint8_t i = 1; i < k; ++i) p = shift_round(p * phi.raw, 16);
   return q16::from_raw(static_cast<std::int32_t>(p));
-}
-
-// The ρ increment (Q32) of a q16 term times a q30 rate: round(term·rate / 2^14),
-// the term first clamped to int32 (counted).
-constexpr std::int64_t rho_step(std::int64_t term, q30 rate, saturation_counter& sat) {
-  const std::int32_t bounded = saturate_i32(term, sat);
-  return shift_round(std::int64_t{bounded} * rate.raw, 14);
-}
-
-// DiffQ's ρ rate η·α (q30, rounded).
-constexpr q30 eta_alpha(const agent_config& c) {
-  return q30::from_raw(static_cast<std::int32_t>(shift_round(std::int64_t{c.eta.raw} * c.alpha.raw, 30)));
 }
 
 }  // namespace rprime::core::detail

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "agent_math.hpp"
+#include "learning_rules.hpp"
 #include "rprime/core/agent.hpp"
 #include "rprime/core/fixed.hpp"
 
@@ -27,97 +28,63 @@ using detail::rho_q16;
   return q16::from_raw(a > b ? a : b);
 }
 
-// mul(r, phi, sat) for a validated reward (|r| <= 1000) and 0 <= φ <= 1,
-// in 32-bit arithmetic; other φ (an encoded_state built by hand) take mul().
-// With r = h * 2^16 + l, 0 <= l < 2^16, |h| <= 1000:
-// (r φ + 2^15) >> 16 = h φ + ((l φ + 2^15) >> 16) exactly, |h φ| <= 2^26,
-// l φ + 2^15 < 2^32, and |r φ| <= |r| never saturates.
-[[gnu::always_inline]] constexpr q16 weight_reward(q16 r, q16 phi, saturation_counter& sat) {
-  const auto p = static_cast<std::uint32_t>(phi.raw);
-  if (p > static_cast<std::uint32_t>(q16::one_raw)) return mul(r, phi, sat);
-  const std::int32_t h = r.raw >> 16;
-  const std::uint32_t l = static_cast<std::uint32_t>(r.raw) & 0xFFFFu;
-  return q16::from_raw(h * static_cast<std::int32_t>(p) + static_cast<std::int32_t>((l * p + (1u << 15)) >> 16));
-}
+// The crisp step's view of the table for the rules (learning_rules.hpp):
+// s and s' are single states of weight 1, so V(s, a) is the cell itself
+// and add() is one saturated add. It also tracks whether the step knows
+// row s' 's maximum after the update (the choice then skips row_max).
+class crisp_view {
+ public:
+  [[gnu::always_inline]] crisp_view(q16* prev_row, q16& cell, const q16* next_row, bool same_state)
+      : prev_row_(prev_row), cell_(&cell), next_max_(row_max(next_row)), same_(same_state) {}
 
-// x * y exactly, for 0 <= y < 2^31. armv6-m has no 32x32 -> 64 multiply
-// (libgcc's __aeabi_lmul does 64x64): there, with x = xh 2^16 + xl and
-// y = yh 2^16 + yl (xh = x >> 16 in [-2^15, 2^15), 0 <= xl, yl < 2^16,
-// 0 <= yh < 2^15), x y = xh yh 2^32 + (xh yl + xl yh) 2^16 + xl yl, and
-// each of the four partial products fits 32 bits (|xh yh| < 2^30,
-// |xh yl| < 2^31, xl yh < 2^31, xl yl < 2^32).
-[[gnu::always_inline]] constexpr std::int64_t mul_wide(std::int32_t x, q30 y) {
-  const auto u = static_cast<std::uint32_t>(y.raw);
-#if defined(__ARM_ARCH_6M__)
-  const std::int32_t xh = x >> 16;
-  const std::uint32_t xl = static_cast<std::uint32_t>(x) & 0xFFFFu;
-  const auto yh = static_cast<std::int32_t>(u >> 16);
-  const std::uint32_t yl = u & 0xFFFFu;
-  const std::int64_t mid = std::int64_t{xh * static_cast<std::int32_t>(yl)} + static_cast<std::int32_t>(xl) * yh;
-  return std::int64_t{xh * yh} * (std::int64_t{1} << 32) + mid * (std::int64_t{1} << 16) + std::int64_t{xl * yl};
-#else
-  return std::int64_t{x} * u;
-#endif
-}
-
-// delta * y for an int64 delta and a q30 y in [0, 1]: mul_wide when delta
-// fits 32 bits (always, except for extreme table values), else 64x64.
-constexpr std::int64_t wide_mul_q30(std::int64_t delta, q30 y) {
-  if (delta >= std::numeric_limits<std::int32_t>::min() && delta <= std::numeric_limits<std::int32_t>::max()) {
-    return mul_wide(static_cast<std::int32_t>(delta), y);
+  [[nodiscard]] q16 value() const { return *cell_; }
+  [[nodiscard]] q16 next_max() const { return next_max_; }
+  // R(s,a) += d (weight 1: round(d·1) = d), clamped and counted. Row s' is
+  // unchanged unless s' = s.
+  [[gnu::always_inline]] void add(q32_sum<16> d, saturation_counter& sat) {
+    *cell_ = (q32_sum<16>{*cell_} + d).saturate(sat);
+    best_ = next_max_;
+    have_best_ = !same_;
   }
-  return delta * y.raw;
-}
-
-// R/R': cell += round(α·delta) with delta = rp − rho16 + next_max − cell
-// (int64: up to 2^33 in magnitude), saturated to int32 (counted). The usual
-// case, delta and the sum within int32, is all 32-bit.
-[[gnu::always_inline]] inline std::int32_t r_update(std::int32_t cell, std::int32_t rp, std::int32_t rho16,
-                                                     std::int32_t next_max, q30 alpha, saturation_counter& sat) {
-  std::int32_t d = 0;
-  std::int32_t out = 0;
-  if (!__builtin_sub_overflow(rp, rho16, &d) && !__builtin_add_overflow(d, next_max, &d) &&
-      !__builtin_sub_overflow(d, cell, &d) && !__builtin_add_overflow(cell, detail::round_mul_q30(d, alpha.raw), &out)) {
-    return out;
+  // After add(): a is greedy in s. Row s' 's maximum is then known: it is
+  // row s 's if s' = s, else unchanged.
+  [[gnu::always_inline]] bool greedy_after() {
+    max_after_ = row_max(prev_row_);
+    best_ = same_ ? max_after_ : next_max_;
+    have_best_ = true;
+    return *cell_ == max_after_;
   }
-  const std::int64_t delta = std::int64_t{rp} - rho16 + next_max - cell;
-  return detail::saturate_i32(cell + detail::shift_round(wide_mul_q30(delta, alpha), 30), sat);
-}
+  [[nodiscard]] q16 max_after() const { return max_after_; }
+  [[nodiscard]] q16 next_max_after() const { return best_; }
 
-// Q/Q': Q(s,a) += α (r' + γ max Q(s') − Q(s,a)); |delta| < 2^33, so
-// delta·α < 2^63. Out of line: keeps the R/R' step's registers free.
-[[gnu::noinline]] void q_update(q16& cell, q16 rp, q16 next_max, const agent_config& c, saturation_counter& sat) {
-  const std::int64_t discounted = detail::shift_round(std::int64_t{next_max.raw} * c.gamma.raw, 30);
-  const std::int64_t delta = std::int64_t{rp.raw} + discounted - cell.raw;
-  cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * c.alpha.raw, 30), sat)};
-}
+  // Row s' 's maximum after the update, when have_best().
+  [[nodiscard]] bool have_best() const { return have_best_; }
+  [[nodiscard]] q16 best() const { return best_; }
 
-// DiffQ/DiffQ': δ = r' − ρ + max Q(s') − Q(s,a); Q(s,a) += α δ;
-// ρ += η α δ (rate annealed as configured, t = `updates`).
-[[gnu::noinline]] void diffq_update(q16& cell, q16 rp, q16 next_max, acc32& rho, std::uint32_t updates,
-                                    const agent_config& c, saturation_counter& sat) {
-  const std::int64_t delta = std::int64_t{rp.raw} - rho_q16(rho).raw + next_max.raw - cell.raw;
-  cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(delta * c.alpha.raw, 30), sat)};
-  const q30 rate = detail::annealed(detail::eta_alpha(c), c.beta_anneal, updates);
-  rho = detail::rho_add(rho, detail::rho_step(delta, rate, sat), sat);
-}
+ private:
+  const q16* prev_row_;
+  q16* cell_;
+  q16 next_max_;
+  q16 max_after_{};
+  q16 best_{};
+  bool same_;
+  bool have_best_ = false;
+};
 
 // agent::rule_: what the step does for a configuration, decided once in
-// configure() instead of on every step.
+// configure() instead of on every step: three flag bits and, from bit 4,
+// the rule_kind.
 constexpr std::uint8_t rule_weighted = 1;    // R'/Q'/DiffQ': r' = φ^k r
 constexpr std::uint8_t rule_phi_acted = 2;   // φ of s (phi_source::acted)
 constexpr std::uint8_t rule_phi_power = 4;   // k > 1
-constexpr std::uint8_t rule_q = 8;           // Q/Q'
-constexpr std::uint8_t rule_diffq = 16;      // DiffQ/DiffQ'
-constexpr std::uint8_t rule_annealed = 32;   // R/R': β / (1 + t/τ)
+constexpr unsigned rule_kind_shift = 4;
 constexpr std::uint8_t rule_of(const agent_config& c) {
+  const algorithm_info* info = find_algorithm(c.algo);
   unsigned r = 0;
-  if (is_weighted(c.algo)) r |= rule_weighted;
+  if (info->weighted) r |= rule_weighted;
   if (c.phi == phi_source::acted) r |= rule_phi_acted;
   if (c.phi_power > 1) r |= rule_phi_power;
-  if (is_q_learning(c.algo)) r |= rule_q;
-  if (is_differential(c.algo)) r |= rule_diffq;
-  if (c.beta_anneal != 0) r |= rule_annealed;
+  r |= static_cast<unsigned>(info->rule) << rule_kind_shift;
   return static_cast<std::uint8_t>(r);
 }
 static_assert(rule_of(agent_config{}) == rule_weighted, "agent::rule_'s initial value is the default configuration's");
@@ -150,57 +117,19 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
         if ((rule & rule_phi_acted) != 0) phi_used = prev_phi_;
         if ((rule & rule_phi_power) != 0) phi_used = detail::phi_pow(phi_used, config_.phi_power);
       }
-      rp = weight_reward(r, phi_used, sat_);
+      rp = mul_unit(r, phi_used, sat_);
     }
     q16* const prev_row = table_ + std::size_t{prev_state_} * action_count;
-    q16& cell = prev_row[index_of(prev_action_)];
-    const q16 next_max = row_max(next_row);
-    bool rho_updated = false;
-
-    if ((rule & (rule_q | rule_diffq)) == 0) {  // R/R': one test
-      // R(s,a) += α (r' − ρ + max R(s') − R(s,a)).
-      const q16 rho16 = rho16_;
-      cell = q16{r_update(cell.raw, rp.raw, rho16.raw, next_max.raw, config_.alpha, sat_)};
-      // Greedy test after the update (Fig. 2): a is greedy iff R(s,a) = max_b R(s,b).
-      const q16 cur_max = row_max(prev_row);
-      // The maximum of row s' after the update, for the choice below.
-      best = state == prev_state_ ? cur_max : next_max;
-      have_best = true;
-      if (cell == cur_max) {
-        // ρ += β (r' − ρ + max R(s') − max R(s)), both maxima read after the
-        // R update as in Fig. 2: max R(s') changed only if s' = s, and then
-        // it is cur_max (= best). Q16 term × Q30 β -> Q32.
-        // term = r' − ρ + max R(s') − max R(s), clamped to int32 (counted);
-        // 32-bit unless an intermediate sum overflows.
-        std::int32_t bounded = 0;
-        if (__builtin_sub_overflow(rp.raw, rho16.raw, &bounded) || __builtin_add_overflow(bounded, best.raw, &bounded) ||
-            __builtin_sub_overflow(bounded, cur_max.raw, &bounded)) {
-          bounded = detail::saturate_i32(std::int64_t{rp.raw} - rho16.raw + best.raw - cur_max.raw, sat_);
-        }
-        const q30 beta =
-            (rule & rule_annealed) == 0 ? config_.beta
-                                        : detail::annealed(config_.beta, config_.beta_anneal, counters_.updates);
-        set_rho(detail::rho_add(rho_, detail::round_mul_q30_q32(bounded, beta.raw), sat_));
-        rho_updated = true;
-        if constexpr (count) ++counters_.rho_updates;
-      }
-    } else if ((rule & rule_q) != 0) {
-      q_update(cell, rp, next_max, config_, sat_);
-      // Row s' is unchanged unless s' = s.
-      if (state != prev_state_) {
-        best = next_max;
-        have_best = true;
-      }
-    } else {  // DiffQ/DiffQ'
-      diffq_update(cell, rp, next_max, rho_, counters_.updates, config_, sat_);
-      set_rho(rho_);
-      if (state != prev_state_) {
-        best = next_max;
-        have_best = true;
-      }
-      rho_updated = true;
+    crisp_view view(prev_row, prev_row[index_of(prev_action_)], next_row, state == prev_state_);
+    rules::rule_io io{rp, rho16_, rho_, counters_.updates};
+    const auto kind_of_rule = static_cast<rule_kind>(rule >> rule_kind_shift);
+    const bool rho_updated = rules::all_rules::update(kind_of_rule, view, config_, io, sat_);
+    if (rho_updated) {
+      set_rho(io.rho);
       if constexpr (count) ++counters_.rho_updates;
     }
+    have_best = view.have_best();
+    best = view.best();
     ++counters_.updates;
     if constexpr (record) detail::record_update(rec, prev_state_, prev_action_, r, rp, phi_used, rho_updated);
   } else if constexpr (record) {
@@ -217,8 +146,8 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
   const bool explore = detail::explores(kind, u_explore, config_.epsilon);
   const action act = detail::chosen(kind, explore, teacher, greedy, u_action);
   if constexpr (count) {
-    // explore implies a learn step; spelled out, GCC -Os folds this test into
-    // chosen()'s (M0: 498 instructions per step, 500 without).
+    // explore implies a learn step; spelled out, GCC -Os folds this test
+    // into chosen()'s (docs/PERFORMANCE.md, "Budgets").
     if (explore && kind != step_kind::teach) ++counters_.explorations;
   }
   if constexpr (record) detail::record_choice(rec, kind, state, phi, bump, act, explore, tied, rho16_);

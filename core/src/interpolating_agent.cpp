@@ -1,16 +1,13 @@
 #include "rprime/core/interpolating_agent.hpp"
 
 #include "agent_math.hpp"
+#include "learning_rules.hpp"
 
 namespace rprime::core {
 
 namespace {
 
 using detail::index_of;
-constexpr bool valid_bit(const observation& obs, unsigned disc) { return ((obs.valid_mask >> disc) & 1u) != 0; }
-
-// Q30 weight of "one".
-constexpr std::int32_t w30_one = std::int32_t{1} << 30;
 
 // V(s, a) = sum_j w_j Q(s_j, a), rounded to q16 (a weighted mean of int32
 // values: it fits, the clamp only guards rounding at the extremes).
@@ -41,111 +38,57 @@ std::int32_t interp_row(const q16* table, const fuzzy_neighbour* n, std::uint8_t
   return best;
 }
 
-// Moves the weights (Q30 in weight.raw) to q16 summing to exactly one:
-// round each, give the residue to the first heaviest, drop zeros.
-std::uint8_t finish_weights(fuzzy_neighbour* out, std::uint8_t count, std::uint64_t inv) {
-  std::int32_t sum = 0;
-  std::uint8_t heaviest = 0;
-  for (std::uint8_t j = 1; j < count; ++j) {
-    if (out[j].weight.raw > out[heaviest].weight.raw) heaviest = j;
+// The interpolated step's view of the table for the rules
+// (learning_rules.hpp): s = prev[0, prev_count), s' = next[0, next_count),
+// V(x, b) = sum_j w_j Q(x_j, b) rounded to q16. With one neighbour of
+// weight 1 every value is the cell itself and add() is the crisp add, so
+// a crisp state steps bit-identically to the crisp step.
+class fuzzy_view {
+ public:
+  fuzzy_view(q16* table, const fuzzy_neighbour* prev, std::uint8_t prev_count, const fuzzy_neighbour* next,
+             std::uint8_t next_count, std::uint8_t a, saturation_counter& sat)
+      : table_(table), prev_(prev), next_(next), prev_count_(prev_count), next_count_(next_count), a_(a), sat_(&sat) {
+    value_ = interp(table, prev, prev_count, a, sat);
+    std::int32_t vn[action_count];
+    next_max_ = interp_row(table, next, next_count, vn, sat);
   }
-  for (std::uint8_t j = 0; j < count; ++j) {
-    const std::uint64_t w30 = static_cast<std::uint32_t>(out[j].weight.raw);
-    // inv = 2^46 / S (renormalising) or 0 (weights already sum to 2^30).
-    const auto w16 = inv == 0 ? static_cast<std::int32_t>((w30 + (1u << 13)) >> 14)
-                              : static_cast<std::int32_t>((w30 * inv + (std::uint64_t{1} << 29)) >> 30);
-    out[j].weight = q16::from_raw(w16);
-    sum += w16;
+
+  [[nodiscard]] q16 value() const { return q16::from_raw(value_); }
+  [[nodiscard]] q16 next_max() const { return q16::from_raw(next_max_); }
+  // Q(s_i, a) += round(d·w_i) for every state of s, clamped and counted.
+  void add(q32_sum<16> d, saturation_counter& sat) {
+    const std::int64_t ad = d.wide();
+    for (std::uint8_t i = 0; i < prev_count_; ++i) {
+      q16& cell = table_[std::size_t{prev_[i].state} * action_count + a_];
+      cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(ad * prev_[i].weight.raw, 16), sat)};
+    }
   }
-  out[heaviest].weight = q16::from_raw(out[heaviest].weight.raw + (q16::one_raw - sum));
-  std::uint8_t kept = 0;
-  for (std::uint8_t j = 0; j < count; ++j) {
-    if (out[j].weight.raw > 0) out[kept++] = out[j];
+  // After add(): V(s, a) == max_b V(s, b).
+  bool greedy_after() {
+    std::int32_t vs[action_count];
+    max_after_ = interp_row(table_, prev_, prev_count_, vs, *sat_);
+    return vs[a_] == max_after_;
   }
-  return kept;
-}
+  [[nodiscard]] q16 max_after() const { return q16::from_raw(max_after_); }
+  [[nodiscard]] q16 next_max_after() const {
+    std::int32_t vn[action_count];
+    return q16::from_raw(interp_row(table_, next_, next_count_, vn, *sat_));
+  }
+
+ private:
+  q16* table_;
+  const fuzzy_neighbour* prev_;
+  const fuzzy_neighbour* next_;
+  std::uint8_t prev_count_;
+  std::uint8_t next_count_;
+  std::uint8_t a_;
+  saturation_counter* sat_;
+  std::int32_t value_ = 0;
+  std::int32_t next_max_ = 0;
+  std::int32_t max_after_ = 0;
+};
 
 }  // namespace
-
-std::uint8_t detail::expand_neighbours(const set_degrees* sig, std::uint8_t n, std::uint8_t keep,
-                                       fuzzy_neighbour* out) {
-  out[0] = fuzzy_neighbour{0, q16::from_raw(w30_one)};
-  std::uint8_t count = 1;
-  for (std::uint8_t i = 0; i < n; ++i) {
-    const unsigned shift = 2u * static_cast<unsigned>(n - 1 - i);
-    std::uint8_t lo = fuzzy_set_count;
-    std::uint8_t hi = fuzzy_set_count;
-    for (std::uint8_t s = 0; s < fuzzy_set_count; ++s) {
-      if (sig[i].degree[s].raw <= 0) continue;
-      if (lo == fuzzy_set_count) {
-        lo = s;
-      } else {
-        hi = s;
-      }
-    }
-    if (lo == fuzzy_set_count) lo = fuzzy_set_count - 1;  // no degree at all: farthest (cannot happen)
-    if (hi == fuzzy_set_count) {
-      for (std::uint8_t j = 0; j < count; ++j) out[j].state = static_cast<std::uint16_t>(out[j].state | (lo << shift));
-      continue;
-    }
-    const auto dl = static_cast<std::uint64_t>(sig[i].degree[lo].raw);
-    const auto dh = static_cast<std::uint64_t>(sig[i].degree[hi].raw);
-    for (std::uint8_t j = 0; j < count; ++j) {
-      const auto w = static_cast<std::uint64_t>(out[j].weight.raw);  // Q30, <= 2^30
-      out[count + j].state = static_cast<std::uint16_t>(out[j].state | (hi << shift));
-      out[count + j].weight = q16::from_raw(static_cast<std::int32_t>((w * dh + (1u << 15)) >> 16));
-      out[j].state = static_cast<std::uint16_t>(out[j].state | (lo << shift));
-      out[j].weight = q16::from_raw(static_cast<std::int32_t>((w * dl + (1u << 15)) >> 16));
-    }
-    count = static_cast<std::uint8_t>(count * 2u);
-  }
-  if (keep == 0 || keep >= count) return finish_weights(out, count, 0);
-  // Top-K in place: out[0, keep) sorted by weight, descending; an equal
-  // weight never displaces an earlier one (ties: enumeration order). Then
-  // renormalise.
-  for (std::uint8_t j = 1; j < count; ++j) {
-    // Before K are kept: insertion sort. After: replace the lightest kept.
-    std::uint8_t p = j < keep ? j : static_cast<std::uint8_t>(keep - 1);
-    if (j >= keep && out[j].weight.raw <= out[p].weight.raw) continue;
-    const fuzzy_neighbour t = out[j];
-    while (p > 0 && out[p - 1].weight.raw < t.weight.raw) {
-      out[p] = out[p - 1];
-      --p;
-    }
-    out[p] = t;
-  }
-  std::uint64_t total = 0;
-  for (std::uint8_t k = 0; k < keep; ++k) total += static_cast<std::uint32_t>(out[k].weight.raw);
-  if (total == 0) total = 1;  // every kept weight rounded to 0: finish_weights gives the residue
-  return finish_weights(out, keep, udiv64(std::uint64_t{1} << 46, total));
-}
-
-std::uint8_t fuzzy_neighbours(const three_signal_encoder& e, const observation& obs, std::uint8_t keep,
-                              fuzzy_neighbour* out) {
-  if (obs.bump) {
-    out[0] = fuzzy_neighbour{three_signal_encoder::bump_state, q16::one()};
-    return 1;
-  }
-  std::uint16_t front = 0xFFFF;  // the nearest valid disc of 1..5; none: farthest
-  for (unsigned d = 1; d <= 5; ++d) {
-    if (valid_bit(obs, d) && obs.range_mm[d] < front) front = obs.range_mm[d];
-  }
-  const set_degrees sig[3] = {e.fuzzy().degrees(obs.range_mm[0], valid_bit(obs, 0)),
-                              e.fuzzy().degrees(front, front != 0xFFFF),
-                              e.fuzzy().degrees(obs.range_mm[6], valid_bit(obs, 6))};
-  return detail::expand_neighbours(sig, 3, keep, out);
-}
-
-std::uint8_t fuzzy_neighbours(const seven_signal_encoder& e, const observation& obs, std::uint8_t keep,
-                              fuzzy_neighbour* out) {
-  if (obs.bump) {
-    out[0] = fuzzy_neighbour{seven_signal_encoder::bump_state, q16::one()};
-    return 1;
-  }
-  set_degrees sig[sonar_count];
-  for (unsigned d = 0; d < sonar_count; ++d) sig[d] = e.fuzzy().degrees(obs.range_mm[d], valid_bit(obs, d));
-  return detail::expand_neighbours(sig, sonar_count, keep, out);
-}
 
 action agent::step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher,
                          const fuzzy_neighbour* next, std::uint8_t next_count, const fuzzy_neighbour* prev,
@@ -167,47 +110,18 @@ action agent::step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump
   if (has_prev_ && kind != step_kind::eval) {
     if (prev_count < 1 || prev_count > max_count) panic("rprime::core::agent: previous fuzzy state size out of range");
     const q16 r = bump ? config_.rewards.bump : reward_of_[index_of(prev_action_)];
+    const algorithm_info& info = *find_algorithm(config_.algo);
     q16 phi_used = q16::one();
     q16 rp = r;
-    if (is_weighted(config_.algo)) {
+    if (info.weighted) {
       phi_used = config_.phi == phi_source::reached ? phi : prev_phi_;
       if (config_.phi_power > 1) phi_used = detail::phi_pow(phi_used, config_.phi_power);
       rp = mul(r, phi_used, sat_);
     }
-    const std::uint8_t a = index_of(prev_action_);
-    const std::int32_t v_sa = interp(table_, prev, prev_count, a, sat_);
-    std::int32_t vn[action_count];
-    const std::int32_t next_max = interp_row(table_, next, next_count, vn, sat_);
-    const q16 rho16 = rho16_;
-    std::int64_t delta = 0;
-    if (is_q_learning(config_.algo)) {
-      const std::int64_t discounted = detail::shift_round(std::int64_t{next_max} * config_.gamma.raw, 30);
-      delta = std::int64_t{rp.raw} + discounted - v_sa;
-    } else {
-      delta = std::int64_t{rp.raw} - rho16.raw + next_max - v_sa;
-    }
-    // round(α δ), shared by membership: Q(s_i, a) += round(round(α δ)·w_i).
-    const std::int64_t ad = detail::shift_round(delta * config_.alpha.raw, 30);
-    for (std::uint8_t i = 0; i < prev_count; ++i) {
-      q16& cell = table_[std::size_t{prev[i].state} * action_count + a];
-      cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(ad * prev[i].weight.raw, 16), sat_)};
-    }
-    bool rho_updated = false;
-    if (is_differential(config_.algo)) {
-      const q30 rate = detail::annealed(detail::eta_alpha(config_), config_.beta_anneal, counters_.updates);
-      set_rho(detail::rho_add(rho_, detail::rho_step(delta, rate, sat_), sat_));
-      rho_updated = true;
-    } else if (!is_q_learning(config_.algo)) {
-      std::int32_t vs[action_count];
-      const std::int32_t cur_max = interp_row(table_, prev, prev_count, vs, sat_);
-      if (vs[a] == cur_max) {
-        const std::int32_t after = interp_row(table_, next, next_count, vn, sat_);
-        const std::int64_t term = std::int64_t{rp.raw} - rho16.raw + after - cur_max;
-        const q30 beta = detail::annealed(config_.beta, config_.beta_anneal, counters_.updates);
-        set_rho(detail::rho_add(rho_, detail::rho_step(term, beta, sat_), sat_));
-        rho_updated = true;
-      }
-    }
+    fuzzy_view view(table_, prev, prev_count, next, next_count, index_of(prev_action_), sat_);
+    rules::rule_io io{rp, rho16_, rho_, counters_.updates};
+    const bool rho_updated = rules::all_rules::update(info.rule, view, config_, io, sat_);
+    if (rho_updated) set_rho(io.rho);
     if (rho_updated) ++counters_.rho_updates;
     ++counters_.updates;
     detail::record_update(rec, prev_state_, prev_action_, r, rp, phi_used, rho_updated);

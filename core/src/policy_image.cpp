@@ -81,9 +81,10 @@ struct image_access {
 
 std::uint16_t image_version_for(const agent_config& c) {
   const agent_config d{};
-  const bool paper = static_cast<std::uint8_t>(c.algo) <= static_cast<std::uint8_t>(algorithm::qprime) &&
+  const algorithm_info* info = find_algorithm(c.algo);
+  const bool paper = info != nullptr && info->paper &&
                      c.phi_power == d.phi_power && c.rho_init == d.rho_init && c.beta_anneal == d.beta_anneal &&
-                     c.eta == d.eta && c.interpolate == d.interpolate && c.prune == d.prune;
+                     c.diffq.eta == d.diffq.eta && c.interpolate == d.interpolate && c.prune == d.prune;
   return paper ? std::uint16_t{1} : std::uint16_t{2};
 }
 
@@ -112,9 +113,9 @@ result<std::size_t> detail::save_image(const agent& a, const band_config& bands,
   w.u8(static_cast<std::uint8_t>(c.phi));
   w.u8(rho_frac_bits);
   w.i32(c.alpha.raw);
-  w.i32(c.beta.raw);
+  w.i32(c.r.beta.raw);
   w.i32(c.epsilon.raw);
-  w.i32(c.gamma.raw);
+  w.i32(c.q.gamma.raw);
   w.u32(c.seed);
   w.i32(c.rewards.forward.raw);
   w.i32(c.rewards.spin_right.raw);
@@ -132,7 +133,7 @@ result<std::size_t> detail::save_image(const agent& a, const band_config& bands,
     w.u8(0);
     w.i32(c.rho_init.raw);
     w.u32(c.beta_anneal);
-    w.i32(c.eta.raw);
+    w.i32(c.diffq.eta.raw);
   }
   const q16* t = a.table();
   for (std::size_t i = 0; i < a.table_entries(); ++i) w.i32(t[i].raw);
@@ -173,9 +174,9 @@ result<image_info> detail::inspect_image(const std::uint8_t* data, std::size_t l
   info.config.algo = static_cast<algorithm>(algo);
   info.config.phi = static_cast<phi_source>(phi);
   info.config.alpha = q30::from_raw(r.i32());
-  info.config.beta = q30::from_raw(r.i32());
+  info.config.r.beta = q30::from_raw(r.i32());
   info.config.epsilon = q30::from_raw(r.i32());
-  info.config.gamma = q30::from_raw(r.i32());
+  info.config.q.gamma = q30::from_raw(r.i32());
   info.config.seed = r.u32();
   info.config.rewards.forward = q16::from_raw(r.i32());
   info.config.rewards.spin_right = q16::from_raw(r.i32());
@@ -197,7 +198,7 @@ result<image_info> detail::inspect_image(const std::uint8_t* data, std::size_t l
     (void)r.u8();
     info.config.rho_init = q16::from_raw(r.i32());
     info.config.beta_anneal = r.u32();
-    info.config.eta = q30::from_raw(r.i32());
+    info.config.diffq.eta = q30::from_raw(r.i32());
   }
   return info;
 }

@@ -30,7 +30,7 @@ trained train(rprime::core::algorithm algo, std::uint64_t seed, double beta = 0.
   REQUIRE(world.ok());
   rprime::host::run_spec spec;
   spec.agent.algo = algo;
-  spec.agent.beta = rprime::core::q30::from_double(beta);
+  spec.agent.r.beta = rprime::core::q30::from_double(beta);
   spec.seed = seed;
   spec.eval_episodes = 0;
   trained t;

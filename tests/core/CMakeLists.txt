@@ -12,6 +12,27 @@ rprime_add_test(core_image_test LABELS core SOURCES policy_image_test.cpp LIBS $
 rprime_add_test(core_telemetry_test LABELS core SOURCES telemetry_test.cpp LIBS ${core_test_libs})
 # Issue-9 variants on the paper's encoder (interpolation, DiffQ, phi^k, rho0, annealing, v2 images).
 rprime_add_test(core_variants_test LABELS core SOURCES variants_test.cpp LIBS ${core_test_libs})
+# The rules written once: the one-neighbour interpolated step is the crisp step.
+rprime_add_test(core_rules_test LABELS core SOURCES rules_test.cpp LIBS ${core_test_libs})
+# docs/PORTING.md's encoder example, extracted as written (the fenced block
+# after its <!-- porting-encoder-example --> marker).
+set(porting_md ${PROJECT_SOURCE_DIR}/docs/PORTING.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${porting_md})
+file(READ ${porting_md} porting_text)
+string(FIND "${porting_text}" "<!-- porting-encoder-example -->\n```cpp\n" porting_at)
+if(porting_at EQUAL -1)
+  message(FATAL_ERROR "docs/PORTING.md: no <!-- porting-encoder-example --> block")
+endif()
+string(SUBSTRING "${porting_text}" ${porting_at} -1 porting_text)
+string(FIND "${porting_text}" "```cpp\n" porting_open)
+math(EXPR porting_open "${porting_open} + 7")
+string(SUBSTRING "${porting_text}" ${porting_open} -1 porting_text)
+string(FIND "${porting_text}" "\n```" porting_close)
+string(SUBSTRING "${porting_text}" 0 ${porting_close} porting_code)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/porting_encoder.hpp.in "// Extracted from docs/PORTING.md.\n#pragma once\n${porting_code}\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/porting_encoder.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/porting_encoder.hpp COPYONLY)
+rprime_add_test(core_porting_encoder_test LABELS core SOURCES porting_encoder_test.cpp LIBS ${core_test_libs})
+target_include_directories(core_porting_encoder_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # The host's per-mm table encoder against the computing one (20 KB object).
 rprime_add_test(core_table_encoder_test LABELS core SOURCES table_encoder_test.cpp LIBS ${core_test_libs})
 # 262 KB of table: its own executable so small targets can leave it out.

@@ -22,8 +22,8 @@ agent_config hand_config(algorithm algo) {
   agent_config c;
   c.algo = algo;
   c.alpha = q30::from_ratio(1, 2);
-  c.beta = q30::from_ratio(1, 4);
-  c.gamma = q30::from_ratio(1, 2);
+  c.r.beta = q30::from_ratio(1, 4);
+  c.q.gamma = q30::from_ratio(1, 2);
   c.epsilon = q30{};
   return c;
 }
@@ -266,26 +266,26 @@ TEST_CASE("agent configurations are validated with a reason", "[core][agent]") {
   c.alpha = q30::from_ratio(3, 2);
   CHECK(validate(c) == status::invalid_argument);
   c = {};
-  c.beta = q30::from_ratio(-1, 10);
+  c.r.beta = q30::from_ratio(-1, 10);
   CHECK(std::strstr(describe_invalid(c), "beta") != nullptr);
   c = {};
   c.epsilon = q30::from_ratio(11, 10);
   CHECK(std::strstr(describe_invalid(c), "epsilon") != nullptr);
   c = {};
   c.algo = algorithm::q;
-  c.gamma = q30::from_ratio(96, 100);
+  c.q.gamma = q30::from_ratio(96, 100);
   CHECK(std::strstr(describe_invalid(c), "gamma") != nullptr);
-  c.gamma = q30::from_ratio(95, 100);
+  c.q.gamma = q30::from_ratio(95, 100);
   CHECK(validate(c) == status::ok);
   c.algo = algorithm::r;  // gamma is not checked for R-learning
-  c.gamma = q30::from_ratio(99, 100);
+  c.q.gamma = q30::from_ratio(99, 100);
   CHECK(validate(c) == status::ok);
   c = {};
   c.rewards.bump = q16::from_int(-1001);
   CHECK(std::strstr(describe_invalid(c), "reward") != nullptr);
   c = {};
   c.algo = algorithm::qprime;
-  c.gamma = q30::from_ratio(95, 100);
+  c.q.gamma = q30::from_ratio(95, 100);
   c.rewards.bump = q16::from_int(-1000);  // 1000 / 0.05 = 20000 fits
   CHECK(validate(c) == status::ok);
   c.algo = static_cast<algorithm>(9);

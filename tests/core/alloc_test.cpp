@@ -120,7 +120,7 @@ TEST_CASE("100,000 controller steps allocate nothing", "[core][alloc]") {
   CHECK(g_ctrl.counters().steps == 100000);
 }
 
-TEST_CASE("100,000 steps of every issue-9 variant allocate nothing", "[core][alloc]") {
+TEST_CASE("100,000 steps of every learning variant allocate nothing", "[core][alloc]") {
   const algorithm algos[] = {algorithm::r, algorithm::rprime, algorithm::q,
                              algorithm::qprime, algorithm::diffq, algorithm::diffqprime};
   const std::size_t news_before = g_allocations;

@@ -202,6 +202,65 @@ TEST_CASE("round_mul_q30_q32 equals the 64-bit product rounded to Q32", "[core][
   CHECK(mismatches(ds, as, 7, detail::round_mul_q30_q32_split, detail::round_mul_q30_q32, reference) == 0);
 }
 
+// q32_sum is exact: compile-time checks (the cross builds run them too).
+static_assert((q32_sum<16>{q16::max()} + q16::max()).wide() == 2 * std::int64_t{std::numeric_limits<std::int32_t>::max()});
+static_assert((q32_sum<16>{q16::min()} - q16::max()).wide() ==
+              std::int64_t{std::numeric_limits<std::int32_t>::min()} - std::numeric_limits<std::int32_t>::max());
+static_assert((q32_sum<16>{q16::max()} + q16::max() - q16::max()).fits());
+static_assert(q32_sum<16>::from_wide(-(std::int64_t{1} << 33) - 5).wide() == -(std::int64_t{1} << 33) - 5);
+
+TEST_CASE("q32_sum adds exactly and saturates only when narrowed", "[core][fixed]") {
+  std::uint32_t x = 12345;
+  const auto next = [&] {
+    x = x * 1664525u + 1013904223u;
+    return static_cast<std::int32_t>(x);
+  };
+  int differ = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const std::int32_t a = next();
+    const std::int32_t b = next();
+    const std::int32_t c = next();
+    const std::int32_t d = (i % 3 == 0) ? std::numeric_limits<std::int32_t>::min() : next();
+    const std::int64_t exact = std::int64_t{a} - b + c - d;
+    const q32_sum<16> s = q32_sum<16>{q16::from_raw(a)} - q16::from_raw(b) + q16::from_raw(c) - q16::from_raw(d);
+    differ += s.wide() != exact ? 1 : 0;
+    differ += (s + s).wide() != 2 * exact ? 1 : 0;
+    differ += s.fits() != (exact >= std::numeric_limits<std::int32_t>::min() &&
+                           exact <= std::numeric_limits<std::int32_t>::max())
+                  ? 1
+                  : 0;
+    saturation_counter sat;
+    saturation_counter sat_ref;
+    differ += s.saturate(sat).raw != detail::saturate_i32(exact, sat_ref) ? 1 : 0;
+    differ += sat.count != sat_ref.count ? 1 : 0;
+    // d·α rounded: the 32-bit path when the sum fits, 64-bit otherwise.
+    const q30 alpha = q30::from_raw(static_cast<std::int32_t>(static_cast<std::uint32_t>(next()) % ((1u << 30) + 1u)));
+    differ += mul(s, alpha).wide() != detail::shift_round(exact * alpha.raw, 30) ? 1 : 0;
+  }
+  CHECK(differ == 0);
+}
+
+TEST_CASE("mul_unit equals mul for weights in [0, 1]", "[core][fixed]") {
+  std::uint32_t x = 99;
+  int differ = 0;
+  for (int i = 0; i < 200000; ++i) {
+    x = x * 1664525u + 1013904223u;
+    const auto a = q16::from_raw(static_cast<std::int32_t>(x));
+    x = x * 1664525u + 1013904223u;
+    const auto b = q16::from_raw(static_cast<std::int32_t>(x % (q16::one_raw + 1u)));
+    saturation_counter s1;
+    saturation_counter s2;
+    differ += mul_unit(a, b, s1) != mul(a, b, s2) ? 1 : 0;
+    differ += s1.count + s2.count != 0 ? 1 : 0;
+  }
+  saturation_counter sat;
+  CHECK(mul_unit(q16::max(), q16::one(), sat) == q16::max());
+  CHECK(mul_unit(q16::min(), q16::one(), sat) == q16::min());
+  CHECK(mul_unit(q16::from_int(3), q16::from_int(2), sat) == q16::from_int(6));  // b > 1: mul()
+  CHECK(sat.count == 0);
+  CHECK(differ == 0);
+}
+
 TEST_CASE("crc32 is incremental", "[core][crc]") {
   const std::uint8_t msg[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
   std::uint32_t st = crc32_init;

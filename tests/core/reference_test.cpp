@@ -19,8 +19,8 @@ constexpr double rho_relative_tolerance = 0.01;
 class reference_agent {
  public:
   explicit reference_agent(const agent_config& c)
-      : algo_(c.algo), phi_src_(c.phi), alpha_(c.alpha.to_double()), beta_(c.beta.to_double()),
-        gamma_(c.gamma.to_double()), bump_reward_(c.rewards.bump.to_double()) {
+      : algo_(c.algo), phi_src_(c.phi), alpha_(c.alpha.to_double()), beta_(c.r.beta.to_double()),
+        gamma_(c.q.gamma.to_double()), bump_reward_(c.rewards.bump.to_double()) {
     reward_[0] = c.rewards.forward.to_double();
     reward_[1] = c.rewards.spin_right.to_double();
     reward_[2] = c.rewards.spin_left.to_double();
@@ -113,7 +113,7 @@ TEST_CASE("fixed-point R tracks a double reference over 10,000 steps", "[core][r
   agent_config cfg = test::golden_config();
   cfg.algo = algorithm::r;
   compare(cfg);
-  cfg.beta = q30::from_ratio(1, 100000);  // β = 1e-5 still moves ρ
+  cfg.r.beta = q30::from_ratio(1, 100000);  // β = 1e-5 still moves ρ
   compare(cfg);
 }
 
@@ -122,6 +122,6 @@ TEST_CASE("fixed-point Q and Q' track a double reference over 10,000 steps", "[c
   cfg.algo = algorithm::q;
   compare(cfg);
   cfg.algo = algorithm::qprime;
-  cfg.gamma = q30::from_ratio(95, 100);
+  cfg.q.gamma = q30::from_ratio(95, 100);
   compare(cfg);
 }

@@ -128,7 +128,7 @@ TEST_CASE("telemetry modes agree on every algorithm and option", "[core][telemet
       }
       if (variant == 2) {
         cfg.beta_anneal = 500;
-        cfg.beta = q_lit<30>(0.05);
+        cfg.r.beta = q_lit<30>(0.05);
         cfg.rewards.bump = q16::from_int(-1000);
       }
       CAPTURE(to_string(algo), variant);
@@ -183,7 +183,7 @@ TEST_CASE("rho() is rho_raw() rounded after every write of rho", "[core][telemet
     agent_config cfg;
     cfg.algo = algo;
     cfg.rho_init = q16::from_raw(-12345678);  // configure() on a fresh agent
-    cfg.beta = q_lit<30>(0.05);
+    cfg.r.beta = q_lit<30>(0.05);
     g_full.reset();
     g_fuzzy.reset();
     REQUIRE(g_full.configure(cfg) == status::ok);

@@ -61,9 +61,9 @@ agent_config hand_config(algorithm algo) {
   agent_config c;
   c.algo = algo;
   c.alpha = q30::from_ratio(1, 2);
-  c.beta = q30::from_ratio(1, 4);
-  c.eta = q30::from_ratio(1, 2);
-  c.gamma = q30::from_ratio(1, 2);
+  c.r.beta = q30::from_ratio(1, 4);
+  c.diffq.eta = q30::from_ratio(1, 2);
+  c.q.gamma = q30::from_ratio(1, 2);
   c.epsilon = q30{};
   return c;
 }
@@ -153,20 +153,20 @@ TEST_CASE("pruned fuzzy states keep the heaviest neighbours, renormalised", "[co
   sig[2].degree[3] = q16::one();
   fuzzy_neighbour all[8];
   fuzzy_neighbour top[8];
-  REQUIRE(detail::expand_neighbours(sig, 3, 0, all) == 4);
+  REQUIRE(expand_neighbours(sig, 3, 0, all) == 4);
   // Enumeration: signal 0 lower set first; weights 0.7*0.25, 0.7*0.75, 0.3*0.25, 0.3*0.75.
   CHECK(all[0].state == ((1 << 4) | (0 << 2) | 3));
   CHECK(all[1].state == ((2 << 4) | (0 << 2) | 3));
   CHECK(all[2].state == ((1 << 4) | (1 << 2) | 3));
   CHECK(std::fabs(all[2].weight.to_double() - 0.525) < 1e-4);
-  REQUIRE(detail::expand_neighbours(sig, 3, 2, top) == 2);
+  REQUIRE(expand_neighbours(sig, 3, 2, top) == 2);
   CHECK(top[0].state == all[2].state);  // 0.525
   CHECK(top[1].state == all[3].state);  // 0.225
   CHECK(top[0].weight.raw + top[1].weight.raw == q16::one_raw);
   CHECK(std::fabs(top[0].weight.to_double() - 0.525 / 0.75) < 1e-4);
-  REQUIRE(detail::expand_neighbours(sig, 3, 1, top) == 1);
+  REQUIRE(expand_neighbours(sig, 3, 1, top) == 1);
   CHECK(top[0].weight == q16::one());
-  REQUIRE(detail::expand_neighbours(sig, 3, 8, top) == 4);  // K >= count keeps all
+  REQUIRE(expand_neighbours(sig, 3, 8, top) == 4);  // K >= count keeps all
 }
 
 TEST_CASE("interpolation reproduces the crisp agent bit for bit when every reading is outside the bands",
@@ -209,7 +209,7 @@ class fuzzy_reference {
       const double next_max = max_value(n, count);
       double delta = 0;
       if (is_q_learning(c_.algo)) {
-        delta = rp + c_.gamma.to_double() * next_max - vsa;
+        delta = rp + c_.q.gamma.to_double() * next_max - vsa;
       } else {
         delta = rp - rho_ + next_max - vsa;
       }
@@ -217,10 +217,10 @@ class fuzzy_reference {
         q_[prev_[i].state][pa] += c_.alpha.to_double() * delta * prev_[i].weight.to_double();
       }
       if (is_differential(c_.algo)) {
-        rho_ += c_.eta.to_double() * c_.alpha.to_double() * delta;
+        rho_ += c_.diffq.eta.to_double() * c_.alpha.to_double() * delta;
       } else if (!is_q_learning(c_.algo)) {
         const double vs_max = max_value(prev_, prev_count_);
-        if (value(prev_, prev_count_, pa) >= vs_max - 1e-9) rho_ += c_.beta.to_double() * (rp - rho_ + max_value(n, count) - vs_max);
+        if (value(prev_, prev_count_, pa) >= vs_max - 1e-9) rho_ += c_.r.beta.to_double() * (rp - rho_ + max_value(n, count) - vs_max);
       }
     }
     has_prev_ = true;
@@ -306,7 +306,7 @@ TEST_CASE("crisp DiffQ tracks a double reference over the golden scenario", "[co
         for (int b = 1; b < 4; ++b) m = std::fmax(m, q[r.state][b]);
         const double delta = rp - rho + m - q[ps][static_cast<int>(pa)];
         q[ps][static_cast<int>(pa)] += cfg.alpha.to_double() * delta;
-        rho += cfg.eta.to_double() * cfg.alpha.to_double() * delta;
+        rho += cfg.diffq.eta.to_double() * cfg.alpha.to_double() * delta;
       }
       has_prev = true;
       ps = r.state;
@@ -422,7 +422,7 @@ TEST_CASE("variant configurations are validated with a reason", "[core][variants
   c.phi_power = 5;
   CHECK(validate(c) == status::invalid_argument);
   c = agent_config{};
-  c.eta = q30{};
+  c.diffq.eta = q30{};
   CHECK(validate(c) == status::invalid_argument);
   c = agent_config{};
   c.rho_init = v(1000.5);
@@ -432,7 +432,7 @@ TEST_CASE("variant configurations are validated with a reason", "[core][variants
   CHECK(validate(c) == status::invalid_argument);
   c = agent_config{};
   c.algo = algorithm::diffqprime;
-  c.gamma = q30::one();  // γ is not used by DiffQ
+  c.q.gamma = q30::one();  // γ is not used by DiffQ
   CHECK(validate(c) == status::ok);
   CHECK(std::strcmp(to_string(algorithm::diffq), "diffq") == 0);
   CHECK(std::strcmp(to_string(algorithm::diffqprime), "diffqprime") == 0);
@@ -468,7 +468,7 @@ TEST_CASE("policy images: version 1 for paper configurations, version 2 round-tr
   cfg.phi_power = 3;
   cfg.rho_init = v(-12.25);
   cfg.beta_anneal = 123456;
-  cfg.eta = q30::from_ratio(3, 10);
+  cfg.diffq.eta = q30::from_ratio(3, 10);
   cfg.interpolate = true;
   cfg.prune = 5;
   run_world(g_fuzzy, cfg, false, [](int, const observation&, action) {});
@@ -518,7 +518,7 @@ TEST_CASE("policy images: version 1 for paper configurations, version 2 round-tr
   CHECK(old.value().version == 1);
   CHECK(old.value().config.phi_power == 1);
   CHECK_FALSE(old.value().config.interpolate);
-  CHECK(old.value().config.eta == agent_config{}.eta);
+  CHECK(old.value().config.diffq.eta == agent_config{}.diffq.eta);
   REQUIRE(load_image(back, v1, v1_size) == status::ok);
   CHECK(back.table_crc() == g_crisp.table_crc());
 }

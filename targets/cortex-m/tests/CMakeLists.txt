@@ -30,6 +30,28 @@ set_tests_properties(cortex_m:step-probe PROPERTIES ENVIRONMENT "RPRIME_QEMU_OPT
 
 set_tests_properties(cortex_m:core-symbols cortex_m:step-probe-heap-free cortex_m:heap-check-catches-malloc
   cortex_m:heap-use-fails-to-link cortex_m:step-probe PROPERTIES LABELS "cortex_m")
+
+# The Cortex-M0 step budget: instructions per learn_step (full record and
+# telemetry::counters), the linked core's text and the table CRC, each
+# checked against its recorded value (docs/PERFORMANCE.md, "Budgets": the
+# instruction budgets are the measured baseline + 5%).
+if(RPRIME_CPU_FLAGS MATCHES "cortex-m0")
+  add_test(NAME cortex_m:step-budget
+    COMMAND ${RPRIME_PYTHON3} ${here}/tests/check-step-budget
+      --size-report ${CMAKE_BINARY_DIR}/targets/cortex-m/probe/step_probe.size.txt --core-text 6600
+      --mean 566 --max 736 --counters-mean 524 --counters-max 692 --crc 0x41023700
+      -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:step_probe>)
+  set_tests_properties(cortex_m:step-budget PROPERTIES LABELS "cortex_m"
+    ENVIRONMENT "RPRIME_QEMU_OPTS=-icount shift=7,align=off")
+  # The check must be able to fail: the same run against budgets below it.
+  add_test(NAME cortex_m:step-budget-catches-overrun
+    COMMAND ${expect} 1 --output-contains "OVER BUDGET" -- ${RPRIME_PYTHON3} ${here}/tests/check-step-budget
+      --size-report ${CMAKE_BINARY_DIR}/targets/cortex-m/probe/step_probe.size.txt --core-text 6600
+      --mean 100 --max 736 --counters-mean 524 --counters-max 692 --crc 0x41023700
+      -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:step_probe>)
+  set_tests_properties(cortex_m:step-budget-catches-overrun PROPERTIES LABELS "cortex_m"
+    ENVIRONMENT "RPRIME_QEMU_OPTS=-icount shift=7,align=off")
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/firmware.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/firmware.cmake)
 endif()

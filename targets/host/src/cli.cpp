@@ -60,15 +60,23 @@ struct agent_opts {
   std::string encoder = "three";
 };
 
-const std::vector<std::string> algo_names{"r", "rprime", "q", "qprime", "diffq", "diffqprime"};
+// The registered algorithms' names (core::algorithms), in enum order.
+const std::vector<std::string> algo_names = [] {
+  std::vector<std::string> v;
+  for (const core::algorithm_info& i : core::algorithms) v.emplace_back(i.name);
+  return v;
+}();
+// "r, rprime, ..." for messages.
+std::string algo_list() {
+  std::string out;
+  for (const auto& n : algo_names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
 
+// pre: s is one of algo_names (CLI11 or the caller checked it).
 core::algorithm parse_algo(const std::string& s) {
-  if (s == "r") return core::algorithm::r;
-  if (s == "q") return core::algorithm::q;
-  if (s == "qprime") return core::algorithm::qprime;
-  if (s == "diffq") return core::algorithm::diffq;
-  if (s == "diffqprime") return core::algorithm::diffqprime;
-  return core::algorithm::rprime;
+  const core::algorithm_info* i = core::find_algorithm(s.c_str());
+  return i != nullptr ? i->algo : core::algorithm::rprime;
 }
 encoder_kind encoder_of(const agent_opts& a) {
   encoder_kind e = encoder_kind::three;
@@ -99,8 +107,7 @@ void add_link_options(CLI::App* app, link_options& o) {
 
 void add_agent_options(CLI::App* app, agent_opts& a, bool with_algo_and_beta = true) {
   if (with_algo_and_beta) {
-    app->add_option("--algo", a.algo,
-                    "learning rule: r, rprime (the paper's R'), q, qprime, diffq, diffqprime (Differential Q, Wan et al. 2021)")
+    app->add_option("--algo", a.algo, "learning rule: " + algo_list() + " (the paper's is rprime)")
         ->capture_default_str()
         ->check(CLI::IsMember(algo_names));
     app->add_option("--encoder", a.encoder, "state encoder: three (the paper's left/front/right, 65 states) or seven "
@@ -165,15 +172,15 @@ bool build_agent(const agent_opts& a, core::agent_config& ac, core::band_config&
   ac.phi_power = static_cast<std::uint8_t>(a.phi_power);
   ac.rho_init = core::q16::from_double(a.rho_init);
   ac.beta_anneal = a.beta_anneal;
-  ac.eta = core::q30::from_double(a.eta);
+  ac.diffq.eta = core::q30::from_double(a.eta);
   ac.interpolate = a.interpolate;
   ac.prune = static_cast<std::uint8_t>(a.prune);
   ac.algo = parse_algo(a.algo);
   ac.phi = parse_phi(a.phi);
   ac.alpha = core::q30::from_double(a.alpha);
-  ac.beta = core::q30::from_double(a.beta);
+  ac.r.beta = core::q30::from_double(a.beta);
   ac.epsilon = core::q30::from_double(a.epsilon);
-  ac.gamma = core::q30::from_double(a.gamma);
+  ac.q.gamma = core::q30::from_double(a.gamma);
   for (double r : a.rewards) {
     if (!in(r, -core::max_abs_reward, core::max_abs_reward)) {
       return err = "--rewards: " + format_double(r) + " is outside +/-" + std::to_string(core::max_abs_reward), false;
@@ -383,7 +390,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
     if (ac.interpolate && ac.prune != 0) out << " (top " << unsigned{ac.prune} << ")";
     out << ", phi^" << unsigned{ac.phi_power} << ", rho0 " << fixed(ac.rho_init.to_double(), 1);
     if (ac.beta_anneal != 0) out << ", rho rate annealed tau " << ac.beta_anneal;
-    if (core::is_differential(ac.algo)) out << ", eta " << fixed(ac.eta.to_double(), 3);
+    if (core::is_differential(ac.algo)) out << ", eta " << fixed(ac.diffq.eta.to_double(), 3);
     out << "\n";
   }
   out << "  " << o.teacher_steps << " teacher steps (scripted avoider) + " << o.steps << " learning steps"
@@ -486,7 +493,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   j["phi_power"] = ac.phi_power;
   j["rho_init"] = ac.rho_init.to_double();
   j["beta_anneal"] = ac.beta_anneal;
-  j["eta"] = ac.eta.to_double();
+  j["eta"] = ac.diffq.eta.to_double();
   j["world"] = c.world;
   j["seed"] = o.link.seed;
   j["teacher_steps"] = tp.steps;
@@ -615,8 +622,8 @@ int do_inspect(const std::string& path, bool all, std::ostream& out, std::ostrea
   out << path << ": rprime policy image, " << info.size << " bytes, generation " << info.generation << "\n"
       << "  encoder " << static_cast<unsigned>(info.encoder_id) << ", " << info.state_count << " states; algo "
       << core::to_string(c.algo) << ", phi " << core::to_string(c.phi) << "\n"
-      << "  alpha " << c.alpha.to_double() << ", beta " << c.beta.to_double() << ", epsilon " << c.epsilon.to_double()
-      << ", gamma " << c.gamma.to_double() << "\n"
+      << "  alpha " << c.alpha.to_double() << ", beta " << c.r.beta.to_double() << ", epsilon " << c.epsilon.to_double()
+      << ", gamma " << c.q.gamma.to_double() << "\n"
       << "  rewards " << c.rewards.forward.to_double() << "/" << c.rewards.spin_right.to_double() << "/"
       << c.rewards.spin_left.to_double() << "/" << c.rewards.backward.to_double() << "/" << c.rewards.bump.to_double()
       << " (forward/spin_right/spin_left/backward/bump)\n"
@@ -625,7 +632,7 @@ int do_inspect(const std::string& path, bool all, std::ostream& out, std::ostrea
       << info.bands.half_width_mm[2] << " mm\n"
       << "  updates " << info.updates << ", rho " << fixed(info.rho.to_double(), 4) << "\n"
       << "  format version " << info.version << "; phi power " << unsigned{c.phi_power} << ", rho0 "
-      << c.rho_init.to_double() << ", rho-rate anneal tau " << c.beta_anneal << ", eta " << c.eta.to_double()
+      << c.rho_init.to_double() << ", rho-rate anneal tau " << c.beta_anneal << ", eta " << c.diffq.eta.to_double()
       << ", " << (c.interpolate ? "interpolated" : "crisp") << ", prune " << unsigned{c.prune} << "\n";
   char line[160];
   std::snprintf(line, sizeof line, "  %-5s %-32s %9s %9s %9s %9s  %s\n", "state", "classes", "forward", "spin_r",
@@ -821,7 +828,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
   for (const auto& a : o.algos) {
     bool known = false;
     for (const auto& n : algo_names) known = known || n == a;
-    if (!known) return usage(err, "--algo " + a + ": not one of r, rprime, q, qprime");
+    if (!known) return usage(err, "--algo " + a + ": not one of " + algo_list());
   }
   for (const auto& p : o.phis) {
     if (p != "reached" && p != "acted") return usage(err, "--phi " + p + ": not reached or acted");

@@ -98,7 +98,7 @@ run_spec make_run_spec(const experiment_spec& spec, const condition& c, core::al
   r.seed = seed;
   r.agent.algo = a;
   r.agent.phi = c.phi;
-  r.agent.beta = core::q30::from_double(c.beta);
+  r.agent.r.beta = core::q30::from_double(c.beta);
   for (int i = 0; i < 3; ++i) {
     const double hw = std::round(static_cast<double>(spec.base.bands.half_width_mm[i]) * c.band_scale);
     r.bands.half_width_mm[i] = static_cast<std::uint16_t>(hw < 1.0 ? 1.0 : (hw > 65535.0 ? 65535.0 : hw));
@@ -393,7 +393,7 @@ std::string summary_json(const experiment_spec& spec, const experiment_result& r
   j["eval_full_length"] = spec.base.eval_full_length;
   j["alpha"] = spec.base.agent.alpha.to_double();
   j["epsilon"] = spec.base.agent.epsilon.to_double();
-  j["gamma"] = spec.base.agent.gamma.to_double();
+  j["gamma"] = spec.base.agent.q.gamma.to_double();
   j["win_rule"] = {{"metric", spec.win.metric},
                    {"alpha", spec.win.alpha},
                    {"tolerance", spec.win.tolerance},

@@ -51,9 +51,9 @@
 
 namespace rprime::core {
 
-// The learning rule: R, R' (φ-weighted R), Q, Q' (φ-weighted Q), and
+// The learning algorithm: R, R' (φ-weighted R), Q, Q' (φ-weighted Q), and
 // Differential Q-learning (Wan, Naik & Sutton 2021) plain and φ-weighted.
-// Values are stored in policy images: never reorder.
+// Values are stored in policy images: never reorder or reuse.
 enum class algorithm : std::uint8_t { r = 0, rprime = 1, q = 2, qprime = 3, diffq = 4, diffqprime = 5 };
 // Which state's certainty φ weights the reward in R'/Q' (see above).
 enum class phi_source : std::uint8_t {
@@ -61,17 +61,58 @@ enum class phi_source : std::uint8_t {
   acted = 1,    // φ of the state the action was taken in
 };
 
-// Name of an algorithm ("r", "rprime", "q", "qprime"). Never nullptr.
-constexpr const char* to_string(algorithm a) {
-  switch (a) {
-    case algorithm::r: return "r";
-    case algorithm::rprime: return "rprime";
-    case algorithm::q: return "q";
-    case algorithm::qprime: return "qprime";
-    case algorithm::diffq: return "diffq";
-    case algorithm::diffqprime: return "diffqprime";
+// The update rules, one per family (core/src/learning_rules.hpp): R, Q and
+// DiffQ. An algorithm is a rule, plain or φ-weighted.
+enum class rule_kind : std::uint8_t { r = 0, q = 1, diffq = 2 };
+
+// One registered algorithm: its stored value, its name (CLI, CSV, JSON),
+// its rule and whether r is weighted by φ^k.
+struct algorithm_info {
+  algorithm algo;       // the value stored in policy images
+  const char* name;     // "r", "rprime", ...: never nullptr
+  rule_kind rule;       // the update rule
+  bool weighted;        // the primed form: r' = φ^k·r
+  bool paper;           // one of the paper's four (version-1 policy images hold only these)
+  const char* summary;  // one line for help texts
+};
+
+// The registry: every algorithm the agent runs, in `algorithm` order.
+// Adding a learner adds its rows here (docs/CORE.md, "Adding a learner").
+inline constexpr algorithm_info algorithms[] = {
+    {algorithm::r, "r", rule_kind::r, false, true, "R-learning (average reward)"},
+    {algorithm::rprime, "rprime", rule_kind::r, true, true, "R'-learning: R with the reward weighted by phi"},
+    {algorithm::q, "q", rule_kind::q, false, true, "Q-learning (discounted)"},
+    {algorithm::qprime, "qprime", rule_kind::q, true, true, "Q'-learning: Q with the reward weighted by phi"},
+    {algorithm::diffq, "diffq", rule_kind::diffq, false, false, "Differential Q-learning (average reward)"},
+    {algorithm::diffqprime, "diffqprime", rule_kind::diffq, true, false,
+     "Differential Q-learning with the reward weighted by phi"},
+};
+
+// The registry row of `a`, or nullptr for a value no row has.
+constexpr const algorithm_info* find_algorithm(algorithm a) {
+  for (const algorithm_info& i : algorithms) {
+    if (i.algo == a) return &i;
   }
-  return "?";
+  return nullptr;
+}
+// The registry row named `name` (exact, case-sensitive), or nullptr.
+constexpr const algorithm_info* find_algorithm(const char* name) {
+  for (const algorithm_info& i : algorithms) {
+    const char* a = i.name;
+    const char* b = name;
+    while (*a != '\0' && *a == *b) {
+      ++a;
+      ++b;
+    }
+    if (*a == *b) return &i;
+  }
+  return nullptr;
+}
+
+// Name of an algorithm ("r", "rprime", ...; "?" for an unregistered value).
+constexpr const char* to_string(algorithm a) {
+  const algorithm_info* i = find_algorithm(a);
+  return i != nullptr ? i->name : "?";
 }
 // Name of a φ source ("reached", "acted"). Never nullptr.
 constexpr const char* to_string(phi_source p) {
@@ -83,12 +124,19 @@ constexpr const char* to_string(phi_source p) {
 }
 // true for the φ-weighted rules (R', Q', DiffQ').
 constexpr bool is_weighted(algorithm a) {
-  return a == algorithm::rprime || a == algorithm::qprime || a == algorithm::diffqprime;
+  const algorithm_info* i = find_algorithm(a);
+  return i != nullptr && i->weighted;
 }
 // true for the discounted rules (Q, Q').
-constexpr bool is_q_learning(algorithm a) { return a == algorithm::q || a == algorithm::qprime; }
+constexpr bool is_q_learning(algorithm a) {
+  const algorithm_info* i = find_algorithm(a);
+  return i != nullptr && i->rule == rule_kind::q;
+}
 // true for Differential Q-learning (DiffQ, DiffQ').
-constexpr bool is_differential(algorithm a) { return a == algorithm::diffq || a == algorithm::diffqprime; }
+constexpr bool is_differential(algorithm a) {
+  const algorithm_info* i = find_algorithm(a);
+  return i != nullptr && i->rule == rule_kind::diffq;
+}
 
 // Immediate rewards, q16 (reward units). Defaults are the paper's.
 struct reward_table {
@@ -108,6 +156,13 @@ struct reward_table {
     }
     return q16{};
   }
+  // The largest |reward| of the five (pre: none is q16::min()).
+  [[nodiscard]] constexpr q16 max_abs() const {
+    const q16 all[] = {forward, spin_right, spin_left, backward, bump};
+    std::int32_t m = 0;
+    for (const q16 r : all) m = r.raw < 0 ? (-r.raw > m ? -r.raw : m) : (r.raw > m ? r.raw : m);
+    return q16::from_raw(m);
+  }
   // Field-wise equality.
   friend constexpr bool operator==(const reward_table&, const reward_table&) = default;
 };
@@ -120,24 +175,45 @@ inline constexpr q30 max_gamma = q_lit<30>(0.95);
 // Largest |Q| validate() lets the rewards and γ imply.
 inline constexpr std::int32_t max_abs_q = 30000;
 
+// The R rule's own parameter (R, R').
+struct r_params {
+  q30 beta = q_lit<30>(0.001);  // ρ learning rate, (0, 1]
+  // Field-wise equality.
+  friend constexpr bool operator==(const r_params&, const r_params&) = default;
+};
+// The Q rule's own parameter (Q, Q').
+struct q_params {
+  q30 gamma = q_lit<30>(0.9);  // discount, [0, 0.95]
+  // Field-wise equality.
+  friend constexpr bool operator==(const q_params&, const q_params&) = default;
+};
+// The DiffQ rule's own parameter (DiffQ, DiffQ').
+struct diffq_params {
+  q30 eta = q_lit<30>(0.125);  // ρ += η·α·δ, (0, 1]
+  // Field-wise equality.
+  friend constexpr bool operator==(const diffq_params&, const diffq_params&) = default;
+};
+
 // Hyperparameters, rewards and seed of an agent; defaults are the paper's R'.
-// Checked by validate() and agent::configure().
+// The fields every rule reads, then each rule's own (r, q, diffq: the
+// others' are kept but not read). Checked by validate() and
+// agent::configure().
 struct agent_config {
   algorithm algo = algorithm::rprime;  // learning rule
   q30 alpha = q_lit<30>(0.2);     // table learning rate, (0, 1]
-  q30 beta = q_lit<30>(0.001);    // ρ learning rate (R/R'), (0, 1]
   q30 epsilon = q_lit<30>(0.1);   // exploration probability, [0, 1]
-  q30 gamma = q_lit<30>(0.9);     // discount (Q/Q' only), [0, 0.95]
   std::uint32_t seed = 1;         // seeds the three random streams
   reward_table rewards{};  // immediate rewards
   phi_source phi = phi_source::reached;  // R'/Q'/DiffQ': whose φ weights r
-  // Beyond the paper (issue 9); the defaults are the paper's behaviour.
+  // Beyond the paper; the defaults are the paper's behaviour.
   std::uint8_t phi_power = 1;     // weighted rules: r' = φ^k·r, k in [1, 4]
   q16 rho_init{};                 // ρ after reset() (R/R'/DiffQ), |ρ0| <= 1000
   // ρ step annealing: the ρ rate (β for R/R', η·α for DiffQ) is divided by
   // 1 + t/τ, t = table updates since reset(), τ = beta_anneal; 0 = constant.
   std::uint32_t beta_anneal = 0;
-  q30 eta = q_lit<30>(0.125);     // DiffQ: ρ += η·α·δ, (0, 1]
+  r_params r{};          // R, R'
+  q_params q{};          // Q, Q'
+  diffq_params diffq{};  // DiffQ, DiffQ'
   // Fuzzy state interpolation (fuzzy_controller, interpolating_agent.hpp).
   // controller<E> steps crisp whatever this says; it is recorded in policy
   // images so a host rebuilds the controller type that learned the table.
@@ -174,13 +250,6 @@ class rng_stream {
 
  private:
   std::uint32_t state_ = 0;
-};
-
-// One discrete state of a fuzzy (interpolated) state and its joint
-// membership; the weights of a fuzzy state sum to exactly q16::one().
-struct fuzzy_neighbour {
-  std::uint16_t state = 0;  // table row
-  q16 weight{};             // joint membership, (0, 1]
 };
 
 // What a step did: learn (ε-greedy), teach (the teacher's action), eval (greedy).
@@ -221,6 +290,20 @@ struct agent_counters {
   std::uint32_t explorations = 0; // learn steps whose exploration draw fired
   std::uint32_t rho_updates = 0;  // R/R' steps that moved ρ (DiffQ: every update)
   std::uint32_t bumps = 0;        // steps that encoded the collision state
+};
+
+template <std::uint8_t Capacity>
+// The two fuzzy states an interpolated step reads: this step's (s') and
+// the previous one's (s), Capacity neighbours each (2^signal_count).
+struct fuzzy_buffers {
+  fuzzy_neighbour buf[2][Capacity]{};  // the two fuzzy states
+  std::uint8_t count[2]{};             // their sizes (0: none yet)
+  std::uint8_t cur = 0;                // buf[cur] is the last step's
+  // The last step's fuzzy state and its size.
+  [[nodiscard]] const fuzzy_neighbour* last() const { return buf[cur]; }
+  [[nodiscard]] std::uint8_t last_count() const { return count[cur]; }
+  // Forgets the last fuzzy state (its size becomes 0).
+  void clear() { count[cur] = 0; }
 };
 
 namespace detail {
@@ -321,6 +404,22 @@ class agent {
   action step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher,
                     const fuzzy_neighbour* next, std::uint8_t next_count, const fuzzy_neighbour* prev,
                     std::uint8_t prev_count);
+  // The interpolated step of an observation: encodes it with `e`, expands
+  // its fuzzy state into b (keeping config().prune neighbours) and steps
+  // step_fuzzy() from b's previous fuzzy state. The one front end of
+  // fuzzy_controller and host::controller.
+  template <state_encoder Encoder, std::uint8_t N>
+  action step_interpolated(const Encoder& e, fuzzy_buffers<N>& b, step_kind kind, const observation& obs,
+                           action teacher) {
+    static_assert(N >= (1u << Encoder::signal_count), "buffers smaller than the encoder's fuzzy states");
+    const state_phi s = e.encode_state(obs);
+    const auto next = static_cast<std::uint8_t>(b.cur ^ 1u);
+    b.count[next] = e.neighbours(obs, config_.prune, b.buf[next]);
+    const action a = step_fuzzy(kind, s.state, s.phi, s.bump, teacher, b.buf[next], b.count[next], b.buf[b.cur],
+                                b.count[b.cur]);
+    b.cur = next;
+    return a;
+  }
 
  private:
   friend struct detail::image_access;

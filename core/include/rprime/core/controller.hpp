@@ -39,7 +39,7 @@ template <>
 // The 16385-state controller: 264 KB (hosts and large targets).
 inline constexpr std::size_t controller_ram_budget<seven_signal_encoder> = 264 * 1024;
 
-template <class Encoder, telemetry Telemetry = telemetry::full>
+template <state_encoder Encoder, telemetry Telemetry = telemetry::full>
 // An agent with its Encoder and its table inside the object (see above).
 // Telemetry (agent.hpp): what each step records besides learning; a build
 // that never reads last() (firmware) uses telemetry::counters or ::none.

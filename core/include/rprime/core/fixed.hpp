@@ -207,6 +207,77 @@ constexpr q32<F> mul(q32<F> a, q32<G> b, saturation_counter& sat) {
   return q32<F>{detail::saturate_i32(detail::shift_round(std::int64_t{a.raw} * b.raw, G), sat)};
 }
 
+// a * b for a q16 b in [0, 1] (a reward times a certainty φ): mul()'s
+// value, in 32-bit multiplies only; any other b takes mul(). With
+// a = h 2^16 + l, 0 <= l < 2^16: (a b + 2^15) >> 16 = h b + ((l b + 2^15) >> 16)
+// exactly, h b is in [-2^31, 2^31 − 2^16], l b + 2^15 < 2^32, and the
+// result, |a b| <= |a|, never saturates.
+[[gnu::always_inline]] constexpr q32<16> mul_unit(q32<16> a, q32<16> b, saturation_counter& sat) {
+  const auto p = static_cast<std::uint32_t>(b.raw);
+  if (p > static_cast<std::uint32_t>(q32<16>::one_raw)) return mul(a, b, sat);
+  const std::int32_t h = a.raw >> 16;
+  const std::uint32_t l = static_cast<std::uint32_t>(a.raw) & 0xFFFFu;
+  return q32<16>::from_raw(h * static_cast<std::int32_t>(p) + static_cast<std::int32_t>((l * p + (1u << 15)) >> 16));
+}
+
+template <int F>
+// An exact sum of q32<F> terms, |sum| < 2^63: value = (lo + hi·2^32) / 2^F.
+// Each + or − is one 32-bit add and an overflow test; hi moves only when
+// the running sum leaves int32, so a sum that fits costs what int32
+// arithmetic costs (armv6-m has no 64-bit add or multiply). Nothing is
+// rounded or clamped until saturate() narrows it back to q32<F>.
+struct q32_sum {
+  std::int32_t lo = 0;  // the sum modulo 2^32, as a signed value
+  std::int32_t hi = 0;  // (sum − lo) / 2^32; 0 exactly when the sum fits int32
+
+  constexpr q32_sum() = default;
+  // The sum of one term, v.
+  constexpr explicit q32_sum(q32<F> v) : lo(v.raw) {}
+  // The sum whose raw value is v.
+  static constexpr q32_sum from_wide(std::int64_t v) {
+    q32_sum s;
+    s.lo = static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(v)));
+    s.hi = static_cast<std::int32_t>((v - s.lo) >> 32);
+    return s;
+  }
+  // true when the sum is a q32<F> value (then it is lo).
+  [[nodiscard]] constexpr bool fits() const { return hi == 0; }
+  // The raw sum as int64.
+  [[nodiscard]] constexpr std::int64_t wide() const { return std::int64_t{hi} * (std::int64_t{1} << 32) + lo; }
+  // The sum as q32<F>, clamped to its range; a clamp is counted in `sat`.
+  [[nodiscard, gnu::always_inline]] constexpr q32<F> saturate(saturation_counter& sat) const {
+    if (hi == 0) return q32<F>::from_raw(lo);
+    sat.hit();
+    return hi > 0 ? q32<F>::max() : q32<F>::min();
+  }
+
+  // The sum plus or minus one more term, exactly.
+  [[gnu::always_inline]] friend constexpr q32_sum operator+(q32_sum s, q32<F> v) {
+    if (__builtin_add_overflow(s.lo, v.raw, &s.lo)) s.hi += v.raw < 0 ? -1 : 1;
+    return s;
+  }
+  [[gnu::always_inline]] friend constexpr q32_sum operator-(q32_sum s, q32<F> v) {
+    if (__builtin_sub_overflow(s.lo, v.raw, &s.lo)) s.hi += v.raw < 0 ? 1 : -1;
+    return s;
+  }
+  // The sum of two sums, exactly.
+  [[gnu::always_inline]] friend constexpr q32_sum operator+(q32_sum s, q32_sum t) {
+    s.hi += t.hi;
+    if (__builtin_add_overflow(s.lo, t.lo, &s.lo)) s.hi += t.lo < 0 ? -1 : 1;
+    return s;
+  }
+};
+
+template <int F>
+// d·a rounded to nearest (ties toward +infinity), for a q30 coefficient
+// 0 <= a <= 1 and |d| < 2^33 (a step's δ). A d that fits int32 is one
+// round_mul_q30 (32-bit multiplies on armv6-m); larger ones multiply in
+// 64 bits. Exact: the result is a sum, not yet clamped.
+[[gnu::always_inline]] constexpr q32_sum<F> mul(q32_sum<F> d, q32<30> a) {
+  if (d.fits()) return q32_sum<F>{q32<F>::from_raw(detail::round_mul_q30(d.lo, a.raw))};
+  return q32_sum<F>::from_wide(detail::shift_round(d.wide() * a.raw, 30));
+}
+
 // 64-bit accumulator, Q(63-F).F. Used for ρ (acc32).
 template <int F>
 // A signed Q(63-F).F fixed-point accumulator: value = raw / 2^F.
@@ -243,5 +314,10 @@ struct q64 {
 
 // Q31.32: the ρ accumulator.
 using acc32 = q64<32>;
+
+// d·a in Q32 (a q16 term times a q30 rate, 0 <= a <= 1: the ρ increment),
+// rounded to nearest, ties toward +infinity; exact, never saturates.
+// 32-bit multiplies on armv6-m (detail::round_mul_q30_q32).
+[[gnu::always_inline]] constexpr acc32 mul_acc(q16 d, q30 a) { return acc32{detail::round_mul_q30_q32(d.raw, a.raw)}; }
 
 }  // namespace rprime::core

@@ -50,22 +50,15 @@ template <class Encoder>
 inline constexpr std::uint8_t max_neighbours =  // NOLINT(bugprone-dynamic-static-initializers): constexpr
     static_cast<std::uint8_t>(1u << Encoder::signal_count);
 
-// The fuzzy state of `obs` under the paper's encoder (see above): writes
-// out[0, count) and returns count, 1..8. keep: 0 (all) or the K heaviest.
-// Pure, integer-only.
-std::uint8_t fuzzy_neighbours(const three_signal_encoder& e, const observation& obs, std::uint8_t keep,
-                              fuzzy_neighbour* out);
-// Same under the seven-signal encoder: count 1..128, out holds 128.
-std::uint8_t fuzzy_neighbours(const seven_signal_encoder& e, const observation& obs, std::uint8_t keep,
-                              fuzzy_neighbour* out);
+// The fuzzy state of `obs` under encoder `e` (see above): writes
+// out[0, count) and returns count, 1..max_neighbours<Encoder>. keep: 0
+// (all) or the K heaviest. Pure, integer-only. e.neighbours() does it.
+template <state_encoder Encoder>
+std::uint8_t fuzzy_neighbours(const Encoder& e, const observation& obs, std::uint8_t keep, fuzzy_neighbour* out) {
+  return e.neighbours(obs, keep, out);
+}
 
-namespace detail {
-// The expansion behind fuzzy_neighbours: sig[0, n) are per-signal degrees
-// (each summing to one), n <= 7; out holds 2^n. Returns the count, >= 1.
-std::uint8_t expand_neighbours(const set_degrees* sig, std::uint8_t n, std::uint8_t keep, fuzzy_neighbour* out);
-}  // namespace detail
-
-template <class Encoder>
+template <state_encoder Encoder>
 // An agent that learns on interpolated fuzzy states: controller<Encoder>'s
 // interface and table layout (policy images are interchangeable), with the
 // step above. The agent_config's `prune` is the `keep` of
@@ -104,25 +97,17 @@ class fuzzy_controller : private detail::table_storage<Encoder::state_count>, pu
   action eval_step(const observation& obs) { return run(step_kind::eval, obs, action::forward); }
 
   // The fuzzy state of the last step: neighbours()[0, neighbour_count()).
-  [[nodiscard]] const fuzzy_neighbour* neighbours() const { return buf_[cur_]; }
+  [[nodiscard]] const fuzzy_neighbour* neighbours() const { return buffers_.last(); }
   // Its size, 1..capacity (0 before the first step).
-  [[nodiscard]] std::uint8_t neighbour_count() const { return count_[cur_]; }
+  [[nodiscard]] std::uint8_t neighbour_count() const { return buffers_.last_count(); }
 
  private:
   action run(step_kind kind, const observation& obs, action teacher) {
-    const encoded_state e = encoder_.encode(obs);
-    const std::uint8_t next = static_cast<std::uint8_t>(cur_ ^ 1u);
-    count_[next] = fuzzy_neighbours(encoder_, obs, config().prune, buf_[next]);
-    const action a = step_fuzzy(kind, e.state, e.phi, e.bump, teacher, buf_[next], count_[next], buf_[cur_],
-                                count_[cur_]);
-    cur_ = next;
-    return a;
+    return step_interpolated(encoder_, buffers_, kind, obs, teacher);
   }
 
   Encoder encoder_{};
-  fuzzy_neighbour buf_[2][capacity]{};
-  std::uint8_t count_[2]{};
-  std::uint8_t cur_ = 0;
+  fuzzy_buffers<capacity> buffers_{};
 };
 
 // Policy images of a fuzzy_controller (policy_image.hpp; the same format and

@@ -2,7 +2,7 @@
 // as bytes in a caller-provided buffer (flash slot, file, CAN transfer).
 //
 // Format versions 1 and 2, every field little-endian on every target
-// (version 2 = version 1 + 16 header bytes for the issue-9 variants):
+// (version 2 = version 1 + 16 header bytes for the fields beyond the paper):
 //   off size field
 //     0  4   magic 0x49505052 (bytes "RPPI")
 //     4  2   format version (1 or 2)

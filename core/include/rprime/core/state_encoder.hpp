@@ -1,14 +1,11 @@
-// State encoders: a sonar observation -> a discrete state + the certainty φ.
+// State encoders: a sonar observation -> a discrete state + the certainty φ,
+// or a fuzzy state (the weighted neighbour states the interpolating
+// controller learns on).
 //
-// Both encoders expose the same compile-time interface, which
-// controller<Encoder> relies on:
-//   static constexpr std::uint16_t state_count;   // table rows
-//   static constexpr std::uint16_t bump_state;     // the collision state
-//   static constexpr std::uint8_t  signal_count;   // fuzzy signals per state
-//   static constexpr std::uint8_t  id;             // stored in policy images
-//   encoded_state encode(const observation&) const;
-//   state_phi encode_state(const observation&) const;  // encode's state, phi, bump
-//   const fuzzy_encoder& fuzzy() const;  status configure(const band_config&);
+// Every encoder models the state_encoder concept below, which
+// controller<Encoder> and fuzzy_controller<Encoder> check with
+// static_assert: state_count, bump_state, signal_count, id, encode(),
+// encode_state(), neighbours(), fuzzy() and configure().
 //
 // Reading rules (both encoders):
 //   - a disc whose valid_mask bit is 0 (invalid, stale, no echo) counts as
@@ -21,8 +18,10 @@
 //     per-signal classes are still computed from the ranges.
 #pragma once
 
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "rprime/core/action.hpp"
 #include "rprime/core/fixed.hpp"
@@ -49,6 +48,53 @@ struct state_phi {
   std::uint16_t state = 0;  // 0 .. Encoder::state_count - 1
   q16 phi = q16::one();     // certainty, [0.5, 1]
   bool bump = false;        // state == bump_state
+};
+
+// One discrete state of a fuzzy (interpolated) state and its joint
+// membership; the weights of a fuzzy state sum to exactly q16::one().
+struct fuzzy_neighbour {
+  std::uint16_t state = 0;  // table row
+  q16 weight{};             // joint membership, (0, 1]
+};
+
+// The fuzzy state of n signals from their per-signal degrees sig[0, n)
+// (each summing to one; n <= max_signals): the up to 2^n discrete states
+// formed from every combination of the signals' sets, weighted by the
+// product of their degrees, written to out[0, count) (out holds 2^n) in
+// enumeration order, signal 0 the most significant digit of
+// sum(set_i << 2(n−1−i)), a signal with two sets contributing its lower set
+// first. Weights are rounded to q16 and the residue goes to the first
+// heaviest, so they sum to exactly one; zero weights are dropped. keep = K
+// > 0 keeps the K heaviest (ties: enumeration order), heaviest first,
+// renormalised. Returns the count, >= 1. An encoder's neighbours() calls it.
+std::uint8_t expand_neighbours(const set_degrees* sig, std::uint8_t n, std::uint8_t keep, fuzzy_neighbour* out);
+
+// What controller<E> and fuzzy_controller<E> need of a state encoder E:
+//   E::state_count, E::bump_state  table rows and the collision state
+//   E::signal_count                fuzzy signals per state (<= max_signals)
+//   E::id                          stored in policy images (pick an unused one)
+//   e.encode(obs)                  -> encoded_state (state, φ, per-signal sets)
+//   e.encode_state(obs)            -> state_phi (encode's state, φ, bump)
+//   e.neighbours(obs, keep, out)   -> count: the fuzzy state of obs in
+//                                     out[0, count) (out holds
+//                                     2^signal_count; see expand_neighbours;
+//                                     a bump is bump_state with weight 1)
+//   e.fuzzy()                      -> const fuzzy_encoder& (saved in images)
+//   e.configure(bands)             -> status (ok, or invalid_argument and unchanged)
+template <class E>
+concept state_encoder = requires(const E& e, E& m, const observation& obs, const band_config& bands,
+                                 std::uint8_t keep, fuzzy_neighbour* out) {
+  requires std::is_same_v<decltype(E::state_count), const std::uint16_t>;
+  requires std::is_same_v<decltype(E::bump_state), const std::uint16_t>;
+  requires std::is_same_v<decltype(E::signal_count), const std::uint8_t>;
+  requires std::is_same_v<decltype(E::id), const std::uint8_t>;
+  requires E::signal_count >= 1 && E::signal_count <= max_signals;
+  requires E::bump_state < E::state_count;
+  { e.encode(obs) } -> std::same_as<encoded_state>;
+  { e.encode_state(obs) } -> std::same_as<state_phi>;
+  { e.neighbours(obs, keep, out) } -> std::same_as<std::uint8_t>;
+  { e.fuzzy() } -> std::same_as<const fuzzy_encoder&>;
+  { m.configure(bands) } -> std::same_as<status>;
 };
 
 // Mean of N q16 degrees whose raw sum is `sum`, rounded to nearest,
@@ -88,6 +134,9 @@ class three_signal_encoder {
   // encode(obs) without the per-signal sets and degrees: what the agent
   // reads, for the controller step. Pure, integer-only, ISR-safe, inlined.
   [[nodiscard, gnu::always_inline]] state_phi encode_state(const observation& obs) const;
+  // The fuzzy state of obs (state_encoder): count 1..8 in out[0, 8).
+  // keep: 0 (all) or the K heaviest. Pure, integer-only.
+  std::uint8_t neighbours(const observation& obs, std::uint8_t keep, fuzzy_neighbour* out) const;
 
   // The encoded_state of three packed signal words (left: set << 28 |
   // degree, front: set << 26 | degree, right: set << 24 | degree; the
@@ -214,9 +263,16 @@ class seven_signal_encoder {
     const encoded_state e = encode(obs);
     return {e.state, e.phi, e.bump};
   }
+  // The fuzzy state of obs (state_encoder): count 1..128 in out[0, 128).
+  std::uint8_t neighbours(const observation& obs, std::uint8_t keep, fuzzy_neighbour* out) const;
 
  private:
   fuzzy_encoder fuzzy_{};
 };
 
+}  // namespace rprime::core
+
+namespace rprime::core {
+static_assert(state_encoder<three_signal_encoder>);
+static_assert(state_encoder<seven_signal_encoder>);
 }  // namespace rprime::core

@@ -88,6 +88,10 @@ class three_signal_table_encoder {
   // three_signal_encoder::encode_state(obs), bit for bit. Pure, integer-only, ISR-safe, inlined.
   template <table_path Path = native_path>
   [[nodiscard, gnu::always_inline]] state_phi encode_state(const observation& obs) const;
+  // three_signal_encoder::neighbours(obs, keep, out) (state_encoder).
+  std::uint8_t neighbours(const observation& obs, std::uint8_t keep, fuzzy_neighbour* out) const {
+    return computing_.neighbours(obs, keep, out);
+  }
 
  private:
   using lanes = std::uint16_t __attribute__((vector_size(16)));  // eight 16-bit lanes
@@ -181,6 +185,8 @@ inline encoded_state three_signal_table_encoder::encode(const observation& obs) 
   const std::uint32_t degree_sum = (w.left + w.front + w.right) & 0xFFFFFFu;
   return three_signal_encoder::unpack(w.left, w.front, w.right, phi_of(degree_sum), obs.bump);
 }
+
+static_assert(state_encoder<three_signal_table_encoder>);
 
 // The paper's controller with the table encoder: the host configuration.
 using table_paper_controller = controller<three_signal_table_encoder>;

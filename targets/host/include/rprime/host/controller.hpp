@@ -2,7 +2,7 @@
 // signals or seven independent discs) is chosen at run time and which
 // steps crisp (controller<Encoder>) or interpolated (fuzzy_controller<Encoder>)
 // as agent_config::interpolate says, so `rprime train|run|eval` and the
-// experiment runner run every issue-9 variant through one type. The table
+// experiment runner run every learning variant through one type. The table
 // is on the heap (host only). Stepping is bit-identical to the core type it
 // stands for: a paper configuration reproduces core::paper_controller's
 // table CRC, an interpolating one core::fuzzy_paper_controller's. The
@@ -79,9 +79,9 @@ class controller : private detail::heap_table, public core::agent {
   action eval_step(const observation& obs) { return run(core::step_kind::eval, obs, action::forward); }
 
   // Interpolated steps: the last step's fuzzy state (count 0 after a crisp step).
-  [[nodiscard]] const core::fuzzy_neighbour* neighbours() const { return buf_[cur_]; }
+  [[nodiscard]] const core::fuzzy_neighbour* neighbours() const { return buffers_.last(); }
   // Its size (0 after a crisp step).
-  [[nodiscard]] std::uint8_t neighbour_count() const { return count_[cur_]; }
+  [[nodiscard]] std::uint8_t neighbour_count() const { return buffers_.last_count(); }
 
   // Bytes of the policy image save_image writes for the configuration in force.
   [[nodiscard]] std::size_t image_bytes() const;
@@ -92,9 +92,7 @@ class controller : private detail::heap_table, public core::agent {
   encoder_kind enc_;
   core::three_signal_table_encoder three_{};
   core::seven_signal_encoder seven_{};
-  core::fuzzy_neighbour buf_[2][128]{};
-  std::uint8_t count_[2]{};
-  std::uint8_t cur_ = 0;
+  core::fuzzy_buffers<128> buffers_{};
   bool stepped_fuzzy_ = false;  // the previous step was interpolated
 };
 
@@ -168,17 +166,13 @@ inline action controller::run(core::step_kind kind, const observation& obs, acti
     reset_episode();
     stepped_fuzzy_ = fuzzy;
   }
-  const core::state_phi e = enc_ == encoder_kind::seven ? seven_.encode_state(obs) : three_.encode_state(obs);
-  if (!fuzzy) {
-    count_[cur_] = 0;
-    return step(kind, e.state, e.phi, e.bump, teacher);
+  if (fuzzy) {
+    return enc_ == encoder_kind::seven ? step_interpolated(seven_, buffers_, kind, obs, teacher)
+                                       : step_interpolated(three_, buffers_, kind, obs, teacher);
   }
-  const auto next = static_cast<std::uint8_t>(cur_ ^ 1u);
-  count_[next] = enc_ == encoder_kind::seven ? core::fuzzy_neighbours(seven_, obs, config().prune, buf_[next])
-                                             : core::fuzzy_neighbours(three_.computing(), obs, config().prune, buf_[next]);
-  const action a = step_fuzzy(kind, e.state, e.phi, e.bump, teacher, buf_[next], count_[next], buf_[cur_], count_[cur_]);
-  cur_ = next;
-  return a;
+  const core::state_phi e = enc_ == encoder_kind::seven ? seven_.encode_state(obs) : three_.encode_state(obs);
+  buffers_.clear();
+  return step(kind, e.state, e.phi, e.bump, teacher);
 }
 
 }  // namespace rprime::host
