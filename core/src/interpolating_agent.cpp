@@ -47,11 +47,15 @@ class fuzzy_view {
  public:
   fuzzy_view(q16* table, const fuzzy_neighbour* prev, std::uint8_t prev_count, const fuzzy_neighbour* next,
              std::uint8_t next_count, std::uint8_t a, saturation_counter& sat)
-      : table_(table), prev_(prev), next_(next), prev_count_(prev_count), next_count_(next_count), a_(a), sat_(&sat) {
-    value_ = interp(table, prev, prev_count, a, sat);
-    std::int32_t vn[action_count];
-    next_max_ = interp_row(table, next, next_count, vn, sat);
-  }
+      : table_(table),
+        prev_(prev),
+        next_(next),
+        prev_count_(prev_count),
+        next_count_(next_count),
+        a_(a),
+        sat_(&sat),
+        value_(interp(table, prev, prev_count, a, sat)),
+        next_max_(row_max(table, next, next_count, sat)) {}
 
   [[nodiscard]] q16 value() const { return q16::from_raw(value_); }
   [[nodiscard]] q16 next_max() const { return q16::from_raw(next_max_); }
@@ -70,12 +74,15 @@ class fuzzy_view {
     return vs[a_] == max_after_;
   }
   [[nodiscard]] q16 max_after() const { return q16::from_raw(max_after_); }
-  [[nodiscard]] q16 next_max_after() const {
-    std::int32_t vn[action_count];
-    return q16::from_raw(interp_row(table_, next_, next_count_, vn, *sat_));
-  }
+  [[nodiscard]] q16 next_max_after() const { return q16::from_raw(row_max(table_, next_, next_count_, *sat_)); }
 
  private:
+  // max_b V(x, b) of the fuzzy state n[0, count).
+  static std::int32_t row_max(const q16* table, const fuzzy_neighbour* n, std::uint8_t count, saturation_counter& sat) {
+    std::int32_t v[action_count];
+    return interp_row(table, n, count, v, sat);
+  }
+
   q16* table_;
   const fuzzy_neighbour* prev_;
   const fuzzy_neighbour* next_;

@@ -299,8 +299,9 @@ struct fuzzy_buffers {
   fuzzy_neighbour buf[2][Capacity]{};  // the two fuzzy states
   std::uint8_t count[2]{};             // their sizes (0: none yet)
   std::uint8_t cur = 0;                // buf[cur] is the last step's
-  // The last step's fuzzy state and its size.
+  // The last step's fuzzy state, last()[0, last_count()).
   [[nodiscard]] const fuzzy_neighbour* last() const { return buf[cur]; }
+  // Its size (0 before the first interpolated step and after clear()).
   [[nodiscard]] std::uint8_t last_count() const { return count[cur]; }
   // Forgets the last fuzzy state (its size becomes 0).
   void clear() { count[cur] = 0; }

@@ -251,11 +251,12 @@ struct q32_sum {
     return hi > 0 ? q32<F>::max() : q32<F>::min();
   }
 
-  // The sum plus or minus one more term, exactly.
+  // The sum plus one more term, exactly.
   [[gnu::always_inline]] friend constexpr q32_sum operator+(q32_sum s, q32<F> v) {
     if (__builtin_add_overflow(s.lo, v.raw, &s.lo)) s.hi += v.raw < 0 ? -1 : 1;
     return s;
   }
+  // The sum minus one more term, exactly.
   [[gnu::always_inline]] friend constexpr q32_sum operator-(q32_sum s, q32<F> v) {
     if (__builtin_sub_overflow(s.lo, v.raw, &s.lo)) s.hi += v.raw < 0 ? 1 : -1;
     return s;
