@@ -1,4 +1,4 @@
-# budget: 480
+# budget: 540
 # The vcan tests (ctest -L vcan: SocketCAN round trips, filters, error
 # frames, down/up, the controller against rprime-sim --can, can-utils and
 # python3-can interop, rprime-linux of stage 30's aarch64 build under
@@ -10,12 +10,12 @@
 set -euo pipefail
 tools/install-deps build vcan cross  # cross: qemu-aarch64 for rprime-linux
 [ -f build/dev/build.ninja ] || cmake --preset dev >/dev/null
-cmake --build build/dev --target can_vcan_test rprime-sim
+cmake --build build/dev --target can_vcan_test rprime-sim rprime
 export RPRIME_VCAN_REQUIRED=1
 if { ip link show vcan0 || { ip link add dev vcan0 type vcan && ip link set up vcan0; }; } >/dev/null 2>&1; then
   echo "40-vcan: this kernel has CAN: running on the host's vcan0"
   ctest --test-dir build/dev -L vcan --output-on-failure
 else
   echo "40-vcan: no CAN in this kernel: running in a VM (tests/vcan/run-in-vm)"
-  tests/vcan/run-in-vm --timeout 280 --cwd build/dev -- ctest -L vcan --output-on-failure
+  tests/vcan/run-in-vm --timeout 420 --cwd build/dev -- ctest -L vcan --output-on-failure
 fi

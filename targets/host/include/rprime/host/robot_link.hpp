@@ -36,6 +36,7 @@ struct link_options {
   std::string tcp;                 // PSOS robot at HOST:PORT
   std::string robot_profile;       // PSOS: decode with this profile (a SYNC2 subclass, e.g. p3dx) whatever the robot says; "" = by SYNC2
   std::string can;                 // CAN robot on a SocketCAN interface
+  double give_up_s = 10.0;         // PSOS/CAN: after a link loss, wait this long for the robot (s, > 0)
   bool safety_reflex = false;      // route the HAL through control::safety_reflex (off: the paper's setup)
 };
 
