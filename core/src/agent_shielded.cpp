@@ -1,7 +1,7 @@
 // agent::step_shielded: the crisp step over the allowed actions only (see
-// agent.hpp). The rules are agent_step.hpp's (r_update, q_update,
-// diffq_update); what differs is the masked maximum, the masked choice and
-// the decaying ε. Integer-only, no division.
+// agent.hpp). The rules are learning_rules.hpp's, run over a view whose
+// maxima are masked; what else differs is the masked choice and the
+// decaying ε. Integer-only, no division.
 #include "agent_math.hpp"
 #include "agent_step.hpp"
 #include "rprime/core/agent.hpp"
@@ -17,6 +17,35 @@ constexpr q16 masked_max(const q16* row, unsigned allowed) {
   }
   return q16::from_raw(best);
 }
+
+// The rules' view (learning_rules.hpp) of one state with weight 1 whose
+// maxima range over the allowed actions only: s' 's mask for max V(s'),
+// s 's (the mask when a was taken) for the greedy test.
+class shielded_view {
+ public:
+  shielded_view(const q16* prev_row, q16* cell, const q16* next_row, unsigned prev_mask, unsigned mask)
+      : prev_row_(prev_row), next_row_(next_row), cell_(cell), prev_mask_(prev_mask), mask_(mask),
+        next_max_(masked_max(next_row, mask)) {}
+
+  [[nodiscard]] q16 value() const { return *cell_; }
+  [[nodiscard]] q16 next_max() const { return next_max_; }
+  void add(q32_sum<16> d, saturation_counter& sat) { *cell_ = (q32_sum<16>{*cell_} + d).saturate(sat); }
+  bool greedy_after() {
+    max_after_ = masked_max(prev_row_, prev_mask_);
+    return *cell_ == max_after_;
+  }
+  [[nodiscard]] q16 max_after() const { return max_after_; }
+  [[nodiscard]] q16 next_max_after() const { return masked_max(next_row_, mask_); }
+
+ private:
+  const q16* prev_row_;
+  const q16* next_row_;
+  q16* cell_;
+  unsigned prev_mask_;
+  unsigned mask_;
+  q16 next_max_;
+  q16 max_after_{};
+};
 
 }  // namespace
 
@@ -39,31 +68,14 @@ action agent::step_shielded(step_kind kind, std::uint16_t state, q16 phi, bool b
     if ((rule & rule_weighted) != 0) {
       phi_used = (rule & rule_phi_acted) != 0 ? prev_phi_ : phi;
       if ((rule & rule_phi_power) != 0) phi_used = detail::phi_pow(phi_used, config_.phi_power);
-      rp = weight_reward(r, phi_used, sat_);
+      rp = mul_unit(r, phi_used, sat_);
     }
     q16* const prev_row = table_ + std::size_t{prev_state_} * action_count;
-    q16& cell = prev_row[index_of(prev_action_)];
-    const q16 next_max = masked_max(next_row, mask);
-    bool rho_updated = false;
-    if ((rule & (rule_q | rule_diffq)) == 0) {  // R/R' (Fig. 2) over the allowed actions
-      cell = q16{r_update(cell.raw, rp.raw, rho16_.raw, next_max.raw, config_.alpha, sat_)};
-      const q16 cur_max = masked_max(prev_row, prev_allowed_);
-      if (cell == cur_max) {
-        const q16 after = masked_max(next_row, mask);
-        const std::int64_t term = std::int64_t{rp.raw} - rho16_.raw + after.raw - cur_max.raw;
-        const q30 beta =
-            (rule & rule_annealed) == 0 ? config_.beta
-                                        : detail::annealed(config_.beta, config_.beta_anneal, counters_.updates);
-        set_rho(detail::rho_add(rho_, detail::rho_step(term, beta, sat_), sat_));
-        rho_updated = true;
-      }
-    } else if ((rule & rule_q) != 0) {
-      q_update(cell, rp, next_max, config_, sat_);
-    } else {
-      diffq_update(cell, rp, next_max, rho_, counters_.updates, config_, sat_);
-      set_rho(rho_);
-      rho_updated = true;
-    }
+    shielded_view view(prev_row, &prev_row[index_of(prev_action_)], next_row, prev_allowed_, mask);
+    rules::rule_io io{rp, rho16_, rho_, counters_.updates};
+    const bool rho_updated =
+        rules::all_rules::update(static_cast<rule_kind>(rule >> rule_kind_shift), view, config_, io, sat_);
+    if (rho_updated) set_rho(io.rho);
     if (rho_updated) ++counters_.rho_updates;
     ++counters_.updates;
     detail::record_update(rec, prev_state_, prev_action_, r, rp, phi_used, rho_updated);
