@@ -61,7 +61,7 @@ TEST_CASE("a frame carries the schema, the robot, the sonar and the agent") {
   CHECK(j["sonar"]["range_mm"][6] == 5000);
   CHECK(j["sonar"]["valid"][5] == true);
   CHECK(j["sonar"]["valid"][6] == false);
-  CHECK(j["sonar"]["bands_mm"] == nlohmann::json::array({450, 900, 1675}));
+  CHECK(j["sonar"]["bands_mm"] == nlohmann::ordered_json::array({450, 900, 1675}));
   REQUIRE(j["people"].size() == 1);
   CHECK(j["people"][0][2] == Approx(250.0));
   CHECK(j["agent"]["collisions"] == 17);
@@ -69,7 +69,7 @@ TEST_CASE("a frame carries the schema, the robot, the sonar and the agent") {
   CHECK(j["agent"]["state_text"] == "bump");
   CHECK(j["agent"]["action"] == "backward");
   CHECK(j["agent"]["reward"] == Approx(-700.0));
-  CHECK(j["agent"]["chart"] == nlohmann::json::array({5, 3}));
+  CHECK(j["agent"]["chart"] == nlohmann::ordered_json::array({5, 3}));
   CHECK(j["agent"]["window_collisions"] == 1);
   CHECK(j["link"].is_null());
 }
@@ -106,13 +106,13 @@ TEST_CASE("the live world.json is the run folder's format plus the robot") {
   const auto j = view::world_json(s);
   CHECK(j["name"] == "room");
   REQUIRE(j["segments"].size() == 4);
-  CHECK(j["segments"][0] == nlohmann::json::array({0.0, 0.0, 4000.0, 0.0}));
+  CHECK(j["segments"][0] == nlohmann::ordered_json::array({0.0, 0.0, 4000.0, 0.0}));
   REQUIRE(j["circles"].size() == 1);
-  CHECK(j["bounds"] == nlohmann::json::array({0.0, 0.0, 4000.0, 4000.0}));
+  CHECK(j["bounds"] == nlohmann::ordered_json::array({0.0, 0.0, 4000.0, 4000.0}));
   CHECK(j["robot"]["radius_mm"] == Approx(220.0));
   CHECK(j["robot"]["cone_half_angle_deg"] == Approx(15.0));
   REQUIRE(j["robot"]["sonars"].size() == 7);
-  CHECK(j["robot"]["sonars"][0] == nlohmann::json::array({100.0, 100.0, 90.0}));
+  CHECK(j["robot"]["sonars"][0] == nlohmann::ordered_json::array({100.0, 100.0, 90.0}));
   const auto plain = view::world_json(s.get_world());
   CHECK_FALSE(plain.contains("robot"));
 }

@@ -32,6 +32,10 @@ struct writer {
   std::atomic<bool> stop{false};
   std::atomic<std::uint64_t> frames{0};
   std::thread t;
+  writer(const writer&) = delete;
+  writer& operator=(const writer&) = delete;
+  writer(writer&&) = delete;
+  writer& operator=(writer&&) = delete;
   writer() {
     t = std::thread([this] {
       std::uint64_t i = 0;
@@ -85,7 +89,7 @@ std::vector<std::uint64_t> read_events(std::uint16_t port, std::size_t want) {
   std::string buffer;
   (void)cli.Get("/events", [&](const char* data, std::size_t len) {
     buffer.append(data, len);
-    for (std::size_t end; (end = buffer.find("\n\n")) != std::string::npos;) {
+    for (std::size_t end = 0; (end = buffer.find("\n\n")) != std::string::npos;) {
       const std::string event = buffer.substr(0, end);
       buffer.erase(0, end + 2);
       const std::size_t d = event.find("data: ");

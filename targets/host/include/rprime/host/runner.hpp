@@ -127,10 +127,10 @@ struct eval_options {
 
 // One step of trajectory.csv.
 struct trajectory_point {
-  phase ph;  // the phase
+  phase ph = phase::teacher;  // the phase
   // Position after the step, mm.
-  float x_mm, y_mm;
-  bool bump;  // the step ended in contact
+  float x_mm = 0.0F, y_mm = 0.0F;
+  bool bump = false;  // the step ended in contact
   float theta_deg = 0.0F;  // heading after the step, CCW from +x
   std::array<std::uint16_t, sonar_count> range_mm{};  // the readings the controller got, mm
   std::uint8_t valid_mask = 0;  // bit i: disc i had an echo
