@@ -71,16 +71,18 @@ void BM_assemble_sensor_set(benchmark::State& st) {
   sensor_assembler a;
   rx_counters rx;
   std::size_t k = 0;
+  hal::millis now_ms = 0;  // each set arrives one 100 ms period after the last
   for (auto _ : st) {
     for (const auto& f : sets[k]) {
       const auto d = decode(f);
       if (d.value().k == kind::bump) {
-        benchmark::DoNotOptimize(a.feed(d.value().bump, rx));
+        benchmark::DoNotOptimize(a.feed(d.value().bump, now_ms, rx));
       } else {
-        benchmark::DoNotOptimize(a.feed(d.value().sonar, rx));
+        benchmark::DoNotOptimize(a.feed(d.value().sonar, now_ms, rx));
       }
     }
     k = (k + 1) & 255;
+    now_ms += 100;
   }
   st.SetItemsProcessed(st.iterations());
 }
