@@ -158,6 +158,7 @@ def page_state(drv):
         const cells = [...document.querySelectorAll('[id^="sonar-"]')].map((c) => c.textContent);
         return {ready: !!V.ready, connected: V.connected, drawn: V.drawn, sonar: V.sonarShown, cells,
                 seq: V.snapshot ? V.snapshot.seq : null, frames: V.frames, mode: V.mode,
+                received: V.received, paused: V.paused,
                 banner: getComputedStyle(document.getElementById('banner')).display,
                 phase: document.getElementById('phase').textContent,
                 state: document.getElementById('state').textContent,
@@ -176,9 +177,12 @@ def wait_until(drv, what, cond, timeout=30):
     fail(f"timed out waiting for {what}; page state: {json.dumps(st)[:1500]}")
 
 
-def pixel(drv, x, y):
+def screenshot(drv):
     from PIL import Image
-    img = Image.open(io.BytesIO(drv.get_screenshot_as_png())).convert("RGB")
+    return Image.open(io.BytesIO(drv.get_screenshot_as_png())).convert("RGB")
+
+
+def at(img, x, y):
     return img.getpixel((int(round(x)), int(round(y))))
 
 
@@ -186,25 +190,65 @@ def close(rgb, ref, tol=60):
     return sum(abs(a - b) for a, b in zip(rgb, ref)) <= tol
 
 
+class Frozen:
+    """The live picture paused (the page's pause button) for a frame-consistent
+    check: the page state read inside is the frame the screenshot shows.
+    Checks on entry that the pause holds: frames keep arriving, none drawn."""
+
+    def __init__(self, drv):
+        self.drv = drv
+
+    def __enter__(self):
+        self.drv.find_element("id", "live-pause").click()
+        # Two animation frames: the canvas of the drawn frame is on screen.
+        self.drv.execute_async_script(
+            "const done = arguments[0]; requestAnimationFrame(() => requestAnimationFrame(() => done()));")
+        st = page_state(self.drv)
+        if not st["paused"] or self.drv.find_element("id", "live-pause").text != "resume":
+            fail(f"the pause button did not pause the view: {st}")
+        return st
+
+    def __exit__(self, *exc):
+        self.drv.find_element("id", "live-pause").click()
+        if page_state(self.drv)["paused"]:
+            fail("resume did not resume the view")
+        return False
+
+
 def check_world_and_robot(drv):
-    """The robot's disc is where the page says, in the robot's colour; a wall is drawn."""
-    st = page_state(drv)
-    d = st["drawn"]
-    rgb = pixel(drv, d["px"], d["py"])
-    if not (close(rgb, ROBOT_RGB) or close(rgb, BUMP_RGB)):
-        fail(f"no robot at its drawn position ({d['px']:.0f}, {d['py']:.0f}): pixel {rgb}")
-    # A wall: the middle of the world's longest segment is dark.
-    mid = drv.execute_script("""
-        const s = [...window.rprimeView.world.segments].sort((a, b) =>
-            Math.hypot(b[2]-b[0], b[3]-b[1]) - Math.hypot(a[2]-a[0], a[3]-a[1]))[0];
-        return window.rprimeView.project((s[0]+s[2])/2, (s[1]+s[3])/2);""")
-    wall = pixel(drv, mid["x"], mid["y"])
-    if sum(wall) > 3 * 110:
-        fail(f"no wall drawn at the middle of the longest segment ({mid['x']:.0f}, {mid['y']:.0f}): pixel {wall}")
-    # Pixels away from the robot are not robot-coloured: the check means something.
-    off = pixel(drv, d["px"] + d["radius_px"] + 30, d["py"])
-    if close(off, ROBOT_RGB, 20):
-        fail(f"robot colour 30 px beside the robot too: {off}")
+    """On a paused frame: the robot's disc is where the page says, in the
+    robot's colour; a wall is drawn; pixels beside the robot are not the
+    robot's colour. While paused, the drawn frame stays and frames keep
+    coming; resuming draws a newer one."""
+    with Frozen(drv) as st:
+        img = screenshot(drv)
+        d = st["drawn"]
+        rgb = at(img, d["px"], d["py"])
+        if not (close(rgb, ROBOT_RGB) or close(rgb, BUMP_RGB)):
+            fail(f"no robot at its drawn position ({d['px']:.0f}, {d['py']:.0f}) of frame {d['seq']}: pixel {rgb}")
+        # A wall: the middle of the world's longest segment is dark.
+        mid = drv.execute_script("""
+            const s = [...window.rprimeView.world.segments].sort((a, b) =>
+                Math.hypot(b[2]-b[0], b[3]-b[1]) - Math.hypot(a[2]-a[0], a[3]-a[1]))[0];
+            return window.rprimeView.project((s[0]+s[2])/2, (s[1]+s[3])/2);""")
+        wall = at(img, mid["x"], mid["y"])
+        if sum(wall) > 3 * 110:
+            fail(f"no wall drawn at the middle of the longest segment ({mid['x']:.0f}, {mid['y']:.0f}): pixel {wall}")
+        # Pixels away from the robot are not robot-coloured: the check means something.
+        off = at(img, d["px"] + d["radius_px"] + 30, d["py"])
+        if close(off, ROBOT_RGB, 20):
+            fail(f"robot colour 30 px beside the robot too: {off}")
+        # The pause holds while the stream flows.
+        received = st["received"]
+        end = time.time() + 10
+        while page_state(drv)["received"] < received + 3 and time.time() < end:
+            time.sleep(0.05)
+        held = page_state(drv)
+        if held["received"] < received + 3:
+            fail(f"no frames arrived while paused: {held}")
+        if held["drawn"]["seq"] != d["seq"] or held["frames"] != st["frames"]:
+            fail(f"a frame was drawn while paused: frame {d['seq']} then {held['drawn']['seq']}")
+    wait_until(drv, "a newer frame after resuming", lambda s: s["drawn"]["seq"] > d["seq"], 10)
     return st
 
 
@@ -371,7 +415,7 @@ def case_replay(args, work):
                 fail(f"row {n}: step shown {st['step']}, trajectory.csv says {row['step']}")
             if st["cells"] != [row[f"r{i}"] for i in range(7)]:
                 fail(f"row {n}: sonar shown {st['cells']}, trajectory.csv says {[row[f'r{i}'] for i in range(7)]}")
-            rgb = pixel(drv, d["px"], d["py"])
+            rgb = at(screenshot(drv), d["px"], d["py"])
             if not (close(rgb, ROBOT_RGB) or close(rgb, BUMP_RGB)):
                 fail(f"row {n}: no robot drawn at ({d['px']:.0f}, {d['py']:.0f}): pixel {rgb}")
         # Play advances the slider.

@@ -25,6 +25,9 @@ const V = window.rprimeView = {
   robot: PIONEER1,     // body and sonar poses
   snapshot: null,      // the frame drawn last (live: as received)
   frames: 0,           // frames drawn
+  received: 0,         // live: frames received (drawn or not)
+  paused: false,       // live: the picture is frozen on `drawn`; frames are received, not drawn
+  pending: null,       // live: the newest frame received while paused
   drawn: null,         // {seq, step, x_mm, y_mm, theta_deg, px, py, bump}: the robot as drawn, px/py in CSS pixels of the viewport
   sonarShown: [],      // the readings in the panel, mm (null: no echo)
   trail: [],
@@ -280,7 +283,17 @@ function showPanel(p) {
 
 // ------------------------------------------------------------ live
 
+// Draws snapshot s, unless the view is paused: then s waits in V.pending
+// (only the newest) and the canvas and panel keep showing V.drawn.
 function liveFrame(s) {
+  if (V.paused) {
+    V.pending = s;
+    return;
+  }
+  drawLive(s);
+}
+
+function drawLive(s) {
   const r = s.robot;
   const frame = {
     seq: s.seq, step: s.step, x_mm: r.x_mm, y_mm: r.y_mm, theta_deg: r.theta_deg, bump: r.bump,
@@ -310,11 +323,31 @@ function liveFrame(s) {
   }
 }
 
+function showMode() {
+  if (!V.connected) setText('mode', 'live: disconnected');
+  else setText('mode', `live: ${V.source || ''}${V.paused ? ' (paused)' : ''}`);
+}
+
 function setConnected(up) {
   V.connected = up;
   $('banner').classList.toggle('hidden', up);
-  setText('mode', up ? `live: ${V.source || ''}` : 'live: disconnected');
+  showMode();
 }
+
+// Freezes (true) or resumes (false) the live picture. While paused, what
+// is on screen is exactly V.drawn and the panel of that frame; resuming
+// draws the newest frame received meanwhile.
+V.setPaused = (on) => {
+  V.paused = !!on;
+  setText('live-pause', V.paused ? 'resume' : 'pause');
+  showMode();
+  if (!V.paused && V.pending) {
+    const s = V.pending;
+    V.pending = null;
+    liveFrame(s);
+  }
+  return V.drawn;
+};
 
 async function loadWorld() {
   const res = await fetch('world.json', { cache: 'no-store' });
@@ -335,6 +368,7 @@ function startLive() {
       const s = JSON.parse(ev.data);
       if (s.schema !== SCHEMA) return;
       if (!V.connected) setConnected(true);
+      V.received++;
       liveFrame(s);
     });
     es.onerror = () => {
@@ -460,6 +494,8 @@ async function start() {
     } else {
       setConnected(false);
       await loadWorld();
+      $('live-pause').classList.remove('hidden');
+      $('live-pause').addEventListener('click', () => V.setPaused(!V.paused));
       V.ready = true;
       startLive();
     }
@@ -472,6 +508,6 @@ async function start() {
 
 window.addEventListener('resize', () => {
   if (V.mode === 'replay' && V.replay) replayShow(V.replay.index);
-  else if (V.snapshot) liveFrame(V.snapshot);
+  else if (V.snapshot) drawLive(V.snapshot);
 });
 start();
