@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Dropout analysis (docs/EXPERIMENTS.md, "Sonar dropouts and
-evaluation"): reads step logs written by the rprime CLI, prints means.
+"""Dropout analysis (docs/EXPERIMENTS.md, "The spin trap, and what sonar
+dropouts reveal"): reads step logs written by the rprime CLI, prints means.
 
   trap DIR...   each DIR from `rprime train --out DIR --log DIR/log.csv`
                 (plus `rprime inspect DIR/table.rpt > DIR/inspect.txt`):

@@ -1,5 +1,5 @@
 // Why 5% sonar dropouts cut R'-learning's collisions (docs/EXPERIMENTS.md,
-// "Sonar dropouts and evaluation"):
+// "The spin trap, and what sonar dropouts reveal"):
 //  - not by skipping work: with dropouts every tick of the control loop is
 //    stepped, learned from and counted (no stale, silent or failed tick);
 //  - but by breaking the spin trap: without perturbations the learner parks
