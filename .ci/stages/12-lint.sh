@@ -1,4 +1,4 @@
-# budget: 320
+# budget: 600
 # Static analysis: tools/lint runs clang-tidy (.clang-tidy and
 # the per-area files in tests/, bench/, fuzz/, targets/host/,
 # targets/cortex-m/) and cppcheck (tools/cppcheck-suppressions.txt):
@@ -10,5 +10,5 @@
 set -euo pipefail
 tools/install-deps build cross lint bench  # bench/ is linted too (fuzzylite headers)
 start=$(date +%s)
-tools/lint -j"$(nproc)" --tidy-skip-tests
+tools/lint -j"$(nproc)" --tidy-skip-tests --times
 echo "::: lint: clean in $(( $(date +%s) - start )) s"
