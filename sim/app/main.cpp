@@ -244,6 +244,7 @@ int run(int argc, char** argv) {
 
   std::unique_ptr<posix::fd_stream> stream;
   posix::tcp_server* tcp = nullptr;
+  std::string pty_path;
   if (o.pty) {
     auto p = std::make_unique<posix::pty_pair>();
     const status s = p->open(o.link);
@@ -254,6 +255,7 @@ int run(int argc, char** argv) {
       return 1;
     }
     std::printf("rprime-sim: PTY %s\n", p->slave_path().c_str());
+    pty_path = p->slave_path();
     if (!o.link.empty()) std::printf("rprime-sim: link %s -> %s\n", o.link.c_str(), p->slave_path().c_str());
     stream = std::move(p);
   } else {
@@ -316,8 +318,9 @@ int run(int argc, char** argv) {
       return rc;
     }
     std::fflush(stdout);
-    link_name = tcp != nullptr ? "tcp port " + std::to_string(tcp->port()) : "pty";
+    link_name = tcp != nullptr ? "tcp port " + std::to_string(tcp->port()) : "pty " + pty_path;
   }
+  std::string view_client = link_name;  // the view's "client": "tcp HOST:PORT" of the session's peer
 
   const hal::millis started = real.now_ms();
   hal::millis last_stats = started;
@@ -348,6 +351,7 @@ int run(int argc, char** argv) {
       server.reset_session();
       last_activity = real.now_ms();
       std::fprintf(stderr, "rprime-sim: TCP session %u: client %s\n", session, tcp->peer().c_str());
+      if (o.view) view_client = "tcp " + tcp->peer();
     }
     if (tcp != nullptr && tcp->has_client()) {
       std::string who;
@@ -360,7 +364,10 @@ int run(int argc, char** argv) {
     server.poll();
     check_ended();
     const hal::millis now = real.now_ms();
-    if (o.view) view.publish(*simulator, server, link_name, tcp == nullptr || tcp->has_client(), now);
+    if (o.view) {
+      const bool up = tcp == nullptr || tcp->has_client();
+      view.publish(*simulator, server, up ? view_client : link_name, up, now);
+    }
     if (tcp != nullptr) {
       if (server.stats().packets != seen_packets) {
         seen_packets = server.stats().packets;

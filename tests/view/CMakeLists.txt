@@ -3,7 +3,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 rprime_add_test(view_test LABELS view
-  SOURCES publisher_test.cpp request_check_test.cpp json_test.cpp server_test.cpp
+  SOURCES publisher_test.cpp request_check_test.cpp json_test.cpp server_test.cpp tsan_suppressions.cpp
   LIBS rprime::sim_view PkgConfig::CPPHTTPLIB)
 
 # The page in headless Chromium (label `browser`, CI stage 45-browser):

@@ -163,6 +163,9 @@ def page_state(drv):
                 phase: document.getElementById('phase').textContent,
                 state: document.getElementById('state').textContent,
                 step: document.getElementById('step').textContent,
+                link_state: document.getElementById('link-state').textContent,
+                link_client: document.getElementById('link-client').textContent,
+                link_sips: document.getElementById('link-sips').textContent,
                 trail: V.trail.length};""")
 
 
@@ -312,9 +315,13 @@ def case_live_sim(args, work):
         st = check_world_and_robot(drv)
         if st["banner"] != "none":
             fail("the disconnected banner shows while connected")
-        link = drv.execute_script("return window.rprimeView.snapshot.link")
-        if not link or link["state"] not in ("open", "handshake"):
-            fail(f"the link panel does not show the client: {link}")
+        # The link panel names the connected client (rprime run's own socket).
+        st = wait_until(drv, "the link panel to show the client", lambda s: s["link_state"] == "open"
+                        and re.match(r"^tcp 127\.0\.0\.1:\d+$", s["link_client"] or "")
+                        and re.match(r"^\d+\.\d$", s["link_sips"]) and float(s["link_sips"]) > 0)
+        sips = float(st["link_sips"])
+        if not 5 <= sips <= 15:
+            fail(f"the link panel shows {sips} SIPs/s; rprime-sim sends 10")
         check_moves(drv, stream)
         print("live-sim: world, robot, motion and sonar match the stream")
     finally:

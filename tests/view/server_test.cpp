@@ -81,6 +81,19 @@ view::server_config loopback_any_port() {
   return c;
 }
 
+// One request before clients on several threads. httplib builds
+// function-local static regexes on first use, in its uninstrumented
+// libcpp-httplib.so, whose guard TSan cannot see, with template code
+// instantiated (and instrumented) here: their first concurrent use would be
+// a false race report under TSan (tsan_suppressions.cpp covers the rest).
+// After one request they exist, and the thread pool's locks order the rest.
+void warm_up(std::uint16_t port) {
+  httplib::Client cli("127.0.0.1", port);
+  const auto r = cli.Get("/info.json");
+  REQUIRE(r);
+  REQUIRE(r->status == 200);
+}
+
 // Reads `want` snapshot events from /events; returns their seqs.
 std::vector<std::uint64_t> read_events(std::uint16_t port, std::size_t want) {
   httplib::Client cli("127.0.0.1", port);
@@ -168,6 +181,7 @@ TEST_CASE("twenty browsers at once each get the stream") {
   srv.serve_live(w.pub, "{}", "sim");
   std::string e;
   REQUIRE(srv.start(loopback_any_port(), e));
+  warm_up(srv.port());
   constexpr std::size_t browsers = 20;
   std::vector<std::vector<std::uint64_t>> got(browsers);
   std::vector<std::thread> threads;
@@ -191,6 +205,7 @@ TEST_CASE("a browser that never reads blocks neither the writer nor other browse
   srv.serve_live(w.pub, "{}", "sim");
   std::string e;
   REQUIRE(srv.start(loopback_any_port(), e));
+  warm_up(srv.port());
   // A stuck browser: asks for the stream and never reads a byte.
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   REQUIRE(fd >= 0);
@@ -220,6 +235,7 @@ TEST_CASE("streams beyond max_streams are refused, not queued") {
   cfg.max_streams = 2;
   std::string e;
   REQUIRE(srv.start(cfg, e));
+  warm_up(srv.port());
   std::atomic<bool> hold{true};
   auto holder = [&] {
     httplib::Client cli("127.0.0.1", srv.port());
