@@ -14,6 +14,8 @@ rprime_add_test(core_telemetry_test LABELS core SOURCES telemetry_test.cpp LIBS 
 rprime_add_test(core_variants_test LABELS core SOURCES variants_test.cpp LIBS ${core_test_libs})
 # The rules written once: the one-neighbour interpolated step is the crisp step.
 rprime_add_test(core_rules_test LABELS core SOURCES rules_test.cpp LIBS ${core_test_libs})
+# The interpolated and the shielded step, pinned by table CRC for every rule family.
+rprime_add_test(core_step_pins_test LABELS core SOURCES step_pins_test.cpp LIBS ${core_test_libs})
 # docs/PORTING.md's encoder example, extracted as written (the fenced block
 # after its <!-- porting-encoder-example --> marker).
 set(porting_md ${PROJECT_SOURCE_DIR}/docs/PORTING.md)
