@@ -58,6 +58,14 @@ if(TARGET rprime-sim AND TARGET rprime-linux)
   set_tests_properties(cli_signals PROPERTIES LABELS "cli;linux" TIMEOUT 120 RUN_SERIAL TRUE)
 endif()
 
+# A checkpoint onto a full disk (a full tmpfs in a private mount namespace)
+# after a link loss: reported as not saved, exit 1.
+if(TARGET rprime-sim)
+  add_test(NAME cli_full_disk
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk.sh $<TARGET_FILE:rprime> $<TARGET_FILE:rprime-sim>)
+  set_tests_properties(cli_full_disk PROPERTIES LABELS "cli;persist" TIMEOUT 60 SKIP_RETURN_CODE 77)
+endif()
+
 # A careless user's inputs (FIFOs, unplaceable worlds, unwritable or
 # clashing outputs, impossible tables, misleading flags).
 rprime_add_test(cli_careless_user_test LABELS cli persist

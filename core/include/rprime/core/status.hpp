@@ -8,7 +8,7 @@
 namespace rprime {
 
 // The outcome of an operation. ok is 0; every other value is an error.
-enum class status : std::uint8_t {
+enum class [[nodiscard]] status : std::uint8_t {
   ok = 0,
   timeout,           // nothing arrived before the deadline
   would_block,       // non-blocking call: try again later

@@ -9,7 +9,7 @@ namespace rprime::host {
 
 // Outcome of a file operation: ok, or a message naming the file and the
 // failing step (with strerror), ready to print.
-struct file_status {
+struct [[nodiscard]] file_status {
   bool ok = true;  // the operation succeeded
   std::string message;  // when !ok: file, step and strerror
   // A success.
