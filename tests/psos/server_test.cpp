@@ -52,6 +52,11 @@ struct srv_rig : test::wire_rig {
     REQUIRE(srv.state() == sim::psos_server_state::open);
     (void)take();
   }
+  // A client's whole handshake (sync 0, 1, 2, OPEN) arriving in one read.
+  void connect_in_one_read() {
+    for (const frame& f : {pulse(), open(), close(), open()}) wire.push(test::bytes_of(f));
+    srv.poll();
+  }
 };
 
 }  // namespace
@@ -261,11 +266,7 @@ TEST_CASE("server: lock-step advances one period per motion command", "[psos][se
   sim::psos_server_config cfg;
   cfg.lockstep = true;
   srv_rig r(cfg);
-  r.wire.push(test::bytes_of(pulse()));
-  r.wire.push(test::bytes_of(open()));
-  r.wire.push(test::bytes_of(close()));
-  r.wire.push(test::bytes_of(open()));
-  r.srv.poll();
+  r.connect_in_one_read();
   CHECK(r.sips().size() == 1);  // the first SIP at once, no step
   r.srv.poll();
   CHECK(r.sips().empty());  // waits for the client
@@ -289,11 +290,7 @@ TEST_CASE("server: lock-step waits for the RVEL that ends a VEL + RVEL pair", "[
   sim::psos_server_config cfg;
   cfg.lockstep = true;
   srv_rig r(cfg);
-  r.wire.push(test::bytes_of(pulse()));
-  r.wire.push(test::bytes_of(open()));
-  r.wire.push(test::bytes_of(close()));
-  r.wire.push(test::bytes_of(open()));
-  r.srv.poll();
+  r.connect_in_one_read();
   REQUIRE(r.sips().size() == 1);
   const std::uint64_t t0 = r.sim->time_ms();
   for (int i = 0; i < 20; ++i) {
@@ -319,11 +316,7 @@ TEST_CASE("server: counts the latency from a SIP to the command answering it", "
   sim::psos_server_config cfg;
   cfg.lockstep = true;
   srv_rig r(cfg);
-  r.wire.push(test::bytes_of(pulse()));
-  r.wire.push(test::bytes_of(open()));
-  r.wire.push(test::bytes_of(close()));
-  r.wire.push(test::bytes_of(open()));
-  r.srv.poll();
+  r.connect_in_one_read();
   REQUIRE(r.sips().size() == 1);
   r.clock.advance(7);
   r.send(vel(100));  // half of the answer: no latency yet
