@@ -2,9 +2,10 @@
 // argument decoders (hal/psos), fed raw bytes as a serial line delivers
 // them. Checks beyond "no crash": every packet the parser completes has a
 // good checksum and re-encodes to itself; the parser's totals add up; a
-// decoded SIP has the length its reading count implies, discs below the
-// profile's count, 15-bit positions, and encode_sip() of its raw fields
-// gives back the same data.
+// decoded SIP has the length its reading count implies (exactly in the
+// PSOS layout, at least in the P2OS layout, which only profiles with it
+// accept), discs below the profile's count, 15-bit positions, and
+// encode_sip() of its raw fields gives back the same data.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -27,7 +28,15 @@ void check_sip(const psos::packet_view& p, const psos::robot_profile& prof) {
   check(errors.total() <= 1, "decode_sip: one SIP counted as more than one error");
   if (st != status::ok) return;
   check(psos::is_sip_type(p.type), "decode_sip accepted a non-SIP type");
-  check(p.size == 24u + 3u * s.reading_count, "decode_sip: length does not match the reading count");
+  const std::size_t fixed_part = 24u + 3u * s.reading_count;  // the same in both layouts
+  if (s.layout == psos::layout_psos) {
+    check(p.size == fixed_part, "decode_sip: a PSOS-layout SIP whose length does not match the reading count");
+  } else {
+    check(s.layout == psos::layout_p2os, "decode_sip: neither layout");
+    check((prof.layouts & psos::layout_p2os) != 0, "decode_sip: P2OS layout for a profile without it");
+    check(p.size >= fixed_part, "decode_sip: a P2OS-layout SIP shorter than its reading count implies");
+  }
+  if (p.size > fixed_part) check((prof.layouts & psos::layout_p2os) != 0, "decode_sip: extra bytes on a PSOS-only profile");
   check(s.reading_count <= psos::max_sip_readings, "decode_sip: too many readings");
   check(s.x_raw <= 0x7FFF && s.y_raw <= 0x7FFF, "decode_sip: positions not masked to 15 bits");
   for (std::uint8_t i = 0; i < s.reading_count; ++i) {
@@ -53,15 +62,25 @@ void check_sip(const psos::packet_view& p, const psos::robot_profile& prof) {
   raw.analog = s.analog;
   raw.digin = s.digin;
   raw.digout = s.digout;
+  // The P2OS fields after Digout go back as the trailer when they fit it;
+  // a longer tail (ignored by the decoder) is left out, and only the part
+  // up to Digout is compared.
+  const std::size_t tail = p.size - fixed_part;
+  const bool whole = tail <= sizeof raw.trailer;
+  if (whole) {
+    raw.trailer_len = static_cast<std::uint8_t>(tail);
+    std::memcpy(raw.trailer, d + fixed_part, tail);
+  }
+  const std::size_t compared = whole ? p.size : fixed_part;
   const result<psos::frame> f = psos::encode_sip(raw);
   check(f.ok(), "encode_sip refused a decoded SIP");
   const psos::packet_view back = f.value().view();
-  check(back.type == p.type && back.size == p.size, "encode_sip: type or size differs");
+  check(back.type == p.type && back.size == compared, "encode_sip: type or size differs");
   std::uint8_t want[psos::max_data]{};  // zeros past p.size (never compared)
   std::memcpy(want, d, p.size);
   want[1] &= 0x7F;  // positions go out masked to 15 bits
   want[3] &= 0x7F;
-  check(std::memcmp(back.data, want, p.size) == 0, "encode_sip(decode_sip(p)) differs from p");
+  check(std::memcmp(back.data, want, compared) == 0, "encode_sip(decode_sip(p)) differs from p");
 }
 
 void check_packet(const psos::packet_view& p) {
