@@ -61,24 +61,12 @@ action agent::step_shielded(step_kind kind, std::uint16_t state, q16 phi, bool b
   step_record& rec = last_;
 
   if (has_prev_ && kind != step_kind::eval) {
-    const q16 r = bump ? config_.rewards.bump : reward_of_[index_of(prev_action_)];
-    q16 phi_used = q16::one();
-    q16 rp = r;
-    const unsigned rule = rule_;
-    if ((rule & rule_weighted) != 0) {
-      phi_used = (rule & rule_phi_acted) != 0 ? prev_phi_ : phi;
-      if ((rule & rule_phi_power) != 0) phi_used = detail::phi_pow(phi_used, config_.phi_power);
-      rp = mul_unit(r, phi_used, sat_);
-    }
+    const q16 r = reward_of_previous(bump);
+    q16 phi_used;
+    const q16 rp = weighted(rule_, r, phi, phi_used);
     q16* const prev_row = table_ + std::size_t{prev_state_} * action_count;
     shielded_view view(prev_row, &prev_row[index_of(prev_action_)], next_row, prev_allowed_, mask);
-    rules::rule_io io{rp, rho16_, rho_, counters_.updates};
-    const bool rho_updated =
-        rules::all_rules::update(static_cast<rule_kind>(rule >> rule_kind_shift), view, config_, io, sat_);
-    if (rho_updated) set_rho(io.rho);
-    if (rho_updated) ++counters_.rho_updates;
-    ++counters_.updates;
-    detail::record_update(rec, prev_state_, prev_action_, r, rp, phi_used, rho_updated);
+    apply_update<true, true>(view, rule_, r, rp, phi_used);
   } else {
     detail::record_no_update(rec);
   }

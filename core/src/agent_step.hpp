@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "agent_math.hpp"
+#include "agent_update.hpp"
 #include "learning_rules.hpp"
 #include "rprime/core/agent.hpp"
 #include "rprime/core/fixed.hpp"
@@ -19,6 +20,7 @@ namespace rprime::core {
 namespace {  // NOLINT(cert-dcl59-cpp): private header of three agent units (see above)
 using detail::index_of;
 using detail::rho_q16;
+using detail::rule_of;
 
 // The largest of a table row's four values.
 [[gnu::always_inline]] constexpr q16 row_max(const q16* row) {
@@ -71,24 +73,6 @@ class crisp_view {
   bool have_best_ = false;
 };
 
-// agent::rule_: what the step does for a configuration, decided once in
-// configure() instead of on every step: three flag bits and, from bit 4,
-// the rule_kind.
-constexpr std::uint8_t rule_weighted = 1;    // R'/Q'/DiffQ': r' = φ^k r
-constexpr std::uint8_t rule_phi_acted = 2;   // φ of s (phi_source::acted)
-constexpr std::uint8_t rule_phi_power = 4;   // k > 1
-constexpr unsigned rule_kind_shift = 4;
-constexpr std::uint8_t rule_of(const agent_config& c) {
-  const algorithm_info* info = find_algorithm(c.algo);
-  unsigned r = 0;
-  if (info->weighted) r |= rule_weighted;
-  if (c.phi == phi_source::acted) r |= rule_phi_acted;
-  if (c.phi_power > 1) r |= rule_phi_power;
-  r |= static_cast<unsigned>(info->rule) << rule_kind_shift;
-  return static_cast<std::uint8_t>(r);
-}
-static_assert(rule_of(agent_config{}) == rule_weighted, "agent::rule_'s initial value is the default configuration's");
-
 }  // namespace
 
 template <telemetry T>
@@ -107,31 +91,15 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
   bool have_best = false;  // best (below) is known: the update read row s' already
   q16 best{};
   if (has_prev_ && kind != step_kind::eval) {
-    const q16 r = bump ? config_.rewards.bump : reward_of_[index_of(prev_action_)];
-    q16 phi_used = q16::one();
-    q16 rp = r;
+    const q16 r = reward_of_previous(bump);
     const unsigned rule = rule_;
-    if ((rule & rule_weighted) != 0) {
-      phi_used = phi;
-      if ((rule & (rule_phi_acted | rule_phi_power)) != 0) {  // one test for the paper's φ'
-        if ((rule & rule_phi_acted) != 0) phi_used = prev_phi_;
-        if ((rule & rule_phi_power) != 0) phi_used = detail::phi_pow(phi_used, config_.phi_power);
-      }
-      rp = mul_unit(r, phi_used, sat_);
-    }
+    q16 phi_used;
+    const q16 rp = weighted(rule, r, phi, phi_used);
     q16* const prev_row = table_ + std::size_t{prev_state_} * action_count;
     crisp_view view(prev_row, prev_row[index_of(prev_action_)], next_row, state == prev_state_);
-    rules::rule_io io{rp, rho16_, rho_, counters_.updates};
-    const auto kind_of_rule = static_cast<rule_kind>(rule >> rule_kind_shift);
-    const bool rho_updated = rules::all_rules::update(kind_of_rule, view, config_, io, sat_);
-    if (rho_updated) {
-      set_rho(io.rho);
-      if constexpr (count) ++counters_.rho_updates;
-    }
+    apply_update<count, record>(view, rule, r, rp, phi_used);
     have_best = view.have_best();
     best = view.best();
-    ++counters_.updates;
-    if constexpr (record) detail::record_update(rec, prev_state_, prev_action_, r, rp, phi_used, rho_updated);
   } else if constexpr (record) {
     detail::record_no_update(rec);
   }

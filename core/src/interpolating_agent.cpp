@@ -1,6 +1,7 @@
 #include "rprime/core/interpolating_agent.hpp"
 
 #include "agent_math.hpp"
+#include "agent_update.hpp"
 #include "learning_rules.hpp"
 
 namespace rprime::core {
@@ -116,22 +117,11 @@ action agent::step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump
 
   if (has_prev_ && kind != step_kind::eval) {
     if (prev_count < 1 || prev_count > max_count) panic("rprime::core::agent: previous fuzzy state size out of range");
-    const q16 r = bump ? config_.rewards.bump : reward_of_[index_of(prev_action_)];
-    const algorithm_info& info = *find_algorithm(config_.algo);
-    q16 phi_used = q16::one();
-    q16 rp = r;
-    if (info.weighted) {
-      phi_used = config_.phi == phi_source::reached ? phi : prev_phi_;
-      if (config_.phi_power > 1) phi_used = detail::phi_pow(phi_used, config_.phi_power);
-      rp = mul(r, phi_used, sat_);
-    }
+    const q16 r = reward_of_previous(bump);
+    q16 phi_used;
+    const q16 rp = weighted(rule_, r, phi, phi_used);
     fuzzy_view view(table_, prev, prev_count, next, next_count, index_of(prev_action_), sat_);
-    rules::rule_io io{rp, rho16_, rho_, counters_.updates};
-    const bool rho_updated = rules::all_rules::update(info.rule, view, config_, io, sat_);
-    if (rho_updated) set_rho(io.rho);
-    if (rho_updated) ++counters_.rho_updates;
-    ++counters_.updates;
-    detail::record_update(rec, prev_state_, prev_action_, r, rp, phi_used, rho_updated);
+    apply_update<true, true>(view, rule_, r, rp, phi_used);
   } else {
     detail::record_no_update(rec);
   }

@@ -449,6 +449,20 @@ class agent {
     rho_ = r;
     rho16_ = q16::from_raw(static_cast<std::int32_t>(detail::shift_round(r.raw, 16)));
   }
+  // The two halves of every step's update of the previous (s, a)
+  // (core/src/agent_update.hpp). weighted(): r' for the previous action's
+  // reward r, weighted by φ^k as dispatch bits `rule` (rule_) say for s' of
+  // certainty phi; phi_used is the φ^k that weighted it (1 for R/Q/DiffQ).
+  // apply_update(): the rule on the view v of the table, ρ, the update
+  // counters (rho_updates too when Count) and the update fields of last()
+  // when Record.
+  [[gnu::always_inline]] q16 weighted(unsigned rule, q16 r, q16 phi, q16& phi_used);
+  template <bool Count, bool Record, class View>
+  [[gnu::always_inline]] void apply_update(View& v, unsigned rule, q16 r, q16 rp, q16 phi_used);
+  // The previous action's reward, or the bump's when the step bumped.
+  [[nodiscard]] q16 reward_of_previous(bool bump) const {
+    return bump ? config_.rewards.bump : reward_of_[static_cast<std::uint8_t>(prev_action_)];
+  }
 
   // Ordered for the step: the fields it reads every time come first, at
   // offsets that Thumb-1 loads and stores encode directly (bytes < 32,
