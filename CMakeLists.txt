@@ -32,6 +32,7 @@ add_subdirectory(hal)
 add_subdirectory(control)
 if(NOT CMAKE_CROSSCOMPILING)  # the simulator is host-only (bare metal and embedded Linux skip it)
   add_subdirectory(sim)
+  add_subdirectory(experiment)  # the research harness, on core, control and sim
 endif()
 add_subdirectory(targets)
 

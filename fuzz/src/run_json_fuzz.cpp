@@ -9,7 +9,7 @@
 #include <string>
 
 #include "fuzz_util.hpp"
-#include "rprime/host/experiment.hpp"
+#include "rprime/experiment/experiment.hpp"
 #include "rprime/host/jobs.hpp"
 
 // NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls

@@ -1,5 +1,6 @@
 # The `rprime` host program. Everything testable lives in the rprime_host
-# library; main.cpp only hands argv to it.
+# library (the commands, the robot backends, files) and in rprime::experiment
+# (experiment/: runs, sweeps, statistics); main.cpp only hands argv to it.
 find_package(CLI11 CONFIG REQUIRED GLOBAL)
 find_package(nlohmann_json 3 REQUIRED GLOBAL)
 find_package(Threads REQUIRED)
@@ -8,31 +9,20 @@ add_library(rprime_host STATIC
   src/atomic_file.cpp
   src/can_link.cpp
   src/cli.cpp
-  src/csv.cpp
-  src/eval_report.cpp
-  src/experiment.cpp
   src/export_table.cpp
   src/interrupt.cpp
   src/jobs.cpp
-  src/metrics.cpp
   src/outputs.cpp
   src/policy_file.cpp
   src/preflight.cpp
   src/progress.cpp
   src/psos_link.cpp
-  src/reflex_link.cpp
   src/robot_link.cpp
-  src/runner.cpp
-  src/session.cpp
-  src/sim_link.cpp
   src/sinks.cpp
-  src/stats.cpp
-  src/teacher.cpp
-  src/teleop.cpp
-  src/variants.cpp)
+  src/teleop.cpp)
 target_include_directories(rprime_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rprime_host
-  PUBLIC rprime::core rprime::control rprime::hal rprime::sim rprime::psos rprime::socketcan rprime::posix rprime::panic_host
+  PUBLIC rprime::experiment rprime::core rprime::control rprime::hal rprime::sim rprime::psos rprime::socketcan rprime::posix rprime::panic_host
          nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE rprime_warnings CLI11::CLI11)
 target_compile_features(rprime_host PUBLIC cxx_std_20)

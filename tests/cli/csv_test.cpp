@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "rprime/host/csv.hpp"
+#include "rprime/experiment/csv.hpp"
 
 using rprime::host::csv_escape;
 using rprime::host::csv_writer;

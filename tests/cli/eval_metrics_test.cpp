@@ -1,4 +1,4 @@
-// The greedy-evaluation metrics (eval_rules, host/metrics.hpp) on
+// The greedy-evaluation metrics (eval_rules, experiment/metrics.hpp) on
 // hand-made trajectories, each value computed by hand: a straight line, a
 // circle, a pinned episode, a dither in place, and a corridor tour that the
 // old net-displacement rule called stuck.
@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "rprime/host/metrics.hpp"
-#include "rprime/host/runner.hpp"
+#include "rprime/experiment/metrics.hpp"
+#include "rprime/experiment/runner.hpp"
 #include "step_events.hpp"
 
 using rprime::action;

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "rprime/host/jobs.hpp"
-#include "rprime/host/metrics.hpp"
-#include "rprime/host/runner.hpp"
+#include "rprime/experiment/metrics.hpp"
+#include "rprime/experiment/runner.hpp"
 #include "rprime/sim/loader.hpp"
 #include "step_events.hpp"
 

@@ -11,7 +11,7 @@
 
 #include <string>
 
-#include "rprime/host/experiment.hpp"
+#include "rprime/experiment/experiment.hpp"
 
 using namespace rprime;
 using namespace rprime::host;

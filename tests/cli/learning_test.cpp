@@ -12,7 +12,7 @@
 #include <memory>
 
 #include "rprime/core/policy_image.hpp"
-#include "rprime/host/runner.hpp"
+#include "rprime/experiment/runner.hpp"
 #include "rprime/sim/loader.hpp"
 
 using rprime::action;

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "rprime/host/metrics.hpp"
+#include "rprime/experiment/metrics.hpp"
 #include "step_events.hpp"
 
 using rprime::action;

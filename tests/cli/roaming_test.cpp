@@ -20,10 +20,10 @@
 #include <memory>
 #include <string>
 
-#include "rprime/host/runner.hpp"
-#include "rprime/host/sim_link.hpp"
-#include "rprime/host/teacher.hpp"
-#include "rprime/host/variants.hpp"
+#include "rprime/experiment/runner.hpp"
+#include "rprime/experiment/sim_link.hpp"
+#include "rprime/experiment/teacher.hpp"
+#include "rprime/experiment/variants.hpp"
 #include "rprime/sim/loader.hpp"
 #include "rprime/sim/simulator.hpp"
 

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "rprime/host/stats.hpp"
+#include "rprime/experiment/stats.hpp"
 
 using rprime::host::describe;
 using rprime::host::holm_adjust;

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rprime/host/stats.hpp"
+#include "rprime/experiment/stats.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // evaluation recorders).
 #pragma once
 
-#include "rprime/host/session.hpp"
+#include "rprime/experiment/session.hpp"
 
 namespace cli_test {
 

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.hpp"
-#include "rprime/host/experiment.hpp"
-#include "rprime/host/runner.hpp"
+#include "rprime/experiment/experiment.hpp"
+#include "rprime/experiment/runner.hpp"
 #include "rprime/sim/loader.hpp"
 
 using namespace rprime::host;

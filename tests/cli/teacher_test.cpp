@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "rprime/host/teacher.hpp"
+#include "rprime/experiment/teacher.hpp"
 
 using rprime::action;
 using rprime::observation;

@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rprime/host/experiment.hpp"
+#include "rprime/experiment/experiment.hpp"
 
 using namespace rprime;
 using namespace rprime::host;

@@ -14,10 +14,10 @@
 
 #include "rprime/core/controller.hpp"
 #include "rprime/core/policy_image.hpp"
-#include "rprime/host/controller.hpp"
-#include "rprime/host/runner.hpp"
-#include "rprime/host/session.hpp"
-#include "rprime/host/sim_link.hpp"
+#include "rprime/experiment/controller.hpp"
+#include "rprime/experiment/runner.hpp"
+#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/sim_link.hpp"
 #include "rprime/sim/loader.hpp"
 
 using namespace rprime;

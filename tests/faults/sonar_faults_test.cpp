@@ -8,7 +8,7 @@
 #include "rprime/control/loop.hpp"
 #include "rprime/core/controller.hpp"
 #include "rprime/core/policy_image.hpp"
-#include "rprime/host/runner.hpp"
+#include "rprime/experiment/runner.hpp"
 #include "rprime/sim/loader.hpp"
 #include "rprime/sim/sim_hal.hpp"
 

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -16,22 +17,23 @@
 #include <nlohmann/json.hpp>
 
 #include "rprime/core/policy_image.hpp"
-#include "rprime/host/csv.hpp"
-#include "rprime/host/eval_report.hpp"
-#include "rprime/host/experiment.hpp"
+#include "rprime/experiment/csv.hpp"
+#include "rprime/experiment/eval_report.hpp"
+#include "rprime/experiment/experiment.hpp"
 #include "rprime/host/export_table.hpp"
 #include "rprime/host/interrupt.hpp"
 #include "rprime/host/jobs.hpp"
-#include "rprime/host/metrics.hpp"
+#include "rprime/experiment/metrics.hpp"
 #include "rprime/host/outputs.hpp"
 #include "rprime/host/policy_file.hpp"
 #include "rprime/host/preflight.hpp"
+#include "rprime/host/progress.hpp"
 #include "rprime/host/robot_link.hpp"
-#include "rprime/host/runner.hpp"
-#include "rprime/host/session.hpp"
-#include "rprime/host/sim_link.hpp"
+#include "rprime/experiment/runner.hpp"
+#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/sim_link.hpp"
 #include "rprime/host/sinks.hpp"
-#include "rprime/host/teacher.hpp"
+#include "rprime/experiment/teacher.hpp"
 #include "rprime/host/teleop.hpp"
 #include "rprime/version.hpp"
 #include "rprime/sim/loader.hpp"
@@ -279,7 +281,7 @@ struct train_opts {
   bool no_plot = false;
   bool teacher_given = false;
   bool paper = false;             // --paper: the paper's learner, as the learner options say
-  std::string variant = "default";  // otherwise this registered variant (host/variants.hpp)
+  std::string variant = "default";  // otherwise this registered variant (experiment/variants.hpp)
   bool steps_given = false;
   std::string learner_option;     // a learner option given on the command line ("" if none)
 };
@@ -1039,7 +1041,14 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
       << (o.eval_end_when_stuck ? " (episodes end when stuck)" : " (full length)") << "\n";
   experiment_result res;
   std::string e;
-  if (!run_experiment(spec, res, e)) {
+  std::optional<progress_bar> bar;  // drawn once the workers run, erased when they are done
+  const progress_fn show = [&bar](std::size_t done, std::size_t total) {
+    if (!bar) bar.emplace("experiment", total, progress_bar::stderr_is_terminal());
+    bar->update(done);
+  };
+  const bool ran = run_experiment(spec, res, e, nullptr, show);
+  if (bar) bar->finish();
+  if (!ran) {
     if (res.interrupted) {
       out << e << "\n";
       return interrupted_exit_code();

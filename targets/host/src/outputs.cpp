@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rprime/host/csv.hpp"
+#include "rprime/experiment/csv.hpp"
 
 namespace rprime::host {
 namespace {

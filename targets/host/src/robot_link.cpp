@@ -3,8 +3,8 @@
 
 #include "rprime/host/can_link.hpp"
 #include "rprime/host/psos_link.hpp"
-#include "rprime/host/reflex_link.hpp"
-#include "rprime/host/sim_link.hpp"
+#include "rprime/experiment/reflex_link.hpp"
+#include "rprime/experiment/sim_link.hpp"
 
 namespace rprime::host {
 

@@ -11,9 +11,9 @@
 
 #include "rprime/host/cli.hpp"
 #include "rprime/host/interrupt.hpp"
-#include "rprime/host/metrics.hpp"
+#include "rprime/experiment/metrics.hpp"
 #include "rprime/host/policy_file.hpp"
-#include "rprime/host/session.hpp"
+#include "rprime/experiment/session.hpp"
 
 namespace rprime::host {
 namespace {

@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "rprime/host/robot_link.hpp"
+#include "rprime/experiment/robot_link.hpp"
 
 namespace rprime::host {
 

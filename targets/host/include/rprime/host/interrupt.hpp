@@ -6,23 +6,15 @@
 // that drops sends SIGHUP: it is handled like SIGTERM.
 #pragma once
 
+#include "rprime/experiment/interrupt_flag.hpp"  // interrupted(), request_interrupt(), ...
+
 namespace rprime::host {
 
 // Installs the SIGINT/SIGTERM/SIGHUP handlers. Idempotent.
 void install_interrupt_handlers();
 
-// true once SIGINT, SIGTERM or SIGHUP arrived (async-signal-safe flag).
-bool interrupted();
-
-// The signal that interrupted (SIGINT for request_interrupt()), 0 if none.
-int interrupt_signal();
-
 // The shell's exit status for the interrupting signal: 128 + its number
 // (130 SIGINT, 143 SIGTERM, 129 SIGHUP); 130 when none arrived.
 int interrupted_exit_code();
-
-// For tests and for resetting between runs: clears the flag / sets it.
-void clear_interrupt();
-void request_interrupt();  // as if SIGINT arrived
 
 }  // namespace rprime::host

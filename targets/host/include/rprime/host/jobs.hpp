@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "rprime/host/experiment.hpp"
+#include "rprime/experiment/experiment.hpp"
 
 namespace rprime::host {
 

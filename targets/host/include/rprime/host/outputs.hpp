@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "rprime/host/atomic_file.hpp"
-#include "rprime/host/runner.hpp"
+#include "rprime/experiment/runner.hpp"
 #include "rprime/sim/world.hpp"
 
 namespace rprime::host {

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "rprime/host/robot_link.hpp"
+#include "rprime/experiment/robot_link.hpp"
 
 namespace rprime::host {
 

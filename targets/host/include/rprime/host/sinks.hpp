@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "rprime/host/csv.hpp"
+#include "rprime/experiment/csv.hpp"
 #include "rprime/host/progress.hpp"
-#include "rprime/host/runner.hpp"
-#include "rprime/host/session.hpp"
+#include "rprime/experiment/runner.hpp"
+#include "rprime/experiment/session.hpp"
 
 namespace rprime::host {
 

@@ -1,4 +1,4 @@
-// `rprime experiment`: arms (variants, host/variants.hpp) x conditions x
+// `rprime experiment`: arms (variants, experiment/variants.hpp) x conditions x
 // paired seeds, run on a thread pool, written as runs.csv, windows.csv,
 // summary.json and a printed table (formats: docs/EXPERIMENTS.md), with the
 // issue's win rule computed per condition (win_verdict below).
@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "rprime/core/agent.hpp"
-#include "rprime/host/runner.hpp"
-#include "rprime/host/variants.hpp"
+#include "rprime/experiment/runner.hpp"
+#include "rprime/experiment/variants.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
 
@@ -60,7 +60,7 @@ struct experiment_spec {
   run_spec base{};           // steps, eval, α, ε, γ, rewards, base bands
   std::string robot;         // robot file; "" = Pioneer 1
   unsigned jobs = 0;         // 0 = std::thread::hardware_concurrency()
-  bool progress = true;      // progress bar on stderr (when a terminal)
+  bool progress = true;      // report to run_experiment()'s progress function
 };
 
 // One metric of a run, by name, for runs.csv / summary.json / the table.
@@ -92,12 +92,17 @@ struct experiment_result {
   bool interrupted = false;  // Ctrl-C cut the experiment short
 };
 
+// Progress of a sweep: runs done of runs to do, reported from the calling
+// thread about five times a second while the workers run.
+using progress_fn = std::function<void(std::size_t done, std::size_t total)>;
+
 // Loads the worlds, validates every configuration, runs everything (or,
 // with `only`, just those indices into the (condition, arm, seed) order;
-// the other outcomes stay default, ok = false). Returns false with `error`
-// on bad input or a failed run.
+// the other outcomes stay default, ok = false). With spec.progress, reports
+// to `progress` (when set). Returns false with `error` on bad input or a
+// failed run.
 bool run_experiment(const experiment_spec& spec, experiment_result& out, std::string& error,
-                    const std::vector<std::size_t>* only = nullptr);
+                    const std::vector<std::size_t>* only = nullptr, const progress_fn& progress = {});
 
 // Fills out.keys (all runs, in order) and out.worlds without running;
 // for --merge. Returns false with `error` on bad input.

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include "rprime/host/runner.hpp"
+#include "rprime/experiment/runner.hpp"
 
 namespace rprime::host {
 

@@ -1,4 +1,4 @@
-#include "rprime/host/experiment.hpp"
+#include "rprime/experiment/experiment.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -11,11 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rprime/host/csv.hpp"
-#include "rprime/host/interrupt.hpp"
-#include "rprime/host/progress.hpp"
-#include "rprime/host/sim_link.hpp"
-#include "rprime/host/stats.hpp"
+#include "rprime/experiment/csv.hpp"
+#include "rprime/experiment/interrupt_flag.hpp"
+#include "rprime/experiment/sim_link.hpp"
+#include "rprime/experiment/stats.hpp"
 #include "rprime/sim/loader.hpp"
 #include "rprime/sim/simulator.hpp"
 
@@ -197,7 +196,7 @@ bool plan_experiment(const experiment_spec& spec, experiment_result& out, std::s
 }
 
 bool run_experiment(const experiment_spec& spec, experiment_result& out, std::string& error,
-                    const std::vector<std::size_t>* only) {
+                    const std::vector<std::size_t>* only, const progress_fn& progress) {
   std::vector<sim::robot_config> robots;
   if (!prepare(spec, out, robots, error)) return false;
   const std::vector<arm_def> arms = arm_list(spec);
@@ -244,11 +243,11 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
   std::vector<std::thread> pool;
   for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
   {
-    progress_bar bar("experiment", todo.size(), spec.progress && progress_bar::stderr_is_terminal());
+    const bool report = spec.progress && progress;
     std::unique_lock<std::mutex> lock(m);
     while (done.load() < todo.size() && !interrupted()) {
       cv.wait_for(lock, std::chrono::milliseconds(200));
-      bar.update(done.load());
+      if (report) progress(done.load(), todo.size());
     }
   }
   for (auto& t : pool) t.join();

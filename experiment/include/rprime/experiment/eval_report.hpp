@@ -1,5 +1,5 @@
 // What `rprime eval` prints and writes: the report of a greedy evaluation
-// (rules: eval_rules, host/metrics.hpp) and, with --out, its files.
+// (rules: eval_rules, experiment/metrics.hpp) and, with --out, its files.
 #pragma once
 
 #include <cstdint>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "rprime/host/runner.hpp"
+#include "rprime/experiment/runner.hpp"
 
 namespace rprime::host {
 

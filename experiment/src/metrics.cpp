@@ -1,4 +1,4 @@
-#include "rprime/host/metrics.hpp"
+#include "rprime/experiment/metrics.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "rprime/host/variants.hpp"
+#include "rprime/experiment/variants.hpp"
 
 namespace rprime::host {
 namespace {

@@ -1,4 +1,4 @@
-#include "rprime/host/stats.hpp"
+#include "rprime/experiment/stats.hpp"
 
 #include <algorithm>
 #include <cmath>

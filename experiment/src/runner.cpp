@@ -1,10 +1,10 @@
-#include "rprime/host/runner.hpp"
+#include "rprime/experiment/runner.hpp"
 
 #include <memory>
 
 #include "rprime/core/policy_image.hpp"
-#include "rprime/host/reflex_link.hpp"
-#include "rprime/host/sim_link.hpp"
+#include "rprime/experiment/reflex_link.hpp"
+#include "rprime/experiment/sim_link.hpp"
 #include "rprime/sim/rng.hpp"
 #include "rprime/sim/simulator.hpp"
 

@@ -18,9 +18,9 @@
 #include "rprime/control/safety_reflex.hpp"
 #include "rprime/core/agent.hpp"
 #include "rprime/core/fuzzy.hpp"
-#include "rprime/host/metrics.hpp"
-#include "rprime/host/session.hpp"
-#include "rprime/host/teacher.hpp"
+#include "rprime/experiment/metrics.hpp"
+#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/teacher.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
 
@@ -55,7 +55,7 @@ struct run_spec {
 };
 
 // Totals of the greedy evaluation episodes of a run (rules: eval_rules,
-// host/metrics.hpp). Full length by default: every episode runs all its
+// experiment/metrics.hpp). Full length by default: every episode runs all its
 // steps, so the rates cover the time pinned or parked too.
 struct eval_summary {
   std::uint32_t episodes = 0;  // episodes run

@@ -1,4 +1,4 @@
-#include "rprime/host/teacher.hpp"
+#include "rprime/experiment/teacher.hpp"
 
 #include <algorithm>
 

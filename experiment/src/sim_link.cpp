@@ -1,4 +1,4 @@
-#include "rprime/host/sim_link.hpp"
+#include "rprime/experiment/sim_link.hpp"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "rprime/host/csv.hpp"
+#include "rprime/experiment/csv.hpp"
 
 #include <charconv>
 #include <cmath>

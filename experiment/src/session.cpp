@@ -1,6 +1,6 @@
-#include "rprime/host/session.hpp"
+#include "rprime/experiment/session.hpp"
 
-#include "rprime/host/interrupt.hpp"
+#include "rprime/experiment/interrupt_flag.hpp"
 #include "rprime/sim/simulator.hpp"
 
 namespace rprime::host {

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "rprime/control/safety_reflex.hpp"
-#include "rprime/host/robot_link.hpp"
+#include "rprime/experiment/robot_link.hpp"
 
 namespace rprime::host {
 

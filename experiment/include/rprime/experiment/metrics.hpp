@@ -13,7 +13,7 @@
 #include <unordered_set>
 #include <vector>
 
-#include "rprime/host/session.hpp"
+#include "rprime/experiment/session.hpp"
 
 namespace rprime::host {
 

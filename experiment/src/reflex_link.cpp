@@ -1,4 +1,4 @@
-#include "rprime/host/reflex_link.hpp"
+#include "rprime/experiment/reflex_link.hpp"
 
 namespace rprime::host {
 

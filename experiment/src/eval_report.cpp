@@ -1,10 +1,10 @@
-#include "rprime/host/eval_report.hpp"
+#include "rprime/experiment/eval_report.hpp"
 
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
 
-#include "rprime/host/csv.hpp"
+#include "rprime/experiment/csv.hpp"
 
 namespace rprime::host {
 namespace {

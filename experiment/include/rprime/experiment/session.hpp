@@ -11,9 +11,9 @@
 #include "rprime/control/loop.hpp"
 #include "rprime/core/action.hpp"
 #include "rprime/core/agent.hpp"
-#include "rprime/host/controller.hpp"
-#include "rprime/host/robot_link.hpp"
-#include "rprime/host/teacher.hpp"
+#include "rprime/experiment/controller.hpp"
+#include "rprime/experiment/robot_link.hpp"
+#include "rprime/experiment/teacher.hpp"
 
 namespace rprime::host {
 

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "rprime/host/robot_link.hpp"
+#include "rprime/experiment/robot_link.hpp"
 #include "rprime/sim/loader.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"

@@ -1,0 +1,25 @@
+# rprime::experiment: the research harness. One simulated run (teacher,
+# learning, greedy evaluation) on the host's control session, the learner
+# variants, sweeps of arms x conditions x paired seeds on a thread pool, the
+# rank tests and the win rule, and the CSV/JSON outputs. Host-only (double
+# precision, std containers, threads); no OS calls: the program (targets/host)
+# installs the signal handlers that set the stop flag and draws the progress.
+# Depends on core, control and sim; targets/host depends on it.
+find_package(nlohmann_json 3 REQUIRED GLOBAL)
+find_package(Threads REQUIRED)
+
+rprime_add_library(rprime_experiment ALIAS experiment
+  SOURCES
+    src/csv.cpp
+    src/eval_report.cpp
+    src/experiment.cpp
+    src/interrupt_flag.cpp
+    src/metrics.cpp
+    src/reflex_link.cpp
+    src/runner.cpp
+    src/session.cpp
+    src/sim_link.cpp
+    src/stats.cpp
+    src/teacher.cpp
+    src/variants.cpp
+  PUBLIC rprime::core rprime::control rprime::hal rprime::sim nlohmann_json::nlohmann_json Threads::Threads)
