@@ -10,8 +10,8 @@
 #include <ostream>
 #include <string>
 
-#include "rprime/host/controller.hpp"
-#include "rprime/host/session.hpp"
+#include "rprime/experiment/controller.hpp"
+#include "rprime/experiment/session.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
 #include "rprime/view/publisher.hpp"
