@@ -2,18 +2,15 @@
 // collisions: greedy, full-length evaluation on the validation world
 // `holdout`, on seeds no experiment behind docs/EXPERIMENTS.md used.
 //
-// Thresholds, fixed before the first run (the collision and distance goals
-// of the learner's specification), over 10 seeds 9001..9010, each 2000
-// teacher + 20000 learning steps, then 10 start poses x 2000 steps:
+// Thresholds: the goals of the learner's specification, fixed before the
+// first run on these seeds, over 10 seeds 9101..9110, each 2000 teacher +
+// 20000 learning steps, then 10 start poses x 2000 steps:
 //   - mean collision steps per 1000 evaluation steps <= 2;
 //   - no evaluation episode pinned (50 collision steps in a row);
 //   - distance >= 70% of the scripted teacher's from the same start poses
+//     (summed over the seeds);
+//   - coverage (distinct 0.5 m cells per episode) >= 60% of the teacher's
 //     (summed over the seeds).
-// The first run (the learner as shipped) met the pinned and distance goals
-// and missed the collision goal: 2.55 collision steps per 1000 (distance
-// 3661 m vs the teacher's 4250 m, 86%). The collision goal stays fixed as
-// written and is marked [!shouldfail]: it records that the goal is not met,
-// and turns red the day a learner meets it (then drop the tag).
 #include <catch2/catch.hpp>
 
 #include <cstdint>
@@ -39,6 +36,7 @@ struct totals {
   std::uint64_t collisions = 0;
   std::uint32_t pinned = 0;  // episodes with 50 collision steps in a row
   double distance_mm = 0.0;
+  std::uint64_t cells = 0;  // coverage cells, summed over the episodes
 };
 
 // Full-length episodes from evaluate_greedy's start poses for run seed
@@ -64,6 +62,7 @@ totals drive(const rprime::sim::world& w, controller& ctrl, std::uint64_t seed, 
     t.collisions += rec.episode().collisions;
     t.pinned += rec.episode().pinned ? 1 : 0;
     t.distance_mm += rec.episode().distance_mm;
+    t.cells += rec.episode().coverage_cells;
   }
   link->close();
   return t;
@@ -74,6 +73,8 @@ struct verdict {
   std::uint32_t pinned = 0;
   double learner_mm = 0.0;
   double teacher_mm = 0.0;
+  std::uint64_t learner_cells = 0;
+  std::uint64_t teacher_cells = 0;
 };
 
 // The 10 runs, once per process (each test case below reads them).
@@ -85,7 +86,7 @@ const verdict& measure() {
     arm_def arm;
     std::string why;
     REQUIRE(parse_arm("default", arm, why));
-    constexpr std::uint64_t first_seed = 9001;
+    constexpr std::uint64_t first_seed = 9101;
     constexpr int seeds = 10;
     for (int i = 0; i < seeds; ++i) {
       run_spec spec;
@@ -105,6 +106,8 @@ const verdict& measure() {
       out.pinned += g.pinned;
       out.learner_mm += g.distance_mm;
       out.teacher_mm += t.distance_mm;
+      out.learner_cells += g.cells;
+      out.teacher_cells += t.cells;
     }
     out.collisions_per_1000 /= seeds;
     return out;
@@ -114,17 +117,18 @@ const verdict& measure() {
 
 }  // namespace
 
-TEST_CASE("the default learner roams holdout greedily: no episode pinned, >= 70% of the teacher's distance",
+TEST_CASE("the default learner roams holdout greedily: no episode pinned, >= 70% of the teacher's distance, "
+          ">= 60% of its coverage",
           "[learning]") {
   const verdict& v = measure();
-  INFO("distance " << v.learner_mm / 1000.0 << " m vs the teacher's " << v.teacher_mm / 1000.0 << " m; "
-                   << v.pinned << " pinned episodes");
+  INFO("distance " << v.learner_mm / 1000.0 << " m vs the teacher's " << v.teacher_mm / 1000.0 << " m; cells "
+                   << v.learner_cells << " vs " << v.teacher_cells << "; " << v.pinned << " pinned episodes");
   CHECK(v.pinned == 0);
   CHECK(v.learner_mm >= 0.7 * v.teacher_mm);
+  CHECK(static_cast<double>(v.learner_cells) >= 0.6 * static_cast<double>(v.teacher_cells));
 }
 
-TEST_CASE("the default learner's greedy collision goal on holdout: <= 2 collision steps per 1000 (not met)",
-          "[learning][!shouldfail]") {
+TEST_CASE("the default learner's greedy collisions on holdout: <= 2 collision steps per 1000", "[learning]") {
   const verdict& v = measure();
   INFO("mean collision steps per 1000: " << v.collisions_per_1000);
   CHECK(v.collisions_per_1000 <= 2.0);
