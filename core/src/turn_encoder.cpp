@@ -2,7 +2,7 @@
 
 namespace rprime::core {
 
-std::uint8_t turn_memory_encoder::allowed(const encoded_state& e, std::uint8_t turn) {
+std::uint8_t turn_memory_encoder::allowed(const encoded_state& e, std::uint8_t turn, bool recovering) {
   constexpr unsigned fwd = 1u << static_cast<unsigned>(action::forward);
   constexpr unsigned right = 1u << static_cast<unsigned>(action::spin_right);
   constexpr unsigned left = 1u << static_cast<unsigned>(action::spin_left);
@@ -14,6 +14,7 @@ std::uint8_t turn_memory_encoder::allowed(const encoded_state& e, std::uint8_t t
   if (f == fuzzy_set::nearest) mask &= ~fwd;
   if (!e.bump && (l == fuzzy_set::nearest || r == fuzzy_set::nearest) && f <= fuzzy_set::near) mask &= ~fwd;
   if (!e.bump) mask &= ~back;
+  if (recovering && !e.bump) mask &= ~fwd;
   if (turn == 1) mask &= ~left;
   if (turn == 2) mask &= ~right;
   return static_cast<std::uint8_t>(mask);
@@ -25,7 +26,7 @@ shielded_state turn_memory_encoder::encode_shielded(const observation& obs) cons
   out.state = static_cast<std::uint16_t>(e.state * turn_values + turn_);
   out.phi = e.phi;
   out.bump = e.bump;
-  out.allowed = allowed(e, turn_);
+  out.allowed = allowed(e, turn_, recover_ > 0);
   return out;
 }
 

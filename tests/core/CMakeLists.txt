@@ -12,6 +12,8 @@ rprime_add_test(core_image_test LABELS core SOURCES policy_image_test.cpp LIBS $
 rprime_add_test(core_telemetry_test LABELS core SOURCES telemetry_test.cpp LIBS ${core_test_libs})
 # Variants beyond the paper on the paper's encoder (interpolation, DiffQ, phi^k, rho0, annealing, v2 images).
 rprime_add_test(core_variants_test LABELS core SOURCES variants_test.cpp LIBS ${core_test_libs})
+# The roaming learner's turn memory and shield (turn_memory_encoder, roaming_controller).
+rprime_add_test(core_turn_encoder_test LABELS core SOURCES turn_encoder_test.cpp LIBS ${core_test_libs})
 # The rules written once: the one-neighbour interpolated step is the crisp step.
 rprime_add_test(core_rules_test LABELS core SOURCES rules_test.cpp LIBS ${core_test_libs})
 # docs/PORTING.md's encoder example, extracted as written (the fenced block

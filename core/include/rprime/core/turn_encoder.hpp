@@ -13,7 +13,15 @@
 //              when a side reads nearest while the front reads near or nearest;
 //   backward   allowed only on a bump (the robot has no rear sonar);
 //   a spin     forbidden when it reverses the turn in progress (spin_left
-//              after spin_right, and the other way round).
+//              after spin_right, and the other way round);
+//   forward    also forbidden, without a bump, while recovering from a
+//              contact: after a step whose observation had the bump flag,
+//              until recovery_spins() spins have been driven since (the
+//              scripted teacher's "back off, then turn"). A contact between
+//              the sonar cones leaves every reading far, so without this the
+//              robot drives back into the same corner. During the contact
+//              itself the rules above apply, so a robot whose backward and
+//              spins cannot clear the bump may still drive out forward.
 // At least one spin is always allowed, so the mask is never empty.
 //
 // Pure and integer-only except note()/forget(), which update the memory;
@@ -66,21 +74,43 @@ class turn_memory_encoder {
     const shielded_state e = encode_shielded(obs);
     return {e.state, e.phi, e.bump};
   }
-  // The shield's mask for a paper-encoder reading `e` and turn memory `turn`.
-  [[nodiscard]] static std::uint8_t allowed(const encoded_state& e, std::uint8_t turn);
+  // The shield's mask for a paper-encoder reading `e`, turn memory `turn`
+  // and `recovering` (a contact not yet followed by recovery_spins() spins).
+  [[nodiscard]] static std::uint8_t allowed(const encoded_state& e, std::uint8_t turn, bool recovering = false);
 
-  // Records the action driven: the memory for the next step.
-  void note(action a) {
+  // Records the action `a` driven in a step whose observation had the bump
+  // flag `bump`: the memory for the next step.
+  void note(action a, bool bump) {
+    const bool spin = a == action::spin_right || a == action::spin_left;
     turn_ = a == action::spin_right ? std::uint8_t{1} : a == action::spin_left ? std::uint8_t{2} : std::uint8_t{0};
+    if (bump) {
+      recover_ = recovery_spins_;
+    } else if (spin && recover_ > 0) {
+      --recover_;
+    }
   }
-  // Forgets the turn (a new episode, a teleport, a stop).
-  void forget() { turn_ = 0; }
+  // Forgets the turn and any recovery (a new episode, a teleport, a stop).
+  void forget() {
+    turn_ = 0;
+    recover_ = 0;
+  }
   // The turn memory, 0..2.
   [[nodiscard]] std::uint8_t turn() const { return turn_; }
+  // Spins still to drive before forward is allowed again (0: not recovering).
+  [[nodiscard]] std::uint8_t recovery_left() const { return recover_; }
+  // Spins a contact requires before forward (default 5: 30 degrees at the
+  // Pioneer's 60 deg/s and 100 ms steps, the blind sector between a side
+  // disc's cone and the front cones); 0 disables the rule. Takes effect at
+  // the next contact.
+  void set_recovery_spins(std::uint8_t n) { recovery_spins_ = n; }
+  // The spins a contact requires.
+  [[nodiscard]] std::uint8_t recovery_spins() const { return recovery_spins_; }
 
  private:
   three_signal_encoder base_{};
   std::uint8_t turn_ = 0;
+  std::uint8_t recover_ = 0;
+  std::uint8_t recovery_spins_ = 5;
 };
 
 // The roaming learner: an agent over turn_memory_encoder's 195 states whose
@@ -127,7 +157,7 @@ class roaming_controller : private detail::encoder_storage<turn_memory_encoder>,
   action run(step_kind kind, const observation& obs, action teacher) {
     const shielded_state e = this->encoder_.encode_shielded(obs);
     const action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, e.allowed);
-    this->encoder_.note(a);
+    this->encoder_.note(a, e.bump);
     return a;
   }
 };

@@ -198,7 +198,7 @@ inline action controller::run(core::step_kind kind, const observation& obs, acti
   if (enc_ == encoder_kind::turn) {  // core::roaming_controller's step (interpolation is not offered)
     const core::shielded_state e = turn_.encode_shielded(obs);
     const action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, e.allowed);
-    turn_.note(a);
+    turn_.note(a, e.bump);
     buffers_.clear();
     return a;
   }
