@@ -49,11 +49,11 @@ constexpr std::uint32_t scale_draw(std::uint32_t u, std::uint32_t n) {
   return ((u >> 16) * n + (((u & 0xFFFFu) * n) >> 16)) >> 16;
 }
 
-// The actions whose value equals the row maximum `best` (bit a for action a).
-// pre: best is the maximum of the four, so the mask is never empty.
-[[gnu::always_inline]] inline unsigned tied_mask(std::int32_t v0, std::int32_t v1, std::int32_t v2, std::int32_t v3,
-                                                 std::int32_t best) {
-  return (v0 == best ? 1u : 0u) | (v1 == best ? 2u : 0u) | (v2 == best ? 4u : 0u) | (v3 == best ? 8u : 0u);
+// The actions whose value in `row` equals the row maximum `best` (bit a for
+// action a). pre: best is the maximum of the four, so the mask is never empty.
+[[gnu::always_inline]] inline unsigned tied_mask(const q16* row, q16 best) {
+  return (row[0] == best ? 1u : 0u) | (row[1] == best ? 2u : 0u) | (row[2] == best ? 4u : 0u) |
+         (row[3] == best ? 8u : 0u);
 }
 
 // The greedy action among the tied ones: the only one, or for n > 1 ties
@@ -157,11 +157,13 @@ constexpr std::uint64_t udiv64(std::uint64_t n, std::uint64_t d) {
   return tau == 0 ? rate : annealed_by(rate, tau, t);
 }
 
-// φ^k for φ in [0, 1] (q16) and k >= 1; never saturates.
-constexpr q16 phi_pow(q16 phi, std::uint8_t k) {
-  std::int64_t p = phi.raw;
-  for (std::uint8_t i = 1; i < k; ++i) p = shift_round(p * phi.raw, 16);
-  return q16::from_raw(static_cast<std::int32_t>(p));
+// φ^k for φ in [0, 1] (q16) and k >= 1, by mul_unit (32-bit multiplies);
+// never saturates (every power stays in [0, 1]). Out of line: only φ^k
+// with k > 1 calls it.
+[[gnu::noinline]] constexpr q16 phi_pow(q16 phi, std::uint8_t k, saturation_counter& sat) {
+  q16 p = phi;
+  for (std::uint8_t i = 1; i < k; ++i) p = mul_unit(p, phi, sat);
+  return p;
 }
 
 }  // namespace rprime::core::detail

@@ -11,11 +11,11 @@ namespace {
 
 // The largest value of a row among the actions in `allowed` (non-empty).
 constexpr q16 masked_max(const q16* row, unsigned allowed) {
-  std::int32_t best = std::numeric_limits<std::int32_t>::min();
+  q16 best = q16::min();
   for (unsigned a = 0; a < action_count; ++a) {
-    if (((allowed >> a) & 1u) != 0 && row[a].raw > best) best = row[a].raw;
+    if (((allowed >> a) & 1u) != 0 && row[a] > best) best = row[a];
   }
-  return q16::from_raw(best);
+  return best;
 }
 
 // The rules' view (learning_rules.hpp) of one state with weight 1 whose
@@ -77,7 +77,7 @@ action agent::step_shielded(step_kind kind, std::uint16_t state, q16 phi, bool b
   const std::uint32_t u_tie = tie_rng_.next();
   const q16 best = masked_max(next_row, mask);
   const unsigned tied =
-      detail::tied_mask(next_row[0].raw, next_row[1].raw, next_row[2].raw, next_row[3].raw, best.raw) & mask;
+      detail::tied_mask(next_row, best) & mask;
   const unsigned greedy = detail::greedy_of(tied, u_tie);
   const bool explore = detail::explores(kind, u_explore, q30::from_raw(epsilon_now_));
   action act = detail::chosen(kind, explore, teacher, greedy, u_action);

@@ -23,12 +23,7 @@ using detail::rho_q16;
 using detail::rule_of;
 
 // The largest of a table row's four values.
-[[gnu::always_inline]] constexpr q16 row_max(const q16* row) {
-  // On raw values: the defaulted <=> is an out-of-line call at -Os.
-  const std::int32_t a = row[0].raw > row[1].raw ? row[0].raw : row[1].raw;
-  const std::int32_t b = row[2].raw > row[3].raw ? row[2].raw : row[3].raw;
-  return q16::from_raw(a > b ? a : b);
-}
+[[gnu::always_inline]] constexpr q16 row_max(const q16* row) { return max(max(row[0], row[1]), max(row[2], row[3])); }
 
 // The crisp step's view of the table for the rules (learning_rules.hpp):
 // s and s' are single states of weight 1, so V(s, a) is the cell itself
@@ -109,7 +104,7 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
   const std::uint32_t u_action = action_rng_.next();
   const std::uint32_t u_tie = tie_rng_.next();
   if (!have_best) best = row_max(next_row);
-  const unsigned tied = detail::tied_mask(next_row[0].raw, next_row[1].raw, next_row[2].raw, next_row[3].raw, best.raw);
+  const unsigned tied = detail::tied_mask(next_row, best);
   const unsigned greedy = detail::greedy_of(tied, u_tie);
   const bool explore = detail::explores(kind, u_explore, config_.epsilon);
   const action act = detail::chosen(kind, explore, teacher, greedy, u_action);

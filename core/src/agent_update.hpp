@@ -50,7 +50,7 @@ inline q16 agent::weighted(unsigned rule, q16 r, q16 phi, q16& phi_used) {
   phi_used = phi;
   if ((rule & (detail::rule_phi_acted | detail::rule_phi_power)) != 0) {  // one test for the paper's φ'
     if ((rule & detail::rule_phi_acted) != 0) phi_used = prev_phi_;
-    if ((rule & detail::rule_phi_power) != 0) phi_used = detail::phi_pow(phi_used, config_.phi_power);
+    if ((rule & detail::rule_phi_power) != 0) phi_used = detail::phi_pow(phi_used, config_.phi_power, sat_);
   }
   return mul_unit(r, phi_used, sat_);
 }

@@ -10,30 +10,26 @@ namespace {
 
 using detail::index_of;
 
-// V(s, a) = sum_j w_j Q(s_j, a), rounded to q16 (a weighted mean of int32
+// V(s, a) = sum_j w_j Q(s_j, a), rounded to q16 (a weighted mean of q16
 // values: it fits, the clamp only guards rounding at the extremes).
-std::int32_t interp(const q16* table, const fuzzy_neighbour* n, std::uint8_t count, std::uint8_t a,
-                    saturation_counter& sat) {
-  std::int64_t sum = 0;
-  for (std::uint8_t j = 0; j < count; ++j) {
-    sum += std::int64_t{table[std::size_t{n[j].state} * action_count + a].raw} * n[j].weight.raw;
-  }
-  return detail::saturate_i32(detail::shift_round(sum, 16), sat);
+q16 interp(const q16* table, const fuzzy_neighbour* n, std::uint8_t count, std::uint8_t a, saturation_counter& sat) {
+  weighted_sum<16> sum;
+  for (std::uint8_t j = 0; j < count; ++j) sum.add(table[std::size_t{n[j].state} * action_count + a], n[j].weight);
+  return sum.round(sat);
 }
 
 // V(s, ·) for the four actions; returns the maximum.
-std::int32_t interp_row(const q16* table, const fuzzy_neighbour* n, std::uint8_t count, std::int32_t v[action_count],
-                        saturation_counter& sat) {
-  std::int64_t sum[action_count]{};
+q16 interp_row(const q16* table, const fuzzy_neighbour* n, std::uint8_t count, q16 v[action_count],
+               saturation_counter& sat) {
+  weighted_sum<16> sum[action_count]{};
   for (std::uint8_t j = 0; j < count; ++j) {
     const q16* row = table + std::size_t{n[j].state} * action_count;
-    const std::int64_t w = n[j].weight.raw;
     // cppcheck-suppress constStatement ; false positive: sum[a] accumulates
-    for (std::uint8_t a = 0; a < action_count; ++a) sum[a] += std::int64_t{row[a].raw} * w;
+    for (std::uint8_t a = 0; a < action_count; ++a) sum[a].add(row[a], n[j].weight);
   }
-  std::int32_t best = 0;
+  q16 best{};
   for (std::uint8_t a = 0; a < action_count; ++a) {
-    v[a] = detail::saturate_i32(detail::shift_round(sum[a], 16), sat);
+    v[a] = sum[a].round(sat);
     if (a == 0 || v[a] > best) best = v[a];
   }
   return best;
@@ -58,29 +54,28 @@ class fuzzy_view {
         value_(interp(table, prev, prev_count, a, sat)),
         next_max_(row_max(table, next, next_count, sat)) {}
 
-  [[nodiscard]] q16 value() const { return q16::from_raw(value_); }
-  [[nodiscard]] q16 next_max() const { return q16::from_raw(next_max_); }
+  [[nodiscard]] q16 value() const { return value_; }
+  [[nodiscard]] q16 next_max() const { return next_max_; }
   // Q(s_i, a) += round(d·w_i) for every state of s, clamped and counted.
   void add(q32_sum<16> d, saturation_counter& sat) {
-    const std::int64_t ad = d.wide();
     for (std::uint8_t i = 0; i < prev_count_; ++i) {
       q16& cell = table_[std::size_t{prev_[i].state} * action_count + a_];
-      cell = q16{detail::saturate_i32(cell.raw + detail::shift_round(ad * prev_[i].weight.raw, 16), sat)};
+      cell = (q32_sum<16>{cell} + mul(d, prev_[i].weight)).saturate(sat);
     }
   }
   // After add(): V(s, a) == max_b V(s, b).
   bool greedy_after() {
-    std::int32_t vs[action_count];
+    q16 vs[action_count];
     max_after_ = interp_row(table_, prev_, prev_count_, vs, *sat_);
     return vs[a_] == max_after_;
   }
-  [[nodiscard]] q16 max_after() const { return q16::from_raw(max_after_); }
-  [[nodiscard]] q16 next_max_after() const { return q16::from_raw(row_max(table_, next_, next_count_, *sat_)); }
+  [[nodiscard]] q16 max_after() const { return max_after_; }
+  [[nodiscard]] q16 next_max_after() const { return row_max(table_, next_, next_count_, *sat_); }
 
  private:
   // max_b V(x, b) of the fuzzy state n[0, count).
-  static std::int32_t row_max(const q16* table, const fuzzy_neighbour* n, std::uint8_t count, saturation_counter& sat) {
-    std::int32_t v[action_count];
+  static q16 row_max(const q16* table, const fuzzy_neighbour* n, std::uint8_t count, saturation_counter& sat) {
+    q16 v[action_count];
     return interp_row(table, n, count, v, sat);
   }
 
@@ -91,9 +86,9 @@ class fuzzy_view {
   std::uint8_t next_count_;
   std::uint8_t a_;
   saturation_counter* sat_;
-  std::int32_t value_ = 0;
-  std::int32_t next_max_ = 0;
-  std::int32_t max_after_ = 0;
+  q16 value_{};
+  q16 next_max_{};
+  q16 max_after_{};
 };
 
 }  // namespace
@@ -131,9 +126,9 @@ action agent::step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump
   const std::uint32_t u_explore = explore_rng_.next();
   const std::uint32_t u_action = action_rng_.next();
   const std::uint32_t u_tie = tie_rng_.next();
-  std::int32_t v[action_count];
-  const std::int32_t best = interp_row(table_, next, next_count, v, sat_);
-  const unsigned tied = detail::tied_mask(v[0], v[1], v[2], v[3], best);
+  q16 v[action_count];
+  const q16 best = interp_row(table_, next, next_count, v, sat_);
+  const unsigned tied = detail::tied_mask(v, best);
   const bool explore = detail::explores(kind, u_explore, config_.epsilon);
   const action act = detail::chosen(kind, explore, teacher, detail::greedy_of(tied, u_tie), u_action);
   if (explore) ++counters_.explorations;

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "rprime/core/crc32.hpp"
 #include "rprime/core/fixed.hpp"
@@ -46,12 +47,24 @@ static_assert(q16::one().raw == 65536);
 static_assert(q30::one().raw == (1 << 30));
 static_assert(q16::from_int(100).raw == 100 * 65536);
 static_assert(q16::from_int(-700).raw == -700 * 65536);
-static_assert(q16::from_int(40000).raw == i32_max);  // clamps
+static_assert([] {  // the saturating form clamps and counts
+  saturation_counter s;
+  return q16::from_int(40000, s).raw == i32_max && s.count == 1;
+}());
 static_assert(q16::from_ratio(1, 3).raw == 21845);    // 21845.33 -> 21845
 static_assert(q16::from_ratio(2, 3).raw == 43691);    // 43690.67 -> 43691
 static_assert(q16::from_ratio(-1, 2).raw == -32768);
 static_assert(q16::from_ratio(1, -2).raw == -32768);
 static_assert(q30::from_ratio(1, 1000).raw == 1073742);  // 1073741.824
+// One rounding rule: ties toward +infinity, for from_ratio and from_double too.
+static_assert(q16::from_ratio(1, 131072).raw == 1);    // +0.5 raw -> 1
+static_assert(q16::from_ratio(-1, 131072).raw == 0);   // -0.5 raw -> 0
+static_assert(q16::from_ratio(-3, 131072).raw == -1);  // -1.5 raw -> -1
+static_assert(q16::from_ratio(3, -131072).raw == -1);
+static_assert(q16::from_double(0.5 / 65536).raw == 1);
+static_assert(q16::from_double(-0.5 / 65536).raw == 0);
+static_assert(q16::from_double(-1.5 / 65536).raw == -1);
+static_assert(q16::from_double(-2.5 / 65536).raw == -2);
 static_assert(q16::from_double(0.5).raw == 32768);
 static_assert(q16::from_double(-0.5).raw == -32768);
 static_assert(q16::from_double(1.0 / 65536 * 0.49).raw == 0);
@@ -112,6 +125,30 @@ static_assert([] {
   return crc32(msg, sizeof msg) == 0xCBF43926u;
 }());
 static_assert(crc32(nullptr, 0) == 0);
+
+// Trapping conversions: a value that does not fit is not a constant
+// expression, so it cannot compile where a constant is needed.
+template <std::int32_t V>
+concept int_fits_q16 = requires { typename std::integral_constant<std::int32_t, q16::from_int(V).raw>; };
+template <std::int64_t N, std::int64_t D>
+concept ratio_fits_q16 = requires { typename std::integral_constant<std::int32_t, q16::from_ratio(N, D).raw>; };
+static_assert(int_fits_q16<32767>);
+static_assert(int_fits_q16<-32768>);
+static_assert(!int_fits_q16<32768>);
+static_assert(!int_fits_q16<-32769>);
+static_assert(ratio_fits_q16<65535, 2>);
+static_assert(!ratio_fits_q16<65536, 2>);
+
+TEST_CASE("saturating conversions clamp and count", "[core][fixed]") {
+  saturation_counter sat;
+  CHECK(q16::from_int(40000, sat) == q16::max());
+  CHECK(q16::from_int(-40000, sat) == q16::min());
+  CHECK(q16::from_ratio(1, 1, sat) == q16::one());
+  CHECK(sat.count == 2);
+  CHECK(q16::from_ratio(65536, 1, sat) == q16::max());
+  CHECK(q16::from_ratio(-65537, 1, sat) == q16::min());
+  CHECK(sat.count == 4);
+}
 
 TEST_CASE("saturating arithmetic counts every clamp", "[core][fixed]") {
   saturation_counter s;

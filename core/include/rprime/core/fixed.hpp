@@ -8,10 +8,35 @@
 //             accumulator: an increment of 2^-32 survives, so β = 1e-5
 //             still moves ρ.
 //
-// Arithmetic is saturating and every saturation increments a
-// saturation_counter the caller passes in, so overflow is never silent.
-// Multiplication rounds to nearest, ties toward +infinity (add half, then
-// arithmetic shift; >> on negative values is arithmetic from C++20).
+// Overflow: every operation follows one of three policies (after CNL's
+// overflow tags and libfixmath's fix16_sadd/fix16_smul), and its signature
+// says which: a saturation_counter& parameter is the saturating policy.
+//   saturating  clamps to the range and counts the clamp in the
+//               saturation_counter the caller passes: add, sub, mul,
+//               mul_unit's general case, from_int(v, sat),
+//               from_ratio(num, den, sat), q32_sum::saturate,
+//               weighted_sum::round, q64::to_q32;
+//   exact       cannot overflow within its documented range, so it takes
+//               no counter: q32_sum's + and -, mul(q32_sum, q30),
+//               mul(q32_sum, q16), weighted_sum::add, mul_acc;
+//   trapping    a value that does not fit is a broken precondition: a
+//               compile error in a constant expression (q_lit, default
+//               member initialisers), rprime::panic() at run time:
+//               from_int(v), from_ratio(num, den).
+// So overflow is never silent.
+// Rounding, one rule everywhere: to nearest, ties toward +infinity
+// (add half, then floor; >> on negative values is arithmetic from C++20):
+// every multiply, from_ratio, from_double, round_to_int, weighted_sum and
+// q64 -> q32.
+// Multiplies, all here, with their armv6-m forms (no 32x32 -> 64 multiply
+// there, so a 64-bit product is a libgcc call): mul (general, 64-bit),
+// mul_unit (a q16 times a q16 in [0, 1]: 32-bit), mul(q32_sum, q30) (a
+// step's δ times α: detail::round_mul_q30_split), mul_acc (a q16 times a
+// q30 rate into Q32: detail::round_mul_q30_q32_split), mul(q32_sum, q16)
+// and weighted_sum (interpolation weights, 64-bit: hosts and the
+// interpolated step only).
+// Comparisons are inline raw-value compares, and max() a raw select, so
+// code on q32 values costs what code on their raw integers costs.
 // Everything here is constexpr; from_double()/to_double() exist for
 // configuration and printing on hosts and must not be used by core .cpp
 // files (the Cortex-M0 nm check rejects soft-float helpers).
@@ -20,6 +45,8 @@
 #include <compare>
 #include <cstdint>
 #include <limits>
+
+#include "rprime/core/status.hpp"
 
 namespace rprime::core {
 
@@ -44,6 +71,26 @@ namespace detail {
     return std::numeric_limits<std::int32_t>::min();
   }
   return static_cast<std::int32_t>(v);
+}
+// v itself when it fits int32; else a broken precondition: not a constant
+// expression (a compile error where constant-evaluated), panic() at run time.
+constexpr std::int32_t trap_i32(std::int64_t v) {
+  if (v > std::numeric_limits<std::int32_t>::max() || v < std::numeric_limits<std::int32_t>::min()) {
+    panic("rprime::core::q32: value out of range");
+  }
+  return static_cast<std::int32_t>(v);
+}
+// n/d rounded to nearest, ties toward +infinity: floor((2n + d) / 2d).
+// pre: d != 0, |n| < 2^62.
+constexpr std::int64_t ratio_round(std::int64_t n, std::int64_t d) {
+  if (d < 0) {
+    n = -n;
+    d = -d;
+  }
+  const std::int64_t num = 2 * n + d;
+  const std::int64_t den = 2 * d;
+  const std::int64_t q = num / den;  // toward zero
+  return (num % den != 0 && num < 0) ? q - 1 : q;
 }
 // v / 2^shift rounded to nearest, ties toward +infinity. pre: 0 <= shift < 63.
 [[gnu::always_inline]] constexpr std::int64_t shift_round(std::int64_t v, int shift) {
@@ -134,34 +181,32 @@ struct q32 {
   static constexpr q32 min() { return q32{std::numeric_limits<std::int32_t>::min()}; }
   static constexpr q32 one() { return q32{one_raw}; }  // pre: F <= 30
 
-  // v as q32<F>, saturated (counted) when it does not fit.
+  // v as q32<F>; saturating: clamped and counted when it does not fit.
   static constexpr q32 from_int(std::int32_t v, saturation_counter& sat) {
     return q32{detail::saturate_i32(std::int64_t{v} * one_raw, sat)};
   }
-  // v as q32<F>. pre: v fits (a compile-time constant, e.g. a default
-  // reward); clamps when it does not.
-  static constexpr q32 from_int(std::int32_t v) {
-    saturation_counter ignored;
-    return from_int(v, ignored);
+  // v as q32<F>; trapping: pre: v fits (a compile error in a constant
+  // expression, panic() at run time otherwise).
+  static constexpr q32 from_int(std::int32_t v) { return q32{detail::trap_i32(std::int64_t{v} * one_raw)}; }
+  // num/den rounded to nearest, ties toward +infinity; saturating (clamped
+  // and counted). pre: den != 0, |num| < 2^(62-F). Integer-only: usable on
+  // targets at configuration time.
+  static constexpr q32 from_ratio(std::int64_t num, std::int64_t den, saturation_counter& sat) {
+    return q32{detail::saturate_i32(detail::ratio_round(num * one_raw, den), sat)};
   }
-  // num/den rounded to nearest (ties away from zero), saturated.
-  // pre: den != 0. Integer-only: usable on targets at configuration time.
+  // num/den as above; trapping: pre: it fits (compile error / panic()).
   static constexpr q32 from_ratio(std::int64_t num, std::int64_t den) {
-    if (den < 0) {
-      num = -num;
-      den = -den;
-    }
-    const std::int64_t scaled = num * one_raw;
-    const std::int64_t q = scaled >= 0 ? (scaled + den / 2) / den : -((-scaled + den / 2) / den);
-    saturation_counter ignored;
-    return q32{detail::saturate_i32(q, ignored)};
+    return q32{detail::trap_i32(detail::ratio_round(num * one_raw, den))};
   }
-  // Host helpers (configuration, printing). Round to nearest, saturate.
+  // Host helpers (configuration, printing). Rounded to nearest, ties
+  // toward +infinity; saturated without counting (host input is checked
+  // by its parser).
   static constexpr q32 from_double(double v) {
-    const double scaled = v * static_cast<double>(one_raw);
+    const double scaled = v * static_cast<double>(one_raw) + 0.5;
     if (scaled >= 2147483647.0) return max();
-    if (scaled <= -2147483648.0) return min();
-    const double r = scaled >= 0 ? scaled + 0.5 : scaled - 0.5;
+    if (scaled < -2147483648.0) return min();
+    auto r = static_cast<std::int64_t>(scaled);  // toward zero, then floor
+    if (static_cast<double>(r) > scaled) --r;
     return q32{static_cast<std::int32_t>(r)};
   }
   // The value as a double (host helper).
@@ -173,10 +218,27 @@ struct q32 {
     return static_cast<std::int32_t>(detail::shift_round(raw, F));
   }
 
-  // Raw-value comparisons.
-  friend constexpr bool operator==(q32, q32) = default;
+  // Raw-value comparisons, inlined (the defaulted <=> is an out-of-line
+  // call at -Os, so the relational operators are written out).
+  // a equals b.
+  [[gnu::always_inline]] friend constexpr bool operator==(q32 a, q32 b) { return a.raw == b.raw; }
+  // a is less than b.
+  [[gnu::always_inline]] friend constexpr bool operator<(q32 a, q32 b) { return a.raw < b.raw; }
+  // a is greater than b.
+  [[gnu::always_inline]] friend constexpr bool operator>(q32 a, q32 b) { return a.raw > b.raw; }
+  // a is less than or equal to b.
+  [[gnu::always_inline]] friend constexpr bool operator<=(q32 a, q32 b) { return a.raw <= b.raw; }
+  // a is greater than or equal to b.
+  [[gnu::always_inline]] friend constexpr bool operator>=(q32 a, q32 b) { return a.raw >= b.raw; }
   friend constexpr auto operator<=>(q32, q32) = default;  // raw-value ordering
 };
+
+// The larger of a and b (a select of raw values: one compare and move on
+// armv6-m, where a select of the struct goes through the stack).
+template <int F>
+[[gnu::always_inline]] constexpr q32<F> max(q32<F> a, q32<F> b) {
+  return q32<F>::from_raw(a.raw > b.raw ? a.raw : b.raw);
+}
 
 // Q15.16: table values, rewards, φ, membership degrees.
 using q16 = q32<16>;
@@ -278,6 +340,30 @@ template <int F>
   if (d.fits()) return q32_sum<F>{q32<F>::from_raw(detail::round_mul_q30(d.lo, a.raw))};
   return q32_sum<F>::from_wide(detail::shift_round(d.wide() * a.raw, 30));
 }
+
+// d·w for a q16 weight 0 <= w <= 1 (a fuzzy neighbour's share of an
+// update), rounded to nearest, ties toward +infinity; exact (|d| < 2^33,
+// so d·w < 2^49), not yet clamped.
+template <int F>
+constexpr q32_sum<F> mul(q32_sum<F> d, q32<16> w) {
+  return q32_sum<F>::from_wide(detail::shift_round(d.wide() * w.raw, 16));
+}
+
+template <int F>
+// sum_j w_j v_j for q32<F> values v_j and q16 weights w_j (an interpolated
+// value: the weights of a fuzzy state sum to one), exact in 64 bits for up
+// to 2^15 terms; round() narrows it to q32<F>: to nearest, ties toward
+// +infinity, saturating (counted).
+struct weighted_sum {
+  std::int64_t raw = 0;  // the sum in Q(F+16)
+
+  // Adds w·v, exactly.
+  constexpr void add(q32<F> v, q32<16> w) { raw += std::int64_t{v.raw} * w.raw; }
+  // The sum as q32<F>, rounded, clamped and counted.
+  [[nodiscard]] constexpr q32<F> round(saturation_counter& sat) const {
+    return q32<F>::from_raw(detail::saturate_i32(detail::shift_round(raw, 16), sat));
+  }
+};
 
 // 64-bit accumulator, Q(63-F).F. Used for ρ (acc32).
 template <int F>
