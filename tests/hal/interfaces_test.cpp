@@ -68,19 +68,29 @@ TEST_CASE("can_port rejects frames that cannot exist on the bus", "[hal][can]") 
 }
 
 TEST_CASE("fixed_ring is a FIFO that refuses to overfill", "[hal][ring]") {
-  fixed_ring<int, 3> r;
+  fixed_ring<int, 4> r;
   ring<int>& erased = r;
-  CHECK(erased.push(1));
-  CHECK(erased.push(2));
-  CHECK(erased.push(3));
-  CHECK_FALSE(erased.push(4));
+  CHECK(erased.capacity() == 4);
+  for (int i = 1; i <= 4; ++i) CHECK(erased.push(i));
+  CHECK(erased.full());
+  CHECK_FALSE(erased.push(5));
   int v = 0;
   CHECK(erased.pop(v));
   CHECK(v == 1);
-  CHECK(erased.push(5));
+  CHECK(erased.push(6));
   CHECK(erased[0] == 2);
-  CHECK(erased[2] == 5);
-  CHECK(erased.size() == 3);
+  CHECK(erased[3] == 6);
+  CHECK(erased.size() == 4);
+  // Around the end of the storage several times: still first in, first out.
+  erased.clear();
+  CHECK(erased.push(0));
+  for (int i = 1; i < 20; ++i) {
+    CHECK(erased.push(i));
+    CHECK(erased.pop(v));
+    CHECK(v == i - 1);
+  }
+  CHECK(erased.size() == 1);
+  CHECK(erased[0] == 19);
 }
 
 TEST_CASE("byte stream fake reports a closed peer as link_down", "[hal][stream]") {
