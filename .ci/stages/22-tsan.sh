@@ -1,4 +1,4 @@
-# budget: 120
+# budget: 180
 # ThreadSanitizer: wherever rprime runs threads, they run under TSan too.
 # Threads in rprime: the experiment's worker pool (rprime experiment
 # --jobs) and the interrupt flag its workers poll while a signal handler

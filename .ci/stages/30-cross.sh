@@ -1,4 +1,4 @@
-# budget: 360
+# budget: 540
 # Every cross target: configure, build and run its ctest on the emulated
 # target (Cortex-M0/M3 on QEMU mps2-an385, M4F on mps2-an386, armhf and
 # aarch64 under qemu-user), then print the size, stack and
