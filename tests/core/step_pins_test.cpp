@@ -60,11 +60,15 @@ TEST_CASE("the interpolated step reproduces its pinned tables", "[core][golden]"
   check_pins(g_fuzzy, pins);
 }
 
+// roaming_controller's shield recovers from a contact (no forward until 5
+// spins, turn_encoder.hpp); with it, of these runs only diffqprime's
+// table changes; its pin without the recovery was
+// 0x935EE975, rho raw 300074075306.
 TEST_CASE("the shielded step reproduces its pinned tables", "[core][golden]") {
   constexpr pin pins[] = {
       {algorithm::r, 0x58890EDAu, 370697698398},      {algorithm::rprime, 0x72F34F9Au, 324029716489},
       {algorithm::q, 0x8A0C96FAu, 0},                 {algorithm::qprime, 0x0EFF10B0u, 0},
-      {algorithm::diffq, 0x348C75BEu, 414709040354},  {algorithm::diffqprime, 0x935EE975u, 300074075306},
+      {algorithm::diffq, 0x348C75BEu, 414709040354},  {algorithm::diffqprime, 0x0ABDF87Du, 337571007781},
   };
   check_pins(g_roaming, pins);
 }
