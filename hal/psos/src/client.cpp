@@ -205,17 +205,22 @@ void client::read_identity(const packet_view& p) {
 }
 
 void client::on_sip(const packet_view& p, hal::millis now, poll_events& ev) {
-  if (decode_sip(p, *profile_, scratch_, &stats_.sip_rejects) != status::ok) return;
+  // decode_sip leaves sip_ as it was when it rejects the packet, so the
+  // latest valid SIP needs no second copy; the pose it replaces is kept
+  // for the odometry stall test.
+  const std::uint16_t x0 = sip_.x_raw;
+  const std::uint16_t y0 = sip_.y_raw;
+  const std::int16_t th0 = sip_.th_raw;
+  if (decode_sip(p, *profile_, sip_, &stats_.sip_rejects) != status::ok) return;
   const bool still = stats_.sips > 0 && state_ == link_state::connected && commanded_motion_ &&
-                     scratch_.left_mm_s == 0 && scratch_.right_mm_s == 0 && scratch_.x_raw == sip_.x_raw &&
-                     scratch_.y_raw == sip_.y_raw && scratch_.th_raw == sip_.th_raw;
+                     sip_.left_mm_s == 0 && sip_.right_mm_s == 0 && sip_.x_raw == x0 && sip_.y_raw == y0 &&
+                     sip_.th_raw == th0;
   if (!still) {
     still_sips_ = 0;
   } else if (still_sips_ < 0xFF) {
     ++still_sips_;
     if (cfg_.stall_sips > 0 && still_sips_ == cfg_.stall_sips) ++stats_.odometry_stalls;
   }
-  sip_ = scratch_;
   ++stats_.sips;
   last_sip_ms_ = now;
   ev.sip = true;

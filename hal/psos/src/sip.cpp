@@ -47,6 +47,17 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
   if (p.size < core_len) return bad_length(core_len, status::truncated);
   const bool longer = p.size > core_len;
   if (longer && (prof.layouts & layout_p2os) == 0) return bad_length(core_len, status::mismatch);
+  // Every check before the first write: a rejected SIP leaves `out` as it was.
+  for (std::uint8_t i = 0; i < n; ++i) {
+    const std::uint8_t disc = d[19 + std::size_t{3} * i];
+    if (disc >= prof.sonar_count) {
+      if (errors != nullptr) {
+        ++errors->bad_disc;
+        errors->last_disc = disc;
+      }
+      return status::out_of_range;
+    }
+  }
   out.layout = (longer || (prof.layouts & layout_psos) == 0) ? layout_p2os : layout_psos;
   out.trailer = static_cast<std::uint8_t>(p.size - core_len);
   out.type = p.type;
@@ -69,13 +80,6 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
   out.reading_count = n;
   for (std::uint8_t i = 0; i < n; ++i) {
     const std::uint8_t* r = d + 19 + std::size_t{3} * i;
-    if (r[0] >= prof.sonar_count) {
-      if (errors != nullptr) {
-        ++errors->bad_disc;
-        errors->last_disc = r[0];
-      }
-      return status::out_of_range;
-    }
     const std::uint16_t raw = get_u16(r + 1);
     const std::int32_t mm = scale(raw, prof.range_conv_e6, e6);
     out.readings[i] = {r[0], raw, static_cast<std::uint16_t>(mm > 0xFFFF ? 0xFFFF : mm)};

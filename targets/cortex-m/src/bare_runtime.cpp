@@ -11,8 +11,9 @@
 
 extern "C" {
 
-// The program path and a few options (the QEMU tests pass host paths).
-char rprime_cmdline[384] = {};
+// The program path and a few options (the QEMU tests pass host paths:
+// about 200 bytes from a checkout path of 30; longer exits 2 at startup).
+char rprime_cmdline[320] = {};
 const std::size_t rprime_cmdline_size = sizeof rprime_cmdline;
 
 void rprime_target_init() {}

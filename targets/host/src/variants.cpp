@@ -1,5 +1,7 @@
 #include "rprime/host/variants.hpp"
 
+#include "rprime/core/turn_encoder.hpp"
+
 namespace rprime::host {
 namespace {
 
@@ -79,11 +81,12 @@ void seven_interp8(run_spec& r) {
 // alpha, gamma and the bands are the paper's.
 void recommended(run_spec& r) {
   r.encoder = encoder_kind::turn;
-  r.agent.algo = core::algorithm::qprime;
-  r.agent.rewards.spin_right = core::q16{};
-  r.agent.rewards.spin_left = core::q16{};
-  r.agent.epsilon_final = core::q30::from_double(0.01);
-  r.agent.epsilon_decay = 20000;
+  const core::agent_config c = core::roaming_config();  // the roaming firmware's too
+  r.agent.algo = c.algo;
+  r.agent.rewards.spin_right = c.rewards.spin_right;
+  r.agent.rewards.spin_left = c.rewards.spin_left;
+  r.agent.epsilon_final = c.epsilon_final;
+  r.agent.epsilon_decay = c.epsilon_decay;
 }
 
 // The reference arm: the teacher drives the learning phase and the evaluation.

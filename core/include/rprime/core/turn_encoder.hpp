@@ -132,11 +132,33 @@ class roaming_controller : private detail::encoder_storage<turn_memory_encoder>,
   }
 };
 
+// The recommended learner's configuration (docs/EXPERIMENTS.md, "A learner
+// that roams"): Q' (r' = φ·r, γ 0.9), spins rewarded 0 instead of 50 (a
+// safe spin must not pay for ever), ε falling from 0.1 to 0.01 over 20000
+// learn steps; α, γ, the other rewards and the seed are the paper's. The
+// host's `--variant default` and the roaming firmware both start from it.
+constexpr agent_config roaming_config() {
+  agent_config c{};
+  c.algo = algorithm::qprime;
+  c.rewards.spin_right = q16{};
+  c.rewards.spin_left = q16{};
+  c.epsilon_final = q_lit<30>(0.01);
+  c.epsilon_decay = 20000;
+  return c;
+}
+
 // Policy images of a roaming_controller (policy_image.hpp; encoder id 3).
 // Returns: bytes written; out_of_range (capacity below image_size_for()).
 inline result<std::size_t> save_image(const roaming_controller& c, std::uint32_t generation, std::uint8_t* out,
                                       std::size_t capacity) {
   return detail::save_image(c, c.encoder().fuzzy().config(), turn_memory_encoder::id, generation, out, capacity);
+}
+// The same bytes handed to `sink` in chunks (policy_image.hpp's
+// save_image_stream). Returns: the total bytes; invalid_argument for a null
+// sink; the sink's error.
+inline result<std::size_t> save_image_stream(const roaming_controller& c, std::uint32_t generation, image_sink sink,
+                                             void* ctx) {
+  return detail::save_image_stream(c, c.encoder().fuzzy().config(), turn_memory_encoder::id, generation, sink, ctx);
 }
 // Validates, then replaces c's table and ρ. Returns: ok; truncated,
 // corrupt, mismatch (c untouched).

@@ -2,14 +2,22 @@
 
 namespace rprime::firmware {
 
-app::app(hal::byte_stream& link, const hal::clock& clock, store::nor_flash& flash, const app_config& cfg)
+template <class Learner>
+basic_app<Learner>::basic_app(hal::byte_stream& link, const hal::clock& clock, store::nor_flash& flash,
+                              const app_config& cfg)
     : clock_(clock),
       cfg_(cfg),
       robot_(link, clock),
       loop_(ctrl_, robot_.sonars(), robot_.bumper(), robot_.motors(), clock),
-      store_(flash, cfg.slot_a_sector, cfg.slot_b_sector) {}
+      store_(flash, cfg.slot_a_sector, cfg.slot_b_sector) {
+  // A controller starts with the paper's configuration: others configure.
+  if constexpr (!(Learner::config() == core::agent_config{})) {
+    if (ctrl_.configure(Learner::config()) != status::ok) panic("the learner's configuration is invalid");
+  }
+}
 
-status app::boot() {
+template <class Learner>
+status basic_app<Learner>::boot() {
   const status geometry = store_.valid();
   if (geometry != status::ok) return geometry;
   const auto loaded = store_.load(ctrl_);
@@ -20,7 +28,8 @@ status app::boot() {
   return status::ok;
 }
 
-bool app::run_once() {
+template <class Learner>
+bool basic_app<Learner>::run_once() {
   // The loop ticks on SIPs only, so it never sees an outage: end the episode
   // here, or the first step after the reconnect would update the last (s, a)
   // before it with the new state's reward.
@@ -39,8 +48,9 @@ bool app::run_once() {
   return true;
 }
 
-void app::before_erase(void* self) {
-  auto& a = *static_cast<app*>(self);
+template <class Learner>
+void basic_app<Learner>::before_erase(void* self) {
+  auto& a = *static_cast<basic_app*>(self);
   (void)a.robot_.motors().stop();
   ++a.stats_.stops_before_erase;
   const hal::millis deadline = a.clock_.now_ms() + a.cfg_.flush_timeout_ms;
@@ -50,8 +60,9 @@ void app::before_erase(void* self) {
   if (a.robot_.link().tx_pending() > 0) ++a.stats_.unflushed_stops;
 }
 
-result<std::uint32_t> app::save_now() {
-  const auto g = store_.save(ctrl_, &app::before_erase, this);
+template <class Learner>
+result<std::uint32_t> basic_app<Learner>::save_now() {
+  const auto g = store_.save(ctrl_, &basic_app::before_erase, this);
   if (g.ok()) {
     ++stats_.saves;
     stats_.last_generation = g.value();
@@ -62,6 +73,9 @@ result<std::uint32_t> app::save_now() {
   ctrl_.reset_episode();
   return g;
 }
+
+template class basic_app<paper_learner>;
+template class basic_app<roaming_learner>;
 
 status send_panic_stop(hal::byte_stream& link, std::uint32_t max_idle_writes) {
   for (int copy = 0; copy < 2; ++copy) {

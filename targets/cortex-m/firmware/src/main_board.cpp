@@ -19,6 +19,8 @@
 //   report=N   a progress line every N controller steps (default 100; 0: none)
 //   seed=N     the agent's random seed (exploration; default 1), e.g. to
 //              compare with `rprime run --learn` on the same SIPs
+//   save=N     save the table every N controller steps (default 600; 0:
+//              only at the end)
 #include <cstdint>
 #include <cstring>
 
@@ -32,8 +34,14 @@ namespace {
 
 using namespace rprime;
 namespace console = cortex_m::console;
+// The learner this image runs: RPRIME_FIRMWARE_LEARNER (the build's
+// rprime_firmware*_roaming images define it roaming_learner), else the paper's.
+#ifndef RPRIME_FIRMWARE_LEARNER
+#define RPRIME_FIRMWARE_LEARNER paper_learner
+#endif
+using app_type = firmware::basic_app<firmware::RPRIME_FIRMWARE_LEARNER>;
 
-constexpr std::size_t nor_sector = firmware::slot_bytes;
+constexpr std::size_t nor_sector = app_type::slot_bytes;
 constexpr std::size_t nor_sectors = 2;
 // The NORFAKE region of ld/firmware.ld (outside the RAM budget).
 extern "C" std::uint8_t __nor_fake_start[];
@@ -68,7 +76,7 @@ void put_crc(const char* label, std::uint32_t crc) {
 }
 
 // Prints the link's and the loop's totals.
-void report_totals(firmware::app& a, const firmware::cmsdk_uart& uart) {
+void report_totals(app_type& a, const firmware::cmsdk_uart& uart) {
   const auto& st = a.stats();
   const auto& ls = a.robot().link().stats();
   console::line("rprime: steps ", st.steps);
@@ -97,7 +105,7 @@ void report_totals(firmware::app& a, const firmware::cmsdk_uart& uart) {
 }
 
 // The timed end (seconds=N): save, close, report. Returns: the exit status.
-int finish(firmware::app& a, const firmware::cmsdk_uart& uart, const hal::clock& clock) {
+int finish(app_type& a, const firmware::cmsdk_uart& uart, const hal::clock& clock) {
   const auto saved = a.save_now();  // stops the motors and flushes first
   if (saved.ok()) {
     console::put("rprime: saved generation ");
@@ -141,12 +149,13 @@ int main(int argc, char** argv) {
   std::uint32_t report_every = 100;
   std::uint32_t seed = 0;
   bool seeded = false;
+  firmware::app_config cfg;
   for (int i = 1; i < argc; ++i) {
     if (parse_arg(argv[i], "seed", seed)) {
       seeded = true;
     } else if (!parse_arg(argv[i], "seconds", seconds) && !parse_arg(argv[i], "steps", max_steps) &&
-               !parse_arg(argv[i], "report", report_every)) {
-      console::put("rprime: unknown argument (want seconds=N steps=N report=N seed=N): ");
+               !parse_arg(argv[i], "report", report_every) && !parse_arg(argv[i], "save", cfg.save_every_steps)) {
+      console::put("rprime: unknown argument (want seconds=N steps=N report=N seed=N save=N): ");
       console::put(argv[i]);
       console::put("\n");
       return 2;
@@ -155,7 +164,7 @@ int main(int argc, char** argv) {
   static firmware::cmsdk_uart uart{firmware::mps2_uart0, firmware::mps2_sysclk_hz, 9600};
   static firmware::timer_clock clock{firmware::mps2_timer0, firmware::mps2_sysclk_hz};
   static store::nor_flash_fake flash{g_nor, nor_sector, nor_sectors};
-  static firmware::app app{uart, clock, flash};
+  static app_type app{uart, clock, flash, cfg};
   g_uart_for_panic = &uart;
   const firmware::reset_cause cause = firmware::reset_record::take();
   g_watchdog.start(firmware::mps2_sysclk_hz, watchdog_timeout_ms);
@@ -171,6 +180,9 @@ int main(int argc, char** argv) {
     c.seed = seed;
     if (app.controller().configure(c) != status::ok) panic("agent seed refused");
   }
+  console::put("rprime: learner ");
+  console::put(app_type::learner_type::name);
+  console::put("\n");
   if (app.boot() != status::ok) panic("flash slots do not fit the device");
   console::put(app.stats().boot_status == status::ok ? "rprime: table from flash, generation "
                                                       : "rprime: no valid slot, zero table, generation ");

@@ -25,8 +25,14 @@ namespace {
 
 using namespace rprime;
 namespace console = cortex_m::console;
+// The learner this image runs: RPRIME_FIRMWARE_LEARNER (the build's
+// rprime_firmware*_roaming images define it roaming_learner), else the paper's.
+#ifndef RPRIME_FIRMWARE_LEARNER
+#define RPRIME_FIRMWARE_LEARNER paper_learner
+#endif
+using app_type = firmware::basic_app<firmware::RPRIME_FIRMWARE_LEARNER>;
 
-constexpr std::size_t nor_sector = firmware::slot_bytes;
+constexpr std::size_t nor_sector = app_type::slot_bytes;
 constexpr std::size_t nor_sectors = 2;
 // The NORFAKE region of ld/firmware.ld (64 KiB, outside the RAM budget).
 extern "C" std::uint8_t __nor_fake_start[];
@@ -99,8 +105,11 @@ int main(int argc, char** argv) {
   }
   firmware::app_config cfg;
   cfg.save_every_steps = 50;
-  static firmware::app app{g_robot, g_clock, g_flash, cfg};
+  static app_type app{g_robot, g_clock, g_flash, cfg};
 
+  console::put("firmware: learner ");
+  console::put(app_type::learner_type::name);
+  console::put("\n");
   check(app.boot() == status::ok, "boot: the two slots fit the flash");
   console::put(app.stats().boot_status == status::ok ? "firmware: booted from flash, generation "
                                                       : "firmware: no valid slot, zero table, generation ");
@@ -129,7 +138,7 @@ int main(int argc, char** argv) {
     const auto slot = app.store().best();
     const std::uint8_t* image = slot.ok() ? g_nor + slot.value() * nor_sector : nullptr;
     check(image != nullptr &&
-              cortex_m::semihosting::write_file(dump, image, firmware::store_type::image_bytes) == status::ok,
+              cortex_m::semihosting::write_file(dump, image, app_type::store_type::image_bytes) == status::ok,
           "policy image dumped to the host");
   }
 

@@ -94,7 +94,10 @@ struct poll_events {
 // it with poll(); not ISR-safe.
 class client {
  public:
-  static constexpr std::size_t tx_capacity = 512;  // transmit buffer bytes
+  // Transmit buffer bytes: the largest frame (max_wire) and a stop pair
+  // behind it. A cycle queues one VEL + RVEL pair (18 bytes), which a
+  // working link drains within the cycle.
+  static constexpr std::size_t tx_capacity = 256;
   static constexpr std::size_t max_discs = 16;  // most sonar discs tracked
   static constexpr std::size_t name_capacity = 32;  // including the NUL
 
@@ -215,13 +218,13 @@ class client {
   bool commanded_motion_ = false;  // the last VEL/RVEL pair was not 0, 0
   std::uint8_t still_sips_ = 0;    // SIPs in a row driven but not moving
   sip sip_{};
-  sip scratch_{};
   std::uint16_t disc_mm_[max_discs]{};
   hal::millis disc_ms_[max_discs]{};
   std::uint16_t disc_valid_ = 0;
   char name_[name_capacity]{};
   char class_[name_capacity]{};
   char subclass_[name_capacity]{};
+  static_assert(tx_capacity >= max_wire + 18, "the transmit buffer holds the largest frame and a stop pair");
   std::uint8_t tx_[tx_capacity]{};
   std::size_t tx_head_ = 0;
   std::size_t tx_len_ = 0;

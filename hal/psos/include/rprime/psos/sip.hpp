@@ -161,8 +161,8 @@ struct sip_errors {
 // Returns: ok; invalid_argument if p is not a SIP type; truncated (shorter
 // than 24 + 3n) or mismatch (longer, for a PSOS-only profile);
 // out_of_range if a reading's disc number is >= prof.sonar_count.
-// On error `out` is unspecified and `errors` (if given) counts the cause
-// and keeps its details.
+// On error `out` is left unchanged (every check comes before the first
+// write) and `errors` (if given) counts the cause and keeps its details.
 status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip_errors* errors = nullptr);
 
 // Encodes a SIP (the server side): the inverse of decode_sip on the raw

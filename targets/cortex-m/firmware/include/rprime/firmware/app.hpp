@@ -1,7 +1,8 @@
 // The firmware's main loop, independent of the board: a PSOS link over a
-// hal::byte_stream (the Pioneer's serial port), the paper's 65-state R'
-// controller driven by control::loop, one controller step per SIP, and the
-// learned table persisted in two NOR-flash slots (store::policy_store).
+// hal::byte_stream (the Pioneer's serial port), a learner (the paper's
+// 65-state R', or the recommended 195-state roaming Q') driven by
+// control::loop, one controller step per SIP, and the learned table
+// persisted in two NOR-flash slots (store::policy_store).
 //
 // boot(): loads the best valid slot (a table trained on the host and
 // written by `tools/export-table`, or the last save); else starts from a
@@ -19,6 +20,7 @@
 
 #include "rprime/control/loop.hpp"
 #include "rprime/core/controller.hpp"
+#include "rprime/core/turn_encoder.hpp"
 #include "rprime/hal/byte_stream.hpp"
 #include "rprime/hal/clock.hpp"
 #include "rprime/psos/backend.hpp"
@@ -27,20 +29,39 @@
 
 namespace rprime::firmware {
 
-// The firmware's controller: the paper's 65-state R', keeping its counters
-// (steps, updates, explorations, ρ updates, bumps) but no per-step record
+// The learners a firmware image can run, chosen when the image is built
+// (the rprime_firmware and rprime_firmware_roaming images). Each names its
+// controller and the configuration it starts from; a slot image of another
+// learner's table is refused at boot (mismatch: encoder and state count).
+//
+// The paper's 65-state R', keeping its counters (steps, updates,
+// explorations, ρ updates, bumps) but no per-step record
 // (telemetry::counters: nothing here reads last(), so loop().last().step
 // stays default). It learns bit for bit as core::paper_controller does.
-using controller_type = core::controller<core::three_signal_encoder, core::telemetry::counters>;
-// Its two-slot flash store.
+struct paper_learner {
+  using controller_type = core::controller<core::three_signal_encoder, core::telemetry::counters>;  // its controller
+  static constexpr const char* name = "paper R' (65 states)";  // for the console
+  // The configuration it starts from: the paper's.
+  static constexpr core::agent_config config() { return {}; }
+};
+// The recommended learner (`rprime train`'s default): Q' over the three
+// signals and the turn in progress (195 states), every step shielded,
+// configured as core::roaming_config().
+struct roaming_learner {
+  using controller_type = core::roaming_controller;  // its controller
+  static constexpr const char* name = "roaming Q' (195 states, shielded)";  // for the console
+  // The configuration it starts from: core::roaming_config().
+  static constexpr core::agent_config config() { return core::roaming_config(); }
+};
+
+// The paper image's controller (the default learner of firmware::app).
+using controller_type = paper_learner::controller_type;
+// The paper image's two-slot flash store.
 using store_type = store::policy_store<controller_type::encoder_type>;
 // The unit flash slots are sized in (a NOR program page), bytes.
-inline constexpr std::size_t slot_page_bytes = 256;
-// Bytes of one flash slot: the controller's largest policy image (version 2)
-// rounded up to slot_page_bytes, so the slots follow the controller's table
-// size at compile time (1280 for the paper's 65 states).
-inline constexpr std::size_t slot_bytes =
-    (store_type::image_bytes_max + slot_page_bytes - 1) / slot_page_bytes * slot_page_bytes;
+inline constexpr std::size_t slot_page_bytes = store::slot_page_bytes;
+// Bytes of one flash slot of the paper image (store::slot_bytes_for: 1280).
+inline constexpr std::size_t slot_bytes = store::slot_bytes<controller_type::encoder_type>;
 
 // Save cadence, flash slots and flush timing of the app.
 struct app_config {
@@ -63,14 +84,24 @@ struct app_stats {
   std::uint32_t unflushed_stops = 0;   // stop not fully written when the erase began
 };
 
-// The firmware main loop (see above). Not ISR-safe: call run_once() from main.
-class app {
+template <class Learner>
+// The firmware main loop (see above) running Learner (paper_learner or
+// roaming_learner). Not ISR-safe: call run_once() from main.
+class basic_app {
  public:
-  // Over the robot's serial link, the clock and the table flash (all must outlive it).
-  app(hal::byte_stream& link, const hal::clock& clock, store::nor_flash& flash, const app_config& cfg = {});
-  app(const app&) = delete;
-  app& operator=(const app&) = delete;
-  ~app() = default;
+  using learner_type = Learner;  // what it runs
+  using controller_type = typename Learner::controller_type;  // its controller
+  using encoder_type = typename controller_type::encoder_type;  // its state encoder
+  using store_type = store::policy_store<encoder_type>;  // its two-slot flash store
+  // Bytes of one flash slot for this learner (store::slot_bytes_for).
+  static constexpr std::size_t slot_bytes = store::slot_bytes<encoder_type>;
+
+  // Over the robot's serial link, the clock and the table flash (all must
+  // outlive it). The controller starts from Learner::config().
+  basic_app(hal::byte_stream& link, const hal::clock& clock, store::nor_flash& flash, const app_config& cfg = {});
+  basic_app(const basic_app&) = delete;
+  basic_app& operator=(const basic_app&) = delete;
+  ~basic_app() = default;
 
   // Returns: ok; invalid_argument if the flash cannot hold the two slots.
   status boot();
@@ -103,6 +134,13 @@ class app {
   std::uint32_t seen_sips_ = 0;
   app_stats stats_{};
 };
+
+// The paper image's app.
+using app = basic_app<paper_learner>;
+// The roaming image's app.
+using roaming_app = basic_app<roaming_learner>;
+extern template class basic_app<paper_learner>;
+extern template class basic_app<roaming_learner>;
 
 // VEL 0 then RVEL 0 as PSOS frames (the bytes of psos::vel(0) and
 // psos::rvel(0)), prebuilt for a panic handler.

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "rprime/core/controller.hpp"
 #include "rprime/core/policy_image.hpp"
@@ -33,6 +34,27 @@ struct store_stats {
   std::uint32_t saves = 0;         // completed and verified
   std::uint32_t failed_saves = 0;  // erase/program/verify failed (the other slot is untouched)
 };
+
+// The unit flash slots are sized in (a NOR program page), bytes.
+inline constexpr std::size_t slot_page_bytes = 256;
+// Bytes of the flash slot for a controller of `state_count` table rows: its
+// largest policy image (version 2: header + table + CRC) rounded up to
+// slot_page_bytes. The firmware's slots and `rprime export-table`'s
+// default follow it (1280 for the paper's 65 states, 3328 for 195).
+constexpr std::size_t slot_bytes_for(std::uint16_t state_count) {
+  const std::size_t image = core::image_header_size_v2 + std::size_t{state_count} * action_count * 4 + 4;
+  return (image + slot_page_bytes - 1) / slot_page_bytes * slot_page_bytes;
+}
+template <class Encoder>
+// The flash slot bytes for controllers over Encoder (slot_bytes_for).
+inline constexpr std::size_t slot_bytes = slot_bytes_for(Encoder::state_count);
+
+template <class C, class Encoder>
+// A controller whose table a policy_store<Encoder> keeps: an agent (table,
+// ρ, configuration) over an Encoder (core::controller<Encoder, T>,
+// core::roaming_controller).
+concept stored_controller = std::is_base_of_v<core::agent, C> && std::is_same_v<typename C::encoder_type, Encoder> &&
+                            requires(const C& c) { c.encoder().fuzzy().config(); };
 
 // Called before each erase: stop the motors and flush the command out,
 // because the erase stalls the CPU.
@@ -86,12 +108,12 @@ class policy_store {
 
   // Loads the best slot into c (table and ρ; see core::load_image).
   // Returns: its generation; not_found if no slot is valid (c untouched).
-  template <core::telemetry T>
-  result<std::uint32_t> load(core::controller<Encoder, T>& c) const {
+  template <stored_controller<Encoder> C>
+  result<std::uint32_t> load(C& c) const {
     const auto slot = best();
     if (!slot.ok()) return slot.error();
     const std::uint8_t* p = flash_.map(sector_[slot.value()] * flash_.sector_size());
-    const status s = core::load_image<Encoder>(c, p, flash_.sector_size());
+    const status s = core::detail::load_image(c, p, flash_.sector_size(), Encoder::id);
     if (s != status::ok) return s;
     return inspect(slot.value()).generation;
   }
@@ -105,14 +127,15 @@ class policy_store {
   // out_of_range if the image does not fit a sector; the flash's error, or
   // corrupt if the read-back does not verify (the previous image is
   // untouched in every failure case).
-  template <core::telemetry T>
-  result<std::uint32_t> save(const core::controller<Encoder, T>& c, std::uint8_t* scratch, std::size_t scratch_size,
+  template <stored_controller<Encoder> C>
+  result<std::uint32_t> save(const C& c, std::uint8_t* scratch, std::size_t scratch_size,
                              before_erase_fn before_erase, void* ctx) {
     const std::size_t needed = core::image_size_for(c.config(), Encoder::state_count);
     if (scratch == nullptr || scratch_size < needed) return status::invalid_argument;
     if (needed > flash_.sector_size()) return status::out_of_range;
     const target_slot t = next_slot();
-    const auto n = core::save_image(c, t.generation, scratch, scratch_size);
+    const auto n = core::detail::save_image(c, c.encoder().fuzzy().config(), Encoder::id, t.generation, scratch,
+                                            scratch_size);
     if (!n.ok()) return n.error();
     if (before_erase != nullptr) before_erase(ctx);
     status s = flash_.erase(sector_[t.slot]);
@@ -128,15 +151,16 @@ class policy_store {
   // Returns: the new generation; out_of_range if the image does not fit a
   // sector (nothing erased); the flash's error, or corrupt if the read-back
   // does not verify.
-  template <core::telemetry T>
-  result<std::uint32_t> save(const core::controller<Encoder, T>& c, before_erase_fn before_erase, void* ctx) {
+  template <stored_controller<Encoder> C>
+  result<std::uint32_t> save(const C& c, before_erase_fn before_erase, void* ctx) {
     if (core::image_size_for(c.config(), Encoder::state_count) > flash_.sector_size()) return status::out_of_range;
     const target_slot t = next_slot();
     if (before_erase != nullptr) before_erase(ctx);
     status s = flash_.erase(sector_[t.slot]);
     if (s == status::ok) {
       program_ctx p{flash_, sector_[t.slot] * flash_.sector_size()};
-      const auto n = core::save_image_stream(c, t.generation, &program_chunk, &p);
+      const auto n = core::detail::save_image_stream(c, c.encoder().fuzzy().config(), Encoder::id, t.generation,
+                                                     &program_chunk, &p);
       if (!n.ok()) s = n.error();
     }
     return finish(t, s);
