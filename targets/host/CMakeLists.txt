@@ -32,7 +32,7 @@ add_library(rprime_host STATIC
   src/variants.cpp)
 target_include_directories(rprime_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rprime_host
-  PUBLIC rprime::core rprime::control rprime::hal rprime::sim rprime::psos rprime::socketcan rprime::posix rprime::panic_host
+  PUBLIC rprime::core rprime::control rprime::hal rprime::sim rprime::psos rprime::socketcan rprime::posix rprime::panic_host rprime::store
          nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE rprime_warnings CLI11::CLI11)
 target_compile_features(rprime_host PUBLIC cxx_std_20)

@@ -4,6 +4,7 @@
 #include "cli_test_support.hpp"
 #include "rprime/core/policy_image.hpp"
 #include "rprime/host/export_table.hpp"
+#include "rprime/store/policy_store.hpp"
 
 using cli_test::run_rprime;
 using cli_test::slurp;
@@ -28,8 +29,11 @@ TEST_CASE("export-table writes a slot the firmware's loader accepts, with the ge
   REQUIRE(r.code == 0);
   CHECK(r.out.find("generation 100") != std::string::npos);
 
+  // The default slot is the firmware's (store::slot_bytes, which sizes its NOR slots).
   const auto slot = bytes_of(d / "slot.bin");
-  REQUIRE(slot.size() == rprime::host::default_slot_size);
+  REQUIRE(slot.size() == rprime::store::slot_bytes<rprime::core::three_signal_encoder>);
+  REQUIRE(slot.size() == 1280);
+  CHECK(r.out.find("1280 bytes") != std::string::npos);
   constexpr std::size_t image = rprime::core::image_size<rprime::core::three_signal_encoder>();
   for (std::size_t i = image; i < slot.size(); ++i) REQUIRE(slot[i] == 0xFF);  // erased NOR past the image
 
@@ -43,8 +47,42 @@ TEST_CASE("export-table writes a slot the firmware's loader accepts, with the ge
   CHECK(std::equal(original.begin() + 16, original.end() - 4, slot.begin() + 16));
 
   const std::string c = slurp(d / "slot.bin.c");
-  CHECK(c.find("const uint8_t rprime_policy_slot[2048] = {") != std::string::npos);
+  CHECK(c.find("const uint8_t rprime_policy_slot[1280] = {") != std::string::npos);
   CHECK(c.find("0x52, 0x50, 0x50, 0x49,") != std::string::npos);  // magic "RPPI", little-endian
+}
+
+TEST_CASE("export-table writes the recommended learner's table into the roaming firmware's slot") {
+  temp_dir d;
+  REQUIRE(run_rprime({"train", "--teacher-steps", "100", "--steps", "100", "--seed", "4", "--no-plot", "--out", d.path,
+                      "--save", d / "t.rpt"})
+              .code == 0);
+  const auto r = run_rprime({"export-table", d / "t.rpt", d / "slot.bin", "--generation", "5"});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto slot = bytes_of(d / "slot.bin");
+  REQUIRE(slot.size() == rprime::store::slot_bytes<rprime::core::turn_memory_encoder>);
+  REQUIRE(slot.size() == 3328);
+  const auto info = rprime::core::inspect_image<rprime::core::turn_memory_encoder>(slot.data(), slot.size());
+  REQUIRE(info.ok());
+  CHECK(info.value().generation == 5);
+  CHECK(info.value().state_count == 195);
+  if (std::system("/usr/bin/python3 -c 'import zlib' >/dev/null 2>&1") == 0) {
+    const std::string py = std::string("/usr/bin/python3 ") + RPRIME_SOURCE_DIR + "/tools/export-table '" +
+                           (d / "t.rpt") + "' '" + (d / "py.bin") + "' --generation 5 >/dev/null";
+    REQUIRE(std::system(py.c_str()) == 0);
+    CHECK(bytes_of(d / "py.bin") == slot);
+  }
+}
+
+TEST_CASE("export-table refuses a table no firmware image runs") {
+  temp_dir d;
+  REQUIRE(run_rprime({"train", "--paper", "--encoder", "seven", "--teacher-steps", "20", "--steps", "20", "--no-plot",
+                      "--out", d.path, "--save", d / "t.rpt"})
+              .code == 0);
+  const auto r = run_rprime({"export-table", d / "t.rpt", d / "slot.bin"});
+  CHECK(r.code == 2);
+  CHECK(r.err.find("the firmware runs") != std::string::npos);
+  CHECK_FALSE(cli_test::exists(d / "slot.bin"));
 }
 
 TEST_CASE("export-table matches the firmware tree's tools/export-table byte for byte") {

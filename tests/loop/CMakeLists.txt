@@ -11,10 +11,19 @@ endif()
 set(RPRIME_LOOP_FIRMWARE ${PROJECT_SOURCE_DIR}/build/cortex-m4f/targets/cortex-m/firmware/rprime_firmware
   CACHE FILEPATH "Board firmware ELF the loop tests run under QEMU")
 
-foreach(scenario learn resume reconnect realtime parity)
+set(RPRIME_LOOP_FIRMWARE_ROAMING
+  ${PROJECT_SOURCE_DIR}/build/cortex-m4f/targets/cortex-m/firmware/rprime_firmware_roaming
+  CACHE FILEPATH "Board firmware ELF of the recommended learner the loop tests run under QEMU")
+
+foreach(scenario learn resume reconnect realtime parity roaming)
+  if(scenario STREQUAL roaming)
+    set(fw ${RPRIME_LOOP_FIRMWARE_ROAMING})
+  else()
+    set(fw ${RPRIME_LOOP_FIRMWARE})
+  endif()
   add_test(NAME loop:firmware-${scenario}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware-loop ${scenario} $<TARGET_FILE:rprime-sim>
-            ${RPRIME_LOOP_FIRMWARE} ${CMAKE_CURRENT_BINARY_DIR}/firmware-${scenario} $<TARGET_FILE:rprime>)
+            ${fw} ${CMAKE_CURRENT_BINARY_DIR}/firmware-${scenario} $<TARGET_FILE:rprime>)
   set_tests_properties(loop:firmware-${scenario} PROPERTIES
     LABELS loop SKIP_RETURN_CODE 77 RUN_SERIAL ON TIMEOUT 120)
 endforeach()

@@ -159,6 +159,34 @@ TEST_CASE("SIP stall bits, 15-bit positions, negative heading, AT profile", "[ps
   CHECK(s.bumpers == 0x0602);
 }
 
+TEST_CASE("a rejected SIP leaves the decoded SIP as it was", "[psos][sip]") {
+  // The client decodes straight into its latest SIP: a bad one must not touch it.
+  sip_raw good;
+  good.x = 1000;
+  good.th = 90;
+  good.reading_count = 2;
+  good.readings[0] = {1, 40};
+  good.readings[1] = {3, 50};
+  sip s;
+  REQUIRE(decode_sip(encode_sip(good).value().view(), pioneer1, s) == status::ok);
+  const sip before = s;
+  sip_raw bad = good;
+  bad.x = 2000;
+  bad.th = -90;
+  bad.readings[0] = {2, 60};
+  bad.readings[1] = {7, 70};  // a Pioneer 1 has discs 0..6
+  sip_errors e;
+  REQUIRE(decode_sip(encode_sip(bad).value().view(), pioneer1, s, &e) == status::out_of_range);
+  CHECK(e.bad_disc == 1);
+  CHECK(e.last_disc == 7);
+  CHECK(s.x_raw == before.x_raw);
+  CHECK(s.th_raw == before.th_raw);
+  CHECK(s.reading_count == before.reading_count);
+  CHECK(s.readings[0].disc == 1);
+  CHECK(s.readings[0].raw == 40);
+  CHECK(s.readings[1].disc == 3);
+}
+
 TEST_CASE("profiles are selected by SYNC2 subclass, case-insensitively", "[psos][sip]") {
   for (const char* name : {"psos1m", "PSOS1M", "pion1m", "pion1x", "psos1x", "psos43m"}) {
     CHECK(find_profile(name) == &profiles[0]);

@@ -1,16 +1,45 @@
 # The firmware: heap-free ELFs, and the loop against the scripted robot.
-foreach(fw rprime_firmware rprime_firmware_qemu)
+foreach(fw rprime_firmware rprime_firmware_qemu rprime_firmware_roaming rprime_firmware_roaming_qemu)
   add_test(NAME cortex_m:${fw}-heap-free COMMAND ${here}/check-heap-free ${CMAKE_NM} $<TARGET_FILE:${fw}>)
   set_tests_properties(cortex_m:${fw}-heap-free PROPERTIES LABELS "cortex_m")
 endforeach()
+
+# The table CRC each QEMU image prints after 400 SIPs, read from
+# docs/TARGETS.md ("`IMAGE 400` prints `firmware: table crc 0x...`"), so the
+# figure the document quotes is the one the test checks.
+set(targets_md ${PROJECT_SOURCE_DIR}/docs/TARGETS.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${targets_md})
+file(READ ${targets_md} targets_md_text)
+foreach(fw rprime_firmware_qemu rprime_firmware_roaming_qemu)
+  if(NOT targets_md_text MATCHES "`${fw} 400` prints `firmware: table crc (0x[0-9a-f]+)`")
+    message(FATAL_ERROR "docs/TARGETS.md does not say what `${fw} 400` prints (`firmware: table crc 0x...`)")
+  endif()
+  set(crc_${fw} ${CMAKE_MATCH_1})
+endforeach()
 add_test(NAME cortex_m:firmware-loop-behaves
-  COMMAND ${expect} 0 --output-contains "firmware: loop behaved" --
+  COMMAND ${expect} 0 --output-contains "firmware: loop behaved"
+          --output-contains "firmware: table crc ${crc_rprime_firmware_qemu}" --
           ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:rprime_firmware_qemu> 400)
-set_tests_properties(cortex_m:firmware-loop-behaves PROPERTIES LABELS "cortex_m")
-add_test(NAME cortex_m:firmware-boots-deployed-table
-  COMMAND ${here}/tests/deploy-roundtrip ${CMAKE_CURRENT_BINARY_DIR}/deploy
-          ${PROJECT_SOURCE_DIR}/tools/export-table ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:rprime_firmware_qemu>)
-set_tests_properties(cortex_m:firmware-boots-deployed-table PROPERTIES LABELS "cortex_m")
+add_test(NAME cortex_m:firmware-roaming-loop-behaves
+  COMMAND ${expect} 0 --output-contains "firmware: loop behaved"
+          --output-contains "firmware: learner roaming"
+          --output-contains "firmware: flash slot bytes 3328"
+          --output-contains "firmware: table crc ${crc_rprime_firmware_roaming_qemu}" --
+          ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:rprime_firmware_roaming_qemu> 400)
+set_tests_properties(cortex_m:firmware-loop-behaves cortex_m:firmware-roaming-loop-behaves PROPERTIES LABELS "cortex_m")
+foreach(learner paper roaming)
+  if(learner STREQUAL paper)
+    set(name cortex_m:firmware-boots-deployed-table)
+    set(fw rprime_firmware_qemu)
+  else()
+    set(name cortex_m:firmware-roaming-boots-deployed-table)
+    set(fw rprime_firmware_roaming_qemu)
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${here}/tests/deploy-roundtrip ${CMAKE_CURRENT_BINARY_DIR}/deploy-${learner}
+            ${PROJECT_SOURCE_DIR}/tools/export-table ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:${fw}>)
+  set_tests_properties(${name} PROPERTIES LABELS "cortex_m")
+endforeach()
 
 # The watchdog (firmware/board.hpp): its NMI sends the stop, then its second
 # expiry resets; fed once per tick it never fires, then starved it does; fed

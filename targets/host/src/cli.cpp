@@ -1137,14 +1137,16 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   std::uint32_t xt_generation = 0;
   CLI::App* xtab = app.add_subcommand("export-table",
                                       "write a trained table as a flash slot image (+ C array) for the Cortex-M firmware");
-  xtab->add_option("POLICY", xt.policy, "policy file saved by rprime train/run (the paper's 65-state agent)")
+  xtab->add_option("POLICY", xt.policy,
+                   "policy file saved by rprime train/run (the paper's 65-state agent or the default 195-state learner)")
       ->required()
       ->check(CLI::ExistingFile);
   xtab->add_option("FILE", xt.out, "slot image to write; the C array goes to FILE.c")->required();
   CLI::Option* xt_gen = xtab->add_option("--generation", xt_generation,
                                          "generation to stamp (the firmware boots the valid slot with the newest, modulo 2^32)");
-  xtab->add_option("--slot-size", xt.slot_size, "flash slot (sector) size in bytes")
-      ->capture_default_str()
+  xtab->add_option("--slot-size", xt.slot_size,
+                   "flash slot (sector) size in bytes (default: the firmware's slot for the table: 1280 for 65 "
+                   "states, 3328 for 195)")
       ->check(CLI::Range(std::size_t{16}, std::size_t{1} << 20));
 
   experiment_opts xo;
@@ -1228,9 +1230,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   if (*xtab) {
     if (xt_gen->count() > 0) xt.generation = xt_generation;
     std::uint32_t generation = 0;
-    const file_status s = export_table(xt, generation);
+    std::size_t slot_bytes = 0;
+    const file_status s = export_table(xt, generation, &slot_bytes);
     if (!s.ok) return usage(err, s.message);
-    out << xt.out << ": slot image, generation " << generation << ", " << xt.slot_size << " bytes; " << xt.out
+    out << xt.out << ": slot image, generation " << generation << ", " << slot_bytes << " bytes; " << xt.out
         << ".c: C array\n";
     return exit_ok;
   }
