@@ -65,12 +65,13 @@ void print_stats(const rprime::sim::psos_server& srv, const rprime::posix::tcp_s
   const auto& rx = srv.rx_stats();
   std::fprintf(stderr,
                "rprime-sim: %s, sips %u, packets %u, motion %u, watchdog stops %u, opens %u, closes %u, "
-               "rx junk %u, rx rejected %u, bad args %u, tx dropped %u, command latency mean %.1f max %u ms",
+               "rx junk %u, rx rejected %u, bad args %u, tx dropped %u, command latency mean %.1f max %u ms, "
+               "idle steps %u",
                srv.state() == rprime::sim::psos_server_state::open ? "open" : "waiting", s.sips, s.packets,
                s.motion_commands, s.watchdog_stops, s.opens, s.closes, rx.junk_bytes, rx.rejected(), s.bad_args,
                s.tx_dropped,
                s.answered_sips == 0 ? 0.0 : static_cast<double>(s.latency_ms_sum) / s.answered_sips,
-               s.latency_ms_max);
+               s.latency_ms_max, s.idle_steps);
   if (tcp != nullptr) {
     std::fprintf(stderr, ", sessions %u, client gone stops %u, hangups %u, refused %u, idle drops %u",
                  tcp->session(), s.client_gone_stops, s.hangups, t.refused, t.idle_drops);

@@ -3,6 +3,7 @@
 
 #include "cli_test_support.hpp"
 #include "rprime/core/policy_image.hpp"
+#include "rprime/core/turn_encoder.hpp"
 #include "rprime/host/export_table.hpp"
 #include "rprime/store/policy_store.hpp"
 

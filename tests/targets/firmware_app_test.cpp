@@ -101,6 +101,55 @@ TEST_CASE("firmware app: boots the newest slot, and a power cut mid-save keeps t
   CHECK(rebooted.app.save_now().value() == 2);  // into the slot the cut left half-written
 }
 
+TEST_CASE("roaming firmware app: the recommended learner steps, saves into its slots and boots its table",
+          "[targets][firmware]") {
+  using app_t = firmware::roaming_app;
+  STATIC_REQUIRE(app_t::slot_bytes == 3328);
+  STATIC_REQUIRE(app_t::store_type::image_bytes <= app_t::slot_bytes);
+  STATIC_REQUIRE(firmware::app::slot_bytes == 1280);
+  constexpr std::size_t slot = app_t::slot_bytes;
+  std::vector<std::uint8_t> mem(2 * slot, 0xFF);
+  fakes::manual_clock clock;
+  std::uint32_t saved_crc = 0;
+  {
+    firmware::scripted_robot robot{clock};
+    store::nor_flash_fake flash{mem.data(), slot, 2};
+    firmware::app_config cfg;
+    cfg.save_every_steps = 50;
+    app_t app{robot, clock, flash, cfg};
+    CHECK(app.controller().config() == core::roaming_config());
+    REQUIRE(app.boot() == status::ok);
+    CHECK(app.stats().boot_status == status::not_found);
+    for (int guard = 0; robot.stats().sips < 160 && guard < 500000; ++guard) {
+      if (!app.run_once()) clock.advance(1);
+    }
+    CHECK(app.stats().steps >= 158);
+    CHECK(app.stats().saves == app.stats().steps / 50);
+    CHECK(app.stats().failed_saves == 0);
+    CHECK(app.stats().unflushed_stops == 0);
+    CHECK(app.controller().counters().updates > 100);
+    REQUIRE(app.save_now().ok());
+    saved_crc = app.controller().table_crc();
+  }
+  // Its image is the 195-state encoder's: the paper app refuses it...
+  {
+    std::vector<std::uint8_t> copy = mem;
+    firmware::scripted_robot robot{clock};
+    store::nor_flash_fake flash{copy.data(), slot, 2};
+    firmware::app paper{robot, clock, flash};
+    REQUIRE(paper.boot() == status::ok);
+    CHECK(paper.stats().boot_status == status::not_found);  // neither slot holds a 65-state image
+    CHECK(paper.store().inspect(0).check == status::mismatch);
+  }
+  // ...and a roaming app boots it bit for bit.
+  firmware::scripted_robot robot{clock};
+  store::nor_flash_fake flash{mem.data(), slot, 2};
+  app_t rebooted{robot, clock, flash};
+  REQUIRE(rebooted.boot() == status::ok);
+  CHECK(rebooted.stats().boot_status == status::ok);
+  CHECK(rebooted.controller().table_crc() == saved_crc);
+}
+
 TEST_CASE("firmware app: a link outage ends the episode, so no update spans it", "[targets][firmware]") {
   fakes::manual_clock clock;
   firmware::scripted_robot robot{clock};

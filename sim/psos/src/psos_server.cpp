@@ -441,6 +441,7 @@ void psos_server::poll() {
       send_sip();
     } else if (state_ == psos_server_state::open &&
         (motion_since_sip_ || hal::elapsed_ms(last_step_ms_, now) >= cfg_.lockstep_idle_ms)) {
+      if (!motion_since_sip_) ++stats_.idle_steps;
       advance(cfg_.sip_period_ms);
       ++stats_.steps;
       last_step_ms_ = now;

@@ -77,6 +77,7 @@ struct psos_server_stats {
   std::uint32_t watchdog_stops = 0;  // stops for want of a command
   std::uint32_t tx_dropped = 0;       // frames dropped: the stream would not take them
   std::uint32_t steps = 0;            // lock-step advances
+  std::uint32_t idle_steps = 0;       // of those, after lockstep_idle_ms without a motion command
   std::uint32_t client_gone_stops = 0;  // sessions ended (robot stopped) because the client went away (TCP EOF)
   std::uint32_t hangups = 0;          // P2OS model: connections ended on CLOSE
   std::uint32_t enables = 0;          // ENABLE commands executed (P2OS model)
