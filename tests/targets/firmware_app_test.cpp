@@ -150,6 +150,21 @@ TEST_CASE("roaming firmware app: the recommended learner steps, saves into its s
   CHECK(rebooted.controller().table_crc() == saved_crc);
 }
 
+TEST_CASE("firmware app: shut_down saves with the motors stopped, then closes the robot", "[targets][firmware]") {
+  rig r{std::vector<std::uint8_t>(2 * sector, 0xFF), 0};
+  REQUIRE(r.app.boot() == status::ok);
+  r.run_sips(80);
+  REQUIRE(r.robot.open());
+  const auto g = r.app.shut_down();
+  REQUIRE(g.ok());
+  CHECK(g.value() == 1);
+  CHECK(r.app.stats().stops_before_erase == 1);
+  CHECK(r.app.robot().link().tx_pending() == 0);
+  CHECK_FALSE(r.robot.open());  // CLOSE arrived (the robot parses what is written to it)
+  CHECK(r.robot.commanded_v() == 0);
+  CHECK(r.robot.commanded_omega() == 0);
+}
+
 TEST_CASE("firmware app: a link outage ends the episode, so no update spans it", "[targets][firmware]") {
   fakes::manual_clock clock;
   firmware::scripted_robot robot{clock};

@@ -74,6 +74,17 @@ result<std::uint32_t> basic_app<Learner>::save_now() {
   return g;
 }
 
+template <class Learner>
+result<std::uint32_t> basic_app<Learner>::shut_down(hal::millis flush_ms) {
+  const auto saved = save_now();
+  (void)robot_.link().close();
+  const hal::millis deadline = clock_.now_ms() + flush_ms;
+  while (robot_.link().tx_pending() > 0 && !hal::reached(clock_.now_ms(), deadline)) {
+    if (robot_.link().flush() != status::ok) break;
+  }
+  return saved;
+}
+
 template class basic_app<paper_learner>;
 template class basic_app<roaming_learner>;
 

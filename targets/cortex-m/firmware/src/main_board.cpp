@@ -105,18 +105,13 @@ void report_totals(app_type& a, const firmware::cmsdk_uart& uart) {
 }
 
 // The timed end (seconds=N): save, close, report. Returns: the exit status.
-int finish(app_type& a, const firmware::cmsdk_uart& uart, const hal::clock& clock) {
-  const auto saved = a.save_now();  // stops the motors and flushes first
+int finish(app_type& a, const firmware::cmsdk_uart& uart) {
+  const auto saved = a.shut_down();  // stops the motors and flushes first, then CLOSE
   if (saved.ok()) {
     console::put("rprime: saved generation ");
     console::put_u32(saved.value());
     put_crc(", table crc ", a.controller().table_crc());
     console::put("\n");
-  }
-  (void)a.robot().link().close();
-  const hal::millis deadline = clock.now_ms() + 200;
-  while (a.robot().link().tx_pending() > 0 && !hal::reached(clock.now_ms(), deadline)) {
-    if (a.robot().link().flush() != status::ok) break;
   }
   report_totals(a, uart);
   const auto& st = a.stats();
@@ -234,7 +229,7 @@ int main(int argc, char** argv) {
       console::put("\n");
     }
     if ((seconds != 0 && clock.now_ms() >= seconds * 1000u) || (max_steps != 0 && app.stats().steps >= max_steps)) {
-      return finish(app, uart, clock);
+      return finish(app, uart);
     }
   }
 }

@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
   // Final save, then a "reboot": the controller reloads the newest slot
   // (a second controller would not fit the 8 KiB RAM budget) and must come
   // back bit-identical.
-  const auto final_gen = app.save_now();
+  const auto final_gen = app.shut_down();
   const core::agent_counters learned = app.controller().counters();
   const std::uint32_t crc_saved = app.controller().table_crc();
   const auto rho_saved = app.controller().rho_raw();

@@ -110,6 +110,10 @@ class basic_app {
   bool run_once();
   // Stops the motors, flushes, saves. Returns: the new generation or the error.
   result<std::uint32_t> save_now();
+  // The end of a run (both images' shutdown): save_now() (the motors are
+  // stopped first), then CLOSE, flushed for up to `flush_ms` by the clock.
+  // Returns: save_now()'s result.
+  result<std::uint32_t> shut_down(hal::millis flush_ms = 200);
 
   // What the app has done since boot.
   [[nodiscard]] const app_stats& stats() const { return stats_; }
