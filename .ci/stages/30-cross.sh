@@ -29,4 +29,9 @@ done
 echo "--- cortex-m4f: firmware images"
 cat build/cortex-m4f/targets/cortex-m/firmware/rprime_firmware.size.txt
 cat build/cortex-m4f/targets/cortex-m/firmware/rprime_firmware_qemu.size.txt
-toolchain/qemu-cortex-m mps2-an386 build/cortex-m4f/targets/cortex-m/firmware/rprime_firmware_qemu 400 2>&1 | grep -E "stack high-water|SIPs sent|loop"
+cat build/cortex-m4f/targets/cortex-m/firmware/rprime_firmware_roaming.size.txt
+cat build/cortex-m4f/targets/cortex-m/firmware/rprime_firmware_roaming_qemu.size.txt
+for fw in rprime_firmware_qemu rprime_firmware_roaming_qemu; do
+  toolchain/qemu-cortex-m mps2-an386 "build/cortex-m4f/targets/cortex-m/firmware/$fw" 400 2>&1 |
+    grep -E "stack high-water|SIPs sent|table crc|loop"
+done
