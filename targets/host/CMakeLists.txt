@@ -9,6 +9,14 @@ add_library(rprime_host STATIC
   src/atomic_file.cpp
   src/can_link.cpp
   src/cli.cpp
+  src/commands/common.cpp
+  src/commands/eval.cpp
+  src/commands/experiment.cpp
+  src/commands/export_table.cpp
+  src/commands/inspect.cpp
+  src/commands/run.cpp
+  src/commands/teleop.cpp
+  src/commands/train.cpp
   src/export_table.cpp
   src/interrupt.cpp
   src/jobs.cpp

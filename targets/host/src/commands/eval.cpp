@@ -1,0 +1,125 @@
+// `rprime eval`: a saved table run greedily from fresh start poses (or on
+// a robot), with the evaluation report and, with --out, its files.
+#include "common.hpp"
+
+#include <memory>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "rprime/experiment/eval_report.hpp"
+#include "rprime/experiment/runner.hpp"
+#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/sim_link.hpp"
+#include "rprime/host/cli.hpp"
+#include "rprime/host/interrupt.hpp"
+#include "rprime/host/outputs.hpp"
+#include "rprime/host/policy_file.hpp"
+
+namespace rprime::host::cli {
+namespace {
+
+struct eval_opts {
+  link_options link;
+  std::string table;
+  std::uint32_t episodes = 10;
+  std::uint32_t steps = 2000;
+  bool full_length = false;     // accepted for old scripts: full length is the default
+  bool end_when_stuck = false;  // end an episode where it gets stuck
+  std::string out;              // write trajectory.csv, world.json, summary.json, trajectory.png here
+};
+
+int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
+  core::image_info info;
+  const file_status s = inspect_policy(o.table, info);
+  if (!s.ok) return usage(err, s.message);
+  encoder_kind enc = encoder_kind::three;
+  (void)encoder_of_id(info.encoder_id, enc);  // inspect_policy accepted it
+  auto ctrl = std::make_unique<controller>(enc);  // the image's encoder and (below) whole configuration
+  core::agent_config ac = info.config;
+  ac.seed = agent_seed(o.link.seed);
+  if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(info.bands) != status::ok) {
+    return usage(err, "'" + o.table + "': its saved configuration is invalid");
+  }
+  const file_status l = load_policy(o.table, *ctrl);
+  if (!l.ok) return usage(err, l.message);
+  out << "rprime eval: " << o.table << " (" << core::to_string(info.config.algo) << ", encoder " << to_string(enc)
+      << (info.config.interpolate ? ", interpolated" : "");
+  if (!core::is_q_learning(info.config.algo)) out << ", rho " << fixed(info.rho.to_double(), 3);  // Q has no rho
+  out << ")\n";
+
+  eval_summary sum;
+  const bool real = !o.link.serial.empty() || !o.link.tcp.empty() || !o.link.can.empty();
+  if (real && !o.out.empty()) return usage(err, "--out: the trajectory needs the simulator's ground truth (not a robot link)");
+  std::vector<eval_point> points;
+  sim::world w;
+  if (!real) {
+    sim::robot_config rc;
+    std::string e;
+    if (!load_sim_setup(o.link, w, rc, e)) return usage(err, e);
+    if (!o.out.empty()) {
+      if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
+    }
+    out << "  world '" << w.name << "', " << o.episodes << " start poses x " << o.steps << " steps, seed "
+        << o.link.seed << (o.end_when_stuck ? ", episodes end when stuck" : ", full length") << "\n";
+    eval_options eo;
+    eo.episodes = o.episodes;
+    eo.steps = o.steps;
+    eo.end_when_stuck = o.end_when_stuck;
+    eo.trajectory = o.out.empty() ? nullptr : &points;
+    if (!evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), eo, sum, e)) return failure(err, e);
+  } else {
+    std::string e;
+    auto link = open_robot_link(o.link, e);
+    if (!link) return usage(err, e);
+    session ss(*link, *ctrl);
+    eval_recorder rec(eval_rules{}, o.end_when_stuck);
+    const phase_result r = ss.run(phase::eval, o.steps, &rec);
+    ss.stop_robot();
+    link->close();
+    sum.add(rec.episode());
+    if (r.reason == stop_reason::link_down) return failure(err, "stopped: " + r.message);
+  }
+  if (interrupted()) {
+    out << "interrupted; robot stopped\n";
+    return interrupted_exit_code();
+  }
+  print_eval_report(out, sum, !real);
+  if (o.out.empty()) return exit_ok;
+  std::ostringstream traj;
+  write_eval_trajectory_csv(traj, points);
+  bool ok = true;
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"trajectory.csv", traj.str()},
+                                   {"world.json", world_json(w)},
+                                   {"summary.json", eval_summary_json(sum, o.table, w.name, o.link.seed, o.steps,
+                                                                      !o.end_when_stuck)}}) {
+    const file_status f = write_text(o.out, name, text);
+    if (f.ok) {
+      out << "  wrote: " << o.out << "/" << name << "\n";
+    } else {
+      ok = false;
+      err << "rprime: " << f.message << "\n";
+    }
+  }
+  if (ok) run_plots(o.out, out);
+  return ok ? exit_ok : exit_failure;
+}
+
+}  // namespace
+
+command add_eval(CLI::App& app) {
+  auto o = std::make_shared<eval_opts>();
+  CLI::App* sub = app.add_subcommand("eval", "run a saved table greedily and report collisions and distance");
+  sub->add_option("FILE", o->table, "policy image")->required()->check(CLI::ExistingFile);
+  add_link_options(sub, o->link);
+  sub->add_option("--seed", o->link.seed, "seed of the evaluation start poses and noise")->capture_default_str()->check(no_minus_sign);
+  sub->add_option("--episodes", o->episodes, "start poses (simulator)")->capture_default_str()->check(CLI::Range(1u, 100000u));
+  sub->add_option("--steps", o->steps, "steps per episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
+  sub->add_flag("--full-length", o->full_length, "every episode runs all --steps (the default; kept for old scripts)");
+  sub->add_flag("--end-when-stuck,--eval-end-when-stuck", o->end_when_stuck,
+                 "end an episode where it gets stuck (pinned: 50 collision steps in a row)");
+  sub->add_option("--out", o->out, "also write trajectory.csv, world.json, summary.json and trajectory.png (every episode over the map) here");
+  return {sub, [o](std::ostream& out, std::ostream& err) { return do_eval(*o, out, err); }};
+}
+
+}  // namespace rprime::host::cli

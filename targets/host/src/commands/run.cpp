@@ -1,0 +1,115 @@
+// `rprime run`: the plain controller loop on the simulator or a robot,
+// greedy or learning, with a per-step log and checkpoints.
+#include "common.hpp"
+
+#include <memory>
+
+#include "rprime/experiment/runner.hpp"
+#include "rprime/experiment/session.hpp"
+#include "rprime/host/cli.hpp"
+#include "rprime/host/policy_file.hpp"
+#include "rprime/host/preflight.hpp"
+
+namespace rprime::host::cli {
+namespace {
+
+struct run_opts {
+  link_options link;
+  agent_opts agent;
+  std::string table;
+  bool learn = false;
+  std::uint64_t steps = 1000;
+  std::string log;
+  std::string save;
+  std::uint64_t checkpoint_every = 0;
+};
+
+int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
+  core::agent_config ac;
+  core::band_config bc;
+  std::string problem;
+  if (!build_agent(o.agent, ac, bc, problem)) return usage(err, problem);
+  encoder_kind enc = encoder_of(o.agent);
+  if (!o.table.empty()) {
+    core::image_info info;
+    const file_status s = inspect_policy(o.table, info);
+    if (!s.ok) return usage(err, "--table " + s.message);
+    ac = info.config;  // a saved table runs with the configuration (and encoder) it was trained with
+    bc = info.bands;
+    (void)encoder_of_id(info.encoder_id, enc);
+  }
+  auto ctrl = std::make_unique<controller>(enc);
+  ac.seed = agent_seed(o.link.seed);
+  if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(bc) != status::ok) {
+    return usage(err, "configuration refused by the controller");
+  }
+  if (!o.table.empty()) {
+    const file_status s = load_policy(o.table, *ctrl);
+    if (!s.ok) return usage(err, "--table " + s.message);
+  }
+  const run_files files{{{"--table", o.table}},
+                        {{"--save", o.learn ? o.save : std::string{}, false, true}, {"--log", o.log, true}}};
+  if (const file_status f = check_run_files(files); !f.ok) return usage(err, f.message);
+  std::string e;
+  auto link = open_robot_link(o.link, e);
+  if (!link) return usage(err, e);
+  std::unique_ptr<csv_log_sink> log;
+  if (!open_log(o.log, log, e)) return usage(err, e);
+  out << "rprime run: " << link->describe() << (o.learn ? ", learning" : ", greedy") << "\n";
+  session s(*link, *ctrl);
+  metrics_recorder metrics;
+  progress_sink progress("run", o.steps);
+  fanout_sink sinks;
+  sinks.add(&metrics);
+  sinks.add(log.get());
+  sinks.add(&progress);
+  std::unique_ptr<checkpoint_sink> ckpt;
+  const std::string ckpt_path = o.save;
+  if (o.checkpoint_every > 0 && !ckpt_path.empty()) {
+    ckpt = std::make_unique<checkpoint_sink>(*ctrl, ckpt_path, o.checkpoint_every);
+    sinks.add(ckpt.get());
+  }
+  const phase p = o.learn ? phase::learn : phase::run;
+  const phase_result r = s.run(p, o.steps, &sinks);
+  s.stop_robot();
+  link->close();
+  progress.finish();
+  metrics.finish();
+  const bool log_failed = log && !log->close();
+  if (log_failed) err << "rprime: " << log->error() << "\n";
+  if (r.reason == stop_reason::interrupted) {
+    return interrupted_exit(out, err, *ctrl, o.learn ? o.save : std::string{}, r.steps);
+  }
+  const phase_counts& t = metrics.totals(p);
+  print_phase(out, o.learn ? "learning" : "greedy", t, link->simulator() != nullptr);
+  out << "  collisions per 1000 steps: " << fixed(t.steps ? 1000.0 * static_cast<double>(t.collisions) / static_cast<double>(t.steps) : 0.0, 1)
+      << "\n  rho: " << fixed(ctrl->rho_double(), 3) << "\n";
+  if (r.reason == stop_reason::link_down) return failure(err, "stopped: " + r.message);
+  if (o.learn && !o.save.empty()) {
+    const file_status fs = save_policy(o.save, *ctrl);
+    if (!fs.ok) return failure(err, fs.message);
+    out << "  saved table: " << o.save << "\n";
+  }
+  if (log_failed) return failure(err, "the --log file '" + o.log + "' is incomplete");
+  if (!o.log.empty()) out << "  log: " << o.log << "\n";
+  return exit_ok;
+}
+
+}  // namespace
+
+command add_run(CLI::App& app) {
+  auto o = std::make_shared<run_opts>();
+  CLI::App* sub = app.add_subcommand("run", "the plain controller loop, as an onboard computer runs it");
+  add_link_options(sub, o->link);
+  add_agent_options(sub, o->agent);
+  sub->add_option("--seed", o->link.seed, "seed of the simulator and the controller's random streams")->capture_default_str()->check(no_minus_sign);
+  sub->add_option("--table", o->table, "policy image to run (its saved configuration is used)")->check(CLI::ExistingFile);
+  sub->add_flag("--learn", o->learn, "keep learning (epsilon-greedy) instead of running greedily");
+  sub->add_option("--steps", o->steps, "control steps (100 ms each)")->capture_default_str()->check(CLI::Range(1ull, 100000000ull));
+  sub->add_option("--log", o->log, "write every step (readings, state, phi, action, reward, rho) to this CSV file");
+  sub->add_option("--save", o->save, "with --learn: save the table here at the end (and on Ctrl-C)");
+  sub->add_option("--checkpoint-every", o->checkpoint_every, "with --save: also save every N steps");
+  return {sub, [o](std::ostream& out, std::ostream& err) { return do_run(*o, out, err); }};
+}
+
+}  // namespace rprime::host::cli

@@ -1,0 +1,31 @@
+// `rprime teleop`: its options; the keyboard loop is run_teleop() (teleop.hpp).
+#include "common.hpp"
+
+#include <memory>
+
+#include "rprime/experiment/runner.hpp"
+#include "rprime/host/teleop.hpp"
+
+namespace rprime::host::cli {
+
+command add_teleop(CLI::App& app) {
+  auto o = std::make_shared<teleop_opts>();
+  auto agent = std::make_shared<agent_opts>();
+  CLI::App* sub = app.add_subcommand("teleop", "drive with the keyboard; the steps are recorded as teacher steps");
+  add_link_options(sub, o->link);
+  add_agent_options(sub, *agent);
+  sub->add_option("--seed", o->link.seed, "simulator seed")->capture_default_str()->check(no_minus_sign);
+  sub->add_option("--steps", o->steps, "stop after this many steps")->capture_default_str()->check(CLI::Range(1ull, 100000000ull));
+  sub->add_option("--resume", o->resume, "start from this saved table")->check(CLI::ExistingFile);
+  sub->add_option("--save", o->save, "save the table here when done")->capture_default_str();
+  return {sub, [o, agent](std::ostream& out, std::ostream& err) {
+    teleop_opts t = *o;
+    std::string problem;
+    if (!build_agent(*agent, t.agent, t.bands, problem)) return usage(err, problem);
+    t.agent.seed = agent_seed(t.link.seed);
+    t.encoder = encoder_of(*agent);
+    return run_teleop(t, out, err);
+  }};
+}
+
+}  // namespace rprime::host::cli

@@ -1,0 +1,289 @@
+// `rprime train`: the teacher phase and learning on the simulator or a
+// robot, then the table, windows.csv, trajectory.csv, summary.json, plots.
+#include "common.hpp"
+
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "rprime/experiment/experiment.hpp"
+#include "rprime/experiment/runner.hpp"
+#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/teacher.hpp"
+#include "rprime/experiment/variants.hpp"
+#include "rprime/host/cli.hpp"
+#include "rprime/host/outputs.hpp"
+#include "rprime/host/policy_file.hpp"
+#include "rprime/host/preflight.hpp"
+#include "rprime/sim/simulator.hpp"
+
+namespace rprime::host::cli {
+namespace {
+
+struct train_opts {
+  link_options link;
+  agent_opts agent;
+  std::uint64_t teacher_steps = 2000;
+  std::uint64_t steps = 8000;
+  std::string save;
+  std::string resume;
+  std::string out = "rprime-out";
+  std::uint64_t checkpoint_every = 0;
+  std::string log;
+  bool no_plot = false;
+  bool teacher_given = false;
+  bool paper = false;             // --paper: the paper's learner, as the learner options say
+  std::string variant = "default";  // otherwise this registered variant (experiment/variants.hpp)
+  bool steps_given = false;
+  std::string learner_option;     // a learner option given on the command line ("" if none)
+};
+
+int do_train(train_opts o, std::ostream& out, std::ostream& err) {
+  core::agent_config ac;
+  core::band_config bc;
+  std::string problem;
+  if (!build_agent(o.agent, ac, bc, problem)) return usage(err, problem);
+  encoder_kind enc = encoder_of(o.agent);
+  const variant_def* variant = nullptr;
+  if (!o.paper) {
+    if (!o.learner_option.empty()) {
+      return usage(err, o.learner_option + " sets the paper's learner: add --paper (the default learner is --variant " +
+                            o.variant + ")");
+    }
+    arm_def arm;
+    std::string why;
+    if (!parse_arm(o.variant, arm, why) || arm.reflex || arm.is_reference()) {
+      return usage(err, "--variant: " + (why.empty() ? o.variant + ": a learner variant without +reflex (the reference arm and the reflex are for rprime experiment)" : why));
+    }
+    variant = arm.variant;
+    run_spec rs;
+    rs.agent = ac;
+    rs.bands = bc;
+    variant->apply(rs);
+    ac = rs.agent;
+    bc = rs.bands;
+    enc = rs.encoder;
+    if (!o.steps_given) o.steps = 20000;  // the recommended learner's length (the paper's is 8000)
+    if (!o.resume.empty()) {
+      core::image_info info;
+      const file_status s = inspect_policy(o.resume, info);
+      if (!s.ok) return usage(err, "--resume " + s.message);
+      if (info.encoder_id != static_cast<std::uint8_t>(enc)) {
+        return usage(err, "--resume " + o.resume + ": trained by another learner (encoder id " +
+                              std::to_string(unsigned{info.encoder_id}) + "); a table of the paper's learner resumes with --paper");
+      }
+    }
+  }
+  ac.seed = agent_seed(o.link.seed);
+  auto ctrl = std::make_unique<controller>(enc);
+  if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(bc) != status::ok) {
+    return usage(err, "configuration refused by the controller");
+  }
+  if (!o.resume.empty()) {
+    core::image_info info;
+    const file_status s = load_policy(o.resume, *ctrl, &info);
+    if (!s.ok) return usage(err, "--resume " + s.message);
+    if (info.config.algo != ac.algo) {
+      err << "rprime: warning: " << o.resume << " was trained with --algo " << core::to_string(info.config.algo)
+          << "; continuing with " << core::to_string(ac.algo) << "\n";
+    }
+    if (!o.teacher_given) o.teacher_steps = 0;  // the teacher already played
+  }
+  if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
+  if (o.save.empty()) o.save = o.out + "/table.rpt";
+  const run_files files{{{"--resume", o.resume}},
+                        {{"--save", o.save, false, true}, {"--out", o.out + "/summary.json"}, {"--log", o.log, true}}};
+  if (const file_status f = check_run_files(files); !f.ok) return usage(err, f.message);
+
+  std::string e;
+  auto link = open_robot_link(o.link, e);
+  if (!link) return usage(err, e);
+  std::unique_ptr<csv_log_sink> log;
+  if (!open_log(o.log, log, e)) return usage(err, e);
+  out << "rprime train: " << core::to_string(ac.algo) << " on " << link->describe() << ", seed " << o.link.seed
+      << "\n";
+  out << "  learner: " << (variant != nullptr ? std::string("--variant ") + variant->name + " (" + variant->description + ")"
+                                              : std::string("--paper (Faria & Romero's setup)"))
+      << "\n";
+  if (ctrl->encoder() != encoder_kind::three || core::image_version_for(ac) != 1) {
+    out << "  variant: encoder " << to_string(ctrl->encoder()) << (ac.interpolate ? ", interpolated" : ", crisp");
+    if (ac.interpolate && ac.prune != 0) out << " (top " << unsigned{ac.prune} << ")";
+    out << ", phi^" << unsigned{ac.phi_power} << ", rho0 " << fixed(ac.rho_init.to_double(), 1);
+    if (ac.beta_anneal != 0) out << ", rho rate annealed tau " << ac.beta_anneal;
+    if (core::is_differential(ac.algo)) out << ", eta " << fixed(ac.diffq.eta.to_double(), 3);
+    out << "\n";
+  }
+  out << "  " << o.teacher_steps << " teacher steps (scripted avoider) + " << o.steps << " learning steps"
+      << (o.resume.empty() ? "" : ", resumed from " + o.resume) << "\n";
+
+  session s(*link, *ctrl);
+  metrics_recorder metrics;
+  trajectory_capture traj;
+  progress_sink progress("train", o.teacher_steps + o.steps);
+  fanout_sink sinks;
+  sinks.add(&metrics);
+  sinks.add(&traj);
+  sinks.add(log.get());
+  sinks.add(&progress);
+  std::unique_ptr<checkpoint_sink> ckpt;
+  if (o.checkpoint_every > 0) {
+    ckpt = std::make_unique<checkpoint_sink>(*ctrl, o.save, o.checkpoint_every);
+    sinks.add(ckpt.get());
+  }
+  reactive_teacher teacher;
+  phase_result r = s.run(phase::teacher, o.teacher_steps, &sinks, &teacher);
+  if (r.reason == stop_reason::completed) r = s.run(phase::learn, o.steps, &sinks);
+  s.stop_robot();
+  link->close();
+  progress.finish();
+  metrics.finish();
+  bool lost_output = log && !log->close();  // something asked for was not (fully) written: exit 1
+  if (lost_output) err << "rprime: " << log->error() << "\n";
+  if (ckpt && !ckpt->last_error().empty()) err << "rprime: checkpoint failed: " << ckpt->last_error() << "\n";
+  // Checkpoints count generations 1, 2, ...; the final save is the next one.
+  const std::uint32_t generation = ckpt ? ckpt->saved() + 1 : 0;
+  if (r.reason == stop_reason::interrupted) return interrupted_exit(out, err, *ctrl, o.save, s.steps(), generation);
+  if (r.reason == stop_reason::link_down) {
+    const file_status saved = save_policy(o.save, *ctrl, generation);
+    if (!saved.ok) return failure(err, "stopped: " + r.message + " (checkpoint not saved: " + saved.message + ")");
+    return failure(err, "stopped: " + r.message + " (checkpoint saved to " + o.save + ")");
+  }
+
+  const bool truth = link->simulator() != nullptr;
+  const phase_counts& tp = metrics.totals(phase::teacher);
+  const phase_counts& lp = metrics.totals(phase::learn);
+  print_phase(out, "teacher phase", tp, truth);
+  print_phase(out, "learning phase", lp, truth);
+  out << "    collision steps in the last 2000 learning steps: " << metrics.learn_tail_collisions() << "\n";
+  out << "    collision steps per 500-step window:";
+  for (const window_row& w : metrics.windows()) {
+    if (w.ph == phase::learn) out << " " << w.collisions;
+  }
+  out << "\n  final rho: " << fixed(ctrl->rho_double(), 3) << "  (table CRC " << hex32(ctrl->table_crc()) << ")\n";
+
+  const file_status fs = save_policy(o.save, *ctrl, generation);
+  if (!fs.ok) return failure(err, fs.message);
+  out << "  saved table: " << o.save << "\n";
+
+  // Outputs for plots and scripts.
+  experiment_spec es;
+  es.algos = {ac.algo};
+  condition c;
+  c.world = truth ? link->simulator()->get_world().name : std::string("robot");
+  c.phi = ac.phi;
+  c.beta = o.agent.beta;
+  c.band_scale = o.agent.band_scale;
+  c.noise = truth ? link->simulator()->sonar().noise_fraction : 0.0;
+  es.conditions = {c};
+  es.seeds = 1;
+  es.first_seed = o.link.seed;
+  experiment_result res;
+  res.keys = {{0, ac.algo, o.link.seed}};
+  run_outcome ro;
+  ro.ok = true;
+  ro.teacher = tp;
+  ro.learn = lp;
+  ro.learn_tail_collisions = metrics.learn_tail_collisions();
+  ro.final_rho = ctrl->rho_double();
+  ro.windows = metrics.windows();
+  ro.table_crc = ctrl->table_crc();
+  res.outcomes = {ro};
+  std::ostringstream windows;
+  write_windows_csv(windows, es, res);
+  std::vector<std::string> written;
+  auto put = [&](const std::string& name, const std::string& text) {
+    const file_status w = write_text(o.out, name, text);
+    if (w.ok) {
+      written.push_back(o.out + "/" + name);
+    } else {
+      err << "rprime: " << w.message << "\n";
+      lost_output = true;
+    }
+  };
+  put("windows.csv", windows.str());
+  if (truth) {
+    std::ostringstream t;
+    write_trajectory_csv(t, core::to_string(ac.algo), o.link.seed, traj.points);
+    put("trajectory.csv", t.str());
+    put("world.json", world_json(link->simulator()->get_world()));
+  }
+  nlohmann::ordered_json j;
+  j["schema"] = "rprime-train/1";
+  j["learner"] = variant != nullptr ? variant->name : "paper";
+  j["algo"] = core::to_string(ac.algo);
+  j["encoder"] = to_string(ctrl->encoder());
+  j["interpolate"] = ac.interpolate;
+  j["prune"] = ac.prune;
+  j["phi_power"] = ac.phi_power;
+  j["rho_init"] = ac.rho_init.to_double();
+  j["beta_anneal"] = ac.beta_anneal;
+  j["eta"] = ac.diffq.eta.to_double();
+  j["world"] = c.world;
+  j["seed"] = o.link.seed;
+  j["teacher_steps"] = tp.steps;
+  j["teacher_collisions"] = tp.collisions;
+  j["teacher_contacts"] = tp.contacts;
+  j["learn_steps"] = lp.steps;
+  j["learn_collisions"] = lp.collisions;
+  j["learn_contacts"] = lp.contacts;
+  j["learn_collisions_last2000"] = metrics.learn_tail_collisions();
+  j["learn_distance_m"] = lp.distance_mm / 1000.0;
+  j["learn_forward_fraction"] = lp.forward_fraction();
+  j["final_rho"] = ctrl->rho_double();
+  j["table"] = o.save;
+  j["table_crc"] = hex32(ctrl->table_crc());
+  put("summary.json", j.dump(2) + "\n");
+  for (const auto& w : written) out << "  wrote: " << w << "\n";
+  if (!o.no_plot) run_plots(o.out, out);
+  return lost_output ? exit_failure : exit_ok;
+}
+
+}  // namespace
+
+command add_train(CLI::App& app) {
+  auto o = std::make_shared<train_opts>();
+  CLI::App* sub = app.add_subcommand("train", "teacher phase + learning, then save the table, summary and plots");
+  add_link_options(sub, o->link);
+  add_agent_options(sub, o->agent);
+  sub->add_option("--seed", o->link.seed, "seed of the simulator and the controller's random streams")->capture_default_str()->check(no_minus_sign);
+  auto* teach_opt = sub->add_option("--teacher-steps", o->teacher_steps,
+                                      "steps driven by the scripted avoider (the paper's keyboard); 0 with --resume")
+                        ->capture_default_str()
+                        ->check(CLI::Range(0ull, 100000000ull));
+  auto* train_steps = sub->add_option("--steps", o->steps, "learning steps after the teacher (default 20000; 8000 with --paper)")
+                          ->check(CLI::Range(0ull, 100000000ull));
+  auto* paper_flag = sub->add_flag("--paper", o->paper,
+                                     "the paper's learner (R', 65 states, its rewards, 8000 steps): the learner options "
+                                     "below describe it; without --paper they are refused");
+  std::string train_variants = "the learner (without --paper): ";
+  for (const variant_def& v : variants()) train_variants += std::string("\n    ") + v.name + ": " + v.description;
+  sub->add_option("--variant", o->variant, train_variants)->capture_default_str()->excludes(paper_flag);
+  // The learner options add_agent_options() registered: only with --paper.
+  std::vector<CLI::Option*> train_learner_opts;
+  for (CLI::Option* opt : sub->get_options()) {
+    const std::string n = opt->get_name();
+    for (const char* l : {"--algo", "--encoder", "--interpolate", "--prune", "--phi-power", "--rho-init", "--beta-anneal",
+                          "--eta", "--beta", "--phi", "--band-scale", "--alpha", "--epsilon", "--gamma", "--boundaries",
+                          "--half-widths", "--rewards"}) {
+      if (n == l) train_learner_opts.push_back(opt);
+    }
+  }
+  sub->add_option("--save", o->save, "where to save the table (default OUT/table.rpt)");
+  sub->add_option("--resume", o->resume, "continue from this saved table")->check(CLI::ExistingFile);
+  sub->add_option("--out", o->out, "output directory: table, windows.csv, trajectory.csv, summary.json, plots")->capture_default_str();
+  sub->add_option("--checkpoint-every", o->checkpoint_every, "also save the table every N steps");
+  sub->add_option("--log", o->log, "write every step to this CSV file");
+  sub->add_flag("--no-plot", o->no_plot, "do not run tools/plot.py");
+  return {sub, [o, teach_opt, train_steps, train_learner_opts](std::ostream& out, std::ostream& err) {
+    train_opts t = *o;
+    t.teacher_given = teach_opt->count() > 0;
+    t.steps_given = train_steps->count() > 0;
+    for (const CLI::Option* opt : train_learner_opts) {
+      if (opt->count() > 0 && t.learner_option.empty()) t.learner_option = opt->get_name();
+    }
+    return do_train(t, out, err);
+  }};
+}
+
+}  // namespace rprime::host::cli
