@@ -16,10 +16,12 @@ rprime_add_library(rprime_experiment ALIAS experiment
     src/interrupt_flag.cpp
     src/metrics.cpp
     src/reflex_link.cpp
+    src/report.cpp
     src/runner.cpp
     src/session.cpp
     src/sim_link.cpp
     src/stats.cpp
     src/teacher.cpp
     src/variants.cpp
+    src/verdict.cpp
   PUBLIC rprime::core rprime::control rprime::hal rprime::sim nlohmann_json::nlohmann_json Threads::Threads)

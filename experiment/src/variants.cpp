@@ -99,9 +99,9 @@ const std::vector<variant_def>& variants() {
        "the recommended learner: Q' on the three signals + turn memory (195 states), shielded steps, spins "
        "rewarded 0, epsilon 0.1 -> 0.01 over 20000 steps",
        recommended},
-      {"r", "R-learning (average reward), as published", algo_r},
+      {"r", "R-learning (average reward), as published", algo_r, arm_role::baseline},
       {"rprime", "R'-learning: R with r' = phi * r, phi of the state reached (the paper's, Fig. 6)", algo_rprime},
-      {"q", "Q-learning (discounted, gamma), as published", algo_q},
+      {"q", "Q-learning (discounted, gamma), as published", algo_q, arm_role::baseline},
       {"qprime", "Q': Q with r' = phi * r, phi of the state reached", algo_qprime},
       {"rprime-acted", "R' with phi of the state acted in", rprime_acted},
       {"qprime-acted", "Q' with phi of the state acted in", qprime_acted},
@@ -122,7 +122,8 @@ const std::vector<variant_def>& variants() {
       {"rprime-rho-init", "R' with rho starting at 50", rprime_rho_init},
       {"r-beta-anneal", "R with the rho rate annealed: beta / (1 + t/1000)", r_beta_anneal},
       {"rprime-beta-anneal", "R' with the rho rate annealed: beta / (1 + t/1000)", rprime_beta_anneal},
-      {"teacher", "reference arm: the scripted teacher drives learning and evaluation, from the same start poses", teacher_arm},
+      {"teacher", "reference arm: the scripted teacher drives learning and evaluation, from the same start poses", teacher_arm,
+       arm_role::reference},
   };
   return defs;
 }
@@ -132,7 +133,13 @@ void arm_def::apply(run_spec& r) const {
   r.safety_reflex = reflex;
 }
 
-bool arm_def::is_reference() const { return variant != nullptr && std::string_view(variant->name) == "teacher"; }
+bool arm_def::is_reference() const { return variant != nullptr && variant->role == arm_role::reference; }
+
+bool arm_def::is_baseline() const { return variant != nullptr && variant->role == arm_role::baseline && !reflex; }
+
+bool arm_def::is_candidate() const {
+  return variant != nullptr && variant->role == arm_role::candidate && !reflex;
+}
 
 bool parse_arm(std::string_view name, arm_def& out, std::string& error) {
   out = arm_def{};

@@ -2,9 +2,13 @@
 // so the suite stays fast in Debug builds.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.hpp"
+#include "rprime/core/agent.hpp"
 
 using cli_test::exists;
 using cli_test::run_rprime;
@@ -113,6 +117,36 @@ TEST_CASE("bad command lines and bad files fail with a clear message and exit 2"
   const auto help = run_rprime({"experiment", "--help"});
   CHECK(help.code == 0);
   CHECK(help.out.find("--sweep") != std::string::npos);
+}
+
+TEST_CASE("the arms --algo accepts are the registered algorithms, in its help and its errors") {
+  const auto help = run_rprime({"experiment", "--help"});
+  REQUIRE(help.code == 0);
+  const std::string::size_type at = help.out.find("--algo");
+  REQUIRE(at != std::string::npos);
+  const std::string algo_line = help.out.substr(at, help.out.find('\n', at) - at);
+  const auto bad = run_rprime({"experiment", "--algo", "banana"});
+  CHECK(bad.code == 2);
+  for (const rprime::core::algorithm_info& a : rprime::core::algorithms) {
+    INFO(a.name << " in: " << algo_line << " / " << bad.err);
+    CHECK(algo_line.find(a.name) != std::string::npos);
+    CHECK(bad.err.find(a.name) != std::string::npos);
+  }
+}
+
+TEST_CASE("experiment --merge reads sweep.args itself: a bad argument there names the file") {
+  temp_dir d;
+  std::filesystem::create_directories(d / "res");
+  {
+    std::ofstream args(d / "res/sweep.args");
+    args << "--sweep\n--seeds\nmany\n";
+  }
+  const auto o = run_rprime({"experiment", "--merge", d / "res", "--out", d / "merged", "--no-plot"});
+  INFO(o.out << o.err);
+  CHECK(o.code == 2);
+  CHECK(o.err.find("sweep.args") != std::string::npos);
+  CHECK(o.err.find("many") != std::string::npos);
+  CHECK_FALSE(exists(d / "merged/summary.json"));
 }
 
 TEST_CASE("experiment writes runs, windows and summary, and results do not depend on the thread count") {

@@ -1,7 +1,10 @@
-// The variants' win rule (experiment.hpp: win_rule, judge) on hand-made runs.
+// The variants' win rule (experiment.hpp: win_rule, judge) and the
+// windows.csv writer, on hand-made runs.
 #include <catch2/catch.hpp>
 
 #include <nlohmann/json.hpp>
+
+#include <sstream>
 
 #include "rprime/experiment/experiment.hpp"
 
@@ -108,4 +111,63 @@ TEST_CASE("the win rule needs p below alpha after correction and a lower mean") 
   // Not the validation world: no decision.
   spec.win.validation_world = "elsewhere";
   CHECK(nlohmann::json::parse(summary_json(spec, res))["decision"]["judged"] == false);
+}
+
+TEST_CASE("the win rule's roles come from the variants, not from the arms' names") {
+  auto arm = [](const char* name) {
+    arm_def d;
+    std::string why;
+    REQUIRE(parse_arm(name, d, why));
+    return d;
+  };
+  CHECK(arm("r").is_baseline());
+  CHECK(arm("q").is_baseline());
+  CHECK_FALSE(arm("r").is_candidate());
+  CHECK_FALSE(arm("r+reflex").is_baseline());   // the reflex: reported, never judged
+  CHECK_FALSE(arm("r+reflex").is_candidate());
+  CHECK(arm("teacher").is_reference());
+  CHECK_FALSE(arm("teacher").is_candidate());
+  CHECK_FALSE(arm("teacher").is_baseline());
+  CHECK(arm("q-interp").is_candidate());
+  CHECK(arm("rprime").is_candidate());
+  CHECK_FALSE(arm("q-interp+reflex").is_candidate());
+  // Every variant has exactly one role, and only the published R and Q are baselines.
+  for (const variant_def& v : variants()) {
+    const arm_def a = arm(v.name);
+    INFO(v.name);
+    CHECK(int{a.is_baseline()} + int{a.is_candidate()} + int{a.is_reference()} == 1);
+    CHECK(a.is_baseline() == (std::string(v.name) == "r" || std::string(v.name) == "q"));
+  }
+}
+
+TEST_CASE("windows.csv of one run outside a sweep is the sweep's windows.csv of that run") {
+  experiment_spec spec;
+  experiment_result res;
+  build({{"qprime", [](int k) { return double(k); }, 10.0, 500}}, spec, res);
+  spec.seeds = 1;
+  res.keys.resize(1);
+  res.outcomes.resize(1);
+  res.keys[0].seed = 7;
+  window_row w1;
+  w1.ph = phase::teacher;
+  w1.step_begin = 0;
+  w1.step_end = 500;
+  w1.collisions = 3;
+  w1.forward = 400;
+  w1.distance_mm = 1234.5;
+  window_row w2 = w1;
+  w2.ph = phase::learn;
+  w2.step_begin = 500;
+  w2.step_end = 1000;
+  w2.rho = 1.25;
+  w2.mean_phi = 0.5;
+  res.outcomes[0].windows = {w1, w2};
+  std::ostringstream sweep;
+  write_windows_csv(sweep, spec, res);
+  std::ostringstream alone;
+  csv_writer w(alone);
+  write_windows_header(w);
+  write_windows_rows(w, spec.conditions[0].label(), "qprime", 7, res.outcomes[0].windows);
+  CHECK(w.rows() == 3);
+  CHECK(alone.str() == sweep.str());
 }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rprime/core/agent.hpp"
+#include "rprime/experiment/csv.hpp"
 #include "rprime/experiment/runner.hpp"
 #include "rprime/experiment/variants.hpp"
 #include "rprime/sim/robot.hpp"
@@ -38,9 +39,11 @@ struct condition {
 // Holm-adjusted across all candidates of that condition, is below `alpha`,
 // its mean is below the baseline's, and its mean learning forward fraction
 // and learning distance are each at least (1 - tolerance) x the baseline's.
-// The baseline is the better (lower mean `metric`) of the arms named "r"
-// and "q"; candidates are every other arm except "r", "q" and "+reflex"
-// arms (those are reported, never candidates).
+// The baseline is the better (lower mean `metric`) of the baseline arms
+// (arm_def::is_baseline(): the published R and Q, variants.cpp); the
+// candidates are the candidate arms (arm_def::is_candidate(): neither a
+// baseline, nor the reference teacher, nor an arm with the reflex: those
+// are reported, never judged).
 struct win_rule {
   std::string metric = "learn_collisions_per_m";  // a run_metrics() name, lower is better
   double alpha = 0.01;  // after Holm
@@ -71,6 +74,9 @@ struct metric_def {
 };
 // Every per-run metric, in column order.
 const std::vector<metric_def>& run_metrics();
+
+// The metric named `name` (run_metrics()), or nullptr.
+const metric_def* find_metric(const std::string& name);
 
 // The arms of `spec`: `arms`, or one per entry of `algos`.
 std::vector<arm_def> arm_list(const experiment_spec& spec);
@@ -104,6 +110,14 @@ using progress_fn = std::function<void(std::size_t done, std::size_t total)>;
 bool run_experiment(const experiment_spec& spec, experiment_result& out, std::string& error,
                     const std::vector<std::size_t>* only = nullptr, const progress_fn& progress = {});
 
+// Metric `m` of every run of (condition, arm) in `res`, in seed order.
+std::vector<double> metric_values(const experiment_result& res, std::size_t condition, std::size_t arm,
+                                  const metric_def& m);
+
+// The reference (teacher, without the reflex) arm's index in `arms`, or
+// arms.size() without one.
+std::size_t reference_arm(const std::vector<arm_def>& arms);
+
 // Fills out.keys (all runs, in order) and out.worlds without running;
 // for --merge. Returns false with `error` on bad input.
 bool plan_experiment(const experiment_spec& spec, experiment_result& out, std::string& error);
@@ -115,6 +129,12 @@ std::size_t trajectory_run(const experiment_spec& spec);
 void write_runs_csv(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
 // windows.csv: each run's learning-curve windows.
 void write_windows_csv(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
+// windows.csv for runs outside a sweep (`rprime train`): its header row, then
+// one run's rows, labelled with the condition's label(), the arm's name and
+// the run seed.
+void write_windows_header(csv_writer& w);
+void write_windows_rows(csv_writer& w, const std::string& condition, const std::string& arm, std::uint64_t seed,
+                        const std::vector<window_row>& rows);
 // summary.json: schema "rprime-experiment/3" (docs/EXPERIMENTS.md). A pure
 // function of the runs (no timing), so a merged sweep gives the same bytes.
 std::string summary_json(const experiment_spec& spec, const experiment_result& res);
@@ -140,8 +160,8 @@ struct win_candidate {
 };
 // The win rule applied to one condition.
 struct win_verdict {
-  bool applicable = false;  // false without an "r" or "q" arm, or without candidates
-  std::string baseline;  // "r" or "q"
+  bool applicable = false;  // false without a baseline arm, or without candidates
+  std::string baseline;  // the baseline arm's name ("r" or "q")
   std::vector<win_candidate> candidates;  // in arm order
 };
 // Applies spec.win to condition `condition` of `res` (see win_rule).

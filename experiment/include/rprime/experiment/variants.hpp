@@ -1,14 +1,15 @@
 // Named learner variants: the arms of `rprime experiment --variant`.
 //
 // A variant is a base algorithm plus changes to a run_spec (agent fields,
-// encoder, safety reflex). The four plain algorithms are variants too
-// (r, rprime, q, qprime: exactly the paper's rules), so `--algo r,rprime`
-// and `--variant r,rprime` run the same arms. Any name may carry the
+// encoder, safety reflex). Every plain algorithm (core::algorithms) is a
+// variant too, with its rule as published, so `--algo r,rprime` and
+// `--variant r,rprime` run the same arms. Any name may carry the
 // suffix "+reflex": the same learner with the HAL-side safety reflex on
 // (control/safety_reflex.hpp); such arms are reported separately and never
 // enter the win rule's family.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,11 +18,19 @@
 
 namespace rprime::host {
 
+// What an arm is to the win rule (experiment.hpp, win_rule).
+enum class arm_role : std::uint8_t {
+  candidate,  // judged against the baseline
+  baseline,   // a published learner the candidates must beat (the better of those in the sweep)
+  reference,  // reported beside the others (ratios to it), never judged: the scripted teacher
+};
+
 // One registered variant.
 struct variant_def {
   const char* name;         // e.g. "rprime-acted"
   const char* description;  // one line, for --help and docs
   void (*apply)(run_spec&);  // changes the run (after the condition is applied)
+  arm_role role = arm_role::candidate;  // its part in the win rule
 };
 
 // Every registered variant, in a stable order.
@@ -34,9 +43,14 @@ struct arm_def {
   bool reflex = false;  // "+reflex" suffix
   // Applies the variant (and the reflex) to `r`.
   void apply(run_spec& r) const;
-  // The reference arm "teacher": the scripted teacher drives every phase;
-  // never a win-rule candidate.
+  // A reference arm (the variant's role; "teacher": the scripted teacher
+  // drives every phase); never a win-rule candidate.
   [[nodiscard]] bool is_reference() const;
+  // A win-rule baseline: a baseline variant without the reflex.
+  [[nodiscard]] bool is_baseline() const;
+  // A win-rule candidate: a candidate variant without the reflex (arms
+  // with the reflex are reported, never judged).
+  [[nodiscard]] bool is_candidate() const;
 };
 
 // Returns: true and `out` for a known name (with optional "+reflex");

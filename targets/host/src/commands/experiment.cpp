@@ -5,10 +5,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "rprime/experiment/experiment.hpp"
 #include "rprime/host/cli.hpp"
@@ -50,7 +52,6 @@ struct experiment_opts {
   std::string results;    // results folder of --emit-jobs / --job (default OUT/results)
   long long job = -1;     // run only this run index, into the results folder
   std::string merge;      // a results folder to merge into OUT
-  std::string load_runs;  // internal (--merge): load the runs from this folder instead of running
   std::string program;    // the rprime executable the job lines name (default: this one)
 };
 
@@ -153,30 +154,14 @@ int write_experiment_outputs(const experiment_opts& o, const experiment_spec& sp
   return ok ? exit_ok : exit_failure;
 }
 
-int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err);
-
-// --merge DIR: the sweep's arguments from DIR/sweep.args, the runs from DIR/runs/.
-int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
-  std::vector<std::uint8_t> bytes;
-  if (const file_status r = read_file(o.merge + "/sweep.args", bytes, std::size_t{1} << 20); !r.ok) {
-    return usage(err, "--merge " + o.merge + ": no readable sweep.args there (write it with --emit-jobs): " + r.message);
-  }
-  std::istringstream f(std::string(bytes.begin(), bytes.end()));
-  std::vector<std::string> args{"rprime", "experiment"};
-  for (std::string line; std::getline(f, line);) {
-    if (!line.empty()) args.push_back(line);
-  }
-  args.insert(args.end(), {"--load-runs", o.merge, "--out", o.out});
-  if (o.no_plot) args.emplace_back("--no-plot");
-  std::vector<const char*> argv;
-  argv.reserve(args.size());
-  for (const auto& a : args) argv.push_back(a.c_str());
-  return run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-}
-
-int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err) {
-  if (!o.merge.empty()) return do_merge(o, out, err);
-  if (o.algo_given && !o.variants.empty()) return usage(err, "give the arms with --algo or --variant, not both");
+// The sweep `o` describes, checked. Returns false with `problem` (a usage
+// error) otherwise.
+bool make_spec(const experiment_opts& o, experiment_spec& spec, std::string& problem) {
+  auto fail = [&problem](std::string why) {
+    problem = std::move(why);
+    return false;
+  };
+  if (o.algo_given && !o.variants.empty()) return fail("give the arms with --algo or --variant, not both");
   if (!o.sweep) {
     auto one = [&](std::size_t n, const char* flag) -> std::string {
       return n == 1 ? std::string{} : std::string(flag) + " has " + std::to_string(n) + " values; add --sweep to sweep them";
@@ -184,32 +169,32 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
     for (const std::string& m : {one(o.phis.size(), "--phi"), one(o.betas.size(), "--beta"),
                                  one(o.band_scales.size(), "--band-scale"), one(o.noises.size(), "--noise"),
                                  one(o.worlds.size(), "--world")}) {
-      if (!m.empty()) return usage(err, m);
+      if (!m.empty()) return fail(m);
     }
   }
   for (const auto& a : o.algos) {
     bool known = false;
     for (const auto& n : algo_names()) known = known || n == a;
-    if (!known) return usage(err, "--algo " + a + ": not one of " + algo_list());
+    if (!known) return fail("--algo " + a + ": not one of " + algo_list());
   }
   for (const auto& p : o.phis) {
-    if (p != "reached" && p != "acted") return usage(err, "--phi " + p + ": not reached or acted");
+    if (p != "reached" && p != "acted") return fail("--phi " + p + ": not reached or acted");
   }
-  experiment_spec spec;
+  spec = experiment_spec{};
   spec.algos.clear();
   for (const auto& a : o.algos) {
     const core::algorithm al = parse_algo(a);
     bool dup = false;
     for (auto x : spec.algos) dup = dup || x == al;
-    if (dup) return usage(err, "--algo " + a + " given twice");
+    if (dup) return fail("--algo " + a + " given twice");
     spec.algos.push_back(al);
   }
   for (const auto& v : o.variants) {
     arm_def d;
     std::string why;
-    if (!parse_arm(v, d, why)) return usage(err, "--variant: " + why);
+    if (!parse_arm(v, d, why)) return fail("--variant: " + why);
     for (const arm_def& x : spec.arms) {
-      if (x.name == d.name) return usage(err, "--variant " + v + " given twice");
+      if (x.name == d.name) return fail("--variant " + v + " given twice");
     }
     spec.arms.push_back(d);
   }
@@ -218,13 +203,11 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
   {
     bool known = false;
     for (const auto& m : run_metrics()) known = known || o.win_metric == m.name;
-    if (!known) return usage(err, "--win-metric " + o.win_metric + ": not a metric of runs.csv");
+    if (!known) return fail("--win-metric " + o.win_metric + ": not a metric of runs.csv");
   }
   core::agent_config ac;
   core::band_config bc;
-  std::string problem;
-  agent_opts base = o.agent;
-  if (!build_agent(base, ac, bc, problem)) return usage(err, problem);
+  if (!build_agent(o.agent, ac, bc, problem)) return false;
   spec.base.agent = ac;
   spec.base.bands = bc;
   spec.base.teacher_steps = o.teacher_steps;
@@ -255,10 +238,105 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
   // Every run's outcome is kept in memory (~1 KB each): bound the total.
   constexpr std::size_t max_runs = 200000;
   if (runs > max_runs) {
-    return usage(err, std::to_string(runs) + " runs requested (" + std::to_string(spec.conditions.size()) +
-                          " condition(s) x " + std::to_string(arm_count) + " arm(s) x " + std::to_string(spec.seeds) +
-                          " seed(s)); at most " + std::to_string(max_runs) + " in one experiment");
+    return fail(std::to_string(runs) + " runs requested (" + std::to_string(spec.conditions.size()) +
+                " condition(s) x " + std::to_string(arm_count) + " arm(s) x " + std::to_string(spec.seeds) +
+                " seed(s)); at most " + std::to_string(max_runs) + " in one experiment");
   }
+  return true;
+}
+
+// The runs of `spec`: conditions x arms x seeds.
+std::size_t run_count(const experiment_spec& spec) {
+  return spec.conditions.size() * arm_list(spec).size() * spec.seeds;
+}
+
+// The sweep's options (every flag but the subcommand's own --help), into
+// `o`, on `app`: the experiment subcommand, or the parser of --merge's
+// sweep.args. Returns the --algo option (given or not decides the arms).
+CLI::Option* add_experiment_options(CLI::App& app, experiment_opts& o) {
+  app.add_option("--seeds", o.seeds, "paired seeds per arm")->capture_default_str()->check(CLI::Range(1u, 100000u));
+  app.add_option("--first-seed", o.first_seed, "seeds are first-seed, first-seed+1, ...")->capture_default_str();
+  CLI::Option* algo =
+      app.add_option("--algo", o.algos, "arms (comma-separated): " + algo_list())->delimiter(',')->capture_default_str();
+  std::string variant_help = "arms by variant (comma-separated, instead of --algo; each may end in +reflex): ";
+  for (const variant_def& v : variants()) variant_help += std::string("\n    ") + v.name + ": " + v.description;
+  app.add_option("--variant", o.variants, variant_help)->delimiter(',');
+  app.add_option("--validation-world", o.validation_world,
+                  "the world whose verdict decides a win (the win rule, docs/EXPERIMENTS.md)")
+      ->capture_default_str();
+  app.add_option("--win-metric", o.win_metric, "the win rule's metric (a runs.csv column; lower is better)")
+      ->capture_default_str();
+  app.add_option("--emit-jobs", o.emit_jobs,
+                  "do not run: write one self-contained command line per run to this file (for GNU parallel, Slurm)");
+  app.add_option("--results", o.results, "results folder of --emit-jobs and --job (default OUT/results)");
+  app.add_option("--job", o.job, "run only run number N of the sweep and write it into the results folder")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--merge", o.merge, "do not run: merge a results folder's runs into --out (summary, tables, plots)");
+  app.add_option("--program", o.program, "with --emit-jobs: the rprime executable the job lines name");
+  app.add_option("--phi", o.phis, "phi source(s): reached, acted")->delimiter(',')->capture_default_str();
+  app.add_option("--beta", o.betas, "rho learning rate(s)")->delimiter(',')->capture_default_str();
+  app.add_option("--band-scale", o.band_scales, "band half-width multiplier(s)")->delimiter(',')->capture_default_str();
+  app.add_option("--noise", o.noises, "sonar noise fraction(s)")->delimiter(',')->capture_default_str();
+  app.add_option("--world", o.worlds, "world(s): names or files")->delimiter(',')->capture_default_str();
+  app.add_flag("--sweep", o.sweep, "run every combination of the listed --phi, --beta, --band-scale, --noise, --world");
+  app.add_option("--teacher-steps", o.teacher_steps, "teacher steps per run")->capture_default_str();
+  app.add_option("--steps", o.steps, "learning steps per run")->capture_default_str()->check(CLI::Range(1u, 100000000u));
+  app.add_option("--eval-episodes", o.eval_episodes, "greedy evaluation start poses per run (0: none)")->capture_default_str();
+  app.add_option("--eval-steps", o.eval_steps, "steps per evaluation episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
+  app.add_flag("--eval-full-length", o.eval_full_length, "every evaluation episode runs all --eval-steps (the default; kept for old scripts)");
+  app.add_flag("--eval-end-when-stuck", o.eval_end_when_stuck,
+                "end an evaluation episode where it gets stuck (pinned: 50 collision steps in a row)");
+  add_agent_options(&app, o.agent, false);
+  app.add_option("--robot", o.robot, "robot file; default Pioneer 1");
+  app.add_option("--jobs", o.jobs, "worker threads, 1..256 (default: all cores); results do not depend on it")
+      ->check(CLI::Range(0u, 256u));
+  app.add_option("--out", o.out, "output directory")->capture_default_str();
+  app.add_flag("--no-plot", o.no_plot, "do not run tools/plot.py");
+  return algo;
+}
+
+// --merge DIR: the sweep's arguments from DIR/sweep.args, the runs from DIR/runs/.
+int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
+  std::vector<std::uint8_t> bytes;
+  if (const file_status r = read_file(o.merge + "/sweep.args", bytes, std::size_t{1} << 20); !r.ok) {
+    return usage(err, "--merge " + o.merge + ": no readable sweep.args there (write it with --emit-jobs): " + r.message);
+  }
+  std::istringstream f(std::string(bytes.begin(), bytes.end()));
+  std::vector<std::string> args;
+  for (std::string line; std::getline(f, line);) {
+    if (!line.empty()) args.push_back(line);
+  }
+  std::reverse(args.begin(), args.end());  // CLI11 parses a vector from its back
+  experiment_opts x;
+  CLI::App parser{"the sweep's arguments"};
+  CLI::Option* algo = add_experiment_options(parser, x);
+  try {
+    parser.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return usage(err, "--merge " + o.merge + ": sweep.args: " + e.what());
+  }
+  x.algo_given = algo->count() > 0;
+  x.out = o.out;
+  x.no_plot = o.no_plot;
+  experiment_spec spec;
+  std::string problem;
+  if (!make_spec(x, spec, problem)) return usage(err, problem);
+  if (const file_status d = make_dir(x.out); !d.ok) return usage(err, "--out: " + d.message);
+  experiment_result res;
+  std::string e;
+  if (!plan_experiment(spec, res, e)) return usage(err, e);
+  if (!load_runs(o.merge, spec, res, e)) return failure(err, "--merge " + o.merge + ": " + e);
+  out << "rprime experiment: merged " << res.keys.size() << " runs from " << o.merge << "\n";
+  return write_experiment_outputs(x, spec, res, run_count(spec), out, err);
+}
+
+int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err) {
+  if (!o.merge.empty()) return do_merge(o, out, err);
+  experiment_spec spec;
+  std::string problem;
+  if (!make_spec(o, spec, problem)) return usage(err, problem);
+  const std::size_t arm_count = arm_list(spec).size();
+  const std::size_t runs = run_count(spec);
   const std::string results = o.results.empty() ? o.out + "/results" : o.results;
   if (!o.emit_jobs.empty()) {
     experiment_result plan;
@@ -310,14 +388,6 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
     return exit_ok;
   }
   if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
-  if (!o.load_runs.empty()) {
-    experiment_result res;
-    std::string e;
-    if (!plan_experiment(spec, res, e)) return usage(err, e);
-    if (!load_runs(o.load_runs, spec, res, e)) return failure(err, "--merge " + o.load_runs + ": " + e);
-    out << "rprime experiment: merged " << res.keys.size() << " runs from " << o.load_runs << "\n";
-    return write_experiment_outputs(o, spec, res, runs, out, err);
-  }
   out << "rprime experiment: " << spec.conditions.size() << " condition(s) x " << arm_count << " arm(s) x "
       << spec.seeds << " seed(s) = " << runs << " runs of " << o.teacher_steps << " teacher + " << o.steps
       << " learning steps, greedy evaluation " << o.eval_episodes << " x " << o.eval_steps << " steps"
@@ -347,45 +417,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
 command add_experiment(CLI::App& app) {
   auto o = std::make_shared<experiment_opts>();
   CLI::App* sub = app.add_subcommand("experiment", "the paper's experiment: R vs R' over paired seeds, with statistics and plots");
-  sub->add_option("--seeds", o->seeds, "paired seeds per arm")->capture_default_str()->check(CLI::Range(1u, 100000u));
-  sub->add_option("--first-seed", o->first_seed, "seeds are first-seed, first-seed+1, ...")->capture_default_str();
-  CLI::Option* algo =
-      sub->add_option("--algo", o->algos, "arms (comma-separated): r, rprime, q, qprime")->delimiter(',')->capture_default_str();
-  std::string variant_help = "arms by variant (comma-separated, instead of --algo; each may end in +reflex): ";
-  for (const variant_def& v : variants()) variant_help += std::string("\n    ") + v.name + ": " + v.description;
-  sub->add_option("--variant", o->variants, variant_help)->delimiter(',');
-  sub->add_option("--validation-world", o->validation_world,
-                  "the world whose verdict decides a win (the win rule, docs/EXPERIMENTS.md)")
-      ->capture_default_str();
-  sub->add_option("--win-metric", o->win_metric, "the win rule's metric (a runs.csv column; lower is better)")
-      ->capture_default_str();
-  sub->add_option("--emit-jobs", o->emit_jobs,
-                  "do not run: write one self-contained command line per run to this file (for GNU parallel, Slurm)");
-  sub->add_option("--results", o->results, "results folder of --emit-jobs and --job (default OUT/results)");
-  sub->add_option("--job", o->job, "run only run number N of the sweep and write it into the results folder")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--merge", o->merge, "do not run: merge a results folder's runs into --out (summary, tables, plots)");
-  sub->add_option("--load-runs", o->load_runs, "internal (--merge): the runs' folder")->group("");
-  sub->add_option("--program", o->program, "with --emit-jobs: the rprime executable the job lines name");
-  sub->add_option("--phi", o->phis, "phi source(s): reached, acted")->delimiter(',')->capture_default_str();
-  sub->add_option("--beta", o->betas, "rho learning rate(s)")->delimiter(',')->capture_default_str();
-  sub->add_option("--band-scale", o->band_scales, "band half-width multiplier(s)")->delimiter(',')->capture_default_str();
-  sub->add_option("--noise", o->noises, "sonar noise fraction(s)")->delimiter(',')->capture_default_str();
-  sub->add_option("--world", o->worlds, "world(s): names or files")->delimiter(',')->capture_default_str();
-  sub->add_flag("--sweep", o->sweep, "run every combination of the listed --phi, --beta, --band-scale, --noise, --world");
-  sub->add_option("--teacher-steps", o->teacher_steps, "teacher steps per run")->capture_default_str();
-  sub->add_option("--steps", o->steps, "learning steps per run")->capture_default_str()->check(CLI::Range(1u, 100000000u));
-  sub->add_option("--eval-episodes", o->eval_episodes, "greedy evaluation start poses per run (0: none)")->capture_default_str();
-  sub->add_option("--eval-steps", o->eval_steps, "steps per evaluation episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
-  sub->add_flag("--eval-full-length", o->eval_full_length, "every evaluation episode runs all --eval-steps (the default; kept for old scripts)");
-  sub->add_flag("--eval-end-when-stuck", o->eval_end_when_stuck,
-                "end an evaluation episode where it gets stuck (pinned: 50 collision steps in a row)");
-  add_agent_options(sub, o->agent, false);
-  sub->add_option("--robot", o->robot, "robot file; default Pioneer 1");
-  sub->add_option("--jobs", o->jobs, "worker threads, 1..256 (default: all cores); results do not depend on it")
-      ->check(CLI::Range(0u, 256u));
-  sub->add_option("--out", o->out, "output directory")->capture_default_str();
-  sub->add_flag("--no-plot", o->no_plot, "do not run tools/plot.py");
+  CLI::Option* algo = add_experiment_options(*sub, *o);
   return {sub, [o, algo](std::ostream& out, std::ostream& err) {
     experiment_opts x = *o;
     x.algo_given = algo->count() > 0;

@@ -166,31 +166,19 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   if (!fs.ok) return failure(err, fs.message);
   out << "  saved table: " << o.save << "\n";
 
-  // Outputs for plots and scripts.
-  experiment_spec es;
-  es.algos = {ac.algo};
+  // Outputs for plots and scripts; the condition labels windows.csv as an experiment's would.
   condition c;
   c.world = truth ? link->simulator()->get_world().name : std::string("robot");
   c.phi = ac.phi;
   c.beta = o.agent.beta;
   c.band_scale = o.agent.band_scale;
   c.noise = truth ? link->simulator()->sonar().noise_fraction : 0.0;
-  es.conditions = {c};
-  es.seeds = 1;
-  es.first_seed = o.link.seed;
-  experiment_result res;
-  res.keys = {{0, ac.algo, o.link.seed}};
-  run_outcome ro;
-  ro.ok = true;
-  ro.teacher = tp;
-  ro.learn = lp;
-  ro.learn_tail_collisions = metrics.learn_tail_collisions();
-  ro.final_rho = ctrl->rho_double();
-  ro.windows = metrics.windows();
-  ro.table_crc = ctrl->table_crc();
-  res.outcomes = {ro};
   std::ostringstream windows;
-  write_windows_csv(windows, es, res);
+  {
+    csv_writer w(windows);
+    write_windows_header(w);
+    write_windows_rows(w, c.label(), core::to_string(ac.algo), o.link.seed, metrics.windows());
+  }
   std::vector<std::string> written;
   auto put = [&](const std::string& name, const std::string& text) {
     const file_status w = write_text(o.out, name, text);

@@ -1,4 +1,5 @@
-// The `rprime` command line (CLI11): run, train, eval, teleop, experiment.
+// The `rprime` command line (CLI11): run, train, eval, teleop, inspect,
+// export-table, experiment (one file each: targets/host/src/commands/).
 // `rprime <command> --help` documents every flag.
 //
 // Exit codes: 0 success; 1 a runtime failure (link down, file I/O, a run
