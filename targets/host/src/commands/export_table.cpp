@@ -16,22 +16,25 @@ command add_export_table(CLI::App& app) {
   auto o = std::make_shared<export_table_opts>();
   CLI::App* sub = app.add_subcommand("export-table",
                                       "write a trained table as a flash slot image (+ C array) for the Cortex-M firmware");
-  sub->add_option("POLICY", o->opts.policy, "policy file saved by rprime train/run (the paper's 65-state agent)")
+  sub->add_option("POLICY", o->opts.policy,
+                  "policy file saved by rprime train/run (the paper's 65-state agent or the default 195-state learner)")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("FILE", o->opts.out, "slot image to write; the C array goes to FILE.c")->required();
   CLI::Option* generation = sub->add_option("--generation", o->generation,
                                          "generation to stamp (the firmware boots the valid slot with the newest, modulo 2^32)");
-  sub->add_option("--slot-size", o->opts.slot_size, "flash slot (sector) size in bytes")
-      ->capture_default_str()
+  sub->add_option("--slot-size", o->opts.slot_size,
+                  "flash slot (sector) size in bytes (default: the firmware's slot for the table: 1280 for 65 "
+                  "states, 3328 for 195)")
       ->check(CLI::Range(std::size_t{16}, std::size_t{1} << 20));
   return {sub, [o, generation](std::ostream& out, std::ostream& err) {
     export_options xt = o->opts;
     if (generation->count() > 0) xt.generation = o->generation;
     std::uint32_t stamped = 0;
-    const file_status s = export_table(xt, stamped);
+    std::size_t slot_bytes = 0;
+    const file_status s = export_table(xt, stamped, &slot_bytes);
     if (!s.ok) return usage(err, s.message);
-    out << xt.out << ": slot image, generation " << stamped << ", " << xt.slot_size << " bytes; " << xt.out
+    out << xt.out << ": slot image, generation " << stamped << ", " << slot_bytes << " bytes; " << xt.out
         << ".c: C array\n";
     return exit_ok;
   }};
