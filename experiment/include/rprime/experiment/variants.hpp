@@ -27,9 +27,9 @@ enum class arm_role : std::uint8_t {
 
 // One registered variant.
 struct variant_def {
-  const char* name;         // e.g. "rprime-acted"
-  const char* description;  // one line, for --help and docs
-  void (*apply)(run_spec&);  // changes the run (after the condition is applied)
+  const char* name = nullptr;         // e.g. "rprime-acted"
+  const char* description = nullptr;  // one line, for --help and docs
+  void (*apply)(run_spec&) = nullptr;  // changes the run (after the condition is applied)
   arm_role role = arm_role::candidate;  // its part in the win rule
 };
 
