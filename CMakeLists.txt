@@ -55,3 +55,6 @@ endif()
 # Install and export rules: headers, static libraries, programs, the CMake
 # package (find_package(rprime)) and rprime.pc. After every target exists.
 include(RprimeInstall)
+if(NOT RPRIME_BARE_METAL)
+  include(RprimeDataDir)
+endif()

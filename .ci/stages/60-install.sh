@@ -52,4 +52,22 @@ case "$(pkg-config --cflags rprime)" in *"$work/moved/"*) ;; *) echo "60-install
 cmake -S examples/my_robot -B "$work/moved-build" -G Ninja -DCMAKE_PREFIX_PATH="$work/moved" >/dev/null
 cmake --build "$work/moved-build" >/dev/null
 "$work/moved-build/my_robot" 200 200 100 >/dev/null
-echo "::: install, find_package, pkg-config and relocation: ok"
+# 4. The relocated programs read their data (worlds, robots) from the
+#    prefix's share/rprime, found from the executable: no build or source
+#    tree path is compiled into them.
+moved="$work/moved"
+if miss=$("$moved/bin/rprime-sim" --world no-such-world 2>&1); then
+  echo "60-install: rprime-sim accepted an unknown world" >&2; exit 1
+fi
+case "$miss" in
+  *"searched: $moved/share/rprime/worlds") ;;
+  *) echo "60-install: rprime-sim did not search (only) the moved prefix: $miss" >&2; exit 1;;
+esac
+"$moved/bin/rprime-sim" --world corridor --model p3dx --tcp 127.0.0.1:0 --duration 1 >"$work/sim-run.txt" 2>&1 ||
+  { echo "60-install: the installed rprime-sim cannot load a shipped world and robot:" >&2; cat "$work/sim-run.txt" >&2; exit 1; }
+for f in "$moved"/bin/*; do
+  if grep -a -q -F -e "$PWD/sim/" -e "$PWD/tools/" "$f"; then
+    echo "60-install: $f names a source-tree path" >&2; exit 1
+  fi
+done
+echo "::: install, find_package, pkg-config, relocation and the programs' data: ok"

@@ -9,8 +9,6 @@
 // and ρ bytes; the controller then runs learn/eval steps on the loaded
 // values (UBSan: no overflow on extreme tables or ρ), and a host refusal
 // names the file.
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -24,6 +22,7 @@
 #include "rprime/core/crc32.hpp"
 #include "rprime/core/policy_image.hpp"
 #include "rprime/host/policy_file.hpp"
+#include "rprime/posix/process.hpp"
 
 namespace {
 
@@ -54,7 +53,7 @@ observation observation_at(std::uint32_t k) {
 std::string temp_path() {
   const char* dir = std::getenv("TMPDIR");
   std::string base = dir != nullptr && *dir != '\0' ? dir : "/tmp";
-  return base + "/rprime-policy-fuzz-" + std::to_string(getpid()) + ".rpt";
+  return base + "/rprime-policy-fuzz-" + std::to_string(posix::process_id()) + ".rpt";
 }
 
 }  // namespace

@@ -18,12 +18,11 @@ rprime_add_library(rprime_sim_world ALIAS sim
     src/search.cpp
     src/spatial_grid.cpp
   PUBLIC rprime::core rprime::hal
-  PRIVATE tomlplusplus::tomlplusplus)
-# find_world()/find_robot() look in the source tree first (so a build tree
-# works from any directory), then beside the executable / install prefix.
-target_compile_definitions(rprime_sim_world PRIVATE
-  RPRIME_SIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/sim/worlds"
-  RPRIME_SIM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/sim/robots")
+  PRIVATE tomlplusplus::tomlplusplus rprime::posix)
+# find_world()/find_robot() look in <prefix>/share/rprime/{worlds,robots}
+# of the running executable (posix::data_dir()); the build tree mirrors
+# that layout (cmake/RprimeDataDir.cmake), so nothing here names the
+# source tree.
 
 include(GNUInstallDirs)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sim/worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rprime/worlds

@@ -5,7 +5,6 @@ find_package(nlohmann_json 3 REQUIRED GLOBAL)
 find_package(Threads REQUIRED)
 
 add_library(rprime_host STATIC
-  src/atomic_file.cpp
   src/can_link.cpp
   src/cli.cpp
   src/csv.cpp
@@ -36,8 +35,6 @@ target_link_libraries(rprime_host
          nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE rprime_warnings CLI11::CLI11)
 target_compile_features(rprime_host PUBLIC cxx_std_20)
-target_compile_definitions(rprime_host PRIVATE
-  RPRIME_SOURCE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")
 
 add_executable(rprime main.cpp)
 # rprime::panic_host is an object library: link it into each executable.

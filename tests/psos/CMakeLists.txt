@@ -11,7 +11,7 @@ if(TARGET rprime_sim_psos)
 endif()
 if(TARGET rprime_posix)
   rprime_add_test(psos_posix_test LABELS psos
-    SOURCES posix_test.cpp tcp_session_test.cpp
+    SOURCES posix_test.cpp tcp_session_test.cpp posix_os_test.cpp
     LIBS rprime::posix rprime_test_fakes)
 endif()
 if(TARGET rprime-sim AND TARGET rprime_posix AND TARGET rprime_control)

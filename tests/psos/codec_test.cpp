@@ -45,6 +45,20 @@ TEST_CASE("int arguments are sign byte plus absolute value, range checked", "[ps
   CHECK(test::bytes_of(vel(-32768)) == test::packet_bytes(11, {0x1B, 0x00, 0x80}));
 }
 
+TEST_CASE("int_frame_bytes is encode_int at compile time", "[psos][codec]") {
+  // The panic frames of the doc's example: VEL 0 is FA FB 06 0B 3B 00 00 0B 3B.
+  static_assert(int_frame_bytes(command::vel, 0) ==
+                std::array<std::uint8_t, int_frame_size>{0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0x00, 0x00, 0x0B, 0x3B});
+  for (const command c : {command::vel, command::rvel, command::head, command::setv, command::vel2}) {
+    for (const std::int32_t v : {0, 1, -1, 255, 256, -300, 1000, -1000, max_int_arg, -max_int_arg}) {
+      const result<frame> f = encode_int(c, v);
+      REQUIRE(f.ok());
+      const auto w = int_frame_bytes(c, v);
+      CHECK(bytes(f.value().data(), f.value().data() + f.value().size()) == bytes(w.begin(), w.end()));
+    }
+  }
+}
+
 TEST_CASE("VEL2 packs the word (left << 8) | right through the int rule", "[psos][codec]") {
   // left 1, right -1: 0x01FF = 511.
   CHECK(test::bytes_of(vel2(1, -1)) == test::packet_bytes(32, {0x3B, 0xFF, 0x01}));

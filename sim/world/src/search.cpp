@@ -4,20 +4,17 @@
 #include <set>
 #include <system_error>
 
+#include "rprime/posix/process.hpp"
 #include "rprime/sim/loader.hpp"
-
-#ifndef RPRIME_SIM_WORLDS_DIR
-#define RPRIME_SIM_WORLDS_DIR ""
-#endif
-#ifndef RPRIME_SIM_ROBOTS_DIR
-#define RPRIME_SIM_ROBOTS_DIR ""
-#endif
 
 namespace rprime::sim {
 namespace fs = std::filesystem;
 namespace {
 
-std::vector<fs::path> search_path(const char* env, const char* baked, const char* kind) {
+// `env`'s folders (':'-separated), then <data_dir>/`kind`: the installed
+// share/rprime/<kind> of the running program's prefix, or the build tree's
+// (which links to the source tree's sim/<kind>).
+std::vector<fs::path> search_path(const char* env, const char* kind) {
   std::vector<fs::path> out;
   if (const char* e = std::getenv(env); e != nullptr && *e != '\0') {
     std::string_view rest(e);
@@ -29,16 +26,9 @@ std::vector<fs::path> search_path(const char* env, const char* baked, const char
       rest.remove_prefix(c + 1);
     }
   }
-  if (*baked != '\0') out.emplace_back(baked);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path dir = exe.parent_path();
-    for (const fs::path& p : {dir / ".." / "share" / "rprime" / kind, dir / ".." / ".." / "sim" / kind,
-                              dir / ".." / ".." / ".." / "sim" / kind}) {
-      const fs::path n = p.lexically_normal();
-      if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
-    }
+  if (const std::string data = posix::data_dir(); !data.empty()) {
+    const fs::path n = (fs::path(data) / kind).lexically_normal();
+    if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
   }
   return out;
 }
@@ -99,11 +89,11 @@ bool looks_like_path(std::string_view spec) {
 }  // namespace
 
 std::vector<fs::path> world_search_path() {
-  return search_path("RPRIME_WORLDS_PATH", RPRIME_SIM_WORLDS_DIR, "worlds");
+  return search_path("RPRIME_WORLDS_PATH", "worlds");
 }
 
 std::vector<fs::path> robot_search_path() {
-  return search_path("RPRIME_ROBOTS_PATH", RPRIME_SIM_ROBOTS_DIR, "robots");
+  return search_path("RPRIME_ROBOTS_PATH", "robots");
 }
 
 load_result<fs::path> find_world(std::string_view name) {

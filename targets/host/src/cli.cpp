@@ -1,7 +1,6 @@
 #include "rprime/host/cli.hpp"
 
 #include <CLI/CLI.hpp>
-#include <unistd.h>
 
 #include <cinttypes>
 #include <cmath>
@@ -33,6 +32,7 @@
 #include "rprime/host/sinks.hpp"
 #include "rprime/host/teacher.hpp"
 #include "rprime/host/teleop.hpp"
+#include "rprime/posix/process.hpp"
 #include "rprime/version.hpp"
 #include "rprime/sim/loader.hpp"
 #include "rprime/sim/simulator.hpp"
@@ -826,11 +826,8 @@ std::vector<std::string> canonical_args(const experiment_opts& o, const experime
 }
 
 std::string self_program() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return "rprime";
-  buf[n] = '\0';
-  return buf;
+  std::string exe = posix::executable_path();
+  return exe.empty() ? "rprime" : exe;
 }
 
 // Writes the sweep's outputs (CSVs, summary, trajectory, world, table, plots) into o.out.

@@ -222,23 +222,4 @@ bool load_runs(const std::string& dir, const experiment_spec& spec, experiment_r
   return false;
 }
 
-std::string shell_quote(const std::string& s) {
-  bool plain = !s.empty();
-  for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
-                    c == '_' || c == '.' || c == '/' || c == ',' || c == '=' || c == '+' || c == ':';
-    plain = plain && ok;
-  }
-  if (plain) return s;
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
-}
-
 }  // namespace rprime::host

@@ -1,8 +1,5 @@
 #include "rprime/host/outputs.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,34 +9,18 @@
 #include <nlohmann/json.hpp>
 
 #include "rprime/host/csv.hpp"
+#include "rprime/posix/process.hpp"
 
 namespace rprime::host {
 namespace {
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
 std::string plot_script() {
   if (const char* env = std::getenv("RPRIME_PLOT_SCRIPT")) return env;
+  const std::string data = posix::data_dir();
+  if (data.empty()) return {};
   std::error_code ec;
-#ifdef RPRIME_SOURCE_PLOT_SCRIPT
-  if (std::filesystem::exists(RPRIME_SOURCE_PLOT_SCRIPT, ec)) return RPRIME_SOURCE_PLOT_SCRIPT;
-#endif
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const auto p = exe.parent_path() / ".." / "share" / "rprime" / "plot.py";
-    if (std::filesystem::exists(p, ec)) return p.string();
-  }
-  return {};
+  const std::string p = data + "/plot.py";
+  return std::filesystem::exists(p, ec) ? p : std::string{};
 }
 
 }  // namespace
@@ -104,7 +85,7 @@ file_status write_text(const std::string& dir, const std::string& name, const st
 
 bool run_plots(const std::string& dir, std::ostream& msg) {
   const std::string python = "/usr/bin/python3";
-  if (::access(python.c_str(), X_OK) != 0) {
+  if (!posix::is_executable(python)) {
     msg << "plots: skipped, " << python << " not found (sudo apt-get install python3 python3-matplotlib)\n";
     return false;
   }
@@ -113,18 +94,13 @@ bool run_plots(const std::string& dir, std::ostream& msg) {
     msg << "plots: skipped, tools/plot.py not found (set RPRIME_PLOT_SCRIPT)\n";
     return false;
   }
-  const std::string cmd = shell_quote(python) + " " + shell_quote(script) + " " + shell_quote(dir) + " 2>&1";
-  // The plotting script runs through the shell on purpose: every argument is shell_quote()d.
-  FILE* p = ::popen(cmd.c_str(), "r");  // NOLINT(cert-env33-c): quoted arguments, see above
-  if (p == nullptr) {
-    msg << "plots: cannot run " << script << "\n";
+  const posix::process_output run = posix::run_process({python, script, dir});
+  if (!run.started) {
+    msg << "plots: " << run.output << "\n";
     return false;
   }
-  std::string text;
-  char buf[1024];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) text.append(buf, n);
-  const int rc = ::pclose(p);
-  const int code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  const std::string& text = run.output;
+  const int code = run.exit_code;
   if (code == 3) {
     msg << "plots: skipped, matplotlib is not installed; install it with: sudo apt-get install python3-matplotlib\n";
     return false;

@@ -1,24 +1,6 @@
 #include "rprime/host/preflight.hpp"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 namespace rprime::host {
-namespace {
-
-// A stream output: an existing file (or device, FIFO) must be writable and
-// not a directory; a new one needs a writable directory.
-file_status check_stream(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode)) return file_status::failure("cannot write '" + path + "': it is a directory");
-    if (::access(path.c_str(), W_OK) != 0) return file_status::failure("cannot write '" + path + "': permission denied");
-    return file_status::success();
-  }
-  return check_writable(path);
-}
-
-}  // namespace
 
 file_status check_run_files(const run_files& f) {
   const auto& outs = f.outputs;
@@ -36,7 +18,7 @@ file_status check_run_files(const run_files& f) {
         return file_status::failure(o.flag + " '" + o.path + "' is the " + in_flag + " input: writing it would destroy it");
       }
     }
-    const file_status w = o.in_place ? check_stream(o.path) : check_writable(o.path);
+    const file_status w = o.in_place ? check_stream_writable(o.path) : check_writable(o.path);
     if (!w.ok) return file_status::failure(o.flag + ": " + w.message);
   }
   return file_status::success();

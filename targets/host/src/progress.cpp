@@ -1,13 +1,15 @@
 #include "rprime/host/progress.hpp"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstdlib>
 
+#include "rprime/posix/terminal.hpp"
+
 namespace rprime::host {
 
-bool progress_bar::stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1 && std::getenv("CI") == nullptr; }
+bool progress_bar::stderr_is_terminal() {
+  return posix::is_terminal(posix::std_stream::err) && std::getenv("CI") == nullptr;
+}
 
 progress_bar::progress_bar(std::string label, std::uint64_t total)
     : progress_bar(std::move(label), total, stderr_is_terminal()) {}

@@ -1,9 +1,5 @@
 #include "rprime/host/teleop.hpp"
 
-#include <poll.h>
-#include <termios.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -14,41 +10,16 @@
 #include "rprime/host/metrics.hpp"
 #include "rprime/host/policy_file.hpp"
 #include "rprime/host/session.hpp"
+#include "rprime/posix/terminal.hpp"
 
 namespace rprime::host {
 namespace {
 
-// Puts the terminal in non-canonical, no-echo mode (signals still work)
-// and restores it on destruction.
-class raw_terminal {
- public:
-  raw_terminal() {
-    if (::tcgetattr(STDIN_FILENO, &saved_) != 0) return;
-    termios raw = saved_;
-    raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
-    raw.c_cc[VMIN] = 0;
-    raw.c_cc[VTIME] = 0;
-    ok_ = ::tcsetattr(STDIN_FILENO, TCSANOW, &raw) == 0;
-  }
-  ~raw_terminal() {
-    if (ok_) ::tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
-  }
-  raw_terminal(const raw_terminal&) = delete;
-  raw_terminal& operator=(const raw_terminal&) = delete;
-  [[nodiscard]] bool ok() const { return ok_; }
-
- private:
-  termios saved_{};
-  bool ok_ = false;
-};
-
 // Reads whatever keys are waiting, waiting at most timeout_ms.
 char poll_keys(int timeout_ms) {
-  pollfd p{STDIN_FILENO, POLLIN, 0};
-  if (::poll(&p, 1, timeout_ms) <= 0) return 0;
   char buf[64];
-  const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
-  return n > 0 ? decode_keys(buf, static_cast<std::size_t>(n)) : '\0';
+  const std::size_t n = posix::read_keys(buf, sizeof buf, timeout_ms);
+  return n > 0 ? decode_keys(buf, n) : '\0';
 }
 
 // The person at the keyboard as the teacher. Paces the session in real
@@ -147,7 +118,7 @@ char decode_keys(const char* buf, std::size_t n) {
 }
 
 int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
-  if (::isatty(STDIN_FILENO) != 1) {
+  if (!posix::is_terminal(posix::std_stream::in)) {
     err << "rprime: error: teleop reads the keyboard: run it in a terminal (stdin is not a tty)\n";
     return exit_usage;
   }
@@ -176,7 +147,7 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
   metrics_recorder metrics;
   phase_result r;
   {
-    raw_terminal term;
+    posix::raw_keyboard term;
     if (!term.ok()) {
       err << "rprime: error: cannot put the terminal in raw mode\n";
       return exit_failure;

@@ -1,6 +1,5 @@
 // rprime-linux: the R' controller on an embedded Linux board (see
 // options.hpp for the command line, session.hpp for the loop).
-#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <memory>
@@ -10,37 +9,13 @@
 #include "rprime/linux/options.hpp"
 #include "rprime/linux/session.hpp"
 #include "rprime/posix/serial_port.hpp"
+#include "rprime/posix/signals.hpp"
 #include "rprime/posix/steady_clock.hpp"
 
 namespace {
 
 using namespace rprime;
 using namespace rprime::linux_target;
-
-// The signal that asked to stop (SIGINT, SIGTERM or SIGHUP: a dropped
-// terminal or SSH session), 0 while running. A second one kills at once.
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int sig) {
-  if (g_stop != 0) {
-    (void)std::signal(sig, SIG_DFL);
-    (void)std::raise(sig);
-    return;
-  }
-  g_stop = sig;
-}
-
-// No SA_RESTART: a blocking call returns EINTR and the loop sees the flag.
-void install_stop_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;
-  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
-}
-
-const char* signal_name(int sig) {
-  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : "a signal";
-}
 
 void idle_1ms() {
   const timespec ts{0, 1000000};
@@ -58,7 +33,7 @@ int run(session& s, const options& o) {
     std::fprintf(stderr, "rprime-linux: table from %s\n", o.load.c_str());
   }
   int rc = 0;
-  while (g_stop == 0 && (o.steps == 0 || s.stats().steps < o.steps)) {
+  while (posix::stop_signal() == 0 && (o.steps == 0 || s.stats().steps < o.steps)) {
     if (const char* sub = s.refused_subclass(); sub != nullptr) {
       std::fprintf(stderr, "rprime-linux: unknown robot subclass '%s'; known: %s\n", sub, psos::known_subclasses);
       rc = 1;
@@ -80,7 +55,8 @@ int run(session& s, const options& o) {
       std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
     }
   }
-  if (g_stop != 0) std::fprintf(stderr, "rprime-linux: %s: stopping the robot\n", signal_name(g_stop));
+  if (posix::stop_signal() != 0)
+    std::fprintf(stderr, "rprime-linux: %s: stopping the robot\n", posix::signal_name(posix::stop_signal()));
   (void)s.shutdown();
   if (!o.save.empty()) {
     if (save_policy(o.save, s.controller(), ++generation, err) != status::ok) {
@@ -108,7 +84,7 @@ int main(int argc, char** argv) {
     std::fputs(usage, stdout);
     return 0;
   }
-  install_stop_handlers();
+  posix::install_stop_handlers();
   if (!o.load.empty()) {  // a bad --load is refused before the robot's port is opened
     auto probe = std::make_unique<controller_type>();
     if (load_policy(o.load, *probe, err) != status::ok) {

@@ -1,15 +1,10 @@
 #include "rprime/linux/session.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <vector>
 
 #include "rprime/core/policy_image.hpp"
+#include "rprime/posix/files.hpp"
 
 namespace rprime::linux_target {
 
@@ -94,68 +89,36 @@ status save_policy(const std::string& path, const controller_type& c, std::uint3
     error = path + ": cannot build the policy image (" + to_string(n.error()) + ")";
     return n.error();
   }
-  // Crash-safe on an onboard computer that loses power: the bytes are on
-  // disk (fsync) before the rename makes them the table, and the rename is
-  // on disk (directory fsync) before success is reported.
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) {
-    error = tmp + ": " + std::strerror(errno);
+  // Crash-safe on an onboard computer that loses power: temporary file,
+  // fsync, rename, directory fsync (posix/files.hpp).
+  const posix::file_status w = posix::write_file_atomic(path, bytes.data(), n.value());
+  if (!w.ok) {
+    error = w.message;
     return status::io_error;
   }
-  const bool wrote = std::fwrite(bytes.data(), 1, n.value(), f) == n.value();
-  const bool synced = wrote && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (!synced || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    error = path + ": " + std::strerror(errno);
-    (void)std::remove(tmp.c_str());
-    return status::io_error;
-  }
-  const auto slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd < 0 || ::fsync(dfd) != 0) {
-    error = path + ": saved, but the directory '" + dir + "' was not synced: " + std::strerror(errno);
-    if (dfd >= 0) ::close(dfd);
-    return status::io_error;
-  }
-  ::close(dfd);
   return status::ok;
 }
 
 status load_policy(const std::string& path, controller_type& c, std::string& error) {
-  // O_NONBLOCK: a FIFO or device must not block the open (a FIFO without a
-  // writer would hang before any signal handler can help); only a regular
-  // file is read.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) {
-    const int e = errno;
-    error = path + ": " + std::strerror(e);
-    return e == ENOENT ? status::not_found : status::io_error;
-  }
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    error = path + ": not a regular file (a policy image must be a file, not a FIFO, device or directory)";
-    ::close(fd);
-    return status::invalid_argument;
-  }
-  // Room for the largest image this controller reads (format version 2),
-  // plus one byte to tell a longer file.
+  // Only a regular file is read (a FIFO without a writer would hang before
+  // any signal handler can help). Room for the largest image this
+  // controller reads (format version 2), plus one byte to tell a longer
+  // file.
   constexpr std::size_t most = core::image_size_max<controller_type::encoder_type>();
-  std::vector<std::uint8_t> bytes(most + 1);
-  std::size_t n = 0;
-  while (n < bytes.size()) {
-    const ssize_t got = ::read(fd, bytes.data() + n, bytes.size() - n);
-    if (got < 0 && errno == EINTR) continue;
-    if (got < 0) {
-      error = path + ": " + std::strerror(errno);
-      ::close(fd);
-      return status::io_error;
+  std::vector<std::uint8_t> bytes;
+  const posix::file_status r = posix::read_file(path, bytes, most + 1);
+  if (!r.ok) {
+    error = r.message;
+    switch (r.fault) {
+      case posix::file_fault::not_found: return status::not_found;
+      case posix::file_fault::not_regular:
+        error += " (a policy image must be a file, not a FIFO, device or directory)";
+        return status::invalid_argument;
+      case posix::file_fault::too_large: return status::corrupt;
+      default: return status::io_error;
     }
-    if (got == 0) break;
-    n += static_cast<std::size_t>(got);
   }
-  ::close(fd);
+  const std::size_t n = bytes.size();
   const status s = core::load_image(c, bytes.data(), n);
   if (s != status::ok) {
     const char* why = s == status::truncated ? "truncated"

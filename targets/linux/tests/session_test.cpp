@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -170,4 +171,40 @@ TEST_CASE("rprime-linux reads a version-2 image and refuses a FIFO at once", "[t
   CHECK(load_policy(fifo, d, err) == status::invalid_argument);  // used to block in open(2)
   CHECK(err.find("not a regular file") != std::string::npos);
   std::remove(fifo.c_str());
+}
+
+TEST_CASE("rprime-linux saves crash-safe: temporaries of dead processes go, a failed save leaves none",
+          "[targets][linux]") {
+  namespace fs = std::filesystem;
+  controller_type c;
+  const fs::path dir = "linux_session_test_save";
+  fs::remove_all(dir);
+  fs::create_directory(dir);
+  const std::string path = (dir / "table.rppi").string();
+  // What a save killed between creating its temporary file and the rename
+  // leaves behind: pid 999999 is above the kernel's pid_max, so not alive.
+  const fs::path stale = path + ".tmp.999999.0";
+  std::FILE* f = std::fopen(stale.c_str(), "wb");
+  REQUIRE(f != nullptr);
+  std::fputs("half a table", f);
+  std::fclose(f);
+  std::string err;
+  REQUIRE(save_policy(path, c, 1, err) == status::ok);
+  INFO(err);
+  CHECK_FALSE(fs::exists(stale));
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  CHECK(entries == 1);  // the table only
+
+  // A save that cannot rename (the target is a directory) keeps the old
+  // state and leaves no temporary behind.
+  const std::string blocked = (dir / "sub").string();
+  fs::create_directory(blocked);
+  CHECK(save_policy(blocked, c, 2, err) == status::io_error);
+  CHECK(err.find(blocked) != std::string::npos);
+  CHECK(fs::is_directory(blocked));
+  entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  CHECK(entries == 2);  // the table and the directory
+  fs::remove_all(dir);
 }

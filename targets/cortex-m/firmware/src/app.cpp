@@ -67,8 +67,8 @@ status send_panic_stop(hal::byte_stream& link, std::uint32_t max_idle_writes) {
   for (int copy = 0; copy < 2; ++copy) {
     std::size_t done = 0;
     std::uint32_t idle = 0;
-    while (done < sizeof panic_stop_frames) {
-      const result<std::size_t> w = link.write(panic_stop_frames + done, sizeof panic_stop_frames - done);
+    while (done < panic_stop_frames.size()) {
+      const result<std::size_t> w = link.write(panic_stop_frames.data() + done, panic_stop_frames.size() - done);
       if (!w.ok()) return w.error();
       if (w.value() == 0) {
         if (++idle > max_idle_writes) return status::timeout;

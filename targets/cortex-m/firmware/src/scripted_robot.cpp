@@ -2,6 +2,7 @@
 
 #include "rprime/psos/commands.hpp"
 #include "rprime/psos/packet.hpp"
+#include "rprime/psos/sip.hpp"
 
 namespace rprime::firmware {
 namespace {
@@ -28,11 +29,6 @@ void sincos(std::int32_t deg, std::int32_t& s, std::int32_t& c) {
   };
   s = sin_step(step);
   c = sin_step(step + 6);
-}
-
-void put_u16(std::uint8_t* p, std::uint32_t v) {
-  p[0] = static_cast<std::uint8_t>(v & 0xFFu);
-  p[1] = static_cast<std::uint8_t>((v >> 8) & 0xFFu);
 }
 
 std::int32_t arg_of(const psos::packet_view& p) {
@@ -103,12 +99,15 @@ result<std::size_t> scripted_robot::do_read(std::uint8_t* buf, std::size_t n) {
 
 void scripted_robot::reply(std::uint8_t type, const std::uint8_t* data, std::size_t n) {
   const auto f = psos::frame::make(type, data, n);
-  if (!f.ok()) return;
-  if (out_len_ + f.value().size() > sizeof out_) {
+  if (f.ok()) send(f.value());
+}
+
+void scripted_robot::send(const psos::frame& f) {
+  if (out_len_ + f.size() > sizeof out_) {
     ++stats_.rx_overflows;
     return;
   }
-  for (std::size_t i = 0; i < f.value().size(); ++i) out_[out_len_++] = f.value().data()[i];
+  for (std::size_t i = 0; i < f.size(); ++i) out_[out_len_++] = f.data()[i];
 }
 
 void scripted_robot::on_packet(const psos::packet_view& p) {
@@ -201,34 +200,37 @@ void scripted_robot::step_world(hal::millis dt_ms) {
 }
 
 void scripted_robot::send_sip() {
-  std::uint8_t d[24 + 3 * 4]{};
-  const std::int32_t x_units = x_mm() * 100000 / 5066;  // DistConv 0.05066 mm/unit
-  const std::int32_t y_units = y_mm() * 100000 / 5066;
-  put_u16(d + 0, static_cast<std::uint32_t>(x_units) & 0x7FFFu);
-  put_u16(d + 2, static_cast<std::uint32_t>(y_units) & 0x7FFFu);
-  put_u16(d + 4, static_cast<std::uint32_t>(heading_deg() * 1024 / 360));
-  // Wheel speeds R, L = v ± ω·300 mm, in 2.5332 mm/s units.
-  const std::int32_t spin = cmd_w_ * 300 * 314 / 18000;  // ω (deg/s) → mm/s at 300 mm
+  // Raw units from the Pioneer 1 profile's factors (the ones the client
+  // decodes with): mm / DistConv, heading units per turn, mm/s / VelConv,
+  // mm / RangeConv. 64-bit: a factor x 10^6 times a few metres overflows 32 bits.
+  const psos::robot_profile& p1 = psos::pioneer1;
+  auto per = [](std::int64_t value, std::int64_t factor_e6) {
+    return static_cast<std::int32_t>(value * 1000000 / factor_e6);
+  };
+  psos::sip_raw r;
+  r.type = cmd_v_ != 0 || cmd_w_ != 0 ? psos::sip_moving : psos::sip_stopped;
+  r.x = static_cast<std::uint16_t>(per(x_mm(), p1.dist_conv_e6));
+  r.y = static_cast<std::uint16_t>(per(y_mm(), p1.dist_conv_e6));
+  r.th = static_cast<std::int16_t>(heading_deg() * p1.heading_units / 360);
+  // Wheel speeds R, L = v ± ω·b, b = 1 / DiffConv (300 mm on a P1), π ≈ 314 / 100.
+  const std::int32_t spin = cmd_w_ * (1000000 / p1.diff_conv_e6) * 314 / 18000;  // ω (deg/s) → mm/s at b
   const std::int32_t v = stalled_ ? 0 : cmd_v_;
-  put_u16(d + 6, static_cast<std::uint32_t>((v - spin) * 10000 / 25332) & 0xFFFFu);
-  put_u16(d + 8, static_cast<std::uint32_t>((v + spin) * 10000 / 25332) & 0xFFFFu);
-  d[10] = 120;  // 12.0 V
-  d[11] = stalled_ ? 1 : 0;
-  d[12] = stalled_ ? 1 : 0;
-  // 13..14 control, 15..16 PTU, 17 say: 0.
-  d[18] = 4;  // sonar readings in this SIP
-  for (int i = 0; i < 4; ++i) {
+  r.left = static_cast<std::int16_t>(per(v - spin, p1.vel_conv_e6));
+  r.right = static_cast<std::int16_t>(per(v + spin, p1.vel_conv_e6));
+  r.battery_dv = 120;  // 12.0 V
+  r.stall = stalled_ ? 0x0101u : 0u;  // both wheels' stall bits
+  r.reading_count = 4;  // sonar readings in this SIP
+  for (std::uint8_t i = 0; i < r.reading_count; ++i) {
     const std::uint8_t disc = next_disc_;
     next_disc_ = static_cast<std::uint8_t>((next_disc_ + 1) % 7);
-    const std::int32_t mm = ray_mm(disc_deg[disc]);
-    std::uint8_t* r = d + 19 + std::size_t{3} * static_cast<std::size_t>(i);
-    r[0] = disc;
-    put_u16(r + 1, static_cast<std::uint32_t>(mm * 10000 / 1734));  // RangeConv 0.1734 mm/unit
+    r.readings[i].disc = disc;
+    r.readings[i].raw = static_cast<std::uint16_t>(per(ray_mm(disc_deg[disc]), p1.range_conv_e6));
   }
-  // timer, analog, digin, digout: 0.
+  const auto f = psos::encode_sip(r);
+  if (!f.ok()) return;
   ++stats_.sips;
   if (stalled_) ++stats_.stall_sips;
-  reply(cmd_v_ != 0 || cmd_w_ != 0 ? 0x33 : 0x32, d, sizeof d);
+  send(f.value());
 }
 
 }  // namespace rprime::firmware

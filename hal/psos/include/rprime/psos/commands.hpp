@@ -4,6 +4,7 @@
 // characters. Freestanding, allocation-free.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -64,6 +65,30 @@ result<frame> encode_int(command c, std::int32_t value);
 // Returns: the frame; invalid_argument if n > max_string_arg or s is null
 // with n > 0.
 result<frame> encode_string(command c, const std::uint8_t* s, std::size_t n);
+
+// Bytes on the wire of a command with an int argument: header (2), count,
+// type, argument type, value (2, little-endian), checksum (2).
+inline constexpr std::size_t int_frame_size = 9;
+
+// The wire bytes of encode_int(c, value), computed at compile time: for
+// frames prebuilt where nothing may be computed, such as a panic handler's
+// VEL 0 / RVEL 0. pre: |value| <= max_int_arg.
+constexpr std::array<std::uint8_t, int_frame_size> int_frame_bytes(command c, std::int32_t value) {
+  const auto mag = static_cast<std::uint32_t>(value < 0 ? -value : value);
+  std::array<std::uint8_t, int_frame_size> f{header0,
+                                             header1,
+                                             static_cast<std::uint8_t>(int_frame_size - 3),
+                                             static_cast<std::uint8_t>(c),
+                                             value < 0 ? arg_int_neg : arg_int_pos,
+                                             static_cast<std::uint8_t>(mag & 0xFFu),
+                                             static_cast<std::uint8_t>(mag >> 8),
+                                             0,
+                                             0};
+  const std::uint16_t sum = checksum(f.data() + 3, int_frame_size - 5);
+  f[7] = static_cast<std::uint8_t>(sum >> 8);
+  f[8] = static_cast<std::uint8_t>(sum & 0xFFu);
+  return f;
+}
 
 // Named encoders. Units are the robot's command units (Pioneer 1:
 // mm, mm/s, degrees, deg/s); nothing is clamped here.

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "rprime/host/experiment.hpp"
+#include "rprime/posix/process.hpp"
 
 namespace rprime::host {
 
@@ -35,6 +36,6 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
 bool load_runs(const std::string& dir, const experiment_spec& spec, experiment_result& plan, std::string& error);
 
 // One shell word, single-quoted when needed.
-std::string shell_quote(const std::string& s);
+using posix::shell_quote;
 
 }  // namespace rprime::host

@@ -83,7 +83,8 @@ class session {
 };
 
 // Policy files: the core policy image (core/policy_image.hpp), written
-// atomically (temporary file + rename).
+// crash-safe (posix::write_file_atomic: temporary file, fsync, rename,
+// directory fsync).
 // Returns: ok; io_error (errno in the message); truncated/corrupt/mismatch.
 status save_policy(const std::string& path, const controller_type& c, std::uint32_t generation, std::string& error);
 // Loads a policy file into c (c untouched on failure; `error` says why).

@@ -14,6 +14,7 @@
 // No heap; everything lives in the app object (place it in static storage).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -22,6 +23,7 @@
 #include "rprime/hal/byte_stream.hpp"
 #include "rprime/hal/clock.hpp"
 #include "rprime/psos/backend.hpp"
+#include "rprime/psos/commands.hpp"
 #include "rprime/store/nor_flash.hpp"
 #include "rprime/store/policy_store.hpp"
 
@@ -105,9 +107,17 @@ class app {
 };
 
 // VEL 0 then RVEL 0 as PSOS frames (the bytes of psos::vel(0) and
-// psos::rvel(0)), prebuilt for a panic handler.
-inline constexpr std::uint8_t panic_stop_frames[18] = {0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0x00, 0x00, 0x0B, 0x3B,
-                                                       0xFA, 0xFB, 0x06, 0x15, 0x3B, 0x00, 0x00, 0x15, 0x3B};
+// psos::rvel(0), from psos::int_frame_bytes), prebuilt for a panic handler.
+inline constexpr std::array<std::uint8_t, 2 * psos::int_frame_size> panic_stop_frames = [] {
+  constexpr auto vel0 = psos::int_frame_bytes(psos::command::vel, 0);
+  constexpr auto rvel0 = psos::int_frame_bytes(psos::command::rvel, 0);
+  std::array<std::uint8_t, 2 * psos::int_frame_size> f{};
+  for (std::size_t i = 0; i < psos::int_frame_size; ++i) {
+    f[i] = vel0[i];
+    f[psos::int_frame_size + i] = rvel0[i];
+  }
+  return f;
+}();
 
 // For a panic or fault handler: writes panic_stop_frames to `link` twice,
 // every byte, busy-waiting while the transmitter is full (a UART takes one

@@ -75,6 +75,7 @@ class scripted_robot final : public hal::byte_stream {
   void feed(std::uint8_t b);
   void on_packet(const psos::packet_view& p);
   void reply(std::uint8_t type, const std::uint8_t* data, std::size_t n);
+  void send(const psos::frame& f);  // queues f for the client (counted as an overflow when full)
   void advance_to(hal::millis now);
   void step_world(hal::millis dt_ms);
   void send_sip();

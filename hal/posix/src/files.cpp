@@ -1,4 +1,4 @@
-#include "rprime/host/atomic_file.hpp"
+#include "rprime/posix/files.hpp"
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -10,7 +10,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace rprime::host {
+namespace rprime::posix {
 namespace {
 
 std::string os_error(const std::string& what, const std::string& path) {
@@ -30,6 +30,13 @@ std::string base_of(const std::string& path) {
 }
 
 std::atomic<unsigned> temp_counter{0};
+
+// A failure whose fault is read from errno (call before anything resets it).
+file_status failure_from_errno(std::string message) {
+  return file_status::failure(std::move(message), errno == ENOENT || errno == ENOTDIR ? file_fault::not_found
+                                                  : errno == EISDIR                   ? file_fault::not_regular
+                                                                                      : file_fault::io);
+}
 
 // Removes "<name>.tmp.<pid>.<n>" files in `dir` left by processes that no
 // longer exist (killed mid-save). Best effort: a live or unknown pid, or
@@ -61,10 +68,14 @@ void remove_stale_temps(const std::string& dir, const std::string& name) {
 }  // namespace
 
 file_status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  return write_file_atomic(path, bytes.data(), bytes.size());
+}
+
+file_status write_file_atomic(const std::string& path, const std::uint8_t* bytes, std::size_t size) {
   if (path.empty()) return file_status::failure("cannot write: empty file name");
   const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(temp_counter++);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) return file_status::failure(os_error("cannot create", tmp));
+  if (fd < 0) return failure_from_errno(os_error("cannot create", tmp));
 
   auto fail = [&](const std::string& what, const std::string& name) {
     file_status s = file_status::failure(os_error(what, name));
@@ -73,8 +84,8 @@ file_status write_file_atomic(const std::string& path, const std::vector<std::ui
     return s;
   };
   std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+  while (done < size) {
+    const ssize_t n = ::write(fd, bytes + done, size - done);
     if (n < 0) {
       if (errno == EINTR) continue;
       return fail("cannot write", tmp);
@@ -106,15 +117,29 @@ file_status check_writable(const std::string& path) {
   if (path.empty()) return file_status::failure("cannot write: empty file name");
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-    return file_status::failure("cannot write '" + path + "': " +
-                                (S_ISDIR(st.st_mode) ? "it is a directory" : "it is not a regular file"));
+    return file_status::failure(
+        "cannot write '" + path + "': " + (S_ISDIR(st.st_mode) ? "it is a directory" : "it is not a regular file"),
+        file_fault::not_regular);
   }
   const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(temp_counter++);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) return file_status::failure(os_error("cannot write: cannot create", tmp));
+  if (fd < 0) return failure_from_errno(os_error("cannot write: cannot create", tmp));
   ::close(fd);
   ::unlink(tmp.c_str());
   return file_status::success();
+}
+
+file_status check_stream_writable(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) {
+      return file_status::failure("cannot write '" + path + "': it is a directory", file_fault::not_regular);
+    }
+    if (::access(path.c_str(), W_OK) != 0)
+      return file_status::failure("cannot write '" + path + "': permission denied");
+    return file_status::success();
+  }
+  return check_writable(path);
 }
 
 namespace {
@@ -152,7 +177,7 @@ file_status read_file(const std::string& path, std::vector<std::uint8_t>& out, s
   // O_NONBLOCK: opening a FIFO (or a device) must not wait for a writer;
   // such a file is refused below, before any read.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) return file_status::failure(os_error("cannot open", path));
+  if (fd < 0) return failure_from_errno(os_error("cannot open", path));
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     file_status s = file_status::failure(os_error("cannot stat", path));
@@ -162,12 +187,16 @@ file_status read_file(const std::string& path, std::vector<std::uint8_t>& out, s
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
     return file_status::failure("'" + path + "' is not a regular file" +
-                                (S_ISFIFO(st.st_mode) ? " (a FIFO)" : S_ISDIR(st.st_mode) ? " (a directory)" : ""));
+                                    (S_ISFIFO(st.st_mode)  ? " (a FIFO)"
+                                     : S_ISDIR(st.st_mode) ? " (a directory)"
+                                                           : ""),
+                                file_fault::not_regular);
   }
   if (static_cast<std::size_t>(st.st_size) > max_bytes) {
     ::close(fd);
     return file_status::failure("'" + path + "' is too large (" + std::to_string(st.st_size) + " bytes, limit " +
-                                std::to_string(max_bytes) + ")");
+                                    std::to_string(max_bytes) + ")",
+                                file_fault::too_large);
   }
   std::uint8_t buf[4096];
   for (;;) {
@@ -182,11 +211,11 @@ file_status read_file(const std::string& path, std::vector<std::uint8_t>& out, s
     out.insert(out.end(), buf, buf + n);
     if (out.size() > max_bytes) {
       ::close(fd);
-      return file_status::failure("'" + path + "' is too large");
+      return file_status::failure("'" + path + "' is too large", file_fault::too_large);
     }
   }
   ::close(fd);
   return file_status::success();
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::posix
