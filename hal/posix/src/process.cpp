@@ -96,7 +96,7 @@ std::string data_dir() {
     const auto slash = dir.find_last_of('/');
     if (slash == std::string::npos) break;
     dir.resize(slash);  // one folder up ("" once past the root)
-    const std::string candidate = dir + "/share/rprime";
+    std::string candidate = dir + "/share/rprime";
     struct stat st {};
     if (::stat(candidate.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return candidate;
   }

@@ -107,17 +107,19 @@ class app {
 };
 
 // VEL 0 then RVEL 0 as PSOS frames (the bytes of psos::vel(0) and
-// psos::rvel(0), from psos::int_frame_bytes), prebuilt for a panic handler.
-inline constexpr std::array<std::uint8_t, 2 * psos::int_frame_size> panic_stop_frames = [] {
-  constexpr auto vel0 = psos::int_frame_bytes(psos::command::vel, 0);
-  constexpr auto rvel0 = psos::int_frame_bytes(psos::command::rvel, 0);
+// psos::rvel(0), from psos::int_frame_bytes).
+constexpr std::array<std::uint8_t, 2 * psos::int_frame_size> make_panic_stop_frames() {
+  const auto vel0 = psos::int_frame_bytes(psos::command::vel, 0);
+  const auto rvel0 = psos::int_frame_bytes(psos::command::rvel, 0);
   std::array<std::uint8_t, 2 * psos::int_frame_size> f{};
   for (std::size_t i = 0; i < psos::int_frame_size; ++i) {
     f[i] = vel0[i];
     f[psos::int_frame_size + i] = rvel0[i];
   }
   return f;
-}();
+}
+// make_panic_stop_frames(), prebuilt for a panic handler.
+inline constexpr std::array<std::uint8_t, 2 * psos::int_frame_size> panic_stop_frames = make_panic_stop_frames();
 
 // For a panic or fault handler: writes panic_stop_frames to `link` twice,
 // every byte, busy-waiting while the transmitter is full (a UART takes one
