@@ -1,5 +1,5 @@
 // Why 5% sonar dropouts cut R'-learning's collisions (docs/EXPERIMENTS.md,
-// "Sonar dropouts and evaluation"):
+// "The spin trap, and what sonar dropouts reveal"):
 //  - not by skipping work: with dropouts every tick of the control loop is
 //    stepped, learned from and counted (no stale, silent or failed tick);
 //  - but by breaking the spin trap: without perturbations the learner parks
@@ -14,10 +14,10 @@
 
 #include "rprime/core/controller.hpp"
 #include "rprime/core/policy_image.hpp"
-#include "rprime/host/controller.hpp"
-#include "rprime/host/runner.hpp"
-#include "rprime/host/session.hpp"
-#include "rprime/host/sim_link.hpp"
+#include "rprime/experiment/controller.hpp"
+#include "rprime/experiment/runner.hpp"
+#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/sim_link.hpp"
 #include "rprime/sim/loader.hpp"
 
 using namespace rprime;

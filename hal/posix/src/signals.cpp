@@ -12,13 +12,21 @@ namespace {
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 
+}  // namespace
+
+int record_stop(int sig) {
+  int expected = 0;
+  (void)g_signal.compare_exchange_strong(expected, sig);
+  return expected;
+}
+
+namespace {
+
 extern "C" void on_stop_signal(int sig) {
-  if (g_signal.load() != 0) {
+  if (record_stop(sig) != 0) {
     (void)::signal(sig, SIG_DFL);
     (void)::raise(sig);
-    return;
   }
-  g_signal.store(sig);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rprime/host/csv.hpp"
+#include "rprime/experiment/csv.hpp"
 #include "rprime/posix/process.hpp"
 
 namespace rprime::host {

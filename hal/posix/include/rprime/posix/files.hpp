@@ -21,7 +21,7 @@ enum class file_fault : std::uint8_t {
 
 /// Outcome of a file operation: ok, or a message naming the file and the
 /// failing step (with strerror), ready to print.
-struct file_status {
+struct [[nodiscard]] file_status {
   bool ok = true;                       ///< the operation succeeded
   std::string message;                  ///< when !ok: file, step and strerror
   file_fault fault = file_fault::none;  ///< when !ok: the kind of failure

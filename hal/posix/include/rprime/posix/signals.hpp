@@ -16,6 +16,10 @@ void install_stop_handlers();
 /// thread may poll it.
 int stop_signal();
 
+/// Records `sig` as the stop signal unless one is recorded already.
+/// Returns: the signal recorded before the call (0: none, and `sig` is now
+/// recorded). Async-signal-safe.
+int record_stop(int sig);
 /// Sets the flag as if `sig` had arrived, from any thread.
 void request_stop(int sig);
 /// request_stop(SIGINT).
