@@ -274,7 +274,7 @@ TEST_CASE("shipped worlds are found by name from any working directory", "[sim][
   CHECK(w.value().name == "corridor");
   REQUIRE_FALSE(missing.ok());
   CHECK_THAT(missing.error().message, Contains("searched"));
-  CHECK_THAT(missing.error().message, Contains("sim/worlds"));
+  CHECK_THAT(missing.error().message, Contains("share/rprime/worlds"));
   CHECK_THAT(missing.error().message, Contains("(there are: ") && Contains("corridor") && Contains(", lab"));
   // A path is taken as a path.
   CHECK(open_world((data_dir / "small.map").string()).ok());
