@@ -90,7 +90,7 @@ TEST_CASE("shield: a contact that persists may still drive out forward (front no
   CHECK((e.encode_shielded(reading(300, 3000, true)).allowed & bit(action::forward)) == 0);
 }
 
-TEST_CASE("shield: a new contact while recovering restarts the count; forget() ends it; 0 disables it",
+TEST_CASE("shield: a new contact while recovering restarts the count, forget() ends it, 0 disables it",
           "[core]") {
   turn_memory_encoder e;
   e.note(action::backward, true);
