@@ -1,4 +1,4 @@
-# budget: 480
+# budget: 900
 # Static analysis: tools/lint runs clang-tidy (.clang-tidy and
 # the per-area files in tests/, bench/, fuzz/, targets/host/,
 # targets/cortex-m/) and cppcheck (tools/cppcheck-suppressions.txt):
@@ -7,7 +7,7 @@
 # checks every non-test file; the test code (tests/, */tests/: 76 files,
 # 243 s of the 565 s clang-tidy CPU, most of it Catch2) gets cppcheck here
 # and clang-tidy from a whole-tree `tools/lint` by hand. Any finding fails.
-# Cold, on an idle 2-core machine, clang-tidy takes about 670 s CPU and
+# Cold, on a 2-core machine, clang-tidy takes about 700-900 s CPU and
 # cppcheck 45 s wall; a file whose clean result is cached (tools/lint's
 # docstring: the key covers its preprocessed text and flags) is skipped.
 set -euo pipefail
