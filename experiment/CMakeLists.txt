@@ -3,7 +3,8 @@
 # variants, sweeps of arms x conditions x paired seeds on a thread pool, the
 # rank tests and the win rule, and the CSV/JSON outputs. Host-only (double
 # precision, std containers, threads); no OS calls: the program (targets/host)
-# installs the signal handlers that set the stop flag and draws the progress.
+# installs the signal handlers that set the stop flag (rprime::posix owns
+# the flag) and draws the progress.
 # Depends on core, control and sim; targets/host depends on it.
 find_package(nlohmann_json 3 REQUIRED GLOBAL)
 find_package(Threads REQUIRED)
@@ -24,4 +25,5 @@ rprime_add_library(rprime_experiment ALIAS experiment
     src/teacher.cpp
     src/variants.cpp
     src/verdict.cpp
-  PUBLIC rprime::core rprime::control rprime::hal rprime::sim nlohmann_json::nlohmann_json Threads::Threads)
+  PUBLIC rprime::core rprime::control rprime::hal rprime::sim nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE rprime::posix)

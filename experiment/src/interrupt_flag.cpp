@@ -1,25 +1,14 @@
 #include "rprime/experiment/interrupt_flag.hpp"
 
-#include <atomic>
-#include <csignal>
+#include "rprime/posix/signals.hpp"
 
 namespace rprime::host {
-namespace {
 
-// The number of the first signal that arrived (0: none).
-std::atomic<int> g_signal{0};
-static_assert(std::atomic<int>::is_always_lock_free);
-
-}  // namespace
-
-bool interrupted() { return g_signal.load() != 0; }
-int interrupt_signal() { return g_signal.load(); }
-int record_interrupt(int sig) {
-  int expected = 0;
-  (void)g_signal.compare_exchange_strong(expected, sig);
-  return expected;
-}
-void clear_interrupt() { g_signal.store(0); }
-void request_interrupt() { g_signal.store(SIGINT); }
+// The flag is posix::stop_signal()'s: the one the program's handlers set.
+bool interrupted() { return posix::stop_signal() != 0; }
+int interrupt_signal() { return posix::stop_signal(); }
+int record_interrupt(int sig) { return posix::record_stop(sig); }
+void clear_interrupt() { posix::clear_stop(); }
+void request_interrupt() { posix::request_interrupt(); }
 
 }  // namespace rprime::host

@@ -1,8 +1,9 @@
 // The stop request that long runs poll between control steps and in every
 // wait for the robot: set by the program's signal handlers (SIGINT, SIGTERM,
 // SIGHUP: rprime/host/interrupt.hpp) or by request_interrupt() on any
-// thread. A lock-free atomic, so it is both async-signal-safe and free of
-// data races between the experiment's workers.
+// thread. It is posix::stop_signal()'s flag (rprime/posix/signals.hpp): a
+// lock-free atomic, so it is both async-signal-safe and free of data races
+// between the experiment's workers.
 #pragma once
 
 namespace rprime::host {

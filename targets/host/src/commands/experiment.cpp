@@ -3,8 +3,6 @@
 // --merge).
 #include "common.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -19,6 +17,7 @@
 #include "rprime/host/outputs.hpp"
 #include "rprime/host/preflight.hpp"
 #include "rprime/host/progress.hpp"
+#include "rprime/posix/process.hpp"
 
 namespace rprime::host::cli {
 namespace {
@@ -112,11 +111,8 @@ std::vector<std::string> canonical_args(const experiment_opts& o, const experime
 }
 
 std::string self_program() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return "rprime";
-  buf[n] = '\0';
-  return buf;
+  std::string exe = posix::executable_path();
+  return exe.empty() ? "rprime" : exe;
 }
 
 // Writes the sweep's outputs (CSVs, summary, trajectory, world, table, plots) into o.out.
