@@ -19,9 +19,8 @@ rprime_add_library(rprime_sim_view ALIAS sim_view
     src/address.cpp
   PUBLIC rprime::sim rprime::posix nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE PkgConfig::CPPHTTPLIB)
-# find_web_root() looks here first (a build tree works from any directory),
-# then beside the executable / install prefix (share/rprime/view).
-target_compile_definitions(rprime_sim_view PRIVATE RPRIME_VIEW_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web")
+# find_web_root() looks in $RPRIME_VIEW_DIR, then in posix::data_dir()'s
+# view/ (an install's share/rprime/view; a build tree's links to web/).
 
 include(GNUInstallDirs)
 install(FILES web/index.html web/view.js web/view.css DESTINATION ${CMAKE_INSTALL_DATADIR}/rprime/view)

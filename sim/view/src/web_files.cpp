@@ -7,16 +7,16 @@
 #include <system_error>
 #include <vector>
 
+#include "rprime/posix/process.hpp"
+
 namespace rprime::view {
 namespace fs = std::filesystem;
 
 std::string find_web_root() {
   std::vector<fs::path> candidates;
   if (const char* e = std::getenv("RPRIME_VIEW_DIR"); e != nullptr && *e != '\0') candidates.emplace_back(e);
-  candidates.emplace_back(RPRIME_VIEW_WEB_DIR);
+  if (const std::string data = posix::data_dir(); !data.empty()) candidates.push_back(fs::path(data) / "view");
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) candidates.push_back((exe.parent_path() / ".." / "share" / "rprime" / "view").lexically_normal());
   for (const fs::path& p : candidates) {
     if (fs::is_regular_file(p / "index.html", ec)) return p.string();
   }

@@ -17,8 +17,9 @@ struct web_file {
 // The page's files, by request path ("/" is index.html).
 using web_files = std::map<std::string, web_file>;
 
-// The folder holding index.html: $RPRIME_VIEW_DIR, then the source tree's
-// sim/view/web, then <exe>/../share/rprime/view. "" when none has it.
+// The folder holding index.html: $RPRIME_VIEW_DIR, then posix::data_dir()'s
+// view/ (an install's share/rprime/view; a build tree's share/rprime/view
+// links to sim/view/web). "" when none has it.
 std::string find_web_root();
 
 // Reads index.html, view.js and view.css from `root` (find_web_root() when
