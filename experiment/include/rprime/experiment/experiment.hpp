@@ -129,10 +129,10 @@ std::size_t trajectory_run(const experiment_spec& spec);
 void write_runs_csv(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
 // windows.csv: each run's learning-curve windows.
 void write_windows_csv(std::ostream& out, const experiment_spec& spec, const experiment_result& res);
-// windows.csv for runs outside a sweep (`rprime train`): its header row, then
-// one run's rows, labelled with the condition's label(), the arm's name and
-// the run seed.
+/// windows.csv for runs outside a sweep (`rprime train`): its header row.
 void write_windows_header(csv_writer& w);
+/// windows.csv for runs outside a sweep: one run's rows, labelled with the
+/// condition's label(), the arm's name and the run seed.
 void write_windows_rows(csv_writer& w, const std::string& condition, const std::string& arm, std::uint64_t seed,
                         const std::vector<window_row>& rows);
 // summary.json: schema "rprime-experiment/3" (docs/EXPERIMENTS.md). A pure

@@ -38,8 +38,9 @@ std::string executable_path();
 std::string data_dir();
 
 /// `s` as one word for a POSIX shell: unchanged when it is made only of
-/// letters, digits and `-_./,=+:`, else in single quotes (a quote inside
-/// written '\'').
+/// letters, digits and the characters - _ . / , = + :, else in single
+/// quotes (a quote inside closes the quoting, is escaped with a backslash,
+/// and reopens it).
 std::string shell_quote(const std::string& s);
 
 }  // namespace rprime::posix
