@@ -32,6 +32,9 @@ ok() { echo "ok: $*"; }
 start_sim() {
   local pattern=$1
   shift
+  # The previous simulator's log goes first: its lines (it printed the same
+  # pattern) would otherwise pass the wait before the new one truncates it.
+  rm -f "$work/sim.log"
   "$sim" --world corridor --seed 3 "$@" > "$work/sim.log" 2>&1 &
   simpid=$!
   for _ in $(seq 100); do grep -q "$pattern" "$work/sim.log" && return 0; sleep 0.1; done
