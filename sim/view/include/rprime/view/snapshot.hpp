@@ -20,7 +20,7 @@ inline constexpr std::size_t chart_windows = 48;
 // A short text in a fixed buffer (NUL-terminated, truncated to fit).
 template <std::size_t N>
 struct fixed_text {
-  std::array<char, N> chars{};
+  std::array<char, N> chars{};  // the characters, NUL-terminated
   // Copies `s`, cut to N - 1 characters.
   void set(std::string_view s) {
     const std::size_t n = s.size() < N - 1 ? s.size() : N - 1;
