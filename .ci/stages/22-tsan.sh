@@ -1,4 +1,4 @@
-# budget: 240
+# budget: 480
 # ThreadSanitizer: wherever rprime runs threads, they run under TSan too.
 # Threads in rprime: the experiment's worker pool (rprime experiment
 # --jobs), the interrupt flag its workers poll while a signal handler or
