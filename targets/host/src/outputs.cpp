@@ -6,10 +6,10 @@
 #include <sstream>
 #include <system_error>
 
-#include <nlohmann/json.hpp>
 
 #include "rprime/experiment/csv.hpp"
 #include "rprime/posix/process.hpp"
+#include "rprime/view/json.hpp"
 
 namespace rprime::host {
 namespace {
@@ -26,37 +26,7 @@ std::string plot_script() {
 }  // namespace
 
 std::string world_json(const sim::world& w) {
-  nlohmann::ordered_json j;
-  j["name"] = w.name;
-  auto segs = nlohmann::ordered_json::array();
-  for (const auto& s : w.segments()) segs.push_back({s.a.x, s.a.y, s.b.x, s.b.y});
-  j["segments"] = segs;
-  auto boxes = nlohmann::ordered_json::array();
-  for (const auto& b : w.boxes()) {
-    sim::vec2 c[4];
-    sim::corners(b, c);
-    boxes.push_back({{c[0].x, c[0].y}, {c[1].x, c[1].y}, {c[2].x, c[2].y}, {c[3].x, c[3].y}});
-  }
-  j["boxes"] = boxes;
-  auto circles = nlohmann::ordered_json::array();
-  for (const auto& c : w.circles()) circles.push_back({c.center.x, c.center.y, c.radius});
-  j["circles"] = circles;
-  auto paths = nlohmann::ordered_json::array();
-  for (const auto& d : w.dynamics()) {
-    auto path = nlohmann::ordered_json::array();
-    if (d.kind == sim::dynamic_obstacle::motion::path) {
-      for (const auto& p : d.waypoints) path.push_back({p.x, p.y});
-      if (d.loop && !d.waypoints.empty()) path.push_back({d.waypoints.front().x, d.waypoints.front().y});
-    } else {
-      const auto& a = d.area;
-      path = {{a.min.x, a.min.y}, {a.max.x, a.min.y}, {a.max.x, a.max.y}, {a.min.x, a.max.y}, {a.min.x, a.min.y}};
-    }
-    paths.push_back(path);
-  }
-  j["dynamic_paths"] = paths;
-  const sim::rect b = w.bounds();
-  j["bounds"] = {b.min.x, b.min.y, b.max.x, b.max.y};
-  return j.dump() + "\n";
+  return view::world_json(w).dump() + "\n";  // the run folder's world.json: the live view's /world.json map
 }
 
 void write_trajectory_csv(std::ostream& out, const std::string& arm, std::uint64_t seed,
