@@ -1,6 +1,8 @@
 // Codec vectors: every worked byte example in psos-protocol.md §1 and §4.
 #include <catch2/catch.hpp>
 
+#include <array>
+
 #include "psos_test_util.hpp"
 #include "rprime/psos/commands.hpp"
 #include "rprime/psos/sip.hpp"
@@ -50,7 +52,7 @@ TEST_CASE("int_frame_bytes is encode_int at compile time", "[psos][codec]") {
   static_assert(int_frame_bytes(command::vel, 0) ==
                 std::array<std::uint8_t, int_frame_size>{0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0x00, 0x00, 0x0B, 0x3B});
   for (const command c : {command::vel, command::rvel, command::head, command::setv, command::vel2}) {
-    for (const std::int32_t v : {0, 1, -1, 255, 256, -300, 1000, -1000, max_int_arg, -max_int_arg}) {
+    for (const std::int32_t v : std::array<std::int32_t, 10>{0, 1, -1, 255, 256, -300, 1000, -1000, max_int_arg, -max_int_arg}) {
       const result<frame> f = encode_int(c, v);
       REQUIRE(f.ok());
       const auto w = int_frame_bytes(c, v);
