@@ -89,7 +89,7 @@ void BM_assemble_sensor_set(benchmark::State& st) {
 BENCHMARK(BM_assemble_sensor_set);
 
 bool open_or_skip(benchmark::State& st, socketcan_port& p, node as) {
-  if (p.open_as(as, iface()) == status::ok) return true;
+  if (p.open_as(as, iface()) == core::status::ok) return true;
   st.SkipWithError(p.error_message());
   return false;
 }
@@ -98,13 +98,13 @@ void BM_vcan_frames(benchmark::State& st) {
   socketcan_port tx, rx;
   if (!open_or_skip(st, tx, node::controller) || !open_or_skip(st, rx, node::controller)) return;
   const std::vector<hal::can_frame> frames = sensor_frames(1);  // robot frames: rx's filters pass them
-  fixed_ring<hal::can_frame, 64> ring;
+  core::fixed_ring<hal::can_frame, 64> ring;
   constexpr std::size_t burst = 32;
   std::size_t received = 0;
   for (auto _ : st) {
     std::size_t sent = 0;
     while (sent < burst) {
-      if (tx.send(frames[sent % frames.size()]) == status::ok) {
+      if (tx.send(frames[sent % frames.size()]) == core::status::ok) {
         ++sent;
       } else {
         (void)rx.poll(ring, 0);  // queue full: let the receiver drain
@@ -141,12 +141,12 @@ void BM_vcan_sensor_to_motor(benchmark::State& st) {
   });
   std::vector<double> us;
   std::uint8_t cycle = 0;
-  fixed_ring<hal::can_frame, 32> ring;
+  core::fixed_ring<hal::can_frame, 32> ring;
   for (auto _ : st) {
     ++cycle;
     const auto frames = sensor_frames(cycle);
     for (const auto& f : frames) {
-      while (robot.send(f) == status::would_block) {
+      while (robot.send(f) == core::status::would_block) {
       }
     }
     const auto t0 = std::chrono::steady_clock::now();

@@ -32,12 +32,12 @@ using namespace rprime;
 
 namespace {
 constexpr int n_steps = test::golden_total_steps;
-observation g_obs[n_steps];
-action g_teacher[n_steps];
+core::observation g_obs[n_steps];
+core::action g_teacher[n_steps];
 
 struct transition {
   core::encoded_state s;
-  action a;
+  core::action a;
 };
 std::vector<transition> g_transitions;
 
@@ -49,7 +49,7 @@ bench::float_controller<float> g_float{test::golden_agent_seed};
 // Records the golden scenario's observations (closed loop with the fixed
 // controller) and the transitions the fixed controller saw.
 void record() {
-  test::run_golden_scenario(g_fixed, test::golden_config(), [](int i, const observation& o, action a) {
+  test::run_golden_scenario(g_fixed, test::golden_config(), [](int i, const core::observation& o, core::action a) {
     g_obs[i] = o;
     g_teacher[i] = test::toy_world::teacher(o);
     const core::step_record& r = g_fixed.last();
@@ -62,23 +62,23 @@ void record() {
 }
 
 template <class C>
-void run_schedule(C& c, action* acts) {
+void run_schedule(C& c, core::action* acts) {
   for (int i = 0; i < n_steps; ++i) {
     acts[i] = i < test::golden_teach_steps ? c.teach_step(g_obs[i], g_teacher[i]) : c.learn_step(g_obs[i]);
   }
 }
 
 template <class T>
-void report_agreement(const char* name, bench::float_controller<T>& c, const action* fixed_acts) {
+void report_agreement(const char* name, bench::float_controller<T>& c, const core::action* fixed_acts) {
   c.configure(test::golden_agent_seed);
-  static action acts[n_steps];
+  static core::action acts[n_steps];
   run_schedule(c, acts);
   int same = 0;
   for (int i = 0; i < n_steps; ++i) same += acts[i] == fixed_acts[i] ? 1 : 0;
   double worst = 0;
   for (int s = 0; s < 65; ++s) {
     for (int a = 0; a < 4; ++a) {
-      const double d = std::fabs(g_fixed.value_double(static_cast<std::uint16_t>(s), static_cast<action>(a)) -
+      const double d = std::fabs(g_fixed.value_double(static_cast<std::uint16_t>(s), static_cast<core::action>(a)) -
                                  static_cast<double>(c.value(s, a)));
       worst = d > worst ? d : worst;
     }
@@ -88,12 +88,12 @@ void report_agreement(const char* name, bench::float_controller<T>& c, const act
 }
 
 void check_agreement() {
-  static action fixed_acts[n_steps];
+  static core::action fixed_acts[n_steps];
   g_fixed.reset();
   (void)g_fixed.configure(test::golden_config());
   run_schedule(g_fixed, fixed_acts);
   std::printf("fixed table crc 0x%08X (golden 0x%08X on the closed loop)\n", g_fixed.table_crc(), test::golden_table_crc);
-  static action counters_acts[n_steps];
+  static core::action counters_acts[n_steps];
   g_fixed_counters.reset();
   (void)g_fixed_counters.configure(test::golden_config());
   run_schedule(g_fixed_counters, counters_acts);
@@ -192,7 +192,7 @@ bool write_replayed_table(const char* path) {
   std::fprintf(f, "state,action,value\n");
   for (int s = 0; s < 65; ++s) {
     for (int a = 0; a < 4; ++a) {
-      std::fprintf(f, "%d,%d,%.9g\n", s, a, g_fixed.value_double(static_cast<std::uint16_t>(s), static_cast<action>(a)));
+      std::fprintf(f, "%d,%d,%.9g\n", s, a, g_fixed.value_double(static_cast<std::uint16_t>(s), static_cast<core::action>(a)));
     }
   }
   std::fprintf(f, "rho,,%.12g\n", g_fixed.rho_double());

@@ -57,7 +57,7 @@ class float_controller {
     bool bump;
   };
 
-  [[nodiscard]] encoded encode(const observation& o) const {
+  [[nodiscard]] encoded encode(const core::observation& o) const {
     bool front_valid = false;
     std::uint16_t front = 0;
     for (unsigned d = 1; d <= 5; ++d) {
@@ -73,8 +73,8 @@ class float_controller {
     return {o.bump ? bump_state : (l << 4) | (f << 2) | r, phi, o.bump};
   }
 
-  action learn_step(const observation& o) { return step(encode(o), true, action::forward, false); }
-  action teach_step(const observation& o, action teacher) { return step(encode(o), false, teacher, true); }
+  core::action learn_step(const core::observation& o) { return step(encode(o), true, core::action::forward, false); }
+  core::action teach_step(const core::observation& o, core::action teacher) { return step(encode(o), false, teacher, true); }
 
   [[nodiscard]] T value(int s, int a) const { return table_[s][a]; }
   [[nodiscard]] T rho() const { return rho_; }
@@ -108,7 +108,7 @@ class float_controller {
     return m;
   }
 
-  action step(const encoded& s, bool allow_explore, action forced, bool use_forced) {
+  core::action step(const encoded& s, bool allow_explore, core::action forced, bool use_forced) {
     if (has_prev_) {
       const T r = s.bump ? T(-700) : reward_[static_cast<int>(prev_action_)];
       const T rp = r * s.phi;
@@ -128,11 +128,11 @@ class float_controller {
       if (table_[s.state][a] == best) ties[n++] = a;
     }
     // cppcheck-suppress shiftTooManyBits ; the product is 64-bit (std::uint64_t{u_tie} * n)
-    action act = static_cast<action>(ties[(std::uint64_t{u_tie} * n) >> 32]);
+    core::action act = static_cast<core::action>(ties[(std::uint64_t{u_tie} * n) >> 32]);
     if (use_forced) {
       act = forced;
     } else if (allow_explore && u_explore < epsilon_threshold_) {
-      act = static_cast<action>(u_action >> 30);
+      act = static_cast<core::action>(u_action >> 30);
     }
     prev_state_ = s.state;
     prev_action_ = act;
@@ -154,7 +154,7 @@ class float_controller {
   core::rng_stream action_rng_{};
   core::rng_stream tie_rng_{};
   int prev_state_ = 0;
-  action prev_action_ = action::forward;
+  core::action prev_action_ = core::action::forward;
   bool has_prev_ = false;
 };
 

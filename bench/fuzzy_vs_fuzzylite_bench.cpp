@@ -50,7 +50,7 @@ using namespace rprime;
 
 namespace {
 constexpr int n_obs = 4096;  // a power of two
-observation g_obs[n_obs];
+core::observation g_obs[n_obs];
 
 const char* const term_names[4] = {"nearest", "near", "far", "farthest"};
 const char* const input_names[3] = {"left", "front", "right"};
@@ -120,7 +120,7 @@ int index_of_term(const fl::Term* t, const fl_model& m, int v) {
   return -1;
 }
 
-double front_min(const observation& o) {
+double front_min(const core::observation& o) {
   std::uint16_t f = o.range_mm[1];
   for (int d = 2; d <= 5; ++d) f = o.range_mm[d] < f ? o.range_mm[d] : f;
   return f;
@@ -132,7 +132,7 @@ fl_encoded finish(fl_encoded e) {
   return e;
 }
 
-fl_encoded encode_highest(const fl_model& m, const observation& o) {
+fl_encoded encode_highest(const fl_model& m, const core::observation& o) {
   const double x[3] = {static_cast<double>(o.range_mm[0]), front_min(o), static_cast<double>(o.range_mm[6])};
   fl_encoded e;
   for (int v = 0; v < 3; ++v) {
@@ -144,7 +144,7 @@ fl_encoded encode_highest(const fl_model& m, const observation& o) {
   return finish(e);
 }
 
-fl_encoded encode_terms(const fl_model& m, const observation& o) {
+fl_encoded encode_terms(const fl_model& m, const core::observation& o) {
   const double x[3] = {static_cast<double>(o.range_mm[0]), front_min(o), static_cast<double>(o.range_mm[6])};
   fl_encoded e;
   for (int v = 0; v < 3; ++v) {
@@ -161,7 +161,7 @@ fl_encoded encode_terms(const fl_model& m, const observation& o) {
   return finish(e);
 }
 
-fl_encoded encode_engine(fl_model& m, const observation& o) {
+fl_encoded encode_engine(fl_model& m, const core::observation& o) {
   m.in[0]->setValue(o.range_mm[0]);
   m.in[1]->setValue(front_min(o));
   m.in[2]->setValue(o.range_mm[6]);
@@ -198,7 +198,7 @@ bool same(const core::encoded_state& a, const core::encoded_state& b) {
 template <class Encode>
 double worst_difference(const char* name, Encode&& encode) {
   double worst = 0;
-  for (const observation& o : g_obs) {
+  for (const core::observation& o : g_obs) {
     const core::encoded_state r = g_enc.encode(o);
     const core::state_phi lean = g_enc.encode_state(o);
     if (lean.state != r.state || lean.phi != r.phi) return -1;
@@ -224,7 +224,7 @@ double worst_difference(const char* name, Encode&& encode) {
 
 void fill_observations() {
   core::rng_stream rng(7, 3);
-  for (observation& o : g_obs) {
+  for (core::observation& o : g_obs) {
     for (auto& mm : o.range_mm) mm = static_cast<std::uint16_t>(rng.next() % 6001u);
     o.valid_mask = 0x7F;
     o.bump = false;
@@ -340,19 +340,19 @@ template <class Encode>
   return sum;
 }
 [[gnu::noinline]] unsigned profile_state_table(long n) {
-  return encode_loop([](const observation& o) { return g_enc.encode_state(o); }, n);
+  return encode_loop([](const core::observation& o) { return g_enc.encode_state(o); }, n);
 }
 [[gnu::noinline]] unsigned profile_state_computing(long n) {
-  return encode_loop([](const observation& o) { return g_computing.encode_state(o); }, n);
+  return encode_loop([](const core::observation& o) { return g_computing.encode_state(o); }, n);
 }
 [[gnu::noinline]] unsigned profile_encode_table(long n) {
-  return encode_loop([](const observation& o) { return g_enc.encode(o); }, n);
+  return encode_loop([](const core::observation& o) { return g_enc.encode(o); }, n);
 }
 [[gnu::noinline]] unsigned profile_encode_computing(long n) {
-  return encode_loop([](const observation& o) { return g_computing.encode(o); }, n);
+  return encode_loop([](const core::observation& o) { return g_computing.encode(o); }, n);
 }
 [[gnu::noinline]] unsigned profile_loop(long n) {
-  return encode_loop([](const observation& o) { return core::state_phi{o.range_mm[0], core::q16::one(), o.bump}; }, n);
+  return encode_loop([](const core::observation& o) { return core::state_phi{o.range_mm[0], core::q16::one(), o.bump}; }, n);
 }
 }  // namespace
 
@@ -373,9 +373,9 @@ int main(int argc, char** argv) {
   argc = out;
   fill_observations();
   build_model(g_model);
-  const double d_highest = worst_difference("highestMembership", [](const observation& o) { return encode_highest(g_model, o); });
-  const double d_terms = worst_difference("membership", [](const observation& o) { return encode_terms(g_model, o); });
-  const double d_engine = worst_difference("Engine::process", [](const observation& o) { return encode_engine(g_model, o); });
+  const double d_highest = worst_difference("highestMembership", [](const core::observation& o) { return encode_highest(g_model, o); });
+  const double d_terms = worst_difference("membership", [](const core::observation& o) { return encode_terms(g_model, o); });
+  const double d_engine = worst_difference("Engine::process", [](const core::observation& o) { return encode_engine(g_model, o); });
   std::printf("agreement over %d observations (classes and state equal; worst degree/phi difference, limit %.6f):\n"
               "  highestMembership %.3g, per-term membership %.3g, Engine::process %.3g\n",
               n_obs, 1.0 / 1024, d_highest, d_terms, d_engine);

@@ -103,13 +103,13 @@ void write_all(posix::pty_pair& robot, const psos::frame& f) {
 
 void sip_to_motion_latency_pty(benchmark::State& state) {
   posix::pty_pair robot;
-  if (robot.open() != status::ok) {
+  if (robot.open() != core::status::ok) {
     state.SkipWithError("cannot open a pty");
     return;
   }
   posix::steady_clock clock;
   posix::serial_port port;
-  if (port.open(robot.slave_path()) != status::ok) {
+  if (port.open(robot.slave_path()) != core::status::ok) {
     state.SkipWithError("cannot open the pty slave");
     return;
   }

@@ -29,9 +29,9 @@ world must_open(const char* name) {
 void step(simulator& sim) {
   const sonar_scan s = sim.sense();
   const std::uint16_t front = std::min({s.range_mm[2], s.range_mm[3], s.range_mm[4]});
-  sim.command(sim.bumped() ? rprime::action::backward
-              : front < 600 ? rprime::action::spin_left
-                            : rprime::action::forward);
+  sim.command(sim.bumped() ? rprime::core::action::backward
+              : front < 600 ? rprime::core::action::spin_left
+                            : rprime::core::action::forward);
   benchmark::DoNotOptimize(sim.advance(100));
 }
 

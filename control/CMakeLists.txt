@@ -3,7 +3,7 @@ rprime_add_library(rprime_control ALIAS control FREESTANDING
   SOURCES src/loop.cpp src/safety_reflex.cpp
   PUBLIC rprime::hal rprime::core)
 
-# A hosted definition of rprime::panic (reason to stderr, then abort()):
+# A hosted definition of rprime::core::panic (reason to stderr, then abort()):
 # for host programs and for test binaries, also under newlib with
 # semihosting. Firmware defines its own (stop the motors, reset).
 add_library(rprime_panic_host OBJECT src/panic_host.cpp)  # objects: always linked, any order

@@ -13,7 +13,7 @@ fixed_result run_fixed_counters(const cortex_m::insn_counter& counter) {
   core::agent_config cfg{};
   cfg.seed = seed;
   fixed_result r;
-  if (c->configure(cfg) == status::ok) {
+  if (c->configure(cfg) == core::status::ok) {
     r.s = run("fixed-counters", *c, counter, false);
     r.ok = c->table_crc() == g_full_crc && c->rho_raw().raw == g_full_rho_raw;
   }

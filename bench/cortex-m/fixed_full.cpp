@@ -14,7 +14,7 @@ std::int64_t g_full_rho_raw = 0;
 fixed_result run_fixed_full(const cortex_m::insn_counter& counter) {
   core::agent_config cfg{};
   cfg.seed = seed;
-  if (g_fixed.configure(cfg) != status::ok) return {};
+  if (g_fixed.configure(cfg) != core::status::ok) return {};
   fixed_result r;
   r.s = run("fixed", g_fixed, counter, true);
   g_full_crc = g_fixed.table_crc();

@@ -35,10 +35,10 @@ extern std::uint8_t g_fixed_actions[learn_steps / 4];
 inline constexpr std::size_t turn_bytes = 2304;
 extern unsigned char g_turn[turn_bytes];
 
-inline action fixed_action(std::uint32_t i) {
-  return static_cast<action>((g_fixed_actions[i / 4] >> (2 * (i % 4))) & 3u);
+inline core::action fixed_action(std::uint32_t i) {
+  return static_cast<core::action>((g_fixed_actions[i / 4] >> (2 * (i % 4))) & 3u);
 }
-inline void record_fixed_action(std::uint32_t i, action a) {
+inline void record_fixed_action(std::uint32_t i, core::action a) {
   g_fixed_actions[i / 4] =
       static_cast<std::uint8_t>(g_fixed_actions[i / 4] | (static_cast<unsigned>(a) << (2 * (i % 4))));
 }
@@ -51,14 +51,14 @@ stats run(const char* name, C& c, const cortex_m::insn_counter& counter, bool re
   namespace console = rprime::cortex_m::console;
   core::rng_stream world{seed, 7u};
   for (std::uint32_t i = 0; i < teach_steps; ++i) {
-    const observation o = probe::next_observation(world);
+    const core::observation o = probe::next_observation(world);
     (void)c.teach_step(o, probe::teacher(o));
   }
   stats s;
   for (std::uint32_t i = 0; i < learn_steps; ++i) {
-    const observation o = probe::next_observation(world);
+    const core::observation o = probe::next_observation(world);
     const std::uint32_t t0 = cortex_m::insn_counter::now();
-    const action a = c.learn_step(o);
+    const core::action a = c.learn_step(o);
     const std::uint32_t t1 = cortex_m::insn_counter::now();
     const std::uint32_t n = counter.instructions(cortex_m::insn_counter::ticks(t0, t1));
     s.min = n < s.min ? n : s.min;

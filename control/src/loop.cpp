@@ -2,14 +2,14 @@
 
 namespace rprime::control {
 
-status loop_base::halt() {
+core::status loop_base::halt() {
   ++counters_.stops;
   driving_ = false;
   agent_->reset_episode();
   return motor_->stop();
 }
 
-void loop_base::fail(status s) {
+void loop_base::fail(core::status s) {
   last_.result = s;
   if (driving_) {
     ++counters_.outages;
@@ -17,25 +17,25 @@ void loop_base::fail(status s) {
   }
 }
 
-status loop_base::begin_tick() {
+core::status loop_base::begin_tick() {
   ++counters_.ticks;
   last_ = tick_record{};
   last_.time_ms = clock_->now_ms();
 
-  observation obs{};
+  core::observation obs{};
   const std::uint8_t channels = sonar_->channel_count();
-  status failure = status::ok;
+  core::status failure = core::status::ok;
   std::uint32_t stale = 0;
   std::uint32_t invalid = 0;
   std::uint32_t unread = 0;
   bool any_reported = false;  // some disc has a reading (valid or not) with an age
   hal::millis freshest_ms = 0;
-  for (std::uint8_t d = 0; d < sonar_count; ++d) {
+  for (std::uint8_t d = 0; d < core::sonar_count; ++d) {
     if (d >= channels) {
       ++invalid;
       continue;
     }
-    const result<hal::sonar_reading> r = sonar_->read(d);
+    const core::result<hal::sonar_reading> r = sonar_->read(d);
     if (!r.ok()) {
       failure = r.error();
       break;
@@ -57,17 +57,17 @@ status loop_base::begin_tick() {
       obs.valid_mask = static_cast<std::uint8_t>(obs.valid_mask | (1u << d));
     }
   }
-  if (failure == status::ok) {
-    const result<hal::bump_state> b = bump_->read();
+  if (failure == core::status::ok) {
+    const core::result<hal::bump_state> b = bump_->read();
     if (b.ok()) {
       obs.bump = b.value().any();
     } else {
       failure = b.error();
     }
   }
-  if (failure != status::ok) {
+  if (failure != core::status::ok) {
     ++counters_.read_failures;
-    if (failure == status::link_down) ++counters_.link_down;
+    if (failure == core::status::link_down) ++counters_.link_down;
     fail(failure);
     return failure;
   }
@@ -85,17 +85,17 @@ status loop_base::begin_tick() {
     }
     if (refused != nullptr) {
       ++*refused;
-      fail(status::timeout);
-      return status::timeout;
+      fail(core::status::timeout);
+      return core::status::timeout;
     }
   }
-  return status::ok;
+  return core::status::ok;
 }
 
-status loop_base::finish_tick(action a) {
+core::status loop_base::finish_tick(core::action a) {
   last_.step = agent_->last();
-  const status s = motor_->drive(a);
-  if (s != status::ok) {
+  const core::status s = motor_->drive(a);
+  if (s != core::status::ok) {
     ++counters_.drive_failures;
     fail(s);
     return s;
@@ -103,7 +103,7 @@ status loop_base::finish_tick(action a) {
   driving_ = true;
   last_.stepped = true;
   ++counters_.steps;
-  return status::ok;
+  return core::status::ok;
 }
 
 }  // namespace rprime::control

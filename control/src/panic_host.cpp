@@ -1,14 +1,14 @@
-// Host definition of rprime::panic: reason to stderr, then abort().
+// Host definition of rprime::core::panic: reason to stderr, then abort().
 #include <cstdio>
 #include <cstdlib>
 
 #include "rprime/core/status.hpp"
 
-namespace rprime {
+namespace rprime::core {
 
 [[noreturn]] void panic(const char* reason) {
   std::fprintf(stderr, "rprime panic: %s\n", reason != nullptr ? reason : "(no reason)");
   std::abort();
 }
 
-}  // namespace rprime
+}  // namespace rprime::core

@@ -35,8 +35,8 @@ bool safety_reflex::blocking() const {
 
 std::uint8_t safety_reflex::sonar_tap::do_channel_count() const { return r_->real_sonar_->channel_count(); }
 
-result<hal::sonar_reading> safety_reflex::sonar_tap::do_read(std::uint8_t channel) {
-  const result<hal::sonar_reading> rd = r_->real_sonar_->read(channel);
+core::result<hal::sonar_reading> safety_reflex::sonar_tap::do_read(std::uint8_t channel) {
+  const core::result<hal::sonar_reading> rd = r_->real_sonar_->read(channel);
   if (rd.ok() && channel < max_channels) {
     const hal::sonar_reading& v = rd.value();
     // The reading was taken age_ms before now: remember when, so front_mm() ages it.
@@ -47,8 +47,8 @@ result<hal::sonar_reading> safety_reflex::sonar_tap::do_read(std::uint8_t channe
   return rd;
 }
 
-result<hal::bump_state> safety_reflex::bump_tap::do_read() {
-  const result<hal::bump_state> b = r_->real_bump_->read();
+core::result<hal::bump_state> safety_reflex::bump_tap::do_read() {
+  const core::result<hal::bump_state> b = r_->real_bump_->read();
   if (!b.ok()) return b;
   if (b.value().any()) {
     r_->bump_seen_ = true;
@@ -67,7 +67,7 @@ result<hal::bump_state> safety_reflex::bump_tap::do_read() {
   return b;
 }
 
-status safety_reflex::motor_gate::do_set_velocity(hal::velocity cmd) {
+core::status safety_reflex::motor_gate::do_set_velocity(hal::velocity cmd) {
   safety_reflex& r = *r_;
   ++r.counters_.commands;
   if (cmd.v_mm_s > 0 && r.blocking()) {
@@ -89,6 +89,6 @@ status safety_reflex::motor_gate::do_set_velocity(hal::velocity cmd) {
   return r.real_motor_->set_velocity(cmd);
 }
 
-status safety_reflex::motor_gate::do_stop() { return r_->real_motor_->stop(); }
+core::status safety_reflex::motor_gate::do_stop() { return r_->real_motor_->stop(); }
 
 }  // namespace rprime::control

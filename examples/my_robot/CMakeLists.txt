@@ -13,6 +13,6 @@ find_package(rprime 0.1 REQUIRED COMPONENTS core hal control)
 add_executable(my_robot src/main.cpp src/rover.cpp src/rover_hal.cpp src/panic.cpp)
 target_include_directories(my_robot PRIVATE include)
 # rprime::control brings rprime::hal and rprime::core. src/panic.cpp defines
-# rprime::panic, so rprime::panic_host is not linked.
+# rprime::core::panic, so rprime::panic_host is not linked.
 target_link_libraries(my_robot PRIVATE rprime::control rprime::core)
 target_compile_options(my_robot PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wold-style-cast)

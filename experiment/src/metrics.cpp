@@ -35,7 +35,7 @@ bool metrics_recorder::on_step(const step_event& e) {
   ++t.steps;
   t.collisions += e.bump_after ? 1 : 0;
   t.contacts += contact ? 1 : 0;
-  t.forward += e.act == action::forward ? 1 : 0;
+  t.forward += e.act == core::action::forward ? 1 : 0;
   t.explored += e.rec->explored && e.ph == phase::learn ? 1 : 0;
   t.distance_mm += e.moved_mm;
   t.phi_sum += phi;
@@ -50,7 +50,7 @@ bool metrics_recorder::on_step(const step_event& e) {
   open_.step_end = e.step + 1;
   open_.collisions += e.bump_after ? 1 : 0;
   open_.contacts += contact ? 1 : 0;
-  open_.forward += e.act == action::forward ? 1 : 0;
+  open_.forward += e.act == core::action::forward ? 1 : 0;
   open_.distance_mm += e.moved_mm;
   open_.rho = rho;
   open_phi_sum_ += phi;
@@ -92,9 +92,9 @@ bool eval_recorder::on_step(const step_event& e) {
   prev_bump_ = e.bump_after;
   ep_.collisions += e.bump_after ? 1 : 0;
   ep_.contacts += contact ? 1 : 0;
-  ep_.forward += e.act == action::forward ? 1 : 0;
-  const bool reversal = (e.act == action::spin_left && prev_act_ == action::spin_right) ||
-                        (e.act == action::spin_right && prev_act_ == action::spin_left);
+  ep_.forward += e.act == core::action::forward ? 1 : 0;
+  const bool reversal = (e.act == core::action::spin_left && prev_act_ == core::action::spin_right) ||
+                        (e.act == core::action::spin_right && prev_act_ == core::action::spin_left);
   ep_.dither += has_prev_act_ && reversal ? 1 : 0;
   prev_act_ = e.act;
   has_prev_act_ = true;

@@ -162,11 +162,11 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
   auto ctrl = std::make_unique<controller>(spec.encoder);
   core::agent_config ac = spec.agent;
   ac.seed = agent_seed(spec.seed);
-  if (ctrl->configure(ac) != status::ok) {
+  if (ctrl->configure(ac) != core::status::ok) {
     out.error = std::string("agent configuration: ") + core::describe_invalid(ac);
     return out;
   }
-  if (ctrl->configure_bands(spec.bands) != status::ok) {
+  if (ctrl->configure_bands(spec.bands) != core::status::ok) {
     out.error = std::string("band configuration: ") + core::describe_invalid(spec.bands);
     return out;
   }

@@ -6,7 +6,7 @@
 namespace rprime::host {
 namespace {
 
-action ask_teacher(void* ctx, const observation& obs) { return static_cast<action_source*>(ctx)->next(obs); }
+core::action ask_teacher(void* ctx, const core::observation& obs) { return static_cast<action_source*>(ctx)->next(obs); }
 
 }  // namespace
 
@@ -52,17 +52,17 @@ phase_result session::run(phase ph, std::uint64_t steps, step_sink* sink, action
     if (interrupted()) return stop(stop_reason::interrupted);
     if (ph == phase::teacher && teacher->finished()) return stop(stop_reason::source_ended);
     const double odo_before = truth != nullptr ? truth->odometry_mm() : 0.0;
-    status s = status::ok;
+    core::status s = core::status::ok;
     switch (ph) {
       case phase::teacher: s = loop_.tick_teach(ask_teacher, teacher); break;
       case phase::learn: s = loop_.tick_learn(); break;
       case phase::eval:
       case phase::run: s = loop_.tick_eval(); break;
     }
-    const status paced = link_->next_period();
-    if (paced != status::ok && interrupted()) return stop(stop_reason::interrupted);
-    if (paced != status::ok) return stop(stop_reason::link_down, std::string("robot link: ") + to_string(paced));
-    if (s != status::ok) {
+    const core::status paced = link_->next_period();
+    if (paced != core::status::ok && interrupted()) return stop(stop_reason::interrupted);
+    if (paced != core::status::ok) return stop(stop_reason::link_down, std::string("robot link: ") + to_string(paced));
+    if (s != core::status::ok) {
       if (++failed >= max_failed_) {
         return stop(stop_reason::link_down, std::string("sensors or motor failing for ") + std::to_string(failed) +
                                                 " periods (last: " + to_string(s) + ")");

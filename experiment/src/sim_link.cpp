@@ -23,10 +23,10 @@ class sim_link final : public robot_link {
   hal::bump& bump() override { return hal_.bump(); }
   const hal::clock& clock() const override { return hal_.clock(); }
 
-  status next_period() override {
-    if (closed_) return status::link_down;
+  core::status next_period() override {
+    if (closed_) return core::status::link_down;
     hal_.tick();
-    return status::ok;
+    return core::status::ok;
   }
   void close() override {
     if (closed_) return;

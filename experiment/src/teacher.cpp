@@ -5,7 +5,7 @@
 namespace rprime::host {
 namespace {
 
-std::uint16_t range_of(const observation& obs, int i) {
+std::uint16_t range_of(const core::observation& obs, int i) {
   return (obs.valid_mask >> i) & 1u ? obs.range_mm[i] : std::uint16_t{5000};
 }
 
@@ -25,7 +25,7 @@ void reactive_teacher::start_turn(std::int8_t direction) {
   best_front_ = 0;
 }
 
-action reactive_teacher::choose(const observation& obs) {
+core::action reactive_teacher::choose(const core::observation& obs) {
   std::uint16_t front = 5000;
   for (int i = 1; i <= 5; ++i) front = std::min(front, range_of(obs, i));
   // Openness of each side: the nearest of the side disc and its two front
@@ -42,7 +42,7 @@ action reactive_teacher::choose(const observation& obs) {
   if (backing_off_ > 0) {
     --backing_off_;
     if (backing_off_ == 0) start_turn(away);
-    return action::backward;
+    return core::action::backward;
   }
   const bool escaping = escaping_ > 0;
   if (escaping) --escaping_;
@@ -56,17 +56,17 @@ action reactive_teacher::choose(const observation& obs) {
     if (clear || best_after_full_turn) {
       if (!clear) escaping_ = config_.escape_steps;
       turning_ = 0;
-      return action::forward;
+      return core::action::forward;
     }
     best_front_ = std::max(best_front_, front);
-    return turning_ > 0 ? action::spin_left : action::spin_right;
+    return turning_ > 0 ? core::action::spin_left : core::action::spin_right;
   }
   if (front < front_limit || side_close) {
     start_turn(away);
     best_front_ = front;
-    return turning_ > 0 ? action::spin_left : action::spin_right;
+    return turning_ > 0 ? core::action::spin_left : core::action::spin_right;
   }
-  return action::forward;
+  return core::action::forward;
 }
 
 }  // namespace rprime::host

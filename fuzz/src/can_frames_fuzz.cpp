@@ -20,7 +20,7 @@ namespace {
 using namespace rprime;
 using rprime::fuzz::check;
 
-result<hal::can_frame> reencode(const can::message& m) {
+core::result<hal::can_frame> reencode(const can::message& m) {
   switch (m.k) {
     case can::kind::stop: return can::encode(m.stop);
     case can::kind::motor_cmd: return can::encode(m.motor);
@@ -29,7 +29,7 @@ result<hal::can_frame> reencode(const can::message& m) {
     case can::kind::robot_status: return can::encode_robot_status(m.status);
     case can::kind::controller_status: return can::encode_controller_status(m.status);
   }
-  return status::invalid_argument;
+  return core::status::invalid_argument;
 }
 
 }  // namespace
@@ -44,18 +44,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   hal::millis now = 0;
   for (std::size_t off = 0; off + fuzz::can_record_size <= size; off += fuzz::can_record_size, now += 10) {
     const hal::can_frame f = fuzz::can_record(data + off);
-    const result<can::message> m = can::decode(f);
+    const core::result<can::message> m = can::decode(f);
     if (!m.ok()) {
       const can::rx_counters before = rx;
       rx.count_error(m.error(), f);
       ++failures;
       check(rx.rejected() + rx.error_frames == before.rejected() + before.error_frames + 1,
             "a decode failure was not counted exactly once");
-      if (f.error) check(m.error() == status::bus_error, "an error frame decoded as something else");
+      if (f.error) check(m.error() == core::status::bus_error, "an error frame decoded as something else");
       continue;
     }
     check(!f.error && !f.extended, "an error frame or an extended id decoded");
-    const result<hal::can_frame> back = reencode(m.value());
+    const core::result<hal::can_frame> back = reencode(m.value());
     check(back.ok(), "a decoded message does not encode");
     const hal::can_frame& g = back.value();
     check(g.id == f.id && g.dlc == f.dlc && !g.extended && !g.error, "re-encoded frame has another id or DLC");

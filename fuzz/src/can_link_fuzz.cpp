@@ -38,7 +38,7 @@ struct sent_watch {
   void scan(const std::vector<hal::can_frame>& sent) {
     motion = stop_lost = zero_motor = false;
     for (; seen < sent.size(); ++seen) {
-      const result<can::message> m = can::decode(sent[seen]);
+      const core::result<can::message> m = can::decode(sent[seen]);
       check(m.ok(), "the link sent a frame that does not decode");
       const can::message& v = m.value();
       if (v.k == can::kind::motor_cmd) {
@@ -89,9 +89,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             const auto v = static_cast<std::int16_t>(s.u16());
             const auto w = static_cast<std::int16_t>(s.u16());
             const std::uint32_t motor_before = link.stats().motor_frames;
-            const status st = link.motor().set_velocity({v, w});
+            const core::status st = link.motor().set_velocity({v, w});
             if (!link.link_up()) {
-              check(st == status::link_down, "set_velocity accepted while the link is down");
+              check(st == core::status::link_down, "set_velocity accepted while the link is down");
               check(link.stats().motor_frames == motor_before, "set_velocity sent a motor_cmd while the link is down");
             }
             motion_allowed = link.link_up();
@@ -101,31 +101,31 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             (void)link.motor().stop();
             break;
           case 2: {
-            const status st = link.send_action(static_cast<action>(s.u8() % action_count));
-            if (!link.link_up()) check(st == status::link_down, "send_action accepted while the link is down");
+            const core::status st = link.send_action(static_cast<core::action>(s.u8() % core::action_count));
+            if (!link.link_up()) check(st == core::status::link_down, "send_action accepted while the link is down");
             motion_allowed = link.link_up();
             break;
           }
           case 3: {
             for (std::uint8_t d = 0; d < link.sonar().channel_count(); ++d) {
-              const result<hal::sonar_reading> rd = link.sonar().read(d);
+              const core::result<hal::sonar_reading> rd = link.sonar().read(d);
               check(rd.ok() == link.link_up(), "sonar read and link state disagree");
               if (rd.ok()) check(rd.value().age_ms < link.config().link_timeout_ms, "sonar reading older than the timeout");
             }
-            const result<hal::bump_state> b = link.bump().read();
+            const core::result<hal::bump_state> b = link.bump().read();
             check(b.ok() == link.link_up(), "bump read and link state disagree");
             break;
           }
           case 4:
-            port.poll_reply = port.poll_reply == status::ok ? status::bus_error : status::ok;
+            port.poll_reply = port.poll_reply == core::status::ok ? core::status::bus_error : core::status::ok;
             break;
           case 5:
-            port.send_reply = port.send_reply == status::ok ? status::bus_error : status::ok;
+            port.send_reply = port.send_reply == core::status::ok ? core::status::bus_error : core::status::ok;
             break;
           case 6: {
-            const result<std::uint8_t> w = link.wait_sensors(s.u8());
-            check(w.ok() || w.error() == status::timeout || w.error() == status::link_down ||
-                      w.error() == status::bus_error,
+            const core::result<std::uint8_t> w = link.wait_sensors(s.u8());
+            check(w.ok() || w.error() == core::status::timeout || w.error() == core::status::link_down ||
+                      w.error() == core::status::bus_error,
                   "wait_sensors returned an undocumented status");
             break;
           }
@@ -141,7 +141,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (sent.motion) check(motion_allowed, "motion sent outside a motor command while the link is up");
     if (link.stats().link_losses != losses) {
       check(was_up && !link.link_up(), "a link loss counted without the link going down");
-      if (port.send_reply == status::ok) {
+      if (port.send_reply == core::status::ok) {
         check(sent.stop_lost && sent.zero_motor, "a link loss without a stop frame and a zero motor_cmd");
       }
     }

@@ -65,8 +65,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         clock.advance(r.advance_ms);
         break;
       case fuzz::script::kind::action:
-        if (r.action == 0) port.poll_reply = port.poll_reply == status::ok ? status::bus_error : status::ok;
-        if (r.action == 1) port.send_reply = port.send_reply == status::ok ? status::bus_error : status::ok;
+        if (r.action == 0) port.poll_reply = port.poll_reply == core::status::ok ? core::status::bus_error : core::status::ok;
+        if (r.action == 1) port.send_reply = port.send_reply == core::status::ok ? core::status::bus_error : core::status::ok;
         break;
       case fuzz::script::kind::end:
         break;
@@ -80,7 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (robot.cycle_due()) (void)robot.step_and_publish();
 
     for (; seen < port.sent.size(); ++seen) {
-      const result<can::message> m = can::decode(port.sent[seen]);
+      const core::result<can::message> m = can::decode(port.sent[seen]);
       check(m.ok(), "the robot sent a frame that does not decode");
       const can::kind k = m.value().k;
       check(k == can::kind::sonar || k == can::kind::bump || k == can::kind::robot_status,

@@ -29,7 +29,7 @@ namespace {
 using namespace rprime;
 using rprime::fuzz::check;
 using ctrl_t = core::paper_controller;
-constexpr std::size_t table_bytes = std::size_t{ctrl_t::state_count} * action_count * 4;
+constexpr std::size_t table_bytes = std::size_t{ctrl_t::state_count} * core::action_count * 4;
 
 std::uint16_t le16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
 
@@ -38,10 +38,10 @@ void put_le32(std::uint8_t* p, std::uint32_t v) {
 }
 
 // A deterministic walk through sonar ranges for the steps after a load.
-observation observation_at(std::uint32_t k) {
-  observation o;
+core::observation observation_at(std::uint32_t k) {
+  core::observation o;
   std::uint32_t x = k * 2654435761u + 12345u;
-  for (std::uint8_t d = 0; d < sonar_count; ++d) {
+  for (std::uint8_t d = 0; d < core::sonar_count; ++d) {
     x = x * 1664525u + 1013904223u;
     o.range_mm[d] = static_cast<std::uint16_t>(100 + (x >> 16) % 5200);
   }
@@ -71,12 +71,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static ctrl_t c;  // 1.5 KB; reset per input
   c.reset();
   const std::uint32_t crc_before = c.table_crc();
-  const result<core::image_info> info = core::inspect_image<ctrl_t::encoder_type>(img.data(), img.size());
-  const status st = core::load_image(c, img.data(), img.size());
-  check(info.ok() == (st == status::ok), "inspect_image and load_image disagree");
+  const core::result<core::image_info> info = core::inspect_image<ctrl_t::encoder_type>(img.data(), img.size());
+  const core::status st = core::load_image(c, img.data(), img.size());
+  check(info.ok() == (st == core::status::ok), "inspect_image and load_image disagree");
   if (!info.ok()) {
     check(info.error() == st, "inspect_image and load_image report different errors");
-    check(st == status::truncated || st == status::corrupt || st == status::mismatch,
+    check(st == core::status::truncated || st == core::status::corrupt || st == core::status::mismatch,
           "load_image returned an undocumented status");
     check(c.table_crc() == crc_before && c.rho_raw().raw == 0, "a failed load changed the controller");
   } else {
@@ -84,7 +84,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check(info.value().size == header_in + table_bytes + 4 && img.size() >= info.value().size,
           "a loaded image has another size than its header implies");
     std::vector<std::uint8_t> out(core::image_size_max<ctrl_t::encoder_type>());
-    const result<std::size_t> n = core::save_image(c, 0, out.data(), out.size());
+    const core::result<std::size_t> n = core::save_image(c, 0, out.data(), out.size());
     check(n.ok(), "save_image failed after a load");
     const std::size_t header_out = le16(out.data() + 6);
     check(n.value() == header_out + table_bytes + 4, "a saved image has another size than its header implies");
@@ -93,9 +93,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           "load then save changed the table");
     check(core::inspect_image<ctrl_t::encoder_type>(out.data(), n.value()).ok(), "a saved image does not inspect");
     for (std::uint32_t k = 0; k < 64; ++k) {
-      const observation o = observation_at(k);
-      const action a = (k & 1) != 0 ? c.learn_step(o) : c.eval_step(o);
-      check(static_cast<std::uint8_t>(a) < action_count, "the controller chose an action out of range");
+      const core::observation o = observation_at(k);
+      const core::action a = (k & 1) != 0 ? c.learn_step(o) : c.eval_step(o);
+      check(static_cast<std::uint8_t>(a) < core::action_count, "the controller chose an action out of range");
     }
   }
 

@@ -47,7 +47,7 @@ struct wire_watch {
   void on(const psos::packet_view& v) {
     const auto c = static_cast<psos::command>(v.type);
     if (c != psos::command::vel && c != psos::command::rvel) return;
-    const result<std::int32_t> a = psos::decode_int_arg(v);
+    const core::result<std::int32_t> a = psos::decode_int_arg(v);
     check(a.ok(), "the client sent VEL/RVEL without a valid int argument");
     // Pioneer AT limits (the larger profile): the HAL clamps every command.
     check(c == psos::command::vel ? a.value() >= -500 && a.value() <= 500 : a.value() >= -100 && a.value() <= 100,
@@ -94,18 +94,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             const auto v = static_cast<std::int16_t>(s.u16());
             const auto w = static_cast<std::int16_t>(s.u16());
             const std::size_t before = stream.sent.size();
-            const status st = bot.motors().set_velocity({v, w});
-            check(was_connected || st == status::link_down, "motor accepted a command while not connected");
-            if (st == status::link_down) check(stream.sent.size() == before, "motor wrote bytes while not connected");
+            const core::status st = bot.motors().set_velocity({v, w});
+            check(was_connected || st == core::status::link_down, "motor accepted a command while not connected");
+            if (st == core::status::link_down) check(stream.sent.size() == before, "motor wrote bytes while not connected");
             expect_motion_ok = was_connected;
             break;
           }
           case 1: {
             const bool was_connected = c.connected();
             const std::size_t before = stream.sent.size();
-            const status st = bot.motors().stop();
+            const core::status st = bot.motors().stop();
             if (!was_connected) {
-              check(st == status::link_down && stream.sent.size() == before, "stop() wrote bytes while not connected");
+              check(st == core::status::link_down && stream.sent.size() == before, "stop() wrote bytes while not connected");
             }
             break;
           }
@@ -128,14 +128,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           case 5: {
             hal::sonar& son = bot.sonars();
             for (std::uint8_t d = 0; d < son.channel_count(); ++d) {
-              const result<hal::sonar_reading> rd = son.read(d);
-              check(c.connected() == (rd.error() != status::link_down), "sonar read and link state disagree");
+              const core::result<hal::sonar_reading> rd = son.read(d);
+              check(c.connected() == (rd.error() != core::status::link_down), "sonar read and link state disagree");
               if (rd.ok() && rd.value().valid) {
                 check(rd.value().age_ms < 0x80000000u, "sonar reading stamped in the future");
               }
             }
-            check(son.read(son.channel_count()).error() == status::out_of_range, "sonar read past the last disc");
-            const result<hal::bump_state> b = bot.bumper().read();
+            check(son.read(son.channel_count()).error() == core::status::out_of_range, "sonar read past the last disc");
+            const core::result<hal::bump_state> b = bot.bumper().read();
             check(c.connected() == b.ok(), "bump read and link state disagree");
             break;
           }
@@ -143,10 +143,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             std::uint8_t order[8];
             const std::uint8_t n = static_cast<std::uint8_t>(s.u8() % 9);
             for (std::uint8_t i = 0; i < n; ++i) order[i] = s.u8();
-            const result<psos::frame> f = psos::polling(order, n);
+            const core::result<psos::frame> f = psos::polling(order, n);
             check(f.ok(), "polling() refused a short order");
-            const status st = c.send(f.value());
-            check(c.connected() || st == status::link_down, "send() accepted a frame while not connected");
+            const core::status st = c.send(f.value());
+            check(c.connected() || st == core::status::link_down, "send() accepted a frame while not connected");
             break;
           }
           default:

@@ -23,10 +23,10 @@ using rprime::fuzz::check;
 void check_sip(const psos::packet_view& p, const psos::robot_profile& prof) {
   psos::sip s;
   psos::sip_errors errors;
-  const status st = psos::decode_sip(p, prof, s, &errors);
-  check((st == status::ok) == (errors.total() == 0), "decode_sip: status and error counts disagree");
+  const core::status st = psos::decode_sip(p, prof, s, &errors);
+  check((st == core::status::ok) == (errors.total() == 0), "decode_sip: status and error counts disagree");
   check(errors.total() <= 1, "decode_sip: one SIP counted as more than one error");
-  if (st != status::ok) return;
+  if (st != core::status::ok) return;
   check(psos::is_sip_type(p.type), "decode_sip accepted a non-SIP type");
   const std::size_t fixed_part = 24u + 3u * s.reading_count;  // the same in both layouts
   if (s.layout == psos::layout_psos) {
@@ -72,7 +72,7 @@ void check_sip(const psos::packet_view& p, const psos::robot_profile& prof) {
     std::memcpy(raw.trailer, d + fixed_part, tail);
   }
   const std::size_t compared = whole ? p.size : fixed_part;
-  const result<psos::frame> f = psos::encode_sip(raw);
+  const core::result<psos::frame> f = psos::encode_sip(raw);
   check(f.ok(), "encode_sip refused a decoded SIP");
   const psos::packet_view back = f.value().view();
   check(back.type == p.type && back.size == compared, "encode_sip: type or size differs");
@@ -87,7 +87,7 @@ void check_packet(const psos::packet_view& p) {
   check(p.size <= psos::max_data, "packet larger than max_data");
   check(p.data != nullptr, "packet without data pointer");
   // A packet with a good checksum is exactly what frame::make builds.
-  const result<psos::frame> f = psos::frame::make(p.type, p.data, p.size);
+  const core::result<psos::frame> f = psos::frame::make(p.type, p.data, p.size);
   check(f.ok(), "frame::make refused a parsed packet");
   psos::parser again;
   std::size_t n = 0;
@@ -103,11 +103,11 @@ void check_packet(const psos::packet_view& p) {
 
   for (const psos::robot_profile& prof : psos::profiles) check_sip(p, prof);
 
-  const result<std::int32_t> i = psos::decode_int_arg(p);
+  const core::result<std::int32_t> i = psos::decode_int_arg(p);
   if (i.ok()) check(i.value() >= -psos::max_int_arg && i.value() <= psos::max_int_arg, "int argument out of range");
   const std::uint8_t* s = nullptr;
   std::size_t n_s = 0;
-  if (psos::decode_string_arg(p, s, n_s) == status::ok) {
+  if (psos::decode_string_arg(p, s, n_s) == core::status::ok) {
     check(s != nullptr && s >= p.data && s + n_s <= p.data + p.size, "string argument outside the packet");
   }
 }

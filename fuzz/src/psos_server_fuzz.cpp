@@ -53,8 +53,8 @@ struct wire_watch {
     if (!psos::is_sip_type(v.type)) return;
     ++sips;
     psos::sip s;
-    const status st = psos::decode_sip(v, psos::pioneer1, s);
-    if (strict) check(st == status::ok, "the server sent a SIP that does not decode as a Pioneer 1 SIP");
+    const core::status st = psos::decode_sip(v, psos::pioneer1, s);
+    if (strict) check(st == core::status::ok, "the server sent a SIP that does not decode as a Pioneer 1 SIP");
   }
 };
 

@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const sim::robot_config& rc = r.value();
   fuzz::check(sim::validate(rc).empty(), "an accepted robot fails validate()");
-  for (const action a : {action::forward, action::spin_right, action::spin_left, action::backward}) {
+  for (const core::action a : {core::action::forward, core::action::spin_right, core::action::spin_left, core::action::backward}) {
     const hal::velocity v = rc.actions.of(a);
     fuzz::check(std::abs(v.v_mm_s) <= rc.max_speed_mm_s && std::abs(v.omega_deg_s) <= rc.max_turn_deg_s,
                 "an accepted robot's action exceeds its limits");

@@ -17,7 +17,7 @@ inline void run_briefly(const sim::world& w, const sim::robot_config& r) {
   const std::string why = sim::simulator::check(w, r);
   if (!why.empty()) return;  // refused with a reason: fine
   sim::simulator s(w, r, 3);
-  for (const action a : {action::forward, action::spin_left, action::backward, action::spin_right}) {
+  for (const core::action a : {core::action::forward, core::action::spin_left, core::action::backward, core::action::spin_right}) {
     s.command(a);
     for (int k = 0; k < 3; ++k) {
       const sim::step_info info = s.advance(r.control_period_ms);

@@ -248,10 +248,10 @@ int run(int argc, char** argv) {
   std::string pty_path;
   if (o.pty) {
     auto p = std::make_unique<posix::pty_pair>();
-    const status s = p->open(o.link);
-    if (s != status::ok) {
+    const core::status s = p->open(o.link);
+    if (s != core::status::ok) {
       std::fprintf(stderr, "rprime-sim: cannot create the pty%s%s: %s\n", o.link.empty() ? "" : " link ",
-                   o.link.c_str(), s == status::invalid_argument ? "the link path exists and is not a symlink"
+                   o.link.c_str(), s == core::status::invalid_argument ? "the link path exists and is not a symlink"
                                                                  : "system error");
       return 1;
     }
@@ -261,7 +261,7 @@ int run(int argc, char** argv) {
     stream = std::move(p);
   } else {
     posix::endpoint ep;
-    if (posix::parse_endpoint(*o.tcp, ep, o.bind.empty() ? "127.0.0.1" : o.bind, true) != status::ok) {
+    if (posix::parse_endpoint(*o.tcp, ep, o.bind.empty() ? "127.0.0.1" : o.bind, true) != core::status::ok) {
       std::fprintf(stderr, "rprime-sim: bad --tcp '%s': want [HOST:]PORT, port 0..65535 (0 = any free port)\n", o.tcp->c_str());
       return 2;
     }
@@ -279,11 +279,11 @@ int run(int argc, char** argv) {
       return 2;
     }
     auto t = std::make_unique<posix::tcp_server>();
-    const status s = t->listen(ep, remote);
-    if (s != status::ok) {
+    const core::status s = t->listen(ep, remote);
+    if (s != core::status::ok) {
       std::fprintf(stderr, "rprime-sim: cannot listen on %s:%u: %s\n", ep.host.c_str(), ep.port,
-                   s == status::not_found ? "unknown host"
-                   : s == status::invalid_argument ? "not a loopback address (use --bind)"
+                   s == core::status::not_found ? "unknown host"
+                   : s == core::status::invalid_argument ? "not a loopback address (use --bind)"
                                                     : "address in use or not permitted");
       return 1;
     }

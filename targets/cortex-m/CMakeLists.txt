@@ -1,5 +1,5 @@
 # Cortex-M runtime (startup, vector table, semihosting, fault handlers,
-# rprime::panic) and, on top of it, the firmware. Bare-metal builds only.
+# rprime::core::panic) and, on top of it, the firmware. Bare-metal builds only.
 set(RPRIME_CORTEX_M_LD_DIR ${CMAKE_CURRENT_SOURCE_DIR}/ld CACHE INTERNAL "")
 
 # Objects, not an archive: the hooks must always be linked in.

@@ -44,7 +44,7 @@ struct robot_rig {
 
 TEST_CASE("start() publishes one full cycle with the scan's ranges and a status") {
   robot_rig r;
-  REQUIRE(r.robot.start() == status::ok);
+  REQUIRE(r.robot.start() == core::status::ok);
   REQUIRE(r.port.sent.size() == 5);
   const auto sonar = decoded(r.port.sent, kind::sonar);
   REQUIRE(sonar.size() == 3);
@@ -68,12 +68,12 @@ TEST_CASE("start() publishes one full cycle with the scan's ranges and a status"
 
 TEST_CASE("real time: one cycle per period of the clock, world advanced by the robot's period") {
   robot_rig r;
-  REQUIRE(r.robot.start() == status::ok);
-  CHECK(r.robot.run(50) == status::timeout);
+  REQUIRE(r.robot.start() == core::status::ok);
+  CHECK(r.robot.run(50) == core::status::timeout);
   r.clock.advance(99);
-  CHECK(r.robot.run(50) == status::timeout);
+  CHECK(r.robot.run(50) == core::status::timeout);
   r.clock.advance(1);
-  CHECK(r.robot.run(50) == status::ok);
+  CHECK(r.robot.run(50) == core::status::ok);
   CHECK(r.robot.cycle() == 1);
   CHECK(r.sim.time_ms() == 100);
   CHECK(r.robot.stats().cycles == 2);
@@ -82,25 +82,25 @@ TEST_CASE("real time: one cycle per period of the clock, world advanced by the r
 
 TEST_CASE("motor frames drive the simulated robot and stop frames stop it") {
   robot_rig r;
-  REQUIRE(r.robot.start() == status::ok);
+  REQUIRE(r.robot.start() == core::status::ok);
   r.send(velocity_command(200, -30, 0));
-  REQUIRE(r.robot.poll(0) == status::ok);
+  REQUIRE(r.robot.poll(0) == core::status::ok);
   CHECK(r.sim.commanded() == hal::velocity{200, -30});
   CHECK(r.robot.state() == robot_state::driving);
   motor_cmd_msg fine = velocity_command(0, 0, 0);
   fine.omega_cdeg_s = -1250;  // -12.5 deg/s rounds away from zero
   r.send(fine);
-  REQUIRE(r.robot.poll(0) == status::ok);
+  REQUIRE(r.robot.poll(0) == core::status::ok);
   CHECK(r.sim.commanded().omega_deg_s == -13);
-  r.send(action_command(action::backward, 0));
-  REQUIRE(r.robot.poll(0) == status::ok);
+  r.send(action_command(core::action::backward, 0));
+  REQUIRE(r.robot.poll(0) == core::status::ok);
   CHECK(r.sim.commanded() == r.sim.robot().actions.backward);
   r.send(velocity_command(5000, 0, 0));  // clamped by the robot
-  REQUIRE(r.robot.poll(0) == status::ok);
+  REQUIRE(r.robot.poll(0) == core::status::ok);
   CHECK(r.sim.commanded().v_mm_s == r.sim.robot().max_speed_mm_s);
   stop_msg s;
   r.port.incoming.push_back(encode(s).value());
-  REQUIRE(r.robot.poll(0) == status::ok);
+  REQUIRE(r.robot.poll(0) == core::status::ok);
   CHECK(r.sim.commanded() == hal::velocity{0, 0});
   CHECK(r.robot.state() == robot_state::stopped);
   CHECK(r.robot.stats().motor_frames == 4);
@@ -109,25 +109,25 @@ TEST_CASE("motor frames drive the simulated robot and stop frames stop it") {
 
 TEST_CASE("the watchdog stops the robot 500 ms after the last motor frame") {
   robot_rig r;
-  REQUIRE(r.robot.start() == status::ok);
+  REQUIRE(r.robot.start() == core::status::ok);
   r.send(velocity_command(250, 0, 0));
-  REQUIRE(r.robot.poll(0) == status::ok);
+  REQUIRE(r.robot.poll(0) == core::status::ok);
   r.clock.advance(499);
-  REQUIRE(r.robot.poll(0) == status::ok);
+  REQUIRE(r.robot.poll(0) == core::status::ok);
   CHECK(r.robot.state() == robot_state::driving);
   CHECK(r.sim.commanded().v_mm_s == 250);
   r.clock.advance(1);
-  REQUIRE(r.robot.poll(0) == status::ok);
+  REQUIRE(r.robot.poll(0) == core::status::ok);
   CHECK(r.robot.state() == robot_state::watchdog_stop);
   CHECK(r.sim.commanded() == hal::velocity{0, 0});
   CHECK(r.robot.stats().watchdog_stops == 1);
-  REQUIRE(r.robot.step_and_publish() == status::ok);
+  REQUIRE(r.robot.step_and_publish() == core::status::ok);
   const auto st = decoded(r.port.sent, kind::robot_status);
   CHECK(st.back().status.state == static_cast<std::uint8_t>(robot_state::watchdog_stop));
   CHECK(st.back().status.events == 1);
   // A new motor frame drives again.
   r.send(velocity_command(100, 0, 0));
-  REQUIRE(r.robot.poll(0) == status::ok);
+  REQUIRE(r.robot.poll(0) == core::status::ok);
   CHECK(r.robot.state() == robot_state::driving);
 }
 
@@ -135,24 +135,24 @@ TEST_CASE("lock-step: a motor frame answering the cycle releases the next one at
   sim::can_robot_config cfg;
   cfg.pacing = sim::can_pacing::lockstep;
   robot_rig r(cfg);
-  REQUIRE(r.robot.start() == status::ok);
-  CHECK(r.robot.run(10) == status::timeout);
+  REQUIRE(r.robot.start() == core::status::ok);
+  CHECK(r.robot.run(10) == core::status::timeout);
   r.send(velocity_command(100, 0, 7));  // answers another cycle: not a release
-  CHECK(r.robot.run(10) == status::timeout);
+  CHECK(r.robot.run(10) == core::status::timeout);
   r.send(velocity_command(100, 0, 0));
-  CHECK(r.robot.run(10) == status::ok);
+  CHECK(r.robot.run(10) == core::status::ok);
   CHECK(r.robot.cycle() == 1);
   CHECK(r.sim.time_ms() == 100);
   CHECK(r.clock.now_ms() == 0);
   // Unanswered, it still goes on at the period.
   r.clock.advance(100);
-  CHECK(r.robot.run(10) == status::ok);
+  CHECK(r.robot.run(10) == core::status::ok);
   CHECK(r.robot.cycle() == 2);
 }
 
 TEST_CASE("bad frames are counted and never drive the robot") {
   robot_rig r;
-  REQUIRE(r.robot.start() == status::ok);
+  REQUIRE(r.robot.start() == core::status::ok);
   hal::can_frame f = encode(velocity_command(300, 0, 0)).value();
   f.dlc = 6;
   r.port.incoming.push_back(f);  // wrong DLC
@@ -167,7 +167,7 @@ TEST_CASE("bad frames are counted and never drive the robot") {
   e.id = error_class::bus_off;
   r.port.incoming.push_back(e);
   r.port.incoming.push_back(encode(sonar_msg{}).value());  // a robot frame
-  REQUIRE(r.robot.poll(0) == status::ok);
+  REQUIRE(r.robot.poll(0) == core::status::ok);
   CHECK(r.sim.commanded() == hal::velocity{0, 0});
   CHECK(r.robot.state() == robot_state::idle);
   const auto& rx = r.robot.stats().rx;
@@ -177,7 +177,7 @@ TEST_CASE("bad frames are counted and never drive the robot") {
   CHECK(rx.error_frames == 1);
   CHECK(rx.bus_off == 1);
   r.clock.advance(100);
-  REQUIRE(r.robot.run(0) == status::ok);
+  REQUIRE(r.robot.run(0) == core::status::ok);
   const auto st = decoded(r.port.sent, kind::robot_status);
   CHECK(st.back().status.rx_errors == 4);
   CHECK(st.back().status.bus_errors == 1);
@@ -185,16 +185,16 @@ TEST_CASE("bad frames are counted and never drive the robot") {
 
 TEST_CASE("port errors are reported, and the robot keeps its watchdog") {
   robot_rig r;
-  REQUIRE(r.robot.start() == status::ok);
+  REQUIRE(r.robot.start() == core::status::ok);
   r.send(velocity_command(250, 0, 0));
-  REQUIRE(r.robot.poll(0) == status::ok);
-  r.port.poll_reply = status::bus_error;  // interface down
+  REQUIRE(r.robot.poll(0) == core::status::ok);
+  r.port.poll_reply = core::status::bus_error;  // interface down
   r.clock.advance(600);
-  CHECK(r.robot.poll(0) == status::bus_error);
+  CHECK(r.robot.poll(0) == core::status::bus_error);
   CHECK(r.robot.state() == robot_state::watchdog_stop);
   CHECK(r.robot.stats().port_errors == 1);
-  r.port.send_reply = status::bus_error;
-  CHECK(r.robot.step_and_publish() == status::bus_error);
+  r.port.send_reply = core::status::bus_error;
+  CHECK(r.robot.step_and_publish() == core::status::bus_error);
   CHECK(r.robot.stats().tx_failures == 5);
 }
 
@@ -212,16 +212,16 @@ TEST_CASE("the controller loop drives the CAN robot through robot_link for 250 s
     for (const auto& f : from.sent) to.incoming.push_back(f);
     from.sent.clear();
   };
-  REQUIRE(robot.start() == status::ok);
+  REQUIRE(robot.start() == core::status::ok);
   const sim::pose p0 = sim.get_pose();
   int stepped = 0;
   for (int k = 0; k < 250; ++k) {
     carry(robot_port, ctrl_port);
     REQUIRE(link.wait_sensors(0).ok());
-    if (loop.tick_learn() == status::ok && loop.last().stepped) ++stepped;
+    if (loop.tick_learn() == core::status::ok && loop.last().stepped) ++stepped;
     carry(ctrl_port, robot_port);
     clock.advance(100);
-    REQUIRE(robot.run(0) == status::ok);
+    REQUIRE(robot.run(0) == core::status::ok);
   }
   CHECK(stepped == 250);
   CHECK(link.link_up());

@@ -24,7 +24,7 @@ message must_decode(const hal::can_frame& f) {
   return r.value();
 }
 
-hal::can_frame must_encode(const result<hal::can_frame>& r) {
+hal::can_frame must_encode(const core::result<hal::can_frame>& r) {
   REQUIRE(r.ok());
   return r.value();
 }
@@ -82,8 +82,8 @@ TEST_CASE("every message round-trips through encode and decode") {
     }
   }
   SECTION("motor_cmd, every action") {
-    for (std::uint8_t a = 0; a < action_count; ++a) {
-      const message d = must_decode(must_encode(encode(action_command(static_cast<action>(a), a))));
+    for (std::uint8_t a = 0; a < core::action_count; ++a) {
+      const message d = must_decode(must_encode(encode(action_command(static_cast<core::action>(a), a))));
       CHECK(d.motor.mode == motor_mode::action);
       CHECK(d.motor.action == a);
       CHECK(d.motor.cycle == a);
@@ -144,29 +144,29 @@ TEST_CASE("velocity_command saturates omega beyond the int16 range of 0.01 deg/s
 }
 
 TEST_CASE("encoders refuse fields outside their signals") {
-  motor_cmd_msg m = action_command(action::backward, 0);
+  motor_cmd_msg m = action_command(core::action::backward, 0);
   m.action = 4;
-  CHECK(encode(m).error() == status::invalid_argument);
+  CHECK(encode(m).error() == core::status::invalid_argument);
   m = velocity_command(0, 0, 0);
   m.action = 1;  // velocity mode carries no action
-  CHECK(encode(m).error() == status::invalid_argument);
+  CHECK(encode(m).error() == core::status::invalid_argument);
   m = velocity_command(0, 0, 0);
   m.mode = static_cast<motor_mode>(2);
-  CHECK(encode(m).error() == status::invalid_argument);
+  CHECK(encode(m).error() == core::status::invalid_argument);
   sonar_msg s;
   s.part = 3;
-  CHECK(encode(s).error() == status::invalid_argument);
+  CHECK(encode(s).error() == core::status::invalid_argument);
   s.part = 2;
   s.valid_bits = 0b10;  // sonar_c has one disc
-  CHECK(encode(s).error() == status::invalid_argument);
+  CHECK(encode(s).error() == core::status::invalid_argument);
   status_msg st;
   st.state = 4;
-  CHECK(encode_robot_status(st).error() == status::invalid_argument);
+  CHECK(encode_robot_status(st).error() == core::status::invalid_argument);
   st.state = 2;  // controller states are 0..1
-  CHECK(encode_controller_status(st).error() == status::invalid_argument);
+  CHECK(encode_controller_status(st).error() == core::status::invalid_argument);
   stop_msg sp;
   sp.reason = static_cast<stop_reason>(3);
-  CHECK(encode(sp).error() == status::invalid_argument);
+  CHECK(encode(sp).error() == core::status::invalid_argument);
 }
 
 TEST_CASE("a DLC other than the message's is rejected as truncated, for every message") {
@@ -177,40 +177,40 @@ TEST_CASE("a DLC other than the message's is rejected as truncated, for every me
       f.id = m.id;
       f.dlc = dlc;
       INFO(m.name << " dlc " << int{dlc});
-      CHECK(decode(f).error() == status::truncated);
+      CHECK(decode(f).error() == core::status::truncated);
     }
   }
 }
 
 TEST_CASE("unknown, extended and error frames are rejected") {
-  CHECK(decode(frame(0x123, {1, 2})).error() == status::not_found);
-  CHECK(decode(frame(0x7FF, {})).error() == status::not_found);
+  CHECK(decode(frame(0x123, {1, 2})).error() == core::status::not_found);
+  CHECK(decode(frame(0x7FF, {})).error() == core::status::not_found);
   hal::can_frame ext = must_encode(encode(velocity_command(0, 0, 0)));
   ext.extended = true;  // 0x100 as a 29-bit id is not ours
-  CHECK(decode(ext).error() == status::not_found);
+  CHECK(decode(ext).error() == core::status::not_found);
   hal::can_frame err;
   err.error = true;
   err.id = error_class::bus_off;
   err.dlc = 8;
-  CHECK(decode(err).error() == status::bus_error);
+  CHECK(decode(err).error() == core::status::bus_error);
 }
 
 TEST_CASE("values outside a signal's range and stray bits are rejected") {
-  CHECK(decode(frame(0x010, {3})).error() == status::out_of_range);                         // stop reason
-  CHECK(decode(frame(0x100, {2, 0xFF, 0, 0, 0, 0, 0})).error() == status::out_of_range);    // mode
-  CHECK(decode(frame(0x100, {1, 4, 0, 0, 0, 0, 0})).error() == status::out_of_range);       // action 4
-  CHECK(decode(frame(0x100, {1, 0xFF, 0, 0, 0, 0, 0})).error() == status::out_of_range);    // action mode, none
-  CHECK(decode(frame(0x100, {0, 2, 0, 0, 0, 0, 0})).error() == status::out_of_range);       // velocity + action
-  CHECK(decode(frame(0x200, {0, 0x08, 0, 0, 0, 0, 0, 0})).error() == status::out_of_range); // valid bit 3
-  CHECK(decode(frame(0x202, {0, 0x02, 0, 0})).error() == status::out_of_range);             // sonar_c valid1
-  CHECK(decode(frame(0x210, {0, 0x10})).error() == status::out_of_range);                   // bump bit 4
-  CHECK(decode(frame(0x300, {0, 4, 0, 0, 0, 0, 0, 0})).error() == status::out_of_range);    // robot state
-  CHECK(decode(frame(0x301, {0, 2, 0, 0, 0, 0, 0, 0})).error() == status::out_of_range);    // controller state
+  CHECK(decode(frame(0x010, {3})).error() == core::status::out_of_range);                         // stop reason
+  CHECK(decode(frame(0x100, {2, 0xFF, 0, 0, 0, 0, 0})).error() == core::status::out_of_range);    // mode
+  CHECK(decode(frame(0x100, {1, 4, 0, 0, 0, 0, 0})).error() == core::status::out_of_range);       // action 4
+  CHECK(decode(frame(0x100, {1, 0xFF, 0, 0, 0, 0, 0})).error() == core::status::out_of_range);    // action mode, none
+  CHECK(decode(frame(0x100, {0, 2, 0, 0, 0, 0, 0})).error() == core::status::out_of_range);       // velocity + action
+  CHECK(decode(frame(0x200, {0, 0x08, 0, 0, 0, 0, 0, 0})).error() == core::status::out_of_range); // valid bit 3
+  CHECK(decode(frame(0x202, {0, 0x02, 0, 0})).error() == core::status::out_of_range);             // sonar_c valid1
+  CHECK(decode(frame(0x210, {0, 0x10})).error() == core::status::out_of_range);                   // bump bit 4
+  CHECK(decode(frame(0x300, {0, 4, 0, 0, 0, 0, 0, 0})).error() == core::status::out_of_range);    // robot state
+  CHECK(decode(frame(0x301, {0, 2, 0, 0, 0, 0, 0, 0})).error() == core::status::out_of_range);    // controller state
   // An echo outside the sonar's 200..5000 mm is impossible; a range without an echo is not read.
-  CHECK(decode(frame(0x202, {1, 1, 0x00, 0x00})).error() == status::out_of_range);          // 0 mm, valid
-  CHECK(decode(frame(0x202, {1, 1, 0xC7, 0x00})).error() == status::out_of_range);          // 199 mm
-  CHECK(decode(frame(0x202, {1, 1, 0x89, 0x13})).error() == status::out_of_range);          // 5001 mm
-  CHECK(decode(frame(0x202, {1, 1, 0xFF, 0xFF})).error() == status::out_of_range);          // 65535 mm
+  CHECK(decode(frame(0x202, {1, 1, 0x00, 0x00})).error() == core::status::out_of_range);          // 0 mm, valid
+  CHECK(decode(frame(0x202, {1, 1, 0xC7, 0x00})).error() == core::status::out_of_range);          // 199 mm
+  CHECK(decode(frame(0x202, {1, 1, 0x89, 0x13})).error() == core::status::out_of_range);          // 5001 mm
+  CHECK(decode(frame(0x202, {1, 1, 0xFF, 0xFF})).error() == core::status::out_of_range);          // 65535 mm
   CHECK(decode(frame(0x202, {1, 1, 0xC8, 0x00})).ok());                                     // 200 mm
   CHECK(decode(frame(0x202, {1, 0, 0x00, 0x00})).ok());                                     // no echo
   CHECK(decode(frame(0x202, {1, 0, 0xFF, 0xFF})).ok());
@@ -223,14 +223,14 @@ TEST_CASE("values outside a signal's range and stray bits are rejected") {
 TEST_CASE("rx_counters classify decode failures") {
   rx_counters rx;
   hal::can_frame f;
-  rx.count_error(status::not_found, f);
-  rx.count_error(status::truncated, f);
-  rx.count_error(status::out_of_range, f);
+  rx.count_error(core::status::not_found, f);
+  rx.count_error(core::status::truncated, f);
+  rx.count_error(core::status::out_of_range, f);
   f.error = true;
   f.id = error_class::protocol;
-  rx.count_error(status::bus_error, f);
+  rx.count_error(core::status::bus_error, f);
   f.id = error_class::bus_off | error_class::controller;
-  rx.count_error(status::bus_error, f);
+  rx.count_error(core::status::bus_error, f);
   CHECK(rx.unknown_id == 1);
   CHECK(rx.wrong_dlc == 1);
   CHECK(rx.bad_value == 1);

@@ -10,7 +10,7 @@
 #include "rprime/experiment/runner.hpp"
 #include "step_events.hpp"
 
-using rprime::action;
+using rprime::core::action;
 using namespace rprime::host;
 
 namespace {

@@ -11,7 +11,7 @@
 #include "rprime/sim/loader.hpp"
 #include "step_events.hpp"
 
-using rprime::action;
+using rprime::core::action;
 using namespace rprime::host;
 
 namespace {

@@ -15,7 +15,7 @@
 #include "rprime/experiment/runner.hpp"
 #include "rprime/sim/loader.hpp"
 
-using rprime::action;
+using rprime::core::action;
 using rprime::host::controller;
 
 namespace {
@@ -36,13 +36,13 @@ trained train(rprime::core::algorithm algo, std::uint64_t seed, double beta = 0.
   trained t;
   t.outcome = rprime::host::simulate_run(world.value(), rprime::sim::robot_config{}, spec);
   REQUIRE(t.outcome.ok);
-  REQUIRE(rprime::host::load_image(*t.ctrl, t.outcome.image.data(), t.outcome.image.size()) == rprime::status::ok);
+  REQUIRE(rprime::host::load_image(*t.ctrl, t.outcome.image.data(), t.outcome.image.size()) == rprime::core::status::ok);
   return t;
 }
 
 action greedy(const controller& c, std::uint16_t s) {
   action best = action::forward;
-  for (std::uint8_t a = 1; a < rprime::action_count; ++a) {
+  for (std::uint8_t a = 1; a < rprime::core::action_count; ++a) {
     if (c.value(s, static_cast<action>(a)) > c.value(s, best)) best = static_cast<action>(a);
   }
   return best;
@@ -95,8 +95,8 @@ namespace {
 // A deterministic observation stream (LCG readings 150..4150 mm, 1 in 16 a bump).
 struct obs_stream {
   std::uint32_t x = 7;
-  rprime::observation next() {
-    rprime::observation o;
+  rprime::core::observation next() {
+    rprime::core::observation o;
     o.valid_mask = 0x7F;
     for (auto& r : o.range_mm) {
       x = x * 1664525u + 1013904223u;
@@ -117,13 +117,13 @@ void same_as_core(Core& core_ctrl, rprime::host::encoder_kind enc, bool interpol
   cfg.phi_power = 2;
   cfg.seed = 42;
   auto host_ctrl = std::make_unique<controller>(enc);
-  REQUIRE(host_ctrl->configure(cfg) == rprime::status::ok);
+  REQUIRE(host_ctrl->configure(cfg) == rprime::core::status::ok);
   core_ctrl.reset();
-  REQUIRE(core_ctrl.configure(cfg) == rprime::status::ok);
+  REQUIRE(core_ctrl.configure(cfg) == rprime::core::status::ok);
   obs_stream s;
   int differ = 0;
   for (int i = 0; i < 5000; ++i) {
-    const rprime::observation o = s.next();
+    const rprime::core::observation o = s.next();
     const action a = i < 500 ? host_ctrl->teach_step(o, action::spin_left) : host_ctrl->learn_step(o);
     const action b = i < 500 ? core_ctrl.teach_step(o, action::spin_left) : core_ctrl.learn_step(o);
     differ += a != b ? 1 : 0;
@@ -208,8 +208,8 @@ TEST_CASE("every variant runs through simulate_run and its saved table replays a
     auto direct = std::make_unique<controller>(v.enc);
     rprime::core::agent_config ac = spec.agent;
     ac.seed = rprime::host::agent_seed(spec.seed);
-    REQUIRE(direct->configure(ac) == rprime::status::ok);
-    REQUIRE(rprime::host::load_image(*direct, out.image.data(), out.image.size()) == rprime::status::ok);
+    REQUIRE(direct->configure(ac) == rprime::core::status::ok);
+    REQUIRE(rprime::host::load_image(*direct, out.image.data(), out.image.size()) == rprime::core::status::ok);
     rprime::host::eval_summary a;
     rprime::host::eval_summary b;
     std::string err;

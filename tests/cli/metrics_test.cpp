@@ -3,7 +3,7 @@
 #include "rprime/experiment/metrics.hpp"
 #include "step_events.hpp"
 
-using rprime::action;
+using rprime::core::action;
 using rprime::host::eval_recorder;
 using rprime::host::metrics_recorder;
 using rprime::host::phase;
@@ -12,7 +12,7 @@ using rprime::host::step_event;
 namespace {
 
 struct feeder {
-  rprime::observation obs{};
+  rprime::core::observation obs{};
   rprime::core::step_record rec{};
   std::uint64_t step = 0;
   step_event make(phase p, bool bump, action a = action::forward, double moved = 10.0, double x = 0, double y = 0) {

@@ -12,13 +12,13 @@ using rprime::host::trajectory_point;
 TEST_CASE("world_json carries every shape in mm") {
   rprime::sim::world w;
   w.name = "unit";
-  REQUIRE(w.add_segment({{0, 0}, {1000, 0}}) == rprime::status::ok);
-  REQUIRE(w.add_box({{500, 500}, {100, 50}, 0.0}) == rprime::status::ok);
-  REQUIRE(w.add_circle({{2000, 2000}, 250}) == rprime::status::ok);
+  REQUIRE(w.add_segment({{0, 0}, {1000, 0}}) == rprime::core::status::ok);
+  REQUIRE(w.add_box({{500, 500}, {100, 50}, 0.0}) == rprime::core::status::ok);
+  REQUIRE(w.add_circle({{2000, 2000}, 250}) == rprime::core::status::ok);
   rprime::sim::dynamic_obstacle d;
   d.waypoints = {{100, 100}, {900, 100}};
   d.loop = false;
-  REQUIRE(w.add_dynamic(d) == rprime::status::ok);
+  REQUIRE(w.add_dynamic(d) == rprime::core::status::ok);
   const auto j = nlohmann::json::parse(rprime::host::world_json(w));
   CHECK(j["name"] == "unit");
   REQUIRE(j["segments"].size() == 1);
@@ -45,7 +45,7 @@ TEST_CASE("trajectory csv has one row per point") {
   pts[1].valid_mask = 0x3f;
   pts[1].state = 64;
   pts[1].phi = 0.5f;
-  pts[1].act = rprime::action::spin_left;
+  pts[1].act = rprime::core::action::spin_left;
   pts[1].reward = -700.0f;
   rprime::host::write_trajectory_csv(out, "rprime", 7, pts);
   CHECK(out.str() ==

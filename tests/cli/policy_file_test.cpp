@@ -38,7 +38,7 @@ void spit(const std::string& p, const std::vector<std::uint8_t>& b) {
 
 // A controller with a non-trivial table.
 void train_a_little(controller& c) {
-  rprime::observation o;
+  rprime::core::observation o;
   o.valid_mask = 0x7F;
   for (int i = 0; i < 200; ++i) {
     for (auto& r : o.range_mm) r = static_cast<std::uint16_t>(300 + (i * 37) % 3000);

@@ -97,7 +97,7 @@ const verdict& measure() {
       const run_outcome run = simulate_run(world.value(), rprime::sim::robot_config{}, spec);
       REQUIRE(run.ok);
       controller learned(spec.encoder);
-      REQUIRE(load_image(learned, run.image.data(), run.image.size()) == rprime::status::ok);
+      REQUIRE(load_image(learned, run.image.data(), run.image.size()) == rprime::core::status::ok);
       const totals g = drive(world.value(), learned, spec.seed, false);
       controller watcher;
       const totals t = drive(world.value(), watcher, spec.seed, true);

@@ -20,7 +20,7 @@ namespace {
 
 std::unique_ptr<controller> paper_controller() {
   auto c = std::make_unique<controller>(encoder_kind::three);
-  REQUIRE(c->configure(rprime::core::agent_config{}) == rprime::status::ok);
+  REQUIRE(c->configure(rprime::core::agent_config{}) == rprime::core::status::ok);
   return c;
 }
 

@@ -2,8 +2,8 @@
 
 #include "rprime/experiment/teacher.hpp"
 
-using rprime::action;
-using rprime::observation;
+using rprime::core::action;
+using rprime::core::observation;
 using rprime::host::reactive_teacher;
 
 namespace {

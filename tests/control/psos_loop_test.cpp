@@ -23,7 +23,7 @@ struct rig : psos::test::wire_rig {
   rig() : wire_rig(1000) {
     core::agent_config cfg;
     cfg.epsilon = core::q30{};
-    REQUIRE(ctrl.configure(cfg) == status::ok);
+    REQUIRE(ctrl.configure(cfg) == core::status::ok);
   }
   void reply(const std::vector<std::uint8_t>& b) {
     wire.push(b);
@@ -54,21 +54,21 @@ struct rig : psos::test::wire_rig {
 TEST_CASE("over PSOS the loop drives only once a SIP of this session carried every disc", "[control][psos][unread]") {
   rig r;
   r.connect();
-  CHECK(r.loop.tick_learn() == status::timeout);
+  CHECK(r.loop.tick_learn() == core::status::timeout);
   CHECK(r.motion() == std::vector<int>{0, 0});  // the one stop
   const std::vector<std::vector<std::pair<std::uint8_t, std::uint16_t>>> sweep{{{0, 9000}, {1, 9000}, {2, 9000}},
                                                                                {{3, 9000}, {4, 9000}, {5, 9000}}};
   for (const auto& readings : sweep) {  // a Pioneer SIP carries 3 of the 7 discs
     r.clock.advance(100);
     r.reply(psos::test::sip_bytes(readings));
-    CHECK(r.loop.tick_learn() == status::timeout);
+    CHECK(r.loop.tick_learn() == core::status::timeout);
     CHECK(r.motion().empty());
   }
   CHECK(r.loop.counters().unread_ticks == 3);
   CHECK(r.loop.counters().steps == 0);
   r.clock.advance(100);
   r.reply(psos::test::sip_bytes({{6, 9000}, {0, 9000}, {1, 9000}}));
-  REQUIRE(r.loop.tick_learn() == status::ok);
+  REQUIRE(r.loop.tick_learn() == core::status::ok);
   CHECK(r.loop.last().obs.valid_mask == 0x7F);
   CHECK(r.motion().size() == 2);  // VEL + RVEL of the chosen action
   CHECK(r.loop.counters().unread_ticks == 3);
@@ -84,12 +84,12 @@ TEST_CASE("over PSOS the loop drives only once a SIP of this session carried eve
   r.reply(psos::test::sip_bytes({{0, 9000}, {1, 9000}, {2, 9000}}));
   REQUIRE(r.bot.link().connected());
   (void)r.take();
-  CHECK(r.loop.tick_learn() == status::timeout);
+  CHECK(r.loop.tick_learn() == core::status::timeout);
   CHECK(r.motion() == std::vector<int>{0, 0});  // the loop's stop: it had not ticked during the outage
   CHECK(r.loop.counters().unread_ticks == 4);
   r.clock.advance(100);
   r.reply(psos::test::sip_bytes({{3, 9000}, {4, 9000}, {5, 9000}}));
-  CHECK(r.loop.tick_learn() == status::timeout);
+  CHECK(r.loop.tick_learn() == core::status::timeout);
   CHECK(r.motion().empty());
   CHECK(r.loop.counters().unread_ticks == 5);
   CHECK(r.loop.counters().steps == 1);
@@ -102,7 +102,7 @@ TEST_CASE("over PSOS unread discs do not hide a silent robot", "[control][psos][
   r.clock.advance(250);  // no SIP for 2.5 periods; the link holds for 1 s
   (void)r.bot.link().poll();
   REQUIRE(r.bot.link().connected());
-  CHECK(r.loop.tick_learn() == status::timeout);
+  CHECK(r.loop.tick_learn() == core::status::timeout);
   CHECK(r.loop.counters().silent_ticks == 1);
   CHECK(r.loop.counters().unread_ticks == 0);
   CHECK(r.loop.counters().steps == 0);

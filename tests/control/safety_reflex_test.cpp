@@ -15,7 +15,7 @@ struct rig {
 
   // One control period as the loop does it: every disc, then the bump.
   void sense() {
-    for (std::uint8_t d = 0; d < sonar_count; ++d) (void)reflex.sonar().read(d);
+    for (std::uint8_t d = 0; d < core::sonar_count; ++d) (void)reflex.sonar().read(d);
     (void)reflex.bump().read();
   }
 };
@@ -27,17 +27,17 @@ TEST_CASE("the reflex replaces forward with backward only when front is nearest 
   r.sonar.set(3, 300);  // front disc nearest
   r.sense();            // no bump yet
   REQUIRE_FALSE(r.reflex.blocking());
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{250, 0});
 
   r.bump.state.left = true;
   r.sense();
   CHECK(r.reflex.blocking());
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{-150, 0});
   CHECK(r.reflex.counters().overrides == 1);
   // Spins and backward pass unchanged while blocking.
-  CHECK(r.reflex.motor().drive(action::spin_left) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::spin_left) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{0, 60});
 
   // Contact ends; still "just seen" for hold_ms (1000 ms), then forward is allowed again.
@@ -48,7 +48,7 @@ TEST_CASE("the reflex replaces forward with backward only when front is nearest 
   r.clock.advance(1);
   r.sense();
   CHECK_FALSE(r.reflex.blocking());
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{250, 0});
   CHECK(r.reflex.counters().overrides == 1);
 }
@@ -63,7 +63,7 @@ TEST_CASE("the reflex lets forward through after a bump when the front is not ne
   r.sense();
   CHECK(r.reflex.front_mm() == 450);
   CHECK_FALSE(r.reflex.blocking());
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{250, 0});
 }
 
@@ -98,23 +98,23 @@ TEST_CASE("the reflex forwards stop, failures and the profile, and a custom repl
   control::safety_reflex reflex(sonar, bump, motor, clock, cfg);
   sonar.set_all(200);
   bump.state.left = true;
-  for (std::uint8_t d = 0; d < sonar_count; ++d) (void)reflex.sonar().read(d);
+  for (std::uint8_t d = 0; d < core::sonar_count; ++d) (void)reflex.sonar().read(d);
   (void)reflex.bump().read();
-  CHECK(reflex.motor().drive(action::forward) == status::ok);
+  CHECK(reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(motor.last() == hal::velocity{0, 0});
-  CHECK(reflex.motor().stop() == status::ok);
+  CHECK(reflex.motor().stop() == core::status::ok);
   CHECK(motor.stops() == 1);
-  motor.reply = status::link_down;
-  CHECK(reflex.motor().drive(action::backward) == status::link_down);
-  sonar.fail_with = status::link_down;
-  CHECK(reflex.sonar().read(0).error() == status::link_down);
-  bump.fail_with = status::link_down;
-  CHECK(reflex.bump().read().error() == status::link_down);
-  CHECK(reflex.sonar().channel_count() == sonar_count);
+  motor.reply = core::status::link_down;
+  CHECK(reflex.motor().drive(core::action::backward) == core::status::link_down);
+  sonar.fail_with = core::status::link_down;
+  CHECK(reflex.sonar().read(0).error() == core::status::link_down);
+  bump.fail_with = core::status::link_down;
+  CHECK(reflex.bump().read().error() == core::status::link_down);
+  CHECK(reflex.sonar().channel_count() == core::sonar_count);
   // Forward at the copied profile's speed when not blocking.
   control::safety_reflex free_reflex(sonar, bump, motor, clock);
-  motor.reply = status::ok;
-  CHECK(free_reflex.motor().drive(action::forward) == status::ok);
+  motor.reply = core::status::ok;
+  CHECK(free_reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(motor.last() == hal::velocity{300, 0});
 }
 
@@ -133,15 +133,15 @@ TEST_CASE("an override that did not clear the bump lets a spin through, then the
   r.bump.state.left = true;  // the wall behind: backward cannot clear it
   r.sense();
   REQUIRE(r.reflex.blocking());
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{-150, 0});  // first: backward, as before
   r.sense();  // still in contact: that override failed
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{0, 60});  // a spin, away from the nearer (right) side
   r.sonar.set(4, 3000);
   r.sonar.set(2, 200);  // the left now reads nearer: the escape keeps its direction
   r.sense();
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{0, 60});
   CHECK(r.reflex.counters().overrides == 3);
   CHECK(r.reflex.counters().failed_overrides == 2);
@@ -153,15 +153,15 @@ TEST_CASE("an override that did not clear the bump lets a spin through, then the
   for (;;) {
     r.sense();
     if (r.reflex.counters().failed_overrides >= limit) break;
-    CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+    CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
     REQUIRE(r.motor.last() == hal::velocity{0, 60});
   }
   CHECK(r.reflex.counters().escape_spins == limit - 1);  // every failed override but the first backward
   CHECK(r.reflex.blocking());  // the rule still holds, but it has failed `limit` times: released
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{250, 0});
   CHECK(r.reflex.counters().released == 1);
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{250, 0});
 
   // Contact ends: the reflex is armed again, and overrides with backward.
@@ -169,7 +169,7 @@ TEST_CASE("an override that did not clear the bump lets a spin through, then the
   r.sense();
   r.bump.state.right = true;
   r.sense();
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{-150, 0});
 }
 
@@ -179,11 +179,11 @@ TEST_CASE("an override that cleared the bump keeps the next one a backward") {
   r.sonar.set(3, 300);
   r.bump.state.left = true;
   r.sense();
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);
   CHECK(r.motor.last() == hal::velocity{-150, 0});
   r.bump.state.left = false;  // backing off worked
   r.sense();
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);  // still "just seen": backward again
+  CHECK(r.reflex.motor().drive(core::action::forward) == core::status::ok);  // still "just seen": backward again
   CHECK(r.motor.last() == hal::velocity{-150, 0});
   CHECK(r.reflex.counters().failed_overrides == 0);
 }

@@ -23,9 +23,9 @@ class toy_world {
     for (auto& d : mm_) d = fresh_range();
   }
 
-  [[nodiscard]] observation observe() {
-    observation o{};
-    for (unsigned d = 0; d < sonar_count; ++d) {
+  [[nodiscard]] core::observation observe() {
+    core::observation o{};
+    for (unsigned d = 0; d < core::sonar_count; ++d) {
       const std::int32_t noisy = mm_[d] + static_cast<std::int32_t>(next() % 21u) - 10;
       o.range_mm[d] = static_cast<std::uint16_t>(noisy < 0 ? 0 : noisy);
       if ((next() & 63u) != 0) o.valid_mask = static_cast<std::uint8_t>(o.valid_mask | (1u << d));
@@ -34,26 +34,26 @@ class toy_world {
     return o;
   }
 
-  void apply(action a) {
+  void apply(core::action a) {
     switch (a) {
-      case action::forward:
+      case core::action::forward:
         if (!bump_) {
           for (unsigned d = 1; d <= 5; ++d) mm_[d] -= 20 + static_cast<std::int32_t>(next() % 11u);
           mm_[0] += static_cast<std::int32_t>(next() % 21u) - 10;
           mm_[6] += static_cast<std::int32_t>(next() % 21u) - 10;
         }
         break;
-      case action::backward:
+      case core::action::backward:
         for (unsigned d = 1; d <= 5; ++d) mm_[d] += 10 + static_cast<std::int32_t>(next() % 11u);
         bump_ = false;
         break;
-      case action::spin_left:  // the ring turns right-to-left: disc i sees what disc i+1 saw
-        for (unsigned d = 0; d + 1 < sonar_count; ++d) mm_[d] = mm_[d + 1];
-        mm_[sonar_count - 1] = fresh_range();
+      case core::action::spin_left:  // the ring turns right-to-left: disc i sees what disc i+1 saw
+        for (unsigned d = 0; d + 1 < core::sonar_count; ++d) mm_[d] = mm_[d + 1];
+        mm_[core::sonar_count - 1] = fresh_range();
         bump_ = false;
         break;
-      case action::spin_right:
-        for (unsigned d = sonar_count - 1; d > 0; --d) mm_[d] = mm_[d - 1];
+      case core::action::spin_right:
+        for (unsigned d = core::sonar_count - 1; d > 0; --d) mm_[d] = mm_[d - 1];
         mm_[0] = fresh_range();
         bump_ = false;
         break;
@@ -69,13 +69,13 @@ class toy_world {
 
   // A scripted avoider: forward while the front is clear, else spin toward
   // the side with more room.
-  static action teacher(const observation& o) {
+  static core::action teacher(const core::observation& o) {
     std::uint16_t front = 65535;
     for (unsigned d = 1; d <= 5; ++d) {
       if (((o.valid_mask >> d) & 1u) != 0 && o.range_mm[d] < front) front = o.range_mm[d];
     }
-    if (!o.bump && front > 600) return action::forward;
-    return o.range_mm[0] >= o.range_mm[6] ? action::spin_left : action::spin_right;
+    if (!o.bump && front > 600) return core::action::forward;
+    return o.range_mm[0] >= o.range_mm[6] ? core::action::spin_left : core::action::spin_right;
   }
 
  private:
@@ -88,7 +88,7 @@ class toy_world {
   std::int32_t fresh_range() { return 250 + static_cast<std::int32_t>(next() % 3500u); }
 
   std::uint32_t rng_;
-  std::int32_t mm_[sonar_count]{};
+  std::int32_t mm_[core::sonar_count]{};
   bool bump_ = false;
 };
 
@@ -112,8 +112,8 @@ void run_golden_scenario(Controller& c, const core::agent_config& cfg, OnStep&& 
   (void)c.configure(cfg);
   toy_world w(golden_world_seed);
   for (int i = 0; i < golden_total_steps; ++i) {
-    const observation o = w.observe();
-    const action a = i < golden_teach_steps ? c.teach_step(o, toy_world::teacher(o)) : c.learn_step(o);
+    const core::observation o = w.observe();
+    const core::action a = i < golden_teach_steps ? c.teach_step(o, toy_world::teacher(o)) : c.learn_step(o);
     on_step(i, o, a);
     w.apply(a);
   }

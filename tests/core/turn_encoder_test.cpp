@@ -8,8 +8,8 @@
 
 namespace {
 
-using rprime::action;
-using rprime::observation;
+using rprime::core::action;
+using rprime::core::observation;
 using rprime::core::turn_memory_encoder;
 
 constexpr unsigned bit(action a) { return 1u << static_cast<unsigned>(a); }

@@ -30,21 +30,21 @@ class manual_clock final : public hal::clock {
 
 class fake_sonar final : public hal::sonar {
  public:
-  explicit fake_sonar(std::uint8_t channels = sonar_count) : readings_(channels) {}
+  explicit fake_sonar(std::uint8_t channels = core::sonar_count) : readings_(channels) {}
   void set(std::uint8_t ch, std::uint16_t mm, bool valid = true, hal::millis age = 0) {
     readings_.at(ch) = {mm, valid, age};
   }
   void set_all(std::uint16_t mm) {
     for (auto& r : readings_) r = {mm, true, 0};
   }
-  status fail_with = status::ok;  // non-ok: every read returns it
+  core::status fail_with = core::status::ok;  // non-ok: every read returns it
   int reads = 0;
 
  private:
   std::uint8_t do_channel_count() const override { return static_cast<std::uint8_t>(readings_.size()); }
-  result<hal::sonar_reading> do_read(std::uint8_t ch) override {
+  core::result<hal::sonar_reading> do_read(std::uint8_t ch) override {
     ++reads;
-    if (fail_with != status::ok) return fail_with;
+    if (fail_with != core::status::ok) return fail_with;
     return readings_[ch];
   }
   std::vector<hal::sonar_reading> readings_;
@@ -53,11 +53,11 @@ class fake_sonar final : public hal::sonar {
 class fake_bump final : public hal::bump {
  public:
   hal::bump_state state{};
-  status fail_with = status::ok;
+  core::status fail_with = core::status::ok;
 
  private:
-  result<hal::bump_state> do_read() override {
-    if (fail_with != status::ok) return fail_with;
+  core::result<hal::bump_state> do_read() override {
+    if (fail_with != core::status::ok) return fail_with;
     return state;
   }
 };
@@ -71,7 +71,7 @@ class fake_motor final : public hal::motor {
     bool stop;
   };
   std::vector<command> log;
-  status reply = status::ok;
+  core::status reply = core::status::ok;
 
   [[nodiscard]] hal::velocity last() const { return log.empty() ? hal::velocity{} : log.back().cmd; }
   [[nodiscard]] std::size_t stops() const {
@@ -81,11 +81,11 @@ class fake_motor final : public hal::motor {
   }
 
  private:
-  status do_set_velocity(hal::velocity cmd) override {
+  core::status do_set_velocity(hal::velocity cmd) override {
     log.push_back({cmd, false});
     return reply;
   }
-  status do_stop() override {
+  core::status do_stop() override {
     log.push_back({{}, true});
     return reply;
   }
@@ -106,23 +106,23 @@ class fake_byte_stream final : public hal::byte_stream {
   void push(const std::vector<std::uint8_t>& bytes) { incoming.insert(incoming.end(), bytes.begin(), bytes.end()); }
 
  private:
-  status do_reopen() override {
-    if (!reopenable) return status::unsupported;
+  core::status do_reopen() override {
+    if (!reopenable) return core::status::unsupported;
     ++reopens;
     closed = false;
     incoming.clear();
-    return status::ok;
+    return core::status::ok;
   }
-  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override {
-    if (closed) return status::link_down;
+  core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override {
+    if (closed) return core::status::link_down;
     std::size_t k = n < write_capacity ? n : write_capacity;
     k = k < write_budget ? k : write_budget;
     if (write_budget != static_cast<std::size_t>(-1)) write_budget -= k;
     sent.insert(sent.end(), data, data + k);
     return k;
   }
-  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override {
-    if (closed && incoming.empty()) return status::link_down;
+  core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override {
+    if (closed && incoming.empty()) return core::status::link_down;
     std::size_t k = 0;
     while (k < n && !incoming.empty()) {
       buf[k++] = incoming.front();
@@ -136,16 +136,16 @@ class fake_can_port final : public hal::can_port {
  public:
   std::vector<hal::can_frame> sent;
   std::deque<hal::can_frame> incoming;
-  status send_reply = status::ok;
-  status poll_reply = status::ok;
+  core::status send_reply = core::status::ok;
+  core::status poll_reply = core::status::ok;
 
  private:
-  status do_send(const hal::can_frame& f) override {
-    if (send_reply == status::ok) sent.push_back(f);
+  core::status do_send(const hal::can_frame& f) override {
+    if (send_reply == core::status::ok) sent.push_back(f);
     return send_reply;
   }
-  result<std::size_t> do_poll(ring<hal::can_frame>& rx, hal::millis) override {
-    if (poll_reply != status::ok) return poll_reply;
+  core::result<std::size_t> do_poll(core::ring<hal::can_frame>& rx, hal::millis) override {
+    if (poll_reply != core::status::ok) return poll_reply;
     std::size_t n = 0;
     while (!incoming.empty() && !rx.full()) {
       rx.push(incoming.front());

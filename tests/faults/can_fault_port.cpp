@@ -29,12 +29,12 @@ void can_fault_port::take_down(hal::millis duration_ms) {
 
 bool can_fault_port::down() const { return down_ && !hal::reached(clock_.now_ms(), up_at_); }
 
-status can_fault_port::do_send(const hal::can_frame& f) {
+core::status can_fault_port::do_send(const hal::can_frame& f) {
   if (down()) {
     ++counts_.down_frames;
-    return status::bus_error;
+    return core::status::bus_error;
   }
-  const result<can::message> m = can::decode(f);
+  const core::result<can::message> m = can::decode(f);
   if (m.ok() && m.value().k == can::kind::motor_cmd) {
     const can::motor_cmd_msg& c = m.value().motor;
     const bool moves = c.mode == can::motor_mode::action ? c.action != can::no_action
@@ -55,7 +55,7 @@ status can_fault_port::do_send(const hal::can_frame& f) {
 
 void can_fault_port::deliver(const hal::can_frame& f) {
   out_.push_back(f);
-  const result<can::message> m = can::decode(f);
+  const core::result<can::message> m = can::decode(f);
   if (!m.ok()) return;
   bool done = false;
   if (m.value().k == can::kind::sonar) done = oracle_.feed(m.value().sonar, clock_.now_ms(), oracle_rx_);
@@ -128,10 +128,10 @@ void can_fault_port::inject(const hal::can_frame& f) {
   }
 }
 
-result<std::size_t> can_fault_port::do_poll(ring<hal::can_frame>& rx, hal::millis timeout_ms) {
+core::result<std::size_t> can_fault_port::do_poll(core::ring<hal::can_frame>& rx, hal::millis timeout_ms) {
   const bool is_down = down();
   if (down_ && !is_down) down_ = false;
-  const result<std::size_t> got = inner_.poll(in_, is_down ? 0 : timeout_ms);
+  const core::result<std::size_t> got = inner_.poll(in_, is_down ? 0 : timeout_ms);
   hal::can_frame f;
   while (in_.pop(f)) {
     if (is_down) {
@@ -140,7 +140,7 @@ result<std::size_t> can_fault_port::do_poll(ring<hal::can_frame>& rx, hal::milli
       inject(f);
     }
   }
-  if (is_down) return status::bus_error;
+  if (is_down) return core::status::bus_error;
   if (!got.ok()) return got.error();
   std::size_t n = 0;
   while (!out_.empty() && !rx.full()) {

@@ -69,8 +69,8 @@ class can_fault_port final : public hal::can_port {
   [[nodiscard]] const can_fault_counts& counts() const { return counts_; }
 
  private:
-  status do_send(const hal::can_frame& f) override;
-  result<std::size_t> do_poll(ring<hal::can_frame>& rx, hal::millis timeout_ms) override;
+  core::status do_send(const hal::can_frame& f) override;
+  core::result<std::size_t> do_poll(core::ring<hal::can_frame>& rx, hal::millis timeout_ms) override;
   void inject(const hal::can_frame& f);
   void deliver(const hal::can_frame& f);
   void damage(std::uint8_t cycle);
@@ -80,7 +80,7 @@ class can_fault_port final : public hal::can_port {
   const hal::clock& clock_;
   can_fault_config cfg_;
   sim::rng rng_;
-  fixed_ring<hal::can_frame, 64> in_{};
+  core::fixed_ring<hal::can_frame, 64> in_{};
   std::deque<hal::can_frame> out_;  // ready for the controller
   bool holding_ = false;            // a reordered frame waits for its successor
   hal::can_frame held_{};

@@ -49,8 +49,8 @@ struct can_rig {
         loop(*ctrl, link.sonar(), link.bump(), link.motor(), clock) {
     core::agent_config ac;
     ac.seed = seed;
-    REQUIRE(ctrl->configure(ac) == status::ok);
-    REQUIRE(robot.start() == status::ok);
+    REQUIRE(ctrl->configure(ac) == core::status::ok);
+    REQUIRE(robot.start() == core::status::ok);
   }
 
   static void carry(fakes::fake_can_port& from, fakes::fake_can_port& to) {
@@ -64,7 +64,7 @@ struct can_rig {
     carry(robot_port, ctrl_port);
     (void)link.poll(0);
     if (clock.now_ms() % tick_ms == tick_phase) {
-      if (loop.tick_learn() != status::ok) ++failed_ticks;
+      if (loop.tick_learn() != core::status::ok) ++failed_ticks;
     }
     carry(ctrl_port, robot_port);
   }

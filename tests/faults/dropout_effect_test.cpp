@@ -47,11 +47,11 @@ class counting_sink final : public host::step_sink {
 // The lowest table value of a saved R' run (three-signal encoder), as double.
 double min_table_value(const host::run_outcome& o) {
   auto ctrl = std::make_unique<core::paper_controller>();
-  REQUIRE(core::load_image(*ctrl, o.image.data(), o.image.size()) == status::ok);
+  REQUIRE(core::load_image(*ctrl, o.image.data(), o.image.size()) == core::status::ok);
   double lowest = 0.0;
   for (std::uint16_t s = 0; s < core::paper_controller::state_count; ++s) {
-    for (std::uint8_t a = 0; a < action_count; ++a) {
-      const double v = ctrl->value(s, static_cast<action>(a)).to_double();
+    for (std::uint8_t a = 0; a < core::action_count; ++a) {
+      const double v = ctrl->value(s, static_cast<core::action>(a)).to_double();
       lowest = v < lowest ? v : lowest;
     }
   }
@@ -69,7 +69,7 @@ TEST_CASE("with 5% sonar dropouts every loop tick is stepped, learned from and c
   host::controller ctrl;
   core::agent_config ac;
   ac.seed = host::agent_seed(7);
-  REQUIRE(ctrl.configure(ac) == status::ok);
+  REQUIRE(ctrl.configure(ac) == core::status::ok);
   host::session s(*link, ctrl);
   counting_sink sink;
   constexpr std::uint32_t steps = 3000;

@@ -72,13 +72,13 @@ int run(int argc, char** argv) {
 
   posix::steady_clock clock;
   posix::serial_port robot;
-  if (const status s = robot.open(robot_path); s != status::ok) {
+  if (const core::status s = robot.open(robot_path); s != core::status::ok) {
     (void)std::fprintf(stderr, "rprime-fault-proxy: %s: %s\n", robot_path.c_str(), to_string(s));
     return 1;
   }
   robot.set_auto_reopen(&clock, 100);
   auto pty = std::make_unique<posix::pty_pair>();
-  if (const status s = pty->open(link); s != status::ok) {
+  if (const core::status s = pty->open(link); s != core::status::ok) {
     (void)std::fprintf(stderr, "rprime-fault-proxy: cannot create the PTY at %s: %s\n", link.c_str(), to_string(s));
     return 1;
   }
@@ -106,7 +106,7 @@ int run(int argc, char** argv) {
     if (closed && !reopened && t >= ms(close_at_s + reopen_after_s)) {
       reopened = true;
       pty = std::make_unique<posix::pty_pair>();
-      if (pty->open(link) != status::ok) {
+      if (pty->open(link) != core::status::ok) {
         (void)std::fprintf(stderr, "rprime-fault-proxy: cannot recreate the PTY at %s\n", link.c_str());
         return 1;
       }

@@ -43,27 +43,27 @@ void psos_fault_proxy::close() {
   to_controller_.clear();
 }
 
-status psos_fault_proxy::drain(hal::byte_stream& s, std::vector<std::uint8_t>& q) {
-  if (q.empty()) return status::ok;
-  const result<std::size_t> w = s.write(q.data(), q.size());
+core::status psos_fault_proxy::drain(hal::byte_stream& s, std::vector<std::uint8_t>& q) {
+  if (q.empty()) return core::status::ok;
+  const core::result<std::size_t> w = s.write(q.data(), q.size());
   if (!w.ok()) return w.error();
   q.erase(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(w.value()));
-  return status::ok;
+  return core::status::ok;
 }
 
-status psos_fault_proxy::pump() {
+core::status psos_fault_proxy::pump() {
   const hal::millis now = clock_.now_ms();
   if (stalling_ && hal::reached(now, stall_until_)) stalling_ = false;
-  const status a = robot_to_controller(now);
-  const status b = controller_to_robot(now);
-  return a != status::ok ? a : b;
+  const core::status a = robot_to_controller(now);
+  const core::status b = controller_to_robot(now);
+  return a != core::status::ok ? a : b;
 }
 
-status psos_fault_proxy::robot_to_controller(hal::millis now) {
+core::status psos_fault_proxy::robot_to_controller(hal::millis now) {
   std::uint8_t buf[chunk];
-  status st = status::ok;
+  core::status st = core::status::ok;
   for (int i = 0; i < max_chunks; ++i) {
-    const result<std::size_t> r = robot_.read(buf, sizeof buf);
+    const core::result<std::size_t> r = robot_.read(buf, sizeof buf);
     if (!r.ok()) {
       st = r.error();
       break;
@@ -80,8 +80,8 @@ status psos_fault_proxy::robot_to_controller(hal::millis now) {
     if (r.value() < sizeof buf) break;
   }
   if (controller_ != nullptr && !closed_) {
-    const status w = drain(*controller_, to_controller_);
-    if (st == status::ok) st = w;
+    const core::status w = drain(*controller_, to_controller_);
+    if (st == core::status::ok) st = w;
   }
   return st;
 }
@@ -114,7 +114,7 @@ void psos_fault_proxy::forward_packet(const psos::packet_view& p, hal::millis no
     counts_.junk_bytes += static_cast<std::uint32_t>(n);
     deliver(junk, n);
   }
-  const result<psos::frame> f = psos::frame::make(p.type, p.data, p.size);
+  const core::result<psos::frame> f = psos::frame::make(p.type, p.data, p.size);
   if (!f.ok()) return;  // cannot happen: the parser bounds the size
   std::uint8_t bytes[psos::max_wire]{};
   const std::size_t n = f.value().size();
@@ -149,7 +149,7 @@ void psos_fault_proxy::deliver(const std::uint8_t* data, std::size_t n) {
 
 void psos_fault_proxy::note_delivered_sip(const psos::packet_view& p, hal::millis now) {
   psos::sip s;
-  if (psos::decode_sip(p, psos::pioneer1, s) != status::ok) return;
+  if (psos::decode_sip(p, psos::pioneer1, s) != core::status::ok) return;
   any_sip_ = true;
   last_sip_ms_ = now;
   for (std::uint8_t i = 0; i < s.reading_count; ++i) {
@@ -196,15 +196,15 @@ void psos_fault_proxy::take_from_controller(const std::uint8_t* data, std::size_
   to_robot_.insert(to_robot_.end(), data, data + n);
 }
 
-status psos_fault_proxy::controller_to_robot(hal::millis now) {
-  status st = status::ok;
+core::status psos_fault_proxy::controller_to_robot(hal::millis now) {
+  core::status st = core::status::ok;
   if (controller_ == nullptr) {
     take_from_controller(end_.from_controller.data(), end_.from_controller.size(), now);
     end_.from_controller.clear();
   } else if (!closed_) {  // closed: the controller's stream may be gone
     std::uint8_t buf[chunk];
     for (int i = 0; i < max_chunks; ++i) {
-      const result<std::size_t> r = controller_->read(buf, sizeof buf);
+      const core::result<std::size_t> r = controller_->read(buf, sizeof buf);
       if (!r.ok()) {
         st = r.error();
         break;
@@ -213,18 +213,18 @@ status psos_fault_proxy::controller_to_robot(hal::millis now) {
       if (r.value() < sizeof buf) break;
     }
   }
-  const status w = drain(robot_, to_robot_);
-  return st != status::ok ? st : w;
+  const core::status w = drain(robot_, to_robot_);
+  return st != core::status::ok ? st : w;
 }
 
-result<std::size_t> psos_fault_proxy::end::do_write(const std::uint8_t* data, std::size_t n) {
-  if (p_->closed_) return status::link_down;
+core::result<std::size_t> psos_fault_proxy::end::do_write(const std::uint8_t* data, std::size_t n) {
+  if (p_->closed_) return core::status::link_down;
   from_controller.insert(from_controller.end(), data, data + n);
   return n;
 }
 
-result<std::size_t> psos_fault_proxy::end::do_read(std::uint8_t* buf, std::size_t n) {
-  if (p_->closed_) return status::link_down;
+core::result<std::size_t> psos_fault_proxy::end::do_read(std::uint8_t* buf, std::size_t n) {
+  if (p_->closed_) return core::status::link_down;
   const std::size_t k = n < to_controller.size() ? n : to_controller.size();
   for (std::size_t i = 0; i < k; ++i) buf[i] = to_controller[i];
   to_controller.erase(to_controller.begin(), to_controller.begin() + static_cast<std::ptrdiff_t>(k));

@@ -86,7 +86,7 @@ class psos_fault_proxy {
 
   // Moves what both sides have, applying the faults. Never blocks.
   // Returns: ok; the first stream error (the other direction still ran).
-  status pump();
+  core::status pump();
 
   // Discards every byte both ways for `duration_ms` from now.
   void stall(hal::millis duration_ms);
@@ -121,17 +121,17 @@ class psos_fault_proxy {
     std::vector<std::uint8_t> from_controller{};  // written, not yet forwarded
 
    private:
-    result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
-    result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+    core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+    core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
     psos_fault_proxy* p_;
   };
 
-  status robot_to_controller(hal::millis now);
-  status controller_to_robot(hal::millis now);
+  core::status robot_to_controller(hal::millis now);
+  core::status controller_to_robot(hal::millis now);
   void forward_packet(const psos::packet_view& p, hal::millis now);
   void deliver(const std::uint8_t* data, std::size_t n);
   void take_from_controller(const std::uint8_t* data, std::size_t n, hal::millis now);
-  static status drain(hal::byte_stream& s, std::vector<std::uint8_t>& q);
+  static core::status drain(hal::byte_stream& s, std::vector<std::uint8_t>& q);
   void note_delivered_sip(const psos::packet_view& p, hal::millis now);
   void watch_command(const psos::packet_view& p, hal::millis now);
   bool draw(double p) { return p > 0.0 && rng_.uniform() < p; }

@@ -58,7 +58,7 @@ struct psos_rig {
         loop(*ctrl, bot.sonars(), bot.bumper(), bot.motors(), clock) {
     core::agent_config ac;
     ac.seed = seed;
-    REQUIRE(ctrl->configure(ac) == status::ok);
+    REQUIRE(ctrl->configure(ac) == core::status::ok);
     bot.link().start();
   }
 
@@ -69,7 +69,7 @@ struct psos_rig {
     (void)proxy.pump();
     (void)bot.link().poll();
     if (clock.now_ms() % tick_ms == tick_phase) {
-      if (loop.tick_learn() != status::ok) ++failed_ticks;
+      if (loop.tick_learn() != core::status::ok) ++failed_ticks;
     }
     (void)proxy.pump();  // the commands go out in the same instant
   }

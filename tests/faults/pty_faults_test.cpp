@@ -58,14 +58,14 @@ TEST_CASE("controller vs rprime-sim through rprime-fault-proxy over PTYs", "[fau
 
   posix::steady_clock clock;
   posix::serial_port port;
-  REQUIRE(port.open(ctrl_link) == status::ok);
+  REQUIRE(port.open(ctrl_link) == core::status::ok);
   port.set_auto_reopen(&clock, 100);
   psos::robot bot(port, clock);
   psos::client& link = bot.link();
   auto ctrl = std::make_unique<core::paper_controller>();
   core::agent_config cfg;
   cfg.seed = 5;
-  REQUIRE(ctrl->configure(cfg) == status::ok);
+  REQUIRE(ctrl->configure(cfg) == core::status::ok);
   control::loop<core::paper_controller> loop(*ctrl, bot.sonars(), bot.bumper(), bot.motors(), clock);
 
   std::uint32_t motion_while_lost = 0;

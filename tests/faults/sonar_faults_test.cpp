@@ -37,7 +37,7 @@ std::uint16_t state_seen(sim::simulator& s, control::loop_counters* counters = n
   static core::paper_controller ctrl;
   ctrl.reset();
   control::loop<core::paper_controller> loop(ctrl, hal.sonar(), hal.bump(), hal.motor(), hal.clock());
-  REQUIRE(loop.tick_eval() == status::ok);
+  REQUIRE(loop.tick_eval() == core::status::ok);
   if (counters != nullptr) *counters = loop.counters();
   return loop.last().step.state;
 }
@@ -196,13 +196,13 @@ TEST_CASE("R' still converges in the corridor with 5% sonar dropouts", "[faults]
           host::simulate_run(corridor(), a == &faulty ? dropouts : sim::robot_config{}, spec);
       REQUIRE(o.ok);
       auto ctrl = std::make_unique<core::paper_controller>();
-      REQUIRE(core::load_image(*ctrl, o.image.data(), o.image.size()) == status::ok);
+      REQUIRE(core::load_image(*ctrl, o.image.data(), o.image.size()) == core::status::ok);
       const std::uint16_t s = core::paper_controller::bump_state;
-      action best = action::forward;
-      for (std::uint8_t k = 1; k < action_count; ++k) {
-        if (ctrl->value(s, static_cast<action>(k)) > ctrl->value(s, best)) best = static_cast<action>(k);
+      core::action best = core::action::forward;
+      for (std::uint8_t k = 1; k < core::action_count; ++k) {
+        if (ctrl->value(s, static_cast<core::action>(k)) > ctrl->value(s, best)) best = static_cast<core::action>(k);
       }
-      a->backward_seeds += best == action::backward ? 1 : 0;
+      a->backward_seeds += best == core::action::backward ? 1 : 0;
       a->collisions_per_1000 += o.eval.collisions_per_1000() / seeds;
       std::printf("faults-table: sonar-learning | seed %u | %s | bump greedy %s | eval collisions/1000 %.2f | "
                   "mm/step %.1f | forward %.2f | stuck %u/%u | learn collisions %u\n",

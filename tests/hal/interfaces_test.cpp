@@ -22,11 +22,11 @@ TEST_CASE("manual_clock only moves when told", "[hal][clock]") {
 
 TEST_CASE("motor maps each action through its profile", "[hal][motor]") {
   fakes::fake_motor m;
-  REQUIRE(m.drive(action::forward) == status::ok);
-  REQUIRE(m.drive(action::spin_right) == status::ok);
-  REQUIRE(m.drive(action::spin_left) == status::ok);
-  REQUIRE(m.drive(action::backward) == status::ok);
-  REQUIRE(m.stop() == status::ok);
+  REQUIRE(m.drive(core::action::forward) == core::status::ok);
+  REQUIRE(m.drive(core::action::spin_right) == core::status::ok);
+  REQUIRE(m.drive(core::action::spin_left) == core::status::ok);
+  REQUIRE(m.drive(core::action::backward) == core::status::ok);
+  REQUIRE(m.stop() == core::status::ok);
   REQUIRE(m.log.size() == 5);
   CHECK(m.log[0].cmd == hal::velocity{250, 0});
   CHECK(m.log[1].cmd == hal::velocity{0, -60});
@@ -38,7 +38,7 @@ TEST_CASE("motor maps each action through its profile", "[hal][motor]") {
   hal::action_profile slow;
   slow.forward = {100, 0};
   m.set_profile(slow);
-  REQUIRE(m.drive(action::forward) == status::ok);
+  REQUIRE(m.drive(core::action::forward) == core::status::ok);
   CHECK(m.last() == hal::velocity{100, 0});
 }
 
@@ -47,7 +47,7 @@ TEST_CASE("sonar rejects channels past its count", "[hal][sonar]") {
   s.set(6, 1234);
   CHECK(s.read(6).ok());
   CHECK(s.read(6).value().range_mm == 1234);
-  CHECK(s.read(7).error() == status::out_of_range);
+  CHECK(s.read(7).error() == core::status::out_of_range);
   CHECK(s.reads == 2);  // two reads of channel 6; the out-of-range one never reached the backend
 }
 
@@ -55,21 +55,21 @@ TEST_CASE("can_port rejects frames that cannot exist on the bus", "[hal][can]") 
   fakes::fake_can_port p;
   hal::can_frame f;
   f.id = 0x800;  // 12 bits
-  CHECK(p.send(f) == status::invalid_argument);
+  CHECK(p.send(f) == core::status::invalid_argument);
   f.id = 0x7FF;
   f.dlc = 9;
-  CHECK(p.send(f) == status::invalid_argument);
+  CHECK(p.send(f) == core::status::invalid_argument);
   f.dlc = 8;
-  CHECK(p.send(f) == status::ok);
+  CHECK(p.send(f) == core::status::ok);
   f.extended = true;
   f.id = 0x1FFFFFFF;
-  CHECK(p.send(f) == status::ok);
+  CHECK(p.send(f) == core::status::ok);
   CHECK(p.sent.size() == 2);
 }
 
 TEST_CASE("fixed_ring is a FIFO that refuses to overfill", "[hal][ring]") {
-  fixed_ring<int, 4> r;
-  ring<int>& erased = r;
+  core::fixed_ring<int, 4> r;
+  core::ring<int>& erased = r;
   CHECK(erased.capacity() == 4);
   for (int i = 1; i <= 4; ++i) CHECK(erased.push(i));
   CHECK(erased.full());
@@ -101,7 +101,7 @@ TEST_CASE("byte stream fake reports a closed peer as link_down", "[hal][stream]"
   REQUIRE(r.ok());
   CHECK(r.value() == 3);
   s.closed = true;
-  CHECK(s.read(buf, sizeof buf).error() == status::link_down);
+  CHECK(s.read(buf, sizeof buf).error() == core::status::link_down);
   const std::uint8_t out[1] = {9};
-  CHECK(s.write(out, 1).error() == status::link_down);
+  CHECK(s.write(out, 1).error() == core::status::link_down);
 }

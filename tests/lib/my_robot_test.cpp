@@ -34,7 +34,7 @@ TEST_CASE("rover sonar: no result yet reads invalid, not 0 mm", "[lib][my_robot]
     REQUIRE(rd.ok());
     CHECK_FALSE(rd.value().valid);
   }
-  CHECK(t.sonar.read(7).error() == rprime::status::out_of_range);
+  CHECK(t.sonar.read(7).error() == rprime::core::status::out_of_range);
 }
 
 TEST_CASE("rover sonar: channels in rprime order, cm converted to mm, ages by the clock", "[lib][my_robot]") {
@@ -75,11 +75,11 @@ TEST_CASE("rover motor: body velocity to wheel speeds, clamped keeping the curva
 
 TEST_CASE("rover motor: drive turns the rover the way the HAL says, stop halts it", "[lib][my_robot]") {
   rig t;
-  REQUIRE(t.motor.drive(rprime::action::spin_left) == rprime::status::ok);
+  REQUIRE(t.motor.drive(rprime::core::action::spin_left) == rprime::core::status::ok);
   t.r.advance(1000);
   // 314 mm/s wheel difference over a 300 mm track: ~60 deg/s counter-clockwise.
   CHECK(t.r.where().heading_deg == Approx(60.0).margin(0.5));
-  REQUIRE(t.motor.stop() == rprime::status::ok);
+  REQUIRE(t.motor.stop() == rprime::core::status::ok);
   const double h = t.r.where().heading_deg;
   t.r.advance(500);
   CHECK(t.r.where().heading_deg == h);
@@ -88,14 +88,14 @@ TEST_CASE("rover motor: drive turns the rover the way the HAL says, stop halts i
 TEST_CASE("rover bump: driving into a wall stalls and presses the bumper", "[lib][my_robot]") {
   rig t;
   t.r = rover{{1000.0, 1000.0, -90.0}};  // facing the y = 0 wall, 820 mm of room
-  REQUIRE(t.motor.drive(rprime::action::forward) == rprime::status::ok);
+  REQUIRE(t.motor.drive(rprime::core::action::forward) == rprime::core::status::ok);
   t.r.advance(5000);
   CHECK(t.r.where().y_mm >= my_robot::rover_radius_mm);
   const auto b = t.bump.read();
   REQUIRE(b.ok());
   CHECK(b.value().left);  // head-on: both switches
   CHECK(b.value().right);
-  REQUIRE(t.motor.drive(rprime::action::backward) == rprime::status::ok);
+  REQUIRE(t.motor.drive(rprime::core::action::backward) == rprime::core::status::ok);
   t.r.advance(1000);
   CHECK_FALSE(t.bump.read().value().any());
 }
@@ -107,7 +107,7 @@ TEST_CASE("rover HAL under control::loop: every tick steps, nothing stale or fai
   rprime::control::loop<rprime::core::paper_controller> loop(ctrl, t.sonar, t.bump, t.motor, t.clock);
   t.r.advance(200);
   for (int i = 0; i < 500; ++i) {
-    REQUIRE(loop.tick_learn() == rprime::status::ok);
+    REQUIRE(loop.tick_learn() == rprime::core::status::ok);
     t.r.advance(100);
   }
   const auto& c = loop.counters();

@@ -64,23 +64,23 @@ class torn_nor final : public store::nor_flash {
     ++ops_;
     return true;
   }
-  status do_erase(std::size_t s) override {
+  core::status do_erase(std::size_t s) override {
     for (std::size_t i = 0; i < sector; ++i) {
       std::uint8_t& b = mem_[s * sector + i];
-      if (!take(b, 0xFF)) return status::io_error;
+      if (!take(b, 0xFF)) return core::status::io_error;
       b = 0xFF;
     }
-    return status::ok;
+    return core::status::ok;
   }
-  status do_program(std::size_t off, const std::uint8_t* data, std::size_t n) override {
+  core::status do_program(std::size_t off, const std::uint8_t* data, std::size_t n) override {
     for (std::size_t i = 0; i < n; ++i) {
       std::uint8_t& b = mem_[off + i];
       const std::uint8_t target = static_cast<std::uint8_t>(b & data[i]);
       if ((data[i] & ~b & 0xFF) != 0) ++bit_sets_;
-      if (!take(b, target)) return status::io_error;
+      if (!take(b, target)) return core::status::io_error;
       b = target;
     }
-    return status::ok;
+    return core::status::ok;
   }
 
   std::vector<std::uint8_t>& mem_;
@@ -101,14 +101,14 @@ void train(core::paper_controller& c, std::uint32_t seed, int steps) {
 int nonzero_entries(const core::paper_controller& c) {
   int n = 0;
   for (std::uint16_t s = 0; s < core::paper_controller::state_count; ++s)
-    for (std::uint8_t a = 0; a < action_count; ++a) n += c.value(s, static_cast<action>(a)).raw != 0 ? 1 : 0;
+    for (std::uint8_t a = 0; a < core::action_count; ++a) n += c.value(s, static_cast<core::action>(a)).raw != 0 ? 1 : 0;
   return n;
 }
 
 core::paper_controller g_old, g_new, g_boot;
 std::array<std::uint8_t, paper_store::image_bytes> g_scratch;
 
-result<std::uint32_t> save(paper_store& s, const core::paper_controller& c) {
+core::result<std::uint32_t> save(paper_store& s, const core::paper_controller& c) {
   return s.save(c, g_scratch.data(), g_scratch.size(), nullptr, nullptr);
 }
 
@@ -209,7 +209,7 @@ TEST_CASE("a power cut in the very first save leaves no image, and the retry is 
       g_boot.reset();
       train(g_boot, 99, 10);
       const std::uint32_t untouched = g_boot.table_crc();
-      if (boot.load(g_boot).error() != status::not_found || g_boot.table_crc() != untouched) ++bad;
+      if (boot.load(g_boot).error() != core::status::not_found || g_boot.table_crc() != untouched) ++bad;
       const auto r = save(boot, g_new);
       if (!r.ok() || r.value() != 1) ++bad;
       g_boot.reset();
@@ -270,7 +270,7 @@ TEST_CASE("the save after generation 2^32-1 is newer at boot (serial-number orde
   // --generation 4294967295), flashed into slot 0.
   const auto n = core::save_image(g_old, 0xFFFFFFFFu, g_scratch.data(), g_scratch.size());
   REQUIRE(n.ok());
-  REQUIRE(f.program(0, g_scratch.data(), n.value()) == status::ok);
+  REQUIRE(f.program(0, g_scratch.data(), n.value()) == core::status::ok);
   paper_store s{f, 0, 1};
   REQUIRE(s.best().value() == 0);
   g_new.reset();

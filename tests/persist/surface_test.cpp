@@ -111,13 +111,13 @@ TEST_CASE("is_loopback: loopback addresses only", "[persist][net]") {
 
 TEST_CASE("tcp_server refuses a non-loopback address unless told", "[persist][net]") {
   rprime::posix::tcp_server wild;
-  CHECK(wild.listen({"0.0.0.0", 0}) == rprime::status::invalid_argument);
+  CHECK(wild.listen({"0.0.0.0", 0}) == rprime::core::status::invalid_argument);
   CHECK(wild.listen_fd() < 0);
   rprime::posix::tcp_server told;
-  REQUIRE(told.listen({"0.0.0.0", 0}, true) == rprime::status::ok);
+  REQUIRE(told.listen({"0.0.0.0", 0}, true) == rprime::core::status::ok);
   CHECK(listen_address(told.port()) == 0u);
   rprime::posix::tcp_server local;
-  REQUIRE(local.listen({"127.0.0.1", 0}) == rprime::status::ok);
+  REQUIRE(local.listen({"127.0.0.1", 0}) == rprime::core::status::ok);
   CHECK(listen_address(local.port()) == htonl(INADDR_LOOPBACK));
 }
 

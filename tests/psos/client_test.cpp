@@ -167,7 +167,7 @@ TEST_CASE("PULSE only after 500 ms with nothing sent", "[psos][client]") {
   // A motion command resets the idle timer.
   r.step(300);
   r.reply(test::sip_bytes());
-  REQUIRE(r.bot.motors().set_velocity({100, 10}) == status::ok);
+  REQUIRE(r.bot.motors().set_velocity({100, 10}) == core::status::ok);
   CHECK(r.types() == std::vector<std::uint8_t>{11, 21});
   r.step(400);
   r.reply(test::sip_bytes());
@@ -179,7 +179,7 @@ TEST_CASE("PULSE only after 500 ms with nothing sent", "[psos][client]") {
 TEST_CASE("link lost after 1 s without SIP: one stop, no motion, then reconnect", "[psos][client]") {
   rig r;
   r.connect();
-  REQUIRE(r.bot.motors().set_velocity({200, 0}) == status::ok);
+  REQUIRE(r.bot.motors().set_velocity({200, 0}) == core::status::ok);
   (void)r.take();
   r.step(999);
   CHECK(r.c.connected());
@@ -199,10 +199,10 @@ TEST_CASE("link lost after 1 s without SIP: one stop, no motion, then reconnect"
   CHECK(sent[2].type == 0);
 
   // The controller keeps trying: nothing reaches the wire.
-  CHECK(r.bot.motors().set_velocity({200, 0}) == status::link_down);
-  CHECK(r.bot.motors().stop() == status::link_down);
-  CHECK(r.bot.sonars().read(0).error() == status::link_down);
-  CHECK(r.bot.bumper().read().error() == status::link_down);
+  CHECK(r.bot.motors().set_velocity({200, 0}) == core::status::link_down);
+  CHECK(r.bot.motors().stop() == core::status::link_down);
+  CHECK(r.bot.sonars().read(0).error() == core::status::link_down);
+  CHECK(r.bot.bumper().read().error() == core::status::link_down);
   for (int i = 0; i < 10; ++i) r.step(500);
   sent = r.take();
   CHECK(count_type(sent, 11) == 0);
@@ -222,7 +222,7 @@ TEST_CASE("link lost after 1 s without SIP: one stop, no motion, then reconnect"
   CHECK_FALSE(r.c.lost());
   CHECK(r.c.stats().connects == 2);
   (void)r.take();
-  CHECK(r.bot.motors().set_velocity({200, 0}) == status::ok);
+  CHECK(r.bot.motors().set_velocity({200, 0}) == core::status::ok);
   CHECK(r.types() == std::vector<std::uint8_t>{11, 21});
 }
 
@@ -243,7 +243,7 @@ TEST_CASE("close() stops, sends CLOSE, goes idle", "[psos][client]") {
   rig r;
   r.connect();
   (void)r.take();
-  CHECK(r.c.close() == status::ok);
+  CHECK(r.c.close() == core::status::ok);
   auto sent = r.take();
   REQUIRE(sent.size() == 3);
   CHECK(sent[0].type == 11);
@@ -259,16 +259,16 @@ TEST_CASE("a slow stream keeps partial writes queued in order", "[psos][client]"
   r.connect();
   (void)r.take();
   r.wire.write_capacity = 4;
-  REQUIRE(r.bot.motors().set_velocity({-300, 45}) == status::ok);
+  REQUIRE(r.bot.motors().set_velocity({-300, 45}) == core::status::ok);
   for (int i = 0; i < 10; ++i) (void)r.c.flush();
   auto sent = r.take();
   REQUIRE(sent.size() == 2);
   CHECK(sent[0].int_arg() == -300);
   CHECK(sent[1].int_arg() == 45);
   r.wire.write_capacity = 0;  // stuck: the buffer fills, then would_block
-  status s = status::ok;
-  for (int i = 0; i < 100 && s == status::ok; ++i) s = r.bot.motors().set_velocity({1, 1});
-  CHECK(s == status::would_block);
+  core::status s = core::status::ok;
+  for (int i = 0; i < 100 && s == core::status::ok; ++i) s = r.bot.motors().set_velocity({1, 1});
+  CHECK(s == core::status::would_block);
   CHECK(r.c.stats().tx_overflows >= 1);
 }
 
@@ -279,11 +279,11 @@ TEST_CASE("a link loss or close() while a frame is half written finishes it befo
       r.connect();
       (void)r.take();
       r.wire.write_budget = 4;  // a slow UART: 4 of VEL 250's 9 bytes go out
-      REQUIRE(r.bot.motors().set_velocity({250, 30}) == status::ok);
+      REQUIRE(r.bot.motors().set_velocity({250, 30}) == core::status::ok);
       REQUIRE(r.wire.sent.size() == 4);
       r.wire.write_budget = static_cast<std::size_t>(-1);
       if (by_close) {
-        CHECK(r.c.close() == status::ok);
+        CHECK(r.c.close() == core::status::ok);
       } else {
         r.clock.advance(1000);
         REQUIRE(r.c.poll().link_lost);
@@ -305,12 +305,12 @@ TEST_CASE("a link loss or close() while a frame is half written finishes it befo
 
 TEST_CASE("backend: sonar latest per disc with age, stall bits, clamped motion", "[psos][backend]") {
   rig r;
-  CHECK(r.bot.sonars().read(0).error() == status::link_down);
-  CHECK(r.bot.motors().set_velocity({100, 0}) == status::link_down);
+  CHECK(r.bot.sonars().read(0).error() == core::status::link_down);
+  CHECK(r.bot.motors().set_velocity({100, 0}) == core::status::link_down);
   CHECK(r.take().size() == 0);
   r.connect();
   CHECK(r.bot.sonars().channel_count() == 7);
-  CHECK(r.bot.sonars().read(7).error() == status::out_of_range);
+  CHECK(r.bot.sonars().read(7).error() == core::status::out_of_range);
   auto s0 = r.bot.sonars().read(0);
   REQUIRE(s0.ok());
   CHECK_FALSE(s0.value().valid);
@@ -334,18 +334,18 @@ TEST_CASE("backend: sonar latest per disc with age, stall bits, clamped motion",
   CHECK_FALSE(b.value().right);
 
   (void)r.take();
-  CHECK(r.bot.motors().set_velocity({1000, -250}) == status::ok);
+  CHECK(r.bot.motors().set_velocity({1000, -250}) == core::status::ok);
   auto sent = r.take();
   REQUIRE(sent.size() == 2);
   CHECK(sent[0].int_arg() == 400);
   CHECK(sent[1].int_arg() == -100);
   r.bot.motors().set_profile({});
-  CHECK(r.bot.motors().drive(action::spin_right) == status::ok);
+  CHECK(r.bot.motors().drive(core::action::spin_right) == core::status::ok);
   sent = r.take();
   REQUIRE(sent.size() == 2);
   CHECK(sent[0].int_arg() == 0);
   CHECK(sent[1].int_arg() == -60);
-  CHECK(r.bot.motors().stop() == status::ok);
+  CHECK(r.bot.motors().stop() == core::status::ok);
   CHECK(r.take().size() == 2);
 }
 
@@ -446,8 +446,8 @@ TEST_CASE("P2OS robot: ENABLE after OPEN, and motors off means no readings for t
   r.reply(test::p2os_sip_bytes(all, false));  // still off
   REQUIRE(r.c.connected());
   CHECK_FALSE(r.c.motors_enabled());
-  CHECK(r.bot.sonars().read(0).error() == status::unsupported);
-  CHECK(r.bot.bumper().read().error() == status::unsupported);
+  CHECK(r.bot.sonars().read(0).error() == core::status::unsupported);
+  CHECK(r.bot.bumper().read().error() == core::status::unsupported);
   r.step(500);
   r.reply(test::p2os_sip_bytes(all, false));
   CHECK(r.c.stats().enables == 1);  // at most one per enable_retry_ms
@@ -478,7 +478,7 @@ TEST_CASE("a PSOS robot gets no ENABLE, and the Pioneer 1 channels are its discs
 TEST_CASE("odometry that does not move while driven counts as a stall", "[psos][client][backend]") {
   rig r;
   r.connect();
-  REQUIRE(r.bot.motors().set_velocity({250, 0}) == status::ok);
+  REQUIRE(r.bot.motors().set_velocity({250, 0}) == core::status::ok);
   for (int i = 0; i < 4; ++i) r.reply(test::sip_bytes());
   CHECK_FALSE(r.c.odometry_stalled());
   r.reply(test::sip_bytes());
@@ -488,7 +488,7 @@ TEST_CASE("odometry that does not move while driven counts as a stall", "[psos][
   REQUIRE(b.ok());
   CHECK(b.value().left);
   CHECK(b.value().right);
-  REQUIRE(r.bot.motors().stop() == status::ok);  // a stop is not "driven"
+  REQUIRE(r.bot.motors().stop() == core::status::ok);  // a stop is not "driven"
   r.reply(test::sip_bytes());
   CHECK_FALSE(r.c.odometry_stalled());
 }

@@ -42,8 +42,8 @@ TEST_CASE("int arguments are sign byte plus absolute value, range checked", "[ps
   CHECK(test::bytes_of(seto()) == test::packet_bytes(7, {}));
   CHECK(encode_int(command::vel, 65535).ok());
   CHECK(encode_int(command::vel, -65535).ok());
-  CHECK(encode_int(command::vel, 65536).error() == status::out_of_range);
-  CHECK(encode_int(command::vel, -65536).error() == status::out_of_range);
+  CHECK(encode_int(command::vel, 65536).error() == core::status::out_of_range);
+  CHECK(encode_int(command::vel, -65536).error() == core::status::out_of_range);
   CHECK(test::bytes_of(vel(-32768)) == test::packet_bytes(11, {0x1B, 0x00, 0x80}));
 }
 
@@ -53,7 +53,7 @@ TEST_CASE("int_frame_bytes is encode_int at compile time", "[psos][codec]") {
                 std::array<std::uint8_t, int_frame_size>{0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0x00, 0x00, 0x0B, 0x3B});
   for (const command c : {command::vel, command::rvel, command::head, command::setv, command::vel2}) {
     for (const std::int32_t v : std::array<std::int32_t, 10>{0, 1, -1, 255, 256, -300, 1000, -1000, max_int_arg, -max_int_arg}) {
-      const result<frame> f = encode_int(c, v);
+      const core::result<frame> f = encode_int(c, v);
       REQUIRE(f.ok());
       const auto w = int_frame_bytes(c, v);
       CHECK(bytes(f.value().data(), f.value().data() + f.value().size()) == bytes(w.begin(), w.end()));
@@ -75,12 +75,12 @@ TEST_CASE("string arguments: 0x2B, length, chars, SAY checks pairs", "[psos][cod
   CHECK(test::bytes_of(polling(order, 3).value()) == test::packet_bytes(3, {0x2B, 3, 1, 2, 3}));
   const std::uint8_t tune[] = {10, 50, 20, 40};
   CHECK(test::bytes_of(say(tune, 4).value()) == test::packet_bytes(15, {0x2B, 4, 10, 50, 20, 40}));
-  CHECK(say(tune, 3).error() == status::invalid_argument);
+  CHECK(say(tune, 3).error() == core::status::invalid_argument);
   std::uint8_t big[200]{};
   CHECK(encode_string(command::tty2, big, max_string_arg).ok());
-  CHECK(encode_string(command::tty2, big, max_string_arg + 1).error() == status::invalid_argument);
-  CHECK(encode_string(command::tty2, nullptr, 1).error() == status::invalid_argument);
-  CHECK(frame::make(0x20, big, max_data + 1).error() == status::invalid_argument);
+  CHECK(encode_string(command::tty2, big, max_string_arg + 1).error() == core::status::invalid_argument);
+  CHECK(encode_string(command::tty2, nullptr, 1).error() == core::status::invalid_argument);
+  CHECK(frame::make(0x20, big, max_data + 1).error() == core::status::invalid_argument);
   CHECK(frame::make(0x20, big, max_data).value().size() == max_wire);
 }
 
@@ -92,13 +92,13 @@ TEST_CASE("server-side argument decoding round-trips the encoders", "[psos][code
   const frame p = polling(nullptr, 0).value();
   const std::uint8_t* s = nullptr;
   std::size_t n = 99;
-  CHECK(decode_string_arg(p.view(), s, n) == status::ok);
+  CHECK(decode_string_arg(p.view(), s, n) == core::status::ok);
   CHECK(n == 0);
-  CHECK(decode_int_arg(pulse().view()).error() == status::truncated);
+  CHECK(decode_int_arg(pulse().view()).error() == core::status::truncated);
   const std::uint8_t one[] = {'x'};
-  CHECK(decode_int_arg(polling(one, 1).value().view()).error() == status::invalid_argument);
+  CHECK(decode_int_arg(polling(one, 1).value().view()).error() == core::status::invalid_argument);
   const std::uint8_t lying[] = {0x2B, 5, 'a'};
-  CHECK(decode_string_arg(packet_view{3, lying, 3}, s, n) == status::truncated);
+  CHECK(decode_string_arg(packet_view{3, lying, 3}, s, n) == core::status::truncated);
 }
 
 TEST_CASE("the doc's SIP example decodes with Pioneer 1 factors", "[psos][sip]") {
@@ -110,7 +110,7 @@ TEST_CASE("the doc's SIP example decodes with Pioneer 1 factors", "[psos][sip]")
   for (auto b : wire) packets += p.feed(b) ? 1 : 0;
   REQUIRE(packets == 1);
   sip s;
-  REQUIRE(decode_sip(p.packet(), pioneer1, s) == status::ok);
+  REQUIRE(decode_sip(p.packet(), pioneer1, s) == core::status::ok);
   CHECK(s.type == 0x32);
   CHECK_FALSE(s.moving());
   CHECK(s.x_raw == 1000);
@@ -158,7 +158,7 @@ TEST_CASE("SIP stall bits, 15-bit positions, negative heading, AT profile", "[ps
   r.stall = 0x0101;
   const frame f = encode_sip(r).value();
   sip s;
-  REQUIRE(decode_sip(f.view(), pioneer1, s) == status::ok);
+  REQUIRE(decode_sip(f.view(), pioneer1, s) == core::status::ok);
   CHECK(s.moving());
   CHECK(s.x_raw == 0x7FFF);
   CHECK(s.x_mm == 1660);  // 32767 x 0.05066 = 1659.97
@@ -166,10 +166,10 @@ TEST_CASE("SIP stall bits, 15-bit positions, negative heading, AT profile", "[ps
   CHECK(s.stall_left);
   CHECK(s.stall_right);
   CHECK(s.bumpers == 0);
-  REQUIRE(decode_sip(f.view(), pioneer_at, s) == status::ok);
+  REQUIRE(decode_sip(f.view(), pioneer_at, s) == core::status::ok);
   CHECK(s.x_mm == 2294);  // 32767 x 0.07
   r.stall = 0x0602;  // bumper bits, no stall
-  REQUIRE(decode_sip(encode_sip(r).value().view(), pioneer1, s) == status::ok);
+  REQUIRE(decode_sip(encode_sip(r).value().view(), pioneer1, s) == core::status::ok);
   CHECK_FALSE(s.stall_left);
   CHECK_FALSE(s.stall_right);
   CHECK(s.bumpers == 0x0602);
@@ -184,7 +184,7 @@ TEST_CASE("a rejected SIP leaves the decoded SIP as it was", "[psos][sip]") {
   good.readings[0] = {1, 40};
   good.readings[1] = {3, 50};
   sip s;
-  REQUIRE(decode_sip(encode_sip(good).value().view(), pioneer1, s) == status::ok);
+  REQUIRE(decode_sip(encode_sip(good).value().view(), pioneer1, s) == core::status::ok);
   const sip before = s;
   sip_raw bad = good;
   bad.x = 2000;
@@ -192,7 +192,7 @@ TEST_CASE("a rejected SIP leaves the decoded SIP as it was", "[psos][sip]") {
   bad.readings[0] = {2, 60};
   bad.readings[1] = {7, 70};  // a Pioneer 1 has discs 0..6
   sip_errors e;
-  REQUIRE(decode_sip(encode_sip(bad).value().view(), pioneer1, s, &e) == status::out_of_range);
+  REQUIRE(decode_sip(encode_sip(bad).value().view(), pioneer1, s, &e) == core::status::out_of_range);
   CHECK(e.bad_disc == 1);
   CHECK(e.last_disc == 7);
   CHECK(s.x_raw == before.x_raw);

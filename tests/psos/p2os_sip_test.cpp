@@ -66,7 +66,7 @@ struct p2os_fields {
 // The 11 bytes AMRISim sends after Digout (battery x10 = 13.0 V first).
 const bytes amrisim_trailer{0x14, 0x05, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00};
 
-status decode(const bytes& d, const robot_profile& prof, sip& s, sip_errors* e = nullptr,
+core::status decode(const bytes& d, const robot_profile& prof, sip& s, sip_errors* e = nullptr,
               std::uint8_t type = sip_moving) {
   return decode_sip(packet_view{type, d.data(), d.size()}, prof, s, e);
 }
@@ -88,7 +88,7 @@ TEST_CASE("P2OS layout: AMRISim's pion1x (Pioneer 1 factors, 35 + 3n bytes)", "[
   REQUIRE(prof == &pioneer1);
   sip s;
   sip_errors e;
-  REQUIRE(decode(d, *prof, s, &e) == status::ok);
+  REQUIRE(decode(d, *prof, s, &e) == core::status::ok);
   CHECK(e.total() == 0);
   CHECK(s.layout == layout_p2os);
   CHECK(s.trailer == 11);
@@ -102,7 +102,7 @@ TEST_CASE("P2OS layout: AMRISim's pion1x (Pioneer 1 factors, 35 + 3n bytes)", "[
   CHECK(s.readings[0].range_mm == 867);  // 5000 x 0.1734
   CHECK(s.readings[1].range_mm == 347);
   f.flags = 0;  // motors off (no ENABLE yet, or the motor button)
-  REQUIRE(decode(f.data(), *prof, s) == status::ok);
+  REQUIRE(decode(f.data(), *prof, s) == core::status::ok);
   CHECK_FALSE(s.motors_enabled());
 }
 
@@ -118,7 +118,7 @@ TEST_CASE("P2OS layout: a p3dx with 16 sonars in millimetres, 4096 heading units
   f.trailer = bytes(7, 0);
   const bytes d = f.data();
   sip s;
-  REQUIRE(decode(d, p3dx, s) == status::ok);
+  REQUIRE(decode(d, p3dx, s) == core::status::ok);
   CHECK(s.layout == layout_p2os);
   CHECK(s.x_mm == 970);         // 2000 x 0.485
   CHECK(s.y_mm == 15892);       // 32767 x 0.485
@@ -130,13 +130,13 @@ TEST_CASE("P2OS layout: a p3dx with 16 sonars in millimetres, 4096 heading units
   CHECK(s.readings[0].range_mm == 1000);
   // The same SIP decoded as the Pioneer 1 it is not: discs 7..15 are refused.
   sip_errors e;
-  CHECK(decode(d, pioneer1, s, &e) == status::out_of_range);
+  CHECK(decode(d, pioneer1, s, &e) == core::status::out_of_range);
   CHECK(e.bad_disc == 1);
   CHECK(e.last_disc == 7);
   // A P2OS SIP that ends at Digout is still a P2OS SIP for a P2OS-only model.
   f.trailer.clear();
   f.flags = 0;
-  REQUIRE(decode(f.data(), p3dx, s) == status::ok);
+  REQUIRE(decode(f.data(), p3dx, s) == core::status::ok);
   CHECK(s.layout == layout_p2os);
   CHECK_FALSE(s.motors_enabled());
 }
@@ -153,14 +153,14 @@ TEST_CASE("P2OS layout: an AmigoBot (8 sonars, VelConv 0.6154)", "[psos][sip][p2
   f.readings = {{0, 400}, {5, 4335}, {7, 900}};
   f.trailer = amrisim_trailer;
   sip s;
-  REQUIRE(decode(f.data(), *amigo, s) == status::ok);
+  REQUIRE(decode(f.data(), *amigo, s) == core::status::ok);
   CHECK(s.x_mm == 508);         // 1000 x 0.5083
   CHECK(s.left_mm_s == 62);     // 100 x 0.6154
   CHECK(s.right_mm_s == 185);
   CHECK(s.readings[1].range_mm == 4335);
   f.readings.emplace_back(8, 100);  // no disc 8 on an AmigoBot
   sip_errors e;
-  CHECK(decode(f.data(), *amigo, s, &e) == status::out_of_range);
+  CHECK(decode(f.data(), *amigo, s, &e) == core::status::out_of_range);
   CHECK(e.last_disc == 8);
 }
 
@@ -171,7 +171,7 @@ TEST_CASE("a SIP is refused only for what is wrong, the reason kept", "[psos][si
   d.resize(24 + 3 * 10);  // the count says 16 readings, 10 are there
   sip s;
   sip_errors e;
-  CHECK(decode(d, p3dx, s, &e) == status::truncated);
+  CHECK(decode(d, p3dx, s, &e) == core::status::truncated);
   CHECK(e.bad_length == 1);
   CHECK(e.last_length == 54);
   CHECK(e.last_expected == 72);
@@ -179,11 +179,11 @@ TEST_CASE("a SIP is refused only for what is wrong, the reason kept", "[psos][si
   p2os_fields p1;
   p1.readings = {{0, 1000}};
   p1.flags = 0;
-  REQUIRE(decode(p1.data(), pioneer1, s) == status::ok);
+  REQUIRE(decode(p1.data(), pioneer1, s) == core::status::ok);
   CHECK(s.layout == layout_psos);
   CHECK(s.motors_enabled());
   // Types outside 0x31..0x33 are not SIPs.
-  CHECK(decode(p1.data(), pioneer1, s, &e, 0x20) == status::invalid_argument);
+  CHECK(decode(p1.data(), pioneer1, s, &e, 0x20) == core::status::invalid_argument);
   CHECK(e.bad_type == 1);
 }
 

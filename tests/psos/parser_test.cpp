@@ -57,7 +57,7 @@ TEST_CASE("a packet split at every byte arrives once, intact", "[psos][parser]")
     const int n = feed_all(p, a) + feed_all(p, b);
     REQUIRE(n == 1);
     sip s;
-    REQUIRE(decode_sip(p.packet(), pioneer1, s) == status::ok);
+    REQUIRE(decode_sip(p.packet(), pioneer1, s) == core::status::ok);
     CHECK(s.reading_count == 3);
     CHECK(s.stall_right);
   }
@@ -168,12 +168,12 @@ TEST_CASE("truncated SIPs and wrong sonar counts are rejected and counted", "[ps
   parser p;
   REQUIRE(feed_all(p, sample_sip) == 1);
   const packet_view good = p.packet();
-  REQUIRE(decode_sip(good, pioneer1, s, &err) == status::ok);
+  REQUIRE(decode_sip(good, pioneer1, s, &err) == core::status::ok);
   CHECK(err.total() == 0);
 
   // Every shorter length (a well-framed but short SIP) is rejected.
   for (std::size_t len = 0; len < good.size; ++len) {
-    CHECK(decode_sip(packet_view{good.type, good.data, len}, pioneer1, s, &err) != status::ok);
+    CHECK(decode_sip(packet_view{good.type, good.data, len}, pioneer1, s, &err) != core::status::ok);
   }
   CHECK(err.bad_length == good.size);
 
@@ -183,25 +183,25 @@ TEST_CASE("truncated SIPs and wrong sonar counts are rejected and counted", "[ps
   // after Digout are ignored.
   bytes d(good.data, good.data + good.size);
   d[18] = 4;
-  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, pioneer1, s, &err) == status::truncated);
+  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, pioneer1, s, &err) == core::status::truncated);
   d[18] = 2;
   robot_profile psos_only = pioneer1;
   psos_only.layouts = layout_psos;
-  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, psos_only, s, &err) == status::mismatch);
+  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, psos_only, s, &err) == core::status::mismatch);
   CHECK(err.bad_length == good.size + 2);
   CHECK(err.last_length == good.size);
   CHECK(err.last_expected == good.size - 3);
-  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, pioneer1, s, &err) == status::ok);
+  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, pioneer1, s, &err) == core::status::ok);
   CHECK(s.layout == layout_p2os);
   CHECK(s.trailer == 3);
 
   // A disc number past the profile's count.
   d[18] = 3;
   d[19] = 7;
-  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, pioneer1, s, &err) == status::out_of_range);
+  CHECK(decode_sip(packet_view{good.type, d.data(), d.size()}, pioneer1, s, &err) == core::status::out_of_range);
   CHECK(err.bad_disc == 1);
 
   // Not a SIP type at all.
-  CHECK(decode_sip(packet_view{0x20, good.data, good.size}, pioneer1, s, &err) == status::invalid_argument);
+  CHECK(decode_sip(packet_view{0x20, good.data, good.size}, pioneer1, s, &err) == core::status::invalid_argument);
   CHECK(err.bad_type == 1);
 }

@@ -77,9 +77,9 @@ std::size_t drain_raw(const std::string& path, std::uint8_t* buf, std::size_t wa
 
 TEST_CASE("serial_port on a pty passes every byte value raw, both ways", "[psos][posix]") {
   posix::pty_pair robot;
-  REQUIRE(robot.open() == status::ok);
+  REQUIRE(robot.open() == core::status::ok);
   posix::serial_port port;
-  REQUIRE(port.open(robot.slave_path()) == status::ok);
+  REQUIRE(port.open(robot.slave_path()) == core::status::ok);
   CHECK(port.baud() == 9600);
   std::uint8_t all[256];
   for (int i = 0; i < 256; ++i) all[i] = static_cast<std::uint8_t>(i);  // includes \r \n XON XOFF ^C
@@ -100,34 +100,34 @@ TEST_CASE("serial_port rejects bad rates, non-terminals and missing devices", "[
   CHECK_FALSE(posix::baud_supported(9601));
   CHECK(posix::baud_supported(9600));
   CHECK(posix::baud_supported(115200));
-  CHECK(port.open("/dev/null", 9601) == status::invalid_argument);
-  CHECK(port.open("/dev/null") == status::invalid_argument);  // not a tty
-  CHECK(port.open("/nonexistent/ttyUSB9") == status::not_found);
+  CHECK(port.open("/dev/null", 9601) == core::status::invalid_argument);
+  CHECK(port.open("/dev/null") == core::status::invalid_argument);  // not a tty
+  CHECK(port.open("/nonexistent/ttyUSB9") == core::status::not_found);
   std::uint8_t b[1];
-  CHECK(port.read(b, 1).error() == status::link_down);
-  CHECK(port.write(b, 1).error() == status::link_down);
+  CHECK(port.read(b, 1).error() == core::status::link_down);
+  CHECK(port.write(b, 1).error() == core::status::link_down);
 }
 
 TEST_CASE("serial_port reports the hang-up and reopens the same path later", "[psos][posix]") {
   fakes::manual_clock clock{0};
   const std::string link = tmp_name("reopen");
   auto robot = std::make_unique<posix::pty_pair>();
-  REQUIRE(robot->open(link) == status::ok);
+  REQUIRE(robot->open(link) == core::status::ok);
   posix::serial_port port;
-  REQUIRE(port.open(link) == status::ok);
+  REQUIRE(port.open(link) == core::status::ok);
   port.set_auto_reopen(&clock, 100);
   robot.reset();  // the simulator went away: the link is removed too
   struct stat st{};
   CHECK(::lstat(link.c_str(), &st) != 0);
   std::uint8_t b[8];
-  CHECK(port.read(b, sizeof b).error() == status::link_down);
+  CHECK(port.read(b, sizeof b).error() == core::status::link_down);
   CHECK(port.hung_up());
   clock.advance(100);
-  CHECK(port.read(b, sizeof b).error() == status::link_down);  // nothing there yet
+  CHECK(port.read(b, sizeof b).error() == core::status::link_down);  // nothing there yet
   robot = std::make_unique<posix::pty_pair>();
-  REQUIRE(robot->open(link) == status::ok);
+  REQUIRE(robot->open(link) == core::status::ok);
   clock.advance(50);
-  CHECK(port.read(b, sizeof b).error() == status::link_down);  // rate-limited: not yet
+  CHECK(port.read(b, sizeof b).error() == core::status::link_down);  // rate-limited: not yet
   clock.advance(50);
   const auto r = port.read(b, sizeof b);
   REQUIRE(r.ok());
@@ -143,7 +143,7 @@ TEST_CASE("pty_pair --link replaces a symlink but never a regular file", "[psos]
   REQUIRE(::symlink("/nonexistent", link.c_str()) == 0);
   {
     posix::pty_pair p;
-    REQUIRE(p.open(link) == status::ok);
+    REQUIRE(p.open(link) == core::status::ok);
     char target[256]{};
     REQUIRE(::readlink(link.c_str(), target, sizeof target - 1) > 0);
     CHECK(std::string(target) == p.slave_path());
@@ -152,7 +152,7 @@ TEST_CASE("pty_pair --link replaces a symlink but never a regular file", "[psos]
   REQUIRE(fd >= 0);
   ::close(fd);
   posix::pty_pair q;
-  CHECK(q.open(link) == status::invalid_argument);
+  CHECK(q.open(link) == core::status::invalid_argument);
   struct stat st{};
   REQUIRE(::lstat(link.c_str(), &st) == 0);
   CHECK(S_ISREG(st.st_mode));  // untouched
@@ -161,60 +161,60 @@ TEST_CASE("pty_pair --link replaces a symlink but never a regular file", "[psos]
 
 TEST_CASE("serial_port refuses a link made before the pty it names, without touching that pty", "[psos][posix]") {
   posix::pty_pair other;  // whoever got the number after the link's maker died
-  REQUIRE(other.open() == status::ok);
+  REQUIRE(other.open() == core::status::ok);
   const link_dir dir;
   const std::string link = dir / "pioneer";
   REQUIRE(make_link(other.slave_path(), link, 3600));
   const std::uint8_t pending[] = {'l', 's', '\r'};
   REQUIRE(other.write(pending, sizeof pending).value() == sizeof pending);  // typed, not yet read
   posix::serial_port port;
-  CHECK(port.open(link) == status::not_found);
+  CHECK(port.open(link) == core::status::not_found);
   CHECK_FALSE(port.is_open());
   CHECK(port.stale_target() == other.slave_path());
-  CHECK(port.open_failure(status::not_found) ==
+  CHECK(port.open_failure(core::status::not_found) ==
         "stale link: " + link + " -> " + other.slave_path() +
             " was made before that terminal existed (the simulator that made it is gone); remove it or restart "
             "rprime-sim");
   std::uint8_t b[1];
-  CHECK(port.write(b, 1).error() == status::link_down);
+  CHECK(port.write(b, 1).error() == core::status::link_down);
   std::uint8_t got[sizeof pending]{};
   CHECK(drain_raw(other.slave_path(), got, sizeof got) == sizeof pending);  // not flushed
   CHECK(std::equal(pending, pending + sizeof pending, got));
   // The last link of a chain decides: an old alias of a stale link is stale.
   const std::string alias = dir / "alias";
   REQUIRE(make_link(link, alias, 7200));
-  CHECK(port.open(alias) == status::not_found);
+  CHECK(port.open(alias) == core::status::not_found);
   CHECK(port.stale_target() == other.slave_path());
 }
 
 TEST_CASE("serial_port opens fresh links, old aliases of them and old links to other devices", "[psos][posix]") {
   posix::pty_pair robot;
-  REQUIRE(robot.open() == status::ok);
+  REQUIRE(robot.open() == core::status::ok);
   const link_dir dir;
   const std::string link = dir / "pioneer";
   REQUIRE(make_link(robot.slave_path(), link));
   posix::serial_port port;
-  CHECK(port.open(link) == status::ok);
+  CHECK(port.open(link) == core::status::ok);
   CHECK(port.stale_target().empty());
   const std::string alias = dir / "alias";
   REQUIRE(make_link("pioneer", alias, 3600));  // relative, older than the link it names
-  CHECK(port.open(alias) == status::ok);
+  CHECK(port.open(alias) == core::status::ok);
   const std::uint8_t x[] = {0xFA, 0xFB};
   REQUIRE(port.write(x, 2).value() == 2);
   std::uint8_t b[2]{};
   CHECK(drain(robot, b, 2) == 2);
   const std::string null_link = dir / "null";
   REQUIRE(make_link("/dev/null", null_link, 3600));  // not a devpts inode: the old rules
-  CHECK(port.open(null_link) == status::invalid_argument);
+  CHECK(port.open(null_link) == core::status::invalid_argument);
   CHECK(port.stale_target().empty());
-  CHECK(port.open_failure(status::invalid_argument) == "not a serial device or terminal");
-  CHECK(port.open(link, 9601) == status::invalid_argument);
-  CHECK(port.open_failure(status::invalid_argument) == "baud rate 9601 not supported");
+  CHECK(port.open_failure(core::status::invalid_argument) == "not a serial device or terminal");
+  CHECK(port.open(link, 9601) == core::status::invalid_argument);
+  CHECK(port.open_failure(core::status::invalid_argument) == "baud rate 9601 not supported");
   const std::string dangling = dir / "gone";
   REQUIRE(make_link("/dev/pts/no-such-pty", dangling, 3600));
-  CHECK(port.open(dangling) == status::not_found);
+  CHECK(port.open(dangling) == core::status::not_found);
   CHECK(port.stale_target().empty());
-  CHECK(port.open_failure(status::not_found) == "no such device");
+  CHECK(port.open_failure(core::status::not_found) == "no such device");
 }
 
 TEST_CASE("serial_port's auto-reopen skips a stale link until its maker replaces it", "[psos][posix]") {
@@ -222,31 +222,31 @@ TEST_CASE("serial_port's auto-reopen skips a stale link until its maker replaces
   const link_dir dir;
   const std::string link = dir / "pioneer";
   auto robot = std::make_unique<posix::pty_pair>();
-  REQUIRE(robot->open() == status::ok);
+  REQUIRE(robot->open() == core::status::ok);
   REQUIRE(make_link(robot->slave_path(), link));
   posix::serial_port port;
-  REQUIRE(port.open(link) == status::ok);
+  REQUIRE(port.open(link) == core::status::ok);
   port.set_auto_reopen(&clock, 100);
   robot.reset();  // SIGKILLed: the pty is gone, the link stays
   std::uint8_t b[8];
-  CHECK(port.read(b, sizeof b).error() == status::link_down);
+  CHECK(port.read(b, sizeof b).error() == core::status::link_down);
   REQUIRE(port.hung_up());
   // Someone else's pty; the link now names a terminal newer than itself
   // (dated back, as the kernel's reuse of the number would leave it).
   posix::pty_pair other;
-  REQUIRE(other.open() == status::ok);
+  REQUIRE(other.open() == core::status::ok);
   REQUIRE(make_link(other.slave_path(), link, 3600));
   const std::uint8_t x[] = {0xFA, 0xFB, 0x06};
   for (int i = 0; i < 3; ++i) {
     clock.advance(100);
-    CHECK(port.write(x, sizeof x).error() == status::link_down);
+    CHECK(port.write(x, sizeof x).error() == core::status::link_down);
     CHECK(port.stale_target() == other.slave_path());
   }
   CHECK(port.reopens() == 0);
   CHECK(drain(other, b, sizeof b) == 0);  // nothing was written to it
   // A restarted simulator replaces the link: the next try attaches.
   posix::pty_pair restarted;
-  REQUIRE(restarted.open() == status::ok);
+  REQUIRE(restarted.open() == core::status::ok);
   REQUIRE(make_link(restarted.slave_path(), link));
   clock.advance(100);
   REQUIRE(port.write(x, sizeof x).value() == sizeof x);

@@ -28,12 +28,12 @@ class tap final : public hal::byte_stream {
   std::vector<std::uint8_t> written;
 
  private:
-  result<std::size_t> do_write(const std::uint8_t* d, std::size_t n) override {
+  core::result<std::size_t> do_write(const std::uint8_t* d, std::size_t n) override {
     const auto r = inner_.write(d, n);
     if (r.ok()) written.insert(written.end(), d, d + r.value());
     return r;
   }
-  result<std::size_t> do_read(std::uint8_t* b, std::size_t n) override { return inner_.read(b, n); }
+  core::result<std::size_t> do_read(std::uint8_t* b, std::size_t n) override { return inner_.read(b, n); }
   hal::byte_stream& inner_;
 };
 
@@ -56,7 +56,7 @@ TEST_CASE("controller vs rprime-sim over a PTY: run, kill, reconnect", "[psos][p
 
   posix::steady_clock clock;
   posix::serial_port port;
-  REQUIRE(port.open(link) == status::ok);
+  REQUIRE(port.open(link) == core::status::ok);
   port.set_auto_reopen(&clock, 100);
   tap wire(port);
   psos::robot bot(wire, clock);
@@ -65,7 +65,7 @@ TEST_CASE("controller vs rprime-sim over a PTY: run, kill, reconnect", "[psos][p
   core::paper_controller ctrl;
   core::agent_config cfg;
   cfg.seed = 11;
-  REQUIRE(ctrl.configure(cfg) == status::ok);
+  REQUIRE(ctrl.configure(cfg) == core::status::ok);
   control::loop<core::paper_controller> loop(ctrl, bot.sonars(), bot.bumper(), bot.motors(), clock);
 
   const auto pump = [&](auto&& until, int timeout_ms) {

@@ -39,7 +39,7 @@ struct srv_rig : test::wire_rig {
     for (const auto& p : take()) {
       if (!is_sip_type(p.type)) continue;
       sip s;
-      REQUIRE(decode_sip(packet_view{p.type, p.data.data(), p.data.size()}, pioneer1, s) == status::ok);
+      REQUIRE(decode_sip(packet_view{p.type, p.data.data(), p.data.size()}, pioneer1, s) == core::status::ok);
       out.push_back(s);
     }
     return out;
@@ -423,7 +423,7 @@ TEST_CASE("client and server in-process: connect, drive, sonar, restart a stale 
   }
   REQUIRE(bot->link().connected());
   CHECK(std::string(bot->link().robot_subclass()) == "psos1m");
-  REQUIRE(bot->motors().set_velocity({300, 0}) == status::ok);
+  REQUIRE(bot->motors().set_velocity({300, 0}) == core::status::ok);
   for (int i = 0; i < 300; ++i) {  // 3 s
     clock.advance(10);
     srv.poll();
@@ -486,7 +486,7 @@ TEST_CASE("watchdog end to end: a silent client's robot stops, a new command res
     (void)bot.link().poll();
   }
   REQUIRE(bot.link().connected());
-  REQUIRE(bot.motors().set_velocity({300, 0}) == status::ok);
+  REQUIRE(bot.motors().set_velocity({300, 0}) == core::status::ok);
   for (int i = 0; i < 50; ++i) {
     clock.advance(10);
     srv.poll();
@@ -509,7 +509,7 @@ TEST_CASE("watchdog end to end: a silent client's robot stops, a new command res
   CHECK(bot.link().connected());
   CHECK_FALSE(bot.link().latest_sip().moving());
   CHECK(sim->commanded().v_mm_s == 0);
-  REQUIRE(bot.motors().set_velocity({300, 0}) == status::ok);
+  REQUIRE(bot.motors().set_velocity({300, 0}) == core::status::ok);
   srv.poll();
   CHECK(sim->commanded().v_mm_s == 300);
   CHECK_FALSE(srv.watchdog_stopped());

@@ -29,14 +29,14 @@ struct duplex {
     end(duplex& d, bool is_a) : d_(d), a_(is_a) {}
 
    private:
-    result<std::size_t> do_write(const std::uint8_t* p, std::size_t n) override {
-      if (d_.cut) return status::link_down;
+    core::result<std::size_t> do_write(const std::uint8_t* p, std::size_t n) override {
+      if (d_.cut) return core::status::link_down;
       auto& q = a_ ? d_.a_to_b : d_.b_to_a;
       q.insert(q.end(), p, p + n);
       return n;
     }
-    result<std::size_t> do_read(std::uint8_t* p, std::size_t n) override {
-      if (d_.cut) return status::link_down;
+    core::result<std::size_t> do_read(std::uint8_t* p, std::size_t n) override {
+      if (d_.cut) return core::status::link_down;
       auto& q = a_ ? d_.b_to_a : d_.a_to_b;
       std::size_t k = 0;
       while (k < n && !q.empty()) {

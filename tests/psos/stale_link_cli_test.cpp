@@ -18,7 +18,7 @@ using namespace rprime;
 
 TEST_CASE("rprime train --serial refuses a stale link and says why", "[psos][cli]") {
   posix::pty_pair other;  // got the number the link's dead maker had
-  REQUIRE(other.open() == status::ok);
+  REQUIRE(other.open() == core::status::ok);
   char tmpl[] = "/tmp/rprime-stale-cli-XXXXXX";
   REQUIRE(::mkdtemp(tmpl) != nullptr);
   const std::string dir = tmpl;

@@ -28,18 +28,18 @@ bool pump(psos::robot& bot, posix::tcp_client& s, const std::function<bool()>& u
 
 TEST_CASE("parse_endpoint accepts [HOST:]PORT and rejects the rest", "[psos][tcp]") {
   posix::endpoint ep;
-  CHECK(posix::parse_endpoint("8101", ep) == status::ok);
+  CHECK(posix::parse_endpoint("8101", ep) == core::status::ok);
   CHECK(ep.host == "127.0.0.1");
   CHECK(ep.port == 8101);
-  CHECK(posix::parse_endpoint("0.0.0.0:9000", ep) == status::ok);
+  CHECK(posix::parse_endpoint("0.0.0.0:9000", ep) == core::status::ok);
   CHECK(ep.host == "0.0.0.0");
   CHECK(ep.port == 9000);
-  CHECK(posix::parse_endpoint("[::1]:81", ep) == status::ok);
+  CHECK(posix::parse_endpoint("[::1]:81", ep) == core::status::ok);
   CHECK(ep.host == "::1");
-  CHECK(posix::parse_endpoint("127.0.0.1:0", ep, "127.0.0.1", true) == status::ok);
+  CHECK(posix::parse_endpoint("127.0.0.1:0", ep, "127.0.0.1", true) == core::status::ok);
   CHECK(ep.port == 0);
   for (const char* bad : {"", "0", "65536", "host:", ":80", "80x", "h:-1", "123456"}) {
-    CHECK(posix::parse_endpoint(bad, ep) == status::invalid_argument);
+    CHECK(posix::parse_endpoint(bad, ep) == core::status::invalid_argument);
   }
 }
 
@@ -49,12 +49,12 @@ TEST_CASE("controller side against rprime-sim over TCP", "[psos][tcp][integratio
   const std::string line = sim.wait_line("listening on");
   REQUIRE_FALSE(line.empty());
   posix::endpoint ep;
-  REQUIRE(posix::parse_endpoint(line.substr(line.rfind(' ') + 1), ep) == status::ok);
+  REQUIRE(posix::parse_endpoint(line.substr(line.rfind(' ') + 1), ep) == core::status::ok);
 
   posix::steady_clock clock;
   for (int session = 1; session <= 2; ++session) {
     posix::tcp_client s(ep, clock);
-    REQUIRE(s.open() == status::ok);
+    REQUIRE(s.open() == core::status::ok);
     psos::robot bot(s, clock);
     bot.link().start();
     REQUIRE(pump(bot, s, [&] { return bot.link().sip_seq() >= 100; }, 10000));

@@ -39,7 +39,7 @@ posix::endpoint start_sim(psos::test::sim_process& sim, std::vector<std::string>
   const std::string line = sim.wait_line("listening on");
   REQUIRE_FALSE(line.empty());
   posix::endpoint ep;
-  REQUIRE(posix::parse_endpoint(line.substr(line.rfind(' ') + 1), ep) == status::ok);
+  REQUIRE(posix::parse_endpoint(line.substr(line.rfind(' ') + 1), ep) == core::status::ok);
   return ep;
 }
 
@@ -90,7 +90,7 @@ TEST_CASE("rprime-sim TCP: a client that dies stops the robot at once, counted",
   posix::steady_clock clock;
   {
     posix::tcp_client s(ep, clock);
-    REQUIRE(s.open() == status::ok);
+    REQUIRE(s.open() == core::status::ok);
     psos::robot bot(s, clock);
     bot.link().start();
     REQUIRE(pump(bot, s, [&] { return bot.link().sip_seq() >= 5 && bot.link().latest_sip().moving(); }, 5000));
@@ -108,7 +108,7 @@ TEST_CASE("rprime-sim TCP: a second client is refused at once, the first keeps i
   const posix::endpoint ep = start_sim(sim, {"--lockstep"});
   posix::steady_clock clock;
   posix::tcp_client s(ep, clock);
-  REQUIRE(s.open() == status::ok);
+  REQUIRE(s.open() == core::status::ok);
   psos::robot bot(s, clock);
   bot.link().start();
   REQUIRE(pump(bot, s, [&] { return bot.link().sip_seq() >= 3; }, 5000));
@@ -137,7 +137,7 @@ TEST_CASE("rprime-sim TCP: a session that sends no valid packet is dropped", "[p
   // The session is free again: a real client connects.
   posix::steady_clock clock;
   posix::tcp_client s(ep, clock);
-  REQUIRE(s.open() == status::ok);
+  REQUIRE(s.open() == core::status::ok);
   psos::robot bot(s, clock);
   bot.link().start();
   CHECK(pump(bot, s, [&] { return bot.link().connected(); }, 3000));
@@ -149,7 +149,7 @@ TEST_CASE("rprime-sim TCP: 100 parallel connects are all answered while one clie
   const posix::endpoint ep = start_sim(sim, {"--lockstep"});
   posix::steady_clock clock;
   posix::tcp_client s(ep, clock);
-  REQUIRE(s.open() == status::ok);
+  REQUIRE(s.open() == core::status::ok);
   psos::robot bot(s, clock);
   bot.link().start();
   REQUIRE(pump(bot, s, [&] { return bot.link().sip_seq() >= 3; }, 5000));
@@ -191,7 +191,7 @@ TEST_CASE("a P2OS model ends the connection on CLOSE, the client reopens it and 
   const posix::endpoint ep = start_sim(sim, {"--model", "p3dx"});
   posix::steady_clock clock;
   posix::tcp_client s(ep, clock);
-  REQUIRE(s.open() == status::ok);
+  REQUIRE(s.open() == core::status::ok);
   psos::robot bot(s, clock);
   bot.link().start();
   REQUIRE(pump(bot, s, [&] { return bot.link().connected() && bot.link().motors_enabled(); }, 5000));

@@ -39,7 +39,7 @@ int connect_to(std::uint16_t port) {
 
 TEST_CASE("tcp_server: the read that accepts a client returns none of its bytes", "[psos][posix][tcp]") {
   posix::tcp_server server;
-  REQUIRE(server.listen({"127.0.0.1", 0}) == status::ok);
+  REQUIRE(server.listen({"127.0.0.1", 0}) == core::status::ok);
   const int client = connect_to(server.port());
   REQUIRE(client >= 0);
   const std::uint8_t sync0[6] = {0xFA, 0xFB, 0x03, 0x00, 0x00, 0x00};
@@ -48,13 +48,13 @@ TEST_CASE("tcp_server: the read that accepts a client returns none of its bytes"
 
   std::uint8_t buf[64];
   CHECK(server.session() == 0);
-  const result<std::size_t> first = server.read(buf, sizeof buf);
+  const core::result<std::size_t> first = server.read(buf, sizeof buf);
   REQUIRE(first.ok());
   CHECK(first.value() == 0);      // accepted, nothing delivered yet
   CHECK(server.session() == 1);   // the caller can reset before the first byte
   std::size_t got = 0;
   for (int i = 0; i < 200 && got < sizeof sync0; ++i) {
-    const result<std::size_t> r = server.read(buf + got, sizeof buf - got);
+    const core::result<std::size_t> r = server.read(buf + got, sizeof buf - got);
     REQUIRE(r.ok());
     got += r.value();
     if (got < sizeof sync0) ::usleep(1000);

@@ -18,7 +18,7 @@ TEST_CASE("control::loop learns in the corridor world over sim_hal", "[sim][cont
   control::loop<core::paper_controller> loop(ctrl, hal.sonar(), hal.bump(), hal.motor(), hal.clock());
   int bumps = 0;
   for (int i = 0; i < 3000; ++i) {
-    REQUIRE(loop.tick_learn() == status::ok);
+    REQUIRE(loop.tick_learn() == core::status::ok);
     bumps += loop.last().obs.bump ? 1 : 0;
     (void)hal.tick();
   }
@@ -39,11 +39,11 @@ TEST_CASE("control::loop stops the simulated robot when the link drops", "[sim][
   sim::sim_hal hal(s);
   static core::paper_controller ctrl;
   control::loop<core::paper_controller> loop(ctrl, hal.sonar(), hal.bump(), hal.motor(), hal.clock());
-  REQUIRE(loop.tick_eval() == status::ok);
+  REQUIRE(loop.tick_eval() == core::status::ok);
   (void)hal.tick();
   hal.set_link_down(true);
   for (int i = 0; i < 5; ++i) {
-    CHECK(loop.tick_eval() == status::link_down);
+    CHECK(loop.tick_eval() == core::status::link_down);
     (void)hal.tick();
   }
   CHECK(loop.counters().outages == 1);
@@ -53,6 +53,6 @@ TEST_CASE("control::loop stops the simulated robot when the link drops", "[sim][
   (void)hal.tick();
   CHECK(s.odometry_mm() == parked);
   hal.set_link_down(false);
-  CHECK(loop.tick_eval() == status::ok);
+  CHECK(loop.tick_eval() == core::status::ok);
   CHECK(loop.driving());
 }

@@ -42,7 +42,7 @@ std::string mutate(std::string s, rng& r) {
 void exercise(const world& w, std::uint64_t seed) {
   if (!simulator::check(w, robot_config{}).empty()) return;
   simulator sim(w, robot_config{}, seed);
-  sim.command(rprime::action::forward);
+  sim.command(rprime::core::action::forward);
   for (int i = 0; i < 20; ++i) {
     (void)sim.advance(100);
     (void)sim.sense();

@@ -307,7 +307,7 @@ TEST_CASE("every shipped world loads and has room to start", "[sim][files][shipp
     for (int i = 0; i < 50; ++i) {
       const auto p = sim.sample_start_pose();
       REQUIRE(p.ok());
-      REQUIRE(sim.set_pose(p.value().x_mm, p.value().y_mm, p.value().theta_rad) == rprime::status::ok);
+      REQUIRE(sim.set_pose(p.value().x_mm, p.value().y_mm, p.value().theta_rad) == rprime::core::status::ok);
     }
   }
 }

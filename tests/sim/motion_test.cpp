@@ -7,7 +7,7 @@
 #include "test_worlds.hpp"
 
 using namespace rprime::sim;
-using rprime::status;
+using rprime::core::status;
 using rprime::sim::testing::quiet_robot;
 using rprime::sim::testing::square_room;
 
@@ -73,7 +73,7 @@ TEST_CASE("commands are clamped to the robot's limits", "[sim][motion]") {
   CHECK(sim.commanded() == rprime::hal::velocity{400, -100});
   sim.command(rprime::hal::velocity{-32768, 32767});
   CHECK(sim.commanded() == rprime::hal::velocity{-400, 100});
-  sim.command(rprime::action::backward);
+  sim.command(rprime::core::action::backward);
   CHECK(sim.commanded() == rprime::hal::velocity{-150, 0});
 }
 
@@ -127,7 +127,7 @@ TEST_CASE("bump stays set while in contact and clears when backing off", "[sim][
   simulator sim(square_room(4000), quiet_robot(), 1);
   REQUIRE(sim.set_pose(3700, 2000, 0.0) == status::ok);
   CHECK_FALSE(sim.bumped());
-  sim.command(rprime::action::forward);
+  sim.command(rprime::core::action::forward);
   // An 80 mm gap at 25 mm per step: contact on the 4th step.
   (void)sim.advance(100);
   (void)sim.advance(100);
@@ -142,13 +142,13 @@ TEST_CASE("bump stays set while in contact and clears when backing off", "[sim][
     CHECK(s.moved_mm == Approx(0).margin(1e-9));
   }
   // Spinning in place at the wall: still in contact, so still bumped.
-  sim.command(rprime::action::spin_left);
+  sim.command(rprime::core::action::spin_left);
   CHECK_FALSE(sim.advance(100).blocked);
   CHECK(sim.bumped());
   // Facing away again and one step forward: contact ends.
-  sim.command(rprime::action::spin_left);
+  sim.command(rprime::core::action::spin_left);
   for (int i = 0; i < 29; ++i) (void)sim.advance(100);  // 180 deg total
-  sim.command(rprime::action::forward);
+  sim.command(rprime::core::action::forward);
   (void)sim.advance(100);
   CHECK_FALSE(sim.bumped());
   CHECK(sim.clearance() == Approx(25).margin(0.1));
@@ -215,9 +215,9 @@ TEST_CASE("a whole run is deterministic for a seed", "[sim][determinism]") {
     for (int i = 0; i < 2000; ++i) {
       const sonar_scan s = sim.sense();
       const bool blocked_ahead = s.range_mm[2] < 500 || s.range_mm[3] < 500 || s.range_mm[4] < 500;
-      sim.command(sim.bumped() ? rprime::action::backward
-                  : blocked_ahead ? rprime::action::spin_left
-                                  : rprime::action::forward);
+      sim.command(sim.bumped() ? rprime::core::action::backward
+                  : blocked_ahead ? rprime::core::action::spin_left
+                                  : rprime::core::action::forward);
       (void)sim.advance(100);
       out.push_back(sim.get_pose().x_mm);
       out.push_back(sim.get_pose().y_mm);

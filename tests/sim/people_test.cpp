@@ -4,7 +4,7 @@
 #include "test_worlds.hpp"
 
 using namespace rprime::sim;
-using rprime::status;
+using rprime::core::status;
 using rprime::sim::testing::quiet_robot;
 using rprime::sim::testing::square_room;
 
@@ -60,7 +60,7 @@ TEST_CASE("a person waits at keep_away_mm instead of walking into the robot", "[
   // Backing away: the person follows to its margin, never into contact.
   sim.command(rprime::hal::velocity{0, 90});
   for (int i = 0; i < 10; ++i) (void)sim.advance(100);  // now facing the person (-x)
-  sim.command(rprime::action::backward);                // and backing away (+x)
+  sim.command(rprime::core::action::backward);                // and backing away (+x)
   for (int i = 0; i < 30; ++i) {
     (void)sim.advance(100);
     REQUIRE_FALSE(sim.bumped());

@@ -4,8 +4,8 @@
 #include "test_worlds.hpp"
 
 using namespace rprime::sim;
-using rprime::action;
-using rprime::status;
+using rprime::core::action;
+using rprime::core::status;
 using rprime::sim::testing::quiet_robot;
 using rprime::sim::testing::square_room;
 

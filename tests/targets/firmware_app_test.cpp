@@ -46,12 +46,12 @@ class cuttable_wire final : public hal::byte_stream {
   bool cut = false;  // the cable is pulled
 
  private:
-  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override {
-    return cut ? result<std::size_t>{n} : robot_.write(data, n);
+  core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override {
+    return cut ? core::result<std::size_t>{n} : robot_.write(data, n);
   }
-  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override {
-    const result<std::size_t> r = robot_.read(buf, n);
-    return cut && r.ok() ? result<std::size_t>{std::size_t{0}} : r;
+  core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override {
+    const core::result<std::size_t> r = robot_.read(buf, n);
+    return cut && r.ok() ? core::result<std::size_t>{std::size_t{0}} : r;
   }
   hal::byte_stream& robot_;
 };
@@ -60,8 +60,8 @@ class cuttable_wire final : public hal::byte_stream {
 
 TEST_CASE("firmware app: one step per SIP, periodic verified saves, stop before erase", "[targets][firmware]") {
   rig r{std::vector<std::uint8_t>(2 * sector, 0xFF), 40};
-  REQUIRE(r.app.boot() == status::ok);
-  CHECK(r.app.stats().boot_status == status::not_found);
+  REQUIRE(r.app.boot() == core::status::ok);
+  CHECK(r.app.stats().boot_status == core::status::not_found);
   r.run_sips(200);
   const auto& st = r.app.stats();
   CHECK(st.steps >= 198);
@@ -81,20 +81,20 @@ TEST_CASE("firmware app: boots the newest slot, and a power cut mid-save keeps t
   std::uint32_t saved_crc = 0;
   {
     rig r{std::vector<std::uint8_t>(2 * sector, 0xFF), 0};
-    REQUIRE(r.app.boot() == status::ok);
+    REQUIRE(r.app.boot() == core::status::ok);
     r.run_sips(100);
     REQUIRE(r.app.save_now().value() == 1);
     saved_crc = r.app.controller().table_crc();
     r.run_sips(160);  // learn more, then lose power half-way through the next save
     r.flash.cut_power_after(sector + 500);
-    CHECK(r.app.save_now().error() == status::io_error);
+    CHECK(r.app.save_now().error() == core::status::io_error);
     CHECK(r.app.stats().failed_saves == 1);
     CHECK(r.app.controller().table_crc() != saved_crc);
     flash_image = r.mem;
   }
   rig rebooted{flash_image, 0};
-  REQUIRE(rebooted.app.boot() == status::ok);
-  CHECK(rebooted.app.stats().boot_status == status::ok);
+  REQUIRE(rebooted.app.boot() == core::status::ok);
+  CHECK(rebooted.app.stats().boot_status == core::status::ok);
   CHECK(rebooted.app.stats().boot_generation == 1);
   CHECK(rebooted.app.controller().table_crc() == saved_crc);
   rebooted.run_sips(60);
@@ -118,8 +118,8 @@ TEST_CASE("roaming firmware app: the recommended learner steps, saves into its s
     cfg.save_every_steps = 50;
     app_t app{robot, clock, flash, cfg};
     CHECK(app.controller().config() == core::roaming_config());
-    REQUIRE(app.boot() == status::ok);
-    CHECK(app.stats().boot_status == status::not_found);
+    REQUIRE(app.boot() == core::status::ok);
+    CHECK(app.stats().boot_status == core::status::not_found);
     for (int guard = 0; robot.stats().sips < 160 && guard < 500000; ++guard) {
       if (!app.run_once()) clock.advance(1);
     }
@@ -137,22 +137,22 @@ TEST_CASE("roaming firmware app: the recommended learner steps, saves into its s
     firmware::scripted_robot robot{clock};
     store::nor_flash_fake flash{copy.data(), slot, 2};
     firmware::app paper{robot, clock, flash};
-    REQUIRE(paper.boot() == status::ok);
-    CHECK(paper.stats().boot_status == status::not_found);  // neither slot holds a 65-state image
-    CHECK(paper.store().inspect(0).check == status::mismatch);
+    REQUIRE(paper.boot() == core::status::ok);
+    CHECK(paper.stats().boot_status == core::status::not_found);  // neither slot holds a 65-state image
+    CHECK(paper.store().inspect(0).check == core::status::mismatch);
   }
   // ...and a roaming app boots it bit for bit.
   firmware::scripted_robot robot{clock};
   store::nor_flash_fake flash{mem.data(), slot, 2};
   app_t rebooted{robot, clock, flash};
-  REQUIRE(rebooted.boot() == status::ok);
-  CHECK(rebooted.stats().boot_status == status::ok);
+  REQUIRE(rebooted.boot() == core::status::ok);
+  CHECK(rebooted.stats().boot_status == core::status::ok);
   CHECK(rebooted.controller().table_crc() == saved_crc);
 }
 
 TEST_CASE("firmware app: shut_down saves with the motors stopped, then closes the robot", "[targets][firmware]") {
   rig r{std::vector<std::uint8_t>(2 * sector, 0xFF), 0};
-  REQUIRE(r.app.boot() == status::ok);
+  REQUIRE(r.app.boot() == core::status::ok);
   r.run_sips(80);
   REQUIRE(r.robot.open());
   const auto g = r.app.shut_down();
@@ -172,7 +172,7 @@ TEST_CASE("firmware app: a link outage ends the episode, so no update spans it",
   std::vector<std::uint8_t> mem(2 * sector, 0xFF);
   store::nor_flash_fake flash{mem.data(), sector, 2};
   firmware::app app{wire, clock, flash, rig::config(0)};
-  REQUIRE(app.boot() == status::ok);
+  REQUIRE(app.boot() == core::status::ok);
   auto run_until_steps = [&](std::uint32_t steps) {
     for (int guard = 0; app.stats().steps < steps && guard < 500000; ++guard) {
       if (!app.run_once()) clock.advance(1);
@@ -228,7 +228,7 @@ TEST_CASE("firmware panic stop: every byte of VEL 0 + RVEL 0 reaches a one-byte 
   // A VEL 250 the client had half written when the panic came.
   const psos::frame moving = psos::vel(250);
   uart.sent.assign(moving.data(), moving.data() + 4);
-  REQUIRE(firmware::send_panic_stop(uart) == status::ok);
+  REQUIRE(firmware::send_panic_stop(uart) == core::status::ok);
   const auto got = commands_in(uart.sent);
   using cmd = std::pair<std::uint8_t, std::int32_t>;
   const cmd stop_v{static_cast<std::uint8_t>(psos::command::vel), 0};
@@ -242,7 +242,7 @@ TEST_CASE("firmware panic stop: every byte of VEL 0 + RVEL 0 reaches a one-byte 
 TEST_CASE("firmware panic stop: a stuck transmitter times out, a dead one reports", "[targets][firmware]") {
   fakes::fake_byte_stream uart;
   uart.write_capacity = 0;
-  CHECK(firmware::send_panic_stop(uart, 100) == status::timeout);
+  CHECK(firmware::send_panic_stop(uart, 100) == core::status::timeout);
   uart.closed = true;
-  CHECK(firmware::send_panic_stop(uart) == status::link_down);
+  CHECK(firmware::send_panic_stop(uart) == core::status::link_down);
 }

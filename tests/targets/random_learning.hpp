@@ -23,7 +23,7 @@ struct random_readings {
 inline void learn_randomly(core::paper_controller& c, std::uint32_t seed, int steps, const random_readings& how) {
   core::rng_stream rng{seed, how.stream};
   for (int i = 0; i < steps; ++i) {
-    observation o;
+    core::observation o;
     for (auto& r : o.range_mm) r = static_cast<std::uint16_t>(how.min_mm + rng.next() % how.span_mm);
     o.valid_mask = 0x7F;
     o.bump = rng.next() % how.bump_one_in == 0;

@@ -42,18 +42,18 @@ std::array<std::uint8_t, paper_store::image_bytes> g_scratch;
 TEST_CASE("NOR fake: erase sets 0xFF, programming only clears bits", "[targets][store]") {
   std::vector<std::uint8_t> mem(sector * sectors, 0x00);
   nor_flash_fake f{mem.data(), sector, sectors};
-  REQUIRE(f.erase(1) == status::ok);
+  REQUIRE(f.erase(1) == core::status::ok);
   CHECK(mem[sector] == 0xFF);
   CHECK(mem[2 * sector - 1] == 0xFF);
   CHECK(mem[sector - 1] == 0x00);  // sector 0 untouched
   const std::uint8_t hi = 0xF0, lo = 0x0F;
-  REQUIRE(f.program(sector, &hi, 1) == status::ok);
+  REQUIRE(f.program(sector, &hi, 1) == core::status::ok);
   CHECK(mem[sector] == 0xF0);
-  REQUIRE(f.program(sector, &lo, 1) == status::ok);
+  REQUIRE(f.program(sector, &lo, 1) == core::status::ok);
   CHECK(mem[sector] == 0x00);  // 0xF0 & 0x0F: the bits cannot come back
   CHECK(f.bit_set_attempts() == 1);
-  CHECK(f.erase(sectors) == status::out_of_range);
-  CHECK(f.program(sector * sectors - 1, &hi, 2) == status::out_of_range);
+  CHECK(f.erase(sectors) == core::status::out_of_range);
+  CHECK(f.program(sector * sectors - 1, &hi, 2) == core::status::out_of_range);
   CHECK(f.map(sector * sectors) == nullptr);
 }
 
@@ -61,14 +61,14 @@ TEST_CASE("NOR fake: a power cut stops after exactly k byte operations", "[targe
   std::vector<std::uint8_t> mem(sector * sectors, 0x00);
   nor_flash_fake f{mem.data(), sector, sectors};
   f.cut_power_after(10);
-  CHECK(f.erase(0) == status::io_error);
+  CHECK(f.erase(0) == core::status::io_error);
   CHECK(f.power_lost());
   CHECK(mem[9] == 0xFF);
   CHECK(mem[10] == 0x00);
   const std::uint8_t z = 0;
-  CHECK(f.program(sector, &z, 1) == status::io_error);  // still dead
+  CHECK(f.program(sector, &z, 1) == core::status::io_error);  // still dead
   f.restore_power();
-  CHECK(f.erase(0) == status::ok);
+  CHECK(f.erase(0) == core::status::ok);
   CHECK(mem[sector - 1] == 0xFF);
 }
 
@@ -76,12 +76,12 @@ TEST_CASE("policy store: empty flash has no image and leaves the controller alon
   std::vector<std::uint8_t> mem(sector * sectors, 0xFF);
   nor_flash_fake f{mem.data(), sector, sectors};
   paper_store s{f, 1, 2};
-  REQUIRE(s.valid() == status::ok);
-  CHECK(s.best().error() == status::not_found);
+  REQUIRE(s.valid() == core::status::ok);
+  CHECK(s.best().error() == core::status::not_found);
   g_a.reset();
   train(g_a, 5, 50);
   const std::uint32_t crc = g_a.table_crc();
-  CHECK(s.load(g_a).error() == status::not_found);
+  CHECK(s.load(g_a).error() == core::status::not_found);
   CHECK(g_a.table_crc() == crc);
 }
 
@@ -126,7 +126,7 @@ TEST_CASE("policy store: a corrupt newest slot falls back to the older one", "[t
   train(g_a, 4, 200);
   REQUIRE(s.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr).value() == 2);
   mem[sector + 200] ^= 0x01;  // flip one table bit of generation 2 (slot 1)
-  CHECK(s.inspect(1).check == status::corrupt);
+  CHECK(s.inspect(1).check == core::status::corrupt);
   g_b.reset();
   REQUIRE(s.load(g_b).value() == 1);
   CHECK(g_b.table_crc() == old_crc);
@@ -135,14 +135,14 @@ TEST_CASE("policy store: a corrupt newest slot falls back to the older one", "[t
 TEST_CASE("policy store: rejects bad geometry and a short scratch buffer", "[targets][store]") {
   std::vector<std::uint8_t> mem(std::size_t{1024} * 4, 0xFF);
   nor_flash_fake small{mem.data(), 1024, 4};
-  CHECK(paper_store{small, 0, 1}.valid() == status::invalid_argument);  // image is 1132 bytes
+  CHECK(paper_store{small, 0, 1}.valid() == core::status::invalid_argument);  // image is 1132 bytes
   std::vector<std::uint8_t> big(sector * sectors, 0xFF);
   nor_flash_fake f{big.data(), sector, sectors};
-  CHECK(paper_store{f, 2, 2}.valid() == status::invalid_argument);
-  CHECK(paper_store{f, 0, 4}.valid() == status::invalid_argument);
+  CHECK(paper_store{f, 2, 2}.valid() == core::status::invalid_argument);
+  CHECK(paper_store{f, 0, 4}.valid() == core::status::invalid_argument);
   paper_store s{f, 0, 1};
   g_a.reset();
-  CHECK(s.save(g_a, g_scratch.data(), g_scratch.size() - 1, nullptr, nullptr).error() == status::invalid_argument);
+  CHECK(s.save(g_a, g_scratch.data(), g_scratch.size() - 1, nullptr, nullptr).error() == core::status::invalid_argument);
   CHECK(f.erases() == 0);
 }
 
@@ -206,7 +206,7 @@ TEST_CASE("policy store: a streamed save writes the bytes a buffered one does, w
     core::agent_config cfg;
     if (variant) cfg.algo = core::algorithm::diffq;  // a version-2 image
     g_a.reset();
-    REQUIRE(g_a.configure(cfg) == status::ok);
+    REQUIRE(g_a.configure(cfg) == core::status::ok);
     train(g_a, 21, 300);
     std::vector<std::uint8_t> buffered_mem(sector * sectors, 0xFF);
     std::vector<std::uint8_t> streamed_mem(sector * sectors, 0xFF);
@@ -232,7 +232,7 @@ TEST_CASE("policy store: a streamed save writes the bytes a buffered one does, w
   nor_flash_fake small{pair.data(), paper_store::image_bytes - 4, 2};
   paper_store t{small, 0, 1};
   g_a.reset();
-  CHECK(t.save(g_a, nullptr, nullptr).error() == status::out_of_range);
+  CHECK(t.save(g_a, nullptr, nullptr).error() == core::status::out_of_range);
   CHECK(small.erases() == 0);
 }
 
@@ -243,13 +243,13 @@ TEST_CASE("core: save_image_stream hands the image in chunks and stops at a sink
     std::vector<std::uint8_t> bytes;
     std::size_t calls = 0;
     std::size_t fail_at_call = 0;  // 0: never
-    static status sink(void* ctx, std::size_t offset, const std::uint8_t* data, std::size_t n) {
+    static core::status sink(void* ctx, std::size_t offset, const std::uint8_t* data, std::size_t n) {
       auto& c = *static_cast<collector*>(ctx);
       ++c.calls;
-      if (c.fail_at_call == c.calls) return status::io_error;
-      if (offset != c.bytes.size() || n == 0 || n > core::image_chunk_bytes) return status::corrupt;
+      if (c.fail_at_call == c.calls) return core::status::io_error;
+      if (offset != c.bytes.size() || n == 0 || n > core::image_chunk_bytes) return core::status::corrupt;
       c.bytes.insert(c.bytes.end(), data, data + n);
-      return status::ok;
+      return core::status::ok;
     }
   };
   collector all;
@@ -262,9 +262,9 @@ TEST_CASE("core: save_image_stream hands the image in chunks and stops at a sink
   CHECK(all.calls == (flat.size() + core::image_chunk_bytes - 1) / core::image_chunk_bytes);
   collector failing;
   failing.fail_at_call = 3;
-  CHECK(core::save_image_stream(g_a, 7, &collector::sink, &failing).error() == status::io_error);
+  CHECK(core::save_image_stream(g_a, 7, &collector::sink, &failing).error() == core::status::io_error);
   CHECK(failing.calls == 3);  // nothing after the error
-  CHECK(core::save_image_stream(g_a, 7, nullptr, nullptr).error() == status::invalid_argument);
+  CHECK(core::save_image_stream(g_a, 7, nullptr, nullptr).error() == core::status::invalid_argument);
 }
 
 TEST_CASE("policy store: a version-2 image (a learning variant) saves and loads", "[targets][store]") {
@@ -278,10 +278,10 @@ TEST_CASE("policy store: a version-2 image (a learning variant) saves and loads"
   nor_flash_fake f{mem.data(), sector, sectors};
   paper_store s{f, 0, 1};
   g_a.reset();
-  REQUIRE(g_a.configure(cfg) == status::ok);
+  REQUIRE(g_a.configure(cfg) == core::status::ok);
   train(g_a, 11, 300);
   // The version-1 scratch is too small for it; nothing is erased.
-  CHECK(s.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr).error() == status::invalid_argument);
+  CHECK(s.save(g_a, g_scratch.data(), g_scratch.size(), nullptr, nullptr).error() == core::status::invalid_argument);
   CHECK(f.erases() == 0);
   const std::size_t ops_before = f.byte_ops();
   REQUIRE(s.save(g_a, big.data(), big.size(), nullptr, nullptr).value() == 1);
@@ -299,7 +299,7 @@ TEST_CASE("policy store: a version-2 image (a learning variant) saves and loads"
   std::vector<std::uint8_t> small_mem(paper_store::image_bytes * 2, 0xFF);
   nor_flash_fake small{small_mem.data(), paper_store::image_bytes, 2};
   paper_store t{small, 0, 1};
-  REQUIRE(t.valid() == status::ok);
-  CHECK(t.save(g_a, big.data(), big.size(), nullptr, nullptr).error() == status::out_of_range);
+  REQUIRE(t.valid() == core::status::ok);
+  CHECK(t.save(g_a, big.data(), big.size(), nullptr, nullptr).error() == core::status::out_of_range);
   CHECK(small.erases() == 0);
 }

@@ -23,7 +23,7 @@ namespace {
 // Receives until `want` frames arrived or 1 s passed.
 std::vector<hal::can_frame> receive(socketcan_port& p, std::size_t want, int max_ms = 1000) {
   std::vector<hal::can_frame> out;
-  fixed_ring<hal::can_frame, 64> rx;
+  core::fixed_ring<hal::can_frame, 64> rx;
   posix::steady_clock clock;
   const hal::millis start = clock.now_ms();
   while (out.size() < want && hal::elapsed_ms(start, clock.now_ms()) < static_cast<hal::millis>(max_ms)) {
@@ -81,8 +81,8 @@ std::vector<std::string> sim_args(const std::string& trace, const char* extra = 
 TEST_CASE("every message of the set round-trips through the kernel unchanged") {
   vcan_test::require_can(iface());
   socketcan_port tx, rx;
-  REQUIRE(tx.open(iface(), nullptr, 0) == status::ok);
-  REQUIRE(rx.open(iface(), nullptr, 0) == status::ok);
+  REQUIRE(tx.open(iface(), nullptr, 0) == core::status::ok);
+  REQUIRE(rx.open(iface(), nullptr, 0) == core::status::ok);
   drain(rx);
   auto frames = every_message();
   hal::can_frame ext;
@@ -91,7 +91,7 @@ TEST_CASE("every message of the set round-trips through the kernel unchanged") {
   ext.dlc = 3;
   ext.data[0] = 0xAA;
   frames.push_back(ext);
-  for (const auto& f : frames) REQUIRE(tx.send(f) == status::ok);
+  for (const auto& f : frames) REQUIRE(tx.send(f) == core::status::ok);
   const auto got = receive(rx, frames.size());
   REQUIRE(got.size() == frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -105,9 +105,9 @@ TEST_CASE("every message of the set round-trips through the kernel unchanged") {
 TEST_CASE("kernel filters pass only the ids each node receives") {
   vcan_test::require_can(iface());
   socketcan_port tx, ctrl, robot;
-  REQUIRE(tx.open(iface(), nullptr, 0) == status::ok);
-  REQUIRE(ctrl.open_as(node::controller, iface()) == status::ok);
-  REQUIRE(robot.open_as(node::robot, iface()) == status::ok);
+  REQUIRE(tx.open(iface(), nullptr, 0) == core::status::ok);
+  REQUIRE(ctrl.open_as(node::controller, iface()) == core::status::ok);
+  REQUIRE(robot.open_as(node::robot, iface()) == core::status::ok);
   drain(ctrl);
   drain(robot);
   hal::can_frame unknown;
@@ -115,9 +115,9 @@ TEST_CASE("kernel filters pass only the ids each node receives") {
   unknown.dlc = 2;
   hal::can_frame ext = encode(bump_msg{}).value();
   ext.extended = true;  // the same number as a 29-bit id is not ours
-  for (const auto& f : every_message()) REQUIRE(tx.send(f) == status::ok);
-  REQUIRE(tx.send(unknown) == status::ok);
-  REQUIRE(tx.send(ext) == status::ok);
+  for (const auto& f : every_message()) REQUIRE(tx.send(f) == core::status::ok);
+  REQUIRE(tx.send(unknown) == core::status::ok);
+  REQUIRE(tx.send(ext) == core::status::ok);
   const auto c = receive(ctrl, 100, 300);
   const auto r = receive(robot, 100, 300);
   std::vector<std::uint32_t> cid, rid;
@@ -130,8 +130,8 @@ TEST_CASE("kernel filters pass only the ids each node receives") {
 TEST_CASE("error frames arrive as bus errors: counted, bus-off noted, nothing driven") {
   vcan_test::require_can(iface());
   socketcan_port tx, port;
-  REQUIRE(tx.open(iface(), nullptr, 0) == status::ok);
-  REQUIRE(port.open_as(node::controller, iface()) == status::ok);
+  REQUIRE(tx.open(iface(), nullptr, 0) == core::status::ok);
+  REQUIRE(port.open_as(node::controller, iface()) == core::status::ok);
   drain(port);
   posix::steady_clock clock;
   robot_link link(port, clock);
@@ -141,9 +141,9 @@ TEST_CASE("error frames arrive as bus errors: counted, bus-off noted, nothing dr
   e.dlc = 8;
   hal::can_frame e2 = e;
   e2.id = error_class::controller | error_class::protocol;
-  REQUIRE(tx.send(e) == status::ok);
-  REQUIRE(tx.send(e2) == status::ok);
-  for (int k = 0; k < 20 && link.stats().rx.error_frames < 2; ++k) REQUIRE(link.poll(20) == status::ok);
+  REQUIRE(tx.send(e) == core::status::ok);
+  REQUIRE(tx.send(e2) == core::status::ok);
+  for (int k = 0; k < 20 && link.stats().rx.error_frames < 2; ++k) REQUIRE(link.poll(20) == core::status::ok);
   CHECK(link.stats().rx.error_frames == 2);
   CHECK(link.stats().rx.bus_off == 1);
   CHECK(port.bus_off_frames() == 1);
@@ -154,13 +154,13 @@ TEST_CASE("error frames arrive as bus errors: counted, bus-off noted, nothing dr
 TEST_CASE("a missing or non-CAN interface gives a clear error") {
   vcan_test::require_can(iface());
   socketcan_port p;
-  CHECK(p.open("rpnone0", nullptr, 0) == status::not_found);
+  CHECK(p.open("rpnone0", nullptr, 0) == core::status::not_found);
   CHECK(std::string(p.error_message()) == "rpnone0: no such CAN interface");
-  CHECK(p.open("lo", nullptr, 0) == status::not_found);
+  CHECK(p.open("lo", nullptr, 0) == core::status::not_found);
   CHECK(std::string(p.error_message()) == "lo: not a CAN interface");
   CHECK_FALSE(p.is_open());
   hal::can_frame f;
-  CHECK(p.send(f) == status::io_error);
+  CHECK(p.send(f) == core::status::io_error);
 }
 
 TEST_CASE("interface down and up: bus errors while down, traffic again when up") {
@@ -178,21 +178,21 @@ TEST_CASE("interface down and up: bus errors while down, traffic again when up")
     cleanup& operator=(const cleanup&) = delete;
   } del{dev};
   socketcan_port a, b;
-  REQUIRE(a.open(dev.c_str(), nullptr, 0) == status::ok);
-  REQUIRE(b.open(dev.c_str(), nullptr, 0) == status::ok);
+  REQUIRE(a.open(dev.c_str(), nullptr, 0) == core::status::ok);
+  REQUIRE(b.open(dev.c_str(), nullptr, 0) == core::status::ok);
   const hal::can_frame f = encode(velocity_command(1, 2, 3)).value();
-  REQUIRE(a.send(f) == status::ok);
+  REQUIRE(a.send(f) == core::status::ok);
   REQUIRE(receive(b, 1).size() == 1);
 
   REQUIRE(run_ip("link set down " + dev));
-  CHECK(a.send(f) == status::bus_error);
+  CHECK(a.send(f) == core::status::bus_error);
   CHECK(std::string(a.error_message()).find("interface is down") != std::string::npos);
-  fixed_ring<hal::can_frame, 8> rx;
-  CHECK(b.poll(rx, 50).error() == status::bus_error);  // the kernel reports ENETDOWN once
+  core::fixed_ring<hal::can_frame, 8> rx;
+  CHECK(b.poll(rx, 50).error() == core::status::bus_error);  // the kernel reports ENETDOWN once
   CHECK(b.down_events() >= 1);
 
   REQUIRE(run_ip("link set up " + dev));
-  REQUIRE(a.send(f) == status::ok);
+  REQUIRE(a.send(f) == core::status::ok);
   const auto got = receive(b, 1);
   REQUIRE(got.size() == 1);
   CHECK(same(got[0], f));
@@ -203,7 +203,7 @@ TEST_CASE("the controller drives rprime-sim --can for 200+ control steps") {
   vcan_test::require_can(iface());
   const std::string trace = vcan_test::temp_path("trace") + ".csv";
   socketcan_port port;
-  REQUIRE(port.open_as(node::controller, iface()) == status::ok);
+  REQUIRE(port.open_as(node::controller, iface()) == core::status::ok);
   vcan_test::child sim;
   sim.spawn(sim_args(trace), trace + ".log");
 
@@ -218,7 +218,7 @@ TEST_CASE("the controller drives rprime-sim --can for 200+ control steps") {
   while (steps < 210 && hal::elapsed_ms(start, clock.now_ms()) < 60000) {
     const auto c = link.wait_sensors(300);
     if (!c.ok()) continue;
-    if (loop.tick_learn() == status::ok && loop.last().stepped) {
+    if (loop.tick_learn() == core::status::ok && loop.last().stepped) {
       if (steps == 0) losses_at_first_step = link.stats().link_losses;
       ++steps;
       std::array<unsigned, 7> r{};
@@ -262,8 +262,8 @@ TEST_CASE("killing the simulator: link lost and the stop sent within 300 ms") {
   vcan_test::require_can(iface());
   const std::string trace = vcan_test::temp_path("kill") + ".csv";
   socketcan_port port, monitor;
-  REQUIRE(port.open_as(node::controller, iface()) == status::ok);
-  REQUIRE(monitor.open_as(node::robot, iface()) == status::ok);  // sees what the controller sends
+  REQUIRE(port.open_as(node::controller, iface()) == core::status::ok);
+  REQUIRE(monitor.open_as(node::robot, iface()) == core::status::ok);  // sees what the controller sends
   vcan_test::child sim;
   sim.spawn(sim_args(trace), trace + ".log");
   posix::steady_clock clock;
@@ -273,7 +273,7 @@ TEST_CASE("killing the simulator: link lost and the stop sent within 300 ms") {
   while (sets < 10 && hal::elapsed_ms(start, clock.now_ms()) < 20000) {
     if (link.wait_sensors(300).ok()) {
       ++sets;
-      REQUIRE(link.motor().drive(action::forward) == status::ok);
+      REQUIRE(link.motor().drive(core::action::forward) == core::status::ok);
     }
   }
   REQUIRE(sets == 10);
@@ -312,8 +312,8 @@ TEST_CASE("fault: vcan0 taken down for 1 s under the running controller: stop, n
   const std::string dev = iface();
   const std::string trace = vcan_test::temp_path("down") + ".csv";
   socketcan_port port, monitor;
-  REQUIRE(port.open_as(node::controller, dev.c_str()) == status::ok);
-  REQUIRE(monitor.open_as(node::robot, dev.c_str()) == status::ok);  // sees what the controller sends
+  REQUIRE(port.open_as(node::controller, dev.c_str()) == core::status::ok);
+  REQUIRE(monitor.open_as(node::robot, dev.c_str()) == core::status::ok);  // sees what the controller sends
   vcan_test::child sim;
   sim.spawn(sim_args(trace), trace + ".log");
   struct bring_up {
@@ -365,7 +365,7 @@ TEST_CASE("fault: vcan0 taken down for 1 s under the running controller: stop, n
   CHECK(link.stats().port_errors + link.stats().tx_failures > 0);  // the bus errors were seen
   REQUIRE(run_ip("link set up " + dev));
   const hal::millis up_at = clock.now_ms();
-  fixed_ring<hal::can_frame, 64> mon_rx;
+  core::fixed_ring<hal::can_frame, 64> mon_rx;
   (void)monitor.poll(mon_rx, 0);  // the ENETDOWN it was owed
   mon_rx.clear();
   run_for(3000);

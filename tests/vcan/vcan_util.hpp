@@ -31,7 +31,7 @@ inline const char* iface() {
 // (ctest SKIP_RETURN_CODE), or fails when RPRIME_VCAN_REQUIRED=1 (CI, the VM).
 inline void require_can(const char* name) {
   can::socketcan_port p;
-  if (p.open(name, nullptr, 0) == status::ok) return;
+  if (p.open(name, nullptr, 0) == core::status::ok) return;
   const char* req = std::getenv("RPRIME_VCAN_REQUIRED");
   if (req != nullptr && std::string(req) == "1") FAIL("vcan required but unavailable: " << p.error_message());
   std::printf("SKIP: %s. The vcan tests need a kernel with CAN and %s up "

@@ -11,8 +11,8 @@ sim::world square_room() {
   sim::world w;
   w.name = "room";
   const sim::vec2 c[4] = {{0, 0}, {4000, 0}, {4000, 4000}, {0, 4000}};
-  for (int i = 0; i < 4; ++i) REQUIRE(w.add_segment({c[i], c[(i + 1) % 4]}) == status::ok);
-  REQUIRE(w.add_circle({{3000, 3000}, 200}) == status::ok);
+  for (int i = 0; i < 4; ++i) REQUIRE(w.add_segment({c[i], c[(i + 1) % 4]}) == core::status::ok);
+  REQUIRE(w.add_circle({{3000, 3000}, 200}) == core::status::ok);
   return w;
 }
 }  // namespace

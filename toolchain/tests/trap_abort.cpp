@@ -1,5 +1,5 @@
-// rprime::panic as test programs define it (rprime::panic_host: stderr,
+// rprime::core::panic as test programs define it (rprime::panic_host: stderr,
 // then abort()) must fail the run on every target.
 #include "rprime/core/status.hpp"
 
-int main() { rprime::panic("deliberate panic from trap_abort"); }
+int main() { rprime::core::panic("deliberate panic from trap_abort"); }

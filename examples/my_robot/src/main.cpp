@@ -40,25 +40,25 @@ rprime::core::paper_controller g_controller;  // the table: 65 x 4 q16, static s
 // turn toward the more open side and keep turning that way until the front
 // is clear (no dithering between left and right); else drive forward.
 struct teacher_state {
-  rprime::action turn = rprime::action::forward;  // forward: not turning
+  rprime::core::action turn = rprime::core::action::forward;  // forward: not turning
 };
 
-rprime::action teacher(void* ctx, const rprime::observation& obs) {
+rprime::core::action teacher(void* ctx, const rprime::core::observation& obs) {
   auto& t = *static_cast<teacher_state*>(ctx);
   if (obs.bump) {
-    t.turn = rprime::action::forward;
-    return rprime::action::backward;
+    t.turn = rprime::core::action::forward;
+    return rprime::core::action::backward;
   }
   std::uint16_t front = 5000;
   for (unsigned i = 1; i <= 5; ++i) {
     if ((obs.valid_mask & (1u << i)) != 0 && obs.range_mm[i] < front) front = obs.range_mm[i];
   }
   if (front >= 700) {
-    t.turn = rprime::action::forward;
-    return rprime::action::forward;
+    t.turn = rprime::core::action::forward;
+    return rprime::core::action::forward;
   }
-  if (t.turn == rprime::action::forward) {
-    t.turn = obs.range_mm[0] > obs.range_mm[6] ? rprime::action::spin_left : rprime::action::spin_right;
+  if (t.turn == rprime::core::action::forward) {
+    t.turn = obs.range_mm[0] > obs.range_mm[6] ? rprime::core::action::spin_left : rprime::core::action::spin_right;
   }
   return t.turn;
 }
@@ -88,8 +88,8 @@ int main(int argc, char** argv) {
 
   rprime::core::agent_config cfg;  // the paper's R' settings
   cfg.seed = seed;
-  if (const rprime::status s = g_controller.configure(cfg); s != rprime::status::ok) {
-    std::fprintf(stderr, "my_robot: bad agent configuration: %s\n", rprime::to_string(s));
+  if (const rprime::core::status s = g_controller.configure(cfg); s != rprime::core::status::ok) {
+    std::fprintf(stderr, "my_robot: bad agent configuration: %s\n", rprime::core::to_string(s));
     return 2;
   }
   rprime::control::loop<rprime::core::paper_controller> loop(g_controller, sonar, bump, motor, clock);

@@ -4,8 +4,8 @@
 
 namespace my_robot {
 
-using rprime::result;
-using rprime::status;
+using rprime::core::result;
+using rprime::core::status;
 namespace hal = rprime::hal;
 
 result<hal::sonar_reading> rover_sonar::do_read(std::uint8_t channel) {

@@ -40,13 +40,13 @@ bool gated_off(const signal_def& s, const std::int32_t* raws) { return s.gate >=
 
 // Packs raws[i] into signal i of m. Returns invalid_argument when one is
 // outside its range.
-result<hal::can_frame> pack(const message_def& m, const std::int32_t* raws) {
+core::result<hal::can_frame> pack(const message_def& m, const std::int32_t* raws) {
   hal::can_frame f{};
   f.id = m.id;
   f.dlc = m.dlc;
   for (std::size_t i = 0; i < m.signal_count; ++i) {
     const signal_def& s = m.signals[i];
-    if (!gated_off(s, raws) && (raws[i] < s.raw_min || raws[i] > s.raw_max)) return status::invalid_argument;
+    if (!gated_off(s, raws) && (raws[i] < s.raw_min || raws[i] > s.raw_max)) return core::status::invalid_argument;
     set_raw(f, s, raws[i]);
   }
   return f;
@@ -55,24 +55,24 @@ result<hal::can_frame> pack(const message_def& m, const std::int32_t* raws) {
 // Unpacks every signal of m from f into raws. Returns: ok; truncated for the
 // wrong DLC; out_of_range for a signal outside its range or a set bit that
 // belongs to no signal.
-status unpack(const hal::can_frame& f, const message_def& m, std::int32_t* raws) {
-  if (f.dlc != m.dlc) return status::truncated;
+core::status unpack(const hal::can_frame& f, const message_def& m, std::int32_t* raws) {
+  if (f.dlc != m.dlc) return core::status::truncated;
   const std::uint64_t live = m.dlc == 8 ? ~std::uint64_t{0} : (std::uint64_t{1} << (8 * m.dlc)) - 1;
-  if ((payload(f) & live & ~used_bits(m)) != 0) return status::out_of_range;
+  if ((payload(f) & live & ~used_bits(m)) != 0) return core::status::out_of_range;
   for (std::size_t i = 0; i < m.signal_count; ++i) {
     const signal_def& s = m.signals[i];
     raws[i] = get_raw(f, s);
   }
   for (std::size_t i = 0; i < m.signal_count; ++i) {
     const signal_def& s = m.signals[i];
-    if (!gated_off(s, raws) && (raws[i] < s.raw_min || raws[i] > s.raw_max)) return status::out_of_range;
+    if (!gated_off(s, raws) && (raws[i] < s.raw_min || raws[i] > s.raw_max)) return core::status::out_of_range;
   }
-  return status::ok;
+  return core::status::ok;
 }
 
 constexpr std::uint16_t sonar_ids[sonar_frame_count] = {id::sonar_a, id::sonar_b, id::sonar_c};
 
-result<hal::can_frame> encode_status(std::uint16_t can_id, const status_msg& m) {
+core::result<hal::can_frame> encode_status(std::uint16_t can_id, const status_msg& m) {
   std::int32_t r[max_signals]{};
   r[sig(id::robot_status, "seq")] = m.seq;
   r[sig(id::robot_status, "state")] = m.state;
@@ -119,16 +119,16 @@ void set_raw(hal::can_frame& f, const signal_def& s, std::int32_t raw) {
   for (std::size_t i = 0; i < 8; ++i) f.data[i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
-result<hal::can_frame> encode(const stop_msg& m) {
+core::result<hal::can_frame> encode(const stop_msg& m) {
   std::int32_t r[max_signals]{};
   r[sig(id::stop, "reason")] = static_cast<std::int32_t>(m.reason);
   return pack(def(id::stop), r);
 }
 
-result<hal::can_frame> encode(const motor_cmd_msg& m) {
+core::result<hal::can_frame> encode(const motor_cmd_msg& m) {
   // Action mode needs an action; velocity mode must not carry one.
-  if (m.mode == motor_mode::action ? m.action >= action_count : m.action != no_action) {
-    return status::invalid_argument;
+  if (m.mode == motor_mode::action ? m.action >= core::action_count : m.action != no_action) {
+    return core::status::invalid_argument;
   }
   std::int32_t r[max_signals]{};
   r[sig(id::motor_cmd, "mode")] = static_cast<std::int32_t>(m.mode);
@@ -139,18 +139,18 @@ result<hal::can_frame> encode(const motor_cmd_msg& m) {
   return pack(def(id::motor_cmd), r);
 }
 
-result<hal::can_frame> encode(const sonar_msg& m) {
-  if (m.part >= sonar_frame_count) return status::invalid_argument;
+core::result<hal::can_frame> encode(const sonar_msg& m) {
+  if (m.part >= sonar_frame_count) return core::status::invalid_argument;
   const std::uint16_t can_id = sonar_ids[m.part];
   const message_def& d = def(can_id);
-  if ((m.valid_bits >> m.count()) != 0) return status::invalid_argument;
+  if ((m.valid_bits >> m.count()) != 0) return core::status::invalid_argument;
   std::int32_t r[max_signals]{};
   // Layout (all three frames): cycle, valid bits..., ranges... (message_set.hpp).
   std::size_t k = 0;
   r[k++] = m.cycle;
   for (std::uint8_t i = 0; i < m.count(); ++i) r[k++] = (m.valid_bits >> i) & 1;
   for (std::uint8_t i = 0; i < m.count(); ++i) r[k++] = m.range_mm[i];
-  if (k != d.signal_count) return status::invalid_argument;
+  if (k != d.signal_count) return core::status::invalid_argument;
   return pack(d, r);
 }
 
@@ -160,7 +160,7 @@ static_assert(sig(id::sonar_a, "cycle") == 0 && sig(id::sonar_a, "valid0") == 1 
               sig(id::sonar_c, "valid6") == 1 && sig(id::sonar_c, "range6") == 2,
               "encode(sonar_msg) relies on the sonar frames' signal order");
 
-result<hal::can_frame> encode(const bump_msg& m) {
+core::result<hal::can_frame> encode(const bump_msg& m) {
   std::int32_t r[max_signals]{};
   r[sig(id::bump, "cycle")] = m.cycle;
   r[sig(id::bump, "bump_left")] = m.bump_left ? 1 : 0;
@@ -170,8 +170,8 @@ result<hal::can_frame> encode(const bump_msg& m) {
   return pack(def(id::bump), r);
 }
 
-result<hal::can_frame> encode_robot_status(const status_msg& m) { return encode_status(id::robot_status, m); }
-result<hal::can_frame> encode_controller_status(const status_msg& m) {
+core::result<hal::can_frame> encode_robot_status(const status_msg& m) { return encode_status(id::robot_status, m); }
+core::result<hal::can_frame> encode_controller_status(const status_msg& m) {
   return encode_status(id::controller_status, m);
 }
 
@@ -187,7 +187,7 @@ motor_cmd_msg velocity_command(std::int16_t v_mm_s, std::int16_t omega_deg_s, st
   return m;
 }
 
-motor_cmd_msg action_command(action a, std::uint8_t cycle) {
+motor_cmd_msg action_command(core::action a, std::uint8_t cycle) {
   motor_cmd_msg m;
   m.mode = motor_mode::action;
   m.action = static_cast<std::uint8_t>(a);
@@ -195,14 +195,14 @@ motor_cmd_msg action_command(action a, std::uint8_t cycle) {
   return m;
 }
 
-result<message> decode(const hal::can_frame& f) {
-  if (f.error) return status::bus_error;
-  if (f.extended) return status::not_found;
+core::result<message> decode(const hal::can_frame& f) {
+  if (f.error) return core::status::bus_error;
+  if (f.extended) return core::status::not_found;
   const message_def* d = find_message(f.id);
-  if (d == nullptr) return status::not_found;
+  if (d == nullptr) return core::status::not_found;
   std::int32_t r[max_signals]{};
-  const status st = unpack(f, *d, r);
-  if (st != status::ok) return st;
+  const core::status st = unpack(f, *d, r);
+  if (st != core::status::ok) return st;
 
   message out;
   switch (d->id) {
@@ -218,8 +218,8 @@ result<message> decode(const hal::can_frame& f) {
       m.v_mm_s = static_cast<std::int16_t>(r[sig(id::motor_cmd, "v")]);
       m.omega_cdeg_s = static_cast<std::int16_t>(r[sig(id::motor_cmd, "omega")]);
       m.cycle = static_cast<std::uint8_t>(r[sig(id::motor_cmd, "cycle")]);
-      if (m.mode == motor_mode::action ? m.action >= action_count : m.action != no_action) {
-        return status::out_of_range;
+      if (m.mode == motor_mode::action ? m.action >= core::action_count : m.action != no_action) {
+        return core::status::out_of_range;
       }
       break;
     }
@@ -254,22 +254,22 @@ result<message> decode(const hal::can_frame& f) {
       out.status = decode_status(r);
       break;
     default:
-      return status::not_found;
+      return core::status::not_found;
   }
   return out;
 }
 
-void rx_counters::count_error(status s, const hal::can_frame& f) {
+void rx_counters::count_error(core::status s, const hal::can_frame& f) {
   auto bump = [](std::uint32_t& c) {
     if (c != 0xFFFFFFFFu) ++c;
   };
   switch (s) {
-    case status::bus_error:
+    case core::status::bus_error:
       bump(error_frames);
       if ((f.id & error_class::bus_off) != 0) bump(bus_off);
       break;
-    case status::not_found: bump(unknown_id); break;
-    case status::truncated: bump(wrong_dlc); break;
+    case core::status::not_found: bump(unknown_id); break;
+    case core::status::truncated: bump(wrong_dlc); break;
     default: bump(bad_value); break;
   }
 }

@@ -26,7 +26,7 @@ robot_link::robot_link(hal::can_port& port, const hal::clock& clock, const link_
 
 void robot_link::handle(const hal::can_frame& f, hal::millis now) {
   inc(stats_.rx.frames);
-  const result<message> r = decode(f);
+  const core::result<message> r = decode(f);
   if (!r.ok()) {
     stats_.rx.count_error(r.error(), f);
     return;
@@ -75,13 +75,13 @@ void robot_link::supervise(hal::millis now) {
     s.rx_errors = low16(stats_.rx.rejected() + stats_.rx.stale);
     s.bus_errors = low16(stats_.rx.error_frames);
     s.events = low16(stats_.link_losses);
-    if (send_frame(encode_controller_status(s)) == status::ok) inc(stats_.status_frames);
+    if (send_frame(encode_controller_status(s)) == core::status::ok) inc(stats_.status_frames);
   }
 }
 
-status robot_link::poll(hal::millis timeout_ms) {
-  status result_status = status::ok;
-  const result<std::size_t> got = port_.poll(rx_, timeout_ms);
+core::status robot_link::poll(hal::millis timeout_ms) {
+  core::status result_status = core::status::ok;
+  const core::result<std::size_t> got = port_.poll(rx_, timeout_ms);
   if (!got.ok()) {
     inc(stats_.port_errors);
     stats_.last_port_error = got.error();
@@ -94,7 +94,7 @@ status robot_link::poll(hal::millis timeout_ms) {
   return result_status;
 }
 
-result<std::uint8_t> robot_link::wait_sensors(hal::millis timeout_ms) {
+core::result<std::uint8_t> robot_link::wait_sensors(hal::millis timeout_ms) {
   const hal::millis start = clock_.now_ms();
   for (;;) {
     const hal::millis before_ms = clock_.now_ms();
@@ -112,56 +112,56 @@ result<std::uint8_t> robot_link::wait_sensors(hal::millis timeout_ms) {
         hal::reached(before_ms, next_status_ms_) ? 0 : hal::elapsed_ms(before_ms, next_status_ms_);
     if (to_status < slice) slice = to_status;
     const std::uint32_t frames_before = stats_.rx.frames;
-    const status s = poll(slice);
+    const core::status s = poll(slice);
     if (stats_.sensor_sets != waited_sets_ && up_) {
       waited_sets_ = stats_.sensor_sets;
       return asm_.latest().cycle;
     }
-    if (s != status::ok) return s;
+    if (s != core::status::ok) return s;
     // Done when the time is up, or when nothing arrived and no time passed
     // (a port that cannot wait, e.g. a fake: looping would spin).
     const bool idle = slice > 0 && stats_.rx.frames == frames_before && clock_.now_ms() == before_ms;
-    if (left == 0 || idle) return up_ ? status::timeout : status::link_down;
+    if (left == 0 || idle) return up_ ? core::status::timeout : core::status::link_down;
   }
 }
 
-status robot_link::send_frame(const result<hal::can_frame>& f) {
+core::status robot_link::send_frame(const core::result<hal::can_frame>& f) {
   if (!f.ok()) return f.error();
-  const status s = port_.send(f.value());
-  if (s != status::ok) inc(stats_.tx_failures);
+  const core::status s = port_.send(f.value());
+  if (s != core::status::ok) inc(stats_.tx_failures);
   return s;
 }
 
-status robot_link::send_stop(stop_reason why) {
+core::status robot_link::send_stop(stop_reason why) {
   stop_msg m;
   m.reason = why;
-  const status s = send_frame(encode(m));
-  if (s == status::ok) inc(stats_.stop_frames);
+  const core::status s = send_frame(encode(m));
+  if (s == core::status::ok) inc(stats_.stop_frames);
   return s;
 }
 
-status robot_link::send_velocity(hal::velocity cmd) {
+core::status robot_link::send_velocity(hal::velocity cmd) {
   supervise(clock_.now_ms());
-  if (!up_) return status::link_down;
+  if (!up_) return core::status::link_down;
   const std::int16_t v = clamp16(cmd.v_mm_s, cfg_.max_v_mm_s);
   const std::int16_t w = clamp16(cmd.omega_deg_s, cfg_.max_omega_deg_s);
-  const status s = send_frame(encode(velocity_command(v, w, asm_.latest().cycle)));
-  if (s == status::ok) inc(stats_.motor_frames);
+  const core::status s = send_frame(encode(velocity_command(v, w, asm_.latest().cycle)));
+  if (s == core::status::ok) inc(stats_.motor_frames);
   return s;
 }
 
-status robot_link::send_action(action a) {
+core::status robot_link::send_action(core::action a) {
   supervise(clock_.now_ms());
-  if (!up_) return status::link_down;
-  const status s = send_frame(encode(action_command(a, asm_.latest().cycle)));
-  if (s == status::ok) inc(stats_.motor_frames);
+  if (!up_) return core::status::link_down;
+  const core::status s = send_frame(encode(action_command(a, asm_.latest().cycle)));
+  if (s == core::status::ok) inc(stats_.motor_frames);
   return s;
 }
 
-result<hal::sonar_reading> robot_link::sonar_impl::do_read(std::uint8_t channel) {
+core::result<hal::sonar_reading> robot_link::sonar_impl::do_read(std::uint8_t channel) {
   const hal::millis now = link_->clock_.now_ms();
   link_->supervise(now);
-  if (!link_->up_) return status::link_down;
+  if (!link_->up_) return core::status::link_down;
   const sensor_set& s = link_->asm_.latest();
   hal::sonar_reading r;
   r.range_mm = s.range_mm[channel];
@@ -170,14 +170,14 @@ result<hal::sonar_reading> robot_link::sonar_impl::do_read(std::uint8_t channel)
   return r;
 }
 
-result<hal::bump_state> robot_link::bump_impl::do_read() {
+core::result<hal::bump_state> robot_link::bump_impl::do_read() {
   link_->supervise(link_->clock_.now_ms());
-  if (!link_->up_) return status::link_down;
+  if (!link_->up_) return core::status::link_down;
   return link_->asm_.latest().bump_state();
 }
 
-status robot_link::motor_impl::do_set_velocity(hal::velocity cmd) { return link_->send_velocity(cmd); }
+core::status robot_link::motor_impl::do_set_velocity(hal::velocity cmd) { return link_->send_velocity(cmd); }
 
-status robot_link::motor_impl::do_stop() { return link_->send_stop(stop_reason::commanded); }
+core::status robot_link::motor_impl::do_stop() { return link_->send_stop(stop_reason::commanded); }
 
 }  // namespace rprime::can

@@ -32,7 +32,7 @@ void socketcan_port::close() {
   fd_ = -1;
 }
 
-status socketcan_port::fail(status s, const char* what, int err) {
+core::status socketcan_port::fail(core::status s, const char* what, int err) {
   if (err != 0) {
     std::snprintf(message_, sizeof message_, "%s: %s: %s", name_[0] != '\0' ? name_ : "can", what,
                   std::strerror(err));
@@ -42,25 +42,25 @@ status socketcan_port::fail(status s, const char* what, int err) {
   return s;
 }
 
-status socketcan_port::open(const char* ifname, const std::uint32_t* ids, std::size_t count) {
+core::status socketcan_port::open(const char* ifname, const std::uint32_t* ids, std::size_t count) {
   close();
   message_[0] = '\0';
   name_[0] = '\0';
   bus_off_ = 0;
   down_events_ = 0;
-  if (ifname == nullptr || ifname[0] == '\0') return fail(status::invalid_argument, "empty interface name", 0);
+  if (ifname == nullptr || ifname[0] == '\0') return fail(core::status::invalid_argument, "empty interface name", 0);
   const std::size_t len = std::strlen(ifname);
   if (len >= sizeof name_ || len >= IFNAMSIZ) {
     std::snprintf(message_, sizeof message_, "'%.32s...': interface name longer than %d characters", ifname,
                   IFNAMSIZ - 1);
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
   std::memcpy(name_, ifname, len + 1);
   if (count > max_filters || (count > 0 && ids == nullptr)) {
-    return fail(status::invalid_argument, "too many CAN filters", 0);
+    return fail(core::status::invalid_argument, "too many CAN filters", 0);
   }
   for (std::size_t i = 0; i < count; ++i) {
-    if (ids[i] > CAN_SFF_MASK) return fail(status::invalid_argument, "filter id is not an 11-bit id", 0);
+    if (ids[i] > CAN_SFF_MASK) return fail(core::status::invalid_argument, "filter id is not an 11-bit id", 0);
   }
 
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
@@ -70,17 +70,17 @@ status socketcan_port::open(const char* ifname, const std::uint32_t* ids, std::s
       std::snprintf(message_, sizeof message_,
                     "%s: this kernel has no CAN support (socket(AF_CAN, CAN_RAW): %s; try modprobe can-raw)", name_,
                     std::strerror(err));
-      return status::unsupported;
+      return core::status::unsupported;
     }
-    return fail(status::io_error, "socket(AF_CAN)", err);
+    return fail(core::status::io_error, "socket(AF_CAN)", err);
   }
 
   const unsigned index = ::if_nametoindex(name_);
   if (index == 0) {
     const int err = errno;
     ::close(fd);
-    if (err == ENODEV || err == ENXIO) return fail(status::not_found, "no such CAN interface", 0);
-    return fail(status::io_error, "if_nametoindex", err);
+    if (err == ENODEV || err == ENXIO) return fail(core::status::not_found, "no such CAN interface", 0);
+    return fail(core::status::io_error, "if_nametoindex", err);
   }
 
   can_filter filters[max_filters]{};
@@ -99,14 +99,14 @@ status socketcan_port::open(const char* ifname, const std::uint32_t* ids, std::s
     const int err = errno;
     if (err != ENOPROTOOPT) {
       ::close(fd);
-      return fail(status::io_error, "setsockopt(CAN_RAW_FILTER)", err);
+      return fail(core::status::io_error, "setsockopt(CAN_RAW_FILTER)", err);
     }
     kernel_filters_ = false;
   }
   if (kernel_filters_ && ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0) {
     const int err = errno;
     ::close(fd);
-    return fail(status::io_error, "setsockopt(CAN_RAW_ERR_FILTER)", err);
+    return fail(core::status::io_error, "setsockopt(CAN_RAW_ERR_FILTER)", err);
   }
 
   sockaddr_can addr{};
@@ -116,11 +116,11 @@ status socketcan_port::open(const char* ifname, const std::uint32_t* ids, std::s
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
     const int err = errno;
     ::close(fd);
-    if (err == ENODEV) return fail(status::not_found, "not a CAN interface", 0);
-    return fail(status::io_error, "bind", err);
+    if (err == ENODEV) return fail(core::status::not_found, "not a CAN interface", 0);
+    return fail(core::status::io_error, "bind", err);
   }
   fd_ = fd;
-  return status::ok;
+  return core::status::ok;
 }
 
 bool socketcan_port::user_accepts(std::uint32_t can_id) const {
@@ -131,7 +131,7 @@ bool socketcan_port::user_accepts(std::uint32_t can_id) const {
   return false;
 }
 
-status socketcan_port::open_as(node receiver, const char* ifname) {
+core::status socketcan_port::open_as(node receiver, const char* ifname) {
   std::uint32_t ids[max_filters]{};
   std::size_t n = 0;
   for (const message_def& m : messages) {
@@ -140,8 +140,8 @@ status socketcan_port::open_as(node receiver, const char* ifname) {
   return open(ifname, ids, n);
 }
 
-status socketcan_port::do_send(const hal::can_frame& f) {
-  if (fd_ < 0) return fail(status::io_error, "port is not open", 0);
+core::status socketcan_port::do_send(const hal::can_frame& f) {
+  if (fd_ < 0) return fail(core::status::io_error, "port is not open", 0);
   can_frame k{};
   k.can_id = f.extended ? (f.id | CAN_EFF_FLAG) : f.id;
   if (f.error) k.can_id = (f.id & CAN_ERR_MASK) | CAN_ERR_FLAG;
@@ -149,21 +149,21 @@ status socketcan_port::do_send(const hal::can_frame& f) {
   std::memcpy(k.data, f.data, f.dlc);
   for (;;) {
     const ssize_t n = ::write(fd_, &k, sizeof k);
-    if (n == static_cast<ssize_t>(sizeof k)) return status::ok;
-    if (n >= 0) return fail(status::io_error, "short write", 0);
+    if (n == static_cast<ssize_t>(sizeof k)) return core::status::ok;
+    if (n >= 0) return fail(core::status::io_error, "short write", 0);
     const int err = errno;
     if (err == EINTR) continue;
-    if (err == EAGAIN || err == EWOULDBLOCK || err == ENOBUFS) return status::would_block;
+    if (err == EAGAIN || err == EWOULDBLOCK || err == ENOBUFS) return core::status::would_block;
     if (err == ENETDOWN || err == ENODEV || err == ENXIO) {
       ++down_events_;
-      return fail(status::bus_error, "interface is down", err);
+      return fail(core::status::bus_error, "interface is down", err);
     }
-    return fail(status::io_error, "write", err);
+    return fail(core::status::io_error, "write", err);
   }
 }
 
-result<std::size_t> socketcan_port::do_poll(ring<hal::can_frame>& rx, hal::millis timeout_ms) {
-  if (fd_ < 0) return fail(status::io_error, "port is not open", 0);
+core::result<std::size_t> socketcan_port::do_poll(core::ring<hal::can_frame>& rx, hal::millis timeout_ms) {
+  if (fd_ < 0) return fail(core::status::io_error, "port is not open", 0);
   if (rx.full()) return std::size_t{0};
   if (timeout_ms > 0) {
     pollfd p{};
@@ -171,7 +171,7 @@ result<std::size_t> socketcan_port::do_poll(ring<hal::can_frame>& rx, hal::milli
     p.events = POLLIN;
     const int wait = timeout_ms > 0x7FFFFFFFu ? 0x7FFFFFFF : static_cast<int>(timeout_ms);
     const int r = ::poll(&p, 1, wait);
-    if (r < 0 && errno != EINTR) return fail(status::io_error, "poll", errno);
+    if (r < 0 && errno != EINTR) return fail(core::status::io_error, "poll", errno);
     if (r <= 0) return std::size_t{0};
   }
   std::size_t got = 0;
@@ -185,9 +185,9 @@ result<std::size_t> socketcan_port::do_poll(ring<hal::can_frame>& rx, hal::milli
       if (err == ENETDOWN || err == ENODEV || err == ENXIO) {
         ++down_events_;
         if (got > 0) break;  // report the frames now, the error is not repeated
-        return fail(status::bus_error, "interface went down", err);
+        return fail(core::status::bus_error, "interface went down", err);
       }
-      return fail(status::io_error, "recv", err);
+      return fail(core::status::io_error, "recv", err);
     }
     if (n != static_cast<ssize_t>(sizeof k)) continue;  // not a classic frame (CAN FD is off)
     if ((k.can_id & CAN_RTR_FLAG) != 0 && (k.can_id & CAN_ERR_FLAG) == 0) continue;  // rprime uses no RTR

@@ -17,8 +17,8 @@ void fd_stream::reset(int fd, fd_kind kind) {
   errno_ = 0;
 }
 
-result<std::size_t> fd_stream::do_write(const std::uint8_t* data, std::size_t n) {
-  if (fd_ < 0) return status::link_down;
+core::result<std::size_t> fd_stream::do_write(const std::uint8_t* data, std::size_t n) {
+  if (fd_ < 0) return core::status::link_down;
   const ssize_t w = ::write(fd_, data, n);
   if (w >= 0) return static_cast<std::size_t>(w);
   errno_ = errno;
@@ -26,26 +26,26 @@ result<std::size_t> fd_stream::do_write(const std::uint8_t* data, std::size_t n)
   if (errno_ == EIO && kind_ == fd_kind::pty_master) return n;  // no slave: dropped
   if (errno_ == EIO || errno_ == EPIPE || errno_ == ECONNRESET || errno_ == ENXIO) {
     hung_up_ = true;
-    return status::link_down;
+    return core::status::link_down;
   }
-  return status::io_error;
+  return core::status::io_error;
 }
 
-result<std::size_t> fd_stream::do_read(std::uint8_t* buf, std::size_t n) {
-  if (fd_ < 0) return status::link_down;
+core::result<std::size_t> fd_stream::do_read(std::uint8_t* buf, std::size_t n) {
+  if (fd_ < 0) return core::status::link_down;
   const ssize_t r = ::read(fd_, buf, n);
   if (r > 0) return static_cast<std::size_t>(r);
   if (r == 0) {
     if (kind_ == fd_kind::socket) {
       hung_up_ = true;
-      return status::link_down;
+      return core::status::link_down;
     }
     // A terminal reads 0 both when nothing is waiting (VMIN = 0) and after
     // a hang-up (e.g. the pty master closed); poll() tells them apart.
     pollfd p{fd_, POLLIN, 0};
     if (kind_ == fd_kind::tty && ::poll(&p, 1, 0) > 0 && (p.revents & (POLLHUP | POLLERR)) != 0) {
       hung_up_ = true;
-      return status::link_down;
+      return core::status::link_down;
     }
     return std::size_t{0};
   }
@@ -54,9 +54,9 @@ result<std::size_t> fd_stream::do_read(std::uint8_t* buf, std::size_t n) {
   if (errno_ == EIO && kind_ == fd_kind::pty_master) return std::size_t{0};
   if (errno_ == EIO || errno_ == ECONNRESET || errno_ == ENXIO) {
     hung_up_ = true;
-    return status::link_down;
+    return core::status::link_down;
   }
-  return status::io_error;
+  return core::status::io_error;
 }
 
 bool wait_readable(const int* fds, std::size_t n, int timeout_ms) {

@@ -113,13 +113,13 @@ bool baud_supported(std::uint32_t baud) {
   return baud_code(baud, s);
 }
 
-status serial_port::open(const std::string& path, std::uint32_t baud) {
+core::status serial_port::open(const std::string& path, std::uint32_t baud) {
   stale_target_.clear();
   bad_baud_ = 0;
   speed_t speed{};
   if (!baud_code(baud, speed)) {
     bad_baud_ = baud;
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
   close();
   path_ = path;
@@ -132,42 +132,42 @@ status serial_port::open(const std::string& path, std::uint32_t baud) {
   const bool link = last_link(path, target, made);
   if (link && newer_pts(target, made)) {
     stale_target_ = target;
-    return status::not_found;
+    return core::status::not_found;
   }
   const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
     const int e = errno;
     set_errno(e);
-    return e == ENOENT ? status::not_found : status::io_error;
+    return e == ENOENT ? core::status::not_found : core::status::io_error;
   }
   if (link && newer_pts(fd, made)) {  // the link changed after last_link()
     ::close(fd);
     stale_target_ = target;
-    return status::not_found;
+    return core::status::not_found;
   }
   if (!::isatty(fd)) {
     ::close(fd);
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
   if (make_raw(fd, speed) != 0) {
     set_errno(errno);
     ::close(fd);
-    return status::io_error;
+    return core::status::io_error;
   }
   ::tcflush(fd, TCIOFLUSH);
   reset(fd, fd_kind::tty);
-  return status::ok;
+  return core::status::ok;
 }
 
-std::string serial_port::open_failure(status s) const {
+std::string serial_port::open_failure(core::status s) const {
   if (bad_baud_ != 0) return "baud rate " + std::to_string(bad_baud_) + " not supported";
   if (!stale_target_.empty()) {
     return "stale link: " + path_ + " -> " + stale_target_ +
            " was made before that terminal existed (the simulator that made it is gone); remove it or restart "
            "rprime-sim";
   }
-  if (s == status::not_found) return "no such device";
-  if (s == status::invalid_argument) return "not a serial device or terminal";
+  if (s == core::status::not_found) return "no such device";
+  if (s == core::status::invalid_argument) return "not a serial device or terminal";
   return "cannot open (errno " + std::to_string(last_errno()) + ": " + std::strerror(last_errno()) + ")";
 }
 
@@ -183,18 +183,18 @@ bool serial_port::ready() {
   if (tried_ && hal::elapsed_ms(last_try_ms_, now) < interval_ms_) return false;
   tried_ = true;
   last_try_ms_ = now;
-  if (open(path_, baud_) != status::ok) return false;
+  if (open(path_, baud_) != core::status::ok) return false;
   ++reopens_;
   return true;
 }
 
-result<std::size_t> serial_port::do_write(const std::uint8_t* data, std::size_t n) {
-  if (!ready()) return status::link_down;
+core::result<std::size_t> serial_port::do_write(const std::uint8_t* data, std::size_t n) {
+  if (!ready()) return core::status::link_down;
   return fd_stream::do_write(data, n);
 }
 
-result<std::size_t> serial_port::do_read(std::uint8_t* buf, std::size_t n) {
-  if (!ready()) return status::link_down;
+core::result<std::size_t> serial_port::do_read(std::uint8_t* buf, std::size_t n) {
+  if (!ready()) return core::status::link_down;
   return fd_stream::do_read(buf, n);
 }
 
@@ -203,20 +203,20 @@ pty_pair::~pty_pair() {
   if (slave_fd_ >= 0) ::close(slave_fd_);
 }
 
-status pty_pair::open(const std::string& link) {
+core::status pty_pair::open(const std::string& link) {
   const int m = ::posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (m < 0) return status::io_error;
+  if (m < 0) return core::status::io_error;
   const char* name = nullptr;
   if (::grantpt(m) != 0 || ::unlockpt(m) != 0 || (name = ::ptsname(m)) == nullptr) {
     ::close(m);
-    return status::io_error;
+    return core::status::io_error;
   }
   slave_path_ = name;
   const int s = ::open(slave_path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (s < 0 || make_raw(s, B9600) != 0) {
     if (s >= 0) ::close(s);
     ::close(m);
-    return status::io_error;
+    return core::status::io_error;
   }
   if (!link.empty()) {
     struct stat st{};
@@ -224,20 +224,20 @@ status pty_pair::open(const std::string& link) {
       if (!S_ISLNK(st.st_mode)) {
         ::close(s);
         ::close(m);
-        return status::invalid_argument;
+        return core::status::invalid_argument;
       }
       ::unlink(link.c_str());
     }
     if (::symlink(slave_path_.c_str(), link.c_str()) != 0) {
       ::close(s);
       ::close(m);
-      return status::io_error;
+      return core::status::io_error;
     }
     link_ = link;
   }
   slave_fd_ = s;
   reset(m, fd_kind::pty_master);
-  return status::ok;
+  return core::status::ok;
 }
 
 }  // namespace rprime::posix

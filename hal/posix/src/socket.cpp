@@ -18,18 +18,18 @@ namespace rprime::posix {
 namespace {
 
 // Resolves ep into a sockaddr (IPv4 or IPv6). Returns: ok; not_found.
-status resolve(const endpoint& ep, sockaddr_storage& out, socklen_t& len, bool passive) {
+core::status resolve(const endpoint& ep, sockaddr_storage& out, socklen_t& len, bool passive) {
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;
   hints.ai_flags = passive ? AI_PASSIVE : 0;
   addrinfo* res = nullptr;
   const std::string port = std::to_string(ep.port);
-  if (::getaddrinfo(ep.host.c_str(), port.c_str(), &hints, &res) != 0 || res == nullptr) return status::not_found;
+  if (::getaddrinfo(ep.host.c_str(), port.c_str(), &hints, &res) != 0 || res == nullptr) return core::status::not_found;
   len = res->ai_addrlen;
   __builtin_memcpy(&out, res->ai_addr, res->ai_addrlen);
   ::freeaddrinfo(res);
-  return status::ok;
+  return core::status::ok;
 }
 
 bool loopback_addr(const sockaddr* a) {
@@ -74,7 +74,7 @@ void no_delay(int fd) {
 
 }  // namespace
 
-status parse_endpoint(const std::string& text, endpoint& out, const std::string& fallback_host, bool allow_zero) {
+core::status parse_endpoint(const std::string& text, endpoint& out, const std::string& fallback_host, bool allow_zero) {
   std::string host = fallback_host;
   std::string port = text;
   const auto colon = text.rfind(':');
@@ -83,15 +83,15 @@ status parse_endpoint(const std::string& text, endpoint& out, const std::string&
     port = text.substr(colon + 1);
     if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
   }
-  if (host.empty() || port.empty() || port.size() > 5) return status::invalid_argument;
+  if (host.empty() || port.empty() || port.size() > 5) return core::status::invalid_argument;
   for (const char c : port) {
-    if (c < '0' || c > '9') return status::invalid_argument;
+    if (c < '0' || c > '9') return core::status::invalid_argument;
   }
   const long p = std::strtol(port.c_str(), nullptr, 10);
-  if (p < (allow_zero ? 0 : 1) || p > 65535) return status::invalid_argument;
+  if (p < (allow_zero ? 0 : 1) || p > 65535) return core::status::invalid_argument;
   out.host = host;
   out.port = static_cast<std::uint16_t>(p);
-  return status::ok;
+  return core::status::ok;
 }
 
 bool is_loopback(const endpoint& ep) {
@@ -110,23 +110,23 @@ bool is_loopback(const endpoint& ep) {
   return all;
 }
 
-status tcp_client::open() {
+core::status tcp_client::open() {
   last_try_ms_ = clock_.now_ms();
   sockaddr_storage addr{};
   socklen_t len = 0;
-  if (const status s = resolve(ep_, addr, len, false); s != status::ok) return s;
+  if (const core::status s = resolve(ep_, addr, len, false); s != core::status::ok) return s;
   const int fd = ::socket(addr.ss_family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd < 0) return status::io_error;
+  if (fd < 0) return core::status::io_error;
   no_delay(fd);
   if (::connect(fd, reinterpret_cast<const sockaddr*>(&addr), len) != 0 && errno != EINPROGRESS) {
     refused_ = errno == ECONNREFUSED;
     ::close(fd);
     reset(-1, fd_kind::socket);
-    return status::io_error;
+    return core::status::io_error;
   }
   reset(fd, fd_kind::socket);
   connecting_ = true;
-  return status::ok;
+  return core::status::ok;
 }
 
 bool tcp_client::ready() {
@@ -149,23 +149,23 @@ bool tcp_client::ready() {
   return false;
 }
 
-result<std::size_t> tcp_client::do_write(const std::uint8_t* data, std::size_t n) {
-  if (!ready()) return status::link_down;
+core::result<std::size_t> tcp_client::do_write(const std::uint8_t* data, std::size_t n) {
+  if (!ready()) return core::status::link_down;
   const ssize_t w = ::send(fd(), data, n, MSG_NOSIGNAL);
   if (w >= 0) return static_cast<std::size_t>(w);
   if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return std::size_t{0};
   reset(-1, fd_kind::socket);
-  return status::link_down;
+  return core::status::link_down;
 }
 
-status tcp_client::do_reopen() {
+core::status tcp_client::do_reopen() {
   reset(-1, fd_kind::socket);
   connecting_ = false;
   return open();
 }
 
-result<std::size_t> tcp_client::do_read(std::uint8_t* buf, std::size_t n) {
-  if (!ready()) return status::link_down;
+core::result<std::size_t> tcp_client::do_read(std::uint8_t* buf, std::size_t n) {
+  if (!ready()) return core::status::link_down;
   return fd_stream::do_read(buf, n);
 }
 
@@ -173,18 +173,18 @@ tcp_server::~tcp_server() {
   if (listen_fd_ >= 0) ::close(listen_fd_);
 }
 
-status tcp_server::listen(const endpoint& ep, bool allow_remote) {
+core::status tcp_server::listen(const endpoint& ep, bool allow_remote) {
   sockaddr_storage addr{};
   socklen_t len = 0;
-  if (const status s = resolve(ep, addr, len, true); s != status::ok) return s;
-  if (!allow_remote && !loopback_addr(reinterpret_cast<const sockaddr*>(&addr))) return status::invalid_argument;
+  if (const core::status s = resolve(ep, addr, len, true); s != core::status::ok) return s;
+  if (!allow_remote && !loopback_addr(reinterpret_cast<const sockaddr*>(&addr))) return core::status::invalid_argument;
   const int fd = ::socket(addr.ss_family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd < 0) return status::io_error;
+  if (fd < 0) return core::status::io_error;
   const int one = 1;
   ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), len) != 0 || ::listen(fd, listen_backlog) != 0) {
     ::close(fd);
-    return status::io_error;
+    return core::status::io_error;
   }
   sockaddr_storage bound{};
   socklen_t blen = sizeof bound;
@@ -192,7 +192,7 @@ status tcp_server::listen(const endpoint& ep, bool allow_remote) {
   port_ = bound.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port)
                                       : ntohs(reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
   listen_fd_ = fd;
-  return status::ok;
+  return core::status::ok;
 }
 
 void tcp_server::accept_one() {
@@ -239,7 +239,7 @@ void tcp_server::drop_client() {
   peer_.clear();
 }
 
-result<std::size_t> tcp_server::do_write(const std::uint8_t* data, std::size_t n) {
+core::result<std::size_t> tcp_server::do_write(const std::uint8_t* data, std::size_t n) {
   if (!has_client()) return n;  // nobody listening: dropped
   const ssize_t w = ::send(fd(), data, n, MSG_NOSIGNAL);
   if (w >= 0) return static_cast<std::size_t>(w);
@@ -248,7 +248,7 @@ result<std::size_t> tcp_server::do_write(const std::uint8_t* data, std::size_t n
   return n;
 }
 
-result<std::size_t> tcp_server::do_read(std::uint8_t* buf, std::size_t n) {
+core::result<std::size_t> tcp_server::do_read(std::uint8_t* buf, std::size_t n) {
   if (!is_open()) {
     // The accepting read returns nothing: a caller that resets its protocol
     // state when session() changes must see the change before the new
@@ -260,7 +260,7 @@ result<std::size_t> tcp_server::do_read(std::uint8_t* buf, std::size_t n) {
     client_gone();
     return std::size_t{0};
   }
-  const result<std::size_t> r = fd_stream::do_read(buf, n);
+  const core::result<std::size_t> r = fd_stream::do_read(buf, n);
   if (!r.ok() || hung_up()) {
     client_gone();
     return std::size_t{0};

@@ -13,9 +13,9 @@ std::int16_t clamp16(std::int16_t v, std::int16_t limit) {
 
 std::uint8_t sonar::do_channel_count() const { return static_cast<std::uint8_t>(signal_channels); }
 
-result<hal::sonar_reading> sonar::do_read(std::uint8_t channel) {
-  if (!client_.connected()) return status::link_down;
-  if (!client_.motors_enabled()) return status::unsupported;
+core::result<hal::sonar_reading> sonar::do_read(std::uint8_t channel) {
+  if (!client_.connected()) return core::status::link_down;
+  if (!client_.motors_enabled()) return core::status::unsupported;
   hal::sonar_reading r;
   const std::uint16_t discs = client_.profile().signal_discs[channel];
   const hal::millis now = client_.clock().now_ms();
@@ -35,20 +35,20 @@ result<hal::sonar_reading> sonar::do_read(std::uint8_t channel) {
   return r;
 }
 
-result<hal::bump_state> bump::do_read() {
-  if (!client_.connected()) return status::link_down;
-  if (!client_.motors_enabled()) return status::unsupported;
+core::result<hal::bump_state> bump::do_read() {
+  if (!client_.connected()) return core::status::link_down;
+  if (!client_.motors_enabled()) return core::status::unsupported;
   if (client_.sip_seq() == 0) return hal::bump_state{};
   const sip& s = client_.latest_sip();
   const bool stalled = client_.odometry_stalled();
   return hal::bump_state{s.stall_left || stalled, s.stall_right || stalled};
 }
 
-status motor::do_set_velocity(hal::velocity cmd) {
+core::status motor::do_set_velocity(hal::velocity cmd) {
   const robot_profile& p = client_.profile();
   return client_.send_velocity(clamp16(cmd.v_mm_s, p.max_vel_mm_s), clamp16(cmd.omega_deg_s, p.max_rot_deg_s));
 }
 
-status motor::do_stop() { return client_.send_stop(); }
+core::status motor::do_stop() { return client_.send_stop(); }
 
 }  // namespace rprime::psos

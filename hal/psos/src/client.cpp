@@ -98,54 +98,54 @@ void client::queue_only_stop() {
   stats_.motion_commands += 2;
 }
 
-status client::flush() {
+core::status client::flush() {
   while (tx_head_ < tx_len_) {
-    const result<std::size_t> w = stream_.write(tx_ + tx_head_, tx_len_ - tx_head_);
+    const core::result<std::size_t> w = stream_.write(tx_ + tx_head_, tx_len_ - tx_head_);
     if (!w.ok()) {
       if (stream_up_) ++stats_.stream_errors;
       stream_up_ = false;
       return w.error();
     }
-    if (w.value() == 0) return status::ok;  // transmit buffer full: later
+    if (w.value() == 0) return core::status::ok;  // transmit buffer full: later
     sent(w.value());
   }
   tx_head_ = tx_len_ = 0;
-  return status::ok;
+  return core::status::ok;
 }
 
-status client::send(const frame& f) {
-  if (state_ != link_state::connected) return status::link_down;
-  if (!queue(f)) return status::would_block;
+core::status client::send(const frame& f) {
+  if (state_ != link_state::connected) return core::status::link_down;
+  if (!queue(f)) return core::status::would_block;
   (void)flush();
-  return status::ok;
+  return core::status::ok;
 }
 
-status client::send_velocity(std::int16_t v_mm_s, std::int16_t omega_deg_s) {
-  if (state_ != link_state::connected) return status::link_down;
+core::status client::send_velocity(std::int16_t v_mm_s, std::int16_t omega_deg_s) {
+  if (state_ != link_state::connected) return core::status::link_down;
   const frame a = vel(v_mm_s);
   const frame b = rvel(omega_deg_s);
   if (tx_pending() + a.size() + b.size() > tx_capacity) {
     ++stats_.tx_overflows;
-    return status::would_block;
+    return core::status::would_block;
   }
   (void)queue(a);
   (void)queue(b);
   stats_.motion_commands += 2;
   commanded_motion_ = v_mm_s != 0 || omega_deg_s != 0;
   (void)flush();
-  return status::ok;
+  return core::status::ok;
 }
 
-status client::send_stop() { return send_velocity(0, 0); }
+core::status client::send_stop() { return send_velocity(0, 0); }
 
-status client::close() {
+core::status client::close() {
   if (state_ == link_state::connected || state_ == link_state::opening) {
     queue_only_stop();
     (void)queue(encode(command::close));
   }
   state_ = link_state::idle;
   (void)flush();
-  return status::ok;
+  return core::status::ok;
 }
 
 bool client::disc(std::uint8_t d, std::uint16_t& range_mm, hal::millis& stamp_ms) const {
@@ -159,7 +159,7 @@ bool client::disc(std::uint8_t d, std::uint16_t& range_mm, hal::millis& stamp_ms
 // may keep the socket open but answer nothing more on it: start afresh on
 // a new connection. A stream that cannot reopen keeps going as it is.
 void client::reopen_stream() {
-  if (stream_.reopen() == status::ok) {
+  if (stream_.reopen() == core::status::ok) {
     ++stats_.reopens;
     tx_head_ = tx_len_ = tx_frame_left_ = 0;  // nothing queued belongs to the new connection
     parser_.reset();
@@ -169,7 +169,7 @@ void client::reopen_stream() {
 void client::request_enable(hal::millis now) {
   if (!cfg_.enable_motors) return;
   if (enable_sent_ && hal::elapsed_ms(last_enable_ms_, now) < cfg_.enable_retry_ms) return;
-  const result<frame> f = encode_int(command::enable, 1);
+  const core::result<frame> f = encode_int(command::enable, 1);
   if (f.ok() && queue(f.value())) {
     ++stats_.enables;
     enable_sent_ = true;
@@ -211,7 +211,7 @@ void client::on_sip(const packet_view& p, hal::millis now, poll_events& ev) {
   const std::uint16_t x0 = sip_.x_raw;
   const std::uint16_t y0 = sip_.y_raw;
   const std::int16_t th0 = sip_.th_raw;
-  if (decode_sip(p, *profile_, sip_, &stats_.sip_rejects) != status::ok) return;
+  if (decode_sip(p, *profile_, sip_, &stats_.sip_rejects) != core::status::ok) return;
   const bool still = stats_.sips > 0 && state_ == link_state::connected && commanded_motion_ &&
                      sip_.left_mm_s == 0 && sip_.right_mm_s == 0 && sip_.x_raw == x0 && sip_.y_raw == y0 &&
                      sip_.th_raw == th0;
@@ -341,7 +341,7 @@ poll_events client::poll() {
   bool stream_down = false;
   std::uint8_t buf[read_chunk];
   for (int chunk = 0; chunk < max_chunks_per_poll; ++chunk) {
-    const result<std::size_t> r = stream_.read(buf, sizeof buf);
+    const core::result<std::size_t> r = stream_.read(buf, sizeof buf);
     if (!r.ok()) {
       if (stream_up_) ++stats_.stream_errors;  // count transitions, not polls
       stream_up_ = false;

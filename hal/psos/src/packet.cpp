@@ -4,8 +4,8 @@
 
 namespace rprime::psos {
 
-result<frame> frame::make(std::uint8_t type, const std::uint8_t* data, std::size_t n) {
-  if (n > max_data || (data == nullptr && n > 0)) return status::invalid_argument;
+core::result<frame> frame::make(std::uint8_t type, const std::uint8_t* data, std::size_t n) {
+  if (n > max_data || (data == nullptr && n > 0)) return core::status::invalid_argument;
   frame f;
   f.bytes_[0] = header0;
   f.bytes_[1] = header1;
@@ -21,8 +21,8 @@ result<frame> frame::make(std::uint8_t type, const std::uint8_t* data, std::size
 
 frame encode(command c) { return frame::make(static_cast<std::uint8_t>(c), nullptr, 0).value(); }
 
-result<frame> encode_int(command c, std::int32_t value) {
-  if (value > max_int_arg || value < -max_int_arg) return status::out_of_range;
+core::result<frame> encode_int(command c, std::int32_t value) {
+  if (value > max_int_arg || value < -max_int_arg) return core::status::out_of_range;
   const std::uint32_t mag = static_cast<std::uint32_t>(value < 0 ? -value : value);
   const std::uint8_t arg[3] = {value < 0 ? arg_int_neg : arg_int_pos,
                                static_cast<std::uint8_t>(mag & 0xFF),
@@ -30,8 +30,8 @@ result<frame> encode_int(command c, std::int32_t value) {
   return frame::make(static_cast<std::uint8_t>(c), arg, sizeof arg);
 }
 
-result<frame> encode_string(command c, const std::uint8_t* s, std::size_t n) {
-  if (n > max_string_arg || (s == nullptr && n > 0)) return status::invalid_argument;
+core::result<frame> encode_string(command c, const std::uint8_t* s, std::size_t n) {
+  if (n > max_string_arg || (s == nullptr && n > 0)) return core::status::invalid_argument;
   std::uint8_t arg[2 + max_string_arg];
   arg[0] = arg_string;
   arg[1] = static_cast<std::uint8_t>(n);
@@ -39,26 +39,26 @@ result<frame> encode_string(command c, const std::uint8_t* s, std::size_t n) {
   return frame::make(static_cast<std::uint8_t>(c), arg, n + 2);
 }
 
-result<frame> say(const std::uint8_t* pairs, std::size_t n) {
-  if (n % 2 != 0 || n > 40) return status::invalid_argument;
+core::result<frame> say(const std::uint8_t* pairs, std::size_t n) {
+  if (n % 2 != 0 || n > 40) return core::status::invalid_argument;
   return encode_string(command::say, pairs, n);
 }
 
-result<std::int32_t> decode_int_arg(const packet_view& p) {
-  if (p.size < 3) return status::truncated;
+core::result<std::int32_t> decode_int_arg(const packet_view& p) {
+  if (p.size < 3) return core::status::truncated;
   const std::int32_t mag = get_u16(p.data + 1);
   if (p.data[0] == arg_int_pos) return mag;
   if (p.data[0] == arg_int_neg) return -mag;
-  return status::invalid_argument;
+  return core::status::invalid_argument;
 }
 
-status decode_string_arg(const packet_view& p, const std::uint8_t*& out, std::size_t& n) {
-  if (p.size < 2) return status::truncated;
-  if (p.data[0] != arg_string) return status::invalid_argument;
+core::status decode_string_arg(const packet_view& p, const std::uint8_t*& out, std::size_t& n) {
+  if (p.size < 2) return core::status::truncated;
+  if (p.data[0] != arg_string) return core::status::invalid_argument;
   n = p.data[1];
-  if (n + 2 > p.size) return status::truncated;
+  if (n + 2 > p.size) return core::status::truncated;
   out = p.data + 2;
-  return status::ok;
+  return core::status::ok;
 }
 
 }  // namespace rprime::psos

@@ -27,12 +27,12 @@ const robot_profile* find_profile(const char* subclass) {
   return nullptr;
 }
 
-status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip_errors* errors) {
+core::status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip_errors* errors) {
   if (!is_sip_type(p.type)) {
     if (errors != nullptr) ++errors->bad_type;
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
-  const auto bad_length = [&](std::size_t expected, status why) {
+  const auto bad_length = [&](std::size_t expected, core::status why) {
     if (errors != nullptr) {
       ++errors->bad_length;
       errors->last_length = static_cast<std::uint8_t>(p.size);
@@ -40,13 +40,13 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
     }
     return why;
   };
-  if (p.size < 24) return bad_length(24, status::truncated);
+  if (p.size < 24) return bad_length(24, core::status::truncated);
   const std::uint8_t* d = p.data;
   const std::uint8_t n = d[18];
   const std::size_t core_len = 24u + 3u * n;  // both layouts: up to Digout
-  if (p.size < core_len) return bad_length(core_len, status::truncated);
+  if (p.size < core_len) return bad_length(core_len, core::status::truncated);
   const bool longer = p.size > core_len;
-  if (longer && (prof.layouts & layout_p2os) == 0) return bad_length(core_len, status::mismatch);
+  if (longer && (prof.layouts & layout_p2os) == 0) return bad_length(core_len, core::status::mismatch);
   // Every check before the first write: a rejected SIP leaves `out` as it was.
   for (std::uint8_t i = 0; i < n; ++i) {
     const std::uint8_t disc = d[19 + std::size_t{3} * i];
@@ -55,7 +55,7 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
         ++errors->bad_disc;
         errors->last_disc = disc;
       }
-      return status::out_of_range;
+      return core::status::out_of_range;
     }
   }
   out.layout = (longer || (prof.layouts & layout_psos) == 0) ? layout_p2os : layout_psos;
@@ -89,13 +89,13 @@ status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip
   out.analog = t[2];
   out.digin = t[3];
   out.digout = t[4];
-  return status::ok;
+  return core::status::ok;
 }
 
-result<frame> encode_sip(const sip_raw& s) {
+core::result<frame> encode_sip(const sip_raw& s) {
   if (s.reading_count > max_sip_readings || s.trailer_len > sizeof s.trailer ||
       24u + 3u * s.reading_count + s.trailer_len > max_data) {
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
   std::uint8_t d[max_data];
   std::size_t k = 0;

@@ -26,7 +26,7 @@ can_robot::can_robot(simulator& sim, hal::can_port& port, const hal::clock& cloc
   if (cfg_.period_ms == 0) cfg_.period_ms = 1;
 }
 
-status can_robot::start() {
+core::status can_robot::start() {
   const hal::millis now = clock_->now_ms();
   scan_ = sim_->sense();
   last_motor_ms_ = now;
@@ -35,17 +35,17 @@ status can_robot::start() {
   return publish();
 }
 
-status can_robot::send(const result<hal::can_frame>& f) {
+core::status can_robot::send(const core::result<hal::can_frame>& f) {
   if (!f.ok()) return f.error();
-  const status s = port_->send(f.value());
-  if (s != status::ok) inc(stats_.tx_failures);
+  const core::status s = port_->send(f.value());
+  if (s != core::status::ok) inc(stats_.tx_failures);
   return s;
 }
 
-status can_robot::publish() {
-  status first = status::ok;
-  auto keep = [&first](status s) {
-    if (first == status::ok) first = s;
+core::status can_robot::publish() {
+  core::status first = core::status::ok;
+  auto keep = [&first](core::status s) {
+    if (first == core::status::ok) first = s;
   };
   for (std::uint8_t part = 0; part < can::sonar_frame_count; ++part) {
     can::sonar_msg m;
@@ -84,7 +84,7 @@ status can_robot::publish() {
 
 void can_robot::handle(const hal::can_frame& f, hal::millis now) {
   inc(stats_.rx.frames);
-  const result<can::message> r = can::decode(f);
+  const core::result<can::message> r = can::decode(f);
   if (!r.ok()) {
     stats_.rx.count_error(r.error(), f);
     return;
@@ -93,7 +93,7 @@ void can_robot::handle(const hal::can_frame& f, hal::millis now) {
   switch (m.k) {
     case can::kind::motor_cmd:
       if (m.motor.mode == can::motor_mode::action) {
-        sim_->command(static_cast<action>(m.motor.action));
+        sim_->command(static_cast<core::action>(m.motor.action));
       } else {
         sim_->command(hal::velocity{m.motor.v_mm_s, cdeg_to_deg(m.motor.omega_cdeg_s)});
       }
@@ -125,9 +125,9 @@ void can_robot::watchdog(hal::millis now) {
   }
 }
 
-status can_robot::poll(hal::millis timeout_ms) {
-  status out = status::ok;
-  const result<std::size_t> got = port_->poll(rx_, timeout_ms);
+core::status can_robot::poll(hal::millis timeout_ms) {
+  core::status out = core::status::ok;
+  const core::result<std::size_t> got = port_->poll(rx_, timeout_ms);
   if (!got.ok()) {
     inc(stats_.port_errors);
     out = got.error();
@@ -144,7 +144,7 @@ bool can_robot::cycle_due() const {
   return hal::reached(clock_->now_ms(), next_cycle_ms_);
 }
 
-status can_robot::step_and_publish() {
+core::status can_robot::step_and_publish() {
   const step_info info = sim_->advance(dt_ms_);
   if (info.blocked) inc(stats_.collisions);
   scan_ = sim_->sense();
@@ -160,17 +160,17 @@ status can_robot::step_and_publish() {
   return publish();
 }
 
-status can_robot::run(hal::millis max_wait_ms) {
+core::status can_robot::run(hal::millis max_wait_ms) {
   const hal::millis start = clock_->now_ms();
   for (;;) {
     if (cycle_due()) {
-      const status rx = poll(0);  // execute what came in up to the cycle edge first
-      const status tx = step_and_publish();
-      return rx != status::ok ? rx : tx;
+      const core::status rx = poll(0);  // execute what came in up to the cycle edge first
+      const core::status tx = step_and_publish();
+      return rx != core::status::ok ? rx : tx;
     }
     const hal::millis now = clock_->now_ms();
     const hal::millis waited = hal::elapsed_ms(start, now);
-    if (waited >= max_wait_ms) return status::timeout;
+    if (waited >= max_wait_ms) return core::status::timeout;
     hal::millis wait = max_wait_ms - waited;
     const hal::millis to_cycle = hal::elapsed_ms(now, next_cycle_ms_);  // not yet reached: < 2^31
     if (to_cycle < wait) wait = to_cycle;
@@ -180,11 +180,11 @@ status can_robot::run(hal::millis max_wait_ms) {
       if (to_dog < wait) wait = to_dog;
     }
     const std::uint32_t frames = stats_.rx.frames;
-    const status s = poll(wait);
-    if (s != status::ok) return s;
+    const core::status s = poll(wait);
+    if (s != core::status::ok) return s;
     // A port that cannot wait (a fake) with a clock that did not move: the
     // answer cannot change by looping.
-    if (stats_.rx.frames == frames && clock_->now_ms() == now && !cycle_due()) return status::timeout;
+    if (stats_.rx.frames == frames && clock_->now_ms() == now && !cycle_due()) return core::status::timeout;
   }
 }
 

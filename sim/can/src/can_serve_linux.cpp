@@ -27,7 +27,7 @@ void write_trace(std::FILE* f, const can_robot& r, hal::millis wall_ms) {
 int serve_can(simulator& sim, const can_serve_options& o, const volatile std::sig_atomic_t* stop_flag,
               std::string& error) {
   can::socketcan_port port;
-  if (port.open_as(can::node::robot, o.iface.c_str()) != status::ok) {
+  if (port.open_as(can::node::robot, o.iface.c_str()) != core::status::ok) {
     error = port.error_message();
     return 1;
   }
@@ -49,10 +49,10 @@ int serve_can(simulator& sim, const can_serve_options& o, const volatile std::si
                  o.robot.watchdog_ms);
     std::fflush(o.log);
   }
-  status last_error = status::ok;
-  auto report = [&](status s) {
-    if (s == status::ok || s == status::timeout) {
-      last_error = status::ok;
+  core::status last_error = core::status::ok;
+  auto report = [&](core::status s) {
+    if (s == core::status::ok || s == core::status::timeout) {
+      last_error = core::status::ok;
       return;
     }
     if (s != last_error && o.log != nullptr) {
@@ -60,7 +60,7 @@ int serve_can(simulator& sim, const can_serve_options& o, const volatile std::si
       std::fflush(o.log);
     }
     last_error = s;
-    if (s != status::would_block) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (s != core::status::would_block) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   };
   report(robot.start());
   write_trace(trace, robot, clock.now_ms());
@@ -69,7 +69,7 @@ int serve_can(simulator& sim, const can_serve_options& o, const volatile std::si
   while ((stop_flag == nullptr || *stop_flag == 0) && (o.max_cycles == 0 || cycles < o.max_cycles) &&
          (o.duration_ms == 0 || hal::elapsed_ms(started, clock.now_ms()) < o.duration_ms)) {
     const std::uint32_t before = robot.stats().cycles;
-    const status s = robot.run(50);
+    const core::status s = robot.run(50);
     report(s);
     if (robot.stats().cycles != before) {
       ++cycles;

@@ -277,7 +277,7 @@ void psos_server::on_open_packet(const psos::packet_view& p, hal::millis now) {
     case command::polling: {
       const std::uint8_t* s = nullptr;
       std::size_t n = 0;
-      if (psos::decode_string_arg(p, s, n) != status::ok) {
+      if (psos::decode_string_arg(p, s, n) != core::status::ok) {
         ++stats_.bad_args;
         return;
       }

@@ -6,7 +6,7 @@ namespace rprime::view {
 
 bool parse_view_address(const std::string& spec, const std::string& bind, server_config& out, std::string& error) {
   posix::endpoint ep;
-  if (posix::parse_endpoint(spec, ep, bind.empty() ? "127.0.0.1" : bind, true) != status::ok) {
+  if (posix::parse_endpoint(spec, ep, bind.empty() ? "127.0.0.1" : bind, true) != core::status::ok) {
     error = "--view '" + spec + "': want [HOST:]PORT, port 0..65535 (0 = any free port)";
     return false;
   }

@@ -36,7 +36,7 @@ void read_walls(const toml::table& root, world& w) {
         fail(arr->get(std::min(k, arr->size() - 1))->source(),
              what + ".points[" + std::to_string(k) + "]: repeats the previous point (zero-length wall)");
       }
-      if (w.add_segment({p[k - 1], p[k]}) != status::ok) fail(t.source(), what + ": invalid segment");
+      if (w.add_segment({p[k - 1], p[k]}) != core::status::ok) fail(t.source(), what + ": invalid segment");
     }
   }
 }
@@ -64,7 +64,7 @@ void read_boxes(const toml::table& root, world& w) {
       b.half_size = size * 0.5;
       b.angle_rad = deg_to_rad(opt_number(t, "angle_deg", what + ".angle_deg").value_or(0.0));
     }
-    if (w.add_box(b) != status::ok) fail(t.source(), what + ": invalid box (sizes must be > 0 and <= 1e8 mm)");
+    if (w.add_box(b) != core::status::ok) fail(t.source(), what + ": invalid box (sizes must be > 0 and <= 1e8 mm)");
   }
 }
 
@@ -78,7 +78,7 @@ void read_circles(const toml::table& root, world& w) {
     const vec2 c = need_point(t, "center", what + ".center");
     const double r = need_number(t, "radius_mm", what + ".radius_mm");
     if (!(r > 0)) fail(t.get("radius_mm")->source(), what + ".radius_mm: must be > 0");
-    if (w.add_circle({c, r}) != status::ok) fail(t.source(), what + ".radius_mm: must be in (0, 1e8] mm");
+    if (w.add_circle({c, r}) != core::status::ok) fail(t.source(), what + ".radius_mm: must be in (0, 1e8] mm");
   }
 }
 
@@ -140,7 +140,7 @@ void read_people(const toml::table& root, world& w) {
         fail(walk->source(), wn + ".start: the person's whole circle must start inside min..max");
       }
     }
-    if (w.add_dynamic(d) != status::ok) fail(t.source(), what + ": invalid person");
+    if (w.add_dynamic(d) != core::status::ok) fail(t.source(), what + ": invalid person");
   }
 }
 
@@ -238,7 +238,7 @@ world read_world(const toml::table& root, std::string_view source, const std::fi
   if (const toml::table* b = opt_table(root, "bounds", "bounds")) {
     only_keys(*b, {"min", "max"}, "bounds");
     const rect r{need_point(*b, "min", "bounds.min"), need_point(*b, "max", "bounds.max")};
-    if (w.set_bounds(r) != status::ok) fail(b->source(), "bounds: max must be above and right of min");
+    if (w.set_bounds(r) != core::status::ok) fail(b->source(), "bounds: max must be above and right of min");
   }
   if (const toml::table* s = opt_table(root, "sonar", "sonar")) w.sonar = read_sonar(*s, "sonar");
   read_walls(root, w);

@@ -78,8 +78,8 @@ std::string validate(const robot_config& r) {
     }
   }
   const char* names[] = {"forward", "spin_right", "spin_left", "backward"};
-  for (std::uint8_t a = 0; a < action_count; ++a) {
-    if (!within(r, r.actions.of(static_cast<action>(a)))) {
+  for (std::uint8_t a = 0; a < core::action_count; ++a) {
+    if (!within(r, r.actions.of(static_cast<core::action>(a)))) {
       return std::string("actions.") + names[a] + ": exceeds max_speed_mm_s / max_turn_deg_s";
     }
   }

@@ -19,28 +19,28 @@ void sim_hal::rescan() { scan_ = sim_->sense(); }
 
 std::uint8_t sim_hal::sonar_impl::do_channel_count() const { return h_->scan_.count; }
 
-result<hal::sonar_reading> sim_hal::sonar_impl::do_read(std::uint8_t channel) {
-  if (h_->link_down_) return status::link_down;
+core::result<hal::sonar_reading> sim_hal::sonar_impl::do_read(std::uint8_t channel) {
+  if (h_->link_down_) return core::status::link_down;
   const sonar_scan& s = h_->scan_;
   return hal::sonar_reading{s.range_mm[channel], s.valid(channel),
                             hal::elapsed_ms(s.taken_ms, h_->sim_->clock_ms())};
 }
 
-status sim_hal::motor_impl::do_set_velocity(hal::velocity cmd) {
-  if (h_->link_down_) return status::link_down;
+core::status sim_hal::motor_impl::do_set_velocity(hal::velocity cmd) {
+  if (h_->link_down_) return core::status::link_down;
   h_->sim_->command(cmd);
   ++h_->commands_;
-  return status::ok;
+  return core::status::ok;
 }
 
-status sim_hal::motor_impl::do_stop() {
+core::status sim_hal::motor_impl::do_stop() {
   h_->sim_->command(hal::velocity{});
   ++h_->stops_;
-  return h_->link_down_ ? status::link_down : status::ok;
+  return h_->link_down_ ? core::status::link_down : core::status::ok;
 }
 
-result<hal::bump_state> sim_hal::bump_impl::do_read() {
-  if (h_->link_down_) return status::link_down;
+core::result<hal::bump_state> sim_hal::bump_impl::do_read() {
+  if (h_->link_down_) return core::status::link_down;
   return h_->sim_->bump_state();
 }
 

@@ -25,9 +25,9 @@ sonar_model resolve(const world& w, const robot_config& r) {
 
 }  // namespace
 
-rprime::observation sonar_scan::to_observation(bool bump) const {
-  rprime::observation o{};
-  for (std::uint8_t i = 0; i < sonar_count; ++i) {
+rprime::core::observation sonar_scan::to_observation(bool bump) const {
+  rprime::core::observation o{};
+  for (std::uint8_t i = 0; i < core::sonar_count; ++i) {
     if (i < count) {
       o.range_mm[i] = range_mm[i];
       if (valid(i)) o.valid_mask = static_cast<std::uint8_t>(o.valid_mask | (1u << i));
@@ -92,7 +92,7 @@ void simulator::reset(const stream_seeds& seeds) {
   wheels_ = {};
   actual_v_ = actual_omega_ = 0.0;
   reset_people();
-  const result<pose> p = sample_start_pose();
+  const core::result<pose> p = sample_start_pose();
   start_found_ = p.ok();
   if (p.ok()) {
     pose_ = p.value();
@@ -117,20 +117,20 @@ void simulator::reset_people() {
   }
 }
 
-status simulator::set_pose(double x_mm, double y_mm, double theta_rad) {
-  if (!std::isfinite(x_mm) || !std::isfinite(y_mm) || !std::isfinite(theta_rad)) return status::invalid_argument;
+core::status simulator::set_pose(double x_mm, double y_mm, double theta_rad) {
+  if (!std::isfinite(x_mm) || !std::isfinite(y_mm) || !std::isfinite(theta_rad)) return core::status::invalid_argument;
   const vec2 p{x_mm, y_mm};
   if (clearance_at(p) - robot_.radius_mm <= 0.0 || world_.inside_solid(p)) {
-    return status::out_of_range;
+    return core::status::out_of_range;
   }
   pose_ = {x_mm, y_mm, wrap_angle(theta_rad)};
   update_bump(false, {});
-  return status::ok;
+  return core::status::ok;
 }
 
-result<pose> simulator::sample_start_pose(double clearance_mm) {
+core::result<pose> simulator::sample_start_pose(double clearance_mm) {
   const auto& cells = free_.start_cells();
-  if (cells.empty()) return status::not_found;
+  if (cells.empty()) return core::status::not_found;
   const double half = free_.cell_mm() / 2;
   for (int i = 0; i < max_start_draws; ++i) {
     const auto k = static_cast<std::size_t>(start_rng_.uniform() * static_cast<double>(cells.size()));
@@ -142,7 +142,7 @@ result<pose> simulator::sample_start_pose(double clearance_mm) {
     if (world_.inside_solid(p)) continue;
     return pose{p.x, p.y, wrap_angle(th)};
   }
-  return status::not_found;
+  return core::status::not_found;
 }
 
 void simulator::command(hal::velocity v) { cmd_ = clamp(robot_, v); }

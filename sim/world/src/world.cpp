@@ -33,63 +33,63 @@ void corners(const box& b, vec2 out[4]) {
   out[3] = b.center - hx + hy;
 }
 
-status world::add_segment(const segment& s) {
-  if (!finite(s.a) || !finite(s.b) || s.a == s.b) return status::invalid_argument;
+core::status world::add_segment(const segment& s) {
+  if (!finite(s.a) || !finite(s.b) || s.a == s.b) return core::status::invalid_argument;
   segments_.push_back(s);
   edges_.push_back(s);
-  return status::ok;
+  return core::status::ok;
 }
 
-status world::add_box(const box& b) {
+core::status world::add_box(const box& b) {
   if (!finite(b.center) || !finite(b.half_size) || !std::isfinite(b.angle_rad) ||
       !(b.half_size.x > 0.0) || !(b.half_size.y > 0.0)) {
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
   boxes_.push_back(b);
   vec2 c[4];
   corners(b, c);
   for (int i = 0; i < 4; ++i) edges_.push_back({c[i], c[(i + 1) % 4]});
-  return status::ok;
+  return core::status::ok;
 }
 
-status world::add_circle(const circle& c) {
-  if (!finite(c.center) || !finite(c.radius) || !(c.radius > 0.0)) return status::invalid_argument;
+core::status world::add_circle(const circle& c) {
+  if (!finite(c.center) || !finite(c.radius) || !(c.radius > 0.0)) return core::status::invalid_argument;
   circles_.push_back(c);
-  return status::ok;
+  return core::status::ok;
 }
 
-status world::add_dynamic(const dynamic_obstacle& d) {
-  if (!finite(d.radius_mm) || !(d.radius_mm > 0.0)) return status::invalid_argument;
+core::status world::add_dynamic(const dynamic_obstacle& d) {
+  if (!finite(d.radius_mm) || !(d.radius_mm > 0.0)) return core::status::invalid_argument;
   if (!std::isfinite(d.speed_mm_s) || d.speed_mm_s < 0.0 || d.speed_mm_s > 1000.0) {
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
   if (!std::isfinite(d.keep_away_mm) || d.keep_away_mm < 0.0 || d.keep_away_mm > 2000.0) {
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
   if (d.kind == dynamic_obstacle::motion::path) {
-    if (d.waypoints.size() < 2) return status::invalid_argument;
+    if (d.waypoints.size() < 2) return core::status::invalid_argument;
     for (std::size_t i = 0; i < d.waypoints.size(); ++i) {
-      if (!finite(d.waypoints[i])) return status::invalid_argument;
-      if (i > 0 && d.waypoints[i] == d.waypoints[i - 1]) return status::invalid_argument;
+      if (!finite(d.waypoints[i])) return core::status::invalid_argument;
+      if (i > 0 && d.waypoints[i] == d.waypoints[i - 1]) return core::status::invalid_argument;
     }
   } else {
-    if (!finite(d.start) || !finite(d.area.min) || !finite(d.area.max)) return status::invalid_argument;
-    if (!std::isfinite(d.mean_leg_s) || !(d.mean_leg_s > 0.0)) return status::invalid_argument;
+    if (!finite(d.start) || !finite(d.area.min) || !finite(d.area.max)) return core::status::invalid_argument;
+    if (!std::isfinite(d.mean_leg_s) || !(d.mean_leg_s > 0.0)) return core::status::invalid_argument;
     const rect inner{d.area.min + vec2{d.radius_mm, d.radius_mm}, d.area.max - vec2{d.radius_mm, d.radius_mm}};
     if (inner.min.x > inner.max.x || inner.min.y > inner.max.y || !inner.contains(d.start)) {
-      return status::invalid_argument;
+      return core::status::invalid_argument;
     }
   }
   dynamics_.push_back(d);
-  return status::ok;
+  return core::status::ok;
 }
 
-status world::set_bounds(const rect& r) {
+core::status world::set_bounds(const rect& r) {
   if (!finite(r.min) || !finite(r.max) || r.min.x > r.max.x || r.min.y > r.max.y) {
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
   bounds_ = r;
-  return status::ok;
+  return core::status::ok;
 }
 
 rect world::bounds() const {

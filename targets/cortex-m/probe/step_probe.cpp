@@ -39,13 +39,13 @@ template <class Controller>
 step_stats run(Controller& c, cortex_m::insn_counter& counter) {
   core::rng_stream world{2024u, 7u};
   for (std::uint32_t i = 0; i < teach_steps; ++i) {
-    const observation o = next_observation(world);
+    const core::observation o = next_observation(world);
     (void)c.teach_step(o, teacher(o));
   }
   step_stats st;
   std::uint64_t sum = 0;
   for (std::uint32_t i = 0; i < learn_steps; ++i) {
-    const observation o = next_observation(world);
+    const core::observation o = next_observation(world);
     const std::uint32_t t0 = cortex_m::insn_counter::now();
     (void)c.learn_step(o);
     const std::uint32_t t1 = cortex_m::insn_counter::now();

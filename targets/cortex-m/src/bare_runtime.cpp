@@ -24,7 +24,7 @@ void rprime_target_fini(int) {}
 [[gnu::weak]] void rprime_target_on_panic() {}
 
 // Called through a vtable slot of a pure virtual function: a bug.
-[[noreturn]] void __cxa_pure_virtual() { rprime::panic("pure virtual call"); }
+[[noreturn]] void __cxa_pure_virtual() { rprime::core::panic("pure virtual call"); }
 
 // The firmware never returns from main: static destructors are never run,
 // so they are not registered (newlib's version may allocate).
@@ -36,10 +36,10 @@ int __cxa_atexit(void (*)(void*), void*, void*) { return 0; }
 // vtable that calls operator delete even if nothing is ever heap-allocated.
 // There is no heap: reaching it is a bug. (operator new is deliberately not
 // defined, so `new` fails to link.)
-void operator delete(void*) noexcept { rprime::panic("operator delete without a heap"); }
-void operator delete(void*, std::size_t) noexcept { rprime::panic("operator delete without a heap"); }
+void operator delete(void*) noexcept { rprime::core::panic("operator delete without a heap"); }
+void operator delete(void*, std::size_t) noexcept { rprime::core::panic("operator delete without a heap"); }
 
-namespace rprime {
+namespace rprime::core {
 
 // The target's panic: stop the motors (rprime_target_on_panic), report
 // over semihosting, exit with exit_panic. Without a debugger the
@@ -53,4 +53,4 @@ void panic(const char* reason) {
   cortex_m::semihosting::exit(cortex_m::exit_panic);
 }
 
-}  // namespace rprime
+}  // namespace rprime::core

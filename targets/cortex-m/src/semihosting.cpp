@@ -37,28 +37,28 @@ std::size_t write_stdout(const char* s, std::size_t n) {
   return n - call(sys_write, block);  // SYS_WRITE returns the bytes NOT written
 }
 
-result<std::size_t> command_line(char* buf, std::size_t size) {
-  if (size == 0) return status::out_of_range;
+core::result<std::size_t> command_line(char* buf, std::size_t size) {
+  if (size == 0) return core::status::out_of_range;
   std::uint32_t block[2] = {reinterpret_cast<std::uint32_t>(buf), size};
   if (call(sys_get_cmdline, block) != 0) {
     buf[0] = '\0';
-    return status::out_of_range;
+    return core::status::out_of_range;
   }
   return std::size_t{block[1]};
 }
 
-status write_file(const char* path, const std::uint8_t* data, std::size_t n) {
+core::status write_file(const char* path, const std::uint8_t* data, std::size_t n) {
   std::size_t len = 0;
   while (path[len] != '\0') ++len;
   constexpr std::uint32_t mode_wb = 5;  // fopen "wb"
   const std::uint32_t open_block[3] = {reinterpret_cast<std::uint32_t>(path), mode_wb, len};
   const std::uint32_t fd = call(sys_open, open_block);
-  if (fd == 0xFFFFFFFFu) return status::io_error;
+  if (fd == 0xFFFFFFFFu) return core::status::io_error;
   const std::uint32_t write_block[3] = {fd, reinterpret_cast<std::uint32_t>(data), n};
   const std::uint32_t left = call(sys_write, write_block);
   const std::uint32_t close_block[1] = {fd};
   const std::uint32_t closed = call(sys_close, close_block);
-  return left == 0 && closed == 0 ? status::ok : status::io_error;
+  return left == 0 && closed == 0 ? core::status::ok : core::status::io_error;
 }
 
 void exit(int status) {

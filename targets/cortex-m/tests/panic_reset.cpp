@@ -29,5 +29,5 @@ int main(int argc, char** argv) {
   __builtin_trap();
 #endif
   if (argc > 1 && std::strcmp(argv[1], "fault") == 0) __builtin_trap();
-  rprime::panic("deliberate panic from panic_reset");
+  rprime::core::panic("deliberate panic from panic_reset");
 }

@@ -30,7 +30,7 @@ class can_link final : public robot_link {
 
   bool open(const std::string& iface, std::string& error) {
     iface_ = iface;
-    if (port_.open_as(can::node::controller, iface.c_str()) != status::ok) {
+    if (port_.open_as(can::node::controller, iface.c_str()) != core::status::ok) {
       error = std::string("--can ") + port_.error_message();
       return false;
     }
@@ -59,20 +59,20 @@ class can_link final : public robot_link {
   hal::bump& bump() override { return link_->bump(); }
   const hal::clock& clock() const override { return clock_; }
 
-  status next_period() override {
+  core::status next_period() override {
     hal::millis lost_at = clock_.now_ms();
     bool was_up = link_->link_up();
     for (;;) {
       // Ctrl-C, SIGTERM, SIGHUP: return at once (the caller stops the robot
       // and closes the link); the wait below is one short slice.
-      if (interrupted()) return status::link_down;
-      const result<std::uint8_t> c = link_->wait_sensors(wait_slice_ms);
+      if (interrupted()) return core::status::link_down;
+      const core::result<std::uint8_t> c = link_->wait_sensors(wait_slice_ms);
       periodic();
       if (c.ok()) {
         if (!was_up) report("robot back");
-        return status::ok;
+        return core::status::ok;
       }
-      if (c.error() == status::bus_error || c.error() == status::io_error) report(port_.error_message());
+      if (c.error() == core::status::bus_error || c.error() == core::status::io_error) report(port_.error_message());
       if (was_up && !link_->link_up()) {
         report("LINK LOST (no sensor set for 300 ms): stop sent, waiting for the robot");
         was_up = false;
@@ -81,7 +81,7 @@ class can_link final : public robot_link {
       if (!link_->link_up() &&
           hal::elapsed_ms(lost_at, clock_.now_ms()) >= static_cast<hal::millis>(co_.reconnect_s * 1000)) {
         report(("gave up waiting for the robot after " + seconds(co_.reconnect_s) + " (--give-up)").c_str());
-        return status::link_down;
+        return core::status::link_down;
       }
     }
   }

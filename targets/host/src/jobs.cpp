@@ -58,8 +58,8 @@ bool phase_from(const std::string& s, phase& p) {
   return false;
 }
 
-bool action_from(const std::string& s, action& a) {
-  for (action b : {action::forward, action::spin_right, action::spin_left, action::backward}) {
+bool action_from(const std::string& s, core::action& a) {
+  for (core::action b : {core::action::forward, core::action::spin_right, core::action::spin_left, core::action::backward}) {
     if (s == to_string(b)) {
       a = b;
       return true;
@@ -189,7 +189,7 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
       p.bump = t.at(3).get<bool>();
       if (t.size() == 11) {
         p.theta_deg = t.at(4).get<float>();
-        p.range_mm = t.at(5).get<std::array<std::uint16_t, sonar_count>>();
+        p.range_mm = t.at(5).get<std::array<std::uint16_t, core::sonar_count>>();
         p.valid_mask = t.at(6).get<std::uint8_t>();
         p.state = t.at(7).get<std::uint16_t>();
         p.phi = t.at(8).get<float>();

@@ -101,8 +101,8 @@ void view_sink::fill(const step_event& e) {
   s.y_mm = e.y_mm;
   s.theta_deg = e.theta_rad * 180.0 / std::numbers::pi;
   s.bump = e.bump_after;
-  s.sonar_count = static_cast<std::uint8_t>(sonar_count);
-  for (int i = 0; i < sonar_count; ++i) s.range_mm[static_cast<std::size_t>(i)] = e.obs->range_mm[i];
+  s.sonar_count = static_cast<std::uint8_t>(core::sonar_count);
+  for (int i = 0; i < core::sonar_count; ++i) s.range_mm[static_cast<std::size_t>(i)] = e.obs->range_mm[i];
   s.valid_mask = e.obs->valid_mask;
   s.collisions = collisions_;
   s.window_collisions = in_window_;

@@ -21,17 +21,17 @@ encoder_kind claimed_encoder(const std::vector<std::uint8_t>& b) {
 }
 
 // Why a file the core refused for encoder `want` is bad, as specifically as the bytes allow.
-std::string explain(const std::string& path, const std::vector<std::uint8_t>& b, status s, encoder_kind want) {
+std::string explain(const std::string& path, const std::vector<std::uint8_t>& b, core::status s, encoder_kind want) {
   const std::string where = "'" + path + "': ";
   const bool has_magic = b.size() >= 4 && le32(b, 0) == core::image_magic;
   const auto want_id = static_cast<unsigned>(want);
   const unsigned want_states = state_count_of(want);
   switch (s) {
-    case status::truncated:
+    case core::status::truncated:
       if (!has_magic) return where + "not an rprime policy image (too short, no RPPI header)";
       return where + "truncated policy image (" + std::to_string(b.size()) + " bytes; its header says " +
              (b.size() >= 12 ? std::to_string(le32(b, 8)) : std::string("more")) + ")";
-    case status::corrupt: {
+    case core::status::corrupt: {
       if (!has_magic) return where + "not an rprime policy image (bad magic; expected \"RPPI\")";
       // Intact bytes with values no controller accepts: name the field.
       const auto f = core::detail::read_image_fields(b.data(), b.size(), static_cast<std::uint8_t>(want_id), want_states);
@@ -42,7 +42,7 @@ std::string explain(const std::string& path, const std::vector<std::uint8_t>& b,
       }
       return where + "corrupt policy image (CRC-32 mismatch or impossible values): the file is damaged";
     }
-    case status::mismatch: {
+    case core::status::mismatch: {
       std::string what = "policy image made for another controller";
       if (b.size() >= 21) {
         const auto version = le16(b, 4);
@@ -98,8 +98,8 @@ file_status load_policy(const std::string& path, controller& c, core::image_info
   encoder_kind used = c.encoder();
   file_status f = read_and_inspect(path, bytes, c.encoder(), false, tmp, used);
   if (!f.ok) return f;
-  const status s = core::detail::load_image(c, bytes.data(), bytes.size(), c.encoder_id());
-  if (s != status::ok) return file_status::failure(explain(path, bytes, s, c.encoder()));
+  const core::status s = core::detail::load_image(c, bytes.data(), bytes.size(), c.encoder_id());
+  if (s != core::status::ok) return file_status::failure(explain(path, bytes, s, c.encoder()));
   if (info != nullptr) *info = tmp;
   return file_status::success();
 }
@@ -109,11 +109,11 @@ file_status load_policy_as_saved(const std::string& path, std::unique_ptr<contro
   encoder_kind e = encoder_kind::three;
   (void)encoder_of_id(info.encoder_id, e);  // inspect_policy accepted the id
   auto c = std::make_unique<controller>(e);
-  if (c->configure(info.config) != status::ok) {
+  if (c->configure(info.config) != core::status::ok) {
     return file_status::failure("'" + path + "': the image's configuration is invalid (" +
                                 core::describe_invalid(info.config) + ")");
   }
-  if (c->configure_bands(info.bands) != status::ok) {
+  if (c->configure_bands(info.bands) != core::status::ok) {
     return file_status::failure("'" + path + "': the image's bands are invalid (" + core::describe_invalid(info.bands) +
                                 ")");
   }

@@ -91,27 +91,27 @@ class psos_link final : public robot_link {
     return false;
   }
 
-  status next_period() override {
+  core::status next_period() override {
     const std::uint32_t seen = bot_->link().sip_seq();
     const hal::millis start = clock_.now_ms();
     for (;;) {
       // Ctrl-C, SIGTERM, SIGHUP: return within one pump (the caller stops
       // the robot and closes the link).
-      if (interrupted()) return status::link_down;
-      if (bot_->link().state() == psos::link_state::idle) return status::link_down;
+      if (interrupted()) return core::status::link_down;
+      if (bot_->link().state() == psos::link_state::idle) return core::status::link_down;
       pump(5);
       if (bot_->link().connected() && bot_->link().sip_seq() != seen) return motors_check();
       const hal::millis waited = hal::elapsed_ms(start, clock_.now_ms());
       // No SIP for 2.5 periods while still connected (the link times out at
       // 1 s): end the period anyway, so the loop ticks on stale data, refuses
       // to drive and stops the robot instead of leaving it on its last command.
-      if (bot_->link().connected() && waited >= silent_period_ms) return status::ok;
-      if (bot_->link().connected() && waited >= 2000) return status::timeout;  // cannot happen: link timeout is 1 s
+      if (bot_->link().connected() && waited >= silent_period_ms) return core::status::ok;
+      if (bot_->link().connected() && waited >= 2000) return core::status::timeout;  // cannot happen: link timeout is 1 s
       if (!bot_->link().connected() && waited >= static_cast<hal::millis>(po_.reconnect_s * 1000)) {
         char why[80];
         std::snprintf(why, sizeof why, "gave up reconnecting after %g s (--give-up)", po_.reconnect_s);
         report(why);
-        return status::link_down;
+        return core::status::link_down;
       }
     }
   }
@@ -130,7 +130,7 @@ class psos_link final : public robot_link {
 
   // Counts SIPs in a row with the motors reported disabled; after
   // motors_off_sips of them (ENABLE having been sent) the run stops.
-  status motors_check() {
+  core::status motors_check() {
     const psos::client& c = bot_->link();
     // PSOS has no motors flag: driven and not moving for as long means the same.
     if (c.odometry_stalled()) {
@@ -139,21 +139,21 @@ class psos_link final : public robot_link {
                      "rprime: the robot does not move while driven: odometry unchanged and wheel speeds 0 for %u "
                      "SIPs in a row (motor power off, or the wheels blocked). Check the robot and run again.\n",
                      stalled_);
-        return status::unsupported;
+        return core::status::unsupported;
       }
     } else {
       stalled_ = 0;
     }
     if (c.motors_enabled()) {
       motors_off_ = 0;
-      return status::ok;
+      return core::status::ok;
     }
-    if (++motors_off_ < motors_off_sips) return status::ok;
+    if (++motors_off_ < motors_off_sips) return core::status::ok;
     std::fprintf(stderr,
                  "rprime: motors disabled on the robot (motor button or e-stop): %u SIPs in a row report them off "
                  "after %u ENABLE; nothing was learned or driven meanwhile. Enable the motors and run again.\n",
                  motors_off_, c.stats().enables);
-    return status::unsupported;
+    return core::status::unsupported;
   }
 
   std::string describe() const override {
@@ -220,8 +220,8 @@ bool psos_link::open(const link_options& o, std::string& error) {
       return false;
     }
     auto port = std::make_unique<posix::serial_port>();
-    const status s = port->open(o.serial, o.baud);
-    if (s != status::ok) {
+    const core::status s = port->open(o.serial, o.baud);
+    if (s != core::status::ok) {
       error = "--serial " + o.serial + ": " + port->open_failure(s);
       return false;
     }
@@ -230,14 +230,14 @@ bool psos_link::open(const link_options& o, std::string& error) {
     stream_ = std::move(port);
   } else {
     posix::endpoint ep;
-    if (posix::parse_endpoint(o.tcp, ep) != status::ok) {
+    if (posix::parse_endpoint(o.tcp, ep) != core::status::ok) {
       error = "--tcp '" + o.tcp + "': want [HOST:]PORT (port 1..65535)";
       return false;
     }
     auto t = std::make_unique<posix::tcp_client>(ep, clock_);
-    const status s = t->open();
-    if (s != status::ok) {
-      error = "--tcp " + o.tcp + ": " + (s == status::not_found ? "unknown host" : "cannot connect");
+    const core::status s = t->open();
+    if (s != core::status::ok) {
+      error = "--tcp " + o.tcp + ": " + (s == core::status::not_found ? "unknown host" : "cannot connect");
       return false;
     }
     where_ = "tcp " + ep.host + ":" + std::to_string(ep.port);

@@ -23,7 +23,7 @@ bool csv_log_sink::on_step(const step_event& e) {
   if (!ok_) return true;
   csv_writer& w = *csv_;
   w.field(e.step).field(to_string(e.ph));
-  for (int i = 0; i < sonar_count; ++i) w.field(static_cast<unsigned>(e.obs->range_mm[i]));
+  for (int i = 0; i < core::sonar_count; ++i) w.field(static_cast<unsigned>(e.obs->range_mm[i]));
   w.field(static_cast<unsigned>(e.obs->valid_mask)).field(e.obs->bump);
   w.field(static_cast<unsigned>(e.rec->state)).field(e.rec->phi.to_double()).field(to_string(e.act));
   w.field(e.rec->explored).field(e.rec->reward.to_double()).field(e.rec->weighted_reward.to_double());

@@ -28,7 +28,7 @@ class keyboard_teacher final : public action_source {
  public:
   keyboard_teacher(robot_link& link, std::chrono::milliseconds period) : link_(&link), period_(period) {}
 
-  action next(const observation& obs) override {
+  core::action next(const core::observation& obs) override {
     const auto deadline = last_ + period_;
     for (;;) {
       const auto now = std::chrono::steady_clock::now();
@@ -53,20 +53,20 @@ class keyboard_teacher final : public action_source {
  private:
   void apply(char k) {
     switch (k) {
-      case 'f': current_ = action::forward; paused_ = false; break;
-      case 'l': current_ = action::spin_left; paused_ = false; break;
-      case 'r': current_ = action::spin_right; paused_ = false; break;
-      case 'b': current_ = action::backward; paused_ = false; break;
+      case 'f': current_ = core::action::forward; paused_ = false; break;
+      case 'l': current_ = core::action::spin_left; paused_ = false; break;
+      case 'r': current_ = core::action::spin_right; paused_ = false; break;
+      case 'b': current_ = core::action::backward; paused_ = false; break;
       case 'p': paused_ = true; break;
       case 'q': quit_ = true; break;
       default: break;
     }
   }
-  void draw(const observation& obs) {
+  void draw(const core::observation& obs) {
     ++steps_;
     bumps_ += obs.bump ? 1 : 0;
     std::fprintf(stderr, "\r\033[Kstep %llu  %-10s  sonar", static_cast<unsigned long long>(steps_), to_string(current_));
-    for (int i = 0; i < sonar_count; ++i) {
+    for (int i = 0; i < core::sonar_count; ++i) {
       if ((obs.valid_mask >> i) & 1u) {
         std::fprintf(stderr, " %4u", obs.range_mm[i]);
       } else {
@@ -80,7 +80,7 @@ class keyboard_teacher final : public action_source {
   robot_link* link_;
   std::chrono::milliseconds period_;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-  action current_ = action::forward;
+  core::action current_ = core::action::forward;
   bool paused_ = true;  // start stopped until the person presses a drive key
   bool quit_ = false;
   std::uint64_t steps_ = 0;
@@ -123,7 +123,7 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
     return exit_usage;
   }
   auto ctrl = std::make_unique<controller>(o.encoder);
-  if (ctrl->configure(o.agent) != status::ok || ctrl->configure_bands(o.bands) != status::ok) {
+  if (ctrl->configure(o.agent) != core::status::ok || ctrl->configure_bands(o.bands) != core::status::ok) {
     err << "rprime: error: configuration refused by the controller\n";
     return exit_usage;
   }

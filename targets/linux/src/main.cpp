@@ -26,7 +26,7 @@ int run(session& s, const options& o) {
   std::uint32_t generation = 0;
   std::string err;
   if (!o.load.empty()) {
-    if (load_policy(o.load, s.controller(), err) != status::ok) {
+    if (load_policy(o.load, s.controller(), err) != core::status::ok) {
       std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
       return 1;
     }
@@ -51,7 +51,7 @@ int run(session& s, const options& o) {
                    static_cast<unsigned>(s.stats().step_failures), s.link_summary().c_str());
     }
     if (o.save_every != 0 && n % o.save_every == 0 &&
-        save_policy(o.save, s.controller(), ++generation, err) != status::ok) {
+        save_policy(o.save, s.controller(), ++generation, err) != core::status::ok) {
       std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
     }
   }
@@ -59,7 +59,7 @@ int run(session& s, const options& o) {
     std::fprintf(stderr, "rprime-linux: %s: stopping the robot\n", posix::signal_name(posix::stop_signal()));
   (void)s.shutdown();
   if (!o.save.empty()) {
-    if (save_policy(o.save, s.controller(), ++generation, err) != status::ok) {
+    if (save_policy(o.save, s.controller(), ++generation, err) != core::status::ok) {
       std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
       rc = 1;
     } else {
@@ -76,7 +76,7 @@ int run(session& s, const options& o) {
 int main(int argc, char** argv) {
   options o;
   std::string err;
-  if (parse_options(argc, argv, o, err) != status::ok) {
+  if (parse_options(argc, argv, o, err) != core::status::ok) {
     std::fprintf(stderr, "rprime-linux: %s\n%s", err.c_str(), usage);
     return 2;
   }
@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
   posix::install_stop_handlers();
   if (!o.load.empty()) {  // a bad --load is refused before the robot's port is opened
     auto probe = std::make_unique<controller_type>();
-    if (load_policy(o.load, *probe, err) != status::ok) {
+    if (load_policy(o.load, *probe, err) != core::status::ok) {
       std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
       return 1;
     }
@@ -95,8 +95,8 @@ int main(int argc, char** argv) {
   posix::steady_clock clock;
   if (!o.serial.empty()) {
     posix::serial_port port;
-    const status st = port.open(o.serial, o.baud);
-    if (st != status::ok) {
+    const core::status st = port.open(o.serial, o.baud);
+    if (st != core::status::ok) {
       std::fprintf(stderr, "rprime-linux: %s: %s\n", o.serial.c_str(), port.open_failure(st).c_str());
       return 1;
     }
@@ -105,8 +105,8 @@ int main(int argc, char** argv) {
     return run(s, o);
   }
   can::socketcan_port port;
-  const status st = port.open_as(can::node::controller, o.can.c_str());
-  if (st != status::ok) {
+  const core::status st = port.open_as(can::node::controller, o.can.c_str());
+  if (st != core::status::ok) {
     std::fprintf(stderr, "rprime-linux: %s\n", port.error_message());
     return 1;
   }

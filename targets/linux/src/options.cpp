@@ -19,23 +19,23 @@ bool parse_u32(const char* s, std::uint32_t& out) {
 
 }  // namespace
 
-status parse_options(int argc, const char* const* argv, options& opts, std::string& error) {
+core::status parse_options(int argc, const char* const* argv, options& opts, std::string& error) {
   opts = {};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
       opts.help = true;
-      return status::ok;
+      return core::status::ok;
     }
     const bool takes_value = a == "--serial" || a == "--baud" || a == "--can" || a == "--mode" || a == "--steps" ||
                              a == "--load" || a == "--save" || a == "--save-every" || a == "--report-every";
     if (!takes_value) {
       error = "unknown option '" + a + "'";
-      return status::invalid_argument;
+      return core::status::invalid_argument;
     }
     if (i + 1 >= argc) {
       error = a + " needs a value";
-      return status::invalid_argument;
+      return core::status::invalid_argument;
     }
     const char* v = argv[++i];
     std::uint32_t n = 0;
@@ -54,15 +54,15 @@ status parse_options(int argc, const char* const* argv, options& opts, std::stri
         opts.mode = run_mode::eval;
       } else {
         error = "--mode must be learn or eval, not '" + std::string(v) + "'";
-        return status::invalid_argument;
+        return core::status::invalid_argument;
       }
     } else if (!parse_u32(v, n)) {
       error = a + " needs a non-negative integer, not '" + std::string(v) + "'";
-      return status::invalid_argument;
+      return core::status::invalid_argument;
     } else if (a == "--baud") {
       if (n == 0) {
         error = "--baud must be positive";
-        return status::invalid_argument;
+        return core::status::invalid_argument;
       }
       opts.baud = n;
     } else if (a == "--steps") {
@@ -75,13 +75,13 @@ status parse_options(int argc, const char* const* argv, options& opts, std::stri
   }
   if (opts.serial.empty() == opts.can.empty()) {
     error = "give exactly one robot link: --serial DEV or --can IFACE";
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
   if (opts.save_every != 0 && opts.save.empty()) {
     error = "--save-every needs --save FILE";
-    return status::invalid_argument;
+    return core::status::invalid_argument;
   }
-  return status::ok;
+  return core::status::ok;
 }
 
 }  // namespace rprime::linux_target

@@ -37,9 +37,9 @@ bool session::run_once() {
   if (seq == seen_) return false;
   seen_ = seq;
   ++stats_.cycles;
-  const status s = mode_ == run_mode::learn ? loop_->tick_learn() : loop_->tick_eval();
+  const core::status s = mode_ == run_mode::learn ? loop_->tick_learn() : loop_->tick_eval();
   if (psos_) (void)psos_->link().flush();
-  if (s != status::ok) {
+  if (s != core::status::ok) {
     ++stats_.step_failures;
     return false;
   }
@@ -47,13 +47,13 @@ bool session::run_once() {
   return true;
 }
 
-status session::shutdown() {
-  const status s = loop_->halt();
+core::status session::shutdown() {
+  const core::status s = loop_->halt();
   if (psos_) {
     (void)psos_->link().close();
     const hal::millis deadline = clock_.now_ms() + 200;
     while (psos_->link().tx_pending() > 0 && !hal::reached(clock_.now_ms(), deadline)) {
-      if (psos_->link().flush() != status::ok) break;
+      if (psos_->link().flush() != core::status::ok) break;
     }
   } else {
     (void)can_->send_stop(can::stop_reason::shutdown);
@@ -82,7 +82,7 @@ std::string session::link_summary() const {
   return buf;
 }
 
-status save_policy(const std::string& path, const controller_type& c, std::uint32_t generation, std::string& error) {
+core::status save_policy(const std::string& path, const controller_type& c, std::uint32_t generation, std::string& error) {
   std::vector<std::uint8_t> bytes(core::image_size<controller_type::encoder_type>());
   const auto n = core::save_image(c, generation, bytes.data(), bytes.size());
   if (!n.ok()) {
@@ -94,12 +94,12 @@ status save_policy(const std::string& path, const controller_type& c, std::uint3
   const posix::file_status w = posix::write_file_atomic(path, bytes.data(), n.value());
   if (!w.ok) {
     error = w.message;
-    return status::io_error;
+    return core::status::io_error;
   }
-  return status::ok;
+  return core::status::ok;
 }
 
-status load_policy(const std::string& path, controller_type& c, std::string& error) {
+core::status load_policy(const std::string& path, controller_type& c, std::string& error) {
   // Only a regular file is read (a FIFO without a writer would hang before
   // any signal handler can help). Room for the largest image this
   // controller reads (format version 2), plus one byte to tell a longer
@@ -110,19 +110,19 @@ status load_policy(const std::string& path, controller_type& c, std::string& err
   if (!r.ok) {
     error = r.message;
     switch (r.fault) {
-      case posix::file_fault::not_found: return status::not_found;
+      case posix::file_fault::not_found: return core::status::not_found;
       case posix::file_fault::not_regular:
         error += " (a policy image must be a file, not a FIFO, device or directory)";
-        return status::invalid_argument;
-      case posix::file_fault::too_large: return status::corrupt;
-      default: return status::io_error;
+        return core::status::invalid_argument;
+      case posix::file_fault::too_large: return core::status::corrupt;
+      default: return core::status::io_error;
     }
   }
   const std::size_t n = bytes.size();
-  const status s = core::load_image(c, bytes.data(), n);
-  if (s != status::ok) {
-    const char* why = s == status::truncated ? "truncated"
-                      : s == status::mismatch ? "made for another controller (format, encoder or state count)"
+  const core::status s = core::load_image(c, bytes.data(), n);
+  if (s != core::status::ok) {
+    const char* why = s == core::status::truncated ? "truncated"
+                      : s == core::status::mismatch ? "made for another controller (format, encoder or state count)"
                                               : "corrupt, or a configuration no controller accepts";
     error = path + ": not a policy image for the 65-state controller (" + to_string(s) + ": " + why + ")";
   }

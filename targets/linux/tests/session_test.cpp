@@ -19,7 +19,7 @@ using namespace rprime::linux_target;
 
 namespace {
 
-status parse(std::initializer_list<const char*> args, options& o, std::string& err) {
+core::status parse(std::initializer_list<const char*> args, options& o, std::string& err) {
   std::vector<const char*> argv{"rprime-linux"};
   argv.insert(argv.end(), args.begin(), args.end());
   return parse_options(static_cast<int>(argv.size()), argv.data(), o, err);
@@ -40,26 +40,26 @@ TEST_CASE("rprime-linux options: one link, valid numbers", "[targets][linux]") {
   std::string err;
   REQUIRE(parse({"--serial", "/dev/ttyS0", "--baud", "19200", "--steps", "50", "--mode", "eval", "--save", "p.rppi",
                  "--save-every", "10"},
-                o, err) == status::ok);
+                o, err) == core::status::ok);
   CHECK(o.serial == "/dev/ttyS0");
   CHECK(o.baud == 19200);
   CHECK(o.steps == 50);
   CHECK(o.mode == run_mode::eval);
   CHECK(o.save_every == 10);
-  CHECK(parse({"--can", "can0"}, o, err) == status::ok);
+  CHECK(parse({"--can", "can0"}, o, err) == core::status::ok);
   CHECK(o.can == "can0");
 
-  CHECK(parse({}, o, err) == status::invalid_argument);
+  CHECK(parse({}, o, err) == core::status::invalid_argument);
   CHECK(err.find("exactly one robot link") != std::string::npos);
-  CHECK(parse({"--serial", "a", "--can", "b"}, o, err) == status::invalid_argument);
-  CHECK(parse({"--serial", "a", "--steps", "-3"}, o, err) == status::invalid_argument);
-  CHECK(parse({"--serial", "a", "--steps", "12x"}, o, err) == status::invalid_argument);
-  CHECK(parse({"--serial", "a", "--baud", "0"}, o, err) == status::invalid_argument);
-  CHECK(parse({"--serial", "a", "--mode", "teach"}, o, err) == status::invalid_argument);
-  CHECK(parse({"--serial"}, o, err) == status::invalid_argument);
+  CHECK(parse({"--serial", "a", "--can", "b"}, o, err) == core::status::invalid_argument);
+  CHECK(parse({"--serial", "a", "--steps", "-3"}, o, err) == core::status::invalid_argument);
+  CHECK(parse({"--serial", "a", "--steps", "12x"}, o, err) == core::status::invalid_argument);
+  CHECK(parse({"--serial", "a", "--baud", "0"}, o, err) == core::status::invalid_argument);
+  CHECK(parse({"--serial", "a", "--mode", "teach"}, o, err) == core::status::invalid_argument);
+  CHECK(parse({"--serial"}, o, err) == core::status::invalid_argument);
   CHECK(err == "--serial needs a value");
-  CHECK(parse({"--serial", "a", "--save-every", "5"}, o, err) == status::invalid_argument);
-  CHECK(parse({"--frobnicate"}, o, err) == status::invalid_argument);
+  CHECK(parse({"--serial", "a", "--save-every", "5"}, o, err) == core::status::invalid_argument);
+  CHECK(parse({"--frobnicate"}, o, err) == core::status::invalid_argument);
   CHECK(err == "unknown option '--frobnicate'");
 }
 
@@ -79,7 +79,7 @@ TEST_CASE("rprime-linux session: one learning step per SIP over PSOS", "[targets
   CHECK(s.controller().counters().updates + 1 == s.stats().steps);
   CHECK(robot.rx_stats().rejected() == 0);
 
-  REQUIRE(s.shutdown() == status::ok);
+  REQUIRE(s.shutdown() == core::status::ok);
   CHECK(robot.commanded_v() == 0);
   CHECK(robot.commanded_omega() == 0);
   CHECK_FALSE(robot.open());  // CLOSE reached the robot
@@ -103,12 +103,12 @@ TEST_CASE("rprime-linux policy files round-trip and reject junk", "[targets][lin
   run_for(s, clock, robot, 80);
   const std::string path = "linux_session_test.rppi";
   std::string err;
-  REQUIRE(save_policy(path, s.controller(), 7, err) == status::ok);
+  REQUIRE(save_policy(path, s.controller(), 7, err) == core::status::ok);
 
   fakes::manual_clock clock2;
   firmware::scripted_robot robot2{clock2};
   session t{robot2, clock2, run_mode::learn};
-  REQUIRE(load_policy(path, t.controller(), err) == status::ok);
+  REQUIRE(load_policy(path, t.controller(), err) == core::status::ok);
   CHECK(t.controller().table_crc() == s.controller().table_crc());
   CHECK(t.controller().rho_raw() == s.controller().rho_raw());
 
@@ -117,9 +117,9 @@ TEST_CASE("rprime-linux policy files round-trip and reject junk", "[targets][lin
   std::fseek(f, 200, SEEK_SET);
   std::fputc(0x5A, f);
   std::fclose(f);
-  CHECK(load_policy(path, t.controller(), err) == status::corrupt);
+  CHECK(load_policy(path, t.controller(), err) == core::status::corrupt);
   CHECK(err.find("not a policy image") != std::string::npos);
-  CHECK(load_policy("no/such/file.rppi", t.controller(), err) == status::not_found);
+  CHECK(load_policy("no/such/file.rppi", t.controller(), err) == core::status::not_found);
   std::remove(path.c_str());
 }
 
@@ -147,7 +147,7 @@ TEST_CASE("rprime-linux reads a version-2 image and refuses a FIFO at once", "[t
   controller_type c;
   core::agent_config cfg;
   cfg.phi_power = 2;  // a version-2 field: the image is the larger format 2
-  REQUIRE(c.configure(cfg) == status::ok);
+  REQUIRE(c.configure(cfg) == core::status::ok);
   REQUIRE(core::image_version_for(cfg) == 2);
   std::vector<std::uint8_t> bytes(core::image_size_max<controller_type::encoder_type>());
   const auto n = core::save_image(c, 3, bytes.data(), bytes.size());
@@ -160,7 +160,7 @@ TEST_CASE("rprime-linux reads a version-2 image and refuses a FIFO at once", "[t
   std::fclose(f);
   controller_type d;
   std::string err;
-  CHECK(load_policy(path, d, err) == status::ok);  // was "truncated": only the version-1 size was read
+  CHECK(load_policy(path, d, err) == core::status::ok);  // was "truncated": only the version-1 size was read
   INFO(err);
   CHECK(d.table_crc() == c.table_crc());
   std::remove(path.c_str());
@@ -168,7 +168,7 @@ TEST_CASE("rprime-linux reads a version-2 image and refuses a FIFO at once", "[t
   const std::string fifo = "linux_session_test.fifo";
   std::remove(fifo.c_str());
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
-  CHECK(load_policy(fifo, d, err) == status::invalid_argument);  // used to block in open(2)
+  CHECK(load_policy(fifo, d, err) == core::status::invalid_argument);  // used to block in open(2)
   CHECK(err.find("not a regular file") != std::string::npos);
   std::remove(fifo.c_str());
 }
@@ -189,7 +189,7 @@ TEST_CASE("rprime-linux saves crash-safe: temporaries of dead processes go, a fa
   std::fputs("half a table", f);
   std::fclose(f);
   std::string err;
-  REQUIRE(save_policy(path, c, 1, err) == status::ok);
+  REQUIRE(save_policy(path, c, 1, err) == core::status::ok);
   INFO(err);
   CHECK_FALSE(fs::exists(stale));
   std::size_t entries = 0;
@@ -200,7 +200,7 @@ TEST_CASE("rprime-linux saves crash-safe: temporaries of dead processes go, a fa
   // state and leaves no temporary behind.
   const std::string blocked = (dir / "sub").string();
   fs::create_directory(blocked);
-  CHECK(save_policy(blocked, c, 2, err) == status::io_error);
+  CHECK(save_policy(blocked, c, 2, err) == core::status::io_error);
   CHECK(err.find(blocked) != std::string::npos);
   CHECK(fs::is_directory(blocked));
   entries = 0;

@@ -78,14 +78,14 @@ struct loop_counters {
 // Everything about one tick, for logging.
 struct tick_record {
   hal::millis time_ms = 0;       // clock at the start of the tick
-  status result = status::ok;    // ok, or the failure that stopped the tick
+  core::status result = core::status::ok;    // ok, or the failure that stopped the tick
   bool stepped = false;          // a controller step ran and its action was commanded
-  observation obs{};             // what the controller saw (when stepped)
+  core::observation obs{};             // what the controller saw (when stepped)
   core::step_record step{};      // state, φ, reward, action, ρ (when stepped; default unless telemetry::full)
 };
 
 // Teacher callback for teach mode: the action to take for `obs`.
-using teacher_fn = action (*)(void* ctx, const observation& obs);
+using teacher_fn = core::action (*)(void* ctx, const core::observation& obs);
 
 // The non-template part; loop<Controller> below adds the controller step.
 class loop_base {
@@ -104,7 +104,7 @@ class loop_base {
 
   // Commands motor.stop() and forgets the previous state/action; the next
   // successful tick drives again. Returns the motor's status.
-  status halt();
+  core::status halt();
 
  protected:
   // Over the agent and the HAL objects, which must outlive the loop.
@@ -115,12 +115,12 @@ class loop_base {
 
   // Starts a tick: stamps the time and reads the sensors into last_.obs.
   // Returns: ok; the read failure (already handled: stopped, counted).
-  status begin_tick();
+  core::status begin_tick();
   // Ends a stepped tick: drives `a`. Returns ok or the drive failure (handled).
-  status finish_tick(action a);
+  core::status finish_tick(core::action a);
 
  private:
-  void fail(status s);
+  void fail(core::status s);
 
   core::agent* agent_;
   hal::sonar* sonar_;
@@ -143,25 +143,25 @@ class loop : public loop_base {
       : loop_base(c, s, b, m, clk, cfg), ctrl_(&c) {}
 
   // One period learning (ε-greedy). Returns: ok; the failure (handled).
-  status tick_learn() {
-    const status s = begin_tick();
-    return s == status::ok ? finish_tick(ctrl_->learn_step(last().obs)) : s;
+  core::status tick_learn() {
+    const core::status s = begin_tick();
+    return s == core::status::ok ? finish_tick(ctrl_->learn_step(last().obs)) : s;
   }
   // One period taking the teacher's action (and learning from it).
-  status tick_teach(action teacher) {
-    const status s = begin_tick();
-    return s == status::ok ? finish_tick(ctrl_->teach_step(last().obs, teacher)) : s;
+  core::status tick_teach(core::action teacher) {
+    const core::status s = begin_tick();
+    return s == core::status::ok ? finish_tick(ctrl_->teach_step(last().obs, teacher)) : s;
   }
   // One period with the teacher callback choosing from the observation.
   // pre: fn != nullptr.
-  status tick_teach(teacher_fn fn, void* ctx) {
-    const status s = begin_tick();
-    return s == status::ok ? finish_tick(ctrl_->teach_step(last().obs, fn(ctx, last().obs))) : s;
+  core::status tick_teach(teacher_fn fn, void* ctx) {
+    const core::status s = begin_tick();
+    return s == core::status::ok ? finish_tick(ctrl_->teach_step(last().obs, fn(ctx, last().obs))) : s;
   }
   // One period greedy, no learning.
-  status tick_eval() {
-    const status s = begin_tick();
-    return s == status::ok ? finish_tick(ctrl_->eval_step(last().obs)) : s;
+  core::status tick_eval() {
+    const core::status s = begin_tick();
+    return s == core::status::ok ? finish_tick(ctrl_->eval_step(last().obs)) : s;
   }
 
   // The controller being driven.

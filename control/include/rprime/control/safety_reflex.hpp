@@ -110,22 +110,22 @@ class safety_reflex {
     explicit sonar_tap(safety_reflex& r) : r_(&r) {}
    private:
     std::uint8_t do_channel_count() const override;
-    result<hal::sonar_reading> do_read(std::uint8_t channel) override;
+    core::result<hal::sonar_reading> do_read(std::uint8_t channel) override;
     safety_reflex* r_;
   };
   class bump_tap final : public hal::bump {
    public:
     explicit bump_tap(safety_reflex& r) : r_(&r) {}
    private:
-    result<hal::bump_state> do_read() override;
+    core::result<hal::bump_state> do_read() override;
     safety_reflex* r_;
   };
   class motor_gate final : public hal::motor {
    public:
     explicit motor_gate(safety_reflex& r) : r_(&r) {}
    private:
-    status do_set_velocity(hal::velocity cmd) override;
-    status do_stop() override;
+    core::status do_set_velocity(hal::velocity cmd) override;
+    core::status do_stop() override;
     safety_reflex* r_;
   };
 

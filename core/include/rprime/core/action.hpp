@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-namespace rprime {
+namespace rprime::core {
 
 // The paper's four actions. The numeric values are part of the policy image
 // and CAN formats: never reorder.
@@ -41,4 +41,4 @@ struct observation {
   bool bump = false;            // contact/stall this period
 };
 
-}  // namespace rprime
+}  // namespace rprime::core

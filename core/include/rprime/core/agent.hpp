@@ -3,7 +3,7 @@
 //
 // The agent works on encoded states; controller<Encoder> (controller.hpp)
 // adds the encoder and the table storage. `agent` never owns memory: it is
-// the capacity-erased base (like rprime::ring) over a table of
+// the capacity-erased base (like rprime::core::ring) over a table of
 // state_count x action_count q16 values, row-major [state][action].
 //
 // One step, given the newly encoded state s' (with certainty φ'):

@@ -21,7 +21,7 @@
 //               mul(q32_sum, q16), weighted_sum::add, mul_acc;
 //   trapping    a value that does not fit is a broken precondition: a
 //               compile error in a constant expression (q_lit, default
-//               member initialisers), rprime::panic() at run time:
+//               member initialisers), rprime::core::panic() at run time:
 //               from_int(v), from_ratio(num, den).
 // So overflow is never silent.
 // Rounding, one rule everywhere: to nearest, ties toward +infinity

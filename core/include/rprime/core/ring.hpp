@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace rprime {
+namespace rprime::core {
 
 template <typename T>
 // The capacity-erased FIFO (see above); own a fixed_ring<T, N>, pass ring<T>&.
@@ -80,4 +80,4 @@ class fixed_ring : private detail::ring_storage<T, N>, public ring<T> {  // stor
   ~fixed_ring() = default;
 };
 
-}  // namespace rprime
+}  // namespace rprime::core

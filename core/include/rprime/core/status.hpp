@@ -1,11 +1,11 @@
 // Error codes and result<T>, shared by core/, hal/ and everything above.
 // Freestanding: no exceptions, no heap. Errors are values (Pigweed Status,
-// Zephyr 0/-errno); broken preconditions go to rprime::panic() instead.
+// Zephyr 0/-errno); broken preconditions go to rprime::core::panic() instead.
 #pragma once
 
 #include <cstdint>
 
-namespace rprime {
+namespace rprime::core {
 
 // The outcome of an operation. ok is 0; every other value is an error.
 enum class [[nodiscard]] status : std::uint8_t {
@@ -69,4 +69,4 @@ class [[nodiscard]] result {
 // resets. It never returns.
 [[noreturn]] void panic(const char* reason);
 
-}  // namespace rprime
+}  // namespace rprime::core

@@ -1,4 +1,4 @@
-// The rover rprime::panic() stops before aborting (src/panic.cpp).
+// The rover rprime::core::panic() stops before aborting (src/panic.cpp).
 #pragma once
 
 #include "my_robot/rover.hpp"

@@ -34,7 +34,7 @@ class rover_sonar final : public rprime::hal::sonar {
 
  private:
   std::uint8_t do_channel_count() const override { return rover_sonar_count; }
-  rprime::result<rprime::hal::sonar_reading> do_read(std::uint8_t channel) override;
+  rprime::core::result<rprime::hal::sonar_reading> do_read(std::uint8_t channel) override;
   const rover* rover_;
 };
 
@@ -44,7 +44,7 @@ class rover_bump final : public rprime::hal::bump {
   explicit rover_bump(const rover& r) : rover_(&r) {}
 
  private:
-  rprime::result<rprime::hal::bump_state> do_read() override;
+  rprime::core::result<rprime::hal::bump_state> do_read() override;
   const rover* rover_;
 };
 
@@ -59,8 +59,8 @@ class rover_motor final : public rprime::hal::motor {
   explicit rover_motor(rover& r) : rover_(&r) {}
 
  private:
-  rprime::status do_set_velocity(rprime::hal::velocity cmd) override;
-  rprime::status do_stop() override;
+  rprime::core::status do_set_velocity(rprime::hal::velocity cmd) override;
+  rprime::core::status do_stop() override;
   rover* rover_;
 };
 

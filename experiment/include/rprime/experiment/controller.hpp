@@ -69,16 +69,16 @@ class controller : private detail::heap_table, public core::agent {
   [[nodiscard]] std::uint16_t bump_state() const;
 
   // Reconfigures the fuzzy bands. Returns: ok; invalid_argument (unchanged).
-  status configure_bands(const core::band_config& c);
+  core::status configure_bands(const core::band_config& c);
   // The bands in use.
   [[nodiscard]] const core::band_config& bands() const { return three_.fuzzy().config(); }
 
   // One step with learning (ε-greedy), crisp or interpolated per config().
-  action learn_step(const observation& obs) { return run(core::step_kind::learn, obs, action::forward); }
+  core::action learn_step(const core::observation& obs) { return run(core::step_kind::learn, obs, core::action::forward); }
   // Same update; the teacher's action is taken and returned.
-  action teach_step(const observation& obs, action teacher) { return run(core::step_kind::teach, obs, teacher); }
+  core::action teach_step(const core::observation& obs, core::action teacher) { return run(core::step_kind::teach, obs, teacher); }
   // Greedy, no update, no exploration.
-  action eval_step(const observation& obs) { return run(core::step_kind::eval, obs, action::forward); }
+  core::action eval_step(const core::observation& obs) { return run(core::step_kind::eval, obs, core::action::forward); }
 
   // Forgets the previous state/action (agent::reset_episode) and the turn memory.
   void reset_episode() {
@@ -100,7 +100,7 @@ class controller : private detail::heap_table, public core::agent {
   [[nodiscard]] std::size_t image_bytes() const;
 
  private:
-  action run(core::step_kind kind, const observation& obs, action teacher);
+  core::action run(core::step_kind kind, const core::observation& obs, core::action teacher);
 
   encoder_kind enc_;
   core::three_signal_table_encoder three_{};
@@ -112,13 +112,13 @@ class controller : private detail::heap_table, public core::agent {
 
 // The policy image of `c` (core/policy_image.hpp) into out[0, c.image_bytes()).
 // Returns: bytes written; out_of_range when capacity is too small.
-inline result<std::size_t> save_image(const controller& c, std::uint32_t generation, std::uint8_t* out,
+inline core::result<std::size_t> save_image(const controller& c, std::uint32_t generation, std::uint8_t* out,
                                       std::size_t capacity) {
   return core::detail::save_image(c, c.bands(), c.encoder_id(), generation, out, capacity);
 }
 // Validates an image for c's encoder, then replaces c's table and ρ.
 // Returns: ok; truncated, corrupt, mismatch (c untouched).
-inline status load_image(controller& c, const std::uint8_t* data, std::size_t len) {
+inline core::status load_image(controller& c, const std::uint8_t* data, std::size_t len) {
   return core::detail::load_image(c, data, len, c.encoder_id());
 }
 
@@ -175,7 +175,7 @@ inline std::uint16_t state_count_of(encoder_kind e) {
 }
 
 inline controller::controller(encoder_kind e)
-    : heap_table(std::size_t{state_count_of(e)} * action_count), agent(heap_values.data(), state_count_of(e)), enc_(e) {}
+    : heap_table(std::size_t{state_count_of(e)} * core::action_count), agent(heap_values.data(), state_count_of(e)), enc_(e) {}
 
 inline std::uint16_t controller::bump_state() const {
   switch (enc_) {
@@ -186,18 +186,18 @@ inline std::uint16_t controller::bump_state() const {
   return core::three_signal_encoder::bump_state;
 }
 
-inline status controller::configure_bands(const core::band_config& c) {
-  if (three_.configure(c) != status::ok) return status::invalid_argument;
+inline core::status controller::configure_bands(const core::band_config& c) {
+  if (three_.configure(c) != core::status::ok) return core::status::invalid_argument;
   (void)turn_.configure(c);  // the same rules: cannot fail after three_ accepted c
   return seven_.configure(c);
 }
 
 inline std::size_t controller::image_bytes() const { return core::image_size_for(config(), state_count()); }
 
-inline action controller::run(core::step_kind kind, const observation& obs, action teacher) {
+inline core::action controller::run(core::step_kind kind, const core::observation& obs, core::action teacher) {
   if (enc_ == encoder_kind::turn) {  // core::roaming_controller's step (interpolation is not offered)
     const core::shielded_state e = turn_.encode_shielded(obs);
-    const action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, e.allowed);
+    const core::action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, e.allowed);
     turn_.note(a, e.bump);
     buffers_.clear();
     return a;

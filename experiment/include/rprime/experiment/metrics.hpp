@@ -164,7 +164,7 @@ class eval_recorder final : public step_sink {
   std::uint64_t bump_streak_ = 0;
   bool prev_bump_ = false;
   bool has_prev_act_ = false;
-  action prev_act_ = action::forward;
+  core::action prev_act_ = core::action::forward;
   std::unordered_set<std::uint64_t> cells_;
   window_extreme min_x_, max_x_, min_y_, max_y_;
   std::uint64_t truth_steps_ = 0;

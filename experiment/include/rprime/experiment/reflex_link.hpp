@@ -24,7 +24,7 @@ class reflex_link final : public robot_link {
   hal::motor& motor() override { return reflex_.motor(); }
   hal::bump& bump() override { return reflex_.bump(); }
   const hal::clock& clock() const override { return inner_->clock(); }
-  status next_period() override { return inner_->next_period(); }
+  core::status next_period() override { return inner_->next_period(); }
   void close() override { inner_->close(); }
   std::string describe() const override { return inner_->describe() + " (safety reflex on)"; }
   sim::simulator* simulator() override { return inner_->simulator(); }

@@ -56,7 +56,7 @@ class robot_link {
 
   // Blocks until the next control period has begun (its sensor data is
   // fresh). Returns: ok; link_down when the robot stopped talking.
-  virtual status next_period() = 0;
+  virtual core::status next_period() = 0;
 
   // Stops the robot (best effort) and closes the connection. Idempotent;
   // the destructor calls it.

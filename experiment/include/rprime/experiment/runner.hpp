@@ -132,11 +132,11 @@ struct trajectory_point {
   float x_mm = 0.0F, y_mm = 0.0F;
   bool bump = false;  // the step ended in contact
   float theta_deg = 0.0F;  // heading after the step, CCW from +x
-  std::array<std::uint16_t, sonar_count> range_mm{};  // the readings the controller got, mm
+  std::array<std::uint16_t, core::sonar_count> range_mm{};  // the readings the controller got, mm
   std::uint8_t valid_mask = 0;  // bit i: disc i had an echo
   std::uint16_t state = 0;  // encoded state
   float phi = 0.0F;  // its certainty
-  action act = action::forward;  // the action driven
+  core::action act = core::action::forward;  // the action driven
   float reward = 0.0F;  // the immediate reward given this step (to the previous action)
 };
 

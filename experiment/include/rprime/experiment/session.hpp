@@ -26,9 +26,9 @@ const char* to_string(phase p);
 struct step_event {
   std::uint64_t step = 0;        // index within the session, from 0
   phase ph = phase::learn;  // the phase
-  const observation* obs = nullptr;  // the controller's input this step
+  const core::observation* obs = nullptr;  // the controller's input this step
   const core::step_record* rec = nullptr;  // what the controller did (state, φ, reward, ρ, ...)
-  action act = action::forward;  // the action driven
+  core::action act = core::action::forward;  // the action driven
   bool bump_after = false;       // the period ended in contact (a collision step)
   bool has_truth = false;        // the fields below are ground truth from a simulator
   double moved_mm = 0.0;         // path length this period

@@ -29,7 +29,7 @@ class action_source {
  public:
   virtual ~action_source() = default;
   // The action for this step's observation.
-  virtual action next(const observation& obs) = 0;
+  virtual core::action next(const core::observation& obs) = 0;
   // true when the source has nothing more to give (e.g. the person quit);
   // checked before every step.
   [[nodiscard]] virtual bool finished() const { return false; }
@@ -55,8 +55,8 @@ class reactive_teacher final : public action_source {
   explicit reactive_teacher(const teacher_config& c = {}) : config_(c) {}
 
   // The action for this step's observation.
-  action choose(const observation& obs);
-  action next(const observation& obs) override { return choose(obs); }
+  core::action choose(const core::observation& obs);
+  core::action next(const core::observation& obs) override { return choose(obs); }
 
   // Forgets any turn, back-off or escape in progress.
   void reset();

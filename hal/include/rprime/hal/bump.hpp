@@ -20,10 +20,10 @@ class bump {
   virtual ~bump() = default;
   // Current contact state; stays set while in contact. Non-blocking.
   // Returns: the state; link_down if the backend has lost its robot.
-  [[nodiscard]] result<bump_state> read() { return do_read(); }
+  [[nodiscard]] core::result<bump_state> read() { return do_read(); }
 
  private:
-  virtual result<bump_state> do_read() = 0;
+  virtual core::result<bump_state> do_read() = 0;
 };
 
 }  // namespace rprime::hal

@@ -17,7 +17,7 @@ class byte_stream {
   // Writes up to `n` bytes without blocking.
   // Returns: the number written (0 if the transmit buffer is full);
   // link_down if the peer closed; io_error on an OS failure.
-  [[nodiscard]] result<std::size_t> write(const std::uint8_t* data, std::size_t n) {
+  [[nodiscard]] core::result<std::size_t> write(const std::uint8_t* data, std::size_t n) {
     if (n == 0) return std::size_t{0};
     return do_write(data, n);
   }
@@ -25,7 +25,7 @@ class byte_stream {
   // Reads up to `n` available bytes without blocking.
   // Returns: the number read (0 if none is waiting); link_down if the peer
   // closed; io_error on an OS failure.
-  [[nodiscard]] result<std::size_t> read(std::uint8_t* buf, std::size_t n) {
+  [[nodiscard]] core::result<std::size_t> read(std::uint8_t* buf, std::size_t n) {
     if (n == 0) return std::size_t{0};
     return do_read(buf, n);
   }
@@ -35,12 +35,12 @@ class byte_stream {
   // may not have closed it. Bytes in flight are lost.
   // Returns: ok (maybe still connecting); unsupported if the stream cannot
   // (a UART, a pipe); its open error otherwise.
-  status reopen() { return do_reopen(); }
+  core::status reopen() { return do_reopen(); }
 
  private:
-  virtual status do_reopen() { return status::unsupported; }
-  virtual result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) = 0;
-  virtual result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) = 0;
+  virtual core::status do_reopen() { return core::status::unsupported; }
+  virtual core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) = 0;
+  virtual core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) = 0;
 };
 
 }  // namespace rprime::hal

@@ -30,8 +30,8 @@ class can_port {
   // Returns: ok; invalid_argument if dlc > 8 or the id does not fit;
   // would_block if the transmit queue is full; bus_error when bus-off or the
   // interface is down; io_error on another OS failure.
-  [[nodiscard]] status send(const can_frame& f) {
-    if (f.dlc > 8 || f.id > (f.extended ? 0x1FFFFFFFu : 0x7FFu)) return status::invalid_argument;
+  [[nodiscard]] core::status send(const can_frame& f) {
+    if (f.dlc > 8 || f.id > (f.extended ? 0x1FFFFFFFu : 0x7FFu)) return core::status::invalid_argument;
     return do_send(f);
   }
 
@@ -40,13 +40,13 @@ class can_port {
   // (0 = just drain what is there).
   // Returns: the number of frames appended (0 on timeout); bus_error if the
   // interface went down; io_error on another OS failure.
-  [[nodiscard]] result<std::size_t> poll(ring<can_frame>& rx, millis timeout_ms) {
+  [[nodiscard]] core::result<std::size_t> poll(core::ring<can_frame>& rx, millis timeout_ms) {
     return do_poll(rx, timeout_ms);
   }
 
  private:
-  virtual status do_send(const can_frame& f) = 0;
-  virtual result<std::size_t> do_poll(ring<can_frame>& rx, millis timeout_ms) = 0;
+  virtual core::status do_send(const can_frame& f) = 0;
+  virtual core::result<std::size_t> do_poll(core::ring<can_frame>& rx, millis timeout_ms) = 0;
 };
 
 }  // namespace rprime::hal

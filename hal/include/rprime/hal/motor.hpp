@@ -26,12 +26,12 @@ struct action_profile {
   velocity backward{-150, 0};  // action::backward
 
   // The velocity of action `a`.
-  [[nodiscard]] constexpr velocity of(action a) const {
+  [[nodiscard]] constexpr velocity of(core::action a) const {
     switch (a) {
-      case action::forward: return forward;
-      case action::spin_right: return spin_right;
-      case action::spin_left: return spin_left;
-      case action::backward: return backward;
+      case core::action::forward: return forward;
+      case core::action::spin_right: return spin_right;
+      case core::action::spin_left: return spin_left;
+      case core::action::backward: return backward;
     }
     return {};
   }
@@ -44,16 +44,16 @@ class motor {
 
   // Drives with the profile's velocity for `a` until the next command.
   // Returns: ok; link_down when the robot is not connected (nothing is sent).
-  status drive(action a) { return set_velocity(profile_.of(a)); }
+  core::status drive(core::action a) { return set_velocity(profile_.of(a)); }
 
   // Commands a body velocity. Backends clamp to their robot's limits
   // (Pioneer 1: 400 mm/s, 100 deg/s) and document it.
   // Returns: ok; link_down when not connected (nothing is sent).
-  status set_velocity(velocity cmd) { return do_set_velocity(cmd); }
+  core::status set_velocity(velocity cmd) { return do_set_velocity(cmd); }
 
   // Commands zero velocity. Always attempted, even when the link is believed
   // down (best effort). Returns the backend's status.
-  status stop() { return do_stop(); }
+  core::status stop() { return do_stop(); }
 
   // Sets the velocities drive() uses from the next call.
   void set_profile(const action_profile& p) { profile_ = p; }
@@ -61,8 +61,8 @@ class motor {
   [[nodiscard]] const action_profile& profile() const { return profile_; }
 
  private:
-  virtual status do_set_velocity(velocity cmd) = 0;
-  virtual status do_stop() = 0;
+  virtual core::status do_set_velocity(velocity cmd) = 0;
+  virtual core::status do_stop() = 0;
 
   action_profile profile_{};
 };

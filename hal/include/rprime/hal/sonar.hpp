@@ -40,14 +40,14 @@ class sonar {
   // Returns: the reading (valid may be false; unread() before the disc's
   // first reading since the link came up); out_of_range if
   // channel >= channel_count(); link_down if the backend has lost its robot.
-  [[nodiscard]] result<sonar_reading> read(std::uint8_t channel) {
-    if (channel >= channel_count()) return status::out_of_range;
+  [[nodiscard]] core::result<sonar_reading> read(std::uint8_t channel) {
+    if (channel >= channel_count()) return core::status::out_of_range;
     return do_read(channel);
   }
 
  private:
   virtual std::uint8_t do_channel_count() const = 0;
-  virtual result<sonar_reading> do_read(std::uint8_t channel) = 0;
+  virtual core::result<sonar_reading> do_read(std::uint8_t channel) = 0;
 };
 
 }  // namespace rprime::hal

@@ -12,20 +12,20 @@ basic_app<Learner>::basic_app(hal::byte_stream& link, const hal::clock& clock, s
       store_(flash, cfg.slot_a_sector, cfg.slot_b_sector) {
   // A controller starts with the paper's configuration: others configure.
   if constexpr (!(Learner::config() == core::agent_config{})) {
-    if (ctrl_.configure(Learner::config()) != status::ok) panic("the learner's configuration is invalid");
+    if (ctrl_.configure(Learner::config()) != core::status::ok) core::panic("the learner's configuration is invalid");
   }
 }
 
 template <class Learner>
-status basic_app<Learner>::boot() {
-  const status geometry = store_.valid();
-  if (geometry != status::ok) return geometry;
+core::status basic_app<Learner>::boot() {
+  const core::status geometry = store_.valid();
+  if (geometry != core::status::ok) return geometry;
   const auto loaded = store_.load(ctrl_);
-  stats_.boot_status = loaded.ok() ? status::ok : loaded.error();
+  stats_.boot_status = loaded.ok() ? core::status::ok : loaded.error();
   stats_.boot_generation = loaded.value_or(0);
   stats_.last_generation = stats_.boot_generation;
   robot_.link().start();
-  return status::ok;
+  return core::status::ok;
 }
 
 template <class Learner>
@@ -37,9 +37,9 @@ bool basic_app<Learner>::run_once() {
   const std::uint32_t seq = robot_.link().sip_seq();
   if (seq == seen_sips_) return false;
   seen_sips_ = seq;
-  const status s = loop_.tick_learn();
+  const core::status s = loop_.tick_learn();
   (void)robot_.link().flush();
-  if (s != status::ok) {
+  if (s != core::status::ok) {
     ++stats_.step_failures;
     return false;
   }
@@ -55,13 +55,13 @@ void basic_app<Learner>::before_erase(void* self) {
   ++a.stats_.stops_before_erase;
   const hal::millis deadline = a.clock_.now_ms() + a.cfg_.flush_timeout_ms;
   while (a.robot_.link().tx_pending() > 0 && !hal::reached(a.clock_.now_ms(), deadline)) {
-    if (a.robot_.link().flush() != status::ok) break;
+    if (a.robot_.link().flush() != core::status::ok) break;
   }
   if (a.robot_.link().tx_pending() > 0) ++a.stats_.unflushed_stops;
 }
 
 template <class Learner>
-result<std::uint32_t> basic_app<Learner>::save_now() {
+core::result<std::uint32_t> basic_app<Learner>::save_now() {
   const auto g = store_.save(ctrl_, &basic_app::before_erase, this);
   if (g.ok()) {
     ++stats_.saves;
@@ -75,12 +75,12 @@ result<std::uint32_t> basic_app<Learner>::save_now() {
 }
 
 template <class Learner>
-result<std::uint32_t> basic_app<Learner>::shut_down(hal::millis flush_ms) {
+core::result<std::uint32_t> basic_app<Learner>::shut_down(hal::millis flush_ms) {
   const auto saved = save_now();
   (void)robot_.link().close();
   const hal::millis deadline = clock_.now_ms() + flush_ms;
   while (robot_.link().tx_pending() > 0 && !hal::reached(clock_.now_ms(), deadline)) {
-    if (robot_.link().flush() != status::ok) break;
+    if (robot_.link().flush() != core::status::ok) break;
   }
   return saved;
 }
@@ -88,22 +88,22 @@ result<std::uint32_t> basic_app<Learner>::shut_down(hal::millis flush_ms) {
 template class basic_app<paper_learner>;
 template class basic_app<roaming_learner>;
 
-status send_panic_stop(hal::byte_stream& link, std::uint32_t max_idle_writes) {
+core::status send_panic_stop(hal::byte_stream& link, std::uint32_t max_idle_writes) {
   for (int copy = 0; copy < 2; ++copy) {
     std::size_t done = 0;
     std::uint32_t idle = 0;
     while (done < panic_stop_frames.size()) {
-      const result<std::size_t> w = link.write(panic_stop_frames.data() + done, panic_stop_frames.size() - done);
+      const core::result<std::size_t> w = link.write(panic_stop_frames.data() + done, panic_stop_frames.size() - done);
       if (!w.ok()) return w.error();
       if (w.value() == 0) {
-        if (++idle > max_idle_writes) return status::timeout;
+        if (++idle > max_idle_writes) return core::status::timeout;
         continue;
       }
       idle = 0;
       done += w.value();
     }
   }
-  return status::ok;
+  return core::status::ok;
 }
 
 }  // namespace rprime::firmware

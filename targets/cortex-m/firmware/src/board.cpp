@@ -77,13 +77,13 @@ void cmsdk_uart::sleep_until_rx(std::uint32_t rx_irq) const {
   asm volatile("cpsie i" ::: "memory");
 }
 
-result<std::size_t> cmsdk_uart::do_write(const std::uint8_t* data, std::size_t n) {
+core::result<std::size_t> cmsdk_uart::do_write(const std::uint8_t* data, std::size_t n) {
   std::size_t k = 0;
   while (k < n && (reg(base_ + uart_state) & state_tx_full) == 0) reg(base_ + uart_data) = data[k++];
   return k;
 }
 
-result<std::size_t> cmsdk_uart::do_read(std::uint8_t* buf, std::size_t n) {
+core::result<std::size_t> cmsdk_uart::do_read(std::uint8_t* buf, std::size_t n) {
   const std::uint32_t st = reg(base_ + uart_state);
   if ((st & state_rx_overrun) != 0) {
     ++rx_overruns_;

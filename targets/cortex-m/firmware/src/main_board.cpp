@@ -173,13 +173,13 @@ int main(int argc, char** argv) {
   if (seeded) {
     core::agent_config c = app.controller().config();
     c.seed = seed;
-    if (app.controller().configure(c) != status::ok) panic("agent seed refused");
+    if (app.controller().configure(c) != core::status::ok) core::panic("agent seed refused");
   }
   console::put("rprime: learner ");
   console::put(app_type::learner_type::name);
   console::put("\n");
-  if (app.boot() != status::ok) panic("flash slots do not fit the device");
-  console::put(app.stats().boot_status == status::ok ? "rprime: table from flash, generation "
+  if (app.boot() != core::status::ok) core::panic("flash slots do not fit the device");
+  console::put(app.stats().boot_status == core::status::ok ? "rprime: table from flash, generation "
                                                       : "rprime: no valid slot, zero table, generation ");
   console::put_u32(app.stats().boot_generation);
   put_crc(", table crc ", app.controller().table_crc());

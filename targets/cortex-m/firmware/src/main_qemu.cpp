@@ -57,12 +57,12 @@ class watched_flash final : public store::nor_flash {
  private:
   std::size_t do_sector_size() const override { return f_.sector_size(); }
   std::size_t do_sector_count() const override { return f_.sector_count(); }
-  status do_erase(std::size_t s) override {
+  core::status do_erase(std::size_t s) override {
     ++erases;
     if (robot_.commanded_v() != 0 || robot_.commanded_omega() != 0) ++erases_while_moving;
     return f_.erase(s);
   }
-  status do_program(std::size_t o, const std::uint8_t* d, std::size_t n) override { return f_.program(o, d, n); }
+  core::status do_program(std::size_t o, const std::uint8_t* d, std::size_t n) override { return f_.program(o, d, n); }
   const std::uint8_t* do_map(std::size_t o) const override { return f_.map(o); }
   store::nor_flash& f_;
   const firmware::scripted_robot& robot_;
@@ -110,13 +110,13 @@ int main(int argc, char** argv) {
   console::put("firmware: learner ");
   console::put(app_type::learner_type::name);
   console::put("\n");
-  check(app.boot() == status::ok, "boot: the two slots fit the flash");
-  console::put(app.stats().boot_status == status::ok ? "firmware: booted from flash, generation "
+  check(app.boot() == core::status::ok, "boot: the two slots fit the flash");
+  console::put(app.stats().boot_status == core::status::ok ? "firmware: booted from flash, generation "
                                                       : "firmware: no valid slot, zero table, generation ");
   console::put_u32(app.stats().boot_generation);
   console::put("\n");
   console::line("firmware: flash slot bytes ", static_cast<std::uint32_t>(nor_sector));
-  if (expect_boot) check(app.stats().boot_status == status::ok, "booted from the preloaded slot");
+  if (expect_boot) check(app.stats().boot_status == core::status::ok, "booted from the preloaded slot");
 
   const std::uint32_t max_passes = target_sips * 200u + 5000u;
   std::uint32_t passes = 0;
@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
     const auto slot = app.store().best();
     const std::uint8_t* image = slot.ok() ? g_nor + slot.value() * nor_sector : nullptr;
     check(image != nullptr &&
-              cortex_m::semihosting::write_file(dump, image, app_type::store_type::image_bytes) == status::ok,
+              cortex_m::semihosting::write_file(dump, image, app_type::store_type::image_bytes) == core::status::ok,
           "policy image dumped to the host");
   }
 

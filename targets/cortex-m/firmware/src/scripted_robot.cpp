@@ -40,7 +40,7 @@ std::int32_t arg_of(const psos::packet_view& p) {
 
 }  // namespace
 
-result<std::size_t> scripted_robot::do_write(const std::uint8_t* data, std::size_t n) {
+core::result<std::size_t> scripted_robot::do_write(const std::uint8_t* data, std::size_t n) {
   advance_to(clock_.now_ms());
   for (std::size_t i = 0; i < n; ++i) feed(data[i]);
   return n;
@@ -89,7 +89,7 @@ void scripted_robot::feed(std::uint8_t b) {
   }
 }
 
-result<std::size_t> scripted_robot::do_read(std::uint8_t* buf, std::size_t n) {
+core::result<std::size_t> scripted_robot::do_read(std::uint8_t* buf, std::size_t n) {
   advance_to(clock_.now_ms());
   std::size_t k = 0;
   while (k < n && out_head_ < out_len_) buf[k++] = out_[out_head_++];

@@ -15,24 +15,24 @@ bool nor_flash_fake::take_op() {
   return true;
 }
 
-status nor_flash_fake::do_erase(std::size_t sector) {
+core::status nor_flash_fake::do_erase(std::size_t sector) {
   ++erases_;
   std::uint8_t* p = mem_ + sector * sector_size_;
   for (std::size_t i = 0; i < sector_size_; ++i) {
-    if (!take_op()) return status::io_error;
+    if (!take_op()) return core::status::io_error;
     p[i] = 0xFF;
   }
-  return status::ok;
+  return core::status::ok;
 }
 
-status nor_flash_fake::do_program(std::size_t offset, const std::uint8_t* data, std::size_t n) {
+core::status nor_flash_fake::do_program(std::size_t offset, const std::uint8_t* data, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
-    if (!take_op()) return status::io_error;
+    if (!take_op()) return core::status::io_error;
     const std::uint8_t old = mem_[offset + i];
     if ((data[i] & ~old & 0xFFu) != 0) ++bit_set_attempts_;
     mem_[offset + i] = static_cast<std::uint8_t>(old & data[i]);
   }
-  return status::ok;
+  return core::status::ok;
 }
 
 }  // namespace rprime::store

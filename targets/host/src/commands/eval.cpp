@@ -39,7 +39,7 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   auto ctrl = std::make_unique<controller>(enc);  // the image's encoder and (below) whole configuration
   core::agent_config ac = info.config;
   ac.seed = agent_seed(o.link.seed);
-  if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(info.bands) != status::ok) {
+  if (ctrl->configure(ac) != core::status::ok || ctrl->configure_bands(info.bands) != core::status::ok) {
     return usage(err, "'" + o.table + "': its saved configuration is invalid");
   }
   const file_status l = load_policy(o.table, *ctrl);

@@ -51,15 +51,15 @@ int do_inspect(const std::string& path, bool all, std::ostream& out, std::ostrea
   std::size_t shown = 0;
   for (std::uint16_t st = 0; st < ctrl->state_count(); ++st) {
     bool touched = false;
-    for (std::uint8_t a = 0; a < action_count; ++a) touched = touched || ctrl->value(st, static_cast<action>(a)).raw != 0;
+    for (std::uint8_t a = 0; a < core::action_count; ++a) touched = touched || ctrl->value(st, static_cast<core::action>(a)).raw != 0;
     if (!touched && !all) continue;
-    action best = action::forward;
-    for (std::uint8_t a = 1; a < action_count; ++a) {
-      if (ctrl->value(st, static_cast<action>(a)) > ctrl->value(st, best)) best = static_cast<action>(a);
+    core::action best = core::action::forward;
+    for (std::uint8_t a = 1; a < core::action_count; ++a) {
+      if (ctrl->value(st, static_cast<core::action>(a)) > ctrl->value(st, best)) best = static_cast<core::action>(a);
     }
     std::snprintf(line, sizeof line, "  %-5u %-32s %9.2f %9.2f %9.2f %9.2f  %s\n", st, state_name(*ctrl, st).c_str(),
-                  ctrl->value_double(st, action::forward), ctrl->value_double(st, action::spin_right),
-                  ctrl->value_double(st, action::spin_left), ctrl->value_double(st, action::backward),
+                  ctrl->value_double(st, core::action::forward), ctrl->value_double(st, core::action::spin_right),
+                  ctrl->value_double(st, core::action::spin_left), ctrl->value_double(st, core::action::backward),
                   touched ? to_string(best) : "-");
     out << line;
     ++shown;

@@ -41,7 +41,7 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   }
   auto ctrl = std::make_unique<controller>(enc);
   ac.seed = agent_seed(o.link.seed);
-  if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(bc) != status::ok) {
+  if (ctrl->configure(ac) != core::status::ok || ctrl->configure_bands(bc) != core::status::ok) {
     return usage(err, "configuration refused by the controller");
   }
   if (!o.table.empty()) {

@@ -78,7 +78,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   }
   ac.seed = agent_seed(o.link.seed);
   auto ctrl = std::make_unique<controller>(enc);
-  if (ctrl->configure(ac) != status::ok || ctrl->configure_bands(bc) != status::ok) {
+  if (ctrl->configure(ac) != core::status::ok || ctrl->configure_bands(bc) != core::status::ok) {
     return usage(err, "configuration refused by the controller");
   }
   if (!o.resume.empty()) {

@@ -26,7 +26,7 @@ struct stop_msg {
 // The motor command for the next period.
 struct motor_cmd_msg {
   motor_mode mode = motor_mode::velocity;  // velocity or action
-  std::uint8_t action = no_action;  // 0..3 (rprime::action) in action mode, else no_action
+  std::uint8_t action = no_action;  // 0..3 (rprime::core::action) in action mode, else no_action
   std::int16_t v_mm_s = 0;          // + forward
   std::int16_t omega_cdeg_s = 0;    // 0.01 deg/s, + counter-clockwise
   std::uint8_t cycle = 0;           // the sensor cycle this answers
@@ -79,30 +79,30 @@ struct message {
 
 // Encoders. Returns: the frame; invalid_argument if a field is outside its
 // signal's range (e.g. an action > 3 in action mode, a sonar part > 2).
-[[nodiscard]] result<hal::can_frame> encode(const stop_msg& m);
+[[nodiscard]] core::result<hal::can_frame> encode(const stop_msg& m);
 // Encodes a motor_cmd frame.
-[[nodiscard]] result<hal::can_frame> encode(const motor_cmd_msg& m);
+[[nodiscard]] core::result<hal::can_frame> encode(const motor_cmd_msg& m);
 // Encodes a sonar_a/b/c frame (by m.part).
-[[nodiscard]] result<hal::can_frame> encode(const sonar_msg& m);
+[[nodiscard]] core::result<hal::can_frame> encode(const sonar_msg& m);
 // Encodes a bump frame.
-[[nodiscard]] result<hal::can_frame> encode(const bump_msg& m);
+[[nodiscard]] core::result<hal::can_frame> encode(const bump_msg& m);
 // Encodes a robot_status frame.
-[[nodiscard]] result<hal::can_frame> encode_robot_status(const status_msg& m);
+[[nodiscard]] core::result<hal::can_frame> encode_robot_status(const status_msg& m);
 // Encodes a controller_status frame.
-[[nodiscard]] result<hal::can_frame> encode_controller_status(const status_msg& m);
+[[nodiscard]] core::result<hal::can_frame> encode_controller_status(const status_msg& m);
 
 // Convenience: a velocity-mode command (omega converted from deg/s) and an
 // action-mode one.
 [[nodiscard]] motor_cmd_msg velocity_command(std::int16_t v_mm_s, std::int16_t omega_deg_s, std::uint8_t cycle);
 // An action-mode command for `a`.
-[[nodiscard]] motor_cmd_msg action_command(action a, std::uint8_t cycle);
+[[nodiscard]] motor_cmd_msg action_command(core::action a, std::uint8_t cycle);
 
 // Decodes any frame of the set.
 // Returns: the message; bus_error for an error frame; not_found for an
 // extended id or an id not in the set; truncated for a DLC other than the
 // message's; out_of_range when a signal is outside its range (e.g. mode 7,
 // action 9 in action mode) or reserved bits are set.
-[[nodiscard]] result<message> decode(const hal::can_frame& f);
+[[nodiscard]] core::result<message> decode(const hal::can_frame& f);
 
 // Raw signal access (Intel order). get_raw sign-extends signed signals.
 // pre: the signal lies within f.data (start_bit + length <= 64).
@@ -124,7 +124,7 @@ struct rx_counters {
   // Frames dropped for being malformed or not ours (not stale/incomplete).
   [[nodiscard]] std::uint32_t rejected() const { return unknown_id + wrong_dlc + bad_value; }
   // Records a decode failure `s` (one of decode()'s errors).
-  void count_error(status s, const hal::can_frame& f);
+  void count_error(core::status s, const hal::can_frame& f);
 };
 
 // Linux SocketCAN error-class bits (linux/can/error.h), as they appear in

@@ -58,7 +58,7 @@ struct link_stats {
   std::uint32_t status_frames = 0;     // controller_status frames sent
   std::uint32_t tx_failures = 0;       // port send() errors
   std::uint32_t port_errors = 0;       // port poll() errors
-  status last_port_error = status::ok;  // the latest send/poll error
+  core::status last_port_error = core::status::ok;  // the latest send/poll error
 };
 
 // The controller's end of the CAN message set: assembles sensor sets,
@@ -78,13 +78,13 @@ class robot_link {
   // frame), then runs the supervision and the heartbeat.
   // Returns: ok; the port's poll error (bus_error when the interface is
   // down, io_error) - supervision still ran.
-  status poll(hal::millis timeout_ms = 0);
+  core::status poll(hal::millis timeout_ms = 0);
 
   // Polls until a complete sensor set newer than the previous wait's
   // arrives, at most timeout_ms by the clock.
   // Returns: its cycle counter; timeout; link_down when the link is down
   // after the wait; the port's error.
-  result<std::uint8_t> wait_sensors(hal::millis timeout_ms);
+  core::result<std::uint8_t> wait_sensors(hal::millis timeout_ms);
 
   // true while complete sensor sets arrive within link_timeout_ms.
   [[nodiscard]] bool link_up() const { return up_; }
@@ -103,9 +103,9 @@ class robot_link {
 
   // Commands an action in the robot's own action profile.
   // Returns: ok; link_down (nothing sent); the port's send error.
-  status send_action(action a);
+  core::status send_action(core::action a);
   // Sends a stop frame (best effort, also when the link is down).
-  status send_stop(stop_reason why);
+  core::status send_stop(stop_reason why);
 
   // The sonar discs of the latest set, as a hal::sonar: every disc of a
   // complete set reported (valid: it had an echo; age: since the set
@@ -123,8 +123,8 @@ class robot_link {
     explicit sonar_impl(robot_link& l) : link_(&l) {}
 
    private:
-    std::uint8_t do_channel_count() const override { return sonar_count; }
-    result<hal::sonar_reading> do_read(std::uint8_t channel) override;
+    std::uint8_t do_channel_count() const override { return core::sonar_count; }
+    core::result<hal::sonar_reading> do_read(std::uint8_t channel) override;
     robot_link* link_;
   };
   class bump_impl final : public hal::bump {
@@ -132,7 +132,7 @@ class robot_link {
     explicit bump_impl(robot_link& l) : link_(&l) {}
 
    private:
-    result<hal::bump_state> do_read() override;
+    core::result<hal::bump_state> do_read() override;
     robot_link* link_;
   };
   class motor_impl final : public hal::motor {
@@ -140,20 +140,20 @@ class robot_link {
     explicit motor_impl(robot_link& l) : link_(&l) {}
 
    private:
-    status do_set_velocity(hal::velocity cmd) override;
-    status do_stop() override;
+    core::status do_set_velocity(hal::velocity cmd) override;
+    core::status do_stop() override;
     robot_link* link_;
   };
 
   void handle(const hal::can_frame& f, hal::millis now);
   void supervise(hal::millis now);
-  status send_frame(const result<hal::can_frame>& f);
-  status send_velocity(hal::velocity cmd);
+  core::status send_frame(const core::result<hal::can_frame>& f);
+  core::status send_velocity(hal::velocity cmd);
 
   hal::can_port& port_;
   const hal::clock& clock_;
   link_config cfg_;
-  fixed_ring<hal::can_frame, rx_capacity> rx_{};
+  core::fixed_ring<hal::can_frame, rx_capacity> rx_{};
   sensor_assembler asm_;
   status_msg robot_status_{};
   link_stats stats_{};

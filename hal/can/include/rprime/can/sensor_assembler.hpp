@@ -29,7 +29,7 @@ namespace rprime::can {
 // One complete sensor cycle: all sonar frames and the bump frame.
 struct sensor_set {
   std::uint8_t cycle = 0;  // the cycle counter all its frames carried
-  std::uint16_t range_mm[sonar_count]{};  // disc ranges, mm
+  std::uint16_t range_mm[core::sonar_count]{};  // disc ranges, mm
   std::uint8_t valid_mask = 0;  // bit i: disc i had an echo
   bump_msg bump{};  // the cycle's bump frame
 

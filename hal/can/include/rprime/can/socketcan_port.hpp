@@ -40,11 +40,11 @@ class socketcan_port final : public hal::can_port {
   // such CAN interface") or one that is not CAN; io_error otherwise.
   // Every message starts with the interface name.
   // error_message() says which, in words.
-  status open(const char* ifname, const std::uint32_t* ids, std::size_t count);
+  core::status open(const char* ifname, const std::uint32_t* ids, std::size_t count);
 
   // open() with filters for every message of the set that `receiver`
   // receives (those the other node sends).
-  status open_as(node receiver, const char* ifname);
+  core::status open_as(node receiver, const char* ifname);
 
   // Closes the socket (idempotent). send/poll then return io_error.
   void close();
@@ -70,9 +70,9 @@ class socketcan_port final : public hal::can_port {
   [[nodiscard]] bool kernel_filters() const { return kernel_filters_; }
 
  private:
-  status do_send(const hal::can_frame& f) override;
-  result<std::size_t> do_poll(ring<hal::can_frame>& rx, hal::millis timeout_ms) override;
-  status fail(status s, const char* what, int err);
+  core::status do_send(const hal::can_frame& f) override;
+  core::result<std::size_t> do_poll(core::ring<hal::can_frame>& rx, hal::millis timeout_ms) override;
+  core::status fail(core::status s, const char* what, int err);
   bool user_accepts(std::uint32_t can_id) const;  // the user-space filter of !kernel_filters_
 
   int fd_ = -1;

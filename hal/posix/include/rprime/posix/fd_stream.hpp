@@ -44,10 +44,10 @@ class fd_stream : public hal::byte_stream {
   void set_errno(int e) { errno_ = e; }
   // write(2), non-blocking. Returns: bytes written (0 if it would block);
   // link_down after a hang-up; io_error otherwise (last_errno()).
-  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+  core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
   // read(2), non-blocking. Returns: bytes read (0 if none); link_down after a
   // hang-up; io_error otherwise (last_errno()).
-  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+  core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
 
  private:
   int fd_ = -1;

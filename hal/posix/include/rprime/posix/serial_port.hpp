@@ -43,13 +43,13 @@ class serial_port final : public fd_stream {
   // is not a terminal; not_found if it does not exist or is a stale link
   // (stale_target() tells them apart); io_error otherwise (last_errno()
   // says why).
-  status open(const std::string& path, std::uint32_t baud = 9600);
+  core::status open(const std::string& path, std::uint32_t baud = 9600);
   // The device a stale link named (e.g. /dev/pts/7) when the last open()
   // refused it; empty otherwise.
   [[nodiscard]] const std::string& stale_target() const { return stale_target_; }
   // Why the last open() returned `s` (not ok), as text to follow "PATH: ",
   // e.g. "no such device" or "stale link: PATH -> /dev/pts/7 was made ...".
-  [[nodiscard]] std::string open_failure(status s) const;
+  [[nodiscard]] std::string open_failure(core::status s) const;
   // Closes the device.
   void close() { reset(-1, fd_kind::tty); }
 
@@ -67,8 +67,8 @@ class serial_port final : public fd_stream {
   [[nodiscard]] std::uint32_t baud() const { return baud_; }
 
  private:
-  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
-  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+  core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+  core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
   bool ready();
 
   std::string path_;
@@ -96,7 +96,7 @@ class pty_pair final : public fd_stream {
   // slave path (an existing symlink there is replaced; any other file is
   // an error). Returns: ok; invalid_argument if `link` exists and is not a
   // symlink; io_error otherwise.
-  status open(const std::string& link = {});
+  core::status open(const std::string& link = {});
   // The slave device path (e.g. /dev/pts/3), for a client to open.
   [[nodiscard]] const std::string& slave_path() const { return slave_path_; }
   // The symlink made by open(link), empty if none.

@@ -22,7 +22,7 @@ struct endpoint {
 // Parses "[HOST:]PORT" (a bare port keeps `fallback_host`; IPv6 hosts in
 // brackets). Port 0 (any free port, for listeners) only with `allow_zero`.
 // Returns: ok; invalid_argument if the port is not 1..65535 or host empty.
-status parse_endpoint(const std::string& text, endpoint& out, const std::string& fallback_host = "127.0.0.1",
+core::status parse_endpoint(const std::string& text, endpoint& out, const std::string& fallback_host = "127.0.0.1",
                       bool allow_zero = false);
 
 // true when every address `ep.host` resolves to is a loopback address
@@ -41,7 +41,7 @@ class tcp_client final : public fd_stream {
 
   // Resolves the host and starts connecting. Returns: ok (maybe still in
   // progress); not_found if the host does not resolve; io_error otherwise.
-  status open();
+  core::status open();
   // true while a connection is up.
   [[nodiscard]] bool connected() const { return is_open() && !connecting_ && !hung_up(); }
   // Connections made so far (reconnects included).
@@ -50,10 +50,10 @@ class tcp_client final : public fd_stream {
   [[nodiscard]] bool refused() const { return refused_; }
 
  private:
-  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
-  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+  core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+  core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
   // Closes the connection and connects again at once.
-  status do_reopen() override;
+  core::status do_reopen() override;
   bool ready();
 
   endpoint ep_;
@@ -89,7 +89,7 @@ class tcp_server final : public fd_stream {
   // Returns: ok; not_found if the host does not resolve; invalid_argument
   // if it is not a loopback address and !allow_remote; io_error (e.g. the
   // port is in use).
-  status listen(const endpoint& ep, bool allow_remote = false);
+  core::status listen(const endpoint& ep, bool allow_remote = false);
   // The bound port (useful after listening on port 0).
   [[nodiscard]] std::uint16_t port() const { return port_; }
   // The listening descriptor (for poll()), -1 before listen().
@@ -114,8 +114,8 @@ class tcp_server final : public fd_stream {
   void drop_client();
 
  private:
-  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
-  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+  core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+  core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
   void accept_one();
   void client_gone();
 

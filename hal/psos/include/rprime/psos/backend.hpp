@@ -31,7 +31,7 @@ class sonar final : public hal::sonar {
   // SIPs); link_down while the client is not connected; unsupported while
   // the robot reports its motors disabled (client::motors_enabled()), so
   // that nothing learns from a robot that cannot move.
-  result<hal::sonar_reading> do_read(std::uint8_t channel) override;
+  core::result<hal::sonar_reading> do_read(std::uint8_t channel) override;
   const client& client_;
 };
 
@@ -45,7 +45,7 @@ class bump final : public hal::bump {
   // Returns: the stall bits of the latest SIP (false before the first),
   // both set while client::odometry_stalled(); link_down while not
   // connected; unsupported while the motors are reported disabled.
-  result<hal::bump_state> do_read() override;
+  core::result<hal::bump_state> do_read() override;
   const client& client_;
 };
 
@@ -59,10 +59,10 @@ class motor final : public hal::motor {
  private:
   // Returns: ok; link_down when not connected (nothing is sent);
   // would_block if the transmit buffer is full.
-  status do_set_velocity(hal::velocity cmd) override;
+  core::status do_set_velocity(hal::velocity cmd) override;
   // VEL 0 + RVEL 0 when connected. After a link loss the client already
   // sent its one stop, so this sends nothing and returns link_down.
-  status do_stop() override;
+  core::status do_stop() override;
   client& client_;
 };
 

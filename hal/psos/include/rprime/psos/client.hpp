@@ -114,26 +114,26 @@ class client {
   // Commands a body velocity: VEL mm_s then RVEL deg_s, unclamped.
   // Returns: ok (queued); link_down when not connected (nothing queued);
   // would_block if the transmit buffer is full.
-  status send_velocity(std::int16_t v_mm_s, std::int16_t omega_deg_s);
+  core::status send_velocity(std::int16_t v_mm_s, std::int16_t omega_deg_s);
 
   // Best-effort VEL 0 + RVEL 0. Queued when connected. After a link loss
   // the stop has already been sent once, so nothing more is sent.
   // Returns: ok if queued; link_down otherwise.
-  status send_stop();
+  core::status send_stop();
 
   // Queues any frame (e.g. SAY, POLLING, SETO) when connected.
   // Returns: ok; link_down when not connected; would_block if it does not fit.
-  status send(const frame& f);
+  core::status send(const frame& f);
 
   // Stops the motors and sends CLOSE (when the robot was open or opening),
   // then goes idle. Queued frames are dropped, except the rest of one the
   // stream has partly written (so the stop reaches the robot's parser
   // whole). Keep calling flush() until tx_pending() is 0 to get the bytes
   // out. Returns: ok.
-  status close();
+  core::status close();
 
   // Writes queued bytes. Returns: ok; the stream's error otherwise.
-  status flush();
+  core::status flush();
   // Bytes queued but not yet written.
   [[nodiscard]] std::size_t tx_pending() const { return tx_len_ - tx_head_; }
 

@@ -60,11 +60,11 @@ inline constexpr std::size_t max_string_arg = max_count - 5;
 frame encode(command c);
 // A command with an int argument. Returns: the frame; out_of_range if
 // |value| > max_int_arg.
-result<frame> encode_int(command c, std::int32_t value);
+core::result<frame> encode_int(command c, std::int32_t value);
 // A command with a string argument of `n` bytes (no NUL is appended).
 // Returns: the frame; invalid_argument if n > max_string_arg or s is null
 // with n > 0.
-result<frame> encode_string(command c, const std::uint8_t* s, std::size_t n);
+core::result<frame> encode_string(command c, const std::uint8_t* s, std::size_t n);
 
 // Bytes on the wire of a command with an int argument: header (2), count,
 // type, argument type, value (2, little-endian), checksum (2).
@@ -123,20 +123,20 @@ inline frame vel2(std::int8_t left, std::int8_t right) {
 }
 // POLLING: the sonar firing order as disc numbers; n == 0 turns sonar off.
 // UNCONFIRMED: whether PSOS numbers the discs from 0 or from 1 (§3).
-inline result<frame> polling(const std::uint8_t* order, std::size_t n) {
+inline core::result<frame> polling(const std::uint8_t* order, std::size_t n) {
   return encode_string(command::polling, order, n);
 }
 // SAY: up to 20 (duration x 20 ms, tone half-cycle) byte pairs.
 // Returns: invalid_argument if n is odd or more than 40 bytes.
-result<frame> say(const std::uint8_t* pairs, std::size_t n);
+core::result<frame> say(const std::uint8_t* pairs, std::size_t n);
 
 // Decodes a command's int argument from the data of a received packet (the
 // server side). Returns: the signed value; truncated if fewer than 3 bytes;
 // invalid_argument if the first byte is not 0x3B or 0x1B.
-result<std::int32_t> decode_int_arg(const packet_view& p);
+core::result<std::int32_t> decode_int_arg(const packet_view& p);
 // Decodes a string argument: `out` is set to the chars, `n` to the length
 // byte. Returns: ok; truncated if the length byte claims more than is there;
 // invalid_argument if the type byte is not 0x2B.
-status decode_string_arg(const packet_view& p, const std::uint8_t*& out, std::size_t& n);
+core::status decode_string_arg(const packet_view& p, const std::uint8_t*& out, std::size_t& n);
 
 }  // namespace rprime::psos

@@ -54,7 +54,7 @@ class frame {
  public:
   // Returns: the frame for `type` + `data[0..n)`; invalid_argument if
   // n > max_data (or data is null with n > 0).
-  static result<frame> make(std::uint8_t type, const std::uint8_t* data, std::size_t n);
+  static core::result<frame> make(std::uint8_t type, const std::uint8_t* data, std::size_t n);
 
   // The bytes to write, size() of them.
   [[nodiscard]] const std::uint8_t* data() const { return bytes_.data(); }

@@ -163,7 +163,7 @@ struct sip_errors {
 // out_of_range if a reading's disc number is >= prof.sonar_count.
 // On error `out` is left unchanged (every check comes before the first
 // write) and `errors` (if given) counts the cause and keeps its details.
-status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip_errors* errors = nullptr);
+core::status decode_sip(const packet_view& p, const robot_profile& prof, sip& out, sip_errors* errors = nullptr);
 
 // Encodes a SIP (the server side): the inverse of decode_sip on the raw
 // fields (x_raw, y_raw, th_raw, wheel speeds in raw units via the *_mm_s
@@ -191,7 +191,7 @@ struct sip_raw {
 };
 // Returns: the frame; invalid_argument if reading_count > max_sip_readings,
 // trailer_len > 16, or the data would not fit one packet.
-result<frame> encode_sip(const sip_raw& s);
+core::result<frame> encode_sip(const sip_raw& s);
 
 // raw x factor / one, rounded half away from zero (64-bit intermediate).
 constexpr std::int32_t scale(std::int64_t raw, std::int64_t factor, std::int64_t one) {

@@ -66,25 +66,25 @@ class can_robot {
 
   // Publishes the first cycle (the current scan) and starts the period
   // timer. Returns: ok; the port's send error.
-  status start();
+  core::status start();
 
   // Runs until the next cycle is due and has been published: receives and
   // executes frames meanwhile (waiting on the port at most max_wait_ms per
   // call), then advances the world and publishes.
   // Returns: ok (a cycle went out); timeout (max_wait_ms passed first: call
   // again); the port's error.
-  status run(hal::millis max_wait_ms);
+  core::status run(hal::millis max_wait_ms);
 
   // The parts of run(), for tests and custom loops:
   // Receives what the port has (waiting at most timeout_ms) and executes
   // it; runs the watchdog. Returns: ok; the port's poll error.
-  status poll(hal::millis timeout_ms);
+  core::status poll(hal::millis timeout_ms);
   // true when the next cycle is due (realtime: the period elapsed;
   // lockstep: the current cycle was answered, or period_ms passed).
   [[nodiscard]] bool cycle_due() const;
   // Advances the world one cycle and publishes the new scan.
   // Returns: ok; the first send error (the other frames are still tried).
-  status step_and_publish();
+  core::status step_and_publish();
 
   // The cycle counter of the latest published cycle.
   [[nodiscard]] std::uint8_t cycle() const { return cycle_; }
@@ -104,15 +104,15 @@ class can_robot {
  private:
   void handle(const hal::can_frame& f, hal::millis now);
   void watchdog(hal::millis now);
-  status publish();
-  status send(const result<hal::can_frame>& f);
+  core::status publish();
+  core::status send(const core::result<hal::can_frame>& f);
 
   simulator* sim_;
   hal::can_port* port_;
   const hal::clock* clock_;
   can_robot_config cfg_;
   hal::millis dt_ms_;
-  fixed_ring<hal::can_frame, rx_capacity> rx_{};
+  core::fixed_ring<hal::can_frame, rx_capacity> rx_{};
   sonar_scan scan_{};
   can::status_msg controller_status_{};
   can_robot_stats stats_{};

@@ -20,7 +20,7 @@ class paced_stream final : public hal::byte_stream {
       : inner_(inner), clock_(clock), baud_(baud), cap_milli_(fifo * 1000ull), last_ms_(clock.now_ms()) {}
 
  private:
-  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override {
+  core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override {
     const hal::millis now = clock_.now_ms();
     // Credit in milli-bytes: baud / 10 bytes per second = baud / 10 per ms x 1e-3.
     credit_milli_ += static_cast<std::uint64_t>(hal::elapsed_ms(last_ms_, now)) * baud_ / 10;
@@ -33,7 +33,7 @@ class paced_stream final : public hal::byte_stream {
     if (w.ok()) credit_milli_ -= static_cast<std::uint64_t>(w.value()) * 1000;
     return w;
   }
-  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override { return inner_.read(buf, n); }
+  core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override { return inner_.read(buf, n); }
 
   hal::byte_stream& inner_;
   const hal::clock& clock_;

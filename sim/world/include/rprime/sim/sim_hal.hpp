@@ -69,22 +69,22 @@ class sim_hal {
     explicit sonar_impl(sim_hal& h) : h_(&h) {}
    private:
     std::uint8_t do_channel_count() const override;
-    result<hal::sonar_reading> do_read(std::uint8_t channel) override;
+    core::result<hal::sonar_reading> do_read(std::uint8_t channel) override;
     sim_hal* h_;
   };
   class motor_impl final : public hal::motor {
    public:
     explicit motor_impl(sim_hal& h) : h_(&h) {}
    private:
-    status do_set_velocity(hal::velocity cmd) override;
-    status do_stop() override;
+    core::status do_set_velocity(hal::velocity cmd) override;
+    core::status do_stop() override;
     sim_hal* h_;
   };
   class bump_impl final : public hal::bump {
    public:
     explicit bump_impl(sim_hal& h) : h_(&h) {}
    private:
-    result<hal::bump_state> do_read() override;
+    core::result<hal::bump_state> do_read() override;
     sim_hal* h_;
   };
   class clock_impl final : public hal::clock {

@@ -56,7 +56,7 @@ struct sonar_scan {
   // true when disc i had an echo.
   [[nodiscard]] bool valid(std::size_t i) const { return ((valid_mask >> i) & 1u) != 0; }
   // The controller's view: discs 0..6 (missing discs read invalid) + bump.
-  [[nodiscard]] rprime::observation to_observation(bool bump) const;
+  [[nodiscard]] rprime::core::observation to_observation(bool bump) const;
 };
 
 // Seeds of the simulator's random streams.
@@ -104,20 +104,20 @@ class simulator {
   // Returns: ok; invalid_argument on non-finite input; out_of_range if the
   // robot's circle would overlap an obstacle or a solid interior (nothing
   // changes).
-  status set_pose(double x_mm, double y_mm, double theta_rad);
+  core::status set_pose(double x_mm, double y_mm, double theta_rad);
 
   // Draws a pose (uniform heading) in free space, from the start stream:
   // clearance >= clearance_mm from every surface and person, not inside a
   // solid, not inside a closed room of edges, reachable from world::home if
   // set (see free_space.hpp). Does not move the robot.
   // Returns: the pose; not_found if 1000 draws found no such place.
-  result<pose> sample_start_pose(double clearance_mm = 150.0);
+  core::result<pose> sample_start_pose(double clearance_mm = 150.0);
 
   // Sets the body velocity held from now on, clamped to the robot's
   // limits (clamp() in robot.hpp).
   void command(hal::velocity v);
   // Commands the robot profile's velocity for `a`.
-  void command(action a) { command(robot_.actions.of(a)); }
+  void command(core::action a) { command(robot_.actions.of(a)); }
   // The velocity held (after clamping).
   [[nodiscard]] hal::velocity commanded() const { return cmd_; }
 

@@ -68,17 +68,17 @@ class world {
   // segment, non-positive radius or size, non-finite coordinates or any
   // beyond max_coordinate_mm, a path
   // with < 2 points, a random walk whose area cannot hold its circle).
-  status add_segment(const segment& s);
+  core::status add_segment(const segment& s);
   // Adds a solid box (see add_segment for the checks).
-  status add_box(const box& b);
+  core::status add_box(const box& b);
   // Adds a solid circle (see add_segment for the checks).
-  status add_circle(const circle& c);
+  core::status add_circle(const circle& c);
   // Adds a person (see add_segment for the checks).
-  status add_dynamic(const dynamic_obstacle& d);
+  core::status add_dynamic(const dynamic_obstacle& d);
 
   // Sets the bounding box explicitly (otherwise: the geometry's extent).
   // Returns: ok; invalid_argument if min > max.
-  status set_bounds(const rect& r);
+  core::status set_bounds(const rect& r);
 
   // Segments, in the order added.
   [[nodiscard]] const std::vector<segment>& segments() const { return segments_; }

@@ -6,11 +6,11 @@
 // Every program links exactly one "flavour" object that defines the hooks
 // and the command-line buffer below:
 //   src/test_runtime.cpp  full newlib via rdimon (stdio, heap); the test
-//                         programs take rprime::panic from
+//                         programs take rprime::core::panic from
 //                         rprime::panic_host (stderr + abort(), which
 //                         exits non-zero under rdimon)
 //   src/bare_runtime.cpp  no C library I/O, no heap; also defines the
-//                         target's rprime::panic (firmware, probes)
+//                         target's rprime::core::panic (firmware, probes)
 #pragma once
 
 #include <cstddef>
@@ -22,7 +22,7 @@ void rprime_target_init();
 // Called with main()'s return value before the program exits through
 // semihosting; flush output here.
 void rprime_target_fini(int status);
-// Called by rprime::panic before it reports and exits (e.g. stop the
+// Called by rprime::core::panic before it reports and exits (e.g. stop the
 // motors). Must not panic itself.
 void rprime_target_on_panic();
 // Called by the fault handler (HardFault, NMI, ...) before it reports and

@@ -15,7 +15,7 @@
 namespace rprime::cortex_m {
 
 // Exit statuses reserved by the runtime (toolchain/qemu-cortex-m maps them).
-inline constexpr int exit_panic = 253;  // rprime::panic
+inline constexpr int exit_panic = 253;  // rprime::core::panic
 inline constexpr int exit_fault = 254;  // HardFault/MemManage/BusFault/UsageFault/NMI
 
 namespace semihosting {
@@ -35,12 +35,12 @@ std::size_t write_stdout(const char* s, std::size_t n);
 // Copies the program's command line (NUL-terminated) into buf.
 // Returns: its length without the NUL (0: none); out_of_range when the
 // host refuses it, e.g. because it does not fit into `size` bytes.
-result<std::size_t> command_line(char* buf, std::size_t size);
+core::result<std::size_t> command_line(char* buf, std::size_t size);
 
 // Writes data[0, n) to the host file `path` (created or truncated).
 // Returns: ok; io_error if the host refused (no such directory, no
 // semihosting file access).
-status write_file(const char* path, const std::uint8_t* data, std::size_t n);
+core::status write_file(const char* path, const std::uint8_t* data, std::size_t n);
 
 // Ends the program with `status` as the emulator's exit code
 // (SYS_EXIT_EXTENDED, so a non-zero status is never lost). Without

@@ -34,6 +34,6 @@ inline constexpr const char* usage =
     "stops the motors and saves --save.\n";
 
 // Returns: ok (opts filled); invalid_argument with `error` saying why.
-status parse_options(int argc, const char* const* argv, options& opts, std::string& error);
+core::status parse_options(int argc, const char* const* argv, options& opts, std::string& error);
 
 }  // namespace rprime::linux_target

@@ -55,7 +55,7 @@ class session {
   bool run_once();
   // Stops the motors and, for PSOS, closes the connection (flushing what
   // it can). Returns: the motor's status.
-  status shutdown();
+  core::status shutdown();
 
   // The controller (its table).
   [[nodiscard]] controller_type& controller() { return *ctrl_; }
@@ -86,8 +86,8 @@ class session {
 // crash-safe (posix::write_file_atomic: temporary file, fsync, rename,
 // directory fsync).
 // Returns: ok; io_error (errno in the message); truncated/corrupt/mismatch.
-status save_policy(const std::string& path, const controller_type& c, std::uint32_t generation, std::string& error);
+core::status save_policy(const std::string& path, const controller_type& c, std::uint32_t generation, std::string& error);
 // Loads a policy file into c (c untouched on failure; `error` says why).
-status load_policy(const std::string& path, controller_type& c, std::string& error);
+core::status load_policy(const std::string& path, controller_type& c, std::string& error);
 
 }  // namespace rprime::linux_target

@@ -75,7 +75,7 @@ struct app_config {
 
 // What the app has done since boot.
 struct app_stats {
-  status boot_status = status::not_found;  // ok: the table came from flash
+  core::status boot_status = core::status::not_found;  // ok: the table came from flash
   std::uint32_t boot_generation = 0;  // generation of the slot booted from
   std::uint32_t steps = 0;             // controller steps (one per SIP)
   std::uint32_t step_failures = 0;     // ticks the loop could not complete
@@ -106,16 +106,16 @@ class basic_app {
   ~basic_app() = default;
 
   // Returns: ok; invalid_argument if the flash cannot hold the two slots.
-  status boot();
+  core::status boot();
   // One pass of the main loop (non-blocking except during a save).
   // Returns: true if a controller step ran.
   bool run_once();
   // Stops the motors, flushes, saves. Returns: the new generation or the error.
-  result<std::uint32_t> save_now();
+  core::result<std::uint32_t> save_now();
   // The end of a run (both images' shutdown): save_now() (the motors are
   // stopped first), then CLOSE, flushed for up to `flush_ms` by the clock.
   // Returns: save_now()'s result.
-  result<std::uint32_t> shut_down(hal::millis flush_ms = 200);
+  core::result<std::uint32_t> shut_down(hal::millis flush_ms = 200);
 
   // What the app has done since boot.
   [[nodiscard]] const app_stats& stats() const { return stats_; }
@@ -170,6 +170,6 @@ inline constexpr std::array<std::uint8_t, 2 * psos::int_frame_size> panic_stop_f
 // Uses no client state and no stack beyond a few words.
 // Returns: ok; the stream's error; timeout after max_idle_writes
 // consecutive writes that took nothing.
-status send_panic_stop(hal::byte_stream& link, std::uint32_t max_idle_writes = 1u << 20);
+core::status send_panic_stop(hal::byte_stream& link, std::uint32_t max_idle_writes = 1u << 20);
 
 }  // namespace rprime::firmware

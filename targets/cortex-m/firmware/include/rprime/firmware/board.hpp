@@ -48,9 +48,9 @@ class cmsdk_uart final : public hal::byte_stream {
 
  private:
   // Returns: the bytes the transmit holding register took (0 if busy).
-  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+  core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
   // Returns: the bytes waiting (at most one per call on this UART).
-  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+  core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
   std::uintptr_t base_;
   std::uint32_t rx_overruns_ = 0;
 };

@@ -69,8 +69,8 @@ class scripted_robot final : public hal::byte_stream {
   enum class rx_state : std::uint8_t { hunt0, hunt1, count, body };
   static constexpr std::size_t max_packet = 64;  // count byte limit
 
-  result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
-  result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
+  core::result<std::size_t> do_write(const std::uint8_t* data, std::size_t n) override;
+  core::result<std::size_t> do_read(std::uint8_t* buf, std::size_t n) override;
 
   void feed(std::uint8_t b);
   void on_packet(const psos::packet_view& p);

@@ -25,17 +25,17 @@ class nor_flash {
   // erase on real parts (tens of ms): command the motors to stop first.
   // Returns: ok; out_of_range if sector >= sector_count(); io_error if the
   // device failed (or lost power) part-way.
-  status erase(std::size_t sector) {
-    if (sector >= sector_count()) return status::out_of_range;
+  core::status erase(std::size_t sector) {
+    if (sector >= sector_count()) return core::status::out_of_range;
     return do_erase(sector);
   }
 
   // Programs data[0, n) at byte `offset`: each byte becomes old & data[i].
   // Returns: ok; out_of_range if [offset, offset + n) leaves the device;
   // io_error if the device failed (or lost power) part-way.
-  status program(std::size_t offset, const std::uint8_t* data, std::size_t n) {
-    if (offset > size() || n > size() - offset) return status::out_of_range;
-    if (n == 0) return status::ok;
+  core::status program(std::size_t offset, const std::uint8_t* data, std::size_t n) {
+    if (offset > size() || n > size() - offset) return core::status::out_of_range;
+    if (n == 0) return core::status::ok;
     return do_program(offset, data, n);
   }
 
@@ -51,8 +51,8 @@ class nor_flash {
  private:
   virtual std::size_t do_sector_size() const = 0;
   virtual std::size_t do_sector_count() const = 0;
-  virtual status do_erase(std::size_t sector) = 0;
-  virtual status do_program(std::size_t offset, const std::uint8_t* data, std::size_t n) = 0;
+  virtual core::status do_erase(std::size_t sector) = 0;
+  virtual core::status do_program(std::size_t offset, const std::uint8_t* data, std::size_t n) = 0;
   virtual const std::uint8_t* do_map(std::size_t offset) const = 0;
 };
 
@@ -93,8 +93,8 @@ class nor_flash_fake final : public nor_flash {
  private:
   std::size_t do_sector_size() const override { return sector_size_; }
   std::size_t do_sector_count() const override { return sector_count_; }
-  status do_erase(std::size_t sector) override;
-  status do_program(std::size_t offset, const std::uint8_t* data, std::size_t n) override;
+  core::status do_erase(std::size_t sector) override;
+  core::status do_program(std::size_t offset, const std::uint8_t* data, std::size_t n) override;
   const std::uint8_t* do_map(std::size_t offset) const override { return mem_ + offset; }
   bool take_op();
 

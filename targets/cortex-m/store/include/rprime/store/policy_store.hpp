@@ -25,7 +25,7 @@ namespace rprime::store {
 
 // What one slot holds.
 struct slot_state {
-  status check = status::not_found;  // ok when the slot holds a valid image for this encoder
+  core::status check = core::status::not_found;  // ok when the slot holds a valid image for this encoder
   std::uint32_t generation = 0;      // meaningful when check == ok
 };
 
@@ -42,7 +42,7 @@ inline constexpr std::size_t slot_page_bytes = 256;
 // slot_page_bytes. The firmware's slots and `rprime export-table`'s
 // default follow it (1280 for the paper's 65 states, 3328 for 195).
 constexpr std::size_t slot_bytes_for(std::uint16_t state_count) {
-  const std::size_t image = core::image_header_size_v2 + std::size_t{state_count} * action_count * 4 + 4;
+  const std::size_t image = core::image_header_size_v2 + std::size_t{state_count} * core::action_count * 4 + 4;
   return (image + slot_page_bytes - 1) / slot_page_bytes * slot_page_bytes;
 }
 template <class Encoder>
@@ -74,20 +74,20 @@ class policy_store {
 
   // Returns: ok; invalid_argument if the slots are equal, out of range or
   // smaller than an image.
-  [[nodiscard]] status valid() const {
-    if (sector_[0] == sector_[1]) return status::invalid_argument;
-    if (sector_[0] >= flash_.sector_count() || sector_[1] >= flash_.sector_count()) return status::invalid_argument;
-    if (flash_.sector_size() < image_bytes) return status::invalid_argument;
-    return status::ok;
+  [[nodiscard]] core::status valid() const {
+    if (sector_[0] == sector_[1]) return core::status::invalid_argument;
+    if (sector_[0] >= flash_.sector_count() || sector_[1] >= flash_.sector_count()) return core::status::invalid_argument;
+    if (flash_.sector_size() < image_bytes) return core::status::invalid_argument;
+    return core::status::ok;
   }
 
   // What slot 0 or 1 holds. pre: slot < 2.
   [[nodiscard]] slot_state inspect(std::uint8_t slot) const {
     const std::uint8_t* p = flash_.map(sector_[slot] * flash_.sector_size());
-    if (p == nullptr) return {status::out_of_range, 0};
+    if (p == nullptr) return {core::status::out_of_range, 0};
     const auto info = core::inspect_image<Encoder>(p, flash_.sector_size());
     if (!info.ok()) return {info.error(), 0};
-    return {status::ok, info.value().generation};
+    return {core::status::ok, info.value().generation};
   }
 
   // true when generation `b` is newer than `a` (serial-number order).
@@ -97,24 +97,24 @@ class policy_store {
 
   // Returns: the slot (0 or 1) with the valid image of the newest
   // generation (slot 0 on a tie); not_found if neither is valid.
-  [[nodiscard]] result<std::uint8_t> best() const {
+  [[nodiscard]] core::result<std::uint8_t> best() const {
     const slot_state a = inspect(0);
     const slot_state b = inspect(1);
-    if (a.check != status::ok && b.check != status::ok) return status::not_found;
-    if (a.check != status::ok) return std::uint8_t{1};
-    if (b.check != status::ok) return std::uint8_t{0};
+    if (a.check != core::status::ok && b.check != core::status::ok) return core::status::not_found;
+    if (a.check != core::status::ok) return std::uint8_t{1};
+    if (b.check != core::status::ok) return std::uint8_t{0};
     return newer(b.generation, a.generation) ? std::uint8_t{1} : std::uint8_t{0};
   }
 
   // Loads the best slot into c (table and ρ; see core::load_image).
   // Returns: its generation; not_found if no slot is valid (c untouched).
   template <stored_controller<Encoder> C>
-  result<std::uint32_t> load(C& c) const {
+  core::result<std::uint32_t> load(C& c) const {
     const auto slot = best();
     if (!slot.ok()) return slot.error();
     const std::uint8_t* p = flash_.map(sector_[slot.value()] * flash_.sector_size());
-    const status s = core::detail::load_image(c, p, flash_.sector_size(), Encoder::id);
-    if (s != status::ok) return s;
+    const core::status s = core::detail::load_image(c, p, flash_.sector_size(), Encoder::id);
+    if (s != core::status::ok) return s;
     return inspect(slot.value()).generation;
   }
 
@@ -128,18 +128,18 @@ class policy_store {
   // corrupt if the read-back does not verify (the previous image is
   // untouched in every failure case).
   template <stored_controller<Encoder> C>
-  result<std::uint32_t> save(const C& c, std::uint8_t* scratch, std::size_t scratch_size,
+  core::result<std::uint32_t> save(const C& c, std::uint8_t* scratch, std::size_t scratch_size,
                              before_erase_fn before_erase, void* ctx) {
     const std::size_t needed = core::image_size_for(c.config(), Encoder::state_count);
-    if (scratch == nullptr || scratch_size < needed) return status::invalid_argument;
-    if (needed > flash_.sector_size()) return status::out_of_range;
+    if (scratch == nullptr || scratch_size < needed) return core::status::invalid_argument;
+    if (needed > flash_.sector_size()) return core::status::out_of_range;
     const target_slot t = next_slot();
     const auto n = core::detail::save_image(c, c.encoder().fuzzy().config(), Encoder::id, t.generation, scratch,
                                             scratch_size);
     if (!n.ok()) return n.error();
     if (before_erase != nullptr) before_erase(ctx);
-    status s = flash_.erase(sector_[t.slot]);
-    if (s == status::ok) s = flash_.program(sector_[t.slot] * flash_.sector_size(), scratch, n.value());
+    core::status s = flash_.erase(sector_[t.slot]);
+    if (s == core::status::ok) s = flash_.program(sector_[t.slot] * flash_.sector_size(), scratch, n.value());
     return finish(t, s);
   }
 
@@ -152,12 +152,12 @@ class policy_store {
   // sector (nothing erased); the flash's error, or corrupt if the read-back
   // does not verify.
   template <stored_controller<Encoder> C>
-  result<std::uint32_t> save(const C& c, before_erase_fn before_erase, void* ctx) {
-    if (core::image_size_for(c.config(), Encoder::state_count) > flash_.sector_size()) return status::out_of_range;
+  core::result<std::uint32_t> save(const C& c, before_erase_fn before_erase, void* ctx) {
+    if (core::image_size_for(c.config(), Encoder::state_count) > flash_.sector_size()) return core::status::out_of_range;
     const target_slot t = next_slot();
     if (before_erase != nullptr) before_erase(ctx);
-    status s = flash_.erase(sector_[t.slot]);
-    if (s == status::ok) {
+    core::status s = flash_.erase(sector_[t.slot]);
+    if (s == core::status::ok) {
       program_ctx p{flash_, sector_[t.slot] * flash_.sector_size()};
       const auto n = core::detail::save_image_stream(c, c.encoder().fuzzy().config(), Encoder::id, t.generation,
                                                      &program_chunk, &p);
@@ -184,17 +184,17 @@ class policy_store {
     if (!current.ok()) return {0, 1};
     return {static_cast<std::uint8_t>(current.value() == 0 ? 1 : 0), inspect(current.value()).generation + 1};
   }
-  static status program_chunk(void* ctx, std::size_t offset, const std::uint8_t* data, std::size_t n) {
+  static core::status program_chunk(void* ctx, std::size_t offset, const std::uint8_t* data, std::size_t n) {
     auto& p = *static_cast<program_ctx*>(ctx);
     return p.flash.program(p.base + offset, data, n);
   }
   // Verifies the written slot and counts the save.
-  result<std::uint32_t> finish(const target_slot& t, status s) {
-    if (s == status::ok) {
+  core::result<std::uint32_t> finish(const target_slot& t, core::status s) {
+    if (s == core::status::ok) {
       const slot_state check = inspect(t.slot);
-      if (check.check != status::ok || check.generation != t.generation) s = status::corrupt;
+      if (check.check != core::status::ok || check.generation != t.generation) s = core::status::corrupt;
     }
-    if (s != status::ok) {
+    if (s != core::status::ok) {
       ++stats_.failed_saves;
       return s;
     }
