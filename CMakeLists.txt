@@ -15,6 +15,14 @@ else()
   set(RPRIME_BARE_METAL OFF)
 endif()
 
+# 32-bit Linux (armhf): 64-bit file offsets everywhere. Without them glibc's
+# readdir() fails with EOVERFLOW on ext4 (its directory cookies are 64-bit
+# hashes), so a directory scan sees no entries, and files over 2 GiB cannot
+# be opened.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SIZEOF_VOID_P EQUAL 4)
+  add_compile_definitions(_FILE_OFFSET_BITS=64)
+endif()
+
 option(RPRIME_WERROR "Treat warnings as errors" OFF)
 option(RPRIME_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(RPRIME_BUILD_BENCH "Build the benchmarks in bench/" OFF)
