@@ -125,7 +125,8 @@ int main(int argc, char** argv) {
       window_start_mm = rover.odometer_mm();
     }
   }
-  motor.stop();
+  const bool stopped = motor.stop() == rprime::status::ok;
+  if (!stopped) std::fprintf(stderr, "my_robot: the motor did not stop\n");
 
   const auto& c = loop.counters();
   std::printf("greedy: %" PRIu32 " bump periods in %" PRIu32 " (%.1f per 1000)\n", eval_bumps, eval_steps,
@@ -133,5 +134,5 @@ int main(int argc, char** argv) {
   std::printf("loop: %" PRIu32 " ticks, %" PRIu32 " steps, %" PRIu32 " read failures, %" PRIu32
               " drive failures, %" PRIu32 " stale, %" PRIu32 " invalid readings\n",
               c.ticks, c.steps, c.read_failures, c.drive_failures, c.stale_readings, c.invalid_readings);
-  return (c.read_failures == 0 && c.drive_failures == 0 && c.steps == total) ? 0 : 1;
+  return (stopped && c.read_failures == 0 && c.drive_failures == 0 && c.steps == total) ? 0 : 1;
 }
