@@ -169,6 +169,11 @@ result<std::size_t> tcp_client::do_read(std::uint8_t* buf, std::size_t n) {
   return fd_stream::do_read(buf, n);
 }
 
+bool set_reuse_address(int fd) {
+  const int one = 1;
+  return ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) == 0;
+}
+
 tcp_server::~tcp_server() {
   if (listen_fd_ >= 0) ::close(listen_fd_);
 }
@@ -180,8 +185,7 @@ status tcp_server::listen(const endpoint& ep, bool allow_remote) {
   if (!allow_remote && !loopback_addr(reinterpret_cast<const sockaddr*>(&addr))) return status::invalid_argument;
   const int fd = ::socket(addr.ss_family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) return status::io_error;
-  const int one = 1;
-  ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  (void)set_reuse_address(fd);
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), len) != 0 || ::listen(fd, listen_backlog) != 0) {
     ::close(fd);
     return status::io_error;

@@ -1,7 +1,6 @@
 #include "rprime/view/server.hpp"
 
 #include <httplib.h>
-#include <sys/socket.h>
 
 #include <atomic>
 #include <chrono>
@@ -10,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "rprime/posix/tcp.hpp"
 #include "rprime/view/json.hpp"
 #include "rprime/view/request_check.hpp"
 #include "rprime/view/web_files.hpp"
@@ -222,10 +222,7 @@ bool server::start(const server_config& cfg, std::string& error) {
   m.http.set_payload_max_length(4096);
   // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, which would let
   // a second view share (and steal connections from) a port in use.
-  m.http.set_socket_options([](socket_t sock) {
-    int yes = 1;
-    (void)::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  });
+  m.http.set_socket_options([](socket_t sock) { (void)posix::set_reuse_address(sock); });
   m.routes();
   int port = cfg.port;
   if (cfg.port == 0) {

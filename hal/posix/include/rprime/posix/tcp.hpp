@@ -31,6 +31,12 @@ status parse_endpoint(const std::string& text, endpoint& out, const std::string&
 // and names that do not resolve.
 bool is_loopback(const endpoint& ep);
 
+// Sets SO_REUSEADDR (and nothing else: no SO_REUSEPORT, which would let a
+// second listener share the port) on the socket `fd`, so that a listener
+// can bind again while old connections linger in TIME_WAIT. Returns false
+// if the option could not be set.
+bool set_reuse_address(int fd);
+
 // A TCP client stream. read()/write() return link_down until connected;
 // after the peer closes it reconnects at most every `retry_ms` on `clock`.
 class tcp_client final : public fd_stream {
