@@ -159,7 +159,7 @@ bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller
 
 run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const run_spec& spec) {
   run_outcome out;
-  auto ctrl = std::make_unique<controller>(spec.encoder);
+  auto ctrl = std::make_unique<controller>(spec.encoder, spec.shield);
   core::agent_config ac = spec.agent;
   ac.seed = agent_seed(spec.seed);
   if (ctrl->configure(ac) != status::ok) {

@@ -89,6 +89,27 @@ void recommended(run_spec& r) {
   r.agent.epsilon_decay = c.epsilon_decay;
 }
 
+// The recommended learner with the shield plan: rules `Learn` while
+// learning and `Eval` in the greedy evaluation (the teacher phase keeps every
+// rule), and the recovery in progress in the state as `Rec` says
+// (docs/EXPERIMENTS.md, "Learning the recovery").
+template <std::uint8_t Learn, std::uint8_t Eval, shield_plan::recovery Rec>
+void roam_plan(run_spec& r) {
+  recommended(r);
+  r.shield.learn = Learn;
+  r.shield.eval = Eval;
+  r.shield.recovery_state = Rec;
+}
+constexpr std::uint8_t rules_open = shield_backward | shield_reversal;  // no rule against a collision
+// roam-open with epsilon held at 0.1: whether the fall of the learning
+// collisions is the table's learning or the falling exploration.
+void roam_open_constant_epsilon(run_spec& r) {
+  roam_plan<rules_open, shield_all, shield_plan::recovery::hidden>(r);
+  r.agent.epsilon_final = r.agent.epsilon;
+  r.agent.epsilon_decay = 0;
+}
+constexpr std::uint8_t rules_no_recovery = shield_all & ~shield_recovery;
+
 // The reference arm: the teacher drives the learning phase and the evaluation.
 void teacher_arm(run_spec& r) { r.teacher_drives = true; }
 
@@ -125,6 +146,24 @@ const std::vector<variant_def>& variants() {
       {"rprime-rho-init", "R' with rho starting at 50", rprime_rho_init},
       {"r-beta-anneal", "R with the rho rate annealed: beta / (1 + t/1000)", r_beta_anneal},
       {"rprime-beta-anneal", "R' with the rho rate annealed: beta / (1 + t/1000)", rprime_beta_anneal},
+      {"roam-open", "research: default, learning without the collision rules (front, side, recovery); evaluation shielded",
+       roam_plan<rules_open, shield_all, shield_plan::recovery::hidden>, arm_role::candidate, true},
+      {"roam-open-eps", "research: roam-open with epsilon constant at 0.1", roam_open_constant_epsilon,
+       arm_role::candidate, true},
+      {"roam-open-rs", "research: roam-open with the recovery in progress in the state (390 states)",
+       roam_plan<rules_open, shield_all, shield_plan::recovery::doubled>, arm_role::candidate, true},
+      {"roam-open-rs-bare", "research: roam-open-rs evaluated without the collision rules (the shield only in the teacher phase)",
+       roam_plan<rules_open, rules_open, shield_plan::recovery::doubled>, arm_role::candidate, true},
+      {"roam-norecov", "research: default, learning without the recovery rule; evaluation shielded",
+       roam_plan<rules_no_recovery, shield_all, shield_plan::recovery::hidden>, arm_role::candidate, true},
+      {"roam-norecov-rs", "research: roam-norecov with the recovery in progress in the state (390 states)",
+       roam_plan<rules_no_recovery, shield_all, shield_plan::recovery::doubled>, arm_role::candidate, true},
+      {"roam-norecov-rs-bare", "research: roam-norecov-rs evaluated without the recovery rule (the recovery learned only)",
+       roam_plan<rules_no_recovery, rules_no_recovery, shield_plan::recovery::doubled>, arm_role::candidate, true},
+      {"roam-norecov-rm", "research: roam-norecov with the memory none / spinning / recovering (195 states)",
+       roam_plan<rules_no_recovery, shield_all, shield_plan::recovery::merged>, arm_role::candidate, true},
+      {"roam-open-rm", "research: roam-open with the memory none / spinning / recovering (195 states)",
+       roam_plan<rules_open, shield_all, shield_plan::recovery::merged>, arm_role::candidate, true},
       {"teacher", "reference arm: the scripted teacher drives learning and evaluation, from the same start poses", teacher_arm,
        arm_role::reference},
   };

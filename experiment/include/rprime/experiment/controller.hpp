@@ -42,6 +42,45 @@ bool encoder_of_id(std::uint8_t id, encoder_kind& out);
 // Table rows of encoder `e` (65, 16385 or 195).
 std::uint16_t state_count_of(encoder_kind e);
 
+// Which of the turn encoder's shield rules (core/turn_encoder.hpp) a phase
+// applies: bit flags of shield_rule. The product's learner applies all of
+// them in every phase; the research arms of `rprime experiment` lift some
+// while learning (docs/EXPERIMENTS.md, "Learning the recovery").
+enum shield_rule : std::uint8_t {
+  shield_front = 1,     // no forward when the front reads nearest
+  shield_side = 2,      // no forward beside a nearest side (front near or nearest), without a bump
+  shield_backward = 4,  // backward only on a bump
+  shield_reversal = 8,  // no spin reversing the turn in progress
+  shield_recovery = 16, // no forward, without a bump, until recovery_spins() spins after a contact
+  shield_all = 31,      // core::turn_memory_encoder::allowed()
+};
+
+// The shield rules of each step kind, and whether the recovery in progress
+// is part of the state. Only the turn encoder reads it.
+struct shield_plan {
+  std::uint8_t teach = shield_all;  // teacher steps (the mask bounds the update's max over s')
+  std::uint8_t learn = shield_all;  // learning steps (the choice and the max)
+  std::uint8_t eval = shield_all;   // greedy evaluation steps
+  // How the recovery in progress (a contact not yet followed by
+  // recovery_spins() spins) enters the state. Host only: a table of another
+  // mode than none has no policy-image encoder of its own.
+  enum class recovery : std::uint8_t {
+    hidden,   // not in the state (the product's): 195 rows
+    doubled,  // a second copy of the 192 non-contact rows used while recovering: 390 rows, 387 reachable
+    merged,   // the memory is none / spinning / recovering (the spin's direction is left to the mask): 195 rows
+  };
+  recovery recovery_state = recovery::hidden;  // see above
+  // The product's plan: every rule, 195 states.
+  [[nodiscard]] bool is_default() const {
+    return teach == shield_all && learn == shield_all && eval == shield_all && recovery_state == recovery::hidden;
+  }
+};
+
+// The mask of the rules in `rules` for the paper encoder's reading `e`, turn
+// memory `turn` (0 none, 1 right, 2 left) and `recovering`. With shield_all
+// it equals core::turn_memory_encoder::allowed(e, turn, recovering).
+std::uint8_t shield_mask(const core::encoded_state& e, std::uint8_t turn, bool recovering, std::uint8_t rules);
+
 namespace detail {
 // The table, constructed before the agent base that points into it.
 struct heap_table {
@@ -55,6 +94,9 @@ class controller : private detail::heap_table, public core::agent {
  public:
   // Zero table and ρ, default configuration and bands, encoder `e`.
   explicit controller(encoder_kind e = encoder_kind::three);
+  // Encoder `e` with the shield plan `p` (turn encoder only; its
+  // recovery_state doubles the non-contact rows).
+  controller(encoder_kind e, const shield_plan& p);
   controller(const controller&) = delete;
   controller& operator=(const controller&) = delete;
   controller(controller&&) = delete;
@@ -102,7 +144,11 @@ class controller : private detail::heap_table, public core::agent {
  private:
   action run(core::step_kind kind, const observation& obs, action teacher);
 
+  // The turn encoder's step under a plan other than the product's.
+  action run_planned(core::step_kind kind, const observation& obs, action teacher);
+
   encoder_kind enc_;
+  shield_plan plan_{};
   core::three_signal_table_encoder three_{};
   core::seven_signal_encoder seven_{};
   core::turn_memory_encoder turn_{};
@@ -174,8 +220,32 @@ inline std::uint16_t state_count_of(encoder_kind e) {
   return core::three_signal_encoder::state_count;
 }
 
+inline std::uint8_t shield_mask(const core::encoded_state& e, std::uint8_t turn, bool recovering, std::uint8_t rules) {
+  constexpr unsigned fwd = 1u << static_cast<unsigned>(action::forward);
+  constexpr unsigned right = 1u << static_cast<unsigned>(action::spin_right);
+  constexpr unsigned left = 1u << static_cast<unsigned>(action::spin_left);
+  constexpr unsigned back = 1u << static_cast<unsigned>(action::backward);
+  unsigned mask = fwd | right | left | back;
+  const core::fuzzy_set l = e.set[0];
+  const core::fuzzy_set f = e.set[1];
+  const core::fuzzy_set r = e.set[2];
+  const bool side_nearest = l == core::fuzzy_set::nearest || r == core::fuzzy_set::nearest;
+  if ((rules & shield_front) != 0 && f == core::fuzzy_set::nearest) mask &= ~fwd;
+  if ((rules & shield_side) != 0 && !e.bump && side_nearest && f <= core::fuzzy_set::near) mask &= ~fwd;
+  if ((rules & shield_backward) != 0 && !e.bump) mask &= ~back;
+  if ((rules & shield_recovery) != 0 && recovering && !e.bump) mask &= ~fwd;
+  if ((rules & shield_reversal) != 0 && turn == 1) mask &= ~left;
+  if ((rules & shield_reversal) != 0 && turn == 2) mask &= ~right;
+  return static_cast<std::uint8_t>(mask);
+}
+
 inline controller::controller(encoder_kind e)
     : heap_table(std::size_t{state_count_of(e)} * action_count), agent(heap_values.data(), state_count_of(e)), enc_(e) {}
+
+inline controller::controller(encoder_kind e, const shield_plan& p)
+    : heap_table(std::size_t{state_count_of(e)} * (e == encoder_kind::turn && p.recovery_state == shield_plan::recovery::doubled ? 2 : 1) *
+                 action_count),
+      agent(heap_values.data(), static_cast<std::uint16_t>(heap_values.size() / action_count)), enc_(e), plan_(p) {}
 
 inline std::uint16_t controller::bump_state() const {
   switch (enc_) {
@@ -195,6 +265,7 @@ inline status controller::configure_bands(const core::band_config& c) {
 inline std::size_t controller::image_bytes() const { return core::image_size_for(config(), state_count()); }
 
 inline action controller::run(core::step_kind kind, const observation& obs, action teacher) {
+  if (enc_ == encoder_kind::turn && !plan_.is_default()) return run_planned(kind, obs, teacher);
   if (enc_ == encoder_kind::turn) {  // core::roaming_controller's step (interpolation is not offered)
     const core::shielded_state e = turn_.encode_shielded(obs);
     const action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, e.allowed);
@@ -214,6 +285,31 @@ inline action controller::run(core::step_kind kind, const observation& obs, acti
   const core::state_phi e = enc_ == encoder_kind::seven ? seven_.encode_state(obs) : three_.encode_state(obs);
   buffers_.clear();
   return step(kind, e.state, e.phi, e.bump, teacher);
+}
+
+inline action controller::run_planned(core::step_kind kind, const observation& obs, action teacher) {
+  const core::encoded_state base = three_.encode(obs);
+  const bool recovering = turn_.recovery_left() > 0;
+  const std::uint8_t rules = kind == core::step_kind::teach ? plan_.teach
+                             : kind == core::step_kind::learn ? plan_.learn
+                                                              : plan_.eval;
+  const std::uint8_t allowed = shield_mask(base, turn_.turn(), recovering, rules);
+  constexpr std::uint16_t turns = core::turn_memory_encoder::turn_values;
+  std::uint16_t state = static_cast<std::uint16_t>(base.state * turns + turn_.turn());
+  const bool flag = recovering && !base.bump;
+  switch (plan_.recovery_state) {
+    case shield_plan::recovery::hidden: break;
+    case shield_plan::recovery::doubled:
+      if (flag) state = static_cast<std::uint16_t>(state + core::turn_memory_encoder::state_count);
+      break;
+    case shield_plan::recovery::merged:
+      state = static_cast<std::uint16_t>(base.state * turns + (flag ? 2 : turn_.turn() != 0 ? 1 : 0));
+      break;
+  }
+  const action a = step_shielded(kind, state, base.phi, base.bump, teacher, allowed);
+  turn_.note(a, base.bump);
+  buffers_.clear();
+  return a;
 }
 
 }  // namespace rprime::host

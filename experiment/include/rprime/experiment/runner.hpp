@@ -36,6 +36,7 @@ std::uint64_t eval_seed(std::uint64_t seed);
 struct run_spec {
   core::agent_config agent{};   // its seed is replaced by agent_seed(seed); holds every variant field
   encoder_kind encoder = encoder_kind::three;  // state encoder: the paper's three signals or seven discs
+  shield_plan shield{};  // the turn encoder's shield rules per phase (controller.hpp)
   core::band_config bands{};  // fuzzy bands
   std::uint64_t seed = 1;  // run seed (simulator streams, agent, evaluation)
   std::uint32_t teacher_steps = 2000;  // teacher phase steps

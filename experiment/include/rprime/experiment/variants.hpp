@@ -31,6 +31,9 @@ struct variant_def {
   const char* description = nullptr;  // one line, for --help and docs
   void (*apply)(run_spec&) = nullptr;  // changes the run (after the condition is applied)
   arm_role role = arm_role::candidate;  // its part in the win rule
+  // A research arm of `rprime experiment` only (its run_spec needs the
+  // runner, e.g. a shield plan): `rprime train --variant` refuses it.
+  bool experiment_only = false;
 };
 
 // Every registered variant, in a stable order.

@@ -57,6 +57,9 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
     if (!parse_arm(o.variant, arm, why) || arm.reflex || arm.is_reference()) {
       return usage(err, "--variant: " + (why.empty() ? o.variant + ": a learner variant without +reflex (the reference arm and the reflex are for rprime experiment)" : why));
     }
+    if (arm.variant->experiment_only) {
+      return usage(err, "--variant " + o.variant + ": a research arm of rprime experiment only");
+    }
     variant = arm.variant;
     run_spec rs;
     rs.agent = ac;
@@ -249,7 +252,9 @@ command add_train(CLI::App& app) {
                                      "the paper's learner (R', 65 states, its rewards, 8000 steps): the learner options "
                                      "below describe it; without --paper they are refused");
   std::string train_variants = "the learner (without --paper): ";
-  for (const variant_def& v : variants()) train_variants += std::string("\n    ") + v.name + ": " + v.description;
+  for (const variant_def& v : variants()) {
+    if (!v.experiment_only) train_variants += std::string("\n    ") + v.name + ": " + v.description;
+  }
   sub->add_option("--variant", o->variant, train_variants)->capture_default_str()->excludes(paper_flag);
   // The learner options add_agent_options() registered: only with --paper.
   std::vector<CLI::Option*> train_learner_opts;
