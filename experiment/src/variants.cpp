@@ -92,7 +92,7 @@ void recommended(run_spec& r) {
 // The recommended learner with the shield plan: rules `Learn` while
 // learning and `Eval` in the greedy evaluation (the teacher phase keeps every
 // rule), and the recovery in progress in the state as `Rec` says
-// (docs/EXPERIMENTS.md, "Learning the recovery").
+// (docs/EXPERIMENTS.md, "Learning through the shield").
 template <std::uint8_t Learn, std::uint8_t Eval, shield_plan::recovery Rec>
 void roam_plan(run_spec& r) {
   recommended(r);

@@ -45,7 +45,7 @@ std::uint16_t state_count_of(encoder_kind e);
 // Which of the turn encoder's shield rules (core/turn_encoder.hpp) a phase
 // applies: bit flags of shield_rule. The product's learner applies all of
 // them in every phase; the research arms of `rprime experiment` lift some
-// while learning (docs/EXPERIMENTS.md, "Learning the recovery").
+// while learning (docs/EXPERIMENTS.md, "Learning through the shield").
 enum shield_rule : std::uint8_t {
   shield_front = 1,     // no forward when the front reads nearest
   shield_side = 2,      // no forward beside a nearest side (front near or nearest), without a bump
