@@ -100,7 +100,7 @@ void roam_plan(run_spec& r) {
   r.shield.eval = Eval;
   r.shield.recovery_state = Rec;
 }
-constexpr std::uint8_t rules_open = shield_backward | shield_reversal;  // no rule against a collision
+constexpr std::uint8_t rules_open = shield_learning;  // no rule against a collision: the default's learning steps
 // roam-open with epsilon held at 0.1: whether the fall of the learning
 // collisions is the table's learning or the falling exploration.
 void roam_open_constant_epsilon(run_spec& r) {
@@ -146,8 +146,12 @@ const std::vector<variant_def>& variants() {
       {"rprime-rho-init", "R' with rho starting at 50", rprime_rho_init},
       {"r-beta-anneal", "R with the rho rate annealed: beta / (1 + t/1000)", r_beta_anneal},
       {"rprime-beta-anneal", "R' with the rho rate annealed: beta / (1 + t/1000)", rprime_beta_anneal},
-      {"roam-open", "research: default, learning without the collision rules (front, side, recovery); evaluation shielded",
+      {"roam-open", "research: learning without the collision rules (front, side, recovery), evaluation shielded: "
+       "the default's plan, spelled out (the same tables)",
        roam_plan<rules_open, shield_all, shield_plan::recovery::hidden>, arm_role::candidate, true},
+      {"shielded-learning", "research: the default with every shield rule while learning too (it meets almost no "
+       "collision to learn from)",
+       roam_plan<shield_all, shield_all, shield_plan::recovery::hidden>, arm_role::candidate, true},
       {"roam-open-eps", "research: roam-open with epsilon constant at 0.1", roam_open_constant_epsilon,
        arm_role::candidate, true},
       {"roam-open-rs", "research: roam-open with the recovery in progress in the state (390 states)",

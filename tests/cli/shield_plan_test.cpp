@@ -63,6 +63,33 @@ TEST_CASE("shield_mask with every rule is the core shield, for every reading, tu
   CHECK(checked == 768);
 }
 
+TEST_CASE("a learning step's mask is the product plan's: every rule but front, side and recovery", "[cli]") {
+  int checked = 0;
+  for (unsigned l = 0; l < 4; ++l) {
+    for (unsigned f = 0; f < 4; ++f) {
+      for (unsigned r = 0; r < 4; ++r) {
+        for (int bump = 0; bump < 2; ++bump) {
+          for (std::uint8_t turn = 0; turn < 3; ++turn) {
+            for (int rec = 0; rec < 2; ++rec) {
+              const encoded_state e = reading(l, f, r, bump != 0);
+              const std::uint8_t full = turn_memory_encoder::allowed(e, turn, rec != 0);
+              INFO("l " << l << " f " << f << " r " << r << " bump " << bump << " turn " << int{turn} << " rec " << rec);
+              CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::learn, full) ==
+                    rprime::host::shield_mask(e, turn, rec != 0, rprime::host::shield_learning));
+              CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::teach, full) == full);
+              CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::eval, full) == full);
+              ++checked;
+            }
+          }
+        }
+      }
+    }
+  }
+  CHECK(checked == 768);
+  CHECK(shield_plan{}.is_default());
+  CHECK(shield_plan{}.learn == rprime::host::shield_learning);
+}
+
 TEST_CASE("shield_mask: each rule lifts alone", "[cli]") {
   using namespace rprime::host;
   const unsigned all = bit(action::forward) | bit(action::spin_right) | bit(action::spin_left) | bit(action::backward);

@@ -60,15 +60,14 @@ TEST_CASE("the interpolated step reproduces its pinned tables", "[core][golden]"
   check_pins(g_fuzzy, pins);
 }
 
-// roaming_controller's shield recovers from a contact (no forward until 5
-// spins, turn_encoder.hpp); with it, of these runs only diffqprime's
-// table changes; its pin without the recovery was
-// 0x935EE975, rho raw 300074075306.
+// roaming_controller's shielded step (turn_encoder.hpp): the full shield on
+// teacher and greedy steps, the collision rules lifted on learning steps
+// (step_mask), the recovery of 5 spins after a contact.
 TEST_CASE("the shielded step reproduces its pinned tables", "[core][golden]") {
   constexpr pin pins[] = {
-      {algorithm::r, 0x58890EDAu, 370697698398},      {algorithm::rprime, 0x72F34F9Au, 324029716489},
-      {algorithm::q, 0x8A0C96FAu, 0},                 {algorithm::qprime, 0x0EFF10B0u, 0},
-      {algorithm::diffq, 0x348C75BEu, 414709040354},  {algorithm::diffqprime, 0x0ABDF87Du, 337571007781},
+      {algorithm::r, 0xC13EC74Fu, 379413926534},      {algorithm::rprime, 0x0960EE47u, 324938050508},
+      {algorithm::q, 0x9DD54519u, 0},                 {algorithm::qprime, 0xE35D7FB0u, 0},
+      {algorithm::diffq, 0x1D0BD758u, 402762918538},  {algorithm::diffqprime, 0xBF8401EDu, 325774947067},
   };
   check_pins(g_roaming, pins);
 }

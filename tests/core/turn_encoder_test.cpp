@@ -108,19 +108,29 @@ TEST_CASE("shield: a new contact while recovering restarts the count, forget() e
   CHECK((e.encode_shielded(open_space()).allowed & bit(action::forward)) != 0);
 }
 
-TEST_CASE("roaming_controller: every action it returns is one the shield allowed", "[core]") {
+TEST_CASE("roaming_controller: every action it returns is one its step's mask allowed", "[core]") {
+  // Greedy steps: the full shield; learning steps: the shield without the
+  // collision rules (step_mask adds forward).
   rprime::core::roaming_controller c;
   turn_memory_encoder shadow;  // the same memory, replayed from the returned actions
   std::uint32_t lcg = 12345;
+  int learn_forward_vetoed = 0;  // learning steps that drove forward where the full shield forbids it
   for (int t = 0; t < 5000; ++t) {
     lcg = lcg * 1664525u + 1013904223u;
     const auto mm = static_cast<std::uint16_t>(200 + (lcg >> 8) % 3000);
     const auto left = static_cast<std::uint16_t>(200 + (lcg >> 4) % 3000);
     const observation o = reading(mm, left, (lcg >> 28) == 0);
     const auto s = shadow.encode_shielded(o);
-    const action a = c.learn_step(o);
-    INFO("step " << t);
-    REQUIRE((s.allowed & bit(a)) != 0);
+    const bool greedy = t % 3 == 2;
+    const action a = greedy ? c.eval_step(o) : c.learn_step(o);
+    INFO("step " << t << (greedy ? " greedy" : " learning"));
+    if (greedy) {
+      REQUIRE((s.allowed & bit(a)) != 0);
+    } else {
+      REQUIRE((turn_memory_encoder::step_mask(rprime::core::step_kind::learn, s.allowed) & bit(a)) != 0);
+      if ((s.allowed & bit(a)) == 0) ++learn_forward_vetoed;
+    }
     shadow.note(a, s.bump);
   }
+  CHECK(learn_forward_vetoed > 0);  // the lifted rules are really lifted
 }

@@ -24,6 +24,12 @@
 //              spins cannot clear the bump may still drive out forward.
 // At least one spin is always allowed, so the mask is never empty.
 //
+// Learning steps use step_mask(): the rules against a collision (the two
+// forward rules and the recovery) are lifted, so that the learner meets its
+// collisions, and learns from their reward, while the robot is learning;
+// the rules stay on for teacher and greedy steps. The other two rules never
+// remove forward, so lifting the three is adding forward to the mask.
+//
 // Pure and integer-only except note()/forget(), which update the memory;
 // the controller calls note() with every action it returns.
 #pragma once
@@ -77,6 +83,13 @@ class turn_memory_encoder {
   // The shield's mask for a paper-encoder reading `e`, turn memory `turn`
   // and `recovering` (a contact not yet followed by recovery_spins() spins).
   [[nodiscard]] static std::uint8_t allowed(const encoded_state& e, std::uint8_t turn, bool recovering = false);
+  // The mask a step of `kind` uses, from allowed()'s `full` mask: for a
+  // learning step forward is added (the collision rules lifted, see above);
+  // teacher and greedy steps use `full`.
+  [[nodiscard]] static constexpr std::uint8_t step_mask(step_kind kind, std::uint8_t full) {
+    return kind == step_kind::learn ? static_cast<std::uint8_t>(full | (1u << static_cast<unsigned>(action::forward)))
+                                    : full;
+  }
 
   // Records the action `a` driven in a step whose observation had the bump
   // flag `bump`: the memory for the next step.
@@ -136,7 +149,8 @@ class roaming_controller : private detail::encoder_storage<turn_memory_encoder>,
   // The encoder in use.
   [[nodiscard]] const turn_memory_encoder& encoder() const { return this->encoder_; }
 
-  // The shielded step with learning (ε-greedy over the allowed actions).
+  // The shielded step with learning (ε-greedy over the allowed actions,
+  // the collision rules lifted: step_mask()).
   action learn_step(const observation& obs) { return run(step_kind::learn, obs, action::forward); }
   // Same update; the teacher's action is taken and returned.
   action teach_step(const observation& obs, action teacher) { return run(step_kind::teach, obs, teacher); }
@@ -156,7 +170,7 @@ class roaming_controller : private detail::encoder_storage<turn_memory_encoder>,
  private:
   action run(step_kind kind, const observation& obs, action teacher) {
     const shielded_state e = this->encoder_.encode_shielded(obs);
-    const action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, e.allowed);
+    const action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, turn_memory_encoder::step_mask(kind, e.allowed));
     this->encoder_.note(a, e.bump);
     return a;
   }

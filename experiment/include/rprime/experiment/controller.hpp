@@ -44,8 +44,10 @@ std::uint16_t state_count_of(encoder_kind e);
 
 // Which of the turn encoder's shield rules (core/turn_encoder.hpp) a phase
 // applies: bit flags of shield_rule. The product's learner applies all of
-// them in every phase; the research arms of `rprime experiment` lift some
-// while learning (docs/EXPERIMENTS.md, "Learning through the shield").
+// them to teacher and greedy steps, and lifts the collision rules (front,
+// side, recovery) while learning (core::turn_memory_encoder::step_mask); the
+// research arms of `rprime experiment` choose others (docs/EXPERIMENTS.md,
+// "Learning through the shield").
 enum shield_rule : std::uint8_t {
   shield_front = 1,     // no forward when the front reads nearest
   shield_side = 2,      // no forward beside a nearest side (front near or nearest), without a bump
@@ -53,13 +55,14 @@ enum shield_rule : std::uint8_t {
   shield_reversal = 8,  // no spin reversing the turn in progress
   shield_recovery = 16, // no forward, without a bump, until recovery_spins() spins after a contact
   shield_all = 31,      // core::turn_memory_encoder::allowed()
+  shield_learning = shield_backward | shield_reversal,  // the product's learning steps: no rule against a collision
 };
 
 // The shield rules of each step kind, and whether the recovery in progress
 // is part of the state. Only the turn encoder reads it.
 struct shield_plan {
   std::uint8_t teach = shield_all;  // teacher steps (the mask bounds the update's max over s')
-  std::uint8_t learn = shield_all;  // learning steps (the choice and the max)
+  std::uint8_t learn = shield_learning;  // learning steps (the choice and the max)
   std::uint8_t eval = shield_all;   // greedy evaluation steps
   // How the recovery in progress (a contact not yet followed by
   // recovery_spins() spins) enters the state. Host only: a table of another
@@ -70,9 +73,10 @@ struct shield_plan {
     merged,   // the memory is none / spinning / recovering (the spin's direction is left to the mask): 195 rows
   };
   recovery recovery_state = recovery::hidden;  // see above
-  // The product's plan: every rule, 195 states.
+  // The product's plan (core::roaming_controller's): every rule but while
+  // learning, 195 states.
   [[nodiscard]] bool is_default() const {
-    return teach == shield_all && learn == shield_all && eval == shield_all && recovery_state == recovery::hidden;
+    return teach == shield_all && learn == shield_learning && eval == shield_all && recovery_state == recovery::hidden;
   }
 };
 
@@ -268,7 +272,7 @@ inline action controller::run(core::step_kind kind, const observation& obs, acti
   if (enc_ == encoder_kind::turn && !plan_.is_default()) return run_planned(kind, obs, teacher);
   if (enc_ == encoder_kind::turn) {  // core::roaming_controller's step (interpolation is not offered)
     const core::shielded_state e = turn_.encode_shielded(obs);
-    const action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, e.allowed);
+    const action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, core::turn_memory_encoder::step_mask(kind, e.allowed));
     turn_.note(a, e.bump);
     buffers_.clear();
     return a;
