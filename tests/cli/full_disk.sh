@@ -10,23 +10,7 @@
 set -u
 rprime=$1
 sim=$2
-work=$(mktemp -d /tmp/rprime-full-disk.XXXXXX)
-simpid=
-cleanup() {
-  [ -n "$simpid" ] && { kill -CONT "$simpid" 2>/dev/null; kill "$simpid" 2>/dev/null; }
-  wait 2>/dev/null
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*"
-  for f in "$work"/*.log; do echo "--- $f ---"; cat "$f"; done
-  exit 1
-}
-wait_for() {
-  for _ in $(seq 150); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done
-  fail "no '$2' in $1"
-}
+. "$(dirname "$0")/lib.sh" full-disk
 
 mkdir "$work/full"
 # A 64 KiB tmpfs filled to the last block: files can be created (the

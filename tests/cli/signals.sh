@@ -13,20 +13,7 @@ set -u
 rprime=$1
 sim=$2
 linux=$3
-work=$(mktemp -d /tmp/rprime-signals.XXXXXX)
-simpid=
-cleanup() {
-  [ -n "$simpid" ] && { kill -CONT "$simpid" 2>/dev/null; kill "$simpid" 2>/dev/null; }
-  wait 2>/dev/null
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*"
-  for f in "$work"/*.log; do echo "--- $f ---"; cat "$f"; done
-  exit 1
-}
-ok() { echo "ok: $*"; }
+. "$(dirname "$0")/lib.sh" signals
 
 # Starts rprime-sim with "$@"; waits for `pattern` in its output.
 start_sim() {
@@ -40,23 +27,25 @@ start_sim() {
   for _ in $(seq 100); do grep -q "$pattern" "$work/sim.log" && return 0; sleep 0.1; done
   fail "rprime-sim did not start"
 }
+# Starts `rprime train` on the link given ("--serial P" or "--tcp H:P"),
+# long enough never to end by itself, writing $work/NAME and NAME.log;
+# sets `pid` and waits until it is connected.
+start_train() {
+  local name=$1
+  shift
+  "$rprime" train "$@" --teacher-steps 100000 --steps 1 --no-plot --out "$work/$name" > "$work/$name.log" 2>&1 &
+  pid=$!
+  wait_for "$work/$name.log" "connected"
+}
 stop_sim() {
   kill -INT "$simpid"
   wait "$simpid" 2>/dev/null
   simpid=
 }
-# Waits until `file` says `pattern`.
-wait_for() {
-  for _ in $(seq 150); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done
-  fail "no '$2' in $1"
-}
 
 # 1. SIGHUP on a serial link.
 start_sim "speed" --pty --link "$work/pioneer"
-"$rprime" train --serial "$work/pioneer" --teacher-steps 100000 --steps 1 --no-plot --out "$work/hup" \
-  > "$work/hup.log" 2>&1 &
-pid=$!
-wait_for "$work/hup.log" "connected"
+start_train hup --serial "$work/pioneer"
 sleep 1
 kill -HUP "$pid"
 wait "$pid"
@@ -72,10 +61,7 @@ ok "SIGHUP on --serial: exit 129, robot CLOSEd, table saved, no temporary file"
 # 2. SIGTERM on TCP.
 start_sim "listening on" --tcp 127.0.0.1:0
 where=$(grep -o "listening on [^ ]*" "$work/sim.log" | head -n1 | awk '{print $3}')
-"$rprime" train --tcp "$where" --teacher-steps 100000 --steps 1 --no-plot --out "$work/term" \
-  > "$work/term.log" 2>&1 &
-pid=$!
-wait_for "$work/term.log" "connected"
+start_train term --tcp "$where"
 sleep 1
 kill -TERM "$pid"
 wait "$pid"
@@ -85,10 +71,7 @@ rc=$?
 ok "SIGTERM on --tcp: exit 143, table saved"
 
 # 3. Ctrl-C while the PSOS link is down (the robot frozen: no SIP).
-"$rprime" train --tcp "$where" --teacher-steps 100000 --steps 1 --no-plot --out "$work/int" \
-  > "$work/int.log" 2>&1 &
-pid=$!
-wait_for "$work/int.log" "connected"
+start_train int --tcp "$where"
 sleep 0.5
 kill -STOP "$simpid"
 wait_for "$work/int.log" "LINK LOST"
