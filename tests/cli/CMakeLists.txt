@@ -66,6 +66,19 @@ if(TARGET rprime-sim)
   set_tests_properties(cli_full_disk PROPERTIES LABELS "cli;persist" TIMEOUT 60 SKIP_RETURN_CODE 77)
 endif()
 
+# A dense .map under address-space limits (ulimit -v): train succeeds with
+# every output or fails with "out of memory", exit 1 and no outputs;
+# rprime-sim too. Sanitizer builds cannot run under ulimit -v: skipped.
+if(TARGET rprime-sim)
+  set(rprime_oom_mode "")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    set(rprime_oom_mode sanitized)
+  endif()
+  add_test(NAME cli_out_of_memory
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_memory.sh $<TARGET_FILE:rprime> $<TARGET_FILE:rprime-sim> ${rprime_oom_mode})
+  set_tests_properties(cli_out_of_memory PROPERTIES LABELS "cli;sim" TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
+
 # A careless user's inputs (FIFOs, unplaceable worlds, unwritable or
 # clashing outputs, impossible tables, misleading flags).
 rprime_add_test(cli_careless_user_test LABELS cli persist
