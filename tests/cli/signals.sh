@@ -86,7 +86,14 @@ stop_sim
 ms=$(((t1 - t0) / 1000000))
 echo "Ctrl-C with the PSOS link down: exit $rc after $ms ms"
 [ $rc -eq 130 ] || fail "Ctrl-C with the link down: exit $rc, expected 130"
-[ $ms -lt 500 ] || fail "Ctrl-C with the link down took $ms ms"
+# The limit is the machine's, not the program's: after the signal rprime
+# needs about 3 ms of CPU (it sees the flag within one 5 ms poll), then
+# fsyncs the saved table and its directory (10-70 ms on this disk under
+# load). Under `nice -n 19` beside parallel builds, the same 3 ms of work
+# took up to 180 ms of wall time between system calls (strace -tt), and a
+# run of this test took 1549 ms. A Ctrl-C ignored while the link is down
+# waits for the 10 s give-up and exits 1, which the exit status catches.
+[ $ms -lt 3000 ] || fail "Ctrl-C with the link down took $ms ms"
 grep -q "robot stopped" "$work/int.log" || fail "Ctrl-C: no 'robot stopped'"
 ok "Ctrl-C while the --tcp link is down: exit 130 in $ms ms"
 
