@@ -51,14 +51,16 @@ if(TARGET rprime-sim)
     LABELS "vcan;loop" SKIP_RETURN_CODE 77 RESOURCE_LOCK vcan0 TIMEOUT 180)
 endif()
 
-# A robot written from the DBC alone (peer_robot.py) against rprime train
+# A robot made from the DBC alone (peer_robot.py, its frames packed by
+# rprime_dbc.py) against rprime train
 # --can: data that must never drive (a frame from a future cycle, a
 # re-sent old set, impossible ranges), the heartbeat period, and Ctrl-C /
 # --give-up while the link is down.
 if(TARGET rprime)
   foreach(t epoch replay sigint)
     add_test(NAME vcan_peer_${t}
-      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer_robot.py ${t} --rprime $<TARGET_FILE:rprime>)
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer_robot.py ${t} --rprime $<TARGET_FILE:rprime>
+        --dbc ${RPRIME_CAN_DBC})
     set_tests_properties(vcan_peer_${t} PROPERTIES
       LABELS vcan SKIP_RETURN_CODE 77 RESOURCE_LOCK vcan0 TIMEOUT 120)
   endforeach()

@@ -23,29 +23,11 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rprime_dbc  # noqa: E402
-
-IFACE = os.environ.get('RPRIME_VCAN_IFACE', 'vcan0')
-
-
-def skip_or_fail(why):
-    if os.environ.get('RPRIME_VCAN_REQUIRED') == '1':
-        print(f'FAIL: vcan required but unavailable: {why}')
-        sys.exit(1)
-    print(f'SKIP: {why}. On a machine without CAN run: tests/vcan/run-in-vm -- ctest -L vcan')
-    sys.exit(77)
+from vcan_env import IFACE, check, raw_socket, skip_or_fail  # noqa: E402
 
 
 def require_vcan():
-    try:
-        s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
-    except OSError as e:
-        skip_or_fail(f'this kernel has no CAN support ({e})')
-    try:
-        s.bind((IFACE,))
-    except OSError as e:
-        skip_or_fail(f'{IFACE}: no such CAN interface ({e})')
-    finally:
-        s.close()
+    raw_socket().close()
     for tool in ('cansend', 'candump'):
         if shutil.which(tool) is None:
             skip_or_fail(f'{tool} not found (tools/install-deps vcan installs can-utils)')
@@ -100,8 +82,7 @@ class RawBus:
     FMT = '=IB3x8s'
 
     def __init__(self):
-        self.s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
-        self.s.bind((IFACE,))
+        self.s = raw_socket()
 
     def recv(self, timeout):
         self.s.settimeout(timeout)
@@ -136,22 +117,12 @@ def wait_for(bus, name, db, timeout=10.0):
 def motor_frame(db, v_mm_s, omega_deg_s, cycle=0):
     """cansend's id#data text for a velocity-mode motor_cmd, built from the DBC."""
     msg = db.by_name('motor_cmd')
-    raw = 0
-    for name, phys in (('mode', 0), ('action', 255), ('v', v_mm_s), ('omega', omega_deg_s), ('cycle', cycle)):
-        s = msg.signals[name]
-        r = round((phys - s.offset) / s.factor)
-        raw |= (r & ((1 << s.length) - 1)) << s.start
-    return f'{msg.frame_id:03X}#' + raw.to_bytes(8, 'little')[:msg.dlc].hex().upper()
+    data = msg.encode({'mode': 0, 'action': 255, 'v': v_mm_s, 'omega': omega_deg_s, 'cycle': cycle})
+    return f'{msg.frame_id:03X}#' + data.hex().upper()
 
 
 def cansend(text):
     subprocess.run(['cansend', IFACE, text], check=True)
-
-
-def check(cond, what):
-    if not cond:
-        raise AssertionError(what)
-    print(f'ok: {what}')
 
 
 def test_cansend(args, work):

@@ -1,14 +1,15 @@
 #!/usr/bin/python3
-"""A CAN robot written from the DBC alone (raw AF_CAN sockets), driven by
-`rprime train --can`, sending what a robot should not: data that must never
-reach the motors, and a link that goes away under Ctrl-C.
+"""A CAN robot made from the DBC alone (raw AF_CAN sockets; every frame it
+sends or reads is packed and unpacked by the DBC reader rprime_dbc.py),
+driven by `rprime train --can`, sending what a robot should not: data that
+must never reach the motors, and a link that goes away under Ctrl-C.
 
-  peer_robot.py epoch  --rprime RPRIME   a frame 30 cycles ahead after a link loss: the next fresh
-                                         sets drive, the frame never does; controller_status every 100 ms
-  peer_robot.py replay --rprime RPRIME   one old set re-sent after each loss: never driven again;
-                                         sonars valid at 0 or 65535 mm: bad values, never driven
-  peer_robot.py sigint --rprime RPRIME   Ctrl-C while the link is down: stop sent, exit 130 at once;
-                                         --give-up 1: exit 1 about 1 s after the loss
+  peer_robot.py epoch  --rprime RPRIME --dbc DBC   a frame 30 cycles ahead after a link loss: the next fresh
+                                                   sets drive, the frame never does; controller_status every 100 ms
+  peer_robot.py replay --rprime RPRIME --dbc DBC   one old set re-sent after each loss: never driven again;
+                                                   sonars valid at 0 or 65535 mm: bad values, never driven
+  peer_robot.py sigint --rprime RPRIME --dbc DBC   Ctrl-C while the link is down: stop sent, exit 130 at once;
+                                                   --give-up 1: exit 1 about 1 s after the loss
 
 Exit status: 0 pass, 1 fail, 77 skip (no CAN in this kernel / no vcan0;
 with RPRIME_VCAN_REQUIRED=1 that is a failure instead).
@@ -24,39 +25,33 @@ import tempfile
 import threading
 import time
 
-IFACE = os.environ.get('RPRIME_VCAN_IFACE', 'vcan0')
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rprime_dbc  # noqa: E402
+from vcan_env import IFACE, check, raw_socket  # noqa: E402
+
 FMT = '=IB3x8s'
-SONAR_A, SONAR_B, SONAR_C, BUMP = 0x200, 0x201, 0x202, 0x210
-MOTOR, STOP, CONTROLLER_STATUS = 0x100, 0x010, 0x301
 FAR = [3000] * 7
+DB = None  # the rprime_dbc.Database of --dbc, read once in main()
 
 
-def skip_or_fail(why):
-    if os.environ.get('RPRIME_VCAN_REQUIRED') == '1':
-        print(f'FAIL: vcan required but unavailable: {why}')
-        sys.exit(1)
-    print(f'SKIP: {why}. On a machine without CAN run: tests/vcan/run-in-vm -- ctest -L vcan')
-    sys.exit(77)
+def frame(name, **values):
+    """(id, data) of DBC message `name` with the signals given (others 0)."""
+    m = DB.by_name(name)
+    return m.frame_id, m.encode(values)
 
 
-def open_socket():
-    try:
-        s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
-    except OSError as e:
-        skip_or_fail(f'this kernel has no CAN support ({e})')
-    try:
-        s.bind((IFACE,))
-    except OSError as e:
-        s.close()
-        skip_or_fail(f'{IFACE}: no such CAN interface ({e})')
-    return s
+def frame_id(name):
+    return DB.by_name(name).frame_id
 
 
 def sonar_frame(part, cycle, ranges, valid=0x7):
-    """sonar_a/b/c of one cycle (hal/can/rprime.dbc): cycle, valid bits, u16 ranges."""
-    n = 3 if part < 2 else 1
-    data = bytes([cycle & 0xFF, valid & ((1 << n) - 1)]) + b''.join(struct.pack('<H', r) for r in ranges[:n])
-    return SONAR_A + part, data
+    """sonar_a/b/c (part 0/1/2) of one cycle: its discs' valid bits and ranges."""
+    first = 3 * part
+    values = {'cycle': cycle & 0xFF}
+    for k, r in enumerate(ranges[:3 if part < 2 else 1]):
+        values[f'valid{first + k}'] = (valid >> k) & 1
+        values[f'range{first + k}'] = r
+    return frame(('sonar_a', 'sonar_b', 'sonar_c')[part], **values)
 
 
 class Robot:
@@ -64,8 +59,9 @@ class Robot:
     frame the controller sends, with its arrival time."""
 
     def __init__(self):
-        self.tx = open_socket()
-        self.rx = open_socket()
+        self.tx = raw_socket()
+        self.rx = raw_socket()
+        self.listen_ids = {frame_id(n): n for n in ('motor_cmd', 'stop', 'controller_status')}
         self.rx.settimeout(0.05)
         self.cycle = 0
         self.ranges = list(FAR)
@@ -88,7 +84,7 @@ class Robot:
             first = 3 * part
             bits = (valid >> first) & (0x7 if part < 2 else 0x1)
             self.send(*sonar_frame(part, cycle, ranges[first:first + 3], bits))
-        self.send(BUMP, bytes([cycle & 0xFF, 0]))
+        self.send(*frame('bump', cycle=cycle & 0xFF))
         with self.lock:
             self.sent_cycles.append((time.monotonic(), cycle & 0xFF, list(ranges)))
 
@@ -111,18 +107,19 @@ class Robot:
                 continue
             except OSError:
                 return
-            if can_id in (MOTOR, STOP, CONTROLLER_STATUS):
+            name = self.listen_ids.get(can_id)
+            if name is not None:
+                values = DB.by_name(name).decode(bytes(data[:dlc]))
                 with self.lock:
-                    self.heard.append((time.monotonic(), can_id, bytes(data[:dlc])))
+                    self.heard.append((time.monotonic(), name, values))
 
     def motor_since(self, t0, t1=None):
         """(time, cycle answered, moving) of the controller's motor_cmd frames in [t0, t1)."""
         out = []
         with self.lock:
-            for t, i, d in self.heard:
-                if i == MOTOR and t >= t0 and (t1 is None or t < t1):
-                    v, omega = struct.unpack('<hh', d[2:6])
-                    out.append((t, d[6], d[0] == 1 or v != 0 or omega != 0))  # mode 1: an action
+            for t, name, m in self.heard:
+                if name == 'motor_cmd' and t >= t0 and (t1 is None or t < t1):
+                    out.append((t, m['cycle'], m['mode'] == 1 or m['v'] != 0 or m['omega'] != 0))  # mode 1: an action
         return out
 
     def close(self):
@@ -131,12 +128,6 @@ class Robot:
             t.join(timeout=2)
         self.tx.close()
         self.rx.close()
-
-
-def check(cond, what):
-    if not cond:
-        raise AssertionError(what)
-    print(f'ok: {what}')
 
 
 class Controller:
@@ -189,7 +180,7 @@ def test_epoch(args, work):
         t_hb = time.monotonic()
         time.sleep(3.0)
         with robot.lock:
-            hb = [t for t, i, _ in robot.heard if i == CONTROLLER_STATUS and t >= t_hb]
+            hb = [t for t, name, _ in robot.heard if name == 'controller_status' and t >= t_hb]
         gaps = [b - a for a, b in zip(hb, hb[1:])]
         rate = (len(hb) - 1) / (hb[-1] - hb[0]) if len(hb) > 1 else 0.0
         print(f'controller_status: {len(hb)} frames in 3 s, {rate:.1f}/s, largest gap {max(gaps) * 1000:.0f} ms')
@@ -294,7 +285,7 @@ def test_sigint(args, work):
         rc, took = ctl.interrupt(timeout=15)
         out = ctl.output()
         with robot.lock:
-            stops = [t for t, i, d in robot.heard if i == STOP and t >= t_int and d[0] == 2]
+            stops = [t for t, name, m in robot.heard if name == 'stop' and t >= t_int and m['reason'] == 2]
         print(f'Ctrl-C with the link down: exit {rc} after {took * 1000:.0f} ms')
         check(rc == 130, f'Ctrl-C while the link is down exits 130 (rc {rc})')
         check(took < 0.5, f'... at once ({took * 1000:.0f} ms)')
@@ -325,8 +316,11 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument('test', choices=['epoch', 'replay', 'sigint'])
     p.add_argument('--rprime', required=True, help='the rprime executable')
+    p.add_argument('--dbc', required=True, help='hal/can/rprime.dbc')
     args = p.parse_args()
-    open_socket().close()
+    global DB
+    DB = rprime_dbc.Database(args.dbc)
+    raw_socket().close()
     with tempfile.TemporaryDirectory(prefix='rprime-peer-') as work:
         try:
             {'epoch': test_epoch, 'replay': test_replay, 'sigint': test_sigint}[args.test](args, work)

@@ -46,6 +46,18 @@ class Message:
             raise ValueError(f'{self.name}: {len(data)} bytes, the DBC says {self.dlc}')
         return {n: s.decode(data) for n, s in self.signals.items()}
 
+    def encode(self, values):
+        """The frame's dlc bytes for {signal: physical value}; signals not given are 0.
+        Values are scaled and offset per the DBC and cut to the signal's bits."""
+        raw = 0
+        for name, phys in values.items():
+            sig = self.signals[name]
+            if not sig.little_endian:
+                raise ValueError(f'{sig.name}: Motorola byte order is not supported')
+            r = round((phys - sig.offset) / sig.factor)
+            raw |= (r & ((1 << sig.length) - 1)) << sig.start
+        return raw.to_bytes(8, 'little')[:self.dlc]
+
 
 class Database:
     def __init__(self, path):
