@@ -55,15 +55,23 @@ struct writer {
   }
 };
 
-// The status code of a raw request line sent as is (no client-side normalising).
-int raw_status(std::uint16_t port, const std::string& target) {
+// A TCP socket connected to 127.0.0.1:port, with SO_RCVBUF set first
+// when rcvbuf > 0 (a small window: a browser that stops reading).
+int connect_loopback(std::uint16_t port, int rcvbuf = 0) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   REQUIRE(fd >= 0);
+  if (rcvbuf > 0) (void)::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(port);
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   REQUIRE(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+  return fd;
+}
+
+// The status code of a raw request line sent as is (no client-side normalising).
+int raw_status(std::uint16_t port, const std::string& target) {
+  const int fd = connect_loopback(port);
   const std::string req = "GET " + target + " HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n";
   REQUIRE(::send(fd, req.data(), req.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(req.size()));
   char buf[64] = {};
@@ -92,6 +100,16 @@ void warm_up(std::uint16_t port) {
   const auto r = cli.Get("/info.json");
   REQUIRE(r);
   REQUIRE(r->status == 200);
+}
+
+// Serves `w`'s frames live with `world` as /world.json on `cfg`, and makes
+// the first request (warm_up).
+void start_live(view::server& srv, writer& w, const std::string& world = "{}", const char* source = "sim",
+                const view::server_config& cfg = loopback_any_port()) {
+  srv.serve_live(w.pub, world, source);
+  std::string e;
+  REQUIRE(srv.start(cfg, e));
+  warm_up(srv.port());
 }
 
 // Reads `want` snapshot events from /events; returns their seqs.
@@ -178,10 +196,7 @@ TEST_CASE("live mode serves the page, the world and the stream and nothing else"
 TEST_CASE("twenty browsers at once each get the stream") {
   writer w;
   view::server srv;
-  srv.serve_live(w.pub, "{}", "sim");
-  std::string e;
-  REQUIRE(srv.start(loopback_any_port(), e));
-  warm_up(srv.port());
+  start_live(srv, w);
   constexpr std::size_t browsers = 20;
   std::vector<std::vector<std::uint64_t>> got(browsers);
   std::vector<std::thread> threads;
@@ -202,20 +217,9 @@ TEST_CASE("twenty browsers at once each get the stream") {
 TEST_CASE("a browser that never reads blocks neither the writer nor other browsers") {
   writer w;
   view::server srv;
-  srv.serve_live(w.pub, "{}", "sim");
-  std::string e;
-  REQUIRE(srv.start(loopback_any_port(), e));
-  warm_up(srv.port());
+  start_live(srv, w);
   // A stuck browser: asks for the stream and never reads a byte.
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  REQUIRE(fd >= 0);
-  int small = 4096;
-  (void)::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(srv.port());
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  REQUIRE(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+  const int fd = connect_loopback(srv.port(), 4096);
   const std::string req = "GET /events HTTP/1.1\r\nHost: localhost\r\n\r\n";
   REQUIRE(::send(fd, req.data(), req.size(), MSG_NOSIGNAL) > 0);
   const std::uint64_t before = w.frames.load();
@@ -230,12 +234,9 @@ TEST_CASE("a browser that never reads blocks neither the writer nor other browse
 TEST_CASE("streams beyond max_streams are refused, not queued") {
   writer w;
   view::server srv;
-  srv.serve_live(w.pub, "{}", "sim");
   auto cfg = loopback_any_port();
   cfg.max_streams = 2;
-  std::string e;
-  REQUIRE(srv.start(cfg, e));
-  warm_up(srv.port());
+  start_live(srv, w, "{}", "sim", cfg);
   std::atomic<bool> hold{true};
   auto holder = [&] {
     httplib::Client cli("127.0.0.1", srv.port());
