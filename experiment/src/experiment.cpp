@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <exception>
 #include <mutex>
 #include <thread>
 
@@ -205,15 +206,27 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
   std::atomic<std::size_t> done{0};
   std::mutex m;
   std::condition_variable cv;
+  // The first exception of a run (std::bad_alloc: a world too large for
+  // the memory left) ends the sweep: the other workers take no new run,
+  // and it is rethrown here once every thread has joined.
+  std::exception_ptr failure;
+  std::atomic<bool> failed{false};
   auto worker = [&] {
     for (;;) {
       const std::size_t t = next.fetch_add(1);
-      if (t >= todo.size() || interrupted()) break;
+      if (t >= todo.size() || interrupted() || failed.load()) break;
       const std::size_t i = todo[t];
       const run_key& k = out.keys[i];
-      run_spec rs = make_run_spec(spec, spec.conditions[k.condition], arms[k.arm], k.seed);
-      rs.record_trajectory = i == traj_index;
-      out.outcomes[i] = simulate_run(out.worlds[k.condition], robots[k.condition], rs);
+      try {
+        run_spec rs = make_run_spec(spec, spec.conditions[k.condition], arms[k.arm], k.seed);
+        rs.record_trajectory = i == traj_index;
+        out.outcomes[i] = simulate_run(out.worlds[k.condition], robots[k.condition], rs);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        if (!failure) failure = std::current_exception();
+        failed.store(true);
+        break;
+      }
       {
         std::lock_guard<std::mutex> lock(m);
         done.fetch_add(1);
@@ -223,16 +236,24 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
     cv.notify_one();
   };
   std::vector<std::thread> pool;
-  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  try {
+    pool.reserve(jobs);
+    for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  } catch (...) {  // no thread (memory, or the process's limit): stop and join those started
+    failed.store(true);
+    for (auto& t : pool) t.join();
+    throw;
+  }
   {
     const bool report = spec.progress && progress;
     std::unique_lock<std::mutex> lock(m);
-    while (done.load() < todo.size() && !interrupted()) {
+    while (done.load() < todo.size() && !interrupted() && !failed.load()) {
       cv.wait_for(lock, std::chrono::milliseconds(200));
       if (report) progress(done.load(), todo.size());
     }
   }
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   out.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.interrupted = interrupted();
   if (out.interrupted) {

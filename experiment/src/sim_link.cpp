@@ -1,5 +1,6 @@
 #include "rprime/experiment/sim_link.hpp"
 
+#include <new>
 #include <stdexcept>
 
 #include "rprime/sim/sim_hal.hpp"
@@ -79,6 +80,8 @@ std::unique_ptr<robot_link> make_sim_link(const sim::world& w, const sim::robot_
   std::unique_ptr<robot_link> link;
   try {
     link = std::make_unique<sim_link>(w, r, seed);
+  } catch (const std::bad_alloc&) {
+    throw;  // the program's entry point reports it
   } catch (const std::exception& e) {
     error = std::string("simulator: ") + e.what();
     return nullptr;

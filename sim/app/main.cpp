@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <new>
 #include <memory>
 #include <optional>
 #include <string>
@@ -208,6 +209,8 @@ int run(int argc, char** argv) {
   std::unique_ptr<sim::simulator> simulator;
   try {
     simulator = std::make_unique<sim::simulator>(w.value(), robot, o.seed);
+  } catch (const std::bad_alloc&) {
+    throw;  // main reports it
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rprime-sim: world '%s': %s\n", o.world.c_str(), e.what());
     return 1;
@@ -399,11 +402,16 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-// An exception nothing else handled (e.g. std::bad_alloc) ends the program
-// with a message and exit status 1, not std::terminate.
+// Running out of memory (a huge .map) or any exception nothing else
+// handled ends the program with a message and exit status 1, not
+// std::terminate.
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fputs("rprime-sim: out of memory: the world needs more memory than this machine gives it; try a smaller "
+               ".map (docs/WORLDS.md: memory per wall)\n",
+               stderr);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rprime-sim: %s\n", e.what());
   } catch (...) {

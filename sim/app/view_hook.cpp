@@ -11,7 +11,7 @@ int sim_view::start(const std::string& spec, const std::string& bind, const sim:
   view::server_config cfg;
   if (!view::parse_view_address(spec, bind, cfg, error)) return 2;
   server_ = std::make_unique<view::server>();
-  server_->serve_live(pub_, view::world_json(s).dump(), "sim");
+  server_->serve_live(pub_, view::world_json_text(s), "sim");
   if (!server_->start(cfg, error)) {
     error = "--view: " + error;
     server_.reset();

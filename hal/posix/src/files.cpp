@@ -65,44 +65,45 @@ void remove_stale_temps(const std::string& dir, const std::string& name) {
   ::closedir(d);
 }
 
-}  // namespace
+// A temporary file being written: closed and removed when it goes out of
+// scope (an error return, or an allocation that throws), unless kept.
+struct temp_file {
+  const char* name;  // outlives this
+  int fd;
+  bool kept = false;
+  temp_file(const char* n, int f) : name(n), fd(f) {}
+  temp_file(const temp_file&) = delete;
+  temp_file& operator=(const temp_file&) = delete;
+  ~temp_file() {
+    if (fd >= 0) ::close(fd);
+    if (!kept) ::unlink(name);
+  }
+};
 
-file_status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  return write_file_atomic(path, bytes.data(), bytes.size());
-}
-
-file_status write_file_atomic(const std::string& path, const std::uint8_t* bytes, std::size_t size) {
+// write_file_atomic's work, for any bytes.
+file_status write_atomic(const std::string& path, const void* data, std::size_t size) {
+  const char* bytes = static_cast<const char*>(data);
   if (path.empty()) return file_status::failure("cannot write: empty file name");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(temp_counter++);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) return failure_from_errno(os_error("cannot create", tmp));
-
-  auto fail = [&](const std::string& what, const std::string& name) {
-    file_status s = file_status::failure(os_error(what, name));
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    return s;
-  };
+  const std::string tmp_name = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(temp_counter++);
+  const int fd = ::open(tmp_name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return failure_from_errno(os_error("cannot create", tmp_name));
+  temp_file tmp(tmp_name.c_str(), fd);
   std::size_t done = 0;
   while (done < size) {
     const ssize_t n = ::write(fd, bytes + done, size - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      return fail("cannot write", tmp);
+      return file_status::failure(os_error("cannot write", tmp_name));
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) return fail("cannot fsync", tmp);
-  if (::close(fd) != 0) {
-    file_status s = file_status::failure(os_error("cannot close", tmp));
-    ::unlink(tmp.c_str());
-    return s;
+  if (::fsync(fd) != 0) return file_status::failure(os_error("cannot fsync", tmp_name));
+  tmp.fd = -1;
+  if (::close(fd) != 0) return file_status::failure(os_error("cannot close", tmp_name));
+  if (::rename(tmp_name.c_str(), path.c_str()) != 0) {
+    return file_status::failure(os_error("cannot rename " + tmp_name + " to", path));
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    file_status s = file_status::failure(os_error("cannot rename " + tmp + " to", path));
-    ::unlink(tmp.c_str());
-    return s;
-  }
+  tmp.kept = true;
   const std::string dir = dir_of(path);
   remove_stale_temps(dir, base_of(path));
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -111,6 +112,20 @@ file_status write_file_atomic(const std::string& path, const std::uint8_t* bytes
   const std::string sync_error = synced ? std::string{} : os_error("saved, but cannot fsync directory", dir);
   ::close(dfd);
   return synced ? file_status::success() : file_status::failure(sync_error);
+}
+
+}  // namespace
+
+file_status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  return write_atomic(path, bytes.data(), bytes.size());
+}
+
+file_status write_file_atomic(const std::string& path, std::string_view text) {
+  return write_atomic(path, text.data(), text.size());
+}
+
+file_status write_file_atomic(const std::string& path, const std::uint8_t* bytes, std::size_t size) {
+  return write_atomic(path, bytes, size);
 }
 
 file_status check_writable(const std::string& path) {

@@ -1,8 +1,9 @@
 // ARIA / MobileSim .map import: the LINES section and the RobotHome cairn.
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <string>
-#include <vector>
 
 #include "rprime/sim/loader.hpp"
 
@@ -15,16 +16,37 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::vector<std::string_view> tokens(std::string_view s) {
-  std::vector<std::string_view> out;
+// The first few blank-separated fields of a line, without allocating (a
+// map has millions of lines); `count` counts every field.
+struct fields {
+  static constexpr std::size_t kept = 5;
+  std::array<std::string_view, kept> t{};
+  std::size_t count = 0;
+  [[nodiscard]] std::size_t size() const { return count; }
+  [[nodiscard]] bool empty() const { return count == 0; }
+  std::string_view operator[](std::size_t i) const { return t[i]; }  // pre: i < min(size(), kept)
+};
+
+fields tokens(std::string_view s) {
+  fields out;
   std::size_t i = 0;
   while (i < s.size()) {
     while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
     const std::size_t start = i;
     while (i < s.size() && s[i] != ' ' && s[i] != '\t') ++i;
-    if (i > start) out.push_back(s.substr(start, i - start));
+    if (i > start) {
+      if (out.count < fields::kept) out.t[out.count] = s.substr(start, i - start);
+      ++out.count;
+    }
   }
   return out;
+}
+
+// How many segments LINES may hold: the header's NumLines when it gives
+// one no larger than the lines left in the text, else those lines.
+std::size_t lines_hint(std::size_t numlines, std::string_view rest) {
+  const auto left = static_cast<std::size_t>(std::count(rest.begin(), rest.end(), '\n')) + 1;
+  return numlines > 0 && numlines <= left ? numlines : left;
 }
 
 bool to_double(std::string_view t, double& out) {
@@ -65,6 +87,7 @@ load_result<world> parse_map(std::string_view text, std::string_view source) {
   section sec = section::header;
   std::uint32_t line_no = 0;
   bool intro = false;
+  std::size_t numlines = 0;  // the header's NumLines, 0 if none
   std::size_t pos = 0;
   while (pos <= text.size()) {
     const std::size_t nl = text.find('\n', pos);
@@ -85,6 +108,7 @@ load_result<world> parse_map(std::string_view text, std::string_view source) {
     // inside LINES it would silently drop the walls after it.
     if (is_section_name(line)) {
       sec = line == "LINES" ? section::lines : section::other_data;
+      if (sec == section::lines) w.reserve_segments(lines_hint(numlines, text.substr(std::min(pos, text.size()))));
       continue;
     }
     if (sec != section::lines && line.find(':') == std::string_view::npos &&
@@ -116,6 +140,12 @@ load_result<world> parse_map(std::string_view text, std::string_view source) {
     const std::size_t colon = line.find(':');
     if (colon == std::string_view::npos) continue;
     const std::string_view key = line.substr(0, colon);
+    if (key == "NumLines") {
+      const auto t = tokens(line.substr(colon + 1));
+      double n = 0;
+      if (t.size() == 1 && to_double(t[0], n) && n >= 1 && n < 1e9) numlines = static_cast<std::size_t>(n);
+      continue;
+    }
     if (key != "Cairn") continue;
     const auto t = tokens(line.substr(colon + 1));
     if (t.empty() || t[0] != "RobotHome") continue;

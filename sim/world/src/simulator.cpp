@@ -62,7 +62,7 @@ simulator::simulator(world w, robot_config r, std::uint64_t seed)
   if (!err.empty()) throw std::invalid_argument(err);
   sonar_ = resolve(world_, robot_);
   free_ = free_space(world_, robot_.radius_mm);
-  grid_ = spatial_grid(world_.edges(), world_.circles());
+  grid_ = spatial_grid(world_.shared_edges(), world_.circles());
   const double half = deg_to_rad(sonar_.cone_half_angle_deg);
   for (const sonar_pose& disc : robot_.sonars) {
     for (std::uint8_t k = 0; k < sonar_.rays; ++k) {

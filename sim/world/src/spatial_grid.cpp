@@ -35,14 +35,24 @@ inline double ray_segment_t(const ray& r, const segment& s) {
 }  // namespace
 
 spatial_grid::spatial_grid(std::vector<segment> edges, std::vector<circle> circles, double cell_mm)
+    : spatial_grid(std::make_shared<const std::vector<segment>>(std::move(edges)), std::move(circles), cell_mm) {}
+
+const std::vector<segment>& spatial_grid::edges() const {
+  static const std::vector<segment> none;
+  return edges_ ? *edges_ : none;
+}
+
+spatial_grid::spatial_grid(std::shared_ptr<const std::vector<segment>> edges, std::vector<circle> circles,
+                           double cell_mm)
     : edges_(std::move(edges)), circles_(std::move(circles)) {
-  if (edges_.empty() && circles_.empty()) return;
+  const std::vector<segment>& all = this->edges();
+  if (all.empty() && circles_.empty()) return;
   rect ext{{no_hit, no_hit}, {-no_hit, -no_hit}};
   auto grow = [&](vec2 p) {
     ext.min = {std::min(ext.min.x, p.x), std::min(ext.min.y, p.y)};
     ext.max = {std::max(ext.max.x, p.x), std::max(ext.max.y, p.y)};
   };
-  for (const segment& e : edges_) {
+  for (const segment& e : all) {
     grow(e.a);
     grow(e.b);
   }
@@ -59,8 +69,8 @@ spatial_grid::spatial_grid(std::vector<segment> edges, std::vector<circle> circl
   // Two passes: count per cell, then fill (CSR).
   std::vector<std::uint32_t> count(cell_count() + 1, 0);
   auto visit = [&](auto&& emit) {
-    for (std::size_t i = 0; i < edges_.size(); ++i) {
-      const segment& e = edges_[i];
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const segment& e = all[i];
       const rect bb{{std::min(e.a.x, e.b.x), std::min(e.a.y, e.b.y)}, {std::max(e.a.x, e.b.x), std::max(e.a.y, e.b.y)}};
       int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
       if (!cells_of(bb, x0, x1, y0, y1)) continue;
@@ -107,7 +117,7 @@ void spatial_grid::test_item(std::uint32_t item, const ray& r, double& best_t, s
   if ((item & circle_bit) != 0) {
     t = ray_circle(r, circles_[item & ~circle_bit]).distance;
   } else {
-    t = ray_segment_t(r, edges_[item]);
+    t = ray_segment_t(r, (*edges_)[item]);
   }
   if (t < best_t) {
     best_t = t;
@@ -117,7 +127,7 @@ void spatial_grid::test_item(std::uint32_t item, const ray& r, double& best_t, s
 
 ray_hit spatial_grid::brute_cast(const ray& r, double max_distance) const {
   ray_hit best;
-  for (const segment& e : edges_) {
+  for (const segment& e : edges()) {
     const ray_hit h = ray_segment(r, e);
     if (h.distance < best.distance) best = h;
   }
@@ -161,7 +171,7 @@ ray_hit spatial_grid::cast(const ray& r, double max_distance) const {
   }
   if (best_t > max_distance) return {};
   if ((best_item & circle_bit) != 0) return ray_circle(r, circles_[best_item & ~circle_bit]);
-  return ray_segment(r, edges_[best_item]);
+  return ray_segment(r, (*edges_)[best_item]);
 }
 
 }  // namespace rprime::sim

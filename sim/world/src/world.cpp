@@ -33,10 +33,35 @@ void corners(const box& b, vec2 out[4]) {
   out[3] = b.center - hx + hy;
 }
 
+const std::vector<segment>& world::edges() const {
+  static const std::vector<segment> none;
+  return edges_ ? *edges_ : none;
+}
+
+std::shared_ptr<const std::vector<segment>> world::shared_edges() const {
+  return edges_ ? edges_ : std::make_shared<std::vector<segment>>();
+}
+
+std::vector<segment>& world::own_edges() {
+  if (!edges_) {
+    edges_ = std::make_shared<std::vector<segment>>();
+  } else if (edges_.use_count() > 1) {
+    edges_ = std::make_shared<std::vector<segment>>(*edges_);
+  }
+  return *edges_;
+}
+
+void world::reserve_segments(std::size_t n) {
+  std::vector<segment>& e = own_edges();
+  e.reserve(e.size() + n);
+}
+
 status world::add_segment(const segment& s) {
   if (!finite(s.a) || !finite(s.b) || s.a == s.b) return status::invalid_argument;
-  segments_.push_back(s);
-  edges_.push_back(s);
+  std::vector<segment>& e = own_edges();
+  // Before the box edges: moves only those (four a box).
+  e.insert(e.begin() + static_cast<std::ptrdiff_t>(segment_count_), s);
+  ++segment_count_;
   return status::ok;
 }
 
@@ -48,7 +73,8 @@ status world::add_box(const box& b) {
   boxes_.push_back(b);
   vec2 c[4];
   corners(b, c);
-  for (int i = 0; i < 4; ++i) edges_.push_back({c[i], c[(i + 1) % 4]});
+  std::vector<segment>& e = own_edges();
+  for (int i = 0; i < 4; ++i) e.push_back({c[i], c[(i + 1) % 4]});
   return status::ok;
 }
 
@@ -96,7 +122,7 @@ rect world::bounds() const {
   if (bounds_) return *bounds_;
   rect r{};
   bool any = false;
-  for (const segment& e : edges_) {
+  for (const segment& e : edges()) {
     grow(r, any, e.a);
     grow(r, any, e.b);
   }
@@ -133,7 +159,7 @@ bool world::inside_solid(vec2 p) const {
 
 double world::static_clearance(vec2 p) const {
   double best = no_hit;
-  for (const segment& e : edges_) best = std::min(best, distance(p, e));
+  for (const segment& e : edges()) best = std::min(best, distance(p, e));
   for (const circle& c : circles_) best = std::min(best, std::fabs(length(p - c.center) - c.radius));
   return best;
 }

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <new>
 #include <numbers>
 #include <thread>
 
@@ -136,7 +137,9 @@ bool live_view::start(const view_options& o, const sim::world& w, const sim::rob
     if (!view::parse_view_address(o.view, o.bind, cfg, error)) return false;
     std::string world;
     try {
-      world = view::world_json(sim::simulator(w, r, 0)).dump();
+      world = view::world_json_text(sim::simulator(w, r, 0));
+    } catch (const std::bad_alloc&) {
+      throw;  // the program's entry point reports it
     } catch (const std::exception& ex) {
       error = std::string("--view: ") + ex.what();
       return false;

@@ -26,7 +26,9 @@ std::string plot_script() {
 }  // namespace
 
 std::string world_json(const sim::world& w) {
-  return view::world_json(w).dump() + "\n";  // the run folder's world.json: the live view's /world.json map
+  std::string text = view::world_json_text(w);  // the run folder's world.json: the live view's /world.json map
+  text += '\n';
+  return text;
 }
 
 void write_trajectory_csv(std::ostream& out, const std::string& arm, std::uint64_t seed,
@@ -55,7 +57,22 @@ file_status make_dir(const std::string& dir) {
 }
 
 file_status write_text(const std::string& dir, const std::string& name, const std::string& text) {
-  return write_file_atomic(dir + "/" + name, std::vector<std::uint8_t>(text.begin(), text.end()));
+  return write_file_atomic(dir + "/" + name, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
+}
+
+std::vector<std::string> write_outputs(const std::string& dir, const std::vector<output_file>& files,
+                                       std::vector<std::string>& errors) {
+  std::vector<std::string> written;
+  written.reserve(files.size());
+  for (const output_file& f : files) {
+    const file_status s = write_text(dir, f.name, f.text);
+    if (s.ok) {
+      written.push_back(dir + "/" + f.name);
+    } else {
+      errors.push_back(s.message);
+    }
+  }
+  return written;
 }
 
 bool run_plots(const std::string& dir, std::ostream& msg) {

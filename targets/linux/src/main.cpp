@@ -2,7 +2,9 @@
 // options.hpp for the command line, session.hpp for the loop).
 #include <cstdio>
 #include <ctime>
+#include <exception>
 #include <memory>
+#include <new>
 #include <string>
 
 #include "rprime/can/socketcan_port.hpp"
@@ -71,9 +73,7 @@ int run(session& s, const options& o) {
   return rc;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_program(int argc, char** argv) {
   options o;
   std::string err;
   if (parse_options(argc, argv, o, err) != status::ok) {
@@ -112,4 +112,19 @@ int main(int argc, char** argv) {
   }
   session s{port, clock, o.mode};
   return run(s, o);
+}
+
+}  // namespace
+
+// Running out of memory (or any exception nothing else handled) ends the
+// program with a message and exit status 1, not std::terminate.
+int main(int argc, char** argv) {
+  try {
+    return run_program(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fputs("rprime-linux: out of memory\n", stderr);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rprime-linux: %s\n", e.what());
+  }
+  return 1;
 }

@@ -94,21 +94,16 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   if (o.out.empty()) return exit_ok;
   std::ostringstream traj;
   write_eval_trajectory_csv(traj, points);
-  bool ok = true;
-  for (const auto& [name, text] : {std::pair<std::string, std::string>{"trajectory.csv", traj.str()},
-                                   {"world.json", world_json(w)},
-                                   {"summary.json", eval_summary_json(sum, o.table, w.name, o.link.seed, o.steps,
-                                                                      !o.end_when_stuck)}}) {
-    const file_status f = write_text(o.out, name, text);
-    if (f.ok) {
-      out << "  wrote: " << o.out << "/" << name << "\n";
-    } else {
-      ok = false;
-      err << "rprime: " << f.message << "\n";
-    }
-  }
-  if (ok) run_plots(o.out, out);
-  return ok ? exit_ok : exit_failure;
+  // Every text first, then the files (write_outputs).
+  std::vector<output_file> files;
+  files.push_back({"trajectory.csv", traj.str()});
+  files.push_back({"world.json", world_json(w)});
+  files.push_back({"summary.json", eval_summary_json(sum, o.table, w.name, o.link.seed, o.steps, !o.end_when_stuck)});
+  std::vector<std::string> errors;
+  for (const auto& f : write_outputs(o.out, files, errors)) out << "  wrote: " << f << "\n";
+  for (const auto& m : errors) err << "rprime: " << m << "\n";
+  if (errors.empty()) run_plots(o.out, out);
+  return errors.empty() ? exit_ok : exit_failure;
 }
 
 }  // namespace

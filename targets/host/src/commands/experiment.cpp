@@ -121,33 +121,27 @@ int write_experiment_outputs(const experiment_opts& o, const experiment_spec& sp
   std::ostringstream runs_csv, windows_csv;
   write_runs_csv(runs_csv, spec, res);
   write_windows_csv(windows_csv, spec, res);
-  std::vector<std::string> written;
-  bool ok = true;
-  auto put = [&](const std::string& name, const std::string& text) {
-    const file_status w = write_text(o.out, name, text);
-    if (w.ok) {
-      written.push_back(o.out + "/" + name);
-    } else {
-      ok = false;
-      err << "rprime: " << w.message << "\n";
-    }
-  };
-  put("runs.csv", runs_csv.str());
-  put("windows.csv", windows_csv.str());
-  put("summary.json", summary_json(spec, res));
+  // Every text first, then the files (write_outputs).
+  std::vector<output_file> files;
+  files.push_back({"runs.csv", runs_csv.str()});
+  files.push_back({"windows.csv", windows_csv.str()});
+  files.push_back({"summary.json", summary_json(spec, res)});
   const std::size_t traj_index = trajectory_run(spec);
   if (traj_index < res.outcomes.size()) {
     std::ostringstream t;
     write_trajectory_csv(t, arm_list(spec)[res.keys[traj_index].arm].name, res.keys[traj_index].seed,
                          res.outcomes[traj_index].trajectory);
-    put("trajectory.csv", t.str());
-    put("world.json", world_json(res.worlds[0]));
+    files.push_back({"trajectory.csv", t.str()});
+    files.push_back({"world.json", world_json(res.worlds[0])});
   }
+  std::vector<std::string> errors;
+  const std::vector<std::string> written = write_outputs(o.out, files, errors);
+  for (const auto& m : errors) err << "rprime: " << m << "\n";
   print_summary(out, spec, res);
   out << "\n" << runs << " runs in " << fixed(res.elapsed_s, 1) << " s\n";
   for (const auto& w : written) out << "wrote: " << w << "\n";
   if (!o.no_plot) run_plots(o.out, out);
-  return ok ? exit_ok : exit_failure;
+  return errors.empty() ? exit_ok : exit_failure;
 }
 
 // The sweep `o` describes, checked. Returns false with `problem` (a usage

@@ -100,6 +100,10 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   std::string e;
   auto link = open_robot_link(o.link, e);
   if (!link) return usage(err, e);
+  // world.json is made before the run: a map too large for this machine's
+  // memory stops here, before anything is learned or written.
+  std::string world_text;
+  if (link->simulator() != nullptr) world_text = world_json(link->simulator()->get_world());
   std::unique_ptr<csv_log_sink> log;
   if (!open_log(o.log, log, e)) return usage(err, e);
   out << "rprime train: " << core::to_string(ac.algo) << " on " << link->describe() << ", seed " << o.link.seed
@@ -183,22 +187,14 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
     write_windows_header(w);
     write_windows_rows(w, c.label(), core::to_string(ac.algo), o.link.seed, metrics.windows());
   }
-  std::vector<std::string> written;
-  auto put = [&](const std::string& name, const std::string& text) {
-    const file_status w = write_text(o.out, name, text);
-    if (w.ok) {
-      written.push_back(o.out + "/" + name);
-    } else {
-      err << "rprime: " << w.message << "\n";
-      lost_output = true;
-    }
-  };
-  put("windows.csv", windows.str());
+  // Every text first, then the files (write_outputs).
+  std::vector<output_file> outputs;
+  outputs.push_back({"windows.csv", windows.str()});
   if (truth) {
     std::ostringstream t;
     write_trajectory_csv(t, core::to_string(ac.algo), o.link.seed, traj.points);
-    put("trajectory.csv", t.str());
-    put("world.json", world_json(link->simulator()->get_world()));
+    outputs.push_back({"trajectory.csv", t.str()});
+    outputs.push_back({"world.json", std::move(world_text)});
   }
   nlohmann::ordered_json j;
   j["schema"] = "rprime-train/1";
@@ -225,8 +221,11 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   j["final_rho"] = ctrl->rho_double();
   j["table"] = o.save;
   j["table_crc"] = hex32(ctrl->table_crc());
-  put("summary.json", j.dump(2) + "\n");
-  for (const auto& w : written) out << "  wrote: " << w << "\n";
+  outputs.push_back({"summary.json", j.dump(2) + "\n"});
+  std::vector<std::string> errors;
+  for (const auto& w : write_outputs(o.out, outputs, errors)) out << "  wrote: " << w << "\n";
+  for (const auto& m : errors) err << "rprime: " << m << "\n";
+  if (!errors.empty()) lost_output = true;
   if (!o.no_plot) run_plots(o.out, out);
   return lost_output ? exit_failure : exit_ok;
 }

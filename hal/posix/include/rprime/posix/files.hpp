@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -41,6 +42,8 @@ struct [[nodiscard]] file_status {
 file_status write_file_atomic(const std::string& path, const std::uint8_t* bytes, std::size_t size);
 /// write_file_atomic(path, bytes.data(), bytes.size()).
 file_status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
+/// The same for a text, written as it is (no copy of it is made).
+file_status write_file_atomic(const std::string& path, std::string_view text);
 
 /// Checks, before a long run, that write_file_atomic(path, ...) can succeed:
 /// `path` is not a directory (nor another non-regular file), and a

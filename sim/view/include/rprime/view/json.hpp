@@ -30,4 +30,11 @@ nlohmann::ordered_json world_json(const sim::world& w);
 // cone_half_angle_deg, max_range_mm, sonars: [[x_mm, y_mm, theta_deg]...]}.
 nlohmann::ordered_json world_json(const sim::simulator& s);
 
+// world_json(w).dump(), made without the document: a map's millions of
+// segments cost their text only (about 20 bytes each), in one string of
+// exactly its size.
+std::string world_json_text(const sim::world& w);
+// world_json(s).dump(), the same way.
+std::string world_json_text(const sim::simulator& s);
+
 }  // namespace rprime::view

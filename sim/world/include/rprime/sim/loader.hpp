@@ -52,7 +52,7 @@ class [[nodiscard]] load_result {
 // are not regular files (FIFOs, devices such as /dev/zero), are refused
 // with a load_error before anything is parsed.
 inline constexpr std::uintmax_t max_toml_bytes = std::uintmax_t{4} << 20;  // world and robot TOML files
-inline constexpr std::uintmax_t max_map_bytes = std::uintmax_t{16} << 20;  // ARIA .map files (about 2 M lines)
+inline constexpr std::uintmax_t max_map_bytes = std::uintmax_t{64} << 20;  // ARIA .map files (up to 8.4 M walls)
 
 // What a world file may make the loader read.
 struct load_options {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "rprime/sim/geometry.hpp"
@@ -18,8 +19,12 @@ class spatial_grid {
   static constexpr std::uint32_t circle_bit = 0x80000000u;
 
   spatial_grid() = default;
-  // Copies the shapes. Covers their extent (grown by one cell) with cells
-  // of about `cell_mm`, coarsened so there are at most ~65k cells.
+  // Shares the edges (a world's shared_edges(): no copy) and copies the
+  // circles. Covers their extent (grown by one cell) with cells of about
+  // `cell_mm`, coarsened so there are at most ~65k cells.
+  spatial_grid(std::shared_ptr<const std::vector<segment>> edges, std::vector<circle> circles,
+               double cell_mm = 500.0);
+  // The same, taking the edges.
   spatial_grid(std::vector<segment> edges, std::vector<circle> circles, double cell_mm = 500.0);
 
   // The nearest static hit along `r` within max_distance (no_hit beyond).
@@ -41,7 +46,7 @@ class spatial_grid {
   }
 
   // The edges, as given.
-  [[nodiscard]] const std::vector<segment>& edges() const { return edges_; }
+  [[nodiscard]] const std::vector<segment>& edges() const;
   // The circles, as given.
   [[nodiscard]] const std::vector<circle>& circles() const { return circles_; }
   // Cell edge, mm.
@@ -54,7 +59,7 @@ class spatial_grid {
   ray_hit brute_cast(const ray& r, double max_distance) const;
   void test_item(std::uint32_t item, const ray& r, double& best_t, std::uint32_t& best_item) const;
 
-  std::vector<segment> edges_;
+  std::shared_ptr<const std::vector<segment>> edges_;  // null: none
   std::vector<circle> circles_;
   vec2 origin_;
   double cell_ = 500.0;

@@ -1,11 +1,16 @@
 // The static 2D world (walls, boxes, pillars) and the specification of its
 // dynamic obstacles (people). Units: mm, radians in memory (degrees only in
 // files). A world is a value: build it once (loader or add_*), then hand a
-// copy to a simulator. Not thread-safe to mutate while a simulator reads it;
-// the simulator keeps its own copy.
+// copy to a simulator. Copies share the edges (a map's millions of walls
+// are stored once) until one of them adds geometry, which then copies them
+// first. Not thread-safe to mutate while another thread copies or reads
+// the same world object; copies may be read from any thread.
 #pragma once
 
+#include <cstddef>
+#include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -80,8 +85,12 @@ class world {
   // Returns: ok; invalid_argument if min > max.
   status set_bounds(const rect& r);
 
+  // Reserves room for `n` more segments (a loader that knows the count
+  // avoids regrowing a large vector).
+  void reserve_segments(std::size_t n);
+
   // Segments, in the order added.
-  [[nodiscard]] const std::vector<segment>& segments() const { return segments_; }
+  [[nodiscard]] std::span<const segment> segments() const { return {edges().data(), segment_count_}; }
   // Boxes, in the order added.
   [[nodiscard]] const std::vector<box>& boxes() const { return boxes_; }
   // Static circles, in the order added.
@@ -89,9 +98,11 @@ class world {
   // People, in the order added.
   [[nodiscard]] const std::vector<dynamic_obstacle>& dynamics() const { return dynamics_; }
 
-  // Every straight edge, in the order added: each segment, and each box's
-  // four edges.
-  [[nodiscard]] const std::vector<segment>& edges() const { return edges_; }
+  // Every straight edge: the segments in the order added, then each box's
+  // four edges, boxes in the order added.
+  [[nodiscard]] const std::vector<segment>& edges() const;
+  // The same storage, shared (what a spatial_grid indexes without a copy).
+  [[nodiscard]] std::shared_ptr<const std::vector<segment>> shared_edges() const;
 
   // The explicit bounds, or the extent of all static and dynamic geometry;
   // an empty world has {{0,0},{0,0}}.
@@ -108,11 +119,13 @@ class world {
   [[nodiscard]] double static_clearance(vec2 p) const;
 
  private:
-  std::vector<segment> segments_;
+  std::vector<segment>& own_edges();  // edges_ unshared (copied first if shared), for adding
+
   std::vector<box> boxes_;
   std::vector<circle> circles_;
   std::vector<dynamic_obstacle> dynamics_;
-  std::vector<segment> edges_;
+  std::shared_ptr<std::vector<segment>> edges_;  // segments, then box edges; shared by copies; null: none
+  std::size_t segment_count_ = 0;                // edges_[0 .. segment_count_) are the segments
   std::optional<rect> bounds_;
 };
 

@@ -27,6 +27,20 @@ void write_trajectory_csv(std::ostream& out, const std::string& arm, std::uint64
 // Writes `text` to dir/name atomically. Returns the status (message names the file).
 file_status write_text(const std::string& dir, const std::string& name, const std::string& text);
 
+// One file of a run folder, its text made before anything is written.
+struct output_file {
+  std::string name;  // in the folder
+  std::string text;  // the whole file
+};
+
+// Writes each file to dir/name (write_text). A command makes every text
+// first and then calls this, so running out of memory while making them
+// leaves no file of the set written; an I/O failure loses only that file.
+// Returns: the paths written; `errors` gets one message per file that
+// could not be written.
+std::vector<std::string> write_outputs(const std::string& dir, const std::vector<output_file>& files,
+                                       std::vector<std::string>& errors);
+
 // Creates `dir` (and parents). Returns a failure naming it if impossible.
 file_status make_dir(const std::string& dir);
 
