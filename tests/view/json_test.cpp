@@ -116,3 +116,35 @@ TEST_CASE("the live world.json is the run folder's format plus the robot") {
   const auto plain = view::world_json(s.get_world());
   CHECK_FALSE(plain.contains("robot"));
 }
+
+TEST_CASE("world_json_text writes the same bytes as world_json's document") {
+  sim::world w = square_room();
+  w.name = "a \"quoted\" room";  // escaped as the document escapes it
+  REQUIRE(w.add_box({{2000, 2000}, {300, 200}, 0.5}) == status::ok);
+  REQUIRE(w.add_segment({{100.25, -3e-7}, {1e8, 12345.678}}) == status::ok);  // after a box: still a segment
+  sim::dynamic_obstacle d;
+  d.waypoints = {{500, 500}, {1500, 500}};
+  REQUIRE(w.add_dynamic(d) == status::ok);
+  CHECK(view::world_json_text(w) == view::world_json(w).dump());
+  const sim::simulator s(w, sim::robot_config{}, 1);
+  CHECK(view::world_json_text(s) == view::world_json(s).dump());
+  CHECK(view::world_json_text(sim::world{}) == view::world_json(sim::world{}).dump());
+  REQUIRE(w.segments().size() == 5);
+  CHECK(w.segments()[4].b == sim::vec2{1e8, 12345.678});
+  CHECK(w.edges().size() == 5 + 4);  // the segments, then the box's four edges
+}
+
+TEST_CASE("copies of a world share its walls until one of them adds one") {
+  sim::world w = square_room();
+  const sim::simulator s(w, sim::robot_config{}, 1);
+  sim::world copy = w;
+  CHECK(copy.shared_edges() == w.shared_edges());  // one storage
+  REQUIRE(copy.add_segment({{100, 100}, {200, 200}}) == status::ok);
+  CHECK(copy.segments().size() == 5);
+  CHECK(w.segments().size() == 4);
+  CHECK(s.get_world().segments().size() == 4);
+  REQUIRE(w.add_box({{2000, 2000}, {300, 200}, 0.0}) == status::ok);
+  CHECK(w.edges().size() == 8);
+  CHECK(s.get_world().edges().size() == 4);  // the simulator's walls did not move
+  CHECK(copy.edges().size() == 5);
+}

@@ -174,7 +174,8 @@ nlohmann::ordered_json world_json(const sim::world& w) {
   json segs = json::array();
   for (const auto& s : w.segments()) segs.push_back({s.a.x, s.a.y, s.b.x, s.b.y});
   j["segments"] = segs;
-  for (auto& [key, value] : world_tail(w).items()) j[key] = value;
+  const json tail = world_tail(w);
+  for (const auto& [key, value] : tail.items()) j[key] = value;
   return j;
 }
 
