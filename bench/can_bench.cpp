@@ -3,7 +3,7 @@
 // tests/vcan/bench-vcan), the SocketCAN port on vcan0:
 //   BM_vcan_frames            frames/s from one socket to another through the kernel
 //   BM_vcan_sensor_to_motor   a robot thread sends a sensor set; the real
-//                             controller (robot_link + control loop + R'
+//                             controller (can::robot + control loop + R'
 //                             step) answers with a motor_cmd. Latency from
 //                             the last sensor frame sent to the motor frame
 //                             received: median and p99 (us) as counters.
@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "rprime/can/robot_link.hpp"
+#include "rprime/can/robot.hpp"
 #include "rprime/can/sensor_assembler.hpp"
 #include "rprime/can/socketcan_port.hpp"
 #include "rprime/control/loop.hpp"
@@ -129,7 +129,7 @@ void BM_vcan_sensor_to_motor(benchmark::State& st) {
   socketcan_port robot, ctrl_port;
   if (!open_or_skip(st, robot, node::robot) || !open_or_skip(st, ctrl_port, node::controller)) return;
   posix::steady_clock clock;
-  robot_link link(ctrl_port, clock);
+  can::robot link(ctrl_port, clock);
   core::paper_controller ctrl;
   control::loop<core::paper_controller> loop(ctrl, link.sonar(), link.bump(), link.motor(), clock);
   std::atomic<bool> done{false};

@@ -115,7 +115,7 @@ void sip_to_motion_latency_pty(benchmark::State& state) {
   }
   psos::robot bot(port, clock);
   core::paper_controller ctrl;
-  control::loop<core::paper_controller> loop(ctrl, bot.sonars(), bot.bumper(), bot.motors(), clock);
+  control::loop<core::paper_controller> loop(ctrl, bot.sonar(), bot.bump(), bot.motor(), clock);
   std::atomic<bool> stop{false};
   std::thread controller([&] {
     bot.link().start();

@@ -94,7 +94,7 @@ status loop_base::begin_tick() {
 
 status loop_base::finish_tick(action a) {
   last_.step = agent_->last();
-  const status s = motor_->drive(a);
+  const status s = motor_->set_velocity(config_.actions.of(a));
   if (s != status::ok) {
     ++counters_.drive_failures;
     fail(s);

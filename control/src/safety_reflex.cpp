@@ -10,9 +10,7 @@ safety_reflex::safety_reflex(hal::sonar& s, hal::bump& b, hal::motor& m, const h
       config_(cfg),
       sonar_(*this),
       bump_(*this),
-      motor_(*this) {
-  motor_.set_profile(m.profile());
-}
+      motor_(*this) {}
 
 std::uint16_t safety_reflex::front_mm() const { return nearest_mm(config_.front_mask); }
 
@@ -79,11 +77,11 @@ status safety_reflex::motor_gate::do_set_velocity(hal::velocity cmd) {
       ++r.counters_.overrides;
       ++r.counters_.escape_spins;
       r.override_pending_ = true;
-      cmd = r.escape_ > 0 ? profile().spin_left : profile().spin_right;
+      cmd = r.escape_ > 0 ? r.config_.actions.spin_left : r.config_.actions.spin_right;
     } else {
       ++r.counters_.overrides;
       r.override_pending_ = true;
-      cmd = r.config_.replace_with_backward ? profile().backward : r.config_.replacement;
+      cmd = r.config_.replace_with_backward ? r.config_.actions.backward : r.config_.replacement;
     }
   }
   return r.real_motor_->set_velocity(cmd);

@@ -8,6 +8,11 @@ namespace {
 
 action ask_teacher(void* ctx, const observation& obs) { return static_cast<action_source*>(ctx)->next(obs); }
 
+control::loop_config with_actions(control::loop_config cfg, const robot_link& link) {
+  cfg.actions = link.actions();
+  return cfg;
+}
+
 }  // namespace
 
 const char* to_string(phase p) {
@@ -34,7 +39,7 @@ const char* to_string(stop_reason r) {
 session::session(robot_link& link, controller& ctrl, control::loop_config cfg, std::uint32_t max_failed_periods)
     : link_(&link),
       ctrl_(&ctrl),
-      loop_(ctrl, link.sonar(), link.bump(), link.motor(), link.clock(), cfg),
+      loop_(ctrl, link.sonar(), link.bump(), link.motor(), link.clock(), with_actions(cfg, link)),
       max_failed_(max_failed_periods) {}
 
 phase_result session::run(phase ph, std::uint64_t steps, step_sink* sink, action_source* teacher) {

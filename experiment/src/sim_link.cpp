@@ -11,9 +11,7 @@ namespace {
 class sim_link final : public robot_link {
  public:
   sim_link(const sim::world& w, const sim::robot_config& r, std::uint64_t seed)
-      : sim_(w, r, seed), hal_(sim_) {
-    hal_.motor().set_profile(r.actions);
-  }
+      : sim_(w, r, seed), hal_(sim_) {}
   ~sim_link() override { close(); }
   sim_link(const sim_link&) = delete;  // owns a descriptor
   sim_link& operator=(const sim_link&) = delete;
@@ -22,15 +20,16 @@ class sim_link final : public robot_link {
   hal::motor& motor() override { return hal_.motor(); }
   hal::bump& bump() override { return hal_.bump(); }
   const hal::clock& clock() const override { return hal_.clock(); }
+  control::action_profile actions() const override { return sim_.robot().actions; }
 
   status next_period() override {
     if (closed_) return status::link_down;
-    hal_.tick();
+    (void)hal_.poll();  // in-process: the next period, always a new cycle
     return status::ok;
   }
   void close() override {
     if (closed_) return;
-    (void)hal_.motor().stop();
+    (void)hal_.close();
     closed_ = true;
   }
   std::string describe() const override {

@@ -1,4 +1,4 @@
-// Fuzz target: the controller's CAN link (hal/can robot_link: decoder,
+// Fuzz target: the controller's CAN link (hal/can robot: decoder,
 // assembler, link supervision, HAL faces) on a fake port, fed the script
 // of fuzz_util.hpp; a bytes record holds 12-byte frame records
 // (can_record.hpp) that arrive before the next poll. Actions (0xF0 + n):
@@ -9,7 +9,7 @@
 //   4 the port's poll fails with bus_error / works again (toggles)
 //   5 the port's send fails with bus_error / works again (toggles)
 //   6 wait_sensors(argument ms)
-//   7+ poll() only
+//   7+ receive() only
 // Checks beyond "no crash": every frame the link sends decodes; motor
 // commands stay within 400 mm/s and 100 deg/s and go out only while the
 // link is up; a link loss sends a stop (link_lost) and a zero motor_cmd;
@@ -22,7 +22,7 @@
 #include "fakes/fake_hal.hpp"
 #include "fuzz_util.hpp"
 #include "rprime/can/messages.hpp"
-#include "rprime/can/robot_link.hpp"
+#include "rprime/can/robot.hpp"
 
 namespace {
 
@@ -63,7 +63,7 @@ struct sent_watch {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fakes::manual_clock clock(100);
   fakes::fake_can_port port;
-  can::robot_link link(port, clock);
+  can::robot link(port, clock);
   sent_watch sent;
   fuzz::script s(data, size);
   for (;;) {
@@ -77,11 +77,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (std::size_t off = 0; off + fuzz::can_record_size <= r.size; off += fuzz::can_record_size) {
           port.incoming.push_back(fuzz::can_record(r.data + off));
         }
-        (void)link.poll();
+        (void)link.receive();
         break;
       case fuzz::script::kind::advance:
         clock.advance(r.advance_ms);
-        (void)link.poll();
+        (void)link.receive();
         break;
       case fuzz::script::kind::action:
         switch (r.action) {
@@ -130,7 +130,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             break;
           }
           default:
-            (void)link.poll();
+            (void)link.receive();
             break;
         }
         break;

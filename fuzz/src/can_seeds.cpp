@@ -1,6 +1,6 @@
 // Writes seed inputs for the CAN fuzz targets from a real exchange: the
 // simulator as a CAN robot (sim::can_robot) and the controller's link
-// (can::robot_link) on two fake ports, frames shuttled between them in
+// (can::robot) on two fake ports, frames shuttled between them in
 // lock-step, 100 ms per cycle, the controller driving a scripted pattern.
 //   can_seeds OUT_DIR   writes OUT_DIR/{can_link,can_frames,can_robot}/*
 // Run by fuzz/tools/make_corpus.py; the seeds are checked in.
@@ -13,7 +13,7 @@
 
 #include "can_record.hpp"
 #include "fakes/fake_hal.hpp"
-#include "rprime/can/robot_link.hpp"
+#include "rprime/can/robot.hpp"
 #include "rprime/sim/can_robot.hpp"
 #include "rprime/sim/simulator.hpp"
 #include "sim_room.hpp"
@@ -52,7 +52,7 @@ void exchange(int cycles, bool drop_some, std::vector<std::uint8_t>& link_script
   sim::can_robot_config rc;
   rc.pacing = sim::can_pacing::lockstep;
   sim::can_robot robot(s, robot_port, clock, rc);
-  can::robot_link link(ctl_port, clock);
+  can::robot link(ctl_port, clock);
   (void)robot.start();
   std::size_t n = 0;  // robot frames so far (drop_some drops every 11th)
   for (int k = 0; k < cycles; ++k) {
@@ -69,7 +69,7 @@ void exchange(int cycles, bool drop_some, std::vector<std::uint8_t>& link_script
       link_script.push_back(static_cast<std::uint8_t>(chunk.size() - 1));
       link_script.insert(link_script.end(), chunk.begin(), chunk.end());
     }
-    (void)link.poll();
+    (void)link.receive();
     const std::int16_t v = k < cycles / 2 ? 250 : 0;
     const std::int16_t w = k < cycles / 2 ? 0 : 60;
     link_script.push_back(0xF0);  // set_velocity(v, w)

@@ -94,7 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             const auto v = static_cast<std::int16_t>(s.u16());
             const auto w = static_cast<std::int16_t>(s.u16());
             const std::size_t before = stream.sent.size();
-            const status st = bot.motors().set_velocity({v, w});
+            const status st = bot.motor().set_velocity({v, w});
             check(was_connected || st == status::link_down, "motor accepted a command while not connected");
             if (st == status::link_down) check(stream.sent.size() == before, "motor wrote bytes while not connected");
             expect_motion_ok = was_connected;
@@ -103,7 +103,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           case 1: {
             const bool was_connected = c.connected();
             const std::size_t before = stream.sent.size();
-            const status st = bot.motors().stop();
+            const status st = bot.motor().stop();
             if (!was_connected) {
               check(st == status::link_down && stream.sent.size() == before, "stop() wrote bytes while not connected");
             }
@@ -126,7 +126,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             break;
           }
           case 5: {
-            hal::sonar& son = bot.sonars();
+            hal::sonar& son = bot.sonar();
             for (std::uint8_t d = 0; d < son.channel_count(); ++d) {
               const result<hal::sonar_reading> rd = son.read(d);
               check(c.connected() == (rd.error() != status::link_down), "sonar read and link state disagree");
@@ -135,7 +135,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
               }
             }
             check(son.read(son.channel_count()).error() == status::out_of_range, "sonar read past the last disc");
-            const result<hal::bump_state> b = bot.bumper().read();
+            const result<hal::bump_state> b = bot.bump().read();
             check(c.connected() == b.ok(), "bump read and link state disagree");
             break;
           }

@@ -1,9 +1,9 @@
 # rprime::can: the CAN message set, its codec, the sensor-set assembler and
-# the controller's HAL backend (robot_link). Portable and freestanding: it
+# the controller's HAL backend (can::robot). Portable and freestanding: it
 # builds for Cortex-M0 too (the Cortex-M0 check test compiles every source
 # with -fno-exceptions -fno-rtti).
 rprime_add_library(rprime_can ALIAS can FREESTANDING
-  SOURCES src/messages.cpp src/sensor_assembler.cpp src/robot_link.cpp
+  SOURCES src/messages.cpp src/sensor_assembler.cpp src/robot.cpp
   PUBLIC rprime::hal)
 
 if(RPRIME_BARE_METAL)

@@ -17,7 +17,7 @@ rprime_add_library(rprime_sim_world ALIAS sim
     src/load_robot.cpp
     src/search.cpp
     src/spatial_grid.cpp
-  PUBLIC rprime::core rprime::hal
+  PUBLIC rprime::core rprime::hal rprime::control
   PRIVATE tomlplusplus::tomlplusplus rprime::posix)
 # find_world()/find_robot() look in <prefix>/share/rprime/{worlds,robots}
 # of the running executable (posix::data_dir()); the build tree mirrors

@@ -1,10 +1,10 @@
 // The simulator as a CAN robot, on fake ports and a manual clock: what it
 // publishes, what it executes, its watchdog and pacing, bad input, and the
-// controller loop driving it through robot_link for 200+ steps.
+// controller loop driving it through can::robot for 200+ steps.
 #include <catch2/catch.hpp>
 
 #include "fakes/fake_hal.hpp"
-#include "rprime/can/robot_link.hpp"
+#include "rprime/can/robot.hpp"
 #include "rprime/control/loop.hpp"
 #include "rprime/core/controller.hpp"
 #include "rprime/sim/can_robot.hpp"
@@ -198,14 +198,14 @@ TEST_CASE("port errors are reported, and the robot keeps its watchdog") {
   CHECK(r.robot.stats().tx_failures == 5);
 }
 
-TEST_CASE("the controller loop drives the CAN robot through robot_link for 250 steps") {
+TEST_CASE("the controller loop drives the CAN robot through can::robot for 250 steps") {
   // One manual clock for both ends; the "bus" moves frames between the fakes.
   fakes::manual_clock clock{0};
   fakes::fake_can_port robot_port;
   fakes::fake_can_port ctrl_port;
   sim::simulator sim = make_sim(3);
   sim::can_robot robot(sim, robot_port, clock);
-  robot_link link(ctrl_port, clock);
+  can::robot link(ctrl_port, clock);
   core::paper_controller ctrl;
   control::loop<core::paper_controller> loop(ctrl, link.sonar(), link.bump(), link.motor(), clock);
   auto carry = [](fakes::fake_can_port& from, fakes::fake_can_port& to) {

@@ -8,7 +8,7 @@
 
 #include "can_test_util.hpp"
 #include "fakes/fake_hal.hpp"
-#include "rprime/can/robot_link.hpp"
+#include "rprime/can/robot.hpp"
 
 using namespace rprime;
 using namespace rprime::can;
@@ -18,7 +18,7 @@ namespace {
 struct rig {
   fakes::manual_clock clock{1000};
   fakes::fake_can_port port;
-  robot_link link{port, clock};
+  can::robot link{port, clock};
 
   void deliver(std::uint8_t cycle) {
     for (const auto& f : test::cycle_frames(cycle)) port.incoming.push_back(f);
@@ -43,11 +43,11 @@ struct rig {
 
 TEST_CASE("before any sensor set the link is down and nothing drives") {
   rig r;
-  CHECK(r.link.poll() == status::ok);
+  CHECK(r.link.receive() == status::ok);
   CHECK_FALSE(r.link.link_up());
   CHECK(r.link.sonar().read(0).error() == status::link_down);
   CHECK(r.link.bump().read().error() == status::link_down);
-  CHECK(r.link.motor().drive(action::forward) == status::link_down);
+  CHECK(r.link.motor().set_velocity({250, 0}) == status::link_down);
   CHECK(r.motor_frames().empty());
   CHECK(r.link.sonar().channel_count() == 7);
   CHECK(r.link.sonar().read(7).error() == status::out_of_range);
@@ -60,7 +60,7 @@ TEST_CASE("a complete set brings the link up with its readings and their age") {
   c.valid_mask = 0b1110111;
   c.bump_left = true;
   r.deliver(c);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   CHECK(r.link.link_up());
   CHECK(r.link.stats().sensor_sets == 1);
   CHECK(r.link.stats().link_ups == 1);
@@ -78,11 +78,11 @@ TEST_CASE("a complete set brings the link up with its readings and their age") {
   CHECK_FALSE(b.value().right);
 }
 
-TEST_CASE("drive() sends a clamped velocity motor_cmd answering the latest cycle") {
+TEST_CASE("set_velocity() sends a clamped velocity motor_cmd answering the latest cycle") {
   rig r;
   r.deliver(17);
-  REQUIRE(r.link.poll() == status::ok);
-  REQUIRE(r.link.motor().drive(action::spin_left) == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
+  REQUIRE(r.link.motor().set_velocity({0, 60}) == status::ok);
   REQUIRE(r.link.motor().set_velocity({900, -250}) == status::ok);  // beyond Pioneer 1 limits
   const auto m = r.motor_frames();
   REQUIRE(m.size() == 2);
@@ -103,13 +103,13 @@ TEST_CASE("drive() sends a clamped velocity motor_cmd answering the latest cycle
 TEST_CASE("no sensor set for 300 ms: link down, stop and zero velocity sent once") {
   rig r;
   r.deliver(1);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   r.clock.advance(299);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   CHECK(r.link.link_up());
   CHECK(r.stop_frames().empty());
   r.clock.advance(1);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   CHECK_FALSE(r.link.link_up());
   CHECK(r.link.stats().link_losses == 1);
   const auto stops = r.stop_frames();
@@ -122,9 +122,9 @@ TEST_CASE("no sensor set for 300 ms: link down, stop and zero velocity sent once
   // Reads now fail and driving sends nothing.
   CHECK(r.link.sonar().read(0).error() == status::link_down);
   CHECK(r.link.bump().read().error() == status::link_down);
-  CHECK(r.link.motor().drive(action::forward) == status::link_down);
+  CHECK(r.link.motor().set_velocity({250, 0}) == status::link_down);
   r.clock.advance(500);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   CHECK(r.stop_frames().size() == 1);
   CHECK(r.motor_frames().size() == 1);
   // motor.stop() is always attempted.
@@ -135,31 +135,31 @@ TEST_CASE("no sensor set for 300 ms: link down, stop and zero velocity sent once
   for (std::uint8_t c = 0; c < 3; ++c) {
     r.clock.advance(100);
     r.deliver(c);
-    REQUIRE(r.link.poll() == status::ok);
+    REQUIRE(r.link.receive() == status::ok);
     CHECK(r.link.link_up() == (c == 2));
   }
   CHECK(r.link.stats().link_ups == 2);
-  CHECK(r.link.motor().drive(action::forward) == status::ok);
+  CHECK(r.link.motor().set_velocity({250, 0}) == status::ok);
 }
 
 TEST_CASE("after a link loss, a robot re-sending one old set never drives again") {
   rig r;
   for (std::uint8_t c = 160; c <= 163; ++c) {
     r.deliver(c);
-    REQUIRE(r.link.poll() == status::ok);
+    REQUIRE(r.link.receive() == status::ok);
     r.clock.advance(100);
   }
   REQUIRE(r.link.link_up());
   const std::size_t before = r.motor_frames().size();
   for (int loss = 0; loss < 4; ++loss) {
     r.clock.advance(300);  // silent: the link is lost
-    REQUIRE(r.link.poll() == status::ok);
+    REQUIRE(r.link.receive() == status::ok);
     CHECK_FALSE(r.link.link_up());
     for (int k = 0; k < 5; ++k) {  // then the same cycle 163, again and again
       r.deliver(163);
-      REQUIRE(r.link.poll() == status::ok);
+      REQUIRE(r.link.receive() == status::ok);
       CHECK_FALSE(r.link.link_up());
-      CHECK(r.link.motor().drive(action::forward) == status::link_down);
+      CHECK(r.link.motor().set_velocity({250, 0}) == status::link_down);
       r.clock.advance(50);
     }
   }
@@ -173,22 +173,22 @@ TEST_CASE("after a link loss, a frame from a future cycle neither blinds the lin
   rig r;
   for (std::uint8_t c = 1; c <= 5; ++c) {
     r.deliver(c);
-    REQUIRE(r.link.poll() == status::ok);
+    REQUIRE(r.link.receive() == status::ok);
     r.clock.advance(100);
   }
   r.clock.advance(300);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   REQUIRE_FALSE(r.link.link_up());
   test::cycle_data ghost;
   ghost.cycle = 5 + 30;
   ghost.range_mm = {1111, 2222, 3333, 3000, 3000, 3000, 3000};
   r.port.incoming.push_back(test::cycle_frames(ghost)[0]);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   int up_after = -1;
   for (std::uint8_t c = 6; c < 6 + 35; ++c) {
     r.clock.advance(100);
     r.deliver(c);
-    REQUIRE(r.link.poll() == status::ok);
+    REQUIRE(r.link.receive() == status::ok);
     if (r.link.link_up() && up_after < 0) up_after = c - 5;
     if (r.link.link_up()) {
       CHECK(r.link.sonar().read(0).value().range_mm == 1000);
@@ -222,7 +222,7 @@ TEST_CASE("sonar readings outside the sensor's 200..5000 mm are bad values: the 
     const std::uint32_t bad = r.link.stats().rx.bad_value;
     for (const auto& f : frames) r.port.incoming.push_back(f);
     r.port.incoming.push_back(test::cycle_frames(1)[3]);  // its bump frame
-    REQUIRE(r.link.poll() == status::ok);
+    REQUIRE(r.link.receive() == status::ok);
     CHECK(r.link.stats().rx.bad_value == bad + 3);
     CHECK_FALSE(r.link.link_up());
     CHECK(r.link.stats().sensor_sets == 0);
@@ -233,7 +233,7 @@ TEST_CASE("sonar readings outside the sensor's 200..5000 mm are bad values: the 
   quiet.range_mm.fill(0);
   quiet.valid_mask = 0;
   r.deliver(quiet);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   CHECK(r.link.link_up());
   CHECK_FALSE(r.link.sonar().read(3).value().valid);
 }
@@ -241,7 +241,7 @@ TEST_CASE("sonar readings outside the sensor's 200..5000 mm are bad values: the 
 TEST_CASE("supervision runs in the HAL reads too, without a poll") {
   rig r;
   r.deliver(1);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   r.clock.advance(300);
   CHECK(r.link.sonar().read(2).error() == status::link_down);
   CHECK(r.stop_frames().size() == 1);
@@ -250,13 +250,13 @@ TEST_CASE("supervision runs in the HAL reads too, without a poll") {
 TEST_CASE("frames that keep arriving but never complete a set do not keep the link up") {
   rig r;
   r.deliver(1);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   for (std::uint8_t c = 2; c < 10; ++c) {
     r.clock.advance(100);
     auto frames = test::cycle_frames(c);
     frames.erase(frames.begin() + 1);  // sonar_b lost every cycle
     for (const auto& f : frames) r.port.incoming.push_back(f);
-    REQUIRE(r.link.poll() == status::ok);
+    REQUIRE(r.link.receive() == status::ok);
   }
   CHECK_FALSE(r.link.link_up());
   CHECK(r.link.stats().link_losses == 1);
@@ -266,11 +266,11 @@ TEST_CASE("frames that keep arriving but never complete a set do not keep the li
 TEST_CASE("replayed old cycles do not keep the link up") {
   rig r;
   r.deliver(50);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   for (int k = 0; k < 3; ++k) {
     r.clock.advance(100);
     r.deliver(50);
-    REQUIRE(r.link.poll() == status::ok);
+    REQUIRE(r.link.receive() == status::ok);
   }
   CHECK_FALSE(r.link.link_up());
   CHECK(r.link.stats().rx.stale == 12);  // 4 frames x 3 replays
@@ -279,7 +279,7 @@ TEST_CASE("replayed old cycles do not keep the link up") {
 TEST_CASE("malformed, unknown and error frames are counted and dropped") {
   rig r;
   r.deliver(1);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   const hal::millis before = r.link.sensors_ms();
   hal::can_frame f = test::cycle_frames(2)[0];
   f.dlc = 5;
@@ -298,7 +298,7 @@ TEST_CASE("malformed, unknown and error frames are counted and dropped") {
   r.port.incoming.push_back(bad);
   r.port.incoming.push_back(encode(velocity_command(100, 0, 0)).value());  // a controller frame
   r.clock.advance(10);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   const auto& rx = r.link.stats().rx;
   CHECK(rx.frames == 9);
   CHECK(rx.wrong_dlc == 1);
@@ -314,13 +314,13 @@ TEST_CASE("malformed, unknown and error frames are counted and dropped") {
 
 TEST_CASE("the heartbeat goes out every 100 ms with the error counters") {
   rig r;
-  REQUIRE(r.link.poll() == status::ok);  // first one at start
+  REQUIRE(r.link.receive() == status::ok);  // first one at start
   hal::can_frame junk;
   junk.id = 0x7F0;
   r.port.incoming.push_back(junk);
   for (int k = 0; k < 10; ++k) {
     r.clock.advance(50);
-    REQUIRE(r.link.poll() == status::ok);
+    REQUIRE(r.link.receive() == status::ok);
   }
   const auto hb = r.sent(kind::controller_status);
   REQUIRE(hb.size() == 6);  // t = 0, 100, ..., 500
@@ -335,7 +335,7 @@ TEST_CASE("the robot's heartbeat is recorded") {
   rig r;
   status_msg s{9, static_cast<std::uint8_t>(robot_state::watchdog_stop), 3, 4, 5};
   r.port.incoming.push_back(encode_robot_status(s).value());
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   CHECK(r.link.stats().robot_status == 1);
   CHECK(r.link.robot_status().seq == 9);
   CHECK(r.link.robot_status().events == 5);
@@ -344,10 +344,10 @@ TEST_CASE("the robot's heartbeat is recorded") {
 TEST_CASE("port errors are reported and supervision still runs") {
   rig r;
   r.deliver(1);
-  REQUIRE(r.link.poll() == status::ok);
+  REQUIRE(r.link.receive() == status::ok);
   r.port.poll_reply = status::bus_error;
   r.clock.advance(300);
-  CHECK(r.link.poll() == status::bus_error);
+  CHECK(r.link.receive() == status::bus_error);
   CHECK(r.link.stats().port_errors == 1);
   CHECK(r.link.stats().last_port_error == status::bus_error);
   CHECK_FALSE(r.link.link_up());
@@ -413,7 +413,7 @@ TEST_CASE("the heartbeat keeps its 100 ms period while the controller waits for 
   // waits must not sleep past it.
   fakes::manual_clock clock{1000};
   timed_port port{clock};
-  robot_link link{port, clock};
+  can::robot link{port, clock};
   for (int k = 0; k < 100; ++k) {
     for (const auto& f : test::cycle_frames(static_cast<std::uint8_t>(k))) {
       port.schedule.emplace_back(static_cast<hal::millis>(1000 + 99 + 100 * k), f);

@@ -45,7 +45,7 @@ TEST_CASE("a tick reads all discs and the bump, steps and drives", "[control][lo
   CHECK(t.step.state == three_signal_encoder::state_of(fuzzy_set::farthest, fuzzy_set::nearest, fuzzy_set::farthest));
   CHECK(t.step.phi.raw < q16::one_raw);  // 400 mm is inside the nearest/near band
   REQUIRE(r.motor.log.size() == 1);
-  CHECK(r.motor.last() == r.motor.profile().of(t.step.act));
+  CHECK(r.motor.last() == r.loop.config().actions.of(t.step.act));
   CHECK(r.sonar.reads == 7);
   CHECK(r.loop.counters().steps == 1);
 }
@@ -224,14 +224,14 @@ TEST_CASE("bump is read into the observation and gives the collision state", "[c
 TEST_CASE("teach mode drives the teacher's action and learns from it", "[control][loop]") {
   rig r;
   REQUIRE(r.loop.tick_teach(action::spin_left) == status::ok);
-  CHECK(r.motor.last() == r.motor.profile().spin_left);
+  CHECK(r.motor.last() == r.loop.config().actions.spin_left);
   REQUIRE(r.loop.tick_teach(action::spin_left) == status::ok);
   CHECK(r.loop.last().step.updated);
   CHECK(r.loop.last().step.reward == q16::from_int(50));
   int calls = 0;
   REQUIRE(r.loop.tick_teach(&always_backward, &calls) == status::ok);
   CHECK(calls == 1);
-  CHECK(r.motor.last() == r.motor.profile().backward);
+  CHECK(r.motor.last() == r.loop.config().actions.backward);
   CHECK(r.loop.last().step.kind == step_kind::teach);
 }
 
@@ -305,4 +305,22 @@ TEST_CASE("halt stops and forgets the previous step", "[control][loop]") {
   CHECK(r.motor.log.back().stop);
   REQUIRE(r.loop.tick_learn() == status::ok);
   CHECK_FALSE(r.loop.last().step.updated);
+}
+
+TEST_CASE("the loop commands each action as its loop_config velocity", "[control][loop]") {
+  const control::action_profile defaults{};
+  CHECK(defaults.of(action::forward) == hal::velocity{250, 0});
+  CHECK(defaults.of(action::spin_right) == hal::velocity{0, -60});
+  CHECK(defaults.of(action::spin_left) == hal::velocity{0, 60});
+  CHECK(defaults.of(action::backward) == hal::velocity{-150, 0});
+
+  control::loop_config cfg;
+  cfg.actions.spin_left = {0, 25};
+  cfg.actions.backward = {-80, 5};
+  rig r{cfg};
+  REQUIRE(r.loop.tick_teach(action::spin_left) == status::ok);
+  CHECK(r.motor.last() == hal::velocity{0, 25});
+  REQUIRE(r.loop.tick_teach(action::backward) == status::ok);
+  CHECK(r.motor.last() == hal::velocity{-80, 5});
+  CHECK(r.motor.stops() == 0);
 }

@@ -18,7 +18,7 @@ namespace {
 struct rig : psos::test::wire_rig {
   psos::robot bot{wire, clock};
   core::paper_controller ctrl;
-  control::loop<core::paper_controller> loop{ctrl, bot.sonars(), bot.bumper(), bot.motors(), clock};
+  control::loop<core::paper_controller> loop{ctrl, bot.sonar(), bot.bump(), bot.motor(), clock};
 
   rig() : wire_rig(1000) {
     core::agent_config cfg;

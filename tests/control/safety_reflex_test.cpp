@@ -6,6 +6,9 @@
 using namespace rprime;
 
 namespace {
+// The loop's command for action `a`: its velocity in the default profile.
+status drive(hal::motor& m, action a) { return m.set_velocity(control::action_profile{}.of(a)); }
+
 struct rig {
   fakes::manual_clock clock{1000};
   fakes::fake_sonar sonar;
@@ -27,17 +30,17 @@ TEST_CASE("the reflex replaces forward with backward only when front is nearest 
   r.sonar.set(3, 300);  // front disc nearest
   r.sense();            // no bump yet
   REQUIRE_FALSE(r.reflex.blocking());
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{250, 0});
 
   r.bump.state.left = true;
   r.sense();
   CHECK(r.reflex.blocking());
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{-150, 0});
   CHECK(r.reflex.counters().overrides == 1);
   // Spins and backward pass unchanged while blocking.
-  CHECK(r.reflex.motor().drive(action::spin_left) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::spin_left) == status::ok);
   CHECK(r.motor.last() == hal::velocity{0, 60});
 
   // Contact ends; still "just seen" for hold_ms (1000 ms), then forward is allowed again.
@@ -48,7 +51,7 @@ TEST_CASE("the reflex replaces forward with backward only when front is nearest 
   r.clock.advance(1);
   r.sense();
   CHECK_FALSE(r.reflex.blocking());
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{250, 0});
   CHECK(r.reflex.counters().overrides == 1);
 }
@@ -63,7 +66,7 @@ TEST_CASE("the reflex lets forward through after a bump when the front is not ne
   r.sense();
   CHECK(r.reflex.front_mm() == 450);
   CHECK_FALSE(r.reflex.blocking());
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{250, 0});
 }
 
@@ -84,14 +87,11 @@ TEST_CASE("invalid and stale front readings count as far") {
   CHECK_FALSE(r.reflex.blocking());
 }
 
-TEST_CASE("the reflex forwards stop, failures and the profile, and a custom replacement") {
+TEST_CASE("the reflex forwards stop, failures and commands, and a custom replacement") {
   fakes::manual_clock clock;
   fakes::fake_sonar sonar;
   fakes::fake_bump bump;
   fakes::fake_motor motor;
-  hal::action_profile p;
-  p.forward = {300, 0};
-  motor.set_profile(p);
   control::reflex_config cfg;
   cfg.replace_with_backward = false;
   cfg.replacement = {0, 0};
@@ -100,22 +100,49 @@ TEST_CASE("the reflex forwards stop, failures and the profile, and a custom repl
   bump.state.left = true;
   for (std::uint8_t d = 0; d < sonar_count; ++d) (void)reflex.sonar().read(d);
   (void)reflex.bump().read();
-  CHECK(reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(reflex.motor(), action::forward) == status::ok);
   CHECK(motor.last() == hal::velocity{0, 0});
   CHECK(reflex.motor().stop() == status::ok);
   CHECK(motor.stops() == 1);
   motor.reply = status::link_down;
-  CHECK(reflex.motor().drive(action::backward) == status::link_down);
+  CHECK(drive(reflex.motor(), action::backward) == status::link_down);
   sonar.fail_with = status::link_down;
   CHECK(reflex.sonar().read(0).error() == status::link_down);
   bump.fail_with = status::link_down;
   CHECK(reflex.bump().read().error() == status::link_down);
   CHECK(reflex.sonar().channel_count() == sonar_count);
-  // Forward at the copied profile's speed when not blocking.
+  // Forward at the commanded speed when not blocking.
   control::safety_reflex free_reflex(sonar, bump, motor, clock);
   motor.reply = status::ok;
-  CHECK(free_reflex.motor().drive(action::forward) == status::ok);
+  CHECK(free_reflex.motor().set_velocity({300, 0}) == status::ok);
   CHECK(motor.last() == hal::velocity{300, 0});
+}
+
+TEST_CASE("the reflex substitutes the backward and spin velocities of its action profile") {
+  fakes::manual_clock clock{1000};
+  fakes::fake_sonar sonar;
+  fakes::fake_bump bump;
+  fakes::fake_motor motor;
+  control::reflex_config cfg;
+  cfg.actions.backward = {-90, 0};
+  cfg.actions.spin_left = {0, 35};
+  cfg.actions.spin_right = {0, -35};
+  control::safety_reflex reflex(sonar, bump, motor, clock, cfg);
+  sonar.set_all(3000);
+  sonar.set(3, 300);
+  sonar.set(6, 200);  // the right side is nearer: escape spins turn left
+  bump.state.left = true;
+  auto sense = [&] {
+    for (std::uint8_t d = 0; d < sonar_count; ++d) (void)reflex.sonar().read(d);
+    (void)reflex.bump().read();
+  };
+  sense();
+  REQUIRE(reflex.blocking());
+  CHECK(reflex.motor().set_velocity({250, 0}) == status::ok);
+  CHECK(motor.last() == hal::velocity{-90, 0});
+  sense();  // still in contact: the backward override failed
+  CHECK(reflex.motor().set_velocity({250, 0}) == status::ok);
+  CHECK(motor.last() == hal::velocity{0, 35});
 }
 
 // The deadlock: a wall behind, a box ahead. The front reads nearest, so
@@ -133,15 +160,15 @@ TEST_CASE("an override that did not clear the bump lets a spin through, then the
   r.bump.state.left = true;  // the wall behind: backward cannot clear it
   r.sense();
   REQUIRE(r.reflex.blocking());
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{-150, 0});  // first: backward, as before
   r.sense();  // still in contact: that override failed
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{0, 60});  // a spin, away from the nearer (right) side
   r.sonar.set(4, 3000);
   r.sonar.set(2, 200);  // the left now reads nearer: the escape keeps its direction
   r.sense();
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{0, 60});
   CHECK(r.reflex.counters().overrides == 3);
   CHECK(r.reflex.counters().failed_overrides == 2);
@@ -153,15 +180,15 @@ TEST_CASE("an override that did not clear the bump lets a spin through, then the
   for (;;) {
     r.sense();
     if (r.reflex.counters().failed_overrides >= limit) break;
-    CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+    CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
     REQUIRE(r.motor.last() == hal::velocity{0, 60});
   }
   CHECK(r.reflex.counters().escape_spins == limit - 1);  // every failed override but the first backward
   CHECK(r.reflex.blocking());  // the rule still holds, but it has failed `limit` times: released
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{250, 0});
   CHECK(r.reflex.counters().released == 1);
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{250, 0});
 
   // Contact ends: the reflex is armed again, and overrides with backward.
@@ -169,7 +196,7 @@ TEST_CASE("an override that did not clear the bump lets a spin through, then the
   r.sense();
   r.bump.state.right = true;
   r.sense();
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{-150, 0});
 }
 
@@ -179,11 +206,11 @@ TEST_CASE("an override that cleared the bump keeps the next one a backward") {
   r.sonar.set(3, 300);
   r.bump.state.left = true;
   r.sense();
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);
   CHECK(r.motor.last() == hal::velocity{-150, 0});
   r.bump.state.left = false;  // backing off worked
   r.sense();
-  CHECK(r.reflex.motor().drive(action::forward) == status::ok);  // still "just seen": backward again
+  CHECK(drive(r.reflex.motor(), action::forward) == status::ok);  // still "just seen": backward again
   CHECK(r.motor.last() == hal::velocity{-150, 0});
   CHECK(r.reflex.counters().failed_overrides == 0);
 }

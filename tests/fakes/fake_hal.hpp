@@ -7,11 +7,13 @@
 #include <deque>
 #include <vector>
 
+#include "rprime/core/action.hpp"
 #include "rprime/hal/bump.hpp"
 #include "rprime/hal/byte_stream.hpp"
 #include "rprime/hal/can_port.hpp"
 #include "rprime/hal/clock.hpp"
 #include "rprime/hal/motor.hpp"
+#include "rprime/hal/robot.hpp"
 #include "rprime/hal/sonar.hpp"
 
 namespace rprime::fakes {
@@ -89,6 +91,44 @@ class fake_motor final : public hal::motor {
     log.push_back({{}, true});
     return reply;
   }
+};
+
+// A hal::robot over the fakes above: poll() returns the scripted results
+// of `polls` in order (then nothing new), flush() and close() are counted.
+class fake_robot final : public hal::robot {
+ public:
+  explicit fake_robot(const hal::clock& c) : clock_(&c) {}
+  fake_sonar sonar_ring;
+  fake_bump contact;
+  fake_motor drive;
+  std::deque<hal::poll_result> polls;  // what the next poll() calls return
+  bool up = true;                      // link_up()
+  int flushes = 0;                     // flush() calls
+  int closes = 0;                      // close() calls
+  int polled = 0;                      // poll() calls
+
+ private:
+  hal::sonar& do_sonar() override { return sonar_ring; }
+  hal::bump& do_bump() override { return contact; }
+  hal::motor& do_motor() override { return drive; }
+  const hal::clock& do_clock() const override { return *clock_; }
+  hal::poll_result do_poll() override {
+    ++polled;
+    if (polls.empty()) return {};
+    const hal::poll_result r = polls.front();
+    polls.pop_front();
+    return r;
+  }
+  bool do_link_up() const override { return up; }
+  status do_flush(hal::millis) override {
+    ++flushes;
+    return status::ok;
+  }
+  status do_close(hal::millis) override {
+    ++closes;
+    return drive.stop();
+  }
+  const hal::clock* clock_;
 };
 
 // One end of an in-memory duplex pipe. Bytes written here appear in `sent`;

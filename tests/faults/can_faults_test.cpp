@@ -1,8 +1,8 @@
 // CAN fault injection, in-process and deterministic: the corridor
 // simulator as a real-time can_robot -> (fake bus) -> can_fault_port ->
-// can::robot_link + control loop, on one manual clock. The controller ticks
+// can::robot + control loop, on one manual clock. The controller ticks
 // on its own 100 ms timer (40 ms after each robot cycle). Each case injects
-// one fault kind and checks that robot_link's counters account for every
+// one fault kind and checks that can::robot's counters account for every
 // injected fault, that no motor_cmd that moves the robot goes out without
 // a complete sensor set delivered within two cycles (the port's oracle),
 // that the link is lost and regained around an interface outage, and that
@@ -14,7 +14,7 @@
 #include "can_fault_port.hpp"
 #include "../fakes/fake_hal.hpp"
 #include "psos_rig.hpp"
-#include "rprime/can/robot_link.hpp"
+#include "rprime/can/robot.hpp"
 #include "rprime/control/loop.hpp"
 #include "rprime/core/controller.hpp"
 #include "rprime/sim/can_robot.hpp"
@@ -36,7 +36,7 @@ struct can_rig {
   sim::simulator sim;
   sim::can_robot robot;
   faults::can_fault_port port;
-  can::robot_link link;
+  can::robot link;
   std::unique_ptr<core::paper_controller> ctrl = std::make_unique<core::paper_controller>();
   control::loop<core::paper_controller> loop;
   std::uint32_t failed_ticks = 0;
@@ -62,7 +62,7 @@ struct can_rig {
     (void)robot.poll(0);
     if (robot.cycle_due()) (void)robot.step_and_publish();
     carry(robot_port, ctrl_port);
-    (void)link.poll(0);
+    (void)link.receive(0);
     if (clock.now_ms() % tick_ms == tick_phase) {
       if (loop.tick_learn() != status::ok) ++failed_ticks;
     }

@@ -55,7 +55,7 @@ struct psos_rig {
         server(pipe.a, sim, clock),
         proxy(pipe.b, clock, cfg),
         bot(proxy.controller_end(), clock),
-        loop(*ctrl, bot.sonars(), bot.bumper(), bot.motors(), clock) {
+        loop(*ctrl, bot.sonar(), bot.bump(), bot.motor(), clock) {
     core::agent_config ac;
     ac.seed = seed;
     REQUIRE(ctrl->configure(ac) == status::ok);

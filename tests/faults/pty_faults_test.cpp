@@ -66,7 +66,7 @@ TEST_CASE("controller vs rprime-sim through rprime-fault-proxy over PTYs", "[fau
   core::agent_config cfg;
   cfg.seed = 5;
   REQUIRE(ctrl->configure(cfg) == status::ok);
-  control::loop<core::paper_controller> loop(*ctrl, bot.sonars(), bot.bumper(), bot.motors(), clock);
+  control::loop<core::paper_controller> loop(*ctrl, bot.sonar(), bot.bump(), bot.motor(), clock);
 
   std::uint32_t motion_while_lost = 0;
   std::uint32_t motion_at_loss = 0;

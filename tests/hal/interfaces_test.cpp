@@ -20,26 +20,17 @@ TEST_CASE("manual_clock only moves when told", "[hal][clock]") {
   CHECK(c.now_ms() == 350);
 }
 
-TEST_CASE("motor maps each action through its profile", "[hal][motor]") {
+TEST_CASE("motor passes velocities and stops to its backend in order", "[hal][motor]") {
   fakes::fake_motor m;
-  REQUIRE(m.drive(action::forward) == status::ok);
-  REQUIRE(m.drive(action::spin_right) == status::ok);
-  REQUIRE(m.drive(action::spin_left) == status::ok);
-  REQUIRE(m.drive(action::backward) == status::ok);
+  REQUIRE(m.set_velocity({250, 0}) == status::ok);
+  REQUIRE(m.set_velocity({0, -60}) == status::ok);
   REQUIRE(m.stop() == status::ok);
-  REQUIRE(m.log.size() == 5);
+  REQUIRE(m.log.size() == 3);
   CHECK(m.log[0].cmd == hal::velocity{250, 0});
   CHECK(m.log[1].cmd == hal::velocity{0, -60});
-  CHECK(m.log[2].cmd == hal::velocity{0, 60});
-  CHECK(m.log[3].cmd == hal::velocity{-150, 0});
-  CHECK(m.log[4].stop);
+  CHECK(m.log[2].stop);
   CHECK(m.stops() == 1);
-
-  hal::action_profile slow;
-  slow.forward = {100, 0};
-  m.set_profile(slow);
-  REQUIRE(m.drive(action::forward) == status::ok);
-  CHECK(m.last() == hal::velocity{100, 0});
+  CHECK(m.last() == hal::velocity{0, 0});
 }
 
 TEST_CASE("sonar rejects channels past its count", "[hal][sonar]") {

@@ -75,7 +75,7 @@ TEST_CASE("rover motor: body velocity to wheel speeds, clamped keeping the curva
 
 TEST_CASE("rover motor: drive turns the rover the way the HAL says, stop halts it", "[lib][my_robot]") {
   rig t;
-  REQUIRE(t.motor.drive(rprime::action::spin_left) == rprime::status::ok);
+  REQUIRE(t.motor.set_velocity({0, 60}) == rprime::status::ok);
   t.r.advance(1000);
   // 314 mm/s wheel difference over a 300 mm track: ~60 deg/s counter-clockwise.
   CHECK(t.r.where().heading_deg == Approx(60.0).margin(0.5));
@@ -88,14 +88,14 @@ TEST_CASE("rover motor: drive turns the rover the way the HAL says, stop halts i
 TEST_CASE("rover bump: driving into a wall stalls and presses the bumper", "[lib][my_robot]") {
   rig t;
   t.r = rover{{1000.0, 1000.0, -90.0}};  // facing the y = 0 wall, 820 mm of room
-  REQUIRE(t.motor.drive(rprime::action::forward) == rprime::status::ok);
+  REQUIRE(t.motor.set_velocity({250, 0}) == rprime::status::ok);
   t.r.advance(5000);
   CHECK(t.r.where().y_mm >= my_robot::rover_radius_mm);
   const auto b = t.bump.read();
   REQUIRE(b.ok());
   CHECK(b.value().left);  // head-on: both switches
   CHECK(b.value().right);
-  REQUIRE(t.motor.drive(rprime::action::backward) == rprime::status::ok);
+  REQUIRE(t.motor.set_velocity({-150, 0}) == rprime::status::ok);
   t.r.advance(1000);
   CHECK_FALSE(t.bump.read().value().any());
 }

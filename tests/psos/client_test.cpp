@@ -167,7 +167,7 @@ TEST_CASE("PULSE only after 500 ms with nothing sent", "[psos][client]") {
   // A motion command resets the idle timer.
   r.step(300);
   r.reply(test::sip_bytes());
-  REQUIRE(r.bot.motors().set_velocity({100, 10}) == status::ok);
+  REQUIRE(r.bot.motor().set_velocity({100, 10}) == status::ok);
   CHECK(r.types() == std::vector<std::uint8_t>{11, 21});
   r.step(400);
   r.reply(test::sip_bytes());
@@ -179,7 +179,7 @@ TEST_CASE("PULSE only after 500 ms with nothing sent", "[psos][client]") {
 TEST_CASE("link lost after 1 s without SIP: one stop, no motion, then reconnect", "[psos][client]") {
   rig r;
   r.connect();
-  REQUIRE(r.bot.motors().set_velocity({200, 0}) == status::ok);
+  REQUIRE(r.bot.motor().set_velocity({200, 0}) == status::ok);
   (void)r.take();
   r.step(999);
   CHECK(r.c.connected());
@@ -199,10 +199,10 @@ TEST_CASE("link lost after 1 s without SIP: one stop, no motion, then reconnect"
   CHECK(sent[2].type == 0);
 
   // The controller keeps trying: nothing reaches the wire.
-  CHECK(r.bot.motors().set_velocity({200, 0}) == status::link_down);
-  CHECK(r.bot.motors().stop() == status::link_down);
-  CHECK(r.bot.sonars().read(0).error() == status::link_down);
-  CHECK(r.bot.bumper().read().error() == status::link_down);
+  CHECK(r.bot.motor().set_velocity({200, 0}) == status::link_down);
+  CHECK(r.bot.motor().stop() == status::link_down);
+  CHECK(r.bot.sonar().read(0).error() == status::link_down);
+  CHECK(r.bot.bump().read().error() == status::link_down);
   for (int i = 0; i < 10; ++i) r.step(500);
   sent = r.take();
   CHECK(count_type(sent, 11) == 0);
@@ -222,7 +222,7 @@ TEST_CASE("link lost after 1 s without SIP: one stop, no motion, then reconnect"
   CHECK_FALSE(r.c.lost());
   CHECK(r.c.stats().connects == 2);
   (void)r.take();
-  CHECK(r.bot.motors().set_velocity({200, 0}) == status::ok);
+  CHECK(r.bot.motor().set_velocity({200, 0}) == status::ok);
   CHECK(r.types() == std::vector<std::uint8_t>{11, 21});
 }
 
@@ -259,7 +259,7 @@ TEST_CASE("a slow stream keeps partial writes queued in order", "[psos][client]"
   r.connect();
   (void)r.take();
   r.wire.write_capacity = 4;
-  REQUIRE(r.bot.motors().set_velocity({-300, 45}) == status::ok);
+  REQUIRE(r.bot.motor().set_velocity({-300, 45}) == status::ok);
   for (int i = 0; i < 10; ++i) (void)r.c.flush();
   auto sent = r.take();
   REQUIRE(sent.size() == 2);
@@ -267,7 +267,7 @@ TEST_CASE("a slow stream keeps partial writes queued in order", "[psos][client]"
   CHECK(sent[1].int_arg() == 45);
   r.wire.write_capacity = 0;  // stuck: the buffer fills, then would_block
   status s = status::ok;
-  for (int i = 0; i < 100 && s == status::ok; ++i) s = r.bot.motors().set_velocity({1, 1});
+  for (int i = 0; i < 100 && s == status::ok; ++i) s = r.bot.motor().set_velocity({1, 1});
   CHECK(s == status::would_block);
   CHECK(r.c.stats().tx_overflows >= 1);
 }
@@ -279,7 +279,7 @@ TEST_CASE("a link loss or close() while a frame is half written finishes it befo
       r.connect();
       (void)r.take();
       r.wire.write_budget = 4;  // a slow UART: 4 of VEL 250's 9 bytes go out
-      REQUIRE(r.bot.motors().set_velocity({250, 30}) == status::ok);
+      REQUIRE(r.bot.motor().set_velocity({250, 30}) == status::ok);
       REQUIRE(r.wire.sent.size() == 4);
       r.wire.write_budget = static_cast<std::size_t>(-1);
       if (by_close) {
@@ -305,13 +305,13 @@ TEST_CASE("a link loss or close() while a frame is half written finishes it befo
 
 TEST_CASE("backend: sonar latest per disc with age, stall bits, clamped motion", "[psos][backend]") {
   rig r;
-  CHECK(r.bot.sonars().read(0).error() == status::link_down);
-  CHECK(r.bot.motors().set_velocity({100, 0}) == status::link_down);
+  CHECK(r.bot.sonar().read(0).error() == status::link_down);
+  CHECK(r.bot.motor().set_velocity({100, 0}) == status::link_down);
   CHECK(r.take().size() == 0);
   r.connect();
-  CHECK(r.bot.sonars().channel_count() == 7);
-  CHECK(r.bot.sonars().read(7).error() == status::out_of_range);
-  auto s0 = r.bot.sonars().read(0);
+  CHECK(r.bot.sonar().channel_count() == 7);
+  CHECK(r.bot.sonar().read(7).error() == status::out_of_range);
+  auto s0 = r.bot.sonar().read(0);
   REQUIRE(s0.ok());
   CHECK_FALSE(s0.value().valid);
 
@@ -319,33 +319,32 @@ TEST_CASE("backend: sonar latest per disc with age, stall bits, clamped motion",
   r.clock.advance(100);
   r.reply(test::sip_bytes({{1, 2000}}, 0x0001));
   r.clock.advance(50);
-  s0 = r.bot.sonars().read(0);
+  s0 = r.bot.sonar().read(0);
   REQUIRE(s0.ok());
   CHECK(s0.value().valid);
   CHECK(s0.value().range_mm == 1734);
   CHECK(s0.value().age_ms == 150);
-  CHECK(r.bot.sonars().read(1).value().age_ms == 50);
-  CHECK(r.bot.sonars().read(1).value().range_mm == 347);
-  CHECK(r.bot.sonars().read(6).value().range_mm == 1000);
-  CHECK_FALSE(r.bot.sonars().read(3).value().valid);
-  auto b = r.bot.bumper().read();
+  CHECK(r.bot.sonar().read(1).value().age_ms == 50);
+  CHECK(r.bot.sonar().read(1).value().range_mm == 347);
+  CHECK(r.bot.sonar().read(6).value().range_mm == 1000);
+  CHECK_FALSE(r.bot.sonar().read(3).value().valid);
+  auto b = r.bot.bump().read();
   REQUIRE(b.ok());
   CHECK(b.value().left);
   CHECK_FALSE(b.value().right);
 
   (void)r.take();
-  CHECK(r.bot.motors().set_velocity({1000, -250}) == status::ok);
+  CHECK(r.bot.motor().set_velocity({1000, -250}) == status::ok);
   auto sent = r.take();
   REQUIRE(sent.size() == 2);
   CHECK(sent[0].int_arg() == 400);
   CHECK(sent[1].int_arg() == -100);
-  r.bot.motors().set_profile({});
-  CHECK(r.bot.motors().drive(action::spin_right) == status::ok);
+  CHECK(r.bot.motor().set_velocity({0, -60}) == status::ok);
   sent = r.take();
   REQUIRE(sent.size() == 2);
   CHECK(sent[0].int_arg() == 0);
   CHECK(sent[1].int_arg() == -60);
-  CHECK(r.bot.motors().stop() == status::ok);
+  CHECK(r.bot.motor().stop() == status::ok);
   CHECK(r.take().size() == 2);
 }
 
@@ -354,7 +353,7 @@ TEST_CASE("backend: a disc no SIP carried since the (re)connect reads unread, no
   rig r;
   r.connect();  // the first SIP carried no reading
   for (std::uint8_t d = 0; d < 7; ++d) {
-    const auto s = r.bot.sonars().read(d);
+    const auto s = r.bot.sonar().read(d);
     REQUIRE(s.ok());
     CHECK(s.value().unread());
     CHECK(s.value().age_ms == hal::never);
@@ -362,13 +361,13 @@ TEST_CASE("backend: a disc no SIP carried since the (re)connect reads unread, no
   }
   r.reply(test::sip_bytes({{2, 2000}}));
   r.clock.advance(100);
-  const auto s2 = r.bot.sonars().read(2);
+  const auto s2 = r.bot.sonar().read(2);
   REQUIRE(s2.ok());
   CHECK_FALSE(s2.value().unread());
   CHECK(s2.value().valid);
   CHECK(s2.value().age_ms == 100);
-  CHECK(r.bot.sonars().read(1).value().unread());
-  CHECK(r.bot.sonars().read(3).value().unread());
+  CHECK(r.bot.sonar().read(1).value().unread());
+  CHECK(r.bot.sonar().read(3).value().unread());
 
   // Lost and reconnected: the old session's readings do not carry over.
   r.step(1000);
@@ -379,10 +378,10 @@ TEST_CASE("backend: a disc no SIP carried since the (re)connect reads unread, no
   r.reply(test::sip_bytes());
   REQUIRE(r.c.connected());
   CHECK(r.c.stats().connects == 2);
-  CHECK(r.bot.sonars().read(2).value().unread());
+  CHECK(r.bot.sonar().read(2).value().unread());
   r.reply(test::sip_bytes({{2, 3000}}));
-  CHECK(r.bot.sonars().read(2).value().valid);
-  CHECK(r.bot.sonars().read(2).value().age_ms == 0);
+  CHECK(r.bot.sonar().read(2).value().valid);
+  CHECK(r.bot.sonar().read(2).value().age_ms == 0);
 }
 
 namespace {
@@ -446,8 +445,8 @@ TEST_CASE("P2OS robot: ENABLE after OPEN, and motors off means no readings for t
   r.reply(test::p2os_sip_bytes(all, false));  // still off
   REQUIRE(r.c.connected());
   CHECK_FALSE(r.c.motors_enabled());
-  CHECK(r.bot.sonars().read(0).error() == status::unsupported);
-  CHECK(r.bot.bumper().read().error() == status::unsupported);
+  CHECK(r.bot.sonar().read(0).error() == status::unsupported);
+  CHECK(r.bot.bump().read().error() == status::unsupported);
   r.step(500);
   r.reply(test::p2os_sip_bytes(all, false));
   CHECK(r.c.stats().enables == 1);  // at most one per enable_retry_ms
@@ -457,11 +456,11 @@ TEST_CASE("P2OS robot: ENABLE after OPEN, and motors off means no readings for t
   r.reply(test::p2os_sip_bytes(all, true));
   CHECK(r.c.motors_enabled());
   // The encoder's channels from the P3-DX ring: 0 = disc 0, 3 = nearer of 3 and 4, 6 = disc 7.
-  CHECK(r.bot.sonars().channel_count() == 7);
-  CHECK(r.bot.sonars().read(0).value().range_mm == 500);
-  CHECK(r.bot.sonars().read(3).value().range_mm == 800);
-  CHECK(r.bot.sonars().read(5).value().range_mm == 1100);
-  CHECK(r.bot.sonars().read(6).value().range_mm == 1200);
+  CHECK(r.bot.sonar().channel_count() == 7);
+  CHECK(r.bot.sonar().read(0).value().range_mm == 500);
+  CHECK(r.bot.sonar().read(3).value().range_mm == 800);
+  CHECK(r.bot.sonar().read(5).value().range_mm == 1100);
+  CHECK(r.bot.sonar().read(6).value().range_mm == 1200);
 }
 
 TEST_CASE("a PSOS robot gets no ENABLE, and the Pioneer 1 channels are its discs", "[psos][client][backend]") {
@@ -471,24 +470,24 @@ TEST_CASE("a PSOS robot gets no ENABLE, and the Pioneer 1 channels are its discs
   CHECK(r.c.stats().enables == 0);
   for (std::uint8_t d = 0; d < 7; ++d) {
     const std::uint32_t raw = 1000u * (d + 1u);
-    CHECK(r.bot.sonars().read(d).value().range_mm == (raw * 173400u + 500000u) / 1000000u);  // x 0.1734
+    CHECK(r.bot.sonar().read(d).value().range_mm == (raw * 173400u + 500000u) / 1000000u);  // x 0.1734
   }
 }
 
 TEST_CASE("odometry that does not move while driven counts as a stall", "[psos][client][backend]") {
   rig r;
   r.connect();
-  REQUIRE(r.bot.motors().set_velocity({250, 0}) == status::ok);
+  REQUIRE(r.bot.motor().set_velocity({250, 0}) == status::ok);
   for (int i = 0; i < 4; ++i) r.reply(test::sip_bytes());
   CHECK_FALSE(r.c.odometry_stalled());
   r.reply(test::sip_bytes());
   CHECK(r.c.odometry_stalled());
   CHECK(r.c.stats().odometry_stalls == 1);
-  const auto b = r.bot.bumper().read();
+  const auto b = r.bot.bump().read();
   REQUIRE(b.ok());
   CHECK(b.value().left);
   CHECK(b.value().right);
-  REQUIRE(r.bot.motors().stop() == status::ok);  // a stop is not "driven"
+  REQUIRE(r.bot.motor().stop() == status::ok);  // a stop is not "driven"
   r.reply(test::sip_bytes());
   CHECK_FALSE(r.c.odometry_stalled());
 }

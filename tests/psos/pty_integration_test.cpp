@@ -66,7 +66,7 @@ TEST_CASE("controller vs rprime-sim over a PTY: run, kill, reconnect", "[psos][p
   core::agent_config cfg;
   cfg.seed = 11;
   REQUIRE(ctrl.configure(cfg) == status::ok);
-  control::loop<core::paper_controller> loop(ctrl, bot.sonars(), bot.bumper(), bot.motors(), clock);
+  control::loop<core::paper_controller> loop(ctrl, bot.sonar(), bot.bump(), bot.motor(), clock);
 
   const auto pump = [&](auto&& until, int timeout_ms) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
@@ -96,7 +96,7 @@ TEST_CASE("controller vs rprime-sim over a PTY: run, kill, reconnect", "[psos][p
       },
       20000));
   for (std::uint8_t d = 0; d < 7; ++d) {
-    const auto r = bot.sonars().read(d);
+    const auto r = bot.sonar().read(d);
     REQUIRE(r.ok());
     readings += r.value().valid ? 1 : 0;
   }

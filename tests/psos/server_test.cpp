@@ -423,7 +423,7 @@ TEST_CASE("client and server in-process: connect, drive, sonar, restart a stale 
   }
   REQUIRE(bot->link().connected());
   CHECK(std::string(bot->link().robot_subclass()) == "psos1m");
-  REQUIRE(bot->motors().set_velocity({300, 0}) == status::ok);
+  REQUIRE(bot->motor().set_velocity({300, 0}) == status::ok);
   for (int i = 0; i < 300; ++i) {  // 3 s
     clock.advance(10);
     srv.poll();
@@ -434,7 +434,7 @@ TEST_CASE("client and server in-process: connect, drive, sonar, restart a stale 
   CHECK(bot->link().latest_sip().moving());
   CHECK(bot->link().latest_sip().x_mm > 700);
   int valid = 0;
-  for (std::uint8_t d = 0; d < 7; ++d) valid += bot->sonars().read(d).value().valid ? 1 : 0;
+  for (std::uint8_t d = 0; d < 7; ++d) valid += bot->sonar().read(d).value().valid ? 1 : 0;
   CHECK(valid == 7);
 
   // A new client while the robot is open and moving: it sees SIPs during
@@ -486,7 +486,7 @@ TEST_CASE("watchdog end to end: a silent client's robot stops, a new command res
     (void)bot.link().poll();
   }
   REQUIRE(bot.link().connected());
-  REQUIRE(bot.motors().set_velocity({300, 0}) == status::ok);
+  REQUIRE(bot.motor().set_velocity({300, 0}) == status::ok);
   for (int i = 0; i < 50; ++i) {
     clock.advance(10);
     srv.poll();
@@ -509,7 +509,7 @@ TEST_CASE("watchdog end to end: a silent client's robot stops, a new command res
   CHECK(bot.link().connected());
   CHECK_FALSE(bot.link().latest_sip().moving());
   CHECK(sim->commanded().v_mm_s == 0);
-  REQUIRE(bot.motors().set_velocity({300, 0}) == status::ok);
+  REQUIRE(bot.motor().set_velocity({300, 0}) == status::ok);
   srv.poll();
   CHECK(sim->commanded().v_mm_s == 300);
   CHECK_FALSE(srv.watchdog_stopped());

@@ -19,7 +19,7 @@ bool pump(psos::robot& bot, posix::tcp_client& s, const std::function<bool()>& u
   while (!until() && std::chrono::steady_clock::now() < end) {
     const int fd = s.fd();
     (void)posix::wait_readable(&fd, 1, 2);
-    if (bot.link().poll().sip) (void)bot.motors().set_velocity({200, 20});
+    if (bot.link().poll().sip) (void)bot.motor().set_velocity({200, 20});
   }
   return until();
 }

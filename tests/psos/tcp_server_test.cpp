@@ -77,7 +77,7 @@ bool pump(psos::robot& bot, posix::tcp_client& s, const std::function<bool()>& u
   while (!until() && std::chrono::steady_clock::now() < end) {
     const int fd = s.fd();
     (void)posix::wait_readable(&fd, 1, 2);
-    if (bot.link().poll().sip && bot.link().motors_enabled()) (void)bot.motors().set_velocity(drive);
+    if (bot.link().poll().sip && bot.link().motors_enabled()) (void)bot.motor().set_velocity(drive);
   }
   return until();
 }

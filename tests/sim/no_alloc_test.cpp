@@ -48,9 +48,9 @@ TEST_CASE("stepping the simulator allocates nothing", "[sim][alloc]") {
       std::uint16_t front = 5000;
       for (std::uint8_t c = 2; c <= 4; ++c) front = std::min(front, hal.sonar().read(c).value().range_mm);
       const bool hit = hal.bump().read().value().any();
-      (void)hal.motor().drive(hit ? rprime::action::backward
-                              : front < 600 ? rprime::action::spin_left
-                                            : rprime::action::forward);
+      (void)hal.motor().set_velocity(sim.robot().actions.of(hit ? rprime::action::backward
+                                                     : front < 600 ? rprime::action::spin_left
+                                                                   : rprime::action::forward));
       (void)hal.tick();
       (void)sim.sense_ideal();
       (void)sim.people();

@@ -35,7 +35,7 @@ TEST_CASE("the reflex does not hold a robot with a wall behind and a box ahead",
   // Backed into the wall: the centre 220 mm + 0.05 mm from it, facing the box.
   REQUIRE(s.set_pose(1220.05, 2000.0, 0.0) == status::ok);
   sim::sim_hal h(s);
-  (void)h.motor().drive(action::backward);
+  (void)h.motor().set_velocity({-150, 0});
   (void)h.tick();  // into contact with the wall
   REQUIRE(h.bump().read().value().any());
 
@@ -50,7 +50,7 @@ TEST_CASE("the reflex does not hold a robot with a wall behind and a box ahead",
     run = bumped ? run + 1 : 0;
     longest = run > longest ? run : longest;
     collisions += bumped ? 1 : 0;
-    (void)reflex.motor().drive(action::forward);
+    (void)reflex.motor().set_velocity({250, 0});
     (void)h.tick();
   }
   INFO("collision steps " << collisions << ", longest run " << longest << ", overrides "

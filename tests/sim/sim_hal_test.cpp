@@ -9,20 +9,19 @@ using rprime::status;
 using rprime::sim::testing::quiet_robot;
 using rprime::sim::testing::square_room;
 
-TEST_CASE("sim_hal drives the simulator through hal::motor::drive", "[sim][hal]") {
+TEST_CASE("sim_hal drives the simulator through hal::motor::set_velocity", "[sim][hal]") {
   simulator sim(square_room(20000), quiet_robot(), 1);
   REQUIRE(sim.set_pose(5000, 5000, 0) == status::ok);
   sim_hal hal(sim);
   rprime::hal::motor& motor = hal.motor();
-  CHECK(motor.profile().forward == sim.robot().actions.forward);
-  REQUIRE(motor.drive(action::forward) == status::ok);
+  REQUIRE(motor.set_velocity({250, 0}) == status::ok);
   for (int i = 0; i < 10; ++i) (void)hal.tick();  // 10 x 100 ms
   CHECK(sim.get_pose().x_mm == Approx(5250));
   CHECK(hal.clock().now_ms() == 1000);
-  REQUIRE(motor.drive(action::spin_left) == status::ok);
+  REQUIRE(motor.set_velocity({0, 60}) == status::ok);
   for (int i = 0; i < 15; ++i) (void)hal.tick();
   CHECK(sim.get_pose().theta_rad == Approx(pi / 2));
-  REQUIRE(motor.drive(action::backward) == status::ok);
+  REQUIRE(motor.set_velocity({-150, 0}) == status::ok);
   (void)hal.tick();
   CHECK(sim.get_pose().y_mm == Approx(5000 - 15));
   REQUIRE(motor.set_velocity({900, 0}) == status::ok);
@@ -48,7 +47,7 @@ TEST_CASE("sim_hal sonar and bump report the simulator's state", "[sim][hal]") {
   CHECK_FALSE(hal.bump().read().value().any());
 
   // Drive into the wall: readings shrink, then bump.
-  (void)hal.motor().drive(action::forward);
+  (void)hal.motor().set_velocity({250, 0});
   for (int i = 0; i < 100; ++i) (void)hal.tick();
   CHECK(sonar.read(3).value().range_mm == 200);  // 90 mm: clamped to the minimum
   CHECK(hal.bump().read().value().any());
@@ -59,11 +58,11 @@ TEST_CASE("sim_hal link-down injection fails reads and commands", "[sim][hal]") 
   simulator sim(square_room(20000), quiet_robot(), 1);
   REQUIRE(sim.set_pose(5000, 5000, 0) == status::ok);
   sim_hal hal(sim);
-  (void)hal.motor().drive(action::forward);
+  (void)hal.motor().set_velocity({250, 0});
   hal.set_link_down(true);
   CHECK(hal.sonar().read(0).error() == status::link_down);
   CHECK(hal.bump().read().error() == status::link_down);
-  CHECK(hal.motor().drive(action::spin_left) == status::link_down);
+  CHECK(hal.motor().set_velocity({0, 60}) == status::link_down);
   CHECK(sim.commanded() == rprime::hal::velocity{250, 0});  // not reached
   CHECK(hal.motor().stop() == status::link_down);
   CHECK(sim.commanded() == rprime::hal::velocity{});  // but stop still stops
@@ -88,7 +87,8 @@ TEST_CASE("a reactive loop over the HAL interfaces runs against the simulator", 
     }
     const bool hit = bump.read().value().any();
     bumps += hit ? 1 : 0;
-    REQUIRE(motor.drive(hit ? action::backward : front < 700 ? action::spin_right : action::forward) == status::ok);
+    REQUIRE(motor.set_velocity(sim.robot().actions.of(hit ? action::backward : front < 700 ? action::spin_right : action::forward)) ==
+            status::ok);
     (void)h.tick();
   }
   CHECK(sim.odometry_mm() > 20000);  // it kept moving

@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "rprime/can/robot_link.hpp"
+#include "rprime/can/robot.hpp"
 #include "rprime/control/loop.hpp"
 #include "rprime/core/controller.hpp"
 #include "rprime/posix/steady_clock.hpp"
@@ -134,7 +134,7 @@ TEST_CASE("error frames arrive as bus errors: counted, bus-off noted, nothing dr
   REQUIRE(port.open_as(node::controller, iface()) == status::ok);
   drain(port);
   posix::steady_clock clock;
-  robot_link link(port, clock);
+  can::robot link(port, clock);
   hal::can_frame e;
   e.error = true;
   e.id = error_class::bus_off;
@@ -143,7 +143,7 @@ TEST_CASE("error frames arrive as bus errors: counted, bus-off noted, nothing dr
   e2.id = error_class::controller | error_class::protocol;
   REQUIRE(tx.send(e) == status::ok);
   REQUIRE(tx.send(e2) == status::ok);
-  for (int k = 0; k < 20 && link.stats().rx.error_frames < 2; ++k) REQUIRE(link.poll(20) == status::ok);
+  for (int k = 0; k < 20 && link.stats().rx.error_frames < 2; ++k) REQUIRE(link.receive(20) == status::ok);
   CHECK(link.stats().rx.error_frames == 2);
   CHECK(link.stats().rx.bus_off == 1);
   CHECK(port.bus_off_frames() == 1);
@@ -208,7 +208,7 @@ TEST_CASE("the controller drives rprime-sim --can for 200+ control steps") {
   sim.spawn(sim_args(trace), trace + ".log");
 
   posix::steady_clock clock;
-  robot_link link(port, clock);
+  can::robot link(port, clock);
   core::paper_controller ctrl;
   control::loop<core::paper_controller> loop(ctrl, link.sonar(), link.bump(), link.motor(), clock);
   std::map<unsigned, std::array<unsigned, 7>> seen;  // cycle -> ranges, as the controller got them
@@ -267,18 +267,18 @@ TEST_CASE("killing the simulator: link lost and the stop sent within 300 ms") {
   vcan_test::child sim;
   sim.spawn(sim_args(trace), trace + ".log");
   posix::steady_clock clock;
-  robot_link link(port, clock);
+  can::robot link(port, clock);
   int sets = 0;
   const hal::millis start = clock.now_ms();
   while (sets < 10 && hal::elapsed_ms(start, clock.now_ms()) < 20000) {
     if (link.wait_sensors(300).ok()) {
       ++sets;
-      REQUIRE(link.motor().drive(action::forward) == status::ok);
+      REQUIRE(link.motor().set_velocity({250, 0}) == status::ok);
     }
   }
   REQUIRE(sets == 10);
   drain(monitor);
-  (void)link.poll(0);  // no backlog: what is queued is handled now, as a running controller would
+  (void)link.receive(0);  // no backlog: what is queued is handled now, as a running controller would
   sim.kill_now();
   const hal::millis killed = clock.now_ms();
   while (link.link_up() && hal::elapsed_ms(killed, clock.now_ms()) < 2000) (void)link.wait_sensors(50);
@@ -325,7 +325,7 @@ TEST_CASE("fault: vcan0 taken down for 1 s under the running controller: stop, n
   } up_again{dev};
 
   posix::steady_clock clock;
-  robot_link link(port, clock);
+  can::robot link(port, clock);
   core::paper_controller ctrl;
   control::loop<core::paper_controller> loop(ctrl, link.sonar(), link.bump(), link.motor(), clock);
   hal::millis last_tick = clock.now_ms();
@@ -380,7 +380,7 @@ TEST_CASE("fault: vcan0 taken down for 1 s under the running controller: stop, n
       const auto d = decode(f);
       motion_seen = motion_seen || (d.ok() && d.value().k == kind::motor_cmd);
     }
-    (void)link.poll(0);
+    (void)link.receive(0);
     (void)loop.tick_learn();
   }
   CHECK(motion_seen);

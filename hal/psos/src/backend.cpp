@@ -51,4 +51,30 @@ status motor::do_set_velocity(hal::velocity cmd) {
 
 status motor::do_stop() { return client_.send_stop(); }
 
+hal::poll_result robot::do_poll() {
+  const poll_events ev = client_.poll();
+  hal::poll_result r;
+  r.connected = ev.connected;
+  r.link_lost = ev.link_lost;
+  const std::uint32_t seq = client_.sip_seq();
+  r.new_cycle = seq != seen_sips_;
+  seen_sips_ = seq;
+  return r;
+}
+
+status robot::do_flush(hal::millis within_ms) {
+  const hal::millis deadline = clock_.now_ms() + within_ms;
+  for (;;) {
+    const status s = client_.flush();
+    if (s != status::ok) return s;
+    if (client_.tx_pending() == 0) return status::ok;
+    if (hal::reached(clock_.now_ms(), deadline)) return status::timeout;
+  }
+}
+
+status robot::do_close(hal::millis flush_ms) {
+  (void)client_.close();
+  return do_flush(flush_ms);
+}
+
 }  // namespace rprime::psos

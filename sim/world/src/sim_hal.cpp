@@ -2,10 +2,7 @@
 
 namespace rprime::sim {
 
-sim_hal::sim_hal(simulator& sim) : sim_(&sim) {
-  motor_.set_profile(sim.robot().actions);
-  rescan();
-}
+sim_hal::sim_hal(simulator& sim) : sim_(&sim) { rescan(); }
 
 step_info sim_hal::tick() { return tick(sim_->robot().control_period_ms); }
 
@@ -16,6 +13,21 @@ step_info sim_hal::tick(hal::millis dt) {
 }
 
 void sim_hal::rescan() { scan_ = sim_->sense(); }
+
+hal::poll_result sim_hal::do_poll() {
+  hal::poll_result r;
+  r.link_lost = link_down_ && !reported_down_;
+  r.connected = !link_down_ && reported_down_;
+  reported_down_ = link_down_;
+  (void)tick();
+  r.new_cycle = true;
+  return r;
+}
+
+status sim_hal::do_close(hal::millis flush_ms) {
+  (void)flush_ms;  // nothing is queued in-process
+  return motor_.stop();
+}
 
 std::uint8_t sim_hal::sonar_impl::do_channel_count() const { return h_->scan_.count; }
 

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "rprime/can/robot_link.hpp"
+#include "rprime/can/robot.hpp"
 #include "rprime/can/socketcan_port.hpp"
 #include "rprime/host/interrupt.hpp"
 #include "rprime/posix/steady_clock.hpp"
@@ -34,14 +34,14 @@ class can_link final : public robot_link {
       error = std::string("--can ") + port_.error_message();
       return false;
     }
-    link_ = std::make_unique<can::robot_link>(port_, clock_);
+    link_ = std::make_unique<can::robot>(port_, clock_);
     return true;
   }
 
   bool connect(std::string& error) {
     const hal::millis start = clock_.now_ms();
     const auto limit = static_cast<hal::millis>(co_.connect_timeout_s * 1000);
-    while (!link_->link_up() && !interrupted() && hal::elapsed_ms(start, clock_.now_ms()) < limit) (void)link_->poll(20);
+    while (!link_->link_up() && !interrupted() && hal::elapsed_ms(start, clock_.now_ms()) < limit) (void)link_->receive(20);
     if (link_->link_up()) {
       report("connected");
       return true;
@@ -89,7 +89,7 @@ class can_link final : public robot_link {
   void close() override {
     if (closed_ || !link_) return;
     closed_ = true;
-    (void)link_->send_stop(can::stop_reason::shutdown);
+    (void)link_->close(0);  // a stop frame, reason shutdown
     report("closed");
     port_.close();
   }
@@ -123,7 +123,7 @@ class can_link final : public robot_link {
   can_link_options co_;
   posix::steady_clock clock_;
   can::socketcan_port port_;
-  std::unique_ptr<can::robot_link> link_;
+  std::unique_ptr<can::robot> link_;
   std::string iface_;
   bool closed_ = false;
   hal::millis last_report_ms_ = 0;

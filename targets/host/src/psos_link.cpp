@@ -52,9 +52,9 @@ class psos_link final : public robot_link {
   // sets `error` on failure.
   bool open(const link_options& o, std::string& error);
 
-  hal::sonar& sonar() override { return bot_->sonars(); }
-  hal::motor& motor() override { return bot_->motors(); }
-  hal::bump& bump() override { return bot_->bumper(); }
+  hal::sonar& sonar() override { return bot_->sonar(); }
+  hal::motor& motor() override { return bot_->motor(); }
+  hal::bump& bump() override { return bot_->bump(); }
   const hal::clock& clock() const override { return clock_; }
 
   // Starts the handshake and waits for the first SIP.
@@ -69,7 +69,7 @@ class psos_link final : public robot_link {
         error = "--tcp " + tcp_text_ + ": connection refused (nothing listens on " + where_.substr(4) + ")";
         return false;
       }
-      pump(20);
+      (void)pump(20);
     }
     if (c.connected()) return true;
     if (c.state() == psos::link_state::refused) {
@@ -92,15 +92,13 @@ class psos_link final : public robot_link {
   }
 
   status next_period() override {
-    const std::uint32_t seen = bot_->link().sip_seq();
     const hal::millis start = clock_.now_ms();
     for (;;) {
       // Ctrl-C, SIGTERM, SIGHUP: return within one pump (the caller stops
       // the robot and closes the link).
       if (interrupted()) return status::link_down;
       if (bot_->link().state() == psos::link_state::idle) return status::link_down;
-      pump(5);
-      if (bot_->link().connected() && bot_->link().sip_seq() != seen) return motors_check();
+      if (pump(5) && bot_->link_up()) return motors_check();
       const hal::millis waited = hal::elapsed_ms(start, clock_.now_ms());
       // No SIP for 2.5 periods while still connected (the link times out at
       // 1 s): end the period anyway, so the loop ticks on stale data, refuses
@@ -119,12 +117,7 @@ class psos_link final : public robot_link {
   void close() override {
     if (closed_ || !bot_) return;
     closed_ = true;
-    (void)bot_->link().close();
-    for (int i = 0; i < 100 && bot_->link().tx_pending() > 0; ++i) {
-      const int fd = stream_->fd();
-      (void)posix::wait_readable(&fd, 1, 1);
-      (void)bot_->link().flush();
-    }
+    (void)bot_->close(100);
     report("closed");
   }
 
@@ -163,10 +156,12 @@ class psos_link final : public robot_link {
   }
 
  private:
-  void pump(int wait_ms) {
+  // Waits up to wait_ms for bytes, then polls the robot.
+  // Returns: true on a new sensor cycle (a SIP).
+  bool pump(int wait_ms) {
     const int fd = stream_->fd();
     (void)posix::wait_readable(&fd, 1, wait_ms);
-    const psos::poll_events ev = bot_->link().poll();
+    const hal::poll_result ev = bot_->poll();
     if (ev.connected) report(bot_->link().stats().connects > 1 ? "reconnected" : "connected");
     if (ev.link_lost) {
       report(bot_->link().lost_by_stream()
@@ -178,6 +173,7 @@ class psos_link final : public robot_link {
     if (po_.stats_every_s > 0 && hal::elapsed_ms(last_report_ms_, now) >= static_cast<hal::millis>(po_.stats_every_s * 1000)) {
       report(nullptr);
     }
+    return ev.new_cycle;
   }
 
   // One status line: state, SIP rate since the last line, error counters.

@@ -9,63 +9,35 @@
 namespace rprime::linux_target {
 
 session::session(hal::byte_stream& stream, const hal::clock& clock, run_mode mode)
-    : clock_(clock), mode_(mode), ctrl_(std::make_unique<controller_type>()),
-      psos_(std::make_unique<psos::robot>(stream, clock)) {
-  loop_ = std::make_unique<control::loop<controller_type>>(*ctrl_, psos_->sonars(), psos_->bumper(),
-                                                           psos_->motors(), clock);
+    : mode_(mode), ctrl_(std::make_unique<controller_type>()), psos_(std::make_unique<psos::robot>(stream, clock)) {
+  loop_ = std::make_unique<control::robot_loop<controller_type>>(*ctrl_, *psos_);
   psos_->link().start();
 }
 
 session::session(hal::can_port& port, const hal::clock& clock, run_mode mode)
-    : clock_(clock), mode_(mode), ctrl_(std::make_unique<controller_type>()),
-      can_(std::make_unique<can::robot_link>(port, clock)) {
-  loop_ = std::make_unique<control::loop<controller_type>>(*ctrl_, can_->sonar(), can_->bump(), can_->motor(),
-                                                           clock);
+    : mode_(mode), ctrl_(std::make_unique<controller_type>()), can_(std::make_unique<can::robot>(port, clock)) {
+  loop_ = std::make_unique<control::robot_loop<controller_type>>(*ctrl_, *can_);
 }
 
 session::~session() = default;
 
 bool session::run_once() {
-  std::uint32_t seq = 0;
-  if (psos_) {
-    (void)psos_->link().poll();
-    seq = psos_->link().sip_seq();
-  } else {
-    (void)can_->poll(0);
-    seq = can_->has_sensors() ? can_->sensors().cycle + 1u : 0u;
-  }
-  if (seq == seen_) return false;
-  seen_ = seq;
-  ++stats_.cycles;
-  const status s = mode_ == run_mode::learn ? loop_->tick_learn() : loop_->tick_eval();
-  if (psos_) (void)psos_->link().flush();
-  if (s != status::ok) {
-    ++stats_.step_failures;
-    return false;
-  }
-  ++stats_.steps;
-  return true;
+  return loop_->run_once(mode_ == run_mode::learn ? control::tick_mode::learn : control::tick_mode::eval) ==
+         control::pass::stepped;
 }
 
-status session::shutdown() {
-  const status s = loop_->halt();
-  if (psos_) {
-    (void)psos_->link().close();
-    const hal::millis deadline = clock_.now_ms() + 200;
-    while (psos_->link().tx_pending() > 0 && !hal::reached(clock_.now_ms(), deadline)) {
-      if (psos_->link().flush() != status::ok) break;
-    }
-  } else {
-    (void)can_->send_stop(can::stop_reason::shutdown);
-  }
-  return s;
+status session::shutdown() { return loop_->shut_down(200); }
+
+session_stats session::stats() const {
+  const control::cycle_counters& c = loop_->counters();
+  return session_stats{c.steps, c.step_failures, c.cycles};
 }
 
 const char* session::refused_subclass() const {
   return psos_ && psos_->link().state() == psos::link_state::refused ? psos_->link().robot_subclass() : nullptr;
 }
 
-bool session::link_up() const { return psos_ ? psos_->link().connected() : can_->link_up(); }
+bool session::link_up() const { return psos_ ? psos_->link_up() : can_->link_up(); }
 
 std::string session::link_summary() const {
   char buf[256];

@@ -25,13 +25,15 @@
 //     reading only loses its valid bit, and an unread disc is invalid (the
 //     encoder sees "farthest"), as is a missing one.
 //  3. Otherwise runs the controller step of the tick's mode (learn, teach
-//     with the teacher's action, eval) and commands motor.drive(action). A
-//     drive failure is counted and handled like a read failure.
+//     with the teacher's action, eval) and commands the action's velocity
+//     (loop_config::actions) with motor.set_velocity(). A drive failure is
+//     counted and handled like a read failure.
 // Not ISR-safe: call tick() from one context.
 #pragma once
 
 #include <cstdint>
 
+#include "rprime/control/action_profile.hpp"
 #include "rprime/core/action.hpp"
 #include "rprime/core/agent.hpp"
 #include "rprime/core/status.hpp"
@@ -57,6 +59,7 @@ struct loop_config {
   // unread discs have none) is older than this (no sensor packet for over
   // 2 periods of 100 ms).
   hal::millis max_silence_ms = 200;
+  action_profile actions{};  // the velocity each action commands
 };
 
 // Running totals since construction; every failure path increments one.
@@ -65,7 +68,7 @@ struct loop_counters {
   std::uint32_t steps = 0;             // ticks that ran a controller step and drove its action
   std::uint32_t read_failures = 0;     // ticks whose sonar or bump read failed
   std::uint32_t link_down = 0;         // of those, with status::link_down
-  std::uint32_t drive_failures = 0;    // motor.drive() calls that failed
+  std::uint32_t drive_failures = 0;    // motor.set_velocity() calls of a step that failed
   std::uint32_t outages = 0;           // transitions from driving to stopped
   std::uint32_t stops = 0;             // motor.stop() commands issued
   std::uint32_t stale_readings = 0;    // valid readings older than max_age_ms (dropped or stopping)

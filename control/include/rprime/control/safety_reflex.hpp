@@ -3,7 +3,7 @@
 // just bumped.
 //
 // Rule: a velocity command with v_mm_s > 0 is replaced by `replacement`
-// (default: the motor profile's backward velocity) when both hold at the
+// (default: the backward velocity of reflex_config::actions) when both hold at the
 // time of the command:
 //   - the front reading is "nearest": the smallest fresh, valid range of the
 //     front discs (front_mask; Pioneer 1: discs 1..5, the paper encoder's
@@ -33,13 +33,14 @@
 // reproduction never does.
 //
 // Use: construct over the real sonar, bump, motor and clock, and give the
-// control loop sonar(), bump() and motor() instead of the real ones. Set
-// action profiles on motor() (it copies the real motor's profile at
-// construction). Not ISR-safe; one context. No heap.
+// control loop sonar(), bump() and motor() instead of the real ones; give
+// it the loop's action profile (reflex_config::actions), whose backward and
+// spins it substitutes. Not ISR-safe; one context. No heap.
 #pragma once
 
 #include <cstdint>
 
+#include "rprime/control/action_profile.hpp"
 #include "rprime/core/status.hpp"
 #include "rprime/hal/bump.hpp"
 #include "rprime/hal/clock.hpp"
@@ -54,13 +55,14 @@ struct reflex_config {
   hal::millis hold_ms = 1000;         // a bump seen at most this long ago is "just seen"
   hal::millis max_age_ms = 300;       // older sonar readings count as far
   std::uint16_t front_mask = 0x3E;    // bit i: disc i is a front disc (discs 1..5)
-  bool replace_with_backward = true;  // true: backward of the profile; false: `replacement`
+  bool replace_with_backward = true;  // true: actions.backward; false: `replacement`
   hal::velocity replacement{0, 0};    // used when !replace_with_backward
   std::uint16_t left_mask = 0x07;     // bit i: disc i looks left (Pioneer 1: discs 0..2)
   std::uint16_t right_mask = 0x70;    // bit i: disc i looks right (discs 4..6)
   // Failed overrides in a row before commands pass unchanged (60: a full
   // turn at the Pioneer's 60 deg/s spin and 100 ms periods).
   std::uint32_t max_failed_overrides = 60;
+  action_profile actions{};  // the robot's action velocities: backward and the spins replace forward
 };
 
 // Totals since construction.

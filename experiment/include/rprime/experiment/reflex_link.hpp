@@ -9,7 +9,8 @@
 
 namespace rprime::host {
 
-// Wraps `inner` (not nullptr). The reflex's counters: reflex().
+// Wraps `inner` (not nullptr). The reflex substitutes inner's actions()
+// (cfg.actions is replaced by them). Its counters: reflex().
 class reflex_link final : public robot_link {
  public:
   // Over `inner`, with the reflex's settings `cfg`.
@@ -24,6 +25,7 @@ class reflex_link final : public robot_link {
   hal::motor& motor() override { return reflex_.motor(); }
   hal::bump& bump() override { return reflex_.bump(); }
   const hal::clock& clock() const override { return inner_->clock(); }
+  control::action_profile actions() const override { return inner_->actions(); }
   status next_period() override { return inner_->next_period(); }
   void close() override { inner_->close(); }
   std::string describe() const override { return inner_->describe() + " (safety reflex on)"; }

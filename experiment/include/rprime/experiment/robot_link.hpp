@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "rprime/control/action_profile.hpp"
 #include "rprime/core/status.hpp"
 #include "rprime/hal/bump.hpp"
 #include "rprime/hal/clock.hpp"
@@ -53,6 +54,9 @@ class robot_link {
   [[nodiscard]] virtual hal::bump& bump() = 0;
   // The link's clock (simulated time for the simulator).
   [[nodiscard]] virtual const hal::clock& clock() const = 0;
+  // The velocity of each action on this robot (a simulated robot's file
+  // may set them; a real robot uses the defaults).
+  [[nodiscard]] virtual control::action_profile actions() const { return {}; }
 
   // Blocks until the next control period has begun (its sensor data is
   // fresh). Returns: ok; link_down when the robot stopped talking.

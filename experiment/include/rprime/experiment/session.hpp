@@ -60,7 +60,8 @@ struct phase_result {
 // Runs phases of control steps over a robot_link, reporting each step to a sink.
 class session {
  public:
-  // `link` and `ctrl` must outlive the session. A link that fails for
+  // `link` and `ctrl` must outlive the session. The loop drives the link's
+  // actions() (cfg.actions is replaced by them). A link that fails for
   // `max_failed_periods` periods in a row ends the phase with link_down.
   session(robot_link& link, controller& ctrl, control::loop_config cfg = {}, std::uint32_t max_failed_periods = 30);
 

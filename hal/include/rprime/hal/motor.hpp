@@ -1,9 +1,9 @@
-// Motor interface: a discrete action, or a velocity pair, plus stop.
+// Motor interface: a body velocity, plus stop. The learner's actions are
+// mapped to velocities in the control layer (control/action_profile.hpp).
 #pragma once
 
 #include <cstdint>
 
-#include "rprime/core/action.hpp"
 #include "rprime/core/status.hpp"
 
 namespace rprime::hal {
@@ -17,34 +17,10 @@ struct velocity {
   friend constexpr bool operator==(velocity, velocity) = default;
 };
 
-// How each discrete action maps to a velocity held for one control period.
-// Defaults are the rprime simulator's (and the paper's prototype's).
-struct action_profile {
-  velocity forward{250, 0};  // action::forward
-  velocity spin_right{0, -60};  // action::spin_right (clockwise)
-  velocity spin_left{0, 60};  // action::spin_left (counter-clockwise)
-  velocity backward{-150, 0};  // action::backward
-
-  // The velocity of action `a`.
-  [[nodiscard]] constexpr velocity of(action a) const {
-    switch (a) {
-      case action::forward: return forward;
-      case action::spin_right: return spin_right;
-      case action::spin_left: return spin_left;
-      case action::backward: return backward;
-    }
-    return {};
-  }
-};
-
 // The drive a backend implements (do_set_velocity, do_stop).
 class motor {
  public:
   virtual ~motor() = default;
-
-  // Drives with the profile's velocity for `a` until the next command.
-  // Returns: ok; link_down when the robot is not connected (nothing is sent).
-  status drive(action a) { return set_velocity(profile_.of(a)); }
 
   // Commands a body velocity. Backends clamp to their robot's limits
   // (Pioneer 1: 400 mm/s, 100 deg/s) and document it.
@@ -55,16 +31,9 @@ class motor {
   // down (best effort). Returns the backend's status.
   status stop() { return do_stop(); }
 
-  // Sets the velocities drive() uses from the next call.
-  void set_profile(const action_profile& p) { profile_ = p; }
-  // The velocities drive() uses.
-  [[nodiscard]] const action_profile& profile() const { return profile_; }
-
  private:
   virtual status do_set_velocity(velocity cmd) = 0;
   virtual status do_stop() = 0;
-
-  action_profile profile_{};
 };
 
 }  // namespace rprime::hal

@@ -5,10 +5,9 @@ namespace rprime::firmware {
 template <class Learner>
 basic_app<Learner>::basic_app(hal::byte_stream& link, const hal::clock& clock, store::nor_flash& flash,
                               const app_config& cfg)
-    : clock_(clock),
-      cfg_(cfg),
+    : cfg_(cfg),
       robot_(link, clock),
-      loop_(ctrl_, robot_.sonars(), robot_.bumper(), robot_.motors(), clock),
+      loop_(ctrl_, robot_),
       store_(flash, cfg.slot_a_sector, cfg.slot_b_sector) {
   // A controller starts with the paper's configuration: others configure.
   if constexpr (!(Learner::config() == core::agent_config{})) {
@@ -30,19 +29,9 @@ status basic_app<Learner>::boot() {
 
 template <class Learner>
 bool basic_app<Learner>::run_once() {
-  // The loop ticks on SIPs only, so it never sees an outage: end the episode
-  // here, or the first step after the reconnect would update the last (s, a)
-  // before it with the new state's reward.
-  if (robot_.link().poll().link_lost) (void)loop_.halt();
-  const std::uint32_t seq = robot_.link().sip_seq();
-  if (seq == seen_sips_) return false;
-  seen_sips_ = seq;
-  const status s = loop_.tick_learn();
-  (void)robot_.link().flush();
-  if (s != status::ok) {
-    ++stats_.step_failures;
-    return false;
-  }
+  const control::pass p = loop_.run_once(control::tick_mode::learn);
+  if (p == control::pass::failed) ++stats_.step_failures;
+  if (p != control::pass::stepped) return false;
   ++stats_.steps;
   if (cfg_.save_every_steps != 0 && stats_.steps % cfg_.save_every_steps == 0) (void)save_now();
   return true;
@@ -51,13 +40,9 @@ bool basic_app<Learner>::run_once() {
 template <class Learner>
 void basic_app<Learner>::before_erase(void* self) {
   auto& a = *static_cast<basic_app*>(self);
-  (void)a.robot_.motors().stop();
+  (void)a.robot_.motor().stop();
   ++a.stats_.stops_before_erase;
-  const hal::millis deadline = a.clock_.now_ms() + a.cfg_.flush_timeout_ms;
-  while (a.robot_.link().tx_pending() > 0 && !hal::reached(a.clock_.now_ms(), deadline)) {
-    if (a.robot_.link().flush() != status::ok) break;
-  }
-  if (a.robot_.link().tx_pending() > 0) ++a.stats_.unflushed_stops;
+  if (a.robot_.flush(a.cfg_.flush_timeout_ms) != status::ok) ++a.stats_.unflushed_stops;
 }
 
 template <class Learner>
@@ -77,11 +62,7 @@ result<std::uint32_t> basic_app<Learner>::save_now() {
 template <class Learner>
 result<std::uint32_t> basic_app<Learner>::shut_down(hal::millis flush_ms) {
   const auto saved = save_now();
-  (void)robot_.link().close();
-  const hal::millis deadline = clock_.now_ms() + flush_ms;
-  while (robot_.link().tx_pending() > 0 && !hal::reached(clock_.now_ms(), deadline)) {
-    if (robot_.link().flush() != status::ok) break;
-  }
+  (void)robot_.close(flush_ms);
   return saved;
 }
 

@@ -1,13 +1,15 @@
 // The HAL over a PSOS robot: hal::sonar (the encoder's seven channels from
 // the robot's ring, per the profile's signal_discs), hal::bump (the wheel
 // stall bits, or odometry that does not move while driven) and hal::motor
-// (VEL + RVEL), all backed by one psos::client. No heap.
+// (VEL + RVEL), all backed by one psos::client; psos::robot bundles them as
+// a hal::robot. No heap.
 #pragma once
 
 #include <cstdint>
 
 #include "rprime/hal/bump.hpp"
 #include "rprime/hal/motor.hpp"
+#include "rprime/hal/robot.hpp"
 #include "rprime/hal/sonar.hpp"
 #include "rprime/psos/client.hpp"
 
@@ -66,30 +68,41 @@ class motor final : public hal::motor {
   client& client_;
 };
 
-// A client and its three HAL faces, for callers that want one object.
-class robot {
+// A client and its three HAL faces as a hal::robot: sonar() is the
+// psos::sonar, bump() the stall bits, motor() VEL/RVEL. poll() runs the
+// client (client::poll) and reports each new valid SIP as a new cycle;
+// link_up() is client::connected(); flush() drains the client's transmit
+// queue; close() sends the stop and CLOSE (client::close) and flushes.
+class robot final : public hal::robot {
  public:
   // A client on `stream` timed by `clock` (both must outlive it); call link().start().
   robot(hal::byte_stream& stream, const hal::clock& clock, const client_config& cfg = {})
-      : client_(stream, clock, cfg) {}
+      : clock_(clock), client_(stream, clock, cfg) {}
   robot(const robot&) = delete;
   robot& operator=(const robot&) = delete;
-  ~robot() = default;
+  ~robot() override = default;
 
-  // The PSOS client: start(), poll(), close(), stats.
+  // The PSOS client: start(), close(), state, stats.
   psos::client& link() { return client_; }
-  // The sonar ring as a hal::sonar.
-  hal::sonar& sonars() { return sonar_; }
-  // The stall bits as a hal::bump.
-  hal::bump& bumper() { return bump_; }
-  // VEL/RVEL as a hal::motor.
-  hal::motor& motors() { return motor_; }
+  // The same, read-only.
+  [[nodiscard]] const psos::client& link() const { return client_; }
 
  private:
+  hal::sonar& do_sonar() override { return sonar_; }
+  hal::bump& do_bump() override { return bump_; }
+  hal::motor& do_motor() override { return motor_; }
+  const hal::clock& do_clock() const override { return clock_; }
+  hal::poll_result do_poll() override;
+  bool do_link_up() const override { return client_.connected(); }
+  status do_flush(hal::millis within_ms) override;
+  status do_close(hal::millis flush_ms) override;
+
+  const hal::clock& clock_;
   client client_;
   psos::sonar sonar_{client_};
   psos::bump bump_{client_};
   psos::motor motor_{client_};
+  std::uint32_t seen_sips_ = 0;  // client::sip_seq() at the last reported cycle
 };
 
 }  // namespace rprime::psos

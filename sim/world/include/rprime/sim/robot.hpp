@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "rprime/control/action_profile.hpp"
 #include "rprime/hal/clock.hpp"
 #include "rprime/hal/motor.hpp"
 #include "rprime/sim/sonar_model.hpp"
@@ -32,7 +33,7 @@ struct robot_config {
   std::int16_t max_turn_deg_s = 100;   // |omega| limit, > 0
   double wheel_offset_mm = 300.0;      // wheel speeds R,L = v +/- omega[rad/s] x this (ARIA DiffConv 1/300)
   hal::millis control_period_ms = 100; // one control step (the Pioneer SIP cycle), > 0
-  hal::action_profile actions{};       // forward 250, back -150 mm/s, spins +/-60 deg/s
+  control::action_profile actions{};   // forward 250, back -150 mm/s, spins +/-60 deg/s
   // Discs 0..6 of a Pioneer 1: left, front (30, 15, 0, -15, -30 deg), right.
   std::vector<sonar_pose> sonars{
       {100, 100, 90}, {120, 80, 30}, {130, 40, 15}, {130, 0, 0},

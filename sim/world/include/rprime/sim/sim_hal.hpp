@@ -1,12 +1,15 @@
-// The in-process HAL backend: hal::sonar, hal::motor, hal::bump and a
-// hal::clock over a simulator, so the controller loop runs against the
-// simulator unchanged.
+// The in-process HAL backend: the simulator as a hal::robot (hal::sonar,
+// hal::motor, hal::bump and a hal::clock), so the controller loop runs
+// against the simulator unchanged.
 //
 // Time is the simulator's: the clock reads simulated milliseconds and only
 // tick() moves it. tick() advances one control period with the velocity
 // last commanded through motor(), then takes a fresh sonar scan (all discs
-// at once; a reading's age is now - scan time). Motor commands are clamped
-// to the robot's limits. The motor's action profile is the robot config's.
+// at once; a reading's age is now - scan time). There is no link to wait
+// on, so each poll() is the next control period: it calls tick() and
+// reports a new cycle. Motor commands are clamped
+// to the robot's limits. The robot's action velocities are
+// sim.robot().actions (give them to the control loop's loop_config).
 // Nothing here allocates after construction. Not thread-safe.
 #pragma once
 
@@ -15,29 +18,25 @@
 #include "rprime/hal/bump.hpp"
 #include "rprime/hal/clock.hpp"
 #include "rprime/hal/motor.hpp"
+#include "rprime/hal/robot.hpp"
 #include "rprime/hal/sonar.hpp"
 #include "rprime/sim/simulator.hpp"
 
 namespace rprime::sim {
 
-// The simulator as the HAL, in-process: hal::sonar, hal::motor, hal::bump,
-// hal::clock over one simulator (simulated time). Not thread-safe.
-class sim_hal {
+// The simulator as a hal::robot, in-process: sonar() the last scan, motor()
+// commands the simulated robot, bump() its contact state, clock() simulated
+// time; poll() advances one control period (tick()) and reports it as a
+// new cycle; link_up() is false while the injected fault is on (poll()
+// reports link_lost once when it starts); close() stops the robot.
+// Not thread-safe.
+class sim_hal final : public hal::robot {
  public:
   // `sim` must outlive this object. Takes an initial scan.
   explicit sim_hal(simulator& sim);
   sim_hal(const sim_hal&) = delete;
   sim_hal& operator=(const sim_hal&) = delete;
-  ~sim_hal() = default;
-
-  // The simulated sonar ring (the last scan).
-  [[nodiscard]] hal::sonar& sonar() { return sonar_; }
-  // Commands the simulated robot.
-  [[nodiscard]] hal::motor& motor() { return motor_; }
-  // The simulated contact state.
-  [[nodiscard]] hal::bump& bump() { return bump_; }
-  // Simulated time.
-  [[nodiscard]] const hal::clock& clock() const { return clock_; }
+  ~sim_hal() override = default;
 
   // Advances one control period (robot_config::control_period_ms) and
   // rescans. Returns what the simulator's advance() did.
@@ -64,6 +63,14 @@ class sim_hal {
   [[nodiscard]] std::uint32_t stops() const { return stops_; }  // stop() calls
 
  private:
+  hal::sonar& do_sonar() override { return sonar_; }
+  hal::bump& do_bump() override { return bump_; }
+  hal::motor& do_motor() override { return motor_; }
+  const hal::clock& do_clock() const override { return clock_; }
+  hal::poll_result do_poll() override;
+  bool do_link_up() const override { return !link_down_; }
+  status do_close(hal::millis flush_ms) override;
+
   class sonar_impl final : public hal::sonar {
    public:
     explicit sonar_impl(sim_hal& h) : h_(&h) {}
@@ -102,6 +109,7 @@ class sim_hal {
   clock_impl clock_{*this};
   sonar_scan scan_;
   bool link_down_ = false;
+  bool reported_down_ = false;  // poll() has reported the injected fault as link_lost
   std::uint32_t commands_ = 0;
   std::uint32_t stops_ = 0;
 };

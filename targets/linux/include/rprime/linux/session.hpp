@@ -1,10 +1,11 @@
-// The embedded-Linux controller session: the same loop as `rprime run`
-// (control::loop over the paper's 65-state R' controller, one step per
-// sensor cycle) minus the simulator and the plots, over either robot
-// link:
-//   PSOS  a hal::byte_stream (a serial device, a pty or TCP): one step per SIP;
-//   CAN   a can::robot_link over a hal::can_port (SocketCAN): one step per
+// The embedded-Linux controller session: control::robot_loop (one step of
+// the paper's 65-state R' controller per sensor cycle, the loop the
+// Cortex-M firmware runs too) over either robot:
+//   PSOS  a psos::robot on a hal::byte_stream (a serial device, a pty or
+//         TCP): one step per SIP;
+//   CAN   a can::robot on a hal::can_port (SocketCAN): one step per
 //         complete sensor set.
+// A link loss ends the episode (no update spans the outage).
 // Non-blocking: run_once() does one pass; the caller paces idle passes.
 #pragma once
 
@@ -12,8 +13,9 @@
 #include <memory>
 #include <string>
 
-#include "rprime/can/robot_link.hpp"
+#include "rprime/can/robot.hpp"
 #include "rprime/control/loop.hpp"
+#include "rprime/control/robot_loop.hpp"
 #include "rprime/core/controller.hpp"
 #include "rprime/core/table_encoder.hpp"
 #include "rprime/hal/byte_stream.hpp"
@@ -60,9 +62,9 @@ class session {
   // The controller (its table).
   [[nodiscard]] controller_type& controller() { return *ctrl_; }
   // What the session has done.
-  [[nodiscard]] const session_stats& stats() const { return stats_; }
+  [[nodiscard]] session_stats stats() const;
   // The control loop (its counters).
-  [[nodiscard]] const control::loop<controller_type>& loop() const { return *loop_; }
+  [[nodiscard]] const control::loop<controller_type>& loop() const { return loop_->control_loop(); }
   // true while the robot link is up.
   [[nodiscard]] bool link_up() const;
   // PSOS: the robot's SYNC2 subclass (when no profile covers it, so the
@@ -72,14 +74,11 @@ class session {
   [[nodiscard]] std::string link_summary() const;
 
  private:
-  const hal::clock& clock_;
   run_mode mode_;
   std::unique_ptr<controller_type> ctrl_;  // ~1.2 KB: heap on Linux is fine
   std::unique_ptr<psos::robot> psos_;
-  std::unique_ptr<can::robot_link> can_;
-  std::unique_ptr<control::loop<controller_type>> loop_;
-  std::uint32_t seen_ = 0;
-  session_stats stats_{};
+  std::unique_ptr<can::robot> can_;
+  std::unique_ptr<control::robot_loop<controller_type>> loop_;
 };
 
 // Policy files: the core policy image (core/policy_image.hpp), written

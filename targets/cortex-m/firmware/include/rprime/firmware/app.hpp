@@ -1,17 +1,17 @@
 // The firmware's main loop, independent of the board: a PSOS link over a
 // hal::byte_stream (the Pioneer's serial port), a learner (the paper's
 // 65-state R', or the recommended 195-state roaming Q') driven by
-// control::loop, one controller step per SIP, and the learned table
-// persisted in two NOR-flash slots (store::policy_store).
+// control::robot_loop over a psos::robot, one controller step per SIP, and
+// the learned table persisted in two NOR-flash slots (store::policy_store).
 //
 // boot(): loads the best valid slot (a table trained on the host and
 // written by `tools/export-table`, or the last save); else starts from a
 // zero table. Then starts the PSOS handshake.
-// run_once(): polls the link; for each new SIP runs one learning step and
-// commands its action; every save_every_steps steps saves the table (the
-// motors are stopped and the stop flushed out before the erase, which
-// stalls the CPU). A link loss (the client has sent its stop) halts the
-// loop: the episode ends, so no update spans the outage.
+// run_once(): one robot_loop pass: polls the link; for each new SIP runs
+// one learning step and commands its action; a link loss (the client has
+// sent its stop) halts the loop: the episode ends, so no update spans the
+// outage. Every save_every_steps steps it saves the table (the motors are
+// stopped and the stop flushed out before the erase, which stalls the CPU).
 // No heap; everything lives in the app object (place it in static storage).
 #pragma once
 
@@ -20,6 +20,7 @@
 #include <cstdint>
 
 #include "rprime/control/loop.hpp"
+#include "rprime/control/robot_loop.hpp"
 #include "rprime/core/controller.hpp"
 #include "rprime/core/turn_encoder.hpp"
 #include "rprime/hal/byte_stream.hpp"
@@ -124,20 +125,18 @@ class basic_app {
   // The PSOS link and its HAL faces.
   [[nodiscard]] psos::robot& robot() { return robot_; }
   // The control loop (its counters).
-  [[nodiscard]] const control::loop<controller_type>& loop() const { return loop_; }
+  [[nodiscard]] const control::loop<controller_type>& loop() const { return loop_.control_loop(); }
   // The flash store (its slots and totals).
   [[nodiscard]] const store_type& store() const { return store_; }
 
  private:
   static void before_erase(void* self);
 
-  const hal::clock& clock_;
   app_config cfg_;
   controller_type ctrl_{};
   psos::robot robot_;
-  control::loop<controller_type> loop_;
+  control::robot_loop<controller_type> loop_;
   store_type store_;
-  std::uint32_t seen_sips_ = 0;
   app_stats stats_{};
 };
 

@@ -1,13 +1,15 @@
-// The controller's end of the CAN link: hal::sonar, hal::bump and
-// hal::motor over the rprime message set on any hal::can_port, with link
-// supervision and the controller heartbeat. Poll-driven, no heap, no
-// threads; every timeout runs on the hal::clock. Not ISR-safe: use from one
-// context.
+// The controller's end of the CAN link, as a hal::robot: hal::sonar,
+// hal::bump and hal::motor over the rprime message set on any
+// hal::can_port, with link supervision and the controller heartbeat.
+// Poll-driven, no heap, no threads; every timeout runs on the hal::clock.
+// Not ISR-safe: use from one context.
 //
-// Call poll() (or wait_sensors()) at least once per control period: it
-// drains the port, assembles sensor sets, sends the heartbeat and runs the
-// supervision. The HAL reads return the latest complete set and never touch
-// the port.
+// Call poll() (or receive(), or wait_sensors()) at least once per control
+// period: it drains the port, assembles sensor sets, sends the heartbeat
+// and runs the supervision. poll() and wait_sensors() report each complete
+// set that arrives while the link is up once (sets of a link recovering
+// from a loss are not cycles to act on). The HAL reads return the latest
+// complete set and never touch the port.
 //
 // Link supervision: the link is up from the first complete sensor set until
 // no complete set has arrived for link_timeout_ms (default 300). Going down
@@ -32,11 +34,12 @@
 #include "rprime/hal/can_port.hpp"
 #include "rprime/hal/clock.hpp"
 #include "rprime/hal/motor.hpp"
+#include "rprime/hal/robot.hpp"
 #include "rprime/hal/sonar.hpp"
 
 namespace rprime::can {
 
-// Supervision and clamping settings of a robot_link.
+// Supervision and clamping settings of a can::robot.
 struct link_config {
   hal::millis link_timeout_ms = 300;   // no complete sensor set for this long: link down
   hal::millis status_period_ms = 100;  // controller_status heartbeat period
@@ -46,7 +49,7 @@ struct link_config {
   std::int16_t max_omega_deg_s = 100;  // ... and |omega| to this
 };
 
-// Running totals of a robot_link since construction.
+// Running totals of a can::robot since construction.
 struct link_stats {
   rx_counters rx{};                    // every frame received, by what became of it
   std::uint32_t sensor_sets = 0;       // complete sets assembled
@@ -63,31 +66,34 @@ struct link_stats {
 
 // The controller's end of the CAN message set: assembles sensor sets,
 // supervises the link, sends motor commands, stops and heartbeats, and
-// exposes the robot as hal::sonar, hal::bump and hal::motor. No heap.
-class robot_link {
+// exposes the robot as a hal::robot: sonar() the discs of the latest set
+// (every disc of a complete set reported: valid when it had an echo, aged
+// since the set arrived, never unread(); link_down before the first set),
+// bump() its contact flags, motor() motor_cmd/stop frames (clamped to
+// link_config). link_up() is true while complete sets arrive within
+// link_timeout_ms; close() sends a stop frame (reason shutdown). No heap.
+class robot final : public hal::robot {
  public:
   static constexpr std::size_t rx_capacity = 32;  // frames drained per port poll
 
   // On `port`, timed by `clock` (both must outlive it).
-  robot_link(hal::can_port& port, const hal::clock& clock, const link_config& cfg = {});
-  robot_link(const robot_link&) = delete;
-  robot_link& operator=(const robot_link&) = delete;
-  ~robot_link() = default;
+  robot(hal::can_port& port, const hal::clock& clock, const link_config& cfg = {});
+  robot(const robot&) = delete;
+  robot& operator=(const robot&) = delete;
+  ~robot() override = default;
 
   // Receives what the port has (waiting at most timeout_ms for the first
   // frame), then runs the supervision and the heartbeat.
   // Returns: ok; the port's poll error (bus_error when the interface is
   // down, io_error) - supervision still ran.
-  status poll(hal::millis timeout_ms = 0);
+  status receive(hal::millis timeout_ms = 0);
 
-  // Polls until a complete sensor set newer than the previous wait's
-  // arrives, at most timeout_ms by the clock.
+  // Receives until a complete sensor set not yet reported arrives while
+  // the link is up, at most timeout_ms by the clock.
   // Returns: its cycle counter; timeout; link_down when the link is down
   // after the wait; the port's error.
   result<std::uint8_t> wait_sensors(hal::millis timeout_ms);
 
-  // true while complete sensor sets arrive within link_timeout_ms.
-  [[nodiscard]] bool link_up() const { return up_; }
   // The latest complete set and when it arrived. pre: has_sensors().
   [[nodiscard]] bool has_sensors() const { return asm_.has_set(); }
   // The latest complete sensor set. pre: has_sensors().
@@ -107,42 +113,43 @@ class robot_link {
   // Sends a stop frame (best effort, also when the link is down).
   status send_stop(stop_reason why);
 
-  // The sonar discs of the latest set, as a hal::sonar: every disc of a
-  // complete set reported (valid: it had an echo; age: since the set
-  // arrived), so no reading is ever unread(); before the first set the
-  // link is down and reads return link_down.
-  [[nodiscard]] hal::sonar& sonar() { return sonar_; }
-  // The contact flags of the latest set, as a hal::bump.
-  [[nodiscard]] hal::bump& bump() { return bump_; }
-  // motor_cmd/stop frames, as a hal::motor (clamped to link_config).
-  [[nodiscard]] hal::motor& motor() { return motor_; }
 
  private:
+  hal::sonar& do_sonar() override { return sonar_; }
+  hal::bump& do_bump() override { return bump_; }
+  hal::motor& do_motor() override { return motor_; }
+  const hal::clock& do_clock() const override { return clock_; }
+  // receive(0); a new cycle is a set not yet reported, while up.
+  hal::poll_result do_poll() override;
+  bool do_link_up() const override { return up_; }
+  status do_close(hal::millis flush_ms) override;
+
+
   class sonar_impl final : public hal::sonar {
    public:
-    explicit sonar_impl(robot_link& l) : link_(&l) {}
+    explicit sonar_impl(robot& l) : link_(&l) {}
 
    private:
     std::uint8_t do_channel_count() const override { return sonar_count; }
     result<hal::sonar_reading> do_read(std::uint8_t channel) override;
-    robot_link* link_;
+    robot* link_;
   };
   class bump_impl final : public hal::bump {
    public:
-    explicit bump_impl(robot_link& l) : link_(&l) {}
+    explicit bump_impl(robot& l) : link_(&l) {}
 
    private:
     result<hal::bump_state> do_read() override;
-    robot_link* link_;
+    robot* link_;
   };
   class motor_impl final : public hal::motor {
    public:
-    explicit motor_impl(robot_link& l) : link_(&l) {}
+    explicit motor_impl(robot& l) : link_(&l) {}
 
    private:
     status do_set_velocity(hal::velocity cmd) override;
     status do_stop() override;
-    robot_link* link_;
+    robot* link_;
   };
 
   void handle(const hal::can_frame& f, hal::millis now);
@@ -159,7 +166,7 @@ class robot_link {
   link_stats stats_{};
   hal::millis set_ms_ = 0;
   hal::millis next_status_ms_ = 0;
-  std::uint32_t waited_sets_ = 0;  // stats_.sensor_sets at the last wait_sensors()
+  std::uint32_t reported_sets_ = 0;  // stats_.sensor_sets when a set was last reported (poll, wait_sensors)
   std::uint8_t status_seq_ = 0;
   bool up_ = false;
   sonar_impl sonar_{*this};

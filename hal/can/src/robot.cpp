@@ -1,4 +1,4 @@
-#include "rprime/can/robot_link.hpp"
+#include "rprime/can/robot.hpp"
 
 namespace rprime::can {
 namespace {
@@ -17,14 +17,14 @@ std::uint16_t low16(std::uint32_t v) { return static_cast<std::uint16_t>(v & 0xF
 
 }  // namespace
 
-robot_link::robot_link(hal::can_port& port, const hal::clock& clock, const link_config& cfg)
+robot::robot(hal::can_port& port, const hal::clock& clock, const link_config& cfg)
     : port_(port),
       clock_(clock),
       cfg_(cfg),
       asm_(assembler_config{cfg.sensor_period_ms, assembler_config{}.stale_window}),
       next_status_ms_(clock.now_ms()) {}
 
-void robot_link::handle(const hal::can_frame& f, hal::millis now) {
+void robot::handle(const hal::can_frame& f, hal::millis now) {
   inc(stats_.rx.frames);
   const result<message> r = decode(f);
   if (!r.ok()) {
@@ -57,7 +57,7 @@ void robot_link::handle(const hal::can_frame& f, hal::millis now) {
   }
 }
 
-void robot_link::supervise(hal::millis now) {
+void robot::supervise(hal::millis now) {
   if (up_ && hal::elapsed_ms(set_ms_, now) >= cfg_.link_timeout_ms) {
     up_ = false;
     inc(stats_.link_losses);
@@ -79,7 +79,7 @@ void robot_link::supervise(hal::millis now) {
   }
 }
 
-status robot_link::poll(hal::millis timeout_ms) {
+status robot::receive(hal::millis timeout_ms) {
   status result_status = status::ok;
   const result<std::size_t> got = port_.poll(rx_, timeout_ms);
   if (!got.ok()) {
@@ -94,7 +94,7 @@ status robot_link::poll(hal::millis timeout_ms) {
   return result_status;
 }
 
-result<std::uint8_t> robot_link::wait_sensors(hal::millis timeout_ms) {
+result<std::uint8_t> robot::wait_sensors(hal::millis timeout_ms) {
   const hal::millis start = clock_.now_ms();
   for (;;) {
     const hal::millis before_ms = clock_.now_ms();
@@ -112,9 +112,9 @@ result<std::uint8_t> robot_link::wait_sensors(hal::millis timeout_ms) {
         hal::reached(before_ms, next_status_ms_) ? 0 : hal::elapsed_ms(before_ms, next_status_ms_);
     if (to_status < slice) slice = to_status;
     const std::uint32_t frames_before = stats_.rx.frames;
-    const status s = poll(slice);
-    if (stats_.sensor_sets != waited_sets_ && up_) {
-      waited_sets_ = stats_.sensor_sets;
+    const status s = receive(slice);
+    if (stats_.sensor_sets != reported_sets_ && up_) {
+      reported_sets_ = stats_.sensor_sets;
       return asm_.latest().cycle;
     }
     if (s != status::ok) return s;
@@ -125,14 +125,30 @@ result<std::uint8_t> robot_link::wait_sensors(hal::millis timeout_ms) {
   }
 }
 
-status robot_link::send_frame(const result<hal::can_frame>& f) {
+hal::poll_result robot::do_poll() {
+  const bool was_up = up_;
+  (void)receive(0);
+  hal::poll_result r;
+  r.connected = !was_up && up_;
+  r.link_lost = was_up && !up_;
+  r.new_cycle = up_ && stats_.sensor_sets != reported_sets_;
+  if (r.new_cycle) reported_sets_ = stats_.sensor_sets;
+  return r;
+}
+
+status robot::do_close(hal::millis flush_ms) {
+  (void)flush_ms;  // a frame is sent whole or not at all: nothing stays queued
+  return send_stop(stop_reason::shutdown);
+}
+
+status robot::send_frame(const result<hal::can_frame>& f) {
   if (!f.ok()) return f.error();
   const status s = port_.send(f.value());
   if (s != status::ok) inc(stats_.tx_failures);
   return s;
 }
 
-status robot_link::send_stop(stop_reason why) {
+status robot::send_stop(stop_reason why) {
   stop_msg m;
   m.reason = why;
   const status s = send_frame(encode(m));
@@ -140,7 +156,7 @@ status robot_link::send_stop(stop_reason why) {
   return s;
 }
 
-status robot_link::send_velocity(hal::velocity cmd) {
+status robot::send_velocity(hal::velocity cmd) {
   supervise(clock_.now_ms());
   if (!up_) return status::link_down;
   const std::int16_t v = clamp16(cmd.v_mm_s, cfg_.max_v_mm_s);
@@ -150,7 +166,7 @@ status robot_link::send_velocity(hal::velocity cmd) {
   return s;
 }
 
-status robot_link::send_action(action a) {
+status robot::send_action(action a) {
   supervise(clock_.now_ms());
   if (!up_) return status::link_down;
   const status s = send_frame(encode(action_command(a, asm_.latest().cycle)));
@@ -158,7 +174,7 @@ status robot_link::send_action(action a) {
   return s;
 }
 
-result<hal::sonar_reading> robot_link::sonar_impl::do_read(std::uint8_t channel) {
+result<hal::sonar_reading> robot::sonar_impl::do_read(std::uint8_t channel) {
   const hal::millis now = link_->clock_.now_ms();
   link_->supervise(now);
   if (!link_->up_) return status::link_down;
@@ -170,14 +186,14 @@ result<hal::sonar_reading> robot_link::sonar_impl::do_read(std::uint8_t channel)
   return r;
 }
 
-result<hal::bump_state> robot_link::bump_impl::do_read() {
+result<hal::bump_state> robot::bump_impl::do_read() {
   link_->supervise(link_->clock_.now_ms());
   if (!link_->up_) return status::link_down;
   return link_->asm_.latest().bump_state();
 }
 
-status robot_link::motor_impl::do_set_velocity(hal::velocity cmd) { return link_->send_velocity(cmd); }
+status robot::motor_impl::do_set_velocity(hal::velocity cmd) { return link_->send_velocity(cmd); }
 
-status robot_link::motor_impl::do_stop() { return link_->send_stop(stop_reason::commanded); }
+status robot::motor_impl::do_stop() { return link_->send_stop(stop_reason::commanded); }
 
 }  // namespace rprime::can
