@@ -19,7 +19,7 @@ rprime_add_library(rprime_experiment ALIAS experiment
     src/reflex_link.cpp
     src/report.cpp
     src/runner.cpp
-    src/session.cpp
+    src/phase_runner.cpp
     src/sim_link.cpp
     src/stats.cpp
     src/teacher.cpp

@@ -122,7 +122,7 @@ bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller
   if (!link) return false;
   if (o.reflex != nullptr) link = std::make_unique<reflex_link>(std::move(link), *o.reflex);
   sim::simulator& sim = *link->simulator();
-  session s(*link, ctrl);
+  phase_runner s(*link, ctrl);
   reactive_teacher teacher(o.teacher);
   for (std::uint32_t ep = 0; ep < o.episodes; ++ep) {
     // Motors stopped first, so the settling period does not carry the last
@@ -140,7 +140,7 @@ bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller
     const phase_result pr = o.teacher_drives ? s.run(phase::teacher, o.steps, &sink, &teacher)
                                              : s.run(phase::eval, o.steps, &sink);
     out.add(rec.episode());
-    if (pr.reason == stop_reason::interrupted) break;
+    if (pr.reason == phase_end::interrupted) break;
   }
   link->close();
   return true;
@@ -179,7 +179,7 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
     link = std::move(wrapped);
   }
 
-  session s(*link, *ctrl);
+  phase_runner s(*link, *ctrl);
   metrics_recorder metrics(spec.window, spec.tail);
   trajectory_sink traj(out.trajectory);
   tee_sink sink(&metrics, spec.record_trajectory ? &traj : nullptr);
@@ -187,7 +187,7 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
   reactive_teacher teacher(spec.teacher);
 
   phase_result pr = s.run(phase::teacher, spec.teacher_steps, &sink, &teacher);
-  if (pr.reason == stop_reason::completed) {
+  if (pr.reason == phase_end::completed) {
     if (spec.teacher_drives) {
       relabel_sink as_learning(&sink, phase::learn);
       pr = s.run(phase::teacher, spec.learn_steps, &as_learning, &teacher);
@@ -198,8 +198,8 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
   s.stop_robot();
   link->close();
   metrics.finish();
-  out.interrupted = pr.reason == stop_reason::interrupted;
-  if (pr.reason == stop_reason::link_down) {
+  out.interrupted = pr.reason == phase_end::interrupted;
+  if (pr.reason == phase_end::link_down) {
     out.error = pr.message;
     return out;
   }

@@ -48,7 +48,7 @@ totals drive(const rprime::sim::world& w, controller& ctrl, std::uint64_t seed, 
   std::unique_ptr<robot_link> link = make_sim_link(w, rprime::sim::robot_config{}, eval_seed(seed), error);
   REQUIRE(link);
   rprime::sim::simulator& sim = *link->simulator();
-  session s(*link, ctrl);
+  phase_runner s(*link, ctrl);
   totals t;
   for (std::uint32_t ep = 0; ep < episodes; ++ep) {
     const auto p = sim.sample_start_pose();

@@ -2,7 +2,7 @@
 // evaluation recorders).
 #pragma once
 
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 
 namespace cli_test {
 

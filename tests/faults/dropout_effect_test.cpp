@@ -16,7 +16,7 @@
 #include "rprime/core/policy_image.hpp"
 #include "rprime/experiment/controller.hpp"
 #include "rprime/experiment/runner.hpp"
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 #include "rprime/experiment/sim_link.hpp"
 #include "rprime/sim/loader.hpp"
 
@@ -70,11 +70,11 @@ TEST_CASE("with 5% sonar dropouts every loop tick is stepped, learned from and c
   core::agent_config ac;
   ac.seed = host::agent_seed(7);
   REQUIRE(ctrl.configure(ac) == status::ok);
-  host::session s(*link, ctrl);
+  host::phase_runner s(*link, ctrl);
   counting_sink sink;
   constexpr std::uint32_t steps = 3000;
   const host::phase_result pr = s.run(host::phase::learn, steps, &sink);
-  REQUIRE(pr.reason == host::stop_reason::completed);
+  REQUIRE(pr.reason == host::phase_end::completed);
 
   const control::loop_counters& c = s.loop_counters();
   CHECK(c.ticks == steps);  // no tick refused and retried

@@ -17,7 +17,7 @@ namespace {
 constexpr hal::millis silent_period_ms = 250;
 // SIPs in a row reporting the motors disabled (after ENABLE was sent)
 // before the run stops: 2 s of a robot's 100 ms cycle, and fewer than the
-// session's 30 failing periods, so this message is the one a user sees.
+// phase runner's 30 failing periods, so this message is the one a user sees.
 constexpr std::uint32_t motors_off_sips = 20;
 
 // Why the SIPs were refused, e.g. "data 56 bytes; expected 45 for psos1m".

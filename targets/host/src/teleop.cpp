@@ -9,7 +9,7 @@
 #include "rprime/host/interrupt.hpp"
 #include "rprime/experiment/metrics.hpp"
 #include "rprime/host/policy_file.hpp"
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 #include "rprime/posix/terminal.hpp"
 
 namespace rprime::host {
@@ -153,7 +153,7 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
       return exit_failure;
     }
     keyboard_teacher kb(*link, std::chrono::milliseconds(100));
-    session s(*link, *ctrl);
+    phase_runner s(*link, *ctrl);
     r = s.run(phase::teacher, o.steps, &metrics, &kb);
     s.stop_robot();
     link->close();
@@ -169,7 +169,7 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
     return exit_failure;
   }
   out << "  saved table: " << o.save << " (continue with: rprime train --resume " << o.save << ")\n";
-  if (r.reason == stop_reason::link_down) {
+  if (r.reason == phase_end::link_down) {
     err << "rprime: stopped: " << r.message << "\n";
     return exit_failure;
   }

@@ -13,7 +13,7 @@
 #include <unordered_set>
 #include <vector>
 
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 
 namespace rprime::host {
 

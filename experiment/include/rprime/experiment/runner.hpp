@@ -20,7 +20,7 @@
 #include "rprime/core/agent.hpp"
 #include "rprime/core/fuzzy.hpp"
 #include "rprime/experiment/metrics.hpp"
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 #include "rprime/experiment/teacher.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"

@@ -9,7 +9,7 @@
 
 #include "rprime/experiment/eval_report.hpp"
 #include "rprime/experiment/runner.hpp"
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 #include "rprime/experiment/sim_link.hpp"
 #include "rprime/host/cli.hpp"
 #include "rprime/host/interrupt.hpp"
@@ -78,13 +78,13 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
     if (!link) return usage(err, e);
     live_view watch;
     if (!start_view(o.view, *link, "eval", *ctrl, watch, out, e)) return usage(err, e);
-    session ss(*link, *ctrl);
+    phase_runner ss(*link, *ctrl);
     eval_recorder rec(eval_rules{}, o.end_when_stuck);
     const phase_result r = ss.run(phase::eval, o.steps, &rec);
     ss.stop_robot();
     link->close();
     sum.add(rec.episode());
-    if (r.reason == stop_reason::link_down) return failure(err, "stopped: " + r.message);
+    if (r.reason == phase_end::link_down) return failure(err, "stopped: " + r.message);
   }
   if (interrupted()) {
     out << "interrupted; robot stopped\n";

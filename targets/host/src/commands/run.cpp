@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "rprime/experiment/runner.hpp"
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 #include "rprime/host/cli.hpp"
 #include "rprime/host/policy_file.hpp"
 #include "rprime/host/preflight.hpp"
@@ -59,7 +59,7 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   out << "rprime run: " << link->describe() << (o.learn ? ", learning" : ", greedy") << "\n";
   live_view watch;
   if (!start_view(o.view, *link, "run", *ctrl, watch, out, e)) return usage(err, e);
-  session s(*link, *ctrl);
+  phase_runner s(*link, *ctrl);
   metrics_recorder metrics;
   progress_sink progress("run", o.steps);
   fanout_sink sinks;
@@ -81,14 +81,14 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   metrics.finish();
   const bool log_failed = log && !log->close();
   if (log_failed) err << "rprime: " << log->error() << "\n";
-  if (r.reason == stop_reason::interrupted) {
+  if (r.reason == phase_end::interrupted) {
     return interrupted_exit(out, err, *ctrl, o.learn ? o.save : std::string{}, r.steps);
   }
   const phase_counts& t = metrics.totals(p);
   print_phase(out, o.learn ? "learning" : "greedy", t, link->simulator() != nullptr);
   out << "  collisions per 1000 steps: " << fixed(t.steps ? 1000.0 * static_cast<double>(t.collisions) / static_cast<double>(t.steps) : 0.0, 1)
       << "\n  rho: " << fixed(ctrl->rho_double(), 3) << "\n";
-  if (r.reason == stop_reason::link_down) return failure(err, "stopped: " + r.message);
+  if (r.reason == phase_end::link_down) return failure(err, "stopped: " + r.message);
   if (o.learn && !o.save.empty()) {
     const file_status fs = save_policy(o.save, *ctrl);
     if (!fs.ok) return failure(err, fs.message);

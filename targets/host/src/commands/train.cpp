@@ -9,7 +9,7 @@
 
 #include "rprime/experiment/experiment.hpp"
 #include "rprime/experiment/runner.hpp"
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 #include "rprime/experiment/teacher.hpp"
 #include "rprime/experiment/variants.hpp"
 #include "rprime/host/cli.hpp"
@@ -120,7 +120,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
 
   live_view watch;
   if (!start_view(o.view, *link, "train", *ctrl, watch, out, e)) return usage(err, e);
-  session s(*link, *ctrl);
+  phase_runner s(*link, *ctrl);
   metrics_recorder metrics;
   trajectory_capture traj;
   progress_sink progress("train", o.teacher_steps + o.steps);
@@ -137,7 +137,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   }
   reactive_teacher teacher;
   phase_result r = s.run(phase::teacher, o.teacher_steps, &sinks, &teacher);
-  if (r.reason == stop_reason::completed) r = s.run(phase::learn, o.steps, &sinks);
+  if (r.reason == phase_end::completed) r = s.run(phase::learn, o.steps, &sinks);
   s.stop_robot();
   link->close();
   progress.finish();
@@ -147,8 +147,8 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   if (ckpt && !ckpt->last_error().empty()) err << "rprime: checkpoint failed: " << ckpt->last_error() << "\n";
   // Checkpoints count generations 1, 2, ...; the final save is the next one.
   const std::uint32_t generation = ckpt ? ckpt->saved() + 1 : 0;
-  if (r.reason == stop_reason::interrupted) return interrupted_exit(out, err, *ctrl, o.save, s.steps(), generation);
-  if (r.reason == stop_reason::link_down) {
+  if (r.reason == phase_end::interrupted) return interrupted_exit(out, err, *ctrl, o.save, s.steps(), generation);
+  if (r.reason == phase_end::link_down) {
     const file_status saved = save_policy(o.save, *ctrl, generation);
     if (!saved.ok) return failure(err, "stopped: " + r.message + " (checkpoint not saved: " + saved.message + ")");
     return failure(err, "stopped: " + r.message + " (checkpoint saved to " + o.save + ")");

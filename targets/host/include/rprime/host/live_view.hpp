@@ -11,7 +11,7 @@
 #include <string>
 
 #include "rprime/experiment/controller.hpp"
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
 #include "rprime/view/publisher.hpp"

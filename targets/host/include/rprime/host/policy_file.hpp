@@ -9,7 +9,7 @@
 
 #include "rprime/core/policy_image.hpp"
 #include "rprime/host/atomic_file.hpp"
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 
 namespace rprime::host {
 

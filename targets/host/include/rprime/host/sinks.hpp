@@ -12,7 +12,7 @@
 #include "rprime/experiment/csv.hpp"
 #include "rprime/host/progress.hpp"
 #include "rprime/experiment/runner.hpp"
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 
 namespace rprime::host {
 

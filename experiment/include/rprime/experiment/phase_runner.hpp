@@ -1,5 +1,6 @@
-// The host's control session: control::loop (HAL sensors -> controller ->
-// HAL motor) paced by a robot_link, with every step reported to a sink. It
+// The host's phase runner: control::loop (HAL sensors -> controller ->
+// HAL motor) paced by a robot_link, one phase (teacher, learn, eval, run)
+// of steps at a time, with every step reported to a sink. It
 // talks to the robot only through the link's HAL, so it runs unchanged on
 // the simulator and on a real robot; ground truth (pose, distance) is
 // reported only when the link has a simulator behind it.
@@ -17,14 +18,14 @@
 
 namespace rprime::host {
 
-// The kind of steps a session runs.
+// The kind of steps a phase runs.
 enum class phase : std::uint8_t { teacher, learn, eval, run };
 // Name of a phase. Never nullptr.
 const char* to_string(phase p);
 
 // One control step, as the sinks see it.
 struct step_event {
-  std::uint64_t step = 0;        // index within the session, from 0
+  std::uint64_t step = 0;        // index since the runner was made, from 0
   phase ph = phase::learn;  // the phase
   const observation* obs = nullptr;  // the controller's input this step
   const core::step_record* rec = nullptr;  // what the controller did (state, φ, reward, ρ, ...)
@@ -37,7 +38,7 @@ struct step_event {
   const sim::simulator* truth = nullptr;  // the simulator behind the link (people, time), or nullptr
 };
 
-// Receives every step of a session (logs, metrics, checkpoints, ...).
+// Receives every step of a phase_runner (logs, metrics, checkpoints, ...).
 class step_sink {
  public:
   virtual ~step_sink() = default;
@@ -46,24 +47,25 @@ class step_sink {
 };
 
 // Why a phase ended.
-enum class stop_reason : std::uint8_t { completed, sink_stopped, source_ended, interrupted, link_down };
-// Name of a stop reason. Never nullptr.
-const char* to_string(stop_reason r);
+enum class phase_end : std::uint8_t { completed, sink_stopped, source_ended, interrupted, link_down };
+// Name of a phase end. Never nullptr.
+const char* to_string(phase_end r);
 
 // How a phase ended.
 struct phase_result {
   std::uint64_t steps = 0;  // steps run
-  stop_reason reason = stop_reason::completed;  // why it ended
+  phase_end reason = phase_end::completed;  // why it ended
   std::string message;  // for link_down: what failed
 };
 
 // Runs phases of control steps over a robot_link, reporting each step to a sink.
-class session {
+class phase_runner {
  public:
-  // `link` and `ctrl` must outlive the session. The loop drives the link's
+  // `link` and `ctrl` must outlive the runner. The loop drives the link's
   // actions() (cfg.actions is replaced by them). A link that fails for
   // `max_failed_periods` periods in a row ends the phase with link_down.
-  session(robot_link& link, controller& ctrl, control::loop_config cfg = {}, std::uint32_t max_failed_periods = 30);
+  phase_runner(robot_link& link, controller& ctrl, control::loop_config cfg = {},
+               std::uint32_t max_failed_periods = 30);
 
   // Runs up to `steps` steps of `ph`. phase::teacher needs `teacher`.
   // Stops early on Ctrl-C (interrupted()), a sink returning false, the

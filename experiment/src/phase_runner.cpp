@@ -1,4 +1,4 @@
-#include "rprime/experiment/session.hpp"
+#include "rprime/experiment/phase_runner.hpp"
 
 #include "rprime/experiment/interrupt_flag.hpp"
 #include "rprime/sim/simulator.hpp"
@@ -25,37 +25,37 @@ const char* to_string(phase p) {
   return "?";
 }
 
-const char* to_string(stop_reason r) {
+const char* to_string(phase_end r) {
   switch (r) {
-    case stop_reason::completed: return "completed";
-    case stop_reason::sink_stopped: return "stopped";
-    case stop_reason::source_ended: return "teacher finished";
-    case stop_reason::interrupted: return "interrupted";
-    case stop_reason::link_down: return "link down";
+    case phase_end::completed: return "completed";
+    case phase_end::sink_stopped: return "stopped";
+    case phase_end::source_ended: return "teacher finished";
+    case phase_end::interrupted: return "interrupted";
+    case phase_end::link_down: return "link down";
   }
   return "?";
 }
 
-session::session(robot_link& link, controller& ctrl, control::loop_config cfg, std::uint32_t max_failed_periods)
+phase_runner::phase_runner(robot_link& link, controller& ctrl, control::loop_config cfg, std::uint32_t max_failed_periods)
     : link_(&link),
       ctrl_(&ctrl),
       loop_(ctrl, link.sonar(), link.bump(), link.motor(), link.clock(), with_actions(cfg, link)),
       max_failed_(max_failed_periods) {}
 
-phase_result session::run(phase ph, std::uint64_t steps, step_sink* sink, action_source* teacher) {
+phase_result phase_runner::run(phase ph, std::uint64_t steps, step_sink* sink, action_source* teacher) {
   phase_result res;
-  auto stop = [&](stop_reason why, std::string msg = {}) {
+  auto stop = [&](phase_end why, std::string msg = {}) {
     stop_robot();
     res.reason = why;
     res.message = std::move(msg);
     return res;
   };
-  if (ph == phase::teacher && teacher == nullptr) return stop(stop_reason::source_ended, "no teacher");
+  if (ph == phase::teacher && teacher == nullptr) return stop(phase_end::source_ended, "no teacher");
   sim::simulator* truth = link_->simulator();
   std::uint32_t failed = 0;
   while (res.steps < steps) {
-    if (interrupted()) return stop(stop_reason::interrupted);
-    if (ph == phase::teacher && teacher->finished()) return stop(stop_reason::source_ended);
+    if (interrupted()) return stop(phase_end::interrupted);
+    if (ph == phase::teacher && teacher->finished()) return stop(phase_end::source_ended);
     const double odo_before = truth != nullptr ? truth->odometry_mm() : 0.0;
     status s = status::ok;
     switch (ph) {
@@ -65,11 +65,11 @@ phase_result session::run(phase ph, std::uint64_t steps, step_sink* sink, action
       case phase::run: s = loop_.tick_eval(); break;
     }
     const status paced = link_->next_period();
-    if (paced != status::ok && interrupted()) return stop(stop_reason::interrupted);
-    if (paced != status::ok) return stop(stop_reason::link_down, std::string("robot link: ") + to_string(paced));
+    if (paced != status::ok && interrupted()) return stop(phase_end::interrupted);
+    if (paced != status::ok) return stop(phase_end::link_down, std::string("robot link: ") + to_string(paced));
     if (s != status::ok) {
       if (++failed >= max_failed_) {
-        return stop(stop_reason::link_down, std::string("sensors or motor failing for ") + std::to_string(failed) +
+        return stop(phase_end::link_down, std::string("sensors or motor failing for ") + std::to_string(failed) +
                                                 " periods (last: " + to_string(s) + ")");
       }
       continue;
@@ -94,7 +94,7 @@ phase_result session::run(phase ph, std::uint64_t steps, step_sink* sink, action
     }
     ++step_;
     ++res.steps;
-    if (sink != nullptr && !sink->on_step(e)) return stop(stop_reason::sink_stopped);
+    if (sink != nullptr && !sink->on_step(e)) return stop(phase_end::sink_stopped);
   }
   return res;
 }
