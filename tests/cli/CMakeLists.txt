@@ -71,7 +71,7 @@ endif()
 # rprime-sim too. Sanitizer builds cannot run under ulimit -v: skipped.
 if(TARGET rprime-sim)
   set(rprime_oom_mode "")
-  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize" OR RPRIME_BUILD_FUZZ)  # the fuzz build adds its sanitizers as options
     set(rprime_oom_mode sanitized)
   endif()
   add_test(NAME cli_out_of_memory
