@@ -39,9 +39,10 @@ observation open_space(bool bump) {
   return o;
 }
 
-}  // namespace
-
-TEST_CASE("shield_mask with every rule is the core shield, for every reading, turn and recovery", "[cli]") {
+// Calls check(e, turn, recovering) for every paper-encoder reading (4^3
+// classes x bump), turn memory and recovery flag; returns how many (768).
+template <class Check>
+int for_every_input(Check check) {
   int checked = 0;
   for (unsigned l = 0; l < 4; ++l) {
     for (unsigned f = 0; f < 4; ++f) {
@@ -49,10 +50,8 @@ TEST_CASE("shield_mask with every rule is the core shield, for every reading, tu
         for (int bump = 0; bump < 2; ++bump) {
           for (std::uint8_t turn = 0; turn < 3; ++turn) {
             for (int rec = 0; rec < 2; ++rec) {
-              const encoded_state e = reading(l, f, r, bump != 0);
               INFO("l " << l << " f " << f << " r " << r << " bump " << bump << " turn " << int{turn} << " rec " << rec);
-              CHECK(rprime::host::shield_mask(e, turn, rec != 0, rprime::host::shield_all) ==
-                    turn_memory_encoder::allowed(e, turn, rec != 0));
+              check(reading(l, f, r, bump != 0), turn, rec != 0);
               ++checked;
             }
           }
@@ -60,31 +59,26 @@ TEST_CASE("shield_mask with every rule is the core shield, for every reading, tu
       }
     }
   }
+  return checked;
+}
+
+}  // namespace
+
+TEST_CASE("shield_mask with every rule is the core shield, for every reading, turn and recovery", "[cli]") {
+  const int checked = for_every_input([](const encoded_state& e, std::uint8_t turn, bool rec) {
+    CHECK(rprime::host::shield_mask(e, turn, rec, rprime::host::shield_all) == turn_memory_encoder::allowed(e, turn, rec));
+  });
   CHECK(checked == 768);
 }
 
 TEST_CASE("a learning step's mask is the product plan's: every rule but front, side and recovery", "[cli]") {
-  int checked = 0;
-  for (unsigned l = 0; l < 4; ++l) {
-    for (unsigned f = 0; f < 4; ++f) {
-      for (unsigned r = 0; r < 4; ++r) {
-        for (int bump = 0; bump < 2; ++bump) {
-          for (std::uint8_t turn = 0; turn < 3; ++turn) {
-            for (int rec = 0; rec < 2; ++rec) {
-              const encoded_state e = reading(l, f, r, bump != 0);
-              const std::uint8_t full = turn_memory_encoder::allowed(e, turn, rec != 0);
-              INFO("l " << l << " f " << f << " r " << r << " bump " << bump << " turn " << int{turn} << " rec " << rec);
-              CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::learn, full) ==
-                    rprime::host::shield_mask(e, turn, rec != 0, rprime::host::shield_learning));
-              CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::teach, full) == full);
-              CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::eval, full) == full);
-              ++checked;
-            }
-          }
-        }
-      }
-    }
-  }
+  const int checked = for_every_input([](const encoded_state& e, std::uint8_t turn, bool rec) {
+    const std::uint8_t full = turn_memory_encoder::allowed(e, turn, rec);
+    CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::learn, full) ==
+          rprime::host::shield_mask(e, turn, rec, rprime::host::shield_learning));
+    CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::teach, full) == full);
+    CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::eval, full) == full);
+  });
   CHECK(checked == 768);
   CHECK(shield_plan{}.is_default());
   CHECK(shield_plan{}.learn == rprime::host::shield_learning);
