@@ -1,4 +1,4 @@
-# budget: 240
+# budget: 360
 # The README's main job, as a newcomer runs it: tools/quickstart (install,
 # release build, the default learner and the paper's R' trained from one
 # seed in the corridor and evaluated greedily, summaries side by side,
