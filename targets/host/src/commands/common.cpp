@@ -50,6 +50,10 @@ std::string no_minus_sign(const std::string& text) {
   return {};
 }
 
+void add_seed_option(CLI::App* app, link_options& o, const std::string& help) {
+  app->add_option("--seed", o.seed, help)->capture_default_str()->check(no_minus_sign);
+}
+
 void add_link_options(CLI::App* app, link_options& o) {
   app->add_option("--world", o.world,
                   "simulated world: a shipped world's name (corridor, ...) or a .toml / ARIA .map file")

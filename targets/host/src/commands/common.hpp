@@ -77,6 +77,8 @@ std::string no_minus_sign(const std::string& text);
 
 // --world, --robot, --serial, --tcp, --can, ... into `o`.
 void add_link_options(CLI::App* app, link_options& o);
+// --seed into `o.seed` (default shown, no minus sign), described by `help`.
+void add_seed_option(CLI::App* app, link_options& o, const std::string& help);
 // The learner options into `a`; without with_algo_and_beta only the ones an
 // experiment shares across its arms (alpha, epsilon, gamma, bands, rewards).
 void add_agent_options(CLI::App* app, agent_opts& a, bool with_algo_and_beta = true);

@@ -113,7 +113,7 @@ command add_eval(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("eval", "run a saved table greedily and report collisions and distance");
   sub->add_option("FILE", o->table, "policy image")->required()->check(CLI::ExistingFile);
   add_link_options(sub, o->link);
-  sub->add_option("--seed", o->link.seed, "seed of the evaluation start poses and noise")->capture_default_str()->check(no_minus_sign);
+  add_seed_option(sub, o->link, "seed of the evaluation start poses and noise");
   sub->add_option("--episodes", o->episodes, "start poses (simulator)")->capture_default_str()->check(CLI::Range(1u, 100000u));
   sub->add_option("--steps", o->steps, "steps per episode")->capture_default_str()->check(CLI::Range(1u, 100000000u));
   sub->add_flag("--full-length", o->full_length, "every episode runs all --steps (the default; kept for old scripts)");

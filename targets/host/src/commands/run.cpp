@@ -106,7 +106,7 @@ command add_run(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("run", "the plain controller loop, as an onboard computer runs it");
   add_link_options(sub, o->link);
   add_agent_options(sub, o->agent);
-  sub->add_option("--seed", o->link.seed, "seed of the simulator and the controller's random streams")->capture_default_str()->check(no_minus_sign);
+  add_seed_option(sub, o->link, "seed of the simulator and the controller's random streams");
   sub->add_option("--table", o->table, "policy image to run (its saved configuration is used)")->check(CLI::ExistingFile);
   sub->add_flag("--learn", o->learn, "keep learning (epsilon-greedy) instead of running greedily");
   sub->add_option("--steps", o->steps, "control steps (100 ms each)")->capture_default_str()->check(CLI::Range(1ull, 100000000ull));

@@ -14,7 +14,7 @@ command add_teleop(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("teleop", "drive with the keyboard; the steps are recorded as teacher steps");
   add_link_options(sub, o->link);
   add_agent_options(sub, *agent);
-  sub->add_option("--seed", o->link.seed, "simulator seed")->capture_default_str()->check(no_minus_sign);
+  add_seed_option(sub, o->link, "simulator seed");
   sub->add_option("--steps", o->steps, "stop after this many steps")->capture_default_str()->check(CLI::Range(1ull, 100000000ull));
   sub->add_option("--resume", o->resume, "start from this saved table")->check(CLI::ExistingFile);
   sub->add_option("--save", o->save, "save the table here when done")->capture_default_str();

@@ -240,7 +240,7 @@ command add_train(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("train", "teacher phase + learning, then save the table, summary and plots");
   add_link_options(sub, o->link);
   add_agent_options(sub, o->agent);
-  sub->add_option("--seed", o->link.seed, "seed of the simulator and the controller's random streams")->capture_default_str()->check(no_minus_sign);
+  add_seed_option(sub, o->link, "seed of the simulator and the controller's random streams");
   auto* teach_opt = sub->add_option("--teacher-steps", o->teacher_steps,
                                       "steps driven by the scripted avoider (the paper's keyboard); 0 with --resume")
                         ->capture_default_str()
