@@ -94,7 +94,7 @@ core::status loop_base::begin_tick() {
 
 core::status loop_base::finish_tick(core::action a) {
   last_.step = agent_->last();
-  const core::status s = motor_->drive(a);
+  const core::status s = motor_->set_velocity(config_.actions.of(a));
   if (s != core::status::ok) {
     ++counters_.drive_failures;
     fail(s);

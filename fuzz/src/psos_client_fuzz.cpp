@@ -94,7 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             const auto v = static_cast<std::int16_t>(s.u16());
             const auto w = static_cast<std::int16_t>(s.u16());
             const std::size_t before = stream.sent.size();
-            const core::status st = bot.motors().set_velocity({v, w});
+            const core::status st = bot.motor().set_velocity({v, w});
             check(was_connected || st == core::status::link_down, "motor accepted a command while not connected");
             if (st == core::status::link_down) check(stream.sent.size() == before, "motor wrote bytes while not connected");
             expect_motion_ok = was_connected;
@@ -103,7 +103,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           case 1: {
             const bool was_connected = c.connected();
             const std::size_t before = stream.sent.size();
-            const core::status st = bot.motors().stop();
+            const core::status st = bot.motor().stop();
             if (!was_connected) {
               check(st == core::status::link_down && stream.sent.size() == before, "stop() wrote bytes while not connected");
             }
@@ -126,7 +126,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             break;
           }
           case 5: {
-            hal::sonar& son = bot.sonars();
+            hal::sonar& son = bot.sonar();
             for (std::uint8_t d = 0; d < son.channel_count(); ++d) {
               const core::result<hal::sonar_reading> rd = son.read(d);
               check(c.connected() == (rd.error() != core::status::link_down), "sonar read and link state disagree");
@@ -135,7 +135,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
               }
             }
             check(son.read(son.channel_count()).error() == core::status::out_of_range, "sonar read past the last disc");
-            const core::result<hal::bump_state> b = bot.bumper().read();
+            const core::result<hal::bump_state> b = bot.bump().read();
             check(c.connected() == b.ok(), "bump read and link state disagree");
             break;
           }
