@@ -63,8 +63,7 @@ std::vector<arm_def> arm_list(const experiment_spec& spec) {
   std::vector<arm_def> out;
   for (core::algorithm a : spec.algos) {
     arm_def d;
-    std::string ignored;
-    (void)parse_arm(core::to_string(a), d, ignored);
+    (void)parse_arm(core::to_string(a), d);  // an unknown one keeps its name: prepare() refuses it
     out.push_back(d);
   }
   return out;
@@ -97,64 +96,54 @@ run_spec make_run_spec(const experiment_spec& spec, const condition& c, core::al
 namespace {
 
 // Validates and loads; fills out.keys and out.worlds, and `robots`.
-bool prepare(const experiment_spec& spec, experiment_result& out, std::vector<sim::robot_config>& robots,
-             std::string& error) {
+posix::result<void> prepare(const experiment_spec& spec, experiment_result& out,
+                            std::vector<sim::robot_config>& robots) {
   out = experiment_result{};
   const std::vector<arm_def> arms = arm_list(spec);
   if (arms.empty() || spec.conditions.empty() || spec.seeds == 0) {
-    error = "experiment: need at least one algorithm, one condition and one seed";
-    return false;
+    return posix::error{"experiment: need at least one algorithm, one condition and one seed"};
   }
   sim::robot_config robot;
   if (!spec.robot.empty()) {
     auto r = sim::open_robot(spec.robot);
     if (!r) {
-      error = "--robot " + spec.robot + ": " + r.error().to_string();
-      return false;
+      return posix::error{"--robot " + spec.robot + ": " + r.error().to_string()};
     }
     robot = std::move(r).value();
   }
   for (const condition& c : spec.conditions) {
     if (!(c.beta > 0.0 && c.beta <= 1.0)) {
-      error = "beta " + format_double(c.beta) + ": must be in (0, 1]";
-      return false;
+      return posix::error{"beta " + format_double(c.beta) + ": must be in (0, 1]"};
     }
     if (!(c.noise >= 0.0 && c.noise <= 1.0)) {
-      error = "noise " + format_double(c.noise) + ": must be in [0, 1]";
-      return false;
+      return posix::error{"noise " + format_double(c.noise) + ": must be in [0, 1]"};
     }
     if (!(c.band_scale > 0.0)) {
-      error = "band scale " + format_double(c.band_scale) + ": must be > 0";
-      return false;
+      return posix::error{"band scale " + format_double(c.band_scale) + ": must be > 0"};
     }
     auto w = sim::open_world(c.world);
     if (!w) {
-      error = "--world " + c.world + ": " + w.error().to_string();
-      return false;
+      return posix::error{"--world " + c.world + ": " + w.error().to_string()};
     }
     sim::robot_config rc = robot;
     rc.sonar.noise_fraction = c.noise;
     const std::string problem = sim::simulator::check(w.value(), rc);
     if (!problem.empty()) {
-      error = "world '" + c.world + "': " + problem;
-      return false;
+      return posix::error{"world '" + c.world + "': " + problem};
     }
     for (const arm_def& a : arms) {
       if (a.variant == nullptr) {
-        error = "arm '" + a.name + "': not a known variant";
-        return false;
+        return posix::error{"arm '" + a.name + "': not a known variant"};
       }
       const run_spec rs = make_run_spec(spec, c, a, spec.first_seed);
       if (const char* why = core::describe_invalid(rs.bands)) {
-        error = "bands for " + c.label() + " (half-widths " + std::to_string(rs.bands.half_width_mm[0]) + "/" +
-                std::to_string(rs.bands.half_width_mm[1]) + "/" + std::to_string(rs.bands.half_width_mm[2]) +
-                " mm): " + why;
-        return false;
+        return posix::error{"bands for " + c.label() + " (half-widths " + std::to_string(rs.bands.half_width_mm[0]) +
+                            "/" + std::to_string(rs.bands.half_width_mm[1]) + "/" +
+                            std::to_string(rs.bands.half_width_mm[2]) + " mm): " + why};
       }
       core::agent_config ac = rs.agent;
       if (const char* why = core::describe_invalid(ac)) {
-        error = "agent configuration for " + a.name + ", " + c.label() + ": " + why;
-        return false;
+        return posix::error{"agent configuration for " + a.name + ", " + c.label() + ": " + why};
       }
     }
     out.worlds.push_back(std::move(w).value());
@@ -168,28 +157,28 @@ bool prepare(const experiment_spec& spec, experiment_result& out, std::vector<si
         out.keys.push_back({ci, rs.agent.algo, spec.first_seed + k, ai});
       }
   out.outcomes.resize(out.keys.size());
-  return true;
+  return {};
 }
 
 }  // namespace
 
-bool plan_experiment(const experiment_spec& spec, experiment_result& out, std::string& error) {
+posix::result<void> plan_experiment(const experiment_spec& spec, experiment_result& out) {
   std::vector<sim::robot_config> robots;
-  return prepare(spec, out, robots, error);
+  return prepare(spec, out, robots);
 }
 
-bool run_experiment(const experiment_spec& spec, experiment_result& out, std::string& error,
-                    const std::vector<std::size_t>* only, const progress_fn& progress) {
+posix::result<void> run_experiment(const experiment_spec& spec, experiment_result& out,
+                                   const std::vector<std::size_t>* only, const progress_fn& progress) {
   std::vector<sim::robot_config> robots;
-  if (!prepare(spec, out, robots, error)) return false;
+  if (auto prepared = prepare(spec, out, robots); !prepared) return prepared;
   const std::vector<arm_def> arms = arm_list(spec);
   const std::size_t traj_index = trajectory_run(spec);
   std::vector<std::size_t> todo;
   if (only != nullptr) {
     for (std::size_t i : *only) {
       if (i >= out.keys.size()) {
-        error = "run index " + std::to_string(i) + " out of range (the sweep has " + std::to_string(out.keys.size()) + " runs)";
-        return false;
+        return posix::error{"run index " + std::to_string(i) + " out of range (the sweep has " +
+                            std::to_string(out.keys.size()) + " runs)"};
       }
       todo.push_back(i);
     }
@@ -257,19 +246,17 @@ bool run_experiment(const experiment_spec& spec, experiment_result& out, std::st
   out.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.interrupted = interrupted();
   if (out.interrupted) {
-    error = "interrupted after " + std::to_string(done.load()) + " of " + std::to_string(todo.size()) + " runs";
-    return false;
+    return posix::error{"interrupted after " + std::to_string(done.load()) + " of " + std::to_string(todo.size()) +
+                        " runs"};
   }
   for (std::size_t i : todo) {
     if (!out.outcomes[i].ok) {
-      error = "run " + arms[out.keys[i].arm].name + " seed " + std::to_string(out.keys[i].seed) +
-              " (" + spec.conditions[out.keys[i].condition].label() + "): " + out.outcomes[i].error;
-      return false;
+      return posix::error{"run " + arms[out.keys[i].arm].name + " seed " + std::to_string(out.keys[i].seed) + " (" +
+                          spec.conditions[out.keys[i].condition].label() + "): " + out.outcomes[i].error};
     }
   }
-  return true;
+  return {};
 }
-
 
 const metric_def* find_metric(const std::string& name) {
   for (const auto& m : run_metrics()) {

@@ -115,11 +115,12 @@ void eval_summary::add(const eval_episode& e) {
   }
 }
 
-bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
-                     const eval_options& o, eval_summary& out, std::string& error) {
+posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl,
+                                    std::uint64_t seed, const eval_options& o, eval_summary& out) {
   out = eval_summary{};
-  std::unique_ptr<robot_link> link = make_sim_link(w, r, seed, error);
-  if (!link) return false;
+  auto made = make_sim_link(w, r, seed);
+  if (!made) return made.error();
+  std::unique_ptr<robot_link> link = std::move(made).value();
   if (o.reflex != nullptr) link = std::make_unique<reflex_link>(std::move(link), *o.reflex);
   sim::simulator& sim = *link->simulator();
   phase_runner s(*link, ctrl);
@@ -143,18 +144,18 @@ bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller
     if (pr.reason == phase_end::interrupted) break;
   }
   link->close();
-  return true;
+  return {};
 }
 
-bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
-                     std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
-                     const control::reflex_config* reflex, bool full_length) {
+posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl,
+                                    std::uint64_t seed, std::uint32_t episodes, std::uint32_t steps, eval_summary& out,
+                                    const control::reflex_config* reflex, bool full_length) {
   eval_options o;
   o.episodes = episodes;
   o.steps = steps;
   o.reflex = reflex;
   o.end_when_stuck = !full_length;
-  return evaluate_greedy(w, r, ctrl, seed, o, out, error);
+  return evaluate_greedy(w, r, ctrl, seed, o, out);
 }
 
 run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const run_spec& spec) {
@@ -170,8 +171,12 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
     out.error = std::string("band configuration: ") + core::describe_invalid(spec.bands);
     return out;
   }
-  std::unique_ptr<robot_link> link = make_sim_link(w, r, spec.seed, out.error);
-  if (!link) return out;
+  auto made = make_sim_link(w, r, spec.seed);
+  if (!made) {
+    out.error = made.error().message;
+    return out;
+  }
+  std::unique_ptr<robot_link> link = std::move(made).value();
   const reflex_link* reflex = nullptr;
   if (spec.safety_reflex) {
     auto wrapped = std::make_unique<reflex_link>(std::move(link), spec.reflex);
@@ -224,7 +229,8 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
     eo.reflex = spec.safety_reflex ? &spec.reflex : nullptr;
     eo.teacher_drives = spec.teacher_drives;
     eo.teacher = spec.teacher;
-    if (!evaluate_greedy(w, r, *ctrl, eval_seed(spec.seed), eo, out.eval, out.error)) {
+    if (const auto evaluated = evaluate_greedy(w, r, *ctrl, eval_seed(spec.seed), eo, out.eval); !evaluated) {
+      out.error = evaluated.error().message;
       return out;
     }
   }

@@ -1,7 +1,6 @@
 #include "rprime/experiment/sim_link.hpp"
 
-#include <new>
-#include <stdexcept>
+#include <utility>
 
 #include "rprime/sim/sim_hal.hpp"
 #include "rprime/sim/simulator.hpp"
@@ -11,8 +10,7 @@ namespace {
 
 class sim_link final : public robot_link {
  public:
-  sim_link(const sim::world& w, const sim::robot_config& r, std::uint64_t seed)
-      : sim_(w, r, seed), hal_(sim_) {}
+  explicit sim_link(std::unique_ptr<sim::simulator> s) : sim_(std::move(s)), hal_(*sim_) {}
   ~sim_link() override { close(); }
   sim_link(const sim_link&) = delete;  // owns a descriptor
   sim_link& operator=(const sim_link&) = delete;
@@ -21,7 +19,7 @@ class sim_link final : public robot_link {
   hal::motor& motor() override { return hal_.motor(); }
   hal::bump& bump() override { return hal_.bump(); }
   const hal::clock& clock() const override { return hal_.clock(); }
-  control::action_profile actions() const override { return sim_.robot().actions; }
+  control::action_profile actions() const override { return sim_->robot().actions; }
 
   core::status next_period() override {
     if (closed_) return core::status::link_down;
@@ -34,67 +32,53 @@ class sim_link final : public robot_link {
     closed_ = true;
   }
   std::string describe() const override {
-    return "simulator: world '" + sim_.get_world().name + "', robot '" + sim_.robot().name + "'";
+    return "simulator: world '" + sim_->get_world().name + "', robot '" + sim_->robot().name + "'";
   }
-  sim::simulator* simulator() override { return &sim_; }
+  sim::simulator* simulator() override { return sim_.get(); }
 
  private:
-  sim::simulator sim_;
+  std::unique_ptr<sim::simulator> sim_;
   sim::sim_hal hal_;
   bool closed_ = false;
 };
 
 }  // namespace
 
-bool load_sim_setup(const link_options& o, sim::world& w, sim::robot_config& r, std::string& error) {
+posix::result<void> load_sim_setup(const link_options& o, sim::world& w, sim::robot_config& r) {
   sim::load_options lo;
   lo.allow_outside_includes = o.allow_outside_includes;
   auto world = sim::open_world(o.world, lo);
-  if (!world) {
-    error = "--world " + o.world + ": " + world.error().to_string();
-    return false;
-  }
+  if (!world) return posix::error{"--world " + o.world + ": " + world.error().to_string()};
   w = std::move(world).value();
   if (!o.robot.empty()) {
     auto robot = sim::open_robot(o.robot);
-    if (!robot) {
-      error = "--robot " + o.robot + ": " + robot.error().to_string();
-      return false;
-    }
+    if (!robot) return posix::error{"--robot " + o.robot + ": " + robot.error().to_string()};
     r = std::move(robot).value();
   } else {
     r = sim::robot_config{};
   }
   if (o.noise_fraction >= 0.0) r.sonar.noise_fraction = o.noise_fraction;
   const std::string problem = sim::simulator::check(w, r);
-  if (!problem.empty()) {
-    error = "world '" + w.name + "' with robot '" + r.name + "': " + problem;
-    return false;
-  }
-  return true;
+  if (!problem.empty()) return posix::error{"world '" + w.name + "' with robot '" + r.name + "': " + problem};
+  return {};
 }
 
-std::unique_ptr<robot_link> make_sim_link(const sim::world& w, const sim::robot_config& r, std::uint64_t seed,
-                                          std::string& error) {
-  std::unique_ptr<robot_link> link;
-  try {
-    link = std::make_unique<sim_link>(w, r, seed);
-  } catch (const std::bad_alloc&) {
-    throw;  // the program's entry point reports it
-  } catch (const std::exception& e) {
-    error = std::string("simulator: ") + e.what();
-    return nullptr;
+posix::result<std::unique_ptr<robot_link>> make_sim_link(const sim::world& w, const sim::robot_config& r,
+                                                         std::uint64_t seed) {
+  auto made = sim::make_simulator(w, r, seed);  // std::bad_alloc: the program's entry point reports it
+  if (!made) return posix::error{"simulator: " + made.error().message};
+  auto link = std::make_unique<sim_link>(std::move(made).value());
+  if (std::string why = sim::describe_unplaceable(*link->simulator()); !why.empty()) {
+    return posix::error{std::move(why)};
   }
-  error = sim::describe_unplaceable(*link->simulator());
-  if (!error.empty()) return nullptr;
-  return link;
+  return std::unique_ptr<robot_link>(std::move(link));
 }
 
-std::unique_ptr<robot_link> open_sim_link(const link_options& o, std::string& error) {
+posix::result<std::unique_ptr<robot_link>> open_sim_link(const link_options& o) {
   sim::world w;
   sim::robot_config r;
-  if (!load_sim_setup(o, w, r, error)) return nullptr;
-  return make_sim_link(w, r, o.seed, error);
+  if (auto loaded = load_sim_setup(o, w, r); !loaded) return loaded.error();
+  return make_sim_link(w, r, o.seed);
 }
 
 }  // namespace rprime::host

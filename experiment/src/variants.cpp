@@ -187,7 +187,7 @@ bool arm_def::is_candidate() const {
   return variant != nullptr && variant->role == arm_role::candidate && !reflex;
 }
 
-bool parse_arm(std::string_view name, arm_def& out, std::string& error) {
+posix::result<void> parse_arm(std::string_view name, arm_def& out) {
   out = arm_def{};
   out.name = std::string(name);
   std::string_view base = name;
@@ -198,11 +198,11 @@ bool parse_arm(std::string_view name, arm_def& out, std::string& error) {
   for (const variant_def& v : variants()) {
     if (base == v.name) {
       out.variant = &v;
-      return true;
+      return {};
     }
   }
-  error = "variant '" + std::string(name) + "': not one of " + variant_names() + " (each optionally +reflex)";
-  return false;
+  return posix::error{"variant '" + std::string(name) + "': not one of " + variant_names() +
+                      " (each optionally +reflex)"};
 }
 
 std::string variant_names() {

@@ -107,9 +107,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::fclose(f);
     auto hc = std::make_unique<host::controller>();
     core::image_info hinfo;
-    const host::file_status fs = host::load_policy(path, *hc, &hinfo);
-    check(fs.ok == info.ok(), "host::load_policy and the core disagree");
-    if (!fs.ok) check(fs.message.find(path) != std::string::npos, "a refused policy file's message does not name it");
+    const auto fs = host::load_policy(path, *hc, &hinfo);
+    check(fs.ok() == info.ok(), "host::load_policy and the core disagree");
+    if (!fs)
+      check(fs.error().message.find(path) != std::string::npos, "a refused policy file's message does not name it");
     (void)std::remove(path.c_str());
   }
   return 0;

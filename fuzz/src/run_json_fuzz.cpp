@@ -21,16 +21,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   key.arm = 0;
   key.seed = 1;
   const std::string text(reinterpret_cast<const char*>(data), size);
-  host::run_outcome o;
-  std::string error;
-  if (!host::parse_run_json(text, key, o, error)) {
-    fuzz::check(!error.empty(), "a refused run file without a message");
+  const auto parsed = host::parse_run_json(text, key);
+  if (!parsed) {
+    fuzz::check(!parsed.error().message.empty(), "a refused run file without a message");
     return 0;
   }
-  const std::string again = host::run_json(spec, key, o);
-  host::run_outcome o2;
-  std::string error2;
-  fuzz::check(host::parse_run_json(again, key, o2, error2), "run_json wrote a run file parse_run_json refuses");
-  fuzz::check(host::run_json(spec, key, o2) == again, "a run file does not round-trip through parse_run_json");
+  const std::string again = host::run_json(spec, key, parsed.value());
+  const auto reparsed = host::parse_run_json(again, key);
+  fuzz::check(reparsed.ok(), "run_json wrote a run file parse_run_json refuses");
+  if (reparsed)
+    fuzz::check(host::run_json(spec, key, reparsed.value()) == again,
+                "a run file does not round-trip through parse_run_json");
   return 0;
 }

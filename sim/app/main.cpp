@@ -206,15 +206,12 @@ int run(int argc, char** argv) {
                  robot.name.c_str(), robot.sonars.size(), model->subclass, model->sonar_count);
     return 2;
   }
-  std::unique_ptr<sim::simulator> simulator;
-  try {
-    simulator = std::make_unique<sim::simulator>(w.value(), robot, o.seed);
-  } catch (const std::bad_alloc&) {
-    throw;  // main reports it
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rprime-sim: world '%s': %s\n", o.world.c_str(), e.what());
+  auto made = sim::make_simulator(w.value(), robot, o.seed);  // std::bad_alloc: main reports it
+  if (!made) {
+    std::fprintf(stderr, "rprime-sim: world '%s': %s\n", o.world.c_str(), made.error().message.c_str());
     return 1;
   }
+  const std::unique_ptr<sim::simulator> simulator = std::move(made).value();
   if (const std::string why = sim::describe_unplaceable(*simulator); !why.empty()) {
     std::fprintf(stderr, "rprime-sim: %s\n", why.c_str());
     return 1;
@@ -237,10 +234,10 @@ int run(int argc, char** argv) {
     std::fflush(stdout);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    std::string error;
-    const int rc = sim::serve_can(*simulator, co, &g_stop, error);
-    if (rc != 0) std::fprintf(stderr, "rprime-sim: %s\n", error.c_str());
-    return rc;
+    const auto served = sim::serve_can(*simulator, co, &g_stop);
+    if (served) return 0;
+    std::fprintf(stderr, "rprime-sim: %s\n", served.error().message.c_str());
+    return 1;
   }
 
   posix::steady_clock real;
@@ -316,10 +313,9 @@ int run(int argc, char** argv) {
   sim_app::sim_view view;
   std::string link_name;
   if (o.view) {
-    std::string error;
-    if (const int rc = view.start(*o.view, o.bind, *simulator, error); rc != 0) {
-      std::fprintf(stderr, "rprime-sim: %s\n", error.c_str());
-      return rc;
+    if (const auto started_view = view.start(*o.view, o.bind, *simulator); !started_view) {
+      std::fprintf(stderr, "rprime-sim: %s\n", started_view.error().message.c_str());
+      return started_view.error().exit_code;
     }
     std::fflush(stdout);
     link_name = tcp != nullptr ? "tcp port " + std::to_string(tcp->port()) : "pty " + pty_path;

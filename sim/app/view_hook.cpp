@@ -7,20 +7,22 @@
 
 namespace rprime::sim_app {
 
-int sim_view::start(const std::string& spec, const std::string& bind, const sim::simulator& s, std::string& error) {
+posix::result<void, start_error> sim_view::start(const std::string& spec, const std::string& bind,
+                                                 const sim::simulator& s) {
   view::server_config cfg;
-  if (!view::parse_view_address(spec, bind, cfg, error)) return 2;
+  if (const auto parsed = view::parse_view_address(spec, bind, cfg); !parsed) {
+    return start_error{parsed.error().message, 2};
+  }
   server_ = std::make_unique<view::server>();
   server_->serve_live(pub_, view::world_json_text(s), "sim");
-  if (!server_->start(cfg, error)) {
-    error = "--view: " + error;
+  if (const auto listening = server_->start(cfg); !listening) {
     server_.reset();
-    return 1;
+    return start_error{"--view: " + listening.error().message, 1};
   }
   snap_.source.set("sim");
   snap_.phase.set("serve");
   std::printf("rprime-sim: view %s\n", server_->url().c_str());
-  return 0;
+  return {};
 }
 
 void sim_view::publish(const sim::simulator& s, const sim::psos_server& srv, const std::string& client, bool connected,

@@ -15,13 +15,18 @@
 
 namespace rprime::sim_app {
 
+// Why the view did not start, and the exit status that says so.
+struct start_error {
+  std::string message;  // ready to print
+  int exit_code = 1;    // 2: a bad address; 1: cannot listen, page not found
+};
+
 // The view of one rprime-sim process.
 class sim_view {
  public:
   // Serves the view of `s` on `spec` ([HOST:]PORT; `bind` as for --tcp)
-  // and prints its URL. Returns 0; 2 (bad address) or 1 (cannot listen,
-  // page not found) with `error`.
-  int start(const std::string& spec, const std::string& bind, const sim::simulator& s, std::string& error);
+  // and prints its URL.
+  posix::result<void, start_error> start(const std::string& spec, const std::string& bind, const sim::simulator& s);
   // Publishes a frame if one is due at `now_ms` (real time). `client`
   // names the link ("tcp 127.0.0.1:8101", "pty /dev/pts/3"); `connected`
   // says whether a client is on it.

@@ -17,8 +17,8 @@ rprime_add_library(rprime_sim_world ALIAS sim
     src/load_robot.cpp
     src/search.cpp
     src/spatial_grid.cpp
-  PUBLIC rprime::core rprime::hal rprime::control
-  PRIVATE tomlplusplus::tomlplusplus rprime::posix)
+  PUBLIC rprime::core rprime::hal rprime::control rprime::posix  # posix: result.hpp in the loaders' API
+  PRIVATE tomlplusplus::tomlplusplus)
 # find_world()/find_robot() look in <prefix>/share/rprime/{worlds,robots}
 # of the running executable (posix::data_dir()); the build tree mirrors
 # that layout (cmake/RprimeDataDir.cmake), so nothing here names the

@@ -83,9 +83,9 @@ TEST_CASE("run files carry the evaluation's figures, and run files of the old ru
   o.eval.longest_collision_run = 77;
   o.learn_head_collisions = 55;
   const std::string text = run_json(spec, k, o);
-  run_outcome back;
-  std::string error;
-  REQUIRE(parse_run_json(text, k, back, error));
+  const auto parsed = parse_run_json(text, k);
+  REQUIRE(parsed.ok());
+  const run_outcome& back = parsed.value();
   CHECK(back.eval.dither == 1234);
   CHECK(back.eval.pinned == 2);
   CHECK(back.eval.parked == 8);
@@ -97,8 +97,9 @@ TEST_CASE("run files carry the evaluation's figures, and run files of the old ru
   std::string old = text;
   const std::string v2 = "rprime-run/2";
   old.replace(old.find(v2), v2.size(), "rprime-run/1");
-  CHECK_FALSE(parse_run_json(old, k, back, error));
-  CHECK(error.find("run its job again") != std::string::npos);
+  const auto refused = parse_run_json(old, k);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().message.find("run its job again") != std::string::npos);
 }
 
 TEST_CASE("a full-length evaluation episode is marked stuck once and runs on, counting every collision") {

@@ -19,8 +19,7 @@ using namespace rprime::host;
 TEST_CASE("rprime-seven-interp8 collides less in the late learning window than in the early one (20 unseen seeds)") {
   experiment_spec spec;
   arm_def arm;
-  std::string why;
-  REQUIRE(parse_arm("rprime-seven-interp8", arm, why));
+  REQUIRE(parse_arm("rprime-seven-interp8", arm).ok());
   spec.arms = {arm};
   spec.seeds = 20;
   spec.first_seed = 101;
@@ -28,8 +27,7 @@ TEST_CASE("rprime-seven-interp8 collides less in the late learning window than i
   spec.jobs = 2;
   spec.progress = false;
   experiment_result res;
-  std::string error;
-  REQUIRE(run_experiment(spec, res, error));
+  REQUIRE(run_experiment(spec, res).ok());
   REQUIRE(res.outcomes.size() == 20);
   std::uint64_t early_sum = 0, late_sum = 0;
   int falls = 0;

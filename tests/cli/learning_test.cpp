@@ -193,9 +193,10 @@ TEST_CASE("every variant runs through simulate_run and its saved table replays a
       std::ofstream f(file, std::ios::binary | std::ios::trunc);
       f.write(reinterpret_cast<const char*>(out.image.data()), static_cast<std::streamsize>(out.image.size()));
     }
-    std::unique_ptr<controller> back;
     rprime::core::image_info info;
-    REQUIRE(rprime::host::load_policy_as_saved(file, back, info).ok);
+    const auto loaded = rprime::host::load_policy_as_saved(file, info);
+    REQUIRE(loaded.ok());
+    const std::unique_ptr<controller>& back = loaded.value();
     std::remove(file.c_str());
     CHECK(back->encoder() == v.enc);
     CHECK(back->config().interpolate == v.interpolate);
@@ -212,9 +213,8 @@ TEST_CASE("every variant runs through simulate_run and its saved table replays a
     REQUIRE(rprime::host::load_image(*direct, out.image.data(), out.image.size()) == rprime::core::status::ok);
     rprime::host::eval_summary a;
     rprime::host::eval_summary b;
-    std::string err;
-    REQUIRE(rprime::host::evaluate_greedy(world.value(), rprime::sim::robot_config{}, *back, 77, 2, 300, a, err));
-    REQUIRE(rprime::host::evaluate_greedy(world.value(), rprime::sim::robot_config{}, *direct, 77, 2, 300, b, err));
+    REQUIRE(rprime::host::evaluate_greedy(world.value(), rprime::sim::robot_config{}, *back, 77, 2, 300, a).ok());
+    REQUIRE(rprime::host::evaluate_greedy(world.value(), rprime::sim::robot_config{}, *direct, 77, 2, 300, b).ok());
     CHECK(a.steps == b.steps);
     CHECK(a.collisions == b.collisions);
     CHECK(a.distance_mm == b.distance_mm);

@@ -59,11 +59,11 @@ TEST_CASE("a saved table loads back bit for bit") {
   auto a = std::make_unique<controller>();
   train_a_little(*a);
   const std::string file = d.path + "/t.rpt";
-  REQUIRE(save_policy(file, *a).ok);
+  REQUIRE(save_policy(file, *a).ok());
   auto b = std::make_unique<controller>();
   rprime::core::image_info info;
   const auto s = load_policy(file, *b, &info);
-  REQUIRE(s.ok);
+  REQUIRE(s.ok());
   CHECK(b->table_crc() == a->table_crc());
   CHECK(b->rho_raw().raw == a->rho_raw().raw);
   CHECK(info.state_count == a->state_count());
@@ -74,7 +74,7 @@ TEST_CASE("corrupt or foreign files are refused by name, and the controller is u
   auto a = std::make_unique<controller>();
   train_a_little(*a);
   const std::string good = d.path + "/good.rpt";
-  REQUIRE(save_policy(good, *a).ok);
+  REQUIRE(save_policy(good, *a).ok());
   const auto bytes = slurp(good);
   auto fresh = std::make_unique<controller>();
   const std::uint32_t untouched = fresh->table_crc();
@@ -83,9 +83,9 @@ TEST_CASE("corrupt or foreign files are refused by name, and the controller is u
     const std::string f = d.path + "/bad.rpt";
     spit(f, b);
     const auto s = load_policy(f, *fresh);
-    CHECK_FALSE(s.ok);
-    CHECK(s.message.find(f) != std::string::npos);
-    CHECK(s.message.find(want) != std::string::npos);
+    CHECK_FALSE(s.ok());
+    CHECK(s.error().message.find(f) != std::string::npos);
+    CHECK(s.error().message.find(want) != std::string::npos);
     CHECK(fresh->table_crc() == untouched);
   };
   SECTION("truncated") { refused({bytes.begin(), bytes.begin() + 500}, "truncated"); }
@@ -113,6 +113,6 @@ TEST_CASE("corrupt or foreign files are refused by name, and the controller is u
 TEST_CASE("a missing table file is reported by name") {
   auto c = std::make_unique<controller>();
   const auto s = load_policy("/nonexistent/dir/t.rpt", *c);
-  CHECK_FALSE(s.ok);
-  CHECK(s.message.find("/nonexistent/dir/t.rpt") != std::string::npos);
+  CHECK_FALSE(s.ok());
+  CHECK(s.error().message.find("/nonexistent/dir/t.rpt") != std::string::npos);
 }

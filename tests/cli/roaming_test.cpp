@@ -44,9 +44,9 @@ struct totals {
 // `ctrl`, or by the scripted teacher when `teacher` is set (ctrl then only
 // watches).
 totals drive(const rprime::sim::world& w, controller& ctrl, std::uint64_t seed, bool teacher) {
-  std::string error;
-  std::unique_ptr<robot_link> link = make_sim_link(w, rprime::sim::robot_config{}, eval_seed(seed), error);
-  REQUIRE(link);
+  auto made = make_sim_link(w, rprime::sim::robot_config{}, eval_seed(seed));
+  REQUIRE(made.ok());
+  std::unique_ptr<robot_link> link = std::move(made).value();
   rprime::sim::simulator& sim = *link->simulator();
   phase_runner s(*link, ctrl);
   totals t;
@@ -84,8 +84,7 @@ const verdict& measure() {
     const auto world = rprime::sim::open_world("holdout");
     REQUIRE(world.ok());
     arm_def arm;
-    std::string why;
-    REQUIRE(parse_arm("default", arm, why));
+    REQUIRE(parse_arm("default", arm).ok());
     constexpr std::uint64_t first_seed = 9101;
     constexpr int seeds = 10;
     for (int i = 0; i < seeds; ++i) {

@@ -33,17 +33,16 @@ TEST_CASE("the teacher and a table are evaluated from the same start poses") {
   std::vector<eval_point> by_teacher;
   eval_summary a;
   eval_summary b;
-  std::string err;
   eval_options o;
   o.episodes = 4;
   o.steps = 50;
   o.trajectory = &by_table;
   auto c1 = paper_controller();
-  REQUIRE(evaluate_greedy(w.value(), rprime::sim::robot_config{}, *c1, 99, o, a, err));
+  REQUIRE(evaluate_greedy(w.value(), rprime::sim::robot_config{}, *c1, 99, o, a).ok());
   o.trajectory = &by_teacher;
   o.teacher_drives = true;
   auto c2 = paper_controller();
-  REQUIRE(evaluate_greedy(w.value(), rprime::sim::robot_config{}, *c2, 99, o, b, err));
+  REQUIRE(evaluate_greedy(w.value(), rprime::sim::robot_config{}, *c2, 99, o, b).ok());
   REQUIRE(by_table.size() == 200);
   REQUIRE(by_teacher.size() == 200);
   for (std::size_t ep = 0; ep < 4; ++ep) {
@@ -69,9 +68,8 @@ TEST_CASE("the scripted teacher is never pinned or stuck in the shipped worlds",
     o.steps = 2000;
     o.teacher_drives = true;
     eval_summary s;
-    std::string err;
     auto c = paper_controller();
-    REQUIRE(evaluate_greedy(w.value(), rprime::sim::robot_config{}, *c, eval_seed(1), o, s, err));
+    REQUIRE(evaluate_greedy(w.value(), rprime::sim::robot_config{}, *c, eval_seed(1), o, s).ok());
     INFO(name << ": " << s.collisions << " collision steps, " << s.distance_mm / 1000.0 << " m, coverage "
               << s.coverage_per_episode() << ", dither " << s.dither);
     CHECK(s.steps == 20000);

@@ -29,8 +29,7 @@ void build(const std::vector<arm_data>& arms, experiment_spec& spec, experiment_
   spec.conditions = {c};
   for (const auto& a : arms) {
     arm_def d;
-    std::string why;
-    REQUIRE(parse_arm(a.name, d, why));
+    REQUIRE(parse_arm(a.name, d).ok());
     spec.arms.push_back(d);
   }
   res = experiment_result{};
@@ -116,8 +115,7 @@ TEST_CASE("the win rule needs p below alpha after correction and a lower mean") 
 TEST_CASE("the win rule's roles come from the variants, not from the arms' names") {
   auto arm = [](const char* name) {
     arm_def d;
-    std::string why;
-    REQUIRE(parse_arm(name, d, why));
+    REQUIRE(parse_arm(name, d).ok());
     return d;
   };
   CHECK(arm("r").is_baseline());

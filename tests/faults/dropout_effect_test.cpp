@@ -63,9 +63,9 @@ double min_table_value(const host::run_outcome& o) {
 TEST_CASE("with 5% sonar dropouts every loop tick is stepped, learned from and counted", "[faults][sonar]") {
   sim::robot_config r;
   r.sonar.dropout = 0.05;
-  std::string error;
-  std::unique_ptr<host::robot_link> link = host::make_sim_link(corridor(), r, 7, error);
-  REQUIRE(link);
+  auto made = host::make_sim_link(corridor(), r, 7);
+  REQUIRE(made.ok());
+  std::unique_ptr<host::robot_link> link = std::move(made).value();
   host::controller ctrl;
   core::agent_config ac;
   ac.seed = host::agent_seed(7);

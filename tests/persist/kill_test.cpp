@@ -144,20 +144,20 @@ TEST_CASE("SIGKILL during rprime train --checkpoint-every never corrupts or lose
     if (!temps.empty()) ++mid_write;
     if (temps.size() > max_stale) max_stale = static_cast<unsigned>(temps.size());
 
-    std::vector<std::uint8_t> now;
-    const rprime::host::file_status r = rprime::host::read_file(table, now);
+    const auto r = rprime::host::read_file(table);
     if (previous.empty()) {
-      if (!r.ok) {
+      if (!r) {
         ++before_first;
         continue;  // killed before the very first checkpoint: nothing to keep yet
       }
     } else {
-      REQUIRE(r.ok);  // never missing once it existed
+      REQUIRE(r.ok());  // never missing once it existed
     }
-    rprime::core::image_info info;
-    const rprime::host::file_status v = rprime::host::inspect_policy(table, info);
-    INFO(v.message);
-    REQUIRE(v.ok);  // CRC and header valid
+    const std::vector<std::uint8_t>& now = r.value();
+    const auto v = rprime::host::inspect_policy(table);
+    INFO((v ? std::string() : v.error().message));
+    REQUIRE(v.ok());  // CRC and header valid
+    const rprime::core::image_info& info = v.value();
     REQUIRE(info.generation >= 1);
     if (now == previous) {
       ++old_kept;
@@ -167,9 +167,8 @@ TEST_CASE("SIGKILL during rprime train --checkpoint-every never corrupts or lose
     // The image is the g-th checkpoint of its run: 50 g steps in, and every
     // step but the first (which has no previous state) updated the table.
     CHECK(info.updates == 50u * info.generation - 1u);
-    std::unique_ptr<rprime::host::controller> c;  // the variant the image was saved from (train's default)
-    rprime::core::image_info saved;
-    REQUIRE(rprime::host::load_policy_as_saved(table, c, saved).ok);
+    rprime::core::image_info saved;  // the variant the image was saved from (train's default)
+    REQUIRE(rprime::host::load_policy_as_saved(table, saved).ok());
     // Every 10th kill, and every kill that landed mid-write, also through
     // the CLI a user would run.
     if (k % 10 == 0 || !temps.empty()) {

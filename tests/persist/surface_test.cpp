@@ -257,11 +257,10 @@ TEST_CASE("world, map and robot files are size-bounded, and devices and FIFOs ar
     std::ofstream f(root / "big.rpt", std::ios::binary);
     f << std::string((1u << 20) + 1, '\0');
   }
-  rprime::core::image_info info;
-  const auto big = rprime::host::inspect_policy((root / "big.rpt").string(), info);
-  CHECK_FALSE(big.ok);
-  CHECK_THAT(big.message, Contains("too large"));
-  CHECK_FALSE(rprime::host::inspect_policy("/dev/zero", info).ok);
+  const auto big = rprime::host::inspect_policy((root / "big.rpt").string());
+  REQUIRE_FALSE(big.ok());
+  CHECK_THAT(big.error().message, Contains("too large"));
+  CHECK_FALSE(rprime::host::inspect_policy("/dev/zero").ok());
   const auto insp = run_rprime({"inspect", (root / "big.rpt").string()});
   CHECK(insp.code == 2);
   CHECK_THAT(insp.err, Contains("too large"));

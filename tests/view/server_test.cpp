@@ -107,8 +107,7 @@ void warm_up(std::uint16_t port) {
 void start_live(view::server& srv, writer& w, const std::string& world = "{}", const char* source = "sim",
                 const view::server_config& cfg = loopback_any_port()) {
   srv.serve_live(w.pub, world, source);
-  std::string e;
-  REQUIRE(srv.start(cfg, e));
+  REQUIRE(srv.start(cfg).ok());
   warm_up(srv.port());
 }
 
@@ -138,29 +137,28 @@ std::vector<std::uint64_t> read_events(std::uint16_t port, std::size_t want) {
 
 TEST_CASE("view addresses are loopback by default and another host needs bind") {
   view::server_config c;
-  std::string e;
-  REQUIRE(view::parse_view_address("8090", "", c, e));
+  REQUIRE(view::parse_view_address("8090", "", c).ok());
   CHECK(c.host == "127.0.0.1");
   CHECK(c.port == 8090);
   CHECK_FALSE(c.remote);
-  REQUIRE(view::parse_view_address("0", "", c, e));
+  REQUIRE(view::parse_view_address("0", "", c).ok());
   CHECK(c.port == 0);
-  CHECK_FALSE(view::parse_view_address("0.0.0.0:8090", "", c, e));
-  CHECK(e.find("--bind") != std::string::npos);
-  REQUIRE(view::parse_view_address("8091", "0.0.0.0", c, e));
+  const auto refused = view::parse_view_address("0.0.0.0:8090", "", c);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().message.find("--bind") != std::string::npos);
+  REQUIRE(view::parse_view_address("8091", "0.0.0.0", c).ok());
   CHECK(c.host == "0.0.0.0");
   CHECK(c.remote);
-  CHECK_FALSE(view::parse_view_address("127.0.0.1:8091", "0.0.0.0", c, e));
-  CHECK_FALSE(view::parse_view_address("nope", "", c, e));
-  CHECK_FALSE(view::parse_view_address("70000", "", c, e));
+  CHECK_FALSE(view::parse_view_address("127.0.0.1:8091", "0.0.0.0", c).ok());
+  CHECK_FALSE(view::parse_view_address("nope", "", c).ok());
+  CHECK_FALSE(view::parse_view_address("70000", "", c).ok());
 }
 
 TEST_CASE("live mode serves the page, the world and the stream and nothing else") {
   writer w;
   view::server srv;
   srv.serve_live(w.pub, R"({"name":"room"})", "train");
-  std::string e;
-  REQUIRE(srv.start(loopback_any_port(), e));
+  REQUIRE(srv.start(loopback_any_port()).ok());
   httplib::Client cli("127.0.0.1", srv.port());
   auto page = cli.Get("/");
   REQUIRE(page);
@@ -259,9 +257,8 @@ TEST_CASE("replay serves the run folder's two files and nothing else of it") {
   std::ofstream(dir / "trajectory.csv") << "arm,seed,step\nr,1,0\n";
   std::ofstream(dir / "secret.txt") << "no";
   view::server srv;
-  std::string e;
-  REQUIRE(srv.serve_replay(dir.string(), e));
-  REQUIRE(srv.start(loopback_any_port(), e));
+  REQUIRE(srv.serve_replay(dir.string()).ok());
+  REQUIRE(srv.start(loopback_any_port()).ok());
   httplib::Client cli("127.0.0.1", srv.port());
   auto t = cli.Get("/trajectory.csv");
   REQUIRE(t);
@@ -277,8 +274,9 @@ TEST_CASE("replay serves the run folder's two files and nothing else of it") {
 
   view::server empty;
   std::filesystem::remove(dir / "trajectory.csv");
-  CHECK_FALSE(empty.serve_replay(dir.string(), e));
-  CHECK(e.find("trajectory.csv") != std::string::npos);
+  const auto no_trajectory = empty.serve_replay(dir.string());
+  REQUIRE_FALSE(no_trajectory.ok());
+  CHECK(no_trajectory.error().message.find("trajectory.csv") != std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
@@ -287,10 +285,10 @@ TEST_CASE("a port in use is an error, not a crash") {
   view::server a, b;
   a.serve_live(w.pub, "{}", "sim");
   b.serve_live(w.pub, "{}", "sim");
-  std::string e;
-  REQUIRE(a.start(loopback_any_port(), e));
+  REQUIRE(a.start(loopback_any_port()).ok());
   auto cfg = loopback_any_port();
   cfg.port = a.port();
-  CHECK_FALSE(b.start(cfg, e));
-  CHECK(e.find("cannot listen") != std::string::npos);
+  const auto in_use = b.start(cfg);
+  REQUIRE_FALSE(in_use.ok());
+  CHECK(in_use.error().message.find("cannot listen") != std::string::npos);
 }

@@ -31,11 +31,14 @@ std::string base_of(const std::string& path) {
 
 std::atomic<unsigned> temp_counter{0};
 
+// A failure of kind f.
+file_error failure(std::string message, file_fault f = file_fault::io) { return {{std::move(message)}, f}; }
+
 // A failure whose fault is read from errno (call before anything resets it).
-file_status failure_from_errno(std::string message) {
-  return file_status::failure(std::move(message), errno == ENOENT || errno == ENOTDIR ? file_fault::not_found
-                                                  : errno == EISDIR                   ? file_fault::not_regular
-                                                                                      : file_fault::io);
+file_error failure_from_errno(std::string message) {
+  return failure(std::move(message), errno == ENOENT || errno == ENOTDIR ? file_fault::not_found
+                                     : errno == EISDIR                   ? file_fault::not_regular
+                                                                         : file_fault::io);
 }
 
 // Removes "<name>.tmp.<pid>.<n>" files in `dir` left by processes that no
@@ -81,9 +84,9 @@ struct temp_file {
 };
 
 // write_file_atomic's work, for any bytes.
-file_status write_atomic(const std::string& path, const void* data, std::size_t size) {
+result<void, file_error> write_atomic(const std::string& path, const void* data, std::size_t size) {
   const char* bytes = static_cast<const char*>(data);
-  if (path.empty()) return file_status::failure("cannot write: empty file name");
+  if (path.empty()) return failure("cannot write: empty file name");
   const std::string tmp_name = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(temp_counter++);
   const int fd = ::open(tmp_name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) return failure_from_errno(os_error("cannot create", tmp_name));
@@ -93,46 +96,47 @@ file_status write_atomic(const std::string& path, const void* data, std::size_t 
     const ssize_t n = ::write(fd, bytes + done, size - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      return file_status::failure(os_error("cannot write", tmp_name));
+      return failure(os_error("cannot write", tmp_name));
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) return file_status::failure(os_error("cannot fsync", tmp_name));
+  if (::fsync(fd) != 0) return failure(os_error("cannot fsync", tmp_name));
   tmp.fd = -1;
-  if (::close(fd) != 0) return file_status::failure(os_error("cannot close", tmp_name));
+  if (::close(fd) != 0) return failure(os_error("cannot close", tmp_name));
   if (::rename(tmp_name.c_str(), path.c_str()) != 0) {
-    return file_status::failure(os_error("cannot rename " + tmp_name + " to", path));
+    return failure(os_error("cannot rename " + tmp_name + " to", path));
   }
   tmp.kept = true;
   const std::string dir = dir_of(path);
   remove_stale_temps(dir, base_of(path));
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd < 0) return file_status::failure(os_error("saved, but cannot open directory", dir));
+  if (dfd < 0) return failure(os_error("saved, but cannot open directory", dir));
   const bool synced = ::fsync(dfd) == 0;
   const std::string sync_error = synced ? std::string{} : os_error("saved, but cannot fsync directory", dir);
   ::close(dfd);
-  return synced ? file_status::success() : file_status::failure(sync_error);
+  if (!synced) return failure(sync_error);
+  return {};
 }
 
 }  // namespace
 
-file_status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+result<void, file_error> write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   return write_atomic(path, bytes.data(), bytes.size());
 }
 
-file_status write_file_atomic(const std::string& path, std::string_view text) {
+result<void, file_error> write_file_atomic(const std::string& path, std::string_view text) {
   return write_atomic(path, text.data(), text.size());
 }
 
-file_status write_file_atomic(const std::string& path, const std::uint8_t* bytes, std::size_t size) {
+result<void, file_error> write_file_atomic(const std::string& path, const std::uint8_t* bytes, std::size_t size) {
   return write_atomic(path, bytes, size);
 }
 
-file_status check_writable(const std::string& path) {
-  if (path.empty()) return file_status::failure("cannot write: empty file name");
+result<void, file_error> check_writable(const std::string& path) {
+  if (path.empty()) return failure("cannot write: empty file name");
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-    return file_status::failure(
+    return failure(
         "cannot write '" + path + "': " + (S_ISDIR(st.st_mode) ? "it is a directory" : "it is not a regular file"),
         file_fault::not_regular);
   }
@@ -141,18 +145,17 @@ file_status check_writable(const std::string& path) {
   if (fd < 0) return failure_from_errno(os_error("cannot write: cannot create", tmp));
   ::close(fd);
   ::unlink(tmp.c_str());
-  return file_status::success();
+  return {};
 }
 
-file_status check_stream_writable(const std::string& path) {
+result<void, file_error> check_stream_writable(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) {
-      return file_status::failure("cannot write '" + path + "': it is a directory", file_fault::not_regular);
+      return failure("cannot write '" + path + "': it is a directory", file_fault::not_regular);
     }
-    if (::access(path.c_str(), W_OK) != 0)
-      return file_status::failure("cannot write '" + path + "': permission denied");
-    return file_status::success();
+    if (::access(path.c_str(), W_OK) != 0) return failure("cannot write '" + path + "': permission denied");
+    return {};
   }
   return check_writable(path);
 }
@@ -187,50 +190,50 @@ bool same_file(const std::string& a, const std::string& b) {
   return tidy(a) == tidy(b);
 }
 
-file_status read_file(const std::string& path, std::vector<std::uint8_t>& out, std::size_t max_bytes) {
-  out.clear();
+result<std::vector<std::uint8_t>, file_error> read_file(const std::string& path, std::size_t max_bytes) {
+  std::vector<std::uint8_t> out;
   // O_NONBLOCK: opening a FIFO (or a device) must not wait for a writer;
   // such a file is refused below, before any read.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return failure_from_errno(os_error("cannot open", path));
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
-    file_status s = file_status::failure(os_error("cannot stat", path));
+    file_error e = failure(os_error("cannot stat", path));
     ::close(fd);
-    return s;
+    return e;
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    return file_status::failure("'" + path + "' is not a regular file" +
-                                    (S_ISFIFO(st.st_mode)  ? " (a FIFO)"
-                                     : S_ISDIR(st.st_mode) ? " (a directory)"
-                                                           : ""),
-                                file_fault::not_regular);
+    return failure("'" + path + "' is not a regular file" +
+                       (S_ISFIFO(st.st_mode)  ? " (a FIFO)"
+                        : S_ISDIR(st.st_mode) ? " (a directory)"
+                                              : ""),
+                   file_fault::not_regular);
   }
   if (static_cast<std::size_t>(st.st_size) > max_bytes) {
     ::close(fd);
-    return file_status::failure("'" + path + "' is too large (" + std::to_string(st.st_size) + " bytes, limit " +
-                                    std::to_string(max_bytes) + ")",
-                                file_fault::too_large);
+    return failure("'" + path + "' is too large (" + std::to_string(st.st_size) + " bytes, limit " +
+                       std::to_string(max_bytes) + ")",
+                   file_fault::too_large);
   }
   std::uint8_t buf[4096];
   for (;;) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n < 0) {
       if (errno == EINTR) continue;
-      file_status s = file_status::failure(os_error("cannot read", path));
+      file_error e = failure(os_error("cannot read", path));
       ::close(fd);
-      return s;
+      return e;
     }
     if (n == 0) break;
     out.insert(out.end(), buf, buf + n);
     if (out.size() > max_bytes) {
       ::close(fd);
-      return file_status::failure("'" + path + "' is too large", file_fault::too_large);
+      return failure("'" + path + "' is too large", file_fault::too_large);
     }
   }
   ::close(fd);
-  return file_status::success();
+  return out;
 }
 
 }  // namespace rprime::posix

@@ -24,20 +24,13 @@ void write_trace(std::FILE* f, const can_robot& r, hal::millis wall_ms) {
 
 }  // namespace
 
-int serve_can(simulator& sim, const can_serve_options& o, const volatile std::sig_atomic_t* stop_flag,
-              std::string& error) {
+posix::result<void> serve_can(simulator& sim, const can_serve_options& o, const volatile std::sig_atomic_t* stop_flag) {
   can::socketcan_port port;
-  if (port.open_as(can::node::robot, o.iface.c_str()) != core::status::ok) {
-    error = port.error_message();
-    return 1;
-  }
+  if (port.open_as(can::node::robot, o.iface.c_str()) != core::status::ok) return posix::error{port.error_message()};
   std::FILE* trace = nullptr;
   if (!o.trace_csv.empty()) {
     trace = std::fopen(o.trace_csv.c_str(), "w");
-    if (trace == nullptr) {
-      error = o.trace_csv + ": cannot write the trace file";
-      return 1;
-    }
+    if (trace == nullptr) return posix::error{o.trace_csv + ": cannot write the trace file"};
     std::fprintf(trace, "cycle,wall_ms,sim_ms,x_mm,y_mm,theta_rad,range0,range1,range2,range3,range4,range5,"
                         "range6,valid_mask,bump,state\n");
   }
@@ -86,7 +79,7 @@ int serve_can(simulator& sim, const can_serve_options& o, const volatile std::si
                  st.cycles, st.motor_frames, st.stop_frames, st.watchdog_stops, st.collisions, st.rx.frames,
                  st.rx.rejected(), st.rx.error_frames, st.rx.bus_off, st.tx_failures);
   }
-  return 0;
+  return {};
 }
 
 }  // namespace rprime::sim

@@ -188,30 +188,27 @@ void server::serve_live(const publisher& p, std::string world_json, std::string 
   impl_->source = std::move(source);
 }
 
-bool server::serve_replay(const std::string& dir, std::string& error) {
+posix::result<void> server::serve_replay(const std::string& dir) {
   std::error_code ec;
   for (const char* name : {"world.json", "trajectory.csv"}) {
     if (!std::filesystem::is_regular_file(std::filesystem::path(dir) / name, ec)) {
-      error = "'" + dir + "' has no " + name + " (a folder written by rprime train, eval or experiment)";
-      return false;
+      return posix::error{"'" + dir + "' has no " + name + " (a folder written by rprime train, eval or experiment)"};
     }
   }
   impl_->pub = nullptr;
   impl_->replay_dir = dir;
-  return true;
+  return {};
 }
 
-bool server::start(const server_config& cfg, std::string& error) {
+posix::result<void> server::start(const server_config& cfg) {
   impl& m = *impl_;
   if (m.running) {
-    error = "the view server is already running";
-    return false;
+    return posix::error{"the view server is already running"};
   }
   if (m.pub == nullptr && m.replay_dir.empty()) {
-    error = "the view server has nothing to serve";
-    return false;
+    return posix::error{"the view server has nothing to serve"};
   }
-  if (!load_web_files(cfg.web_root, m.files, error)) return false;
+  if (auto loaded = load_web_files(cfg.web_root, m.files); !loaded) return loaded;
   m.cfg = cfg;
   const std::size_t threads = std::size_t{cfg.max_streams} + 8;
   m.http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
@@ -228,12 +225,11 @@ bool server::start(const server_config& cfg, std::string& error) {
   if (cfg.port == 0) {
     port = m.http.bind_to_any_port(cfg.host);
     if (port <= 0) {
-      error = "cannot listen on " + cfg.host + " (any port)";
-      return false;
+      return posix::error{"cannot listen on " + cfg.host + " (any port)"};
     }
   } else if (!m.http.bind_to_port(cfg.host, cfg.port)) {
-    error = "cannot listen on " + cfg.host + ":" + std::to_string(cfg.port) + ": address in use or not permitted";
-    return false;
+    return posix::error{"cannot listen on " + cfg.host + ":" + std::to_string(cfg.port) +
+                        ": address in use or not permitted"};
   }
   m.bound_port = static_cast<std::uint16_t>(port);
   m.stopping.store(false);
@@ -242,7 +238,7 @@ bool server::start(const server_config& cfg, std::string& error) {
   // httplib's stop() does nothing before the loop runs: wait for it, so a
   // stop() right after start() cannot leave the thread listening for ever.
   for (int i = 0; i < 5000 && !m.http.is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  return true;
+  return {};
 }
 
 std::uint16_t server::port() const { return impl_->bound_port; }

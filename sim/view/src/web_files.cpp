@@ -23,11 +23,10 @@ std::string find_web_root() {
   return {};
 }
 
-bool load_web_files(const std::string& root_in, web_files& out, std::string& error) {
+posix::result<void> load_web_files(const std::string& root_in, web_files& out) {
   const std::string root = root_in.empty() ? find_web_root() : root_in;
   if (root.empty()) {
-    error = "the view's page (index.html) was not found: set RPRIME_VIEW_DIR or install share/rprime/view";
-    return false;
+    return posix::error{"the view's page (index.html) was not found: set RPRIME_VIEW_DIR or install share/rprime/view"};
   }
   struct entry {
     const char* route;
@@ -42,15 +41,14 @@ bool load_web_files(const std::string& root_in, web_files& out, std::string& err
     const fs::path p = fs::path(root) / e.file;
     std::ifstream in(p, std::ios::binary);
     if (!in) {
-      error = "cannot read the view's page file '" + p.string() + "'";
-      return false;
+      return posix::error{"cannot read the view's page file '" + p.string() + "'"};
     }
     std::ostringstream text;
     text << in.rdbuf();
     files[e.route] = web_file{e.mime, text.str()};
   }
   out = std::move(files);
-  return true;
+  return {};
 }
 
 }  // namespace rprime::view

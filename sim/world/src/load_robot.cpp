@@ -83,10 +83,9 @@ load_result<robot_config> parse_robot_toml(std::string_view text, std::string_vi
 }
 
 load_result<robot_config> load_robot(const std::filesystem::path& path) {
-  std::string text;
-  load_error err;
-  if (!slurp(path, text, err, max_toml_bytes)) return err;
-  return parse_robot_toml(text, path.string());
+  const load_result<std::string> read = slurp(path, max_toml_bytes);
+  if (!read) return read.error();
+  return parse_robot_toml(read.value(), path.string());
 }
 
 }  // namespace rprime::sim

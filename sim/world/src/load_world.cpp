@@ -277,44 +277,38 @@ load_result<world> parse_world_toml(std::string_view text, std::string_view sour
 
 namespace detail {
 
-bool slurp(const std::filesystem::path& path, std::string& out, load_error& err, std::uintmax_t max_bytes) {
+load_result<std::string> slurp(const std::filesystem::path& path, std::uintmax_t max_bytes) {
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(st)) {
-    err = {path.string(), 0, 0, "no such file"};
-    return false;
+    return load_error{path.string(), 0, 0, "no such file"};
   }
   if (!std::filesystem::is_regular_file(st)) {
-    err = {path.string(), 0, 0, "not a regular file (a directory, device or FIFO)"};
-    return false;
+    return load_error{path.string(), 0, 0, "not a regular file (a directory, device or FIFO)"};
   }
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (!ec && size > max_bytes) {
-    err = {path.string(), 0, 0,
-           "too large (" + std::to_string(size) + " bytes, limit " + std::to_string(max_bytes) + ")"};
-    return false;
+    return load_error{path.string(), 0, 0,
+                      "too large (" + std::to_string(size) + " bytes, limit " + std::to_string(max_bytes) + ")"};
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    err = {path.string(), 0, 0, "cannot open the file"};
-    return false;
+    return load_error{path.string(), 0, 0, "cannot open the file"};
   }
   // Read at most max_bytes + 1 whatever the size said (the file may grow).
-  out.clear();
+  std::string out;
   char buf[65536];
   while (in) {
     in.read(buf, sizeof buf);
     out.append(buf, static_cast<std::size_t>(in.gcount()));
     if (out.size() > max_bytes) {
-      err = {path.string(), 0, 0, "too large (over the limit of " + std::to_string(max_bytes) + " bytes)"};
-      return false;
+      return load_error{path.string(), 0, 0, "too large (over the limit of " + std::to_string(max_bytes) + " bytes)"};
     }
   }
   if (in.bad()) {
-    err = {path.string(), 0, 0, "read error"};
-    return false;
+    return load_error{path.string(), 0, 0, "read error"};
   }
-  return true;
+  return out;
 }
 
 }  // namespace detail
@@ -322,9 +316,9 @@ bool slurp(const std::filesystem::path& path, std::string& out, load_error& err,
 load_result<world> load_world(const std::filesystem::path& path) { return load_world(path, load_options{}); }
 
 load_result<world> load_world(const std::filesystem::path& path, const load_options& opts) {
-  std::string text;
-  load_error err;
-  if (!detail::slurp(path, text, err, ends_with_map(path) ? max_map_bytes : max_toml_bytes)) return err;
+  const load_result<std::string> read = detail::slurp(path, ends_with_map(path) ? max_map_bytes : max_toml_bytes);
+  if (!read) return read.error();
+  const std::string& text = read.value();
   if (ends_with_map(path)) {
     load_result<world> w = parse_map(text, path.string());
     if (!w.ok()) return w;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <new>
 #include <stdexcept>
 
 namespace rprime::sim {
@@ -450,6 +452,17 @@ sonar_scan simulator::sense_ideal() const {
     if (echo) scan.valid_mask = static_cast<std::uint16_t>(scan.valid_mask | (1u << i));
   }
   return scan;
+}
+
+posix::result<std::unique_ptr<simulator>> make_simulator(world w, robot_config r, std::uint64_t seed) {
+  if (std::string why = simulator::check(w, r); !why.empty()) return posix::error{std::move(why)};
+  try {
+    return std::make_unique<simulator>(std::move(w), std::move(r), seed);
+  } catch (const std::bad_alloc&) {
+    throw;  // the program's entry point reports it
+  } catch (const std::exception& e) {
+    return posix::error{e.what()};
+  }
 }
 
 std::string describe_unplaceable(const simulator& s) {

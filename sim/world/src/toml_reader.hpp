@@ -46,10 +46,10 @@ std::optional<std::int64_t> opt_int(const toml::table& t, std::string_view key, 
 // Reads a [sonar] table into overrides, checking each value's range.
 sonar_overrides read_sonar(const toml::table& t, const std::string& where);
 
-// Reads a whole regular file of at most `max_bytes`. Returns false (and
-// sets `err`: file, "no such file", "not a regular file", "too large",
-// "cannot open the file") when it cannot.
-bool slurp(const std::filesystem::path& path, std::string& out, load_error& err, std::uintmax_t max_bytes);
+// Reads a whole regular file of at most `max_bytes`, or fails naming the
+// file and why ("no such file", "not a regular file", "too large",
+// "cannot open the file", "read error").
+load_result<std::string> slurp(const std::filesystem::path& path, std::uintmax_t max_bytes);
 
 // Runs `body` and turns parse errors and file_problems into load_error.
 template <typename T, typename F>

@@ -28,30 +28,28 @@ class can_link final : public robot_link {
   can_link(const can_link&) = delete;  // owns a descriptor
   can_link& operator=(const can_link&) = delete;
 
-  bool open(const std::string& iface, std::string& error) {
+  posix::result<void> open(const std::string& iface) {
     iface_ = iface;
     if (port_.open_as(can::node::controller, iface.c_str()) != core::status::ok) {
-      error = std::string("--can ") + port_.error_message();
-      return false;
+      return posix::error{std::string("--can ") + port_.error_message()};
     }
     link_ = std::make_unique<can::robot>(port_, clock_);
-    return true;
+    return {};
   }
 
-  bool connect(std::string& error) {
+  posix::result<void> connect() {
     const hal::millis start = clock_.now_ms();
     const auto limit = static_cast<hal::millis>(co_.connect_timeout_s * 1000);
     while (!link_->link_up() && !interrupted() && hal::elapsed_ms(start, clock_.now_ms()) < limit) (void)link_->receive(20);
     if (link_->link_up()) {
       report("connected");
-      return true;
+      return {};
     }
     const auto& rx = link_->stats().rx;
-    error = "no CAN robot published a sensor set on " + iface_ + " within " + std::to_string(co_.connect_timeout_s) +
-            " s (" + std::to_string(rx.frames) + " frames received, " + std::to_string(rx.rejected()) +
-            " rejected, " + std::to_string(rx.incomplete) + " incomplete sets, " + std::to_string(rx.error_frames) +
-            " error frames)";
-    return false;
+    return posix::error{
+        "no CAN robot published a sensor set on " + iface_ + " within " + std::to_string(co_.connect_timeout_s) +
+        " s (" + std::to_string(rx.frames) + " frames received, " + std::to_string(rx.rejected()) + " rejected, " +
+        std::to_string(rx.incomplete) + " incomplete sets, " + std::to_string(rx.error_frames) + " error frames)"};
   }
 
   hal::sonar& sonar() override { return link_->sonar(); }
@@ -132,10 +130,11 @@ class can_link final : public robot_link {
 
 }  // namespace
 
-std::unique_ptr<robot_link> open_can_link(const link_options& o, std::string& error, const can_link_options& co) {
+posix::result<std::unique_ptr<robot_link>> open_can_link(const link_options& o, const can_link_options& co) {
   auto link = std::make_unique<can_link>(co);
-  if (!link->open(o.can, error) || !link->connect(error)) return nullptr;
-  return link;
+  if (auto opened = link->open(o.can); !opened) return opened.error();
+  if (auto connected = link->connect(); !connected) return connected.error();
+  return std::unique_ptr<robot_link>(std::move(link));
 }
 
 }  // namespace rprime::host

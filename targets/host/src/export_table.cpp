@@ -21,22 +21,25 @@ void put_le32(std::vector<std::uint8_t>& b, std::size_t off, std::uint32_t v) {
 
 std::size_t firmware_slot_bytes(std::uint16_t state_count) { return store::slot_bytes_for(state_count); }
 
-file_status build_slot_image(const export_options& o, std::vector<std::uint8_t>& slot, std::uint32_t& generation) {
-  core::image_info info;
-  if (file_status s = inspect_policy(o.policy, info); !s.ok) return s;  // validates magic, CRC, encoder, size
+posix::result<void> build_slot_image(const export_options& o, std::vector<std::uint8_t>& slot,
+                                     std::uint32_t& generation) {
+  const auto inspected = inspect_policy(o.policy);  // validates magic, CRC, encoder, size
+  if (!inspected) return inspected.error();
+  const core::image_info& info = inspected.value();
   if (info.encoder_id != core::three_signal_encoder::id && info.encoder_id != core::turn_memory_encoder::id) {
-    return file_status::failure("'" + o.policy + "': a table of encoder " + std::to_string(info.encoder_id) + " (" +
-                                std::to_string(info.state_count) +
-                                " states); the firmware runs the paper's 65-state agent (rprime_firmware) and the "
-                                "recommended 195-state learner (rprime_firmware_roaming)");
+    return posix::error{"'" + o.policy + "': a table of encoder " + std::to_string(info.encoder_id) + " (" +
+                        std::to_string(info.state_count) +
+                        " states); the firmware runs the paper's 65-state agent (rprime_firmware) and the "
+                        "recommended 195-state learner (rprime_firmware_roaming)"};
   }
-  std::vector<std::uint8_t> image;
-  if (file_status s = read_file(o.policy, image, 1u << 20); !s.ok) return s;
+  auto read = read_file(o.policy, 1u << 20);
+  if (!read) return read.error();
+  std::vector<std::uint8_t> image = std::move(read).value();
   image.resize(info.size);
   const std::size_t slot_size = o.slot_size != 0 ? o.slot_size : firmware_slot_bytes(info.state_count);
   if (info.size > slot_size) {
-    return file_status::failure("'" + o.policy + "': the " + std::to_string(info.size) +
-                                "-byte image does not fit a " + std::to_string(slot_size) + "-byte slot");
+    return posix::error{"'" + o.policy + "': the " + std::to_string(info.size) + "-byte image does not fit a " +
+                        std::to_string(slot_size) + "-byte slot"};
   }
   generation = o.generation.value_or(info.generation);
   if (o.generation) {
@@ -45,7 +48,7 @@ file_status build_slot_image(const export_options& o, std::vector<std::uint8_t>&
   }
   slot = image;
   slot.resize(slot_size, 0xFF);
-  return file_status::success();
+  return {};
 }
 
 std::string slot_as_c_array(const std::vector<std::uint8_t>& slot, const std::string& origin, std::uint32_t generation) {
@@ -62,13 +65,13 @@ std::string slot_as_c_array(const std::vector<std::uint8_t>& slot, const std::st
   return c + "};\n";
 }
 
-file_status export_table(const export_options& o, std::uint32_t& generation, std::size_t* slot_bytes) {
+posix::result<void> export_table(const export_options& o, std::uint32_t& generation, std::size_t* slot_bytes) {
   const run_files files{{{"POLICY", o.policy}}, {{"OUT", o.out}, {"OUT.c", o.out + ".c"}}};
-  if (file_status s = check_run_files(files); !s.ok) return s;
+  if (auto s = check_run_files(files); !s) return s;
   std::vector<std::uint8_t> slot;
-  if (file_status s = build_slot_image(o, slot, generation); !s.ok) return s;
+  if (auto s = build_slot_image(o, slot, generation); !s) return s;
   if (slot_bytes != nullptr) *slot_bytes = slot.size();
-  if (file_status s = write_file_atomic(o.out, slot); !s.ok) return s;
+  if (auto s = write_file_atomic(o.out, slot); !s) return s;
   const std::string c = slot_as_c_array(slot, o.policy, generation);
   return write_file_atomic(o.out + ".c", std::vector<std::uint8_t>(c.begin(), c.end()));
 }

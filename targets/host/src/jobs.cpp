@@ -120,22 +120,20 @@ std::string run_json(const experiment_spec& spec, const run_key& k, const run_ou
   return j.dump() + "\n";
 }
 
-bool parse_run_json(const std::string& text, const run_key& expect, run_outcome& o, std::string& error) {
-  o = run_outcome{};
+posix::result<run_outcome> parse_run_json(const std::string& text, const run_key& expect) {
+  run_outcome o;
   try {
     const json j = json::parse(text);
     if (j.at("schema") == "rprime-run/1") {
-      error = "an rprime-run/1 file, written before the evaluation's stuck/pinned rules changed: run its job again";
-      return false;
+      return posix::error{
+          "an rprime-run/1 file, written before the evaluation's stuck/pinned rules changed: run its job again"};
     }
     if (j.at("schema") != "rprime-run/2") {
-      error = "not an rprime-run/2 file";
-      return false;
+      return posix::error{"not an rprime-run/2 file"};
     }
     if (uint_of<std::size_t>(j.at("condition")) != expect.condition || uint_of<std::size_t>(j.at("arm")) != expect.arm ||
         uint_of<std::uint64_t>(j.at("seed")) != expect.seed) {
-      error = "belongs to another run (condition/arm/seed do not match its name)";
-      return false;
+      return posix::error{"belongs to another run (condition/arm/seed do not match its name)"};
     }
     counts_from(j.at("teacher"), o.teacher);
     counts_from(j.at("learn"), o.learn);
@@ -163,8 +161,7 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
     for (const json& w : j.at("windows")) {
       window_row r;
       if (!w.is_array() || w.size() != 10 || !phase_from(w.at(0).get<std::string>(), r.ph)) {
-        error = "malformed window row";
-        return false;
+        return posix::error{"malformed window row"};
       }
       r.step_begin = uint_of<std::uint64_t>(w.at(1));
       r.step_end = uint_of<std::uint64_t>(w.at(2));
@@ -181,8 +178,7 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
       trajectory_point p{};
       // 4 fields (phase, x, y, bump), or 11 with the step's heading, readings, state, action and reward.
       if (!t.is_array() || (t.size() != 4 && t.size() != 11) || !phase_from(t.at(0).get<std::string>(), p.ph)) {
-        error = "malformed trajectory point";
-        return false;
+        return posix::error{"malformed trajectory point"};
       }
       p.x_mm = t.at(1).get<float>();
       p.y_mm = t.at(2).get<float>();
@@ -194,39 +190,39 @@ bool parse_run_json(const std::string& text, const run_key& expect, run_outcome&
         p.state = t.at(7).get<std::uint16_t>();
         p.phi = t.at(8).get<float>();
         if (!action_from(t.at(9).get<std::string>(), p.act)) {
-          error = "malformed trajectory point: unknown action";
-          return false;
+          return posix::error{"malformed trajectory point: unknown action"};
         }
         p.reward = t.at(10).get<float>();
       }
       o.trajectory.push_back(p);
     }
   } catch (const nlohmann::json::exception& ex) {
-    error = std::string("malformed: ") + ex.what();
-    return false;
+    return posix::error{std::string("malformed: ") + ex.what()};
   }
   o.ok = true;
-  return true;
+  return o;
 }
 
-bool load_runs(const std::string& dir, const experiment_spec& spec, experiment_result& plan, std::string& error) {
+posix::result<void> load_runs(const std::string& dir, const experiment_spec& spec, experiment_result& plan) {
   std::vector<std::string> problems;
   std::size_t bad = 0;
   plan.outcomes.assign(plan.keys.size(), run_outcome{});
   for (std::size_t i = 0; i < plan.keys.size(); ++i) {
     const std::string path = dir + "/" + run_file_name(plan.keys[i]);
     std::string why;
-    std::vector<std::uint8_t> bytes;
     // A run file is a few KB (a trajectory run up to ~1 MB): bounded, regular files only.
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) {
       why = "missing";
-    } else if (const file_status r = read_file(path, bytes, max_run_file_bytes); !r.ok) {
-      why = r.message;
+    } else if (const auto r = read_file(path, max_run_file_bytes); !r) {
+      why = r.error().message;
     } else {
-      const std::string text(bytes.begin(), bytes.end());
-      if (!parse_run_json(text, plan.keys[i], plan.outcomes[i], why)) {
-        // why is set
+      const std::string text(r.value().begin(), r.value().end());
+      auto parsed = parse_run_json(text, plan.keys[i]);
+      if (parsed) {
+        plan.outcomes[i] = std::move(parsed).value();
+      } else {
+        why = parsed.error().message;
       }
     }
     if (!why.empty()) {
@@ -240,10 +236,11 @@ bool load_runs(const std::string& dir, const experiment_spec& spec, experiment_r
     }
   }
   (void)spec;
-  if (bad == 0) return true;
-  error = std::to_string(bad) + " of " + std::to_string(plan.keys.size()) + " run files missing or malformed";
+  if (bad == 0) return {};
+  std::string error =
+      std::to_string(bad) + " of " + std::to_string(plan.keys.size()) + " run files missing or malformed";
   for (const std::string& p : problems) error += "; " + p;
-  return false;
+  return posix::error{std::move(error)};
 }
 
 }  // namespace rprime::host

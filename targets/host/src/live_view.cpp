@@ -125,37 +125,29 @@ void view_sink::fill(const step_event& e) {
   }
 }
 
-bool live_view::start(const view_options& o, const sim::world& w, const sim::robot_config& r, const char* source,
-                      const controller& ctrl, std::ostream& out, std::string& error) {
+posix::result<void> live_view::start(const view_options& o, const sim::world& w, const sim::robot_config& r,
+                                     const char* source, const controller& ctrl, std::ostream& out) {
   if (o.realtime > 0.0) pacer_ = std::make_unique<step_pacer>(static_cast<double>(r.control_period_ms), o.realtime);
   if (!o.bind.empty() && o.view.empty()) {
-    error = "--bind is for --view";
-    return false;
+    return posix::error{"--bind is for --view"};
   }
   if (!o.view.empty()) {
     view::server_config cfg;
-    if (!view::parse_view_address(o.view, o.bind, cfg, error)) return false;
-    std::string world;
-    try {
-      world = view::world_json_text(sim::simulator(w, r, 0));
-    } catch (const std::bad_alloc&) {
-      throw;  // the program's entry point reports it
-    } catch (const std::exception& ex) {
-      error = std::string("--view: ") + ex.what();
-      return false;
-    }
+    if (auto parsed = view::parse_view_address(o.view, o.bind, cfg); !parsed) return parsed;
+    const auto made = sim::make_simulator(w, r, 0);  // std::bad_alloc: the program's entry point reports it
+    if (!made) return posix::error{"--view: " + made.error().message};
+    std::string world = view::world_json_text(*made.value());
     pub_ = std::make_unique<view::publisher>();
     server_ = std::make_unique<view::server>();
     server_->serve_live(*pub_, std::move(world), source);
-    if (!server_->start(cfg, error)) {
-      error = "--view: " + error;
-      return false;
+    if (const auto listening = server_->start(cfg); !listening) {
+      return posix::error{"--view: " + listening.error().message};
     }
     out << "  view: " << server_->url() << "\n";
     out.flush();
   }
   if (pub_ || pacer_) sink_ = std::make_unique<view_sink>(pub_.get(), source, ctrl, pacer_.get());
-  return true;
+  return {};
 }
 
 void live_view::stop() {

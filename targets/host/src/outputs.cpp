@@ -48,15 +48,15 @@ void write_trajectory_csv(std::ostream& out, const std::string& arm, std::uint64
   }
 }
 
-file_status make_dir(const std::string& dir) {
+posix::result<void> make_dir(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return file_status::failure("cannot create directory '" + dir + "': " + ec.message());
-  if (!std::filesystem::is_directory(dir, ec)) return file_status::failure("'" + dir + "' is not a directory");
-  return file_status::success();
+  if (ec) return posix::error{"cannot create directory '" + dir + "': " + ec.message()};
+  if (!std::filesystem::is_directory(dir, ec)) return posix::error{"'" + dir + "' is not a directory"};
+  return {};
 }
 
-file_status write_text(const std::string& dir, const std::string& name, const std::string& text) {
+posix::result<void> write_text(const std::string& dir, const std::string& name, const std::string& text) {
   return write_file_atomic(dir + "/" + name, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
 }
 
@@ -65,11 +65,11 @@ std::vector<std::string> write_outputs(const std::string& dir, const std::vector
   std::vector<std::string> written;
   written.reserve(files.size());
   for (const output_file& f : files) {
-    const file_status s = write_text(dir, f.name, f.text);
-    if (s.ok) {
+    const auto s = write_text(dir, f.name, f.text);
+    if (s.ok()) {
       written.push_back(dir + "/" + f.name);
     } else {
-      errors.push_back(s.message);
+      errors.push_back(s.error().message);
     }
   }
   return written;

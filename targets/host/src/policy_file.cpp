@@ -64,62 +64,63 @@ std::string explain(const std::string& path, const std::vector<std::uint8_t>& b,
   return where + "cannot load policy image (" + to_string(s) + ")";
 }
 
-file_status read_and_inspect(const std::string& path, std::vector<std::uint8_t>& bytes, encoder_kind want,
-                             bool want_claimed, core::image_info& info, encoder_kind& used) {
-  file_status f = read_file(path, bytes, 1u << 20);
-  if (!f.ok) return f;
+// Reads `path` into `bytes` and inspects it as an image of encoder `want`
+// (or, with want_claimed, of the encoder the bytes claim; `used` says which).
+posix::result<core::image_info> read_and_inspect(const std::string& path, std::vector<std::uint8_t>& bytes,
+                                                 encoder_kind want, bool want_claimed, encoder_kind& used) {
+  auto f = read_file(path, 1u << 20);
+  if (!f) return f.error();
+  bytes = std::move(f).value();
   used = want_claimed ? claimed_encoder(bytes) : want;
   const auto r = core::detail::inspect_image(bytes.data(), bytes.size(), static_cast<std::uint8_t>(used),
                                              state_count_of(used));
-  if (!r.ok()) return file_status::failure(explain(path, bytes, r.error(), used));
-  info = r.value();
-  return file_status::success();
+  if (!r.ok()) return posix::error{explain(path, bytes, r.error(), used)};
+  return r.value();
 }
 
 }  // namespace
 
-file_status save_policy(const std::string& path, const controller& c, std::uint32_t generation) {
+posix::result<void> save_policy(const std::string& path, const controller& c, std::uint32_t generation) {
   std::vector<std::uint8_t> bytes(c.image_bytes());
   const auto n = core::detail::save_image(c, c.bands(), c.encoder_id(), generation, bytes.data(), bytes.size());
-  if (!n.ok()) return file_status::failure("'" + path + "': cannot build the policy image (" + to_string(n.error()) + ")");
+  if (!n.ok()) return posix::error{"'" + path + "': cannot build the policy image (" + to_string(n.error()) + ")"};
   bytes.resize(n.value());
   return write_file_atomic(path, bytes);
 }
 
-file_status inspect_policy(const std::string& path, core::image_info& info) {
+posix::result<core::image_info> inspect_policy(const std::string& path) {
   std::vector<std::uint8_t> bytes;
   encoder_kind used = encoder_kind::three;
-  return read_and_inspect(path, bytes, encoder_kind::three, true, info, used);
+  return read_and_inspect(path, bytes, encoder_kind::three, true, used);
 }
 
-file_status load_policy(const std::string& path, controller& c, core::image_info* info) {
+posix::result<void> load_policy(const std::string& path, controller& c, core::image_info* info) {
   std::vector<std::uint8_t> bytes;
-  core::image_info tmp;
   encoder_kind used = c.encoder();
-  file_status f = read_and_inspect(path, bytes, c.encoder(), false, tmp, used);
-  if (!f.ok) return f;
+  const auto f = read_and_inspect(path, bytes, c.encoder(), false, used);
+  if (!f) return f.error();
   const core::status s = core::detail::load_image(c, bytes.data(), bytes.size(), c.encoder_id());
-  if (s != core::status::ok) return file_status::failure(explain(path, bytes, s, c.encoder()));
-  if (info != nullptr) *info = tmp;
-  return file_status::success();
+  if (s != core::status::ok) return posix::error{explain(path, bytes, s, c.encoder())};
+  if (info != nullptr) *info = f.value();
+  return {};
 }
 
-file_status load_policy_as_saved(const std::string& path, std::unique_ptr<controller>& out, core::image_info& info) {
-  if (file_status f = inspect_policy(path, info); !f.ok) return f;
+posix::result<std::unique_ptr<controller>> load_policy_as_saved(const std::string& path, core::image_info& info) {
+  const auto inspected = inspect_policy(path);
+  if (!inspected) return inspected.error();
+  info = inspected.value();
   encoder_kind e = encoder_kind::three;
   (void)encoder_of_id(info.encoder_id, e);  // inspect_policy accepted the id
   auto c = std::make_unique<controller>(e);
   if (c->configure(info.config) != core::status::ok) {
-    return file_status::failure("'" + path + "': the image's configuration is invalid (" +
-                                core::describe_invalid(info.config) + ")");
+    return posix::error{"'" + path + "': the image's configuration is invalid (" + core::describe_invalid(info.config) +
+                        ")"};
   }
   if (c->configure_bands(info.bands) != core::status::ok) {
-    return file_status::failure("'" + path + "': the image's bands are invalid (" + core::describe_invalid(info.bands) +
-                                ")");
+    return posix::error{"'" + path + "': the image's bands are invalid (" + core::describe_invalid(info.bands) + ")"};
   }
-  if (file_status f = load_policy(path, *c, nullptr); !f.ok) return f;
-  out = std::move(c);
-  return file_status::success();
+  if (const auto f = load_policy(path, *c, nullptr); !f) return f.error();
+  return c;
 }
 
 }  // namespace rprime::host

@@ -48,9 +48,8 @@ class psos_link final : public robot_link {
   psos_link(const psos_link&) = delete;  // owns a descriptor
   psos_link& operator=(const psos_link&) = delete;
 
-  // Opens the serial device or TCP endpoint `o` names. Returns false and
-  // sets `error` on failure.
-  bool open(const link_options& o, std::string& error);
+  // Opens the serial device or TCP endpoint `o` names.
+  posix::result<void> open(const link_options& o);
 
   hal::sonar& sonar() override { return bot_->sonar(); }
   hal::motor& motor() override { return bot_->motor(); }
@@ -58,7 +57,7 @@ class psos_link final : public robot_link {
   const hal::clock& clock() const override { return clock_; }
 
   // Starts the handshake and waits for the first SIP.
-  bool connect(std::string& error) {
+  posix::result<void> connect() {
     psos::client& c = bot_->link();
     c.start();
     const hal::millis start = clock_.now_ms();
@@ -66,29 +65,26 @@ class psos_link final : public robot_link {
     while (!c.connected() && !interrupted() && c.state() != psos::link_state::refused &&
            hal::elapsed_ms(start, clock_.now_ms()) < limit) {
       if (tcp_ != nullptr && tcp_->refused() && tcp_->connects() == 0) {
-        error = "--tcp " + tcp_text_ + ": connection refused (nothing listens on " + where_.substr(4) + ")";
-        return false;
+        return posix::error{"--tcp " + tcp_text_ + ": connection refused (nothing listens on " + where_.substr(4) +
+                            ")"};
       }
       (void)pump(20);
     }
-    if (c.connected()) return true;
+    if (c.connected()) return {};
     if (c.state() == psos::link_state::refused) {
-      error = "robot '" + std::string(c.robot_name()) + "' (" + c.robot_class() + "/" + c.robot_subclass() + ") on " +
-              where_ + ": unknown robot subclass '" + c.robot_subclass() + "'; known: " + psos::known_subclasses +
-              "; if it is one of these models, say so with --robot-profile NAME";
-      return false;
+      return posix::error{"robot '" + std::string(c.robot_name()) + "' (" + c.robot_class() + "/" + c.robot_subclass() +
+                          ") on " + where_ + ": unknown robot subclass '" + c.robot_subclass() + "'; known: " +
+                          psos::known_subclasses + "; if it is one of these models, say so with --robot-profile NAME"};
     }
     const auto& s = c.stats();
     if (s.sip_rejects.total() > 0) {
-      error = "robot '" + std::string(c.robot_name()) + "' (" + c.robot_class() + "/" + c.robot_subclass() + ") on " +
-              where_ + " answered: " + std::to_string(s.sip_rejects.total()) + " SIPs refused (" + refusal_detail(c) +
-              ")";
-      return false;
+      return posix::error{"robot '" + std::string(c.robot_name()) + "' (" + c.robot_class() + "/" + c.robot_subclass() +
+                          ") on " + where_ + " answered: " + std::to_string(s.sip_rejects.total()) + " SIPs refused (" +
+                          refusal_detail(c) + ")"};
     }
-    error = "no PSOS robot answered on " + where_ + " within " + std::to_string(po_.connect_timeout_s) +
-            " s (state " + psos::to_string(c.state()) + ", " + std::to_string(s.sync_attempts) +
-            " sync attempts, " + std::to_string(c.rx_stats().bytes) + " bytes received)";
-    return false;
+    return posix::error{"no PSOS robot answered on " + where_ + " within " + std::to_string(po_.connect_timeout_s) +
+                        " s (state " + psos::to_string(c.state()) + ", " + std::to_string(s.sync_attempts) +
+                        " sync attempts, " + std::to_string(c.rx_stats().bytes) + " bytes received)"};
   }
 
   core::status next_period() override {
@@ -209,17 +205,15 @@ class psos_link final : public robot_link {
   std::uint32_t last_sips_ = 0;
 };
 
-bool psos_link::open(const link_options& o, std::string& error) {
+posix::result<void> psos_link::open(const link_options& o) {
   if (!o.serial.empty()) {
     if (!posix::baud_supported(o.baud)) {
-      error = "--baud " + std::to_string(o.baud) + ": not a supported serial rate (a Pioneer 1 uses 9600)";
-      return false;
+      return posix::error{"--baud " + std::to_string(o.baud) + ": not a supported serial rate (a Pioneer 1 uses 9600)"};
     }
     auto port = std::make_unique<posix::serial_port>();
     const core::status s = port->open(o.serial, o.baud);
     if (s != core::status::ok) {
-      error = "--serial " + o.serial + ": " + port->open_failure(s);
-      return false;
+      return posix::error{"--serial " + o.serial + ": " + port->open_failure(s)};
     }
     port->set_auto_reopen(&clock_, 250);  // e.g. a USB adapter or rprime-sim's pty coming back (never a stale link)
     where_ = o.serial + " at " + std::to_string(o.baud) + " baud";
@@ -227,14 +221,12 @@ bool psos_link::open(const link_options& o, std::string& error) {
   } else {
     posix::endpoint ep;
     if (posix::parse_endpoint(o.tcp, ep) != core::status::ok) {
-      error = "--tcp '" + o.tcp + "': want [HOST:]PORT (port 1..65535)";
-      return false;
+      return posix::error{"--tcp '" + o.tcp + "': want [HOST:]PORT (port 1..65535)"};
     }
     auto t = std::make_unique<posix::tcp_client>(ep, clock_);
     const core::status s = t->open();
     if (s != core::status::ok) {
-      error = "--tcp " + o.tcp + ": " + (s == core::status::not_found ? "unknown host" : "cannot connect");
-      return false;
+      return posix::error{"--tcp " + o.tcp + ": " + (s == core::status::not_found ? "unknown host" : "cannot connect")};
     }
     where_ = "tcp " + ep.host + ":" + std::to_string(ep.port);
     tcp_ = t.get();
@@ -245,20 +237,21 @@ bool psos_link::open(const link_options& o, std::string& error) {
   if (!o.robot_profile.empty()) {
     cfg.profile = psos::find_profile(o.robot_profile.c_str());
     if (cfg.profile == nullptr) {
-      error = "--robot-profile '" + o.robot_profile + "': not a known robot model; known: " + psos::known_subclasses;
-      return false;
+      return posix::error{"--robot-profile '" + o.robot_profile +
+                          "': not a known robot model; known: " + psos::known_subclasses};
     }
   }
   bot_ = std::make_unique<psos::robot>(*stream_, clock_, cfg);
-  return true;
+  return {};
 }
 
 }  // namespace
 
-std::unique_ptr<robot_link> open_psos_link(const link_options& o, std::string& error, const psos_link_options& po) {
+posix::result<std::unique_ptr<robot_link>> open_psos_link(const link_options& o, const psos_link_options& po) {
   auto link = std::make_unique<psos_link>(po);
-  if (!link->open(o, error) || !link->connect(error)) return nullptr;
-  return link;
+  if (auto opened = link->open(o); !opened) return opened.error();
+  if (auto connected = link->connect(); !connected) return connected.error();
+  return std::unique_ptr<robot_link>(std::move(link));
 }
 
 }  // namespace rprime::host

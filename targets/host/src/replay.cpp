@@ -22,18 +22,17 @@ CLI::App* add_replay_command(CLI::App& app, replay_options& o) {
 
 int run_replay(const replay_options& o, std::ostream& out, std::ostream& err) {
   view::server_config cfg;
-  std::string error;
-  if (!view::parse_view_address(o.view, o.bind, cfg, error)) {
-    err << "rprime: error: " << error << "\n";
+  if (const auto parsed = view::parse_view_address(o.view, o.bind, cfg); !parsed) {
+    err << "rprime: error: " << parsed.error().message << "\n";
     return exit_usage;
   }
   view::server srv;
-  if (!srv.serve_replay(o.dir, error)) {
-    err << "rprime: error: " << error << "\n";
+  if (const auto replaying = srv.serve_replay(o.dir); !replaying) {
+    err << "rprime: error: " << replaying.error().message << "\n";
     return exit_usage;
   }
-  if (!srv.start(cfg, error)) {
-    err << "rprime: " << error << "\n";
+  if (const auto listening = srv.start(cfg); !listening) {
+    err << "rprime: " << listening.error().message << "\n";
     return exit_failure;
   }
   out << "rprime view: replaying " << o.dir << " at " << srv.url() << " (Ctrl-C to stop)" << std::endl;

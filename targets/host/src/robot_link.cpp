@@ -8,29 +8,29 @@
 
 namespace rprime::host {
 
-std::unique_ptr<robot_link> open_robot_link(const link_options& o, std::string& error) {
+posix::result<std::unique_ptr<robot_link>> open_robot_link(const link_options& o) {
   int chosen = (o.serial.empty() ? 0 : 1) + (o.tcp.empty() ? 0 : 1) + (o.can.empty() ? 0 : 1);
-  if (chosen > 1) {
-    error = "choose one robot: --serial, --tcp and --can are mutually exclusive";
-    return nullptr;
-  }
+  if (chosen > 1) return posix::error{"choose one robot: --serial, --tcp and --can are mutually exclusive"};
   if (chosen == 1 && (o.world != link_options{}.world || !o.robot.empty() || o.noise_fraction >= 0.0)) {
-    error = "--world, --robot and --noise set up the simulator: they do nothing with --serial, --tcp or --can";
-    return nullptr;
+    return posix::error{
+        "--world, --robot and --noise set up the simulator: they do nothing with --serial, --tcp or --can"};
   }
-  std::unique_ptr<robot_link> link;
-  if (!o.serial.empty() || !o.tcp.empty()) {
-    psos_link_options po;
-    po.reconnect_s = o.give_up_s;
-    link = open_psos_link(o, error, po);
-  } else if (!o.can.empty()) {
-    can_link_options co;
-    co.reconnect_s = o.give_up_s;
-    link = open_can_link(o, error, co);
-  } else {
-    link = open_sim_link(o, error);
-  }
-  if (link && o.safety_reflex) link = std::make_unique<reflex_link>(std::move(link));
+  auto opened = [&]() {
+    if (!o.serial.empty() || !o.tcp.empty()) {
+      psos_link_options po;
+      po.reconnect_s = o.give_up_s;
+      return open_psos_link(o, po);
+    }
+    if (!o.can.empty()) {
+      can_link_options co;
+      co.reconnect_s = o.give_up_s;
+      return open_can_link(o, co);
+    }
+    return open_sim_link(o);
+  }();
+  if (!opened) return opened;
+  std::unique_ptr<robot_link> link = std::move(opened).value();
+  if (o.safety_reflex) link = std::make_unique<reflex_link>(std::move(link));
   return link;
 }
 

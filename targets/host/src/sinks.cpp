@@ -50,8 +50,8 @@ bool csv_log_sink::close() {
 
 bool checkpoint_sink::on_step(const step_event&) {
   if (every_ == 0 || ++count_ % every_ != 0) return true;
-  const file_status s = save_policy(path_, *ctrl_, ++generation_);
-  if (!s.ok) error_ = s.message;
+  const auto s = save_policy(path_, *ctrl_, ++generation_);
+  if (!s) error_ = s.error().message;
   return true;
 }
 

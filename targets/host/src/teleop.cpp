@@ -128,18 +128,18 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
     return exit_usage;
   }
   if (!o.resume.empty()) {
-    const file_status s = load_policy(o.resume, *ctrl);
-    if (!s.ok) {
-      err << "rprime: error: --resume " << s.message << "\n";
+    const auto s = load_policy(o.resume, *ctrl);
+    if (!s) {
+      err << "rprime: error: --resume " << s.error().message << "\n";
       return exit_usage;
     }
   }
-  std::string e;
-  auto link = open_robot_link(o.link, e);
-  if (!link) {
-    err << "rprime: error: " << e << "\n";
+  auto opened = open_robot_link(o.link);
+  if (!opened) {
+    err << "rprime: error: " << opened.error().message << "\n";
     return exit_usage;
   }
+  const std::unique_ptr<robot_link> link = std::move(opened).value();
   out << "rprime teleop: " << link->describe() << "\n"
       << "  w/up forward, a/left spin left, d/right spin right, s/down backward, space pause, q quit\n"
       << "  paused: press a drive key to start\n";
@@ -163,9 +163,9 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
   const phase_counts& t = metrics.totals(phase::teacher);
   out << "  " << t.steps << " teacher steps, " << t.collisions << " collision steps (" << t.contacts
       << " contacts)\n";
-  const file_status fs = save_policy(o.save, *ctrl);
-  if (!fs.ok) {
-    err << "rprime: " << fs.message << "\n";
+  const auto fs = save_policy(o.save, *ctrl);
+  if (!fs) {
+    err << "rprime: " << fs.error().message << "\n";
     return exit_failure;
   }
   out << "  saved table: " << o.save << " (continue with: rprime train --resume " << o.save << ")\n";

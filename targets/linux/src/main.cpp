@@ -26,10 +26,9 @@ void idle_1ms() {
 
 int run(session& s, const options& o) {
   std::uint32_t generation = 0;
-  std::string err;
   if (!o.load.empty()) {
-    if (load_policy(o.load, s.controller(), err) != core::status::ok) {
-      std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
+    if (const auto loaded = load_policy(o.load, s.controller()); !loaded) {
+      std::fprintf(stderr, "rprime-linux: %s\n", loaded.error().message.c_str());
       return 1;
     }
     std::fprintf(stderr, "rprime-linux: table from %s\n", o.load.c_str());
@@ -52,17 +51,18 @@ int run(session& s, const options& o) {
                    c.rho_double(), static_cast<unsigned>(c.counters().bumps),
                    static_cast<unsigned>(s.stats().step_failures), s.link_summary().c_str());
     }
-    if (o.save_every != 0 && n % o.save_every == 0 &&
-        save_policy(o.save, s.controller(), ++generation, err) != core::status::ok) {
-      std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
+    if (o.save_every != 0 && n % o.save_every == 0) {
+      if (const auto saved = save_policy(o.save, s.controller(), ++generation); !saved) {
+        std::fprintf(stderr, "rprime-linux: %s\n", saved.error().message.c_str());
+      }
     }
   }
   if (posix::stop_signal() != 0)
     std::fprintf(stderr, "rprime-linux: %s: stopping the robot\n", posix::signal_name(posix::stop_signal()));
   (void)s.shutdown();
   if (!o.save.empty()) {
-    if (save_policy(o.save, s.controller(), ++generation, err) != core::status::ok) {
-      std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
+    if (const auto saved = save_policy(o.save, s.controller(), ++generation); !saved) {
+      std::fprintf(stderr, "rprime-linux: %s\n", saved.error().message.c_str());
       rc = 1;
     } else {
       std::fprintf(stderr, "rprime-linux: saved %s\n", o.save.c_str());
@@ -74,12 +74,12 @@ int run(session& s, const options& o) {
 }
 
 int run_program(int argc, char** argv) {
-  options o;
-  std::string err;
-  if (parse_options(argc, argv, o, err) != core::status::ok) {
-    std::fprintf(stderr, "rprime-linux: %s\n%s", err.c_str(), usage);
+  const auto parsed = parse_options(argc, argv);
+  if (!parsed) {
+    std::fprintf(stderr, "rprime-linux: %s\n%s", parsed.error().message.c_str(), usage);
     return 2;
   }
+  const options& o = parsed.value();
   if (o.help) {
     std::fputs(usage, stdout);
     return 0;
@@ -87,8 +87,8 @@ int run_program(int argc, char** argv) {
   posix::install_stop_handlers();
   if (!o.load.empty()) {  // a bad --load is refused before the robot's port is opened
     auto probe = std::make_unique<controller_type>();
-    if (load_policy(o.load, *probe, err) != core::status::ok) {
-      std::fprintf(stderr, "rprime-linux: %s\n", err.c_str());
+    if (const auto loaded = load_policy(o.load, *probe); !loaded) {
+      std::fprintf(stderr, "rprime-linux: %s\n", loaded.error().message.c_str());
       return 1;
     }
   }

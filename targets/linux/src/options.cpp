@@ -19,23 +19,21 @@ bool parse_u32(const char* s, std::uint32_t& out) {
 
 }  // namespace
 
-core::status parse_options(int argc, const char* const* argv, options& opts, std::string& error) {
-  opts = {};
+posix::result<options> parse_options(int argc, const char* const* argv) {
+  options opts;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
       opts.help = true;
-      return core::status::ok;
+      return opts;
     }
     const bool takes_value = a == "--serial" || a == "--baud" || a == "--can" || a == "--mode" || a == "--steps" ||
                              a == "--load" || a == "--save" || a == "--save-every" || a == "--report-every";
     if (!takes_value) {
-      error = "unknown option '" + a + "'";
-      return core::status::invalid_argument;
+      return posix::error{"unknown option '" + a + "'"};
     }
     if (i + 1 >= argc) {
-      error = a + " needs a value";
-      return core::status::invalid_argument;
+      return posix::error{a + " needs a value"};
     }
     const char* v = argv[++i];
     std::uint32_t n = 0;
@@ -53,16 +51,13 @@ core::status parse_options(int argc, const char* const* argv, options& opts, std
       } else if (std::strcmp(v, "eval") == 0) {
         opts.mode = run_mode::eval;
       } else {
-        error = "--mode must be learn or eval, not '" + std::string(v) + "'";
-        return core::status::invalid_argument;
+        return posix::error{"--mode must be learn or eval, not '" + std::string(v) + "'"};
       }
     } else if (!parse_u32(v, n)) {
-      error = a + " needs a non-negative integer, not '" + std::string(v) + "'";
-      return core::status::invalid_argument;
+      return posix::error{a + " needs a non-negative integer, not '" + std::string(v) + "'"};
     } else if (a == "--baud") {
       if (n == 0) {
-        error = "--baud must be positive";
-        return core::status::invalid_argument;
+        return posix::error{"--baud must be positive"};
       }
       opts.baud = n;
     } else if (a == "--steps") {
@@ -74,14 +69,12 @@ core::status parse_options(int argc, const char* const* argv, options& opts, std
     }
   }
   if (opts.serial.empty() == opts.can.empty()) {
-    error = "give exactly one robot link: --serial DEV or --can IFACE";
-    return core::status::invalid_argument;
+    return posix::error{"give exactly one robot link: --serial DEV or --can IFACE"};
   }
   if (opts.save_every != 0 && opts.save.empty()) {
-    error = "--save-every needs --save FILE";
-    return core::status::invalid_argument;
+    return posix::error{"--save-every needs --save FILE"};
   }
-  return core::status::ok;
+  return opts;
 }
 
 }  // namespace rprime::linux_target

@@ -54,51 +54,49 @@ std::string session::link_summary() const {
   return buf;
 }
 
-core::status save_policy(const std::string& path, const controller_type& c, std::uint32_t generation, std::string& error) {
+posix::result<void, policy_error> save_policy(const std::string& path, const controller_type& c,
+                                              std::uint32_t generation) {
   std::vector<std::uint8_t> bytes(core::image_size<controller_type::encoder_type>());
   const auto n = core::save_image(c, generation, bytes.data(), bytes.size());
-  if (!n.ok()) {
-    error = path + ": cannot build the policy image (" + to_string(n.error()) + ")";
-    return n.error();
-  }
+  if (!n.ok()) return policy_error{path + ": cannot build the policy image (" + to_string(n.error()) + ")", n.error()};
   // Crash-safe on an onboard computer that loses power: temporary file,
   // fsync, rename, directory fsync (posix/files.hpp).
-  const posix::file_status w = posix::write_file_atomic(path, bytes.data(), n.value());
-  if (!w.ok) {
-    error = w.message;
-    return core::status::io_error;
-  }
-  return core::status::ok;
+  const auto w = posix::write_file_atomic(path, bytes.data(), n.value());
+  if (!w) return policy_error{w.error().message, core::status::io_error};
+  return {};
 }
 
-core::status load_policy(const std::string& path, controller_type& c, std::string& error) {
+posix::result<void, policy_error> load_policy(const std::string& path, controller_type& c) {
   // Only a regular file is read (a FIFO without a writer would hang before
   // any signal handler can help). Room for the largest image this
   // controller reads (format version 2), plus one byte to tell a longer
   // file.
   constexpr std::size_t most = core::image_size_max<controller_type::encoder_type>();
-  std::vector<std::uint8_t> bytes;
-  const posix::file_status r = posix::read_file(path, bytes, most + 1);
-  if (!r.ok) {
-    error = r.message;
-    switch (r.fault) {
-      case posix::file_fault::not_found: return core::status::not_found;
+  const auto r = posix::read_file(path, most + 1);
+  if (!r) {
+    const std::string& why = r.error().message;
+    switch (r.error().fault) {
+      case posix::file_fault::not_found:
+        return policy_error{why, core::status::not_found};
       case posix::file_fault::not_regular:
-        error += " (a policy image must be a file, not a FIFO, device or directory)";
-        return core::status::invalid_argument;
-      case posix::file_fault::too_large: return core::status::corrupt;
-      default: return core::status::io_error;
+        return policy_error{why + " (a policy image must be a file, not a FIFO, device or directory)",
+                            core::status::invalid_argument};
+      case posix::file_fault::too_large:
+        return policy_error{why, core::status::corrupt};
+      default:
+        return policy_error{why, core::status::io_error};
     }
   }
-  const std::size_t n = bytes.size();
-  const core::status s = core::load_image(c, bytes.data(), n);
+  const std::vector<std::uint8_t>& bytes = r.value();
+  const core::status s = core::load_image(c, bytes.data(), bytes.size());
   if (s != core::status::ok) {
     const char* why = s == core::status::truncated ? "truncated"
                       : s == core::status::mismatch ? "made for another controller (format, encoder or state count)"
                                               : "corrupt, or a configuration no controller accepts";
-    error = path + ": not a policy image for the 65-state controller (" + to_string(s) + ": " + why + ")";
+    return policy_error{path + ": not a policy image for the 65-state controller (" + to_string(s) + ": " + why + ")",
+                        s};
   }
-  return s;
+  return {};
 }
 
 }  // namespace rprime::linux_target

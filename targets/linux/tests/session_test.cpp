@@ -19,10 +19,16 @@ using namespace rprime::linux_target;
 
 namespace {
 
-core::status parse(std::initializer_list<const char*> args, options& o, std::string& err) {
+posix::result<options> parse(std::initializer_list<const char*> args) {
   std::vector<const char*> argv{"rprime-linux"};
   argv.insert(argv.end(), args.begin(), args.end());
-  return parse_options(static_cast<int>(argv.size()), argv.data(), o, err);
+  return parse_options(static_cast<int>(argv.size()), argv.data());
+}
+
+// The message parse() refuses `args` with ("" when it accepts them).
+std::string refusal(std::initializer_list<const char*> args) {
+  const auto r = parse(args);
+  return r ? std::string() : r.error().message;
 }
 
 // Runs the session against the scripted robot until it sent `sips` SIPs,
@@ -36,31 +42,28 @@ void run_for(session& s, fakes::manual_clock& clock, const firmware::scripted_ro
 }  // namespace
 
 TEST_CASE("rprime-linux options: one link, valid numbers", "[targets][linux]") {
-  options o;
-  std::string err;
-  REQUIRE(parse({"--serial", "/dev/ttyS0", "--baud", "19200", "--steps", "50", "--mode", "eval", "--save", "p.rppi",
-                 "--save-every", "10"},
-                o, err) == core::status::ok);
+  const auto serial = parse({"--serial", "/dev/ttyS0", "--baud", "19200", "--steps", "50", "--mode", "eval", "--save",
+                             "p.rppi", "--save-every", "10"});
+  REQUIRE(serial.ok());
+  const options& o = serial.value();
   CHECK(o.serial == "/dev/ttyS0");
   CHECK(o.baud == 19200);
   CHECK(o.steps == 50);
   CHECK(o.mode == run_mode::eval);
   CHECK(o.save_every == 10);
-  CHECK(parse({"--can", "can0"}, o, err) == core::status::ok);
-  CHECK(o.can == "can0");
+  const auto can = parse({"--can", "can0"});
+  REQUIRE(can.ok());
+  CHECK(can.value().can == "can0");
 
-  CHECK(parse({}, o, err) == core::status::invalid_argument);
-  CHECK(err.find("exactly one robot link") != std::string::npos);
-  CHECK(parse({"--serial", "a", "--can", "b"}, o, err) == core::status::invalid_argument);
-  CHECK(parse({"--serial", "a", "--steps", "-3"}, o, err) == core::status::invalid_argument);
-  CHECK(parse({"--serial", "a", "--steps", "12x"}, o, err) == core::status::invalid_argument);
-  CHECK(parse({"--serial", "a", "--baud", "0"}, o, err) == core::status::invalid_argument);
-  CHECK(parse({"--serial", "a", "--mode", "teach"}, o, err) == core::status::invalid_argument);
-  CHECK(parse({"--serial"}, o, err) == core::status::invalid_argument);
-  CHECK(err == "--serial needs a value");
-  CHECK(parse({"--serial", "a", "--save-every", "5"}, o, err) == core::status::invalid_argument);
-  CHECK(parse({"--frobnicate"}, o, err) == core::status::invalid_argument);
-  CHECK(err == "unknown option '--frobnicate'");
+  CHECK(refusal({}).find("exactly one robot link") != std::string::npos);
+  CHECK_FALSE(refusal({"--serial", "a", "--can", "b"}).empty());
+  CHECK_FALSE(refusal({"--serial", "a", "--steps", "-3"}).empty());
+  CHECK_FALSE(refusal({"--serial", "a", "--steps", "12x"}).empty());
+  CHECK_FALSE(refusal({"--serial", "a", "--baud", "0"}).empty());
+  CHECK_FALSE(refusal({"--serial", "a", "--mode", "teach"}).empty());
+  CHECK(refusal({"--serial"}) == "--serial needs a value");
+  CHECK_FALSE(refusal({"--serial", "a", "--save-every", "5"}).empty());
+  CHECK(refusal({"--frobnicate"}) == "unknown option '--frobnicate'");
 }
 
 TEST_CASE("rprime-linux session: one learning step per SIP over PSOS", "[targets][linux]") {
@@ -102,13 +105,12 @@ TEST_CASE("rprime-linux policy files round-trip and reject junk", "[targets][lin
   session s{robot, clock, run_mode::learn};
   run_for(s, clock, robot, 80);
   const std::string path = "linux_session_test.rppi";
-  std::string err;
-  REQUIRE(save_policy(path, s.controller(), 7, err) == core::status::ok);
+  REQUIRE(save_policy(path, s.controller(), 7).ok());
 
   fakes::manual_clock clock2;
   firmware::scripted_robot robot2{clock2};
   session t{robot2, clock2, run_mode::learn};
-  REQUIRE(load_policy(path, t.controller(), err) == core::status::ok);
+  REQUIRE(load_policy(path, t.controller()).ok());
   CHECK(t.controller().table_crc() == s.controller().table_crc());
   CHECK(t.controller().rho_raw() == s.controller().rho_raw());
 
@@ -117,9 +119,13 @@ TEST_CASE("rprime-linux policy files round-trip and reject junk", "[targets][lin
   std::fseek(f, 200, SEEK_SET);
   std::fputc(0x5A, f);
   std::fclose(f);
-  CHECK(load_policy(path, t.controller(), err) == core::status::corrupt);
-  CHECK(err.find("not a policy image") != std::string::npos);
-  CHECK(load_policy("no/such/file.rppi", t.controller(), err) == core::status::not_found);
+  const auto corrupt = load_policy(path, t.controller());
+  REQUIRE_FALSE(corrupt.ok());
+  CHECK(corrupt.error().code == core::status::corrupt);
+  CHECK(corrupt.error().message.find("not a policy image") != std::string::npos);
+  const auto missing = load_policy("no/such/file.rppi", t.controller());
+  REQUIRE_FALSE(missing.ok());
+  CHECK(missing.error().code == core::status::not_found);
   std::remove(path.c_str());
 }
 
@@ -159,17 +165,19 @@ TEST_CASE("rprime-linux reads a version-2 image and refuses a FIFO at once", "[t
   REQUIRE(std::fwrite(bytes.data(), 1, n.value(), f) == n.value());
   std::fclose(f);
   controller_type d;
-  std::string err;
-  CHECK(load_policy(path, d, err) == core::status::ok);  // was "truncated": only the version-1 size was read
-  INFO(err);
+  const auto v2 = load_policy(path, d);
+  INFO((v2 ? std::string() : v2.error().message));
+  CHECK(v2.ok());  // was "truncated": only the version-1 size was read
   CHECK(d.table_crc() == c.table_crc());
   std::remove(path.c_str());
 
   const std::string fifo = "linux_session_test.fifo";
   std::remove(fifo.c_str());
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
-  CHECK(load_policy(fifo, d, err) == core::status::invalid_argument);  // used to block in open(2)
-  CHECK(err.find("not a regular file") != std::string::npos);
+  const auto from_fifo = load_policy(fifo, d);  // used to block in open(2)
+  REQUIRE_FALSE(from_fifo.ok());
+  CHECK(from_fifo.error().code == core::status::invalid_argument);
+  CHECK(from_fifo.error().message.find("not a regular file") != std::string::npos);
   std::remove(fifo.c_str());
 }
 
@@ -188,9 +196,9 @@ TEST_CASE("rprime-linux saves crash-safe: temporaries of dead processes go, a fa
   REQUIRE(f != nullptr);
   std::fputs("half a table", f);
   std::fclose(f);
-  std::string err;
-  REQUIRE(save_policy(path, c, 1, err) == core::status::ok);
-  INFO(err);
+  const auto saved = save_policy(path, c, 1);
+  INFO((saved ? std::string() : saved.error().message));
+  REQUIRE(saved.ok());
   CHECK_FALSE(fs::exists(stale));
   std::size_t entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
@@ -200,8 +208,10 @@ TEST_CASE("rprime-linux saves crash-safe: temporaries of dead processes go, a fa
   // state and leaves no temporary behind.
   const std::string blocked = (dir / "sub").string();
   fs::create_directory(blocked);
-  CHECK(save_policy(blocked, c, 2, err) == core::status::io_error);
-  CHECK(err.find(blocked) != std::string::npos);
+  const auto refused = save_policy(blocked, c, 2);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().code == core::status::io_error);
+  CHECK(refused.error().message.find(blocked) != std::string::npos);
   CHECK(fs::is_directory(blocked));
   entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;

@@ -105,10 +105,10 @@ using progress_fn = std::function<void(std::size_t done, std::size_t total)>;
 // Loads the worlds, validates every configuration, runs everything (or,
 // with `only`, just those indices into the (condition, arm, seed) order;
 // the other outcomes stay default, ok = false). With spec.progress, reports
-// to `progress` (when set). Returns false with `error` on bad input or a
-// failed run.
-bool run_experiment(const experiment_spec& spec, experiment_result& out, std::string& error,
-                    const std::vector<std::size_t>* only = nullptr, const progress_fn& progress = {});
+// to `progress` (when set). Fails on bad input, an interruption or a failed
+// run (`out` then holds what was run).
+posix::result<void> run_experiment(const experiment_spec& spec, experiment_result& out,
+                                   const std::vector<std::size_t>* only = nullptr, const progress_fn& progress = {});
 
 // Metric `m` of every run of (condition, arm) in `res`, in seed order.
 std::vector<double> metric_values(const experiment_result& res, std::size_t condition, std::size_t arm,
@@ -119,8 +119,8 @@ std::vector<double> metric_values(const experiment_result& res, std::size_t cond
 std::size_t reference_arm(const std::vector<arm_def>& arms);
 
 // Fills out.keys (all runs, in order) and out.worlds without running;
-// for --merge. Returns false with `error` on bad input.
-bool plan_experiment(const experiment_spec& spec, experiment_result& out, std::string& error);
+// for --merge. Fails on bad input.
+posix::result<void> plan_experiment(const experiment_spec& spec, experiment_result& out);
 
 // Index of the run whose trajectory is recorded (condition 0, last arm, first seed).
 std::size_t trajectory_run(const experiment_spec& spec);

@@ -22,6 +22,7 @@
 #include "rprime/experiment/metrics.hpp"
 #include "rprime/experiment/phase_runner.hpp"
 #include "rprime/experiment/teacher.hpp"
+#include "rprime/posix/result.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
 
@@ -172,14 +173,14 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
 // controller given the same seed), `o.steps` each. With o.teacher_drives
 // the reactive teacher (reset at each start pose) chooses the actions and
 // the controller only follows (its table learns from them; use a throwaway
-// controller). Returns false and sets `error` if the simulator cannot be
+// controller). The totals go to `out`; fails if the simulator cannot be
 // built.
-bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
-                     const eval_options& o, eval_summary& out, std::string& error);
+posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl,
+                                    std::uint64_t seed, const eval_options& o, eval_summary& out);
 
 // The same with the default rules: full length unless !full_length.
-bool evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl, std::uint64_t seed,
-                     std::uint32_t episodes, std::uint32_t steps, eval_summary& out, std::string& error,
-                     const control::reflex_config* reflex = nullptr, bool full_length = true);
+posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl,
+                                    std::uint64_t seed, std::uint32_t episodes, std::uint32_t steps, eval_summary& out,
+                                    const control::reflex_config* reflex = nullptr, bool full_length = true);
 
 }  // namespace rprime::host

@@ -56,9 +56,9 @@ struct arm_def {
   [[nodiscard]] bool is_candidate() const;
 };
 
-// Returns: true and `out` for a known name (with optional "+reflex");
-// false with `error` naming the known variants otherwise.
-bool parse_arm(std::string_view name, arm_def& out, std::string& error);
+// Fills `out` for a known name (with optional "+reflex"); otherwise fails
+// naming the known variants (out.name is `name` either way).
+posix::result<void> parse_arm(std::string_view name, arm_def& out);
 
 // The names of every registered variant, comma-separated (for messages).
 std::string variant_names();

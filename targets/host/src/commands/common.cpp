@@ -128,18 +128,17 @@ void add_agent_options(CLI::App* app, agent_opts& a, bool with_algo_and_beta) {
       ->capture_default_str();
 }
 
-
-bool build_agent(const agent_opts& a, core::agent_config& ac, core::band_config& bc, std::string& err) {
+posix::result<void> build_agent(const agent_opts& a, core::agent_config& ac, core::band_config& bc) {
   auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
-  if (!in(a.alpha, 1e-9, 1.0)) return err = "--alpha " + format_double(a.alpha) + ": must be in (0, 1]", false;
-  if (!in(a.beta, 1e-9, 1.0)) return err = "--beta " + format_double(a.beta) + ": must be in (0, 1]", false;
-  if (!in(a.epsilon, 0.0, 1.0)) return err = "--epsilon " + format_double(a.epsilon) + ": must be in [0, 1]", false;
-  if (!in(a.gamma, 0.0, 0.95)) return err = "--gamma " + format_double(a.gamma) + ": must be in [0, 0.95]", false;
-  if (!in(a.eta, 1e-9, 1.0)) return err = "--eta " + format_double(a.eta) + ": must be in (0, 1]", false;
-  if (a.phi_power < 1 || a.phi_power > 4) return err = "--phi-power must be 1..4", false;
-  if (!in(a.rho_init, -1000.0, 1000.0)) return err = "--rho-init must be within [-1000, 1000]", false;
-  if (a.prune < 0 || a.prune > 128) return err = "--prune must be 0..128", false;
-  if (a.prune != 0 && !a.interpolate) return err = "--prune needs --interpolate", false;
+  if (!in(a.alpha, 1e-9, 1.0)) return posix::error{"--alpha " + format_double(a.alpha) + ": must be in (0, 1]"};
+  if (!in(a.beta, 1e-9, 1.0)) return posix::error{"--beta " + format_double(a.beta) + ": must be in (0, 1]"};
+  if (!in(a.epsilon, 0.0, 1.0)) return posix::error{"--epsilon " + format_double(a.epsilon) + ": must be in [0, 1]"};
+  if (!in(a.gamma, 0.0, 0.95)) return posix::error{"--gamma " + format_double(a.gamma) + ": must be in [0, 0.95]"};
+  if (!in(a.eta, 1e-9, 1.0)) return posix::error{"--eta " + format_double(a.eta) + ": must be in (0, 1]"};
+  if (a.phi_power < 1 || a.phi_power > 4) return posix::error{"--phi-power must be 1..4"};
+  if (!in(a.rho_init, -1000.0, 1000.0)) return posix::error{"--rho-init must be within [-1000, 1000]"};
+  if (a.prune < 0 || a.prune > 128) return posix::error{"--prune must be 0..128"};
+  if (a.prune != 0 && !a.interpolate) return posix::error{"--prune needs --interpolate"};
   ac = core::agent_config{};
   ac.phi_power = static_cast<std::uint8_t>(a.phi_power);
   ac.rho_init = core::q16::from_double(a.rho_init);
@@ -155,7 +154,7 @@ bool build_agent(const agent_opts& a, core::agent_config& ac, core::band_config&
   ac.q.gamma = core::q30::from_double(a.gamma);
   for (double r : a.rewards) {
     if (!in(r, -core::max_abs_reward, core::max_abs_reward)) {
-      return err = "--rewards: " + format_double(r) + " is outside +/-" + std::to_string(core::max_abs_reward), false;
+      return posix::error{"--rewards: " + format_double(r) + " is outside +/-" + std::to_string(core::max_abs_reward)};
     }
   }
   ac.rewards.forward = core::q16::from_double(a.rewards[0]);
@@ -163,17 +162,17 @@ bool build_agent(const agent_opts& a, core::agent_config& ac, core::band_config&
   ac.rewards.spin_left = core::q16::from_double(a.rewards[2]);
   ac.rewards.backward = core::q16::from_double(a.rewards[3]);
   ac.rewards.bump = core::q16::from_double(a.rewards[4]);
-  if (const char* why = core::describe_invalid(ac)) return err = std::string("agent configuration: ") + why, false;
+  if (const char* why = core::describe_invalid(ac)) return posix::error{std::string("agent configuration: ") + why};
   for (int i = 0; i < 3; ++i) {
     const double hw = std::round(a.half_widths[static_cast<std::size_t>(i)] * a.band_scale);
     if (!fits_u16(a.boundaries[static_cast<std::size_t>(i)])) {
-      return err = "--boundaries: values must be 0..65535 mm", false;
+      return posix::error{"--boundaries: values must be 0..65535 mm"};
     }
     if (!(hw >= 0 && hw <= 65535)) {
       char scale[40];
       std::snprintf(scale, sizeof scale, "--band-scale %g x ", a.band_scale);
-      return err = std::string(a.band_scale != 1.0 ? scale : "") + "--half-widths: each half-width must be 0..65535 mm",
-             false;
+      return posix::error{std::string(a.band_scale != 1.0 ? scale : "") +
+                          "--half-widths: each half-width must be 0..65535 mm"};
     }
     bc.boundary_mm[i] = static_cast<std::uint16_t>(a.boundaries[static_cast<std::size_t>(i)]);
     bc.half_width_mm[i] = static_cast<std::uint16_t>(hw);
@@ -183,9 +182,9 @@ bool build_agent(const agent_opts& a, core::agent_config& ac, core::band_config&
     std::snprintf(buf, sizeof buf, "fuzzy bands (boundaries %u/%u/%u mm, half-widths %u/%u/%u mm): ",
                   bc.boundary_mm[0], bc.boundary_mm[1], bc.boundary_mm[2], bc.half_width_mm[0], bc.half_width_mm[1],
                   bc.half_width_mm[2]);
-    return err = std::string(buf) + why, false;
+    return posix::error{std::string(buf) + why};
   }
-  return true;
+  return {};
 }
 
 int usage(std::ostream& err, const std::string& msg) {
@@ -213,21 +212,20 @@ int interrupted_exit(std::ostream& out, std::ostream& err, const controller& c, 
                      std::uint64_t steps, std::uint32_t generation) {
   out << "interrupted after " << steps << " steps; robot stopped\n";
   if (path.empty()) return interrupted_exit_code();
-  const file_status s = save_policy(path, c, generation);
-  if (s.ok) {
+  const auto s = save_policy(path, c, generation);
+  if (s.ok()) {
     out << "checkpoint saved: " << path << "\n";
   } else {
-    err << "rprime: checkpoint not saved: " << s.message << "\n";
+    err << "rprime: checkpoint not saved: " << s.error().message << "\n";
   }
   return interrupted_exit_code();
 }
 
-bool open_log(const std::string& path, std::unique_ptr<csv_log_sink>& log, std::string& problem) {
-  if (path.empty()) return true;
-  log = std::make_unique<csv_log_sink>(path);
-  if (log->ok()) return true;
-  problem = log->error();
-  return false;
+posix::result<std::unique_ptr<csv_log_sink>> open_log(const std::string& path) {
+  if (path.empty()) return std::unique_ptr<csv_log_sink>{};
+  auto log = std::make_unique<csv_log_sink>(path);
+  if (!log->ok()) return posix::error{log->error()};
+  return log;
 }
 
 void print_phase(std::ostream& out, const char* name, const phase_counts& p, bool truth) {
@@ -237,15 +235,16 @@ void print_phase(std::ostream& out, const char* name, const phase_counts& p, boo
   out << ", forward " << fixed(100.0 * p.forward_fraction(), 1) << "%\n";
 }
 
-bool start_view(const view_options& v, robot_link& link, const char* source, const controller& c, live_view& watch,
-                std::ostream& out, std::string& error) {
-  if (v.view.empty() && v.realtime <= 0.0 && v.bind.empty()) return true;
+posix::result<void> start_view(const view_options& v, robot_link& link, const char* source, const controller& c,
+                               live_view& watch, std::ostream& out) {
+  if (v.view.empty() && v.realtime <= 0.0 && v.bind.empty()) return {};
   const sim::simulator* sim = link.simulator();
   if (sim == nullptr) {
-    error = "--view and --realtime drive the in-process simulator; for a robot served by rprime-sim, use rprime-sim --view";
-    return false;
+    return posix::error{
+        "--view and --realtime drive the in-process simulator; for a robot served by rprime-sim, use rprime-sim "
+        "--view"};
   }
-  return watch.start(v, sim->get_world(), sim->robot(), source, c, out, error);
+  return watch.start(v, sim->get_world(), sim->robot(), source, c, out);
 }
 
 }  // namespace rprime::host::cli

@@ -82,9 +82,9 @@ void add_seed_option(CLI::App* app, link_options& o, const std::string& help);
 // The learner options into `a`; without with_algo_and_beta only the ones an
 // experiment shares across its arms (alpha, epsilon, gamma, bands, rewards).
 void add_agent_options(CLI::App* app, agent_opts& a, bool with_algo_and_beta = true);
-// Builds and validates the agent and band configuration. Returns false with
-// `err` naming the option at fault.
-bool build_agent(const agent_opts& a, core::agent_config& ac, core::band_config& bc, std::string& err);
+// Builds and validates the agent and band configuration into `ac` and
+// `bc`. Fails naming the option at fault.
+posix::result<void> build_agent(const agent_opts& a, core::agent_config& ac, core::band_config& bc);
 
 // "rprime: error: MSG" on err; returns exit_usage.
 int usage(std::ostream& err, const std::string& msg);
@@ -99,15 +99,15 @@ std::string hex32(std::uint32_t v);
 // (none for ""), returns interrupted_exit_code().
 int interrupted_exit(std::ostream& out, std::ostream& err, const controller& c, const std::string& path,
                      std::uint64_t steps, std::uint32_t generation = 0);
-// --log: the per-step CSV sink for `path`, or none for an empty path. False,
-// with the reason in `problem`, when the file cannot be opened.
-bool open_log(const std::string& path, std::unique_ptr<csv_log_sink>& log, std::string& problem);
+// --log: the per-step CSV sink for `path`, or none (nullptr) for an empty
+// path. Fails with the reason when the file cannot be opened.
+posix::result<std::unique_ptr<csv_log_sink>> open_log(const std::string& path);
 // One phase's totals, as run and train print them.
 void print_phase(std::ostream& out, const char* name, const phase_counts& p, bool truth);
 // --view/--realtime on `link` (the in-process simulator only): starts
-// `watch` for the link's simulator. True without either flag. False, with
-// `error`, on a robot link or when the view cannot start.
-bool start_view(const view_options& v, robot_link& link, const char* source, const controller& c, live_view& watch,
-                std::ostream& out, std::string& error);
+// `watch` for the link's simulator. Success without either flag. Fails on
+// a robot link or when the view cannot start.
+posix::result<void> start_view(const view_options& v, robot_link& link, const char* source, const controller& c,
+                               live_view& watch, std::ostream& out);
 
 }  // namespace rprime::host::cli

@@ -31,9 +31,9 @@ struct eval_opts {
 };
 
 int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
-  core::image_info info;
-  const file_status s = inspect_policy(o.table, info);
-  if (!s.ok) return usage(err, s.message);
+  const auto s = inspect_policy(o.table);
+  if (!s) return usage(err, s.error().message);
+  const core::image_info& info = s.value();
   encoder_kind enc = encoder_kind::three;
   (void)encoder_of_id(info.encoder_id, enc);  // inspect_policy accepted it
   auto ctrl = std::make_unique<controller>(enc);  // the image's encoder and (below) whole configuration
@@ -42,8 +42,8 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   if (ctrl->configure(ac) != core::status::ok || ctrl->configure_bands(info.bands) != core::status::ok) {
     return usage(err, "'" + o.table + "': its saved configuration is invalid");
   }
-  const file_status l = load_policy(o.table, *ctrl);
-  if (!l.ok) return usage(err, l.message);
+  const auto l = load_policy(o.table, *ctrl);
+  if (!l) return usage(err, l.error().message);
   out << "rprime eval: " << o.table << " (" << core::to_string(info.config.algo) << ", encoder " << to_string(enc)
       << (info.config.interpolate ? ", interpolated" : "");
   if (!core::is_q_learning(info.config.algo)) out << ", rho " << fixed(info.rho.to_double(), 3);  // Q has no rho
@@ -56,10 +56,9 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   sim::world w;
   if (!real) {
     sim::robot_config rc;
-    std::string e;
-    if (!load_sim_setup(o.link, w, rc, e)) return usage(err, e);
+    if (const auto loaded = load_sim_setup(o.link, w, rc); !loaded) return usage(err, loaded.error().message);
     if (!o.out.empty()) {
-      if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
+      if (const auto d = make_dir(o.out); !d) return usage(err, "--out: " + d.error().message);
     }
     out << "  world '" << w.name << "', " << o.episodes << " start poses x " << o.steps << " steps, seed "
         << o.link.seed << (o.end_when_stuck ? ", episodes end when stuck" : ", full length") << "\n";
@@ -69,15 +68,21 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
     eo.end_when_stuck = o.end_when_stuck;
     eo.trajectory = o.out.empty() ? nullptr : &points;
     live_view watch;
-    if (!watch.start(o.view, w, rc, "eval", *ctrl, out, e)) return usage(err, e);
+    if (const auto viewing = watch.start(o.view, w, rc, "eval", *ctrl, out); !viewing) {
+      return usage(err, viewing.error().message);
+    }
     eo.watch = watch.sink();
-    if (!evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), eo, sum, e)) return failure(err, e);
+    if (const auto evaluated = evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), eo, sum); !evaluated) {
+      return failure(err, evaluated.error().message);
+    }
   } else {
-    std::string e;
-    auto link = open_robot_link(o.link, e);
-    if (!link) return usage(err, e);
+    auto opened = open_robot_link(o.link);
+    if (!opened) return usage(err, opened.error().message);
+    const std::unique_ptr<robot_link> link = std::move(opened).value();
     live_view watch;
-    if (!start_view(o.view, *link, "eval", *ctrl, watch, out, e)) return usage(err, e);
+    if (const auto viewing = start_view(o.view, *link, "eval", *ctrl, watch, out); !viewing) {
+      return usage(err, viewing.error().message);
+    }
     phase_runner ss(*link, *ctrl);
     eval_recorder rec(eval_rules{}, o.end_when_stuck);
     const phase_result r = ss.run(phase::eval, o.steps, &rec);

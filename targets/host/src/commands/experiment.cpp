@@ -144,13 +144,10 @@ int write_experiment_outputs(const experiment_opts& o, const experiment_spec& sp
   return errors.empty() ? exit_ok : exit_failure;
 }
 
-// The sweep `o` describes, checked. Returns false with `problem` (a usage
-// error) otherwise.
-bool make_spec(const experiment_opts& o, experiment_spec& spec, std::string& problem) {
-  auto fail = [&problem](std::string why) {
-    problem = std::move(why);
-    return false;
-  };
+// The sweep `o` describes, checked, into `spec`; otherwise fails with a
+// usage error.
+posix::result<void> make_spec(const experiment_opts& o, experiment_spec& spec) {
+  auto fail = [](std::string why) { return posix::result<void>(posix::error{std::move(why)}); };
   if (o.algo_given && !o.variants.empty()) return fail("give the arms with --algo or --variant, not both");
   if (!o.sweep) {
     auto one = [&](std::size_t n, const char* flag) -> std::string {
@@ -181,8 +178,7 @@ bool make_spec(const experiment_opts& o, experiment_spec& spec, std::string& pro
   }
   for (const auto& v : o.variants) {
     arm_def d;
-    std::string why;
-    if (!parse_arm(v, d, why)) return fail("--variant: " + why);
+    if (const auto parsed = parse_arm(v, d); !parsed) return fail("--variant: " + parsed.error().message);
     for (const arm_def& x : spec.arms) {
       if (x.name == d.name) return fail("--variant " + v + " given twice");
     }
@@ -197,7 +193,7 @@ bool make_spec(const experiment_opts& o, experiment_spec& spec, std::string& pro
   }
   core::agent_config ac;
   core::band_config bc;
-  if (!build_agent(o.agent, ac, bc, problem)) return false;
+  if (auto built = build_agent(o.agent, ac, bc); !built) return built;
   spec.base.agent = ac;
   spec.base.bands = bc;
   spec.base.teacher_steps = o.teacher_steps;
@@ -232,7 +228,7 @@ bool make_spec(const experiment_opts& o, experiment_spec& spec, std::string& pro
                 " condition(s) x " + std::to_string(arm_count) + " arm(s) x " + std::to_string(spec.seeds) +
                 " seed(s)); at most " + std::to_string(max_runs) + " in one experiment");
   }
-  return true;
+  return {};
 }
 
 // The runs of `spec`: conditions x arms x seeds.
@@ -287,11 +283,12 @@ CLI::Option* add_experiment_options(CLI::App& app, experiment_opts& o) {
 
 // --merge DIR: the sweep's arguments from DIR/sweep.args, the runs from DIR/runs/.
 int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
-  std::vector<std::uint8_t> bytes;
-  if (const file_status r = read_file(o.merge + "/sweep.args", bytes, std::size_t{1} << 20); !r.ok) {
-    return usage(err, "--merge " + o.merge + ": no readable sweep.args there (write it with --emit-jobs): " + r.message);
+  const auto r = read_file(o.merge + "/sweep.args", std::size_t{1} << 20);
+  if (!r) {
+    return usage(
+        err, "--merge " + o.merge + ": no readable sweep.args there (write it with --emit-jobs): " + r.error().message);
   }
-  std::istringstream f(std::string(bytes.begin(), bytes.end()));
+  std::istringstream f(std::string(r.value().begin(), r.value().end()));
   std::vector<std::string> args;
   for (std::string line; std::getline(f, line);) {
     if (!line.empty()) args.push_back(line);
@@ -309,13 +306,13 @@ int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
   x.out = o.out;
   x.no_plot = o.no_plot;
   experiment_spec spec;
-  std::string problem;
-  if (!make_spec(x, spec, problem)) return usage(err, problem);
-  if (const file_status d = make_dir(x.out); !d.ok) return usage(err, "--out: " + d.message);
+  if (const auto made = make_spec(x, spec); !made) return usage(err, made.error().message);
+  if (const auto d = make_dir(x.out); !d) return usage(err, "--out: " + d.error().message);
   experiment_result res;
-  std::string e;
-  if (!plan_experiment(spec, res, e)) return usage(err, e);
-  if (!load_runs(o.merge, spec, res, e)) return failure(err, "--merge " + o.merge + ": " + e);
+  if (const auto planned = plan_experiment(spec, res); !planned) return usage(err, planned.error().message);
+  if (const auto loaded = load_runs(o.merge, spec, res); !loaded) {
+    return failure(err, "--merge " + o.merge + ": " + loaded.error().message);
+  }
   out << "rprime experiment: merged " << res.keys.size() << " runs from " << o.merge << "\n";
   return write_experiment_outputs(x, spec, res, run_count(spec), out, err);
 }
@@ -323,20 +320,18 @@ int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
 int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err) {
   if (!o.merge.empty()) return do_merge(o, out, err);
   experiment_spec spec;
-  std::string problem;
-  if (!make_spec(o, spec, problem)) return usage(err, problem);
+  if (const auto made = make_spec(o, spec); !made) return usage(err, made.error().message);
   const std::size_t arm_count = arm_list(spec).size();
   const std::size_t runs = run_count(spec);
   const std::string results = o.results.empty() ? o.out + "/results" : o.results;
   if (!o.emit_jobs.empty()) {
     experiment_result plan;
-    std::string e;
-    if (!plan_experiment(spec, plan, e)) return usage(err, e);
-    if (const file_status d = make_dir(results + "/runs"); !d.ok) return usage(err, "--results: " + d.message);
+    if (const auto planned = plan_experiment(spec, plan); !planned) return usage(err, planned.error().message);
+    if (const auto d = make_dir(results + "/runs"); !d) return usage(err, "--results: " + d.error().message);
     const std::vector<std::string> args = canonical_args(o, spec);
     std::string sweep;
     for (const auto& a : args) sweep += a + "\n";
-    if (const file_status w = write_text(results, "sweep.args", sweep); !w.ok) return failure(err, w.message);
+    if (const auto w = write_text(results, "sweep.args", sweep); !w) return failure(err, w.error().message);
     const std::string prog = o.program.empty() ? self_program() : o.program;
     std::string common = shell_quote(prog) + " experiment";
     for (const auto& a : args) common += " " + shell_quote(a);
@@ -347,7 +342,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
     const std::string::size_type slash = o.emit_jobs.find_last_of('/');
     const std::string jdir = slash == std::string::npos ? "." : o.emit_jobs.substr(0, slash);
     const std::string jname = slash == std::string::npos ? o.emit_jobs : o.emit_jobs.substr(slash + 1);
-    if (const file_status w = write_text(jdir, jname, lines); !w.ok) return failure(err, w.message);
+    if (const auto w = write_text(jdir, jname, lines); !w) return failure(err, w.error().message);
     out << "rprime experiment: wrote " << plan.keys.size() << " job lines to " << o.emit_jobs << " (results into "
         << results << ")\n  run them, e.g.: parallel --jobs 2 < " << shell_quote(o.emit_jobs)
         << "\n  then:          " << shell_quote(prog) << " experiment --merge " << shell_quote(results)
@@ -356,42 +351,42 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
   }
   if (o.job >= 0) {
     experiment_result res;
-    std::string e;
     spec.jobs = 1;
     spec.progress = false;
     const std::vector<std::size_t> only{static_cast<std::size_t>(o.job)};
-    if (!run_experiment(spec, res, e, &only)) {
+    if (const auto ran = run_experiment(spec, res, &only); !ran) {
       if (res.interrupted) return interrupted_exit_code();
-      return res.outcomes.empty() ? usage(err, e) : failure(err, e);
+      return res.outcomes.empty() ? usage(err, ran.error().message) : failure(err, ran.error().message);
     }
     const run_key& k = res.keys[only[0]];
     const std::string name = run_file_name(k);
     const std::string::size_type slash = name.find_last_of('/');
-    if (const file_status d = make_dir(results + "/" + name.substr(0, slash)); !d.ok) return usage(err, "--results: " + d.message);
-    if (const file_status w = write_text(results + "/" + name.substr(0, slash), name.substr(slash + 1),
-                                         run_json(spec, k, res.outcomes[only[0]]));
-        !w.ok) {
-      return failure(err, w.message);
+    if (const auto d = make_dir(results + "/" + name.substr(0, slash)); !d)
+      return usage(err, "--results: " + d.error().message);
+    if (const auto w = write_text(results + "/" + name.substr(0, slash), name.substr(slash + 1),
+                                  run_json(spec, k, res.outcomes[only[0]]));
+        !w) {
+      return failure(err, w.error().message);
     }
     out << "job " << o.job << ": " << arm_list(spec)[k.arm].name << " seed " << k.seed << " ("
         << spec.conditions[k.condition].label() << ") -> " << results << "/" << name << "\n";
     return exit_ok;
   }
-  if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
+  if (const auto d = make_dir(o.out); !d) return usage(err, "--out: " + d.error().message);
   out << "rprime experiment: " << spec.conditions.size() << " condition(s) x " << arm_count << " arm(s) x "
       << spec.seeds << " seed(s) = " << runs << " runs of " << o.teacher_steps << " teacher + " << o.steps
       << " learning steps, greedy evaluation " << o.eval_episodes << " x " << o.eval_steps << " steps"
       << (o.eval_end_when_stuck ? " (episodes end when stuck)" : " (full length)") << "\n";
   experiment_result res;
-  std::string e;
   std::optional<progress_bar> bar;  // drawn once the workers run, erased when they are done
   const progress_fn show = [&bar](std::size_t done, std::size_t total) {
     if (!bar) bar.emplace("experiment", total, progress_bar::stderr_is_terminal());
     bar->update(done);
   };
-  const bool ran = run_experiment(spec, res, e, nullptr, show);
+  const auto ran = run_experiment(spec, res, nullptr, show);
   if (bar) bar->finish();
   if (!ran) {
+    const std::string& e = ran.error().message;
     if (res.interrupted) {
       out << e << "\n";
       return interrupted_exit_code();

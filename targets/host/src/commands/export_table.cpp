@@ -32,8 +32,8 @@ command add_export_table(CLI::App& app) {
     if (generation->count() > 0) xt.generation = o->generation;
     std::uint32_t stamped = 0;
     std::size_t slot_bytes = 0;
-    const file_status s = export_table(xt, stamped, &slot_bytes);
-    if (!s.ok) return usage(err, s.message);
+    const auto s = export_table(xt, stamped, &slot_bytes);
+    if (!s) return usage(err, s.error().message);
     out << xt.out << ": slot image, generation " << stamped << ", " << slot_bytes << " bytes; " << xt.out
         << ".c: C array\n";
     return exit_ok;

@@ -22,12 +22,11 @@ std::string state_name(const controller& c, std::uint16_t s) {
 }
 
 int do_inspect(const std::string& path, bool all, std::ostream& out, std::ostream& err) {
+  if (const auto s = inspect_policy(path); !s) return usage(err, s.error().message);
   core::image_info info;
-  const file_status s = inspect_policy(path, info);
-  if (!s.ok) return usage(err, s.message);
-  std::unique_ptr<controller> ctrl;
-  const file_status l = load_policy_as_saved(path, ctrl, info);
-  if (!l.ok) return usage(err, l.message);
+  const auto l = load_policy_as_saved(path, info);
+  if (!l) return usage(err, l.error().message);
+  const std::unique_ptr<controller>& ctrl = l.value();
   const auto& c = info.config;
   out << path << ": rprime policy image, " << info.size << " bytes, generation " << info.generation << "\n"
       << "  encoder " << static_cast<unsigned>(info.encoder_id) << ", " << info.state_count << " states; algo "

@@ -28,13 +28,12 @@ struct run_opts {
 int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   core::agent_config ac;
   core::band_config bc;
-  std::string problem;
-  if (!build_agent(o.agent, ac, bc, problem)) return usage(err, problem);
+  if (const auto built = build_agent(o.agent, ac, bc); !built) return usage(err, built.error().message);
   encoder_kind enc = encoder_of(o.agent);
   if (!o.table.empty()) {
-    core::image_info info;
-    const file_status s = inspect_policy(o.table, info);
-    if (!s.ok) return usage(err, "--table " + s.message);
+    const auto s = inspect_policy(o.table);
+    if (!s) return usage(err, "--table " + s.error().message);
+    const core::image_info& info = s.value();
     ac = info.config;  // a saved table runs with the configuration (and encoder) it was trained with
     bc = info.bands;
     (void)encoder_of_id(info.encoder_id, enc);
@@ -45,20 +44,23 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
     return usage(err, "configuration refused by the controller");
   }
   if (!o.table.empty()) {
-    const file_status s = load_policy(o.table, *ctrl);
-    if (!s.ok) return usage(err, "--table " + s.message);
+    const auto s = load_policy(o.table, *ctrl);
+    if (!s) return usage(err, "--table " + s.error().message);
   }
   const run_files files{{{"--table", o.table}},
                         {{"--save", o.learn ? o.save : std::string{}, false, true}, {"--log", o.log, true}}};
-  if (const file_status f = check_run_files(files); !f.ok) return usage(err, f.message);
-  std::string e;
-  auto link = open_robot_link(o.link, e);
-  if (!link) return usage(err, e);
-  std::unique_ptr<csv_log_sink> log;
-  if (!open_log(o.log, log, e)) return usage(err, e);
+  if (const auto f = check_run_files(files); !f) return usage(err, f.error().message);
+  auto opened = open_robot_link(o.link);
+  if (!opened) return usage(err, opened.error().message);
+  const std::unique_ptr<robot_link> link = std::move(opened).value();
+  auto opened_log = open_log(o.log);
+  if (!opened_log) return usage(err, opened_log.error().message);
+  const std::unique_ptr<csv_log_sink> log = std::move(opened_log).value();
   out << "rprime run: " << link->describe() << (o.learn ? ", learning" : ", greedy") << "\n";
   live_view watch;
-  if (!start_view(o.view, *link, "run", *ctrl, watch, out, e)) return usage(err, e);
+  if (const auto viewing = start_view(o.view, *link, "run", *ctrl, watch, out); !viewing) {
+    return usage(err, viewing.error().message);
+  }
   phase_runner s(*link, *ctrl);
   metrics_recorder metrics;
   progress_sink progress("run", o.steps);
@@ -90,8 +92,8 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
       << "\n  rho: " << fixed(ctrl->rho_double(), 3) << "\n";
   if (r.reason == phase_end::link_down) return failure(err, "stopped: " + r.message);
   if (o.learn && !o.save.empty()) {
-    const file_status fs = save_policy(o.save, *ctrl);
-    if (!fs.ok) return failure(err, fs.message);
+    const auto fs = save_policy(o.save, *ctrl);
+    if (!fs) return failure(err, fs.error().message);
     out << "  saved table: " << o.save << "\n";
   }
   if (log_failed) return failure(err, "the --log file '" + o.log + "' is incomplete");

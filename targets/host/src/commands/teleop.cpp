@@ -20,8 +20,7 @@ command add_teleop(CLI::App& app) {
   sub->add_option("--save", o->save, "save the table here when done")->capture_default_str();
   return {sub, [o, agent](std::ostream& out, std::ostream& err) {
     teleop_opts t = *o;
-    std::string problem;
-    if (!build_agent(*agent, t.agent, t.bands, problem)) return usage(err, problem);
+    if (const auto built = build_agent(*agent, t.agent, t.bands); !built) return usage(err, built.error().message);
     t.agent.seed = agent_seed(t.link.seed);
     t.encoder = encoder_of(*agent);
     return run_teleop(t, out, err);

@@ -43,8 +43,7 @@ struct train_opts {
 int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   core::agent_config ac;
   core::band_config bc;
-  std::string problem;
-  if (!build_agent(o.agent, ac, bc, problem)) return usage(err, problem);
+  if (const auto built = build_agent(o.agent, ac, bc); !built) return usage(err, built.error().message);
   encoder_kind enc = encoder_of(o.agent);
   const variant_def* variant = nullptr;
   if (!o.paper) {
@@ -53,9 +52,12 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
                             o.variant + ")");
     }
     arm_def arm;
-    std::string why;
-    if (!parse_arm(o.variant, arm, why) || arm.reflex || arm.is_reference()) {
-      return usage(err, "--variant: " + (why.empty() ? o.variant + ": a learner variant without +reflex (the reference arm and the reflex are for rprime experiment)" : why));
+    if (const auto parsed = parse_arm(o.variant, arm); !parsed)
+      return usage(err, "--variant: " + parsed.error().message);
+    if (arm.reflex || arm.is_reference()) {
+      return usage(
+          err, "--variant: " + o.variant +
+                   ": a learner variant without +reflex (the reference arm and the reflex are for rprime experiment)");
     }
     if (arm.variant->experiment_only) {
       return usage(err, "--variant " + o.variant + ": a research arm of rprime experiment only");
@@ -70,9 +72,9 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
     enc = rs.encoder;
     if (!o.steps_given) o.steps = 20000;  // the recommended learner's length (the paper's is 8000)
     if (!o.resume.empty()) {
-      core::image_info info;
-      const file_status s = inspect_policy(o.resume, info);
-      if (!s.ok) return usage(err, "--resume " + s.message);
+      const auto s = inspect_policy(o.resume);
+      if (!s) return usage(err, "--resume " + s.error().message);
+      const core::image_info& info = s.value();
       if (info.encoder_id != static_cast<std::uint8_t>(enc)) {
         return usage(err, "--resume " + o.resume + ": trained by another learner (encoder id " +
                               std::to_string(unsigned{info.encoder_id}) + "); a table of the paper's learner resumes with --paper");
@@ -86,29 +88,30 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   }
   if (!o.resume.empty()) {
     core::image_info info;
-    const file_status s = load_policy(o.resume, *ctrl, &info);
-    if (!s.ok) return usage(err, "--resume " + s.message);
+    const auto s = load_policy(o.resume, *ctrl, &info);
+    if (!s) return usage(err, "--resume " + s.error().message);
     if (info.config.algo != ac.algo) {
       err << "rprime: warning: " << o.resume << " was trained with --algo " << core::to_string(info.config.algo)
           << "; continuing with " << core::to_string(ac.algo) << "\n";
     }
     if (!o.teacher_given) o.teacher_steps = 0;  // the teacher already played
   }
-  if (const file_status d = make_dir(o.out); !d.ok) return usage(err, "--out: " + d.message);
+  if (const auto d = make_dir(o.out); !d) return usage(err, "--out: " + d.error().message);
   if (o.save.empty()) o.save = o.out + "/table.rpt";
   const run_files files{{{"--resume", o.resume}},
                         {{"--save", o.save, false, true}, {"--out", o.out + "/summary.json"}, {"--log", o.log, true}}};
-  if (const file_status f = check_run_files(files); !f.ok) return usage(err, f.message);
+  if (const auto f = check_run_files(files); !f) return usage(err, f.error().message);
 
-  std::string e;
-  auto link = open_robot_link(o.link, e);
-  if (!link) return usage(err, e);
+  auto opened = open_robot_link(o.link);
+  if (!opened) return usage(err, opened.error().message);
+  const std::unique_ptr<robot_link> link = std::move(opened).value();
   // world.json is made before the run: a map too large for this machine's
   // memory stops here, before anything is learned or written.
   std::string world_text;
   if (link->simulator() != nullptr) world_text = world_json(link->simulator()->get_world());
-  std::unique_ptr<csv_log_sink> log;
-  if (!open_log(o.log, log, e)) return usage(err, e);
+  auto opened_log = open_log(o.log);
+  if (!opened_log) return usage(err, opened_log.error().message);
+  const std::unique_ptr<csv_log_sink> log = std::move(opened_log).value();
   out << "rprime train: " << core::to_string(ac.algo) << " on " << link->describe() << ", seed " << o.link.seed
       << "\n";
   out << "  learner: " << (variant != nullptr ? std::string("--variant ") + variant->name + " (" + variant->description + ")"
@@ -126,7 +129,9 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
       << (o.resume.empty() ? "" : ", resumed from " + o.resume) << "\n";
 
   live_view watch;
-  if (!start_view(o.view, *link, "train", *ctrl, watch, out, e)) return usage(err, e);
+  if (const auto viewing = start_view(o.view, *link, "train", *ctrl, watch, out); !viewing) {
+    return usage(err, viewing.error().message);
+  }
   phase_runner s(*link, *ctrl);
   metrics_recorder metrics;
   trajectory_capture traj;
@@ -156,8 +161,8 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   const std::uint32_t generation = ckpt ? ckpt->saved() + 1 : 0;
   if (r.reason == phase_end::interrupted) return interrupted_exit(out, err, *ctrl, o.save, s.steps(), generation);
   if (r.reason == phase_end::link_down) {
-    const file_status saved = save_policy(o.save, *ctrl, generation);
-    if (!saved.ok) return failure(err, "stopped: " + r.message + " (checkpoint not saved: " + saved.message + ")");
+    const auto saved = save_policy(o.save, *ctrl, generation);
+    if (!saved) return failure(err, "stopped: " + r.message + " (checkpoint not saved: " + saved.error().message + ")");
     return failure(err, "stopped: " + r.message + " (checkpoint saved to " + o.save + ")");
   }
 
@@ -173,8 +178,8 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   }
   out << "\n  final rho: " << fixed(ctrl->rho_double(), 3) << "  (table CRC " << hex32(ctrl->table_crc()) << ")\n";
 
-  const file_status fs = save_policy(o.save, *ctrl, generation);
-  if (!fs.ok) return failure(err, fs.message);
+  const auto fs = save_policy(o.save, *ctrl, generation);
+  if (!fs) return failure(err, fs.error().message);
   out << "  saved table: " << o.save << "\n";
 
   // Outputs for plots and scripts; the condition labels windows.csv as an experiment's would.

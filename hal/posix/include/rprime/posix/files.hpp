@@ -6,30 +6,24 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
+
+#include "rprime/posix/result.hpp"
 
 namespace rprime::posix {
 
 /// Why a file operation failed, for callers that map it to their own codes.
 enum class file_fault : std::uint8_t {
-  none,         ///< it succeeded
   not_found,    ///< the file (or a directory on its path) does not exist
   not_regular,  ///< a directory, FIFO or device where a regular file is needed
   too_large,    ///< larger than the caller's limit
   io,           ///< any other failure (permissions, disk full, ...): strerror in the message
 };
 
-/// Outcome of a file operation: ok, or a message naming the file and the
-/// failing step (with strerror), ready to print.
-struct [[nodiscard]] file_status {
-  bool ok = true;                       ///< the operation succeeded
-  std::string message;                  ///< when !ok: file, step and strerror
-  file_fault fault = file_fault::none;  ///< when !ok: the kind of failure
-  /// A success.
-  static file_status success() { return {}; }
-  /// A failure with message m.
-  static file_status failure(std::string m, file_fault f = file_fault::io) { return {false, std::move(m), f}; }
+/// Why a file operation failed: a message naming the file and the failing
+/// step (with strerror), ready to print, and the kind of failure.
+struct file_error : error {
+  file_fault fault = file_fault::io;  ///< the kind of failure
 };
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same
@@ -39,33 +33,33 @@ struct [[nodiscard]] file_status {
 /// failure the temporary file is removed. After the rename, temporaries of
 /// `path` left by processes that no longer exist (killed mid-save) are
 /// removed too.
-file_status write_file_atomic(const std::string& path, const std::uint8_t* bytes, std::size_t size);
+result<void, file_error> write_file_atomic(const std::string& path, const std::uint8_t* bytes, std::size_t size);
 /// write_file_atomic(path, bytes.data(), bytes.size()).
-file_status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
+result<void, file_error> write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
 /// The same for a text, written as it is (no copy of it is made).
-file_status write_file_atomic(const std::string& path, std::string_view text);
+result<void, file_error> write_file_atomic(const std::string& path, std::string_view text);
 
 /// Checks, before a long run, that write_file_atomic(path, ...) can succeed:
 /// `path` is not a directory (nor another non-regular file), and a
 /// temporary file can be created (then removed) in its directory. A symlink
 /// at `path` is fine: the save replaces the link itself, not its target.
 /// Fails with a message naming the file and the reason.
-file_status check_writable(const std::string& path);
+result<void, file_error> check_writable(const std::string& path);
 
 /// Checks that `path` can be opened for appending in place (a stream
 /// output): an existing file, device or FIFO must be writable and not a
 /// directory; a new file needs what check_writable() needs.
-file_status check_stream_writable(const std::string& path);
+result<void, file_error> check_stream_writable(const std::string& path);
 
 /// true when `a` and `b` name the same file: the same existing inode (links
 /// and other spellings included), or, when either does not exist yet, the
 /// same path after "./" and "//" are removed.
 bool same_file(const std::string& a, const std::string& b);
 
-/// Reads the whole of `path` into `out` (cleared first). Only a regular
-/// file is read (a FIFO or device is refused without blocking). Fails
-/// (naming the file) when it is missing, unreadable, or larger than
-/// `max_bytes`; the failure's `fault` says which.
-file_status read_file(const std::string& path, std::vector<std::uint8_t>& out, std::size_t max_bytes = 16u << 20);
+/// Reads the whole of `path`. Only a regular file is read (a FIFO or
+/// device is refused without blocking). Fails (naming the file) when it is
+/// missing, unreadable, or larger than `max_bytes`; the error's `fault`
+/// says which.
+result<std::vector<std::uint8_t>, file_error> read_file(const std::string& path, std::size_t max_bytes = 16u << 20);
 
 }  // namespace rprime::posix

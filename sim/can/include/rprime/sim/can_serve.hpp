@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "rprime/posix/result.hpp"
 #include "rprime/sim/can_robot.hpp"
 #include "rprime/sim/simulator.hpp"
 
@@ -29,10 +30,9 @@ struct can_serve_options {
 // set by SIGINT/SIGTERM), max_cycles cycles went out or duration_ms passed, then sends a last
 // status and closes. Interface down/up and bus errors are logged, counted
 // and ridden out (the robot keeps its watchdog running).
-// Returns: a process exit status: 0 on a clean stop; 1 when the interface
-// cannot be opened or the trace file cannot be written (`error` says why,
-// e.g. "vcan0: no such CAN interface").
-int serve_can(simulator& sim, const can_serve_options& o, const volatile std::sig_atomic_t* stop_flag,
-              std::string& error);
+// Returns success on a clean stop; an error when the interface cannot be
+// opened or the trace file cannot be written (e.g. "vcan0: no such CAN
+// interface").
+posix::result<void> serve_can(simulator& sim, const can_serve_options& o, const volatile std::sig_atomic_t* stop_flag);
 
 }  // namespace rprime::sim

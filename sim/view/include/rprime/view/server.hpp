@@ -18,6 +18,7 @@
 #include <memory>
 #include <string>
 
+#include "rprime/posix/result.hpp"
 #include "rprime/view/publisher.hpp"
 
 namespace rprime::view {
@@ -35,8 +36,9 @@ struct server_config {
 
 // Parses "[HOST:]PORT" for --view with the --bind rule of rprime-sim's
 // --tcp: a bare port listens on `bind` (127.0.0.1 without it); a host that
-// is not loopback needs `bind` naming it. Returns false with `error`.
-bool parse_view_address(const std::string& spec, const std::string& bind, server_config& out, std::string& error);
+// is not loopback needs `bind` naming it. Sets out's host, port and remote,
+// or fails saying what is wrong with the address.
+posix::result<void> parse_view_address(const std::string& spec, const std::string& bind, server_config& out);
 
 // Counters of a running server.
 struct server_stats {
@@ -57,13 +59,13 @@ class server {
   // Live mode: frames from `p` (which must outlive the server) and the
   // map `world_json` (view::world_json text). `source` labels the page.
   void serve_live(const publisher& p, std::string world_json, std::string source);
-  // Replay mode: the run folder `dir`. Returns false with `error` when it
-  // has no world.json or trajectory.csv.
-  bool serve_replay(const std::string& dir, std::string& error);
+  // Replay mode: the run folder `dir`. Fails when it has no world.json or
+  // trajectory.csv.
+  posix::result<void> serve_replay(const std::string& dir);
 
-  // Loads the page's files, binds and starts serving on a thread. Returns
-  // false with `error` (page missing, address refused, port in use).
-  bool start(const server_config& cfg, std::string& error);
+  // Loads the page's files, binds and starts serving on a thread. Fails
+  // saying why (page missing, address refused, port in use).
+  posix::result<void> start(const server_config& cfg);
   // The port listened on (after start()).
   [[nodiscard]] std::uint16_t port() const;
   // "http://HOST:PORT/" to print (after start()).

@@ -6,6 +6,8 @@
 #include <map>
 #include <string>
 
+#include "rprime/posix/result.hpp"
+
 namespace rprime::view {
 
 // One file the page needs.
@@ -23,7 +25,7 @@ using web_files = std::map<std::string, web_file>;
 std::string find_web_root();
 
 // Reads index.html, view.js and view.css from `root` (find_web_root() when
-// empty). Returns false, with `error` naming the file, if one is missing.
-bool load_web_files(const std::string& root, web_files& out, std::string& error);
+// empty) into `out`. Fails, naming the file, if one is missing.
+posix::result<void> load_web_files(const std::string& root, web_files& out);
 
 }  // namespace rprime::view

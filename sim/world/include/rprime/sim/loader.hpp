@@ -2,17 +2,16 @@
 // MobileSim .map files. Formats: docs/WORLDS.md. Loaders may allocate and
 // use exceptions internally; every failure comes back as a load_error that
 // names the file, the line (1-based; 0 when the error is about the whole
-// file) and what is wrong. Never thrown to the caller.
+// file) and what is wrong, in a posix::result. Never thrown to the caller.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
-#include <utility>
-#include <variant>
 #include <vector>
 
+#include "rprime/posix/result.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
 
@@ -31,22 +30,7 @@ struct load_error {
 
 // A loaded value or the reason it could not be loaded.
 template <typename T>
-class [[nodiscard]] load_result {
- public:
-  load_result(T v) : v_(std::move(v)) {}            // NOLINT: implicit by design
-  load_result(load_error e) : v_(std::move(e)) {}   // NOLINT: implicit by design
-  // true when a value was loaded.
-  [[nodiscard]] bool ok() const { return v_.index() == 0; }
-  // ok().
-  explicit operator bool() const { return ok(); }
-  [[nodiscard]] const T& value() const& { return std::get<0>(v_); }  // pre: ok()
-  // The value, moved out. pre: ok().
-  [[nodiscard]] T&& value() && { return std::get<0>(std::move(v_)); }
-  [[nodiscard]] const load_error& error() const { return std::get<1>(v_); }  // pre: !ok()
-
- private:
-  std::variant<T, load_error> v_;
-};
+using load_result = posix::result<T, load_error>;
 
 // Largest file each loader reads, in bytes. Bigger files, and files that
 // are not regular files (FIFOs, devices such as /dev/zero), are refused

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -23,6 +24,7 @@
 #include "rprime/hal/bump.hpp"
 #include "rprime/hal/clock.hpp"
 #include "rprime/hal/motor.hpp"
+#include "rprime/posix/result.hpp"
 #include "rprime/sim/free_space.hpp"
 #include "rprime/sim/geometry.hpp"
 #include "rprime/sim/rng.hpp"
@@ -87,7 +89,8 @@ class simulator {
 
   // Builds the simulator and calls reset(seed). Allocates (free-space grid,
   // obstacle state); nothing after construction does.
-  // Throws: std::invalid_argument with check()'s message if it is not "".
+  // Throws: std::invalid_argument with check()'s message if it is not ""
+  // (make_simulator() returns that message instead).
   simulator(world w, robot_config r, std::uint64_t seed = 0);
 
   // Reseeds the streams, puts people back at their starts, zeroes time,
@@ -230,5 +233,10 @@ class simulator {
 // the robot, zero-size bounds, a huge radius). Commands refuse such worlds
 // instead of placing the robot inside an obstacle.
 std::string describe_unplaceable(const simulator& s);
+
+// A simulator of `w` and `r` seeded `seed`, or why there can be none
+// (check()'s message). Running out of memory is not an error here:
+// std::bad_alloc goes on to the program's entry point, which reports it.
+posix::result<std::unique_ptr<simulator>> make_simulator(world w, robot_config r, std::uint64_t seed = 0);
 
 }  // namespace rprime::sim

@@ -8,7 +8,6 @@ namespace rprime::host {
 
 using posix::check_stream_writable;
 using posix::check_writable;
-using posix::file_status;
 using posix::read_file;
 using posix::same_file;
 using posix::write_file_atomic;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "rprime/experiment/robot_link.hpp"
+#include "rprime/posix/result.hpp"
 
 namespace rprime::host {
 
@@ -21,9 +22,8 @@ struct can_link_options {
   double stats_every_s = 10.0;     // periodic status line (0 = only on changes and at close)
 };
 
-// nullptr + `error` (e.g. "vcan0: no such CAN interface", "this kernel has
-// no CAN support ...", or no robot publishing) on failure.
-std::unique_ptr<robot_link> open_can_link(const link_options& o, std::string& error,
-                                          const can_link_options& co = {});
+// The connected link, or an error (e.g. "vcan0: no such CAN interface",
+// "this kernel has no CAN support ...", or no robot publishing).
+posix::result<std::unique_ptr<robot_link>> open_can_link(const link_options& o, const can_link_options& co = {});
 
 }  // namespace rprime::host

@@ -31,13 +31,14 @@ struct export_options {
 // Fails, naming the file, when the policy is not a valid image of a
 // learner a firmware image runs (the paper's three-signal encoder, or the
 // roaming learner's turn-memory encoder) or does not fit the slot.
-file_status build_slot_image(const export_options& o, std::vector<std::uint8_t>& slot, std::uint32_t& generation);
+posix::result<void> build_slot_image(const export_options& o, std::vector<std::uint8_t>& slot,
+                                     std::uint32_t& generation);
 
 // The C source defining `const uint8_t rprime_policy_slot[N]` with `slot`.
 std::string slot_as_c_array(const std::vector<std::uint8_t>& slot, const std::string& origin, std::uint32_t generation);
 
 // Writes out (atomically) and out + ".c"; `slot_bytes` (if given) gets the
 // slot's size. Returns the first failure.
-file_status export_table(const export_options& o, std::uint32_t& generation, std::size_t* slot_bytes = nullptr);
+posix::result<void> export_table(const export_options& o, std::uint32_t& generation, std::size_t* slot_bytes = nullptr);
 
 }  // namespace rprime::host

@@ -26,14 +26,14 @@ std::string run_file_name(const run_key& k);
 // The run as JSON text (schema "rprime-run/2").
 std::string run_json(const experiment_spec& spec, const run_key& k, const run_outcome& o);
 
-// Parses a run file. Returns false with `error` on malformed input or when
-// it does not belong to `expect` (condition, arm, seed must match).
-bool parse_run_json(const std::string& text, const run_key& expect, run_outcome& o, std::string& error);
+// Parses a run file. Fails on malformed input or when it does not belong
+// to `expect` (condition, arm, seed must match).
+posix::result<run_outcome> parse_run_json(const std::string& text, const run_key& expect);
 
-// Reads every run file of `plan` from `dir` into plan.outcomes. Returns
-// false with `error` naming the missing or malformed files (the first few,
-// and how many in all).
-bool load_runs(const std::string& dir, const experiment_spec& spec, experiment_result& plan, std::string& error);
+// Reads every run file of `plan` from `dir` into plan.outcomes. Fails
+// naming the missing or malformed files (the first few, and how many in
+// all).
+posix::result<void> load_runs(const std::string& dir, const experiment_spec& spec, experiment_result& plan);
 
 // One shell word, single-quoted when needed.
 using posix::shell_quote;

@@ -81,10 +81,10 @@ class live_view {
   live_view& operator=(const live_view&) = delete;
 
   // With o.view set: starts the server for the simulated world `w` with
-  // robot `r` and prints its URL to `out`. Returns false with `error` (bad
-  // address, port in use, page not found). With neither flag: does nothing.
-  bool start(const view_options& o, const sim::world& w, const sim::robot_config& r, const char* source,
-             const controller& ctrl, std::ostream& out, std::string& error);
+  // robot `r` and prints its URL to `out`. Fails saying why (bad address,
+  // port in use, page not found). With neither flag: does nothing.
+  posix::result<void> start(const view_options& o, const sim::world& w, const sim::robot_config& r, const char* source,
+                            const controller& ctrl, std::ostream& out);
   // The sink to add to the command's sinks; nullptr without --view and --realtime.
   [[nodiscard]] step_sink* sink() { return sink_.get(); }
   // Stops the server (idempotent).

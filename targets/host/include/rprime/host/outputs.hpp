@@ -25,7 +25,7 @@ void write_trajectory_csv(std::ostream& out, const std::string& arm, std::uint64
                           const std::vector<trajectory_point>& points);
 
 // Writes `text` to dir/name atomically. Returns the status (message names the file).
-file_status write_text(const std::string& dir, const std::string& name, const std::string& text);
+posix::result<void> write_text(const std::string& dir, const std::string& name, const std::string& text);
 
 // One file of a run folder, its text made before anything is written.
 struct output_file {
@@ -42,7 +42,7 @@ std::vector<std::string> write_outputs(const std::string& dir, const std::vector
                                        std::vector<std::string>& errors);
 
 // Creates `dir` (and parents). Returns a failure naming it if impossible.
-file_status make_dir(const std::string& dir);
+posix::result<void> make_dir(const std::string& dir);
 
 // Runs tools/plot.py on `dir`. Prints the written plots, or why none were
 // (matplotlib missing: how to install it) to `msg`. Returns true when

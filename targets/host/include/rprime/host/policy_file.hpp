@@ -14,7 +14,7 @@
 namespace rprime::host {
 
 // Saves `c`'s image to `path` (atomic: temp file, fsync, rename, fsync dir).
-file_status save_policy(const std::string& path, const controller& c, std::uint32_t generation = 0);
+posix::result<void> save_policy(const std::string& path, const controller& c, std::uint32_t generation = 0);
 
 // Validates `path` and, when it is a good image for this controller,
 // replaces c's table and ρ (hyperparameters stay as configured; see the
@@ -22,16 +22,17 @@ file_status save_policy(const std::string& path, const controller& c, std::uint3
 // what is wrong with the file (truncated, not an image, CRC mismatch,
 // made for another encoder/state count/version). `info` (optional)
 // receives what the image says about itself.
-file_status load_policy(const std::string& path, controller& c, core::image_info* info = nullptr);
+posix::result<void> load_policy(const std::string& path, controller& c, core::image_info* info = nullptr);
 
 // Reads and validates only, for the encoder the image says it was made
-// with (either of encoder_kind).
-file_status inspect_policy(const std::string& path, core::image_info& info);
+// with (either of encoder_kind): what the image says about itself.
+posix::result<core::image_info> inspect_policy(const std::string& path);
 
 // Builds the controller the image was saved from (its encoder, its whole
 // agent_config including the variant fields, its bands) and loads the
-// table and ρ into it: what `rprime eval/run --table` replays. On failure
-// `out` is untouched and the message names the problem.
-file_status load_policy_as_saved(const std::string& path, std::unique_ptr<controller>& out, core::image_info& info);
+// table and ρ into it: what `rprime eval/run --table` replays. `info`
+// receives what the image says about itself. On failure the message names
+// the problem.
+posix::result<std::unique_ptr<controller>> load_policy_as_saved(const std::string& path, core::image_info& info);
 
 }  // namespace rprime::host

@@ -30,6 +30,6 @@ struct run_files {
 // device or FIFO, a read-only directory, no such directory: see
 // check_writable) or when two of them, or an output and an input, are the
 // same file.
-file_status check_run_files(const run_files& f);
+posix::result<void> check_run_files(const run_files& f);
 
 }  // namespace rprime::host

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "rprime/experiment/robot_link.hpp"
+#include "rprime/posix/result.hpp"
 
 namespace rprime::host {
 
@@ -20,8 +21,7 @@ struct psos_link_options {
   double stats_every_s = 10.0;      // periodic status line (0 = only on changes and at close)
 };
 
-// nullptr + `error` (naming the device/endpoint and why) on failure.
-std::unique_ptr<robot_link> open_psos_link(const link_options& o, std::string& error,
-                                           const psos_link_options& po = {});
+// The connected link, or an error naming the device/endpoint and why.
+posix::result<std::unique_ptr<robot_link>> open_psos_link(const link_options& o, const psos_link_options& po = {});
 
 }  // namespace rprime::host

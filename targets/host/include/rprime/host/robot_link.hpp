@@ -6,12 +6,12 @@
 #include <string>
 
 #include "rprime/experiment/robot_link.hpp"
+#include "rprime/posix/result.hpp"
 
 namespace rprime::host {
 
-// Opens the robot `o` selects. Returns nullptr and sets `error` to a
-// message naming what is wrong (unknown world, bad file with line number,
-// a backend not built in) on failure.
-std::unique_ptr<robot_link> open_robot_link(const link_options& o, std::string& error);
+// Opens the robot `o` selects, or fails with a message naming what is wrong
+// (unknown world, bad file with line number, a backend not built in).
+posix::result<std::unique_ptr<robot_link>> open_robot_link(const link_options& o);
 
 }  // namespace rprime::host

@@ -33,7 +33,7 @@ inline constexpr const char* usage =
     "(SocketCAN): one step per sensor cycle, until --steps or SIGINT/SIGTERM; then\n"
     "stops the motors and saves --save.\n";
 
-// Returns: ok (opts filled); invalid_argument with `error` saying why.
-core::status parse_options(int argc, const char* const* argv, options& opts, std::string& error);
+// The options argv gives, or why they are wrong.
+posix::result<options> parse_options(int argc, const char* const* argv);
 
 }  // namespace rprime::linux_target

@@ -21,6 +21,7 @@
 #include "rprime/hal/byte_stream.hpp"
 #include "rprime/hal/can_port.hpp"
 #include "rprime/hal/clock.hpp"
+#include "rprime/posix/result.hpp"
 #include "rprime/psos/backend.hpp"
 
 namespace rprime::linux_target {
@@ -84,9 +85,19 @@ class session {
 // Policy files: the core policy image (core/policy_image.hpp), written
 // crash-safe (posix::write_file_atomic: temporary file, fsync, rename,
 // directory fsync).
-// Returns: ok; io_error (errno in the message); truncated/corrupt/mismatch.
-core::status save_policy(const std::string& path, const controller_type& c, std::uint32_t generation, std::string& error);
-// Loads a policy file into c (c untouched on failure; `error` says why).
-core::status load_policy(const std::string& path, controller_type& c, std::string& error);
+// A policy file that could not be saved or loaded: why, and the status
+// that tells the cases apart.
+struct policy_error {
+  std::string message;                         ///< names the file; errno's text for an OS failure
+  core::status code = core::status::io_error;  ///< io_error, not_found, invalid_argument, truncated, corrupt, mismatch
+};
+// Fails with io_error (errno in the message), or the image's own status
+// when it cannot be built.
+posix::result<void, policy_error> save_policy(const std::string& path, const controller_type& c,
+                                              std::uint32_t generation);
+// Loads a policy file into c (c untouched on failure): not_found,
+// invalid_argument (not a regular file), corrupt (too large), io_error, or
+// the core's truncated/corrupt/mismatch.
+posix::result<void, policy_error> load_policy(const std::string& path, controller_type& c);
 
 }  // namespace rprime::linux_target
