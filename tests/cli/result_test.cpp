@@ -47,7 +47,7 @@ TEST_CASE("result moves a value out that cannot be copied") {
   CHECK(*p == 3);
 }
 
-TEST_CASE("result<void> is success by default; an error keeps its detail until passed on") {
+TEST_CASE("result<void> is success by default, and an error keeps its detail until passed on") {
   const result<void> fine;
   CHECK(fine.ok());
   CHECK_THROWS(fine.error());
