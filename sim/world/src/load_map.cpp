@@ -71,11 +71,14 @@ bool is_section_name(std::string_view w) {
   return false;
 }
 
-// A line's first bytes, printable, for an error message.
-std::string excerpt(std::string_view s) {
-  std::string out;
+// A line's first 32 bytes, printable ('?' for any other byte), "..." if
+// cut, in single quotes: for an error message.
+std::string quoted_excerpt(std::string_view s) {
+  std::string out(1, '\'');
   for (const char c : s.substr(0, 32)) out += (c >= 0x20 && c < 0x7F) ? c : '?';
-  return s.size() > 32 ? out + "..." : out;
+  if (s.size() > 32) out += "...";
+  out += '\'';
+  return out;
 }
 
 }  // namespace
@@ -113,8 +116,8 @@ load_result<world> parse_map(std::string_view text, std::string_view source) {
     }
     if (sec != section::lines && line.find(':') == std::string_view::npos &&
         line.find_first_of(" \t") == std::string_view::npos) {
-      return error(line_no, "'" + excerpt(line) +
-                                "' is not a map section (ARIA's are LINES, DATA and a scan type's TYPE_LINES / "
+      return error(line_no, quoted_excerpt(line) +
+                                " is not a map section (ARIA's are LINES, DATA and a scan type's TYPE_LINES / "
                                 "TYPE_DATA) nor a 'Key: value' header line");
     }
     if (sec == section::lines) {
@@ -122,7 +125,7 @@ load_result<world> parse_map(std::string_view text, std::string_view source) {
       double v[4] = {};
       if (t.size() != 4) {
         return error(line_no, "LINES: expected 4 numbers 'x1 y1 x2 y2' in mm, got " + std::to_string(t.size()) +
-                                  " field" + (t.size() == 1 ? "" : "s") + " ('" + excerpt(line) + "')");
+                                  " field" + (t.size() == 1 ? "" : "s") + " (" + quoted_excerpt(line) + ")");
       }
       for (std::size_t k = 0; k < 4; ++k) {
         if (!to_double(t[k], v[k])) return error(line_no, "LINES: '" + std::string(t[k]) + "' is not a number");
