@@ -1,5 +1,6 @@
 #include "rprime/cortex_m/console.hpp"
 
+#include "rprime/cortex_m/runtime.hpp"
 #include "rprime/cortex_m/semihosting.hpp"
 
 namespace rprime::cortex_m::console {
@@ -40,6 +41,14 @@ void line(const char* label, std::uint32_t v) {
   put(label);
   put_u32(v);
   put("\n");
+}
+
+void stack_line(const char* label) {
+  put(label);
+  put_u32(static_cast<std::uint32_t>(stack_high_water()));
+  put(" of ");
+  put_u32(static_cast<std::uint32_t>(stack_size()));
+  put(" bytes\n");
 }
 
 }  // namespace rprime::cortex_m::console

@@ -12,6 +12,7 @@
 // Run it under -icount, so that QEMU's time is the instruction count.
 #include <cstdint>
 
+#include "rprime/cortex_m/args.hpp"
 #include "rprime/cortex_m/console.hpp"
 #include "rprime/firmware/board.hpp"
 
@@ -20,18 +21,11 @@ namespace {
 using namespace rprime;
 namespace console = cortex_m::console;
 
-constexpr std::uint32_t timeout_ms = 500;  // the firmware's (main_board.cpp)
 constexpr std::uint32_t fed_phase_done = 0xFEDD0000u;
 constexpr firmware::cmsdk_watchdog g_watchdog{firmware::mps2_watchdog};
 firmware::cmsdk_uart* g_link = nullptr;
 // Set after the fed phase of boot 1; read by boot 2.
 [[gnu::section(".noinit")]] volatile std::uint32_t g_fed_phase;
-
-std::uint32_t parse_u32(const char* s) {
-  std::uint32_t v = 0;
-  for (; s != nullptr && *s >= '0' && *s <= '9'; ++s) v = v * 10u + static_cast<std::uint32_t>(*s - '0');
-  return v;
-}
 
 int second_boot() {
   const bool after_fed_phase = g_fed_phase == fed_phase_done;
@@ -46,17 +40,15 @@ int second_boot() {
 
 }  // namespace
 
-extern "C" void rprime_nmi_handler() {
-  if (g_link == nullptr) firmware::system_reset();
-  firmware::on_watchdog_nmi(*g_link, g_watchdog);
-}
+extern "C" void rprime_nmi_handler() { firmware::on_watchdog_nmi(g_link, g_watchdog); }
 
 int main(int argc, char** argv) {
   if (firmware::reset_record::take() == firmware::reset_cause::watchdog) return second_boot();
   g_fed_phase = 0;
-  const std::uint32_t ticks = parse_u32(argc > 1 ? argv[1] : nullptr);
-  const std::uint32_t period_ms = parse_u32(argc > 2 ? argv[2] : nullptr);
-  if (ticks == 0 || period_ms == 0) {
+  std::uint32_t ticks = 0;
+  std::uint32_t period_ms = 0;
+  if (argc != 3 || !cortex_m::args::parse_u32(argv[1], ticks) || !cortex_m::args::parse_u32(argv[2], period_ms) ||
+      ticks == 0 || period_ms == 0) {
     console::put("usage: watchdog_fed TICKS PERIOD_MS\n");
     return 2;
   }
@@ -64,7 +56,7 @@ int main(int argc, char** argv) {
   static firmware::systick_clock clock;
   g_link = &uart;
   firmware::systick_clock::start(firmware::mps2_sysclk_hz);
-  g_watchdog.start(firmware::mps2_sysclk_hz, timeout_ms);
+  g_watchdog.start(firmware::mps2_sysclk_hz, firmware::watchdog_timeout_ms);
   hal::millis next = clock.now_ms();
   for (std::uint32_t t = 0; t < ticks; ++t) {
     next += period_ms;

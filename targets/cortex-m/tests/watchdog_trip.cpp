@@ -16,7 +16,6 @@ namespace {
 
 using namespace rprime;
 
-constexpr std::uint32_t timeout_ms = 500;  // the firmware's (main_board.cpp)
 constexpr firmware::cmsdk_watchdog g_watchdog{firmware::mps2_watchdog};
 firmware::cmsdk_uart* g_link = nullptr;
 // Boots since QEMU started (no-init RAM: zero at power-on under QEMU).
@@ -24,10 +23,7 @@ firmware::cmsdk_uart* g_link = nullptr;
 
 }  // namespace
 
-extern "C" void rprime_nmi_handler() {
-  if (g_link == nullptr) firmware::system_reset();
-  firmware::on_watchdog_nmi(*g_link, g_watchdog);
-}
+extern "C" void rprime_nmi_handler() { firmware::on_watchdog_nmi(g_link, g_watchdog); }
 
 int main() {
   namespace console = cortex_m::console;
@@ -43,7 +39,7 @@ int main() {
   }
   static firmware::cmsdk_uart uart{firmware::mps2_uart1, firmware::mps2_sysclk_hz, 9600};
   g_link = &uart;
-  g_watchdog.start(firmware::mps2_sysclk_hz, timeout_ms);
+  g_watchdog.start(firmware::mps2_sysclk_hz, firmware::watchdog_timeout_ms);
   for (int pass = 0; pass < 1000; ++pass) g_watchdog.feed();
   console::put("watchdog_trip: armed, the loop hangs\n");
   for (;;) {

@@ -173,9 +173,10 @@ void stop_then_reset_unless_debugged(hal::byte_stream* link) {
   system_reset();
 }
 
-void on_watchdog_nmi(hal::byte_stream& link, const cmsdk_watchdog& wdog) {
+void on_watchdog_nmi(hal::byte_stream* link, const cmsdk_watchdog& wdog) {
+  if (link == nullptr) system_reset();
   const bool from_watchdog = wdog.interrupt_raised();
-  (void)send_panic_stop(link);
+  (void)send_panic_stop(*link);
   if (!from_watchdog) {
     reset_record::note(reset_cause::panic);
     system_reset();

@@ -22,11 +22,11 @@
 //   save=N     save the table every N controller steps (default 600; 0:
 //              only at the end)
 #include <cstdint>
-#include <cstring>
 
+#include "image.hpp"
+#include "rprime/cortex_m/args.hpp"
 #include "rprime/cortex_m/console.hpp"
 #include "rprime/cortex_m/runtime.hpp"
-#include "rprime/firmware/app.hpp"
 #include "rprime/firmware/board.hpp"
 #include "rprime/store/nor_flash.hpp"
 
@@ -34,41 +34,11 @@ namespace {
 
 using namespace rprime;
 namespace console = cortex_m::console;
-// The learner this image runs: RPRIME_FIRMWARE_LEARNER (the build's
-// rprime_firmware*_roaming images define it roaming_learner), else the paper's.
-#ifndef RPRIME_FIRMWARE_LEARNER
-#define RPRIME_FIRMWARE_LEARNER paper_learner
-#endif
-using app_type = firmware::basic_app<firmware::RPRIME_FIRMWARE_LEARNER>;
+using firmware::image::app_type;
 
-constexpr std::size_t nor_sector = app_type::slot_bytes;
-constexpr std::size_t nor_sectors = 2;
-// The NORFAKE region of ld/firmware.ld (outside the RAM budget).
-extern "C" std::uint8_t __nor_fake_start[];
-std::uint8_t* const g_nor = __nor_fake_start;
-
-// The NMI after this long without a completed main-loop pass, the reset as
-// long again. A pass takes one controller step (well under 1 ms) or a save
-// (the erase: tens of ms on a NOR part); SIPs come every 100 ms. A silent
-// robot is not the watchdog's business: the PSOS client stops the motors
-// after its 1000 ms link timeout, and the passes go on.
-constexpr std::uint32_t watchdog_timeout_ms = 500;
 constexpr firmware::cmsdk_watchdog g_watchdog{firmware::mps2_watchdog};
 
 firmware::cmsdk_uart* g_uart_for_panic = nullptr;
-
-// "key=digits" -> digits as a number; `fallback` if argv[i] is another key.
-bool parse_arg(const char* arg, const char* key, std::uint32_t& out) {
-  const std::size_t k = std::strlen(key);
-  if (std::strncmp(arg, key, k) != 0 || arg[k] != '=' || arg[k + 1] == '\0') return false;
-  std::uint32_t v = 0;
-  for (const char* s = arg + k + 1; *s != '\0'; ++s) {
-    if (*s < '0' || *s > '9') return false;
-    v = v * 10u + static_cast<std::uint32_t>(*s - '0');
-  }
-  out = v;
-  return true;
-}
 
 void put_crc(const char* label, std::uint32_t crc) {
   console::put(label);
@@ -97,11 +67,7 @@ void report_totals(app_type& a, const firmware::cmsdk_uart& uart) {
   console::line("rprime: bumps ", a.controller().counters().bumps);
   put_crc("rprime: table crc ", a.controller().table_crc());
   console::put("\n");
-  console::put("rprime: stack high-water ");
-  console::put_u32(static_cast<std::uint32_t>(cortex_m::stack_high_water()));
-  console::put(" of ");
-  console::put_u32(static_cast<std::uint32_t>(cortex_m::stack_size()));
-  console::put(" bytes\n");
+  console::stack_line("rprime: stack high-water ");
 }
 
 // The timed end (seconds=N): save, close, report. Returns: the exit status.
@@ -133,10 +99,7 @@ extern "C" void rprime_target_on_panic() { firmware::stop_then_reset_unless_debu
 extern "C" void rprime_target_on_fault() { rprime_target_on_panic(); }
 
 // The watchdog's first expiry: stop the motors, then its second expiry resets.
-extern "C" void rprime_nmi_handler() {
-  if (g_uart_for_panic == nullptr) firmware::system_reset();
-  firmware::on_watchdog_nmi(*g_uart_for_panic, g_watchdog);
-}
+extern "C" void rprime_nmi_handler() { firmware::on_watchdog_nmi(g_uart_for_panic, g_watchdog); }
 
 int main(int argc, char** argv) {
   std::uint32_t seconds = 0;
@@ -146,10 +109,12 @@ int main(int argc, char** argv) {
   bool seeded = false;
   firmware::app_config cfg;
   for (int i = 1; i < argc; ++i) {
-    if (parse_arg(argv[i], "seed", seed)) {
+    if (cortex_m::args::parse_key_u32(argv[i], "seed", seed)) {
       seeded = true;
-    } else if (!parse_arg(argv[i], "seconds", seconds) && !parse_arg(argv[i], "steps", max_steps) &&
-               !parse_arg(argv[i], "report", report_every) && !parse_arg(argv[i], "save", cfg.save_every_steps)) {
+    } else if (!cortex_m::args::parse_key_u32(argv[i], "seconds", seconds) &&
+               !cortex_m::args::parse_key_u32(argv[i], "steps", max_steps) &&
+               !cortex_m::args::parse_key_u32(argv[i], "report", report_every) &&
+               !cortex_m::args::parse_key_u32(argv[i], "save", cfg.save_every_steps)) {
       console::put("rprime: unknown argument (want seconds=N steps=N report=N seed=N save=N): ");
       console::put(argv[i]);
       console::put("\n");
@@ -158,11 +123,12 @@ int main(int argc, char** argv) {
   }
   static firmware::cmsdk_uart uart{firmware::mps2_uart0, firmware::mps2_sysclk_hz, 9600};
   static firmware::timer_clock clock{firmware::mps2_timer0, firmware::mps2_sysclk_hz};
-  static store::nor_flash_fake flash{g_nor, nor_sector, nor_sectors};
+  static store::nor_flash_fake flash{firmware::image::nor_base, firmware::image::nor_sector,
+                                     firmware::image::nor_sectors};
   static app_type app{uart, clock, flash, cfg};
   g_uart_for_panic = &uart;
   const firmware::reset_cause cause = firmware::reset_record::take();
-  g_watchdog.start(firmware::mps2_sysclk_hz, watchdog_timeout_ms);
+  g_watchdog.start(firmware::mps2_sysclk_hz, firmware::watchdog_timeout_ms);
   clock.start();
   firmware::systick_clock::start(firmware::mps2_sysclk_hz);  // wakes sleep_until_rx() every ms
   if (cause == firmware::reset_cause::watchdog) {

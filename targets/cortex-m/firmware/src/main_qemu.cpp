@@ -14,10 +14,11 @@
 #include <cstdint>
 #include <cstring>
 
+#include "image.hpp"
+#include "rprime/cortex_m/args.hpp"
 #include "rprime/cortex_m/console.hpp"
 #include "rprime/cortex_m/runtime.hpp"
 #include "rprime/cortex_m/semihosting.hpp"
-#include "rprime/firmware/app.hpp"
 #include "rprime/firmware/scripted_robot.hpp"
 #include "rprime/store/nor_flash.hpp"
 
@@ -25,18 +26,8 @@ namespace {
 
 using namespace rprime;
 namespace console = cortex_m::console;
-// The learner this image runs: RPRIME_FIRMWARE_LEARNER (the build's
-// rprime_firmware*_roaming images define it roaming_learner), else the paper's.
-#ifndef RPRIME_FIRMWARE_LEARNER
-#define RPRIME_FIRMWARE_LEARNER paper_learner
-#endif
-using app_type = firmware::basic_app<firmware::RPRIME_FIRMWARE_LEARNER>;
-
-constexpr std::size_t nor_sector = app_type::slot_bytes;
-constexpr std::size_t nor_sectors = 2;
-// The NORFAKE region of ld/firmware.ld (64 KiB, outside the RAM budget).
-extern "C" std::uint8_t __nor_fake_start[];
-std::uint8_t* const g_nor = __nor_fake_start;
+using firmware::image::app_type;
+using firmware::image::nor_sector;
 
 class lockstep_clock final : public hal::clock {
  public:
@@ -70,7 +61,7 @@ class watched_flash final : public store::nor_flash {
 
 lockstep_clock g_clock;
 firmware::scripted_robot g_robot{g_clock};
-store::nor_flash_fake g_nor_flash{g_nor, nor_sector, nor_sectors};
+store::nor_flash_fake g_nor_flash{firmware::image::nor_base, nor_sector, firmware::image::nor_sectors};
 watched_flash g_flash{g_nor_flash, g_robot};
 
 int g_failures = 0;
@@ -83,20 +74,11 @@ void check(bool ok, const char* what) {
   console::put("\n");
 }
 
-std::uint32_t parse_u32(const char* s, std::uint32_t fallback) {
-  if (s == nullptr || *s == '\0') return fallback;
-  std::uint32_t v = 0;
-  for (; *s != '\0'; ++s) {
-    if (*s < '0' || *s > '9') return fallback;
-    v = v * 10u + static_cast<std::uint32_t>(*s - '0');
-  }
-  return v;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::uint32_t target_sips = parse_u32(argc > 1 ? argv[1] : nullptr, 150);
+  std::uint32_t target_sips = 150;
+  if (argc > 1) (void)cortex_m::args::parse_u32(argv[1], target_sips);  // not a number: the default
   bool expect_boot = false;
   const char* dump = nullptr;
   for (int i = 2; i < argc; ++i) {
@@ -136,7 +118,7 @@ int main(int argc, char** argv) {
   const auto reloaded = app.store().load(app.controller());
   if (dump != nullptr) {
     const auto slot = app.store().best();
-    const std::uint8_t* image = slot.ok() ? g_nor + slot.value() * nor_sector : nullptr;
+    const std::uint8_t* image = slot.ok() ? firmware::image::nor_base + slot.value() * nor_sector : nullptr;
     check(image != nullptr &&
               cortex_m::semihosting::write_file(dump, image, app_type::store_type::image_bytes) == core::status::ok,
           "policy image dumped to the host");
@@ -166,11 +148,7 @@ int main(int argc, char** argv) {
   console::put_i32(g_robot.heading_deg());
   console::put("\n");
   const std::size_t hw = cortex_m::stack_high_water();
-  console::put("firmware: stack high-water ");
-  console::put_u32(static_cast<std::uint32_t>(hw));
-  console::put(" of ");
-  console::put_u32(static_cast<std::uint32_t>(cortex_m::stack_size()));
-  console::put(" bytes\n");
+  console::stack_line("firmware: stack high-water ");
 
   check(g_robot.stats().sips >= 100, "at least 100 SIP cycles ran");
   check(link.stats().connects == 1 && link.stats().link_losses == 0, "one connect, no link loss");

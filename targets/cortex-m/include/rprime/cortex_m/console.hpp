@@ -16,5 +16,8 @@ void put_i32(std::int32_t v);  // signed
 void put_hex(std::uint32_t v);
 // put(label), put_u32(v), newline.
 void line(const char* label, std::uint32_t v);
+// put(label), then "H of S bytes" and a newline: the stack's high-water
+// mark and its reserved size (cortex_m::stack_high_water, stack_size).
+void stack_line(const char* label);
 
 }  // namespace rprime::cortex_m::console

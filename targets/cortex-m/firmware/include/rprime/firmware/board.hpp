@@ -145,10 +145,20 @@ class reset_record {
 // returns, and the report and the exit status go on as before.
 void stop_then_reset_unless_debugged(hal::byte_stream* link);
 
-// The firmware's watchdog NMI: sends the panic stop (VEL 0 + RVEL 0, every
-// byte, busy-waiting) on `link`, notes reset_cause::watchdog, then waits for
-// the watchdog's second expiry to reset the system, which also bounds the
-// stop (it gets timeout_ms). An NMI that is not the watchdog's resets at once.
-[[noreturn]] void on_watchdog_nmi(hal::byte_stream& link, const cmsdk_watchdog& wdog);
+// The board image's watchdog timeout, ms: the NMI after this long without
+// a completed main-loop pass, the reset as long again. A pass takes one
+// controller step (well under 1 ms) or a save (the erase: tens of ms on a
+// NOR part); SIPs come every 100 ms. A silent robot is not the watchdog's
+// business: the PSOS client stops the motors after its 1000 ms link
+// timeout, and the passes go on.
+inline constexpr std::uint32_t watchdog_timeout_ms = 500;
+
+// The firmware's watchdog NMI (call it from rprime_nmi_handler): sends the
+// panic stop (VEL 0 + RVEL 0, every byte, busy-waiting) on `link`, notes
+// reset_cause::watchdog, then waits for the watchdog's second expiry to
+// reset the system, which also bounds the stop (it gets the timeout). An
+// NMI that is not the watchdog's, or one before the program has a link
+// (null), resets at once.
+[[noreturn]] void on_watchdog_nmi(hal::byte_stream* link, const cmsdk_watchdog& wdog);
 
 }  // namespace rprime::firmware
