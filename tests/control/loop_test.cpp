@@ -19,7 +19,8 @@ struct rig {
   paper_controller ctrl;
   control::loop<paper_controller> loop;
 
-  explicit rig(control::loop_config lcfg = {}) : loop{ctrl, sonar, bump, motor, clock, lcfg} {
+  explicit rig(control::loop_config lcfg = {}, std::uint8_t discs = sonar_count)
+      : sonar{discs}, loop{ctrl, sonar, bump, motor, clock, lcfg} {
     sonar.set_all(3000);
     agent_config cfg;
     cfg.epsilon = q30{};  // greedy: deterministic given the table
@@ -67,18 +68,11 @@ TEST_CASE("with stale_policy::invalid, stale and invalid readings are marked inv
 }
 
 TEST_CASE("the max age is configurable", "[control][loop]") {
-  fakes::manual_clock clock;
-  fakes::fake_sonar sonar;
-  fakes::fake_bump bump;
-  fakes::fake_motor motor;
-  static paper_controller ctrl;
-  ctrl.reset();
-  control::loop<paper_controller> l{ctrl, sonar, bump, motor, clock,
-                                    control::loop_config{50, control::stale_policy::invalid}};
-  sonar.set_all(600);
-  sonar.set(0, 600, true, 51);
-  REQUIRE(l.tick_eval() == status::ok);
-  CHECK(l.last().obs.valid_mask == 0x7E);
+  rig r{control::loop_config{50, control::stale_policy::invalid}};
+  r.sonar.set_all(600);
+  r.sonar.set(0, 600, true, 51);
+  REQUIRE(r.loop.tick_eval() == status::ok);
+  CHECK(r.loop.last().obs.valid_mask == 0x7E);
 }
 
 TEST_CASE("a valid reading older than one sweep stops the robot: no step, no motion", "[control][loop][stale]") {
@@ -180,37 +174,25 @@ TEST_CASE("with stale_policy::invalid an unread disc is invalid (farthest) and t
 }
 
 TEST_CASE("max_silence_ms is configurable", "[control][loop][stale]") {
-  fakes::manual_clock clock;
-  fakes::fake_sonar sonar;
-  fakes::fake_bump bump;
-  fakes::fake_motor motor;
-  static paper_controller ctrl;
-  ctrl.reset();
   control::loop_config cfg;
   cfg.max_age_ms = 1000;
   cfg.max_silence_ms = 500;
-  control::loop<paper_controller> l{ctrl, sonar, bump, motor, clock, cfg};
-  for (std::uint8_t d = 0; d < 7; ++d) sonar.set(d, 800, true, 500);
-  REQUIRE(l.tick_eval() == status::ok);
-  for (std::uint8_t d = 0; d < 7; ++d) sonar.set(d, 800, true, 501);
-  CHECK(l.tick_eval() == status::timeout);
-  CHECK(l.counters().silent_ticks == 1);
+  rig r{cfg};
+  for (std::uint8_t d = 0; d < 7; ++d) r.sonar.set(d, 800, true, 500);
+  REQUIRE(r.loop.tick_eval() == status::ok);
+  for (std::uint8_t d = 0; d < 7; ++d) r.sonar.set(d, 800, true, 501);
+  CHECK(r.loop.tick_eval() == status::timeout);
+  CHECK(r.loop.counters().silent_ticks == 1);
 }
 
 TEST_CASE("a sonar with fewer discs leaves the missing ones invalid", "[control][loop]") {
-  fakes::manual_clock clock;
-  fakes::fake_sonar sonar(5);
-  fakes::fake_bump bump;
-  fakes::fake_motor motor;
-  static paper_controller ctrl;
-  ctrl.reset();
-  control::loop<paper_controller> l{ctrl, sonar, bump, motor, clock};
-  sonar.set_all(600);
-  REQUIRE(l.tick_eval() == status::ok);
-  CHECK(l.last().obs.valid_mask == 0x1F);
-  CHECK(l.counters().invalid_readings == 2);
-  CHECK(l.counters().unread_ticks == 0);  // missing discs never report: not unread, no stop
-  CHECK(l.last().stepped);
+  rig r{{}, 5};
+  r.sonar.set_all(600);
+  REQUIRE(r.loop.tick_eval() == status::ok);
+  CHECK(r.loop.last().obs.valid_mask == 0x1F);
+  CHECK(r.loop.counters().invalid_readings == 2);
+  CHECK(r.loop.counters().unread_ticks == 0);  // missing discs never report: not unread, no stop
+  CHECK(r.loop.last().stepped);
 }
 
 TEST_CASE("bump is read into the observation and gives the collision state", "[control][loop]") {

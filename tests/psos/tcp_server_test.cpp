@@ -43,13 +43,19 @@ posix::endpoint start_sim(psos::test::sim_process& sim, std::vector<std::string>
   return ep;
 }
 
-// A blocking socket connected to ep; -1 on failure.
-int raw_connect(const posix::endpoint& ep) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+// ep's port on the loopback address.
+sockaddr_in loopback(const posix::endpoint& ep) {
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(ep.port);
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  return a;
+}
+
+// A blocking socket connected to ep; -1 on failure.
+int raw_connect(const posix::endpoint& ep) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  const sockaddr_in a = loopback(ep);
   if (::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     ::close(fd);
     return -1;
@@ -71,29 +77,38 @@ bool closed_by_peer(int fd, int timeout_ms) {
   return false;
 }
 
-bool pump(psos::robot& bot, posix::tcp_client& s, const std::function<bool()>& until, int timeout_ms,
-          hal::velocity drive = {200, 0}) {
-  const auto end = std::chrono::steady_clock::now() + ms(timeout_ms);
-  while (!until() && std::chrono::steady_clock::now() < end) {
-    const int fd = s.fd();
-    (void)posix::wait_readable(&fd, 1, 2);
-    if (bot.link().poll().sip && bot.link().motors_enabled()) (void)bot.motor().set_velocity(drive);
+// A PSOS client of the simulator at ep: the TCP socket open, the link started.
+struct client {
+  posix::steady_clock clock;
+  posix::tcp_client s;
+  psos::robot bot;
+
+  explicit client(const posix::endpoint& ep) : s(ep, clock), bot(s, clock) {
+    REQUIRE(s.open() == core::status::ok);
+    bot.link().start();
   }
-  return until();
-}
+
+  // Polls the link (commanding `drive` after every SIP while the motors are
+  // enabled) until `until` holds or timeout_ms pass. Returns: until().
+  bool pump(const std::function<bool()>& until, int timeout_ms, hal::velocity drive = {200, 0}) {
+    const auto end = std::chrono::steady_clock::now() + ms(timeout_ms);
+    while (!until() && std::chrono::steady_clock::now() < end) {
+      const int fd = s.fd();
+      (void)posix::wait_readable(&fd, 1, 2);
+      if (bot.link().poll().sip && bot.link().motors_enabled()) (void)bot.motor().set_velocity(drive);
+    }
+    return until();
+  }
+};
 
 }  // namespace
 
 TEST_CASE("rprime-sim TCP: a client that dies stops the robot at once, counted", "[psos][sim][tcp]") {
   psos::test::sim_process sim;
   const posix::endpoint ep = start_sim(sim, {});
-  posix::steady_clock clock;
   {
-    posix::tcp_client s(ep, clock);
-    REQUIRE(s.open() == core::status::ok);
-    psos::robot bot(s, clock);
-    bot.link().start();
-    REQUIRE(pump(bot, s, [&] { return bot.link().sip_seq() >= 5 && bot.link().latest_sip().moving(); }, 5000));
+    client c(ep);
+    REQUIRE(c.pump([&] { return c.bot.link().sip_seq() >= 5 && c.bot.link().latest_sip().moving(); }, 5000));
   }  // the socket closes with no CLOSE and no stop: a kill -9
   const auto t0 = std::chrono::steady_clock::now();
   const std::string line = sim.wait_line("closed the connection", 1500);
@@ -106,12 +121,9 @@ TEST_CASE("rprime-sim TCP: a client that dies stops the robot at once, counted",
 TEST_CASE("rprime-sim TCP: a second client is refused at once, the first keeps its session", "[psos][sim][tcp]") {
   psos::test::sim_process sim;
   const posix::endpoint ep = start_sim(sim, {"--lockstep"});
-  posix::steady_clock clock;
-  posix::tcp_client s(ep, clock);
-  REQUIRE(s.open() == core::status::ok);
-  psos::robot bot(s, clock);
-  bot.link().start();
-  REQUIRE(pump(bot, s, [&] { return bot.link().sip_seq() >= 3; }, 5000));
+  client c(ep);
+  psos::robot& bot = c.bot;
+  REQUIRE(c.pump([&] { return bot.link().sip_seq() >= 3; }, 5000));
   const int second = raw_connect(ep);
   REQUIRE(second >= 0);
   const std::uint8_t sync0[6] = {0xFA, 0xFB, 0x03, 0x00, 0x00, 0x00};
@@ -120,7 +132,7 @@ TEST_CASE("rprime-sim TCP: a second client is refused at once, the first keeps i
   ::close(second);
   CHECK_THAT(sim.wait_line("refused", 1000), Catch::Contains("one client at a time"));
   const std::uint32_t before = bot.link().sip_seq();
-  REQUIRE(pump(bot, s, [&] { return bot.link().sip_seq() >= before + 20; }, 5000));
+  REQUIRE(c.pump([&] { return bot.link().sip_seq() >= before + 20; }, 5000));
   CHECK(bot.link().stats().link_losses == 0);
 }
 
@@ -135,31 +147,21 @@ TEST_CASE("rprime-sim TCP: a session that sends no valid packet is dropped", "[p
   ::close(idle);
   CHECK_THAT(sim.wait_line("dropped TCP client", 1000), Catch::Contains("no valid packet"));
   // The session is free again: a real client connects.
-  posix::steady_clock clock;
-  posix::tcp_client s(ep, clock);
-  REQUIRE(s.open() == core::status::ok);
-  psos::robot bot(s, clock);
-  bot.link().start();
-  CHECK(pump(bot, s, [&] { return bot.link().connected(); }, 3000));
+  client c(ep);
+  CHECK(c.pump([&] { return c.bot.link().connected(); }, 3000));
 }
 
 TEST_CASE("rprime-sim TCP: 100 parallel connects are all answered while one client holds the session",
           "[psos][sim][tcp]") {
   psos::test::sim_process sim;
   const posix::endpoint ep = start_sim(sim, {"--lockstep"});
-  posix::steady_clock clock;
-  posix::tcp_client s(ep, clock);
-  REQUIRE(s.open() == core::status::ok);
-  psos::robot bot(s, clock);
-  bot.link().start();
-  REQUIRE(pump(bot, s, [&] { return bot.link().sip_seq() >= 3; }, 5000));
+  client c(ep);
+  psos::robot& bot = c.bot;
+  REQUIRE(c.pump([&] { return bot.link().sip_seq() >= 3; }, 5000));
   std::vector<int> fds;
   for (int i = 0; i < 100; ++i) {
     const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(ep.port);
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const sockaddr_in a = loopback(ep);
     (void)::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a);
     fds.push_back(fd);
   }
@@ -167,7 +169,7 @@ TEST_CASE("rprime-sim TCP: 100 parallel connects are all answered while one clie
   const auto end = std::chrono::steady_clock::now() + ms(5000);
   std::vector<bool> done(fds.size(), false);
   while (answered < 100 && std::chrono::steady_clock::now() < end) {
-    pump(bot, s, [] { return false; }, 5);
+    c.pump([] { return false; }, 5);
     for (std::size_t i = 0; i < fds.size(); ++i) {
       if (done[i]) continue;
       pollfd p{fds[i], POLLIN, 0};
@@ -189,12 +191,9 @@ TEST_CASE("a P2OS model ends the connection on CLOSE, the client reopens it and 
           "[psos][sim][tcp]") {
   psos::test::sim_process sim;
   const posix::endpoint ep = start_sim(sim, {"--model", "p3dx"});
-  posix::steady_clock clock;
-  posix::tcp_client s(ep, clock);
-  REQUIRE(s.open() == core::status::ok);
-  psos::robot bot(s, clock);
-  bot.link().start();
-  REQUIRE(pump(bot, s, [&] { return bot.link().connected() && bot.link().motors_enabled(); }, 5000));
+  client c(ep);
+  psos::robot& bot = c.bot;
+  REQUIRE(c.pump([&] { return bot.link().connected() && bot.link().motors_enabled(); }, 5000));
   CHECK(bot.link().stats().enables >= 1);
   CHECK(std::string(bot.link().robot_subclass()) == "p3dx");
   CHECK(&bot.link().profile() == &psos::p3dx);
@@ -203,10 +202,10 @@ TEST_CASE("a P2OS model ends the connection on CLOSE, the client reopens it and 
   // with SIPs (still open); the client sends CLOSE, the robot ends the
   // connection, and the client reopens it and connects afresh.
   sim.signal(SIGSTOP);
-  (void)pump(bot, s, [] { return false; }, 1500);
+  (void)c.pump([] { return false; }, 1500);
   CHECK(bot.link().lost());
   sim.signal(SIGCONT);
-  REQUIRE(pump(bot, s, [&] { return bot.link().stats().connects >= 2 && bot.link().motors_enabled(); }, 8000));
+  REQUIRE(c.pump([&] { return bot.link().stats().connects >= 2 && bot.link().motors_enabled(); }, 8000));
   CHECK(bot.link().stats().link_losses == 1);
   CHECK(bot.link().stats().still_open >= 1);
   CHECK(bot.link().stats().reopens >= 1);
