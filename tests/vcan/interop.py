@@ -18,12 +18,11 @@ import socket
 import struct
 import subprocess
 import sys
-import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rprime_dbc  # noqa: E402
-from vcan_env import IFACE, check, raw_socket, skip_or_fail  # noqa: E402
+from vcan_env import IFACE, check, raw_socket, run_test, skip_or_fail  # noqa: E402
 
 
 def require_vcan():
@@ -267,17 +266,8 @@ def main():
     p.add_argument('--dbc', required=True, help='hal/can/rprime.dbc')
     args = p.parse_args()
     require_vcan()
-    with tempfile.TemporaryDirectory(prefix='rprime-interop-') as work:
-        try:
-            {'cansend': test_cansend, 'candump': test_candump, 'badinput': test_badinput}[args.test](args, work)
-        except AssertionError as e:
-            print(f'FAIL: {e}')
-            log = os.path.join(work, 'sim.log')
-            if os.path.exists(log):
-                print('--- rprime-sim output ---')
-                print(open(log).read())
-            return 1
-    return 0
+    test = {'cansend': test_cansend, 'candump': test_candump, 'badinput': test_badinput}[args.test]
+    return run_test(test, args, 'rprime-interop-', 'rprime-sim', 'sim.log')
 
 
 if __name__ == '__main__':

@@ -21,13 +21,12 @@ import socket
 import struct
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rprime_dbc  # noqa: E402
-from vcan_env import IFACE, check, raw_socket  # noqa: E402
+from vcan_env import IFACE, check, raw_socket, run_test  # noqa: E402
 
 FMT = '=IB3x8s'
 FAR = [3000] * 7
@@ -151,6 +150,12 @@ class Controller:
         with open(self.log.name) as f:
             return f.read()
 
+    def ctrl_c(self):
+        """Interrupts the run; checks it exits 130. Returns: its output."""
+        rc, _ = self.interrupt()
+        check(rc == 130, f'Ctrl-C exits 130 (rc {rc})')
+        return self.output()
+
     def kill(self):
         if self.proc.poll() is None:
             self.proc.kill()
@@ -165,6 +170,13 @@ def wait_driving(robot, since, timeout=8.0):
             return True
         time.sleep(0.05)
     return False
+
+
+def last_can_line(out, word):
+    """The last '[can ...' totals line of out that has `word`, printed."""
+    last = [line for line in out.splitlines() if line.startswith('[can ') and word in line][-1]
+    print(last)
+    return last
 
 
 def test_epoch(args, work):
@@ -201,17 +213,14 @@ def test_epoch(args, work):
         print(f'first motion command {delay * 1000:.0f} ms after the robot resumed')
         check(delay < 1.0, f'fresh sets drive within a second, not after 29 stale ones ({delay:.2f} s)')
         time.sleep(3.5)  # past the ghost's cycle number coming round for real
-        rc, _ = ctl.interrupt()
-        out = ctl.output()
-        check(rc == 130, f'Ctrl-C exits 130 (rc {rc})')
+        out = ctl.ctrl_c()
         check('gave up' not in out, 'the controller did not give up on a robot sending valid sets')
         # No motion ever answered the ghost's cycle before the robot really sent that cycle.
         with robot.lock:
             real_ghost_t = min((t for t, c, _ in robot.sent_cycles if c == ghost and t > t_resume), default=None)
         early = [m for m in robot.motor_since(t_resume, real_ghost_t) if m[2] and m[1] == ghost]
         check(not early, f'no motion command answered the ghost frame\'s cycle {ghost} ({len(early)})')
-        last = [line for line in out.splitlines() if line.startswith('[can ') and 'stale' in line][-1]
-        print(last)
+        last = last_can_line(out, 'stale')
         check(' stale 0,' in last, 'no valid set was dropped as stale')
     finally:
         if ctl:
@@ -258,11 +267,8 @@ def test_replay(args, work):
             answered = [m for m in robot.motor_since(t_bad) if m[2] and m[1] in bad_cycles]
             check(not answered, f'no motion command answered the {len(bad_cycles)} cycles with every sonar at {bad} mm')
             check(wait_driving(robot, time.monotonic(), 3.0), f'valid readings drive again after the {bad} mm ones')
-        rc, _ = ctl.interrupt()
-        out = ctl.output()
-        check(rc == 130, f'Ctrl-C exits 130 (rc {rc})')
-        last = [line for line in out.splitlines() if line.startswith('[can ') and 'bad value' in line][-1]
-        print(last)
+        out = ctl.ctrl_c()
+        last = last_can_line(out, 'bad value')
         bad_values = int(last.split('bad value ')[1].split(',')[0])
         check(bad_values >= 30, f'the impossible readings were counted as bad values ({bad_values})')
     finally:
@@ -321,17 +327,8 @@ def main():
     global DB
     DB = rprime_dbc.Database(args.dbc)
     raw_socket().close()
-    with tempfile.TemporaryDirectory(prefix='rprime-peer-') as work:
-        try:
-            {'epoch': test_epoch, 'replay': test_replay, 'sigint': test_sigint}[args.test](args, work)
-        except AssertionError as e:
-            print(f'FAIL: {e}')
-            log = os.path.join(work, 'rprime.log')
-            if os.path.exists(log):
-                print('--- rprime output ---')
-                print(open(log).read()[-4000:])
-            return 1
-    return 0
+    test = {'epoch': test_epoch, 'replay': test_replay, 'sigint': test_sigint}[args.test]
+    return run_test(test, args, 'rprime-peer-', 'rprime', 'rprime.log', log_tail=4000)
 
 
 if __name__ == '__main__':

@@ -1,5 +1,6 @@
 """What the vcan peers (interop.py, peer_robot.py) share: the interface,
-the skip-or-fail rule, a raw AF_CAN socket and the check that prints.
+the skip-or-fail rule, a raw AF_CAN socket, the check that prints and the
+run of one named test in a scratch folder.
 
 A test exits 77 (ctest's skip) when this kernel has no CAN or the
 interface is missing; with RPRIME_VCAN_REQUIRED=1 (the CI VM) that is a
@@ -8,6 +9,7 @@ failure instead.
 import os
 import socket
 import sys
+import tempfile
 
 IFACE = os.environ.get('RPRIME_VCAN_IFACE', 'vcan0')
 
@@ -39,3 +41,22 @@ def check(cond, what):
     if not cond:
         raise AssertionError(what)
     print(f'ok: {what}')
+
+
+def run_test(test, args, prefix, program, log_name, log_tail=None):
+    """Runs test(args, work) in a new scratch folder `work`. A failed check:
+    prints FAIL, then the program's log (work/log_name; its last log_tail
+    characters if given) and returns 1. Returns 0 when test returns."""
+    with tempfile.TemporaryDirectory(prefix=prefix) as work:
+        try:
+            test(args, work)
+        except AssertionError as e:
+            print(f'FAIL: {e}')
+            log = os.path.join(work, log_name)
+            if os.path.exists(log):
+                print(f'--- {program} output ---')
+                with open(log) as f:
+                    text = f.read()
+                print(text if log_tail is None else text[-log_tail:])
+            return 1
+    return 0
