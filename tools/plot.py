@@ -47,6 +47,20 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
+def read_rows(out_dir, name):
+    """The rows of out_dir/name; [] if there is no such file."""
+    path = os.path.join(out_dir, name)
+    return read_csv(path) if os.path.exists(path) else []
+
+
+def save(fig, out_dir, name):
+    """Writes fig to out_dir/name (110 dpi) and closes it. Returns: [name]."""
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, name), dpi=110)
+    plt.close(fig)
+    return [name]
+
+
 def mean_sd(values):
     n = len(values)
     m = sum(values) / n
@@ -87,10 +101,7 @@ def teacher_steps_of(rows):
 
 
 def plot_windows(out_dir):
-    path = os.path.join(out_dir, "windows.csv")
-    if not os.path.exists(path):
-        return []
-    rows = read_csv(path)
+    rows = read_rows(out_dir, "windows.csv")
     if not rows:
         return []
     labels = [r["condition"] for r in rows if "condition" in r]
@@ -102,24 +113,14 @@ def plot_windows(out_dir):
     teach = teacher_steps_of(rows)
     n_seeds = len({(r["arm"], r["seed"]) for r in rows}) // max(1, len({r["arm"] for r in rows}))
     written = []
-
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    band_plot(ax, per_arm_series(rows, "rho"), teach)
-    ax.set_ylabel("average reward estimate rho")
-    ax.set_title(f"rho over steps (mean +/- sd over {n_seeds} seed(s)){title_extra}")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "rho.png"), dpi=110)
-    plt.close(fig)
-    written.append("rho.png")
-
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    band_plot(ax, per_arm_series(rows, "cumulative_collisions"), teach)
-    ax.set_ylabel("cumulative collision steps")
-    ax.set_title(f"collisions over steps (mean +/- sd over {n_seeds} seed(s)){title_extra}")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "collisions.png"), dpi=110)
-    plt.close(fig)
-    written.append("collisions.png")
+    for column, ylabel, what, name in (("rho", "average reward estimate rho", "rho", "rho.png"),
+                                       ("cumulative_collisions", "cumulative collision steps", "collisions",
+                                        "collisions.png")):
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        band_plot(ax, per_arm_series(rows, column), teach)
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"{what} over steps (mean +/- sd over {n_seeds} seed(s)){title_extra}")
+        written += save(fig, out_dir, name)
     return written
 
 
@@ -151,11 +152,23 @@ def plot_eval_episodes(ax, rows):
     return len(episodes)
 
 
+def mark_collisions(ax, rows):
+    """The steps with the bump set, as red dots."""
+    bx = [float(r["x_mm"]) for r in rows if r["bump"] == "1"]
+    by = [float(r["y_mm"]) for r in rows if r["bump"] == "1"]
+    if bx:
+        ax.scatter(bx, by, s=6, color="red", zorder=3, label=f"collision steps ({len(bx)})")
+
+
+def map_axes(ax):
+    """Equal scales, axes in mm."""
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+
+
 def plot_trajectory(out_dir):
-    path = os.path.join(out_dir, "trajectory.csv")
-    if not os.path.exists(path):
-        return []
-    rows = read_csv(path)
+    rows = read_rows(out_dir, "trajectory.csv")
     if not rows:
         return []
     fig, ax = plt.subplots(figsize=(9, 6))
@@ -168,20 +181,12 @@ def plot_trajectory(out_dir):
         title = f"trajectory in '{world.get('name', '?')}'"
     if "episode" in rows[0]:
         n = plot_eval_episodes(ax, rows)
-        bx = [float(r["x_mm"]) for r in rows if r["bump"] == "1"]
-        by = [float(r["y_mm"]) for r in rows if r["bump"] == "1"]
-        if bx:
-            ax.scatter(bx, by, s=6, color="red", zorder=3, label=f"collision steps ({len(bx)})")
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (mm)")
-        ax.set_ylabel("y (mm)")
+        mark_collisions(ax, rows)
+        map_axes(ax)
         ax.set_title(f"greedy evaluation{title[len('trajectory'):]}: {n} episodes (stars: start poses), "
                      f"{len(rows)} steps", fontsize=10)
         ax.legend(loc="upper right", fontsize=7, ncol=2)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out_dir, "trajectory.png"), dpi=110)
-        plt.close(fig)
-        return ["trajectory.png"]
+        return save(fig, out_dir, "trajectory.png")
     colours = {"teacher": "tab:green", "learn": "tab:blue", "eval": "tab:orange", "run": "tab:blue"}
     phases = []
     for r in rows:
@@ -194,24 +199,16 @@ def plot_trajectory(out_dir):
         label = phase if phase not in seen else None
         seen.add(phase)
         ax.plot(xs, ys, color=colours.get(phase, "tab:gray"), linewidth=0.6, alpha=0.8, label=label)
-    bx = [float(r["x_mm"]) for r in rows if r["bump"] == "1"]
-    by = [float(r["y_mm"]) for r in rows if r["bump"] == "1"]
-    if bx:
-        ax.scatter(bx, by, s=6, color="red", zorder=3, label=f"collision steps ({len(bx)})")
+    mark_collisions(ax, rows)
     start = rows[0]
     ax.scatter([float(start["x_mm"])], [float(start["y_mm"])], marker="*", s=120, color="black", zorder=4,
                label="start")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
+    map_axes(ax)
     label = rows[0].get("arm", "")
     seed = rows[0].get("seed", "")
     ax.set_title(f"{title}: {label} seed {seed}, {len(rows)} steps")
     ax.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "trajectory.png"), dpi=110)
-    plt.close(fig)
-    return ["trajectory.png"]
+    return save(fig, out_dir, "trajectory.png")
 
 
 def plot_variants(out_dir):
@@ -246,10 +243,7 @@ def plot_variants(out_dir):
         ax.set_xlabel(metric, fontsize=8)
         ax.tick_params(axis="x", labelsize=8)
     fig.suptitle(f"{metric}, mean +/- sd (grey: baseline, green: wins by the rule)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "variants.png"), dpi=110)
-    plt.close(fig)
-    return ["variants.png"]
+    return save(fig, out_dir, "variants.png")
 
 
 def main(argv):
