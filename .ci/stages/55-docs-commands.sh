@@ -4,13 +4,18 @@
 # `<!-- docs-check: skip: REASON -->` from the repository root, against
 # the release build of stage 50 (which builds only `rprime`: the programs
 # the guide also calls are built first, so the check times commands, not
-# compiles). First a self-check that a failing block does fail it.
+# compiles). The same build compiles every benchmark (rprime_benches, not
+# run: bench/run does that on demand), CI's only build of bench/. First a
+# self-check that a failing block does fail it.
 set -euo pipefail
 tools/install-deps build
 start=$(date +%s)
 cmake --preset release >/dev/null
 cmake --build --preset release -j"$(nproc)" --target rprime rprime-sim rprime-linux
 echo "::: docs-commands: programs built in $(( $(date +%s) - start )) s"
+start=$(date +%s)
+cmake --build --preset release -j"$(nproc)" --target rprime_benches
+echo "::: docs-commands: benchmarks built in $(( $(date +%s) - start )) s"
 
 probe=$(mktemp -d /tmp/rprime-docs-probe.XXXXXX)
 trap 'rm -rf "$probe"' EXIT
