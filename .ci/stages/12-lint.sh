@@ -1,4 +1,4 @@
-# budget: 900
+# budget: 840
 # Static analysis: tools/lint runs clang-tidy (.clang-tidy and
 # the per-area files in tests/, bench/, fuzz/, targets/host/,
 # targets/cortex-m/) and cppcheck (tools/cppcheck-suppressions.txt):

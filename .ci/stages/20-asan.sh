@@ -1,4 +1,4 @@
-# budget: 600
+# budget: 840
 # CI's one sanitizer build (preset sanitize: clang 14, ASan + UBSan, -O0 -g,
 # libFuzzer's coverage instrumentation on every library): the host test
 # suite runs under it here, and stage 25-fuzz runs the fuzz targets this

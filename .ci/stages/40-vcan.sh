@@ -1,4 +1,4 @@
-# budget: 540
+# budget: 420
 # The vcan tests (ctest -L vcan: SocketCAN round trips, filters, error
 # frames, down/up, the controller against rprime-sim --can, can-utils and
 # python3-can interop, rprime-linux of stage 30's aarch64 build under
