@@ -15,6 +15,7 @@ rprime_add_library(rprime_experiment ALIAS experiment
     src/eval_report.cpp
     src/experiment.cpp
     src/interrupt_flag.cpp
+    src/learner_check.cpp
     src/metrics.cpp
     src/reflex_link.cpp
     src/report.cpp

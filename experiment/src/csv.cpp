@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 std::string format_double(double v) {
   if (std::isnan(v)) return "nan";
@@ -66,4 +66,4 @@ void csv_writer::end_row() {
   ++rows_;
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

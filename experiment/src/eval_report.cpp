@@ -6,7 +6,7 @@
 
 #include "rprime/experiment/csv.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 std::string fixed(double v, int prec) {
@@ -85,4 +85,4 @@ std::string eval_summary_json(const eval_summary& s, const std::string& table, c
   return j.dump(2) + "\n";
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

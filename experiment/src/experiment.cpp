@@ -13,11 +13,12 @@
 
 #include "rprime/experiment/csv.hpp"
 #include "rprime/experiment/interrupt_flag.hpp"
+#include "rprime/experiment/learner_check.hpp"
 #include "rprime/experiment/sim_link.hpp"
 #include "rprime/sim/loader.hpp"
 #include "rprime/sim/simulator.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 double u(std::uint64_t v) { return static_cast<double>(v); }
@@ -136,14 +137,14 @@ posix::result<void> prepare(const experiment_spec& spec, experiment_result& out,
         return posix::error{"arm '" + a.name + "': not a known variant"};
       }
       const run_spec rs = make_run_spec(spec, c, a, spec.first_seed);
-      if (const char* why = core::describe_invalid(rs.bands)) {
+      const learner_fault f = check_learner(rs.agent, rs.bands);
+      if (f.where == learner_fault::part::bands) {
         return posix::error{"bands for " + c.label() + " (half-widths " + std::to_string(rs.bands.half_width_mm[0]) +
                             "/" + std::to_string(rs.bands.half_width_mm[1]) + "/" +
-                            std::to_string(rs.bands.half_width_mm[2]) + " mm): " + why};
+                            std::to_string(rs.bands.half_width_mm[2]) + " mm): " + f.why};
       }
-      core::agent_config ac = rs.agent;
-      if (const char* why = core::describe_invalid(ac)) {
-        return posix::error{"agent configuration for " + a.name + ", " + c.label() + ": " + why};
+      if (f.where == learner_fault::part::agent) {
+        return posix::error{"agent configuration for " + a.name + ", " + c.label() + ": " + f.why};
       }
     }
     out.worlds.push_back(std::move(w).value());
@@ -281,4 +282,4 @@ std::size_t reference_arm(const std::vector<arm_def>& arms) {
   return arms.size();
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 metrics_recorder::metrics_recorder(std::uint32_t window, std::uint32_t tail)
     : window_(window == 0 ? 1 : window), tail_(tail) {}
@@ -141,4 +141,4 @@ bool eval_recorder::on_step(const step_event& e) {
   return true;
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -3,7 +3,7 @@
 #include "rprime/experiment/interrupt_flag.hpp"
 #include "rprime/sim/simulator.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 core::action ask_teacher(void* ctx, const core::observation& obs) { return static_cast<action_source*>(ctx)->next(obs); }
@@ -99,4 +99,4 @@ phase_result phase_runner::run(phase ph, std::uint64_t steps, step_sink* sink, a
   return res;
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -1,6 +1,6 @@
 #include "rprime/experiment/reflex_link.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 control::reflex_config with_actions(control::reflex_config cfg, const robot_link& inner) {
@@ -16,4 +16,4 @@ reflex_link::reflex_link(std::unique_ptr<robot_link> inner, control::reflex_conf
 
 reflex_link::~reflex_link() { inner_->close(); }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -9,7 +9,7 @@
 #include "rprime/experiment/experiment.hpp"
 #include "rprime/experiment/stats.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 double u(std::uint64_t v) { return static_cast<double>(v); }
@@ -354,4 +354,4 @@ void print_summary(std::ostream& os, const experiment_spec& spec, const experime
   if (arms.size() > 2) os << "(p-values compare the first two arms; summary.json has every pair)\n";
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

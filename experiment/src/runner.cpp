@@ -9,7 +9,7 @@
 #include "rprime/sim/rng.hpp"
 #include "rprime/sim/simulator.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 class trajectory_sink final : public step_sink {
@@ -238,4 +238,4 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
   return out;
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -5,7 +5,7 @@
 #include "rprime/sim/sim_hal.hpp"
 #include "rprime/sim/simulator.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 class sim_link final : public robot_link {
@@ -81,4 +81,4 @@ posix::result<std::unique_ptr<robot_link>> open_sim_link(const link_options& o) 
   return make_sim_link(w, r, o.seed);
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

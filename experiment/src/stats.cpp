@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <numeric>
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 constexpr std::size_t exact_limit = 50;
@@ -200,4 +200,4 @@ std::vector<double> holm_adjust(const std::vector<double>& p) {
   return adj;
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 std::uint16_t range_of(const core::observation& obs, int i) {
@@ -69,4 +69,4 @@ core::action reactive_teacher::choose(const core::observation& obs) {
   return core::action::forward;
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -2,7 +2,7 @@
 
 #include "rprime/core/turn_encoder.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 void algo_r(run_spec& r) { r.agent.algo = core::algorithm::r; }
@@ -214,4 +214,4 @@ std::string variant_names() {
   return s;
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

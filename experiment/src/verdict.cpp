@@ -6,7 +6,7 @@
 #include "rprime/experiment/experiment.hpp"
 #include "rprime/experiment/stats.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 double mean_of(const std::vector<double>& v) { return describe(v).mean; }
@@ -109,4 +109,4 @@ goal_check check_goals(const experiment_result& res, std::size_t ci, std::size_t
 }
 
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

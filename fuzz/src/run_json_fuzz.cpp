@@ -15,8 +15,8 @@
 // NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace rprime;
-  static const host::experiment_spec spec{};
-  host::run_key key;
+  static const experiment::experiment_spec spec{};
+  experiment::run_key key;
   key.condition = 0;
   key.arm = 0;
   key.seed = 1;

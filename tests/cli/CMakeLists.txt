@@ -1,7 +1,7 @@
 # Tests of the rprime host program (label `cli`).
 rprime_add_test(cli_units_test LABELS cli
   SOURCES stats_test.cpp csv_test.cpp atomic_file_test.cpp result_test.cpp teacher_test.cpp metrics_test.cpp policy_file_test.cpp
-          outputs_test.cpp verdict_test.cpp shield_plan_test.cpp
+          outputs_test.cpp verdict_test.cpp shield_plan_test.cpp learner_check_test.cpp
   LIBS rprime_host rprime::panic_host)
 
 rprime_add_test(cli_eval_report_test LABELS cli

@@ -6,9 +6,9 @@
 
 #include "rprime/experiment/csv.hpp"
 
-using rprime::host::csv_escape;
-using rprime::host::csv_writer;
-using rprime::host::format_double;
+using rprime::experiment::csv_escape;
+using rprime::experiment::csv_writer;
+using rprime::experiment::format_double;
 
 TEST_CASE("csv_escape quotes only fields that need it") {
   CHECK(csv_escape("plain") == "plain");

@@ -11,7 +11,7 @@
 #include "step_events.hpp"
 
 using rprime::core::action;
-using namespace rprime::host;
+using namespace rprime::experiment;
 
 namespace {
 

@@ -13,6 +13,7 @@
 
 using rprime::core::action;
 using namespace rprime::host;
+using namespace rprime::experiment;
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include "rprime/experiment/experiment.hpp"
 
 using namespace rprime;
-using namespace rprime::host;
+using namespace rprime::experiment;
 
 TEST_CASE("rprime-seven-interp8 collides less in the late learning window than in the early one (20 unseen seeds)") {
   experiment_spec spec;

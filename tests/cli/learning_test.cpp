@@ -16,27 +16,27 @@
 #include "rprime/sim/loader.hpp"
 
 using rprime::core::action;
-using rprime::host::controller;
+using rprime::experiment::controller;
 
 namespace {
 
 struct trained {
-  rprime::host::run_outcome outcome;
+  rprime::experiment::run_outcome outcome;
   std::unique_ptr<controller> ctrl = std::make_unique<controller>();
 };
 
 trained train(rprime::core::algorithm algo, std::uint64_t seed, double beta = 0.001) {
   static const auto world = rprime::sim::open_world("corridor");
   REQUIRE(world.ok());
-  rprime::host::run_spec spec;
+  rprime::experiment::run_spec spec;
   spec.agent.algo = algo;
   spec.agent.r.beta = rprime::core::q30::from_double(beta);
   spec.seed = seed;
   spec.eval_episodes = 0;
   trained t;
-  t.outcome = rprime::host::simulate_run(world.value(), rprime::sim::robot_config{}, spec);
+  t.outcome = rprime::experiment::simulate_run(world.value(), rprime::sim::robot_config{}, spec);
   REQUIRE(t.outcome.ok);
-  REQUIRE(rprime::host::load_image(*t.ctrl, t.outcome.image.data(), t.outcome.image.size()) == rprime::core::status::ok);
+  REQUIRE(rprime::experiment::load_image(*t.ctrl, t.outcome.image.data(), t.outcome.image.size()) == rprime::core::status::ok);
   return t;
 }
 
@@ -67,12 +67,12 @@ TEST_CASE("Q-learning learns that contact costs and backing out of it pays, over
 TEST_CASE("the teacher phase never collides and teaches forward in open space") {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     INFO("seed " << seed);
-    rprime::host::run_spec spec;
+    rprime::experiment::run_spec spec;
     spec.seed = seed;
     spec.learn_steps = 0;
     spec.eval_episodes = 0;
     static const auto world = rprime::sim::open_world("corridor");
-    const auto o = rprime::host::simulate_run(world.value(), rprime::sim::robot_config{}, spec);
+    const auto o = rprime::experiment::simulate_run(world.value(), rprime::sim::robot_config{}, spec);
     REQUIRE(o.ok);
     CHECK(o.teacher.steps == 2000);
     CHECK(o.teacher.collisions == 0);
@@ -109,7 +109,7 @@ struct obs_stream {
 };
 
 template <class Core>
-void same_as_core(Core& core_ctrl, rprime::host::encoder_kind enc, bool interpolate) {
+void same_as_core(Core& core_ctrl, rprime::experiment::encoder_kind enc, bool interpolate) {
   rprime::core::agent_config cfg;
   cfg.algo = rprime::core::algorithm::diffqprime;
   cfg.interpolate = interpolate;
@@ -142,10 +142,10 @@ rprime::core::seven_signal_controller g_seven;
 TEST_CASE("host::controller steps exactly as the core controller each configuration stands for") {
   static rprime::core::paper_controller paper;
   static rprime::core::fuzzy_paper_controller fuzzy_paper;
-  same_as_core(paper, rprime::host::encoder_kind::three, false);
-  same_as_core(fuzzy_paper, rprime::host::encoder_kind::three, true);
-  same_as_core(g_seven, rprime::host::encoder_kind::seven, false);
-  same_as_core(g_fuzzy_seven, rprime::host::encoder_kind::seven, true);
+  same_as_core(paper, rprime::experiment::encoder_kind::three, false);
+  same_as_core(fuzzy_paper, rprime::experiment::encoder_kind::three, true);
+  same_as_core(g_seven, rprime::experiment::encoder_kind::seven, false);
+  same_as_core(g_fuzzy_seven, rprime::experiment::encoder_kind::seven, true);
 }
 
 TEST_CASE("every variant runs through simulate_run and its saved table replays as saved") {
@@ -154,22 +154,22 @@ TEST_CASE("every variant runs through simulate_run and its saved table replays a
   struct variant {
     const char* name;
     rprime::core::algorithm algo;
-    rprime::host::encoder_kind enc;
+    rprime::experiment::encoder_kind enc;
     bool interpolate;
     std::uint8_t prune, phi_power;
     double rho_init;
     std::uint32_t anneal;
   } variants[] = {
-      {"diffq", rprime::core::algorithm::diffq, rprime::host::encoder_kind::three, false, 0, 1, 0, 0},
-      {"rprime interpolated phi^2 rho0 annealed", rprime::core::algorithm::rprime, rprime::host::encoder_kind::three,
+      {"diffq", rprime::core::algorithm::diffq, rprime::experiment::encoder_kind::three, false, 0, 1, 0, 0},
+      {"rprime interpolated phi^2 rho0 annealed", rprime::core::algorithm::rprime, rprime::experiment::encoder_kind::three,
        true, 0, 2, 40, 5000},
-      {"q seven interpolated top 8", rprime::core::algorithm::q, rprime::host::encoder_kind::seven, true, 8, 1, 0, 0},
-      {"diffqprime seven crisp", rprime::core::algorithm::diffqprime, rprime::host::encoder_kind::seven, false, 0, 3,
+      {"q seven interpolated top 8", rprime::core::algorithm::q, rprime::experiment::encoder_kind::seven, true, 8, 1, 0, 0},
+      {"diffqprime seven crisp", rprime::core::algorithm::diffqprime, rprime::experiment::encoder_kind::seven, false, 0, 3,
        0, 0},
   };
   for (const variant& v : variants) {
     INFO(v.name);
-    rprime::host::run_spec spec;
+    rprime::experiment::run_spec spec;
     spec.agent.algo = v.algo;
     spec.agent.interpolate = v.interpolate;
     spec.agent.prune = v.prune;
@@ -182,11 +182,11 @@ TEST_CASE("every variant runs through simulate_run and its saved table replays a
     spec.learn_steps = 1500;
     spec.eval_episodes = 2;
     spec.eval_steps = 300;
-    const rprime::host::run_outcome out = rprime::host::simulate_run(world.value(), rprime::sim::robot_config{}, spec);
+    const rprime::experiment::run_outcome out = rprime::experiment::simulate_run(world.value(), rprime::sim::robot_config{}, spec);
     REQUIRE(out.ok);
     CHECK(out.learn.steps == 1500);
     CHECK(out.saturations == 0);
-    CHECK(out.image.size() == rprime::core::image_size_for(spec.agent, rprime::host::state_count_of(v.enc)));
+    CHECK(out.image.size() == rprime::core::image_size_for(spec.agent, rprime::experiment::state_count_of(v.enc)));
 
     const std::string file = "/tmp/rprime-variant-" + std::to_string(::getpid()) + ".rpt";
     {
@@ -208,13 +208,13 @@ TEST_CASE("every variant runs through simulate_run and its saved table replays a
     // run's spec (same encoder, interpolation, pruning, streams) with the image.
     auto direct = std::make_unique<controller>(v.enc);
     rprime::core::agent_config ac = spec.agent;
-    ac.seed = rprime::host::agent_seed(spec.seed);
+    ac.seed = rprime::experiment::agent_seed(spec.seed);
     REQUIRE(direct->configure(ac) == rprime::core::status::ok);
-    REQUIRE(rprime::host::load_image(*direct, out.image.data(), out.image.size()) == rprime::core::status::ok);
-    rprime::host::eval_summary a;
-    rprime::host::eval_summary b;
-    REQUIRE(rprime::host::evaluate_greedy(world.value(), rprime::sim::robot_config{}, *back, 77, 2, 300, a).ok());
-    REQUIRE(rprime::host::evaluate_greedy(world.value(), rprime::sim::robot_config{}, *direct, 77, 2, 300, b).ok());
+    REQUIRE(rprime::experiment::load_image(*direct, out.image.data(), out.image.size()) == rprime::core::status::ok);
+    rprime::experiment::eval_summary a;
+    rprime::experiment::eval_summary b;
+    REQUIRE(rprime::experiment::evaluate_greedy(world.value(), rprime::sim::robot_config{}, *back, 77, 2, 300, a).ok());
+    REQUIRE(rprime::experiment::evaluate_greedy(world.value(), rprime::sim::robot_config{}, *direct, 77, 2, 300, b).ok());
     CHECK(a.steps == b.steps);
     CHECK(a.collisions == b.collisions);
     CHECK(a.distance_mm == b.distance_mm);

@@ -4,10 +4,10 @@
 #include "step_events.hpp"
 
 using rprime::core::action;
-using rprime::host::eval_recorder;
-using rprime::host::metrics_recorder;
-using rprime::host::phase;
-using rprime::host::step_event;
+using rprime::experiment::eval_recorder;
+using rprime::experiment::metrics_recorder;
+using rprime::experiment::phase;
+using rprime::experiment::step_event;
 
 namespace {
 
@@ -67,7 +67,7 @@ TEST_CASE("windows split at the window size and at phase changes") {
 }
 
 TEST_CASE("an evaluation episode ending when stuck ends at 50 bump steps in a row") {
-  eval_recorder r(rprime::host::eval_rules{}, true);
+  eval_recorder r(rprime::experiment::eval_rules{}, true);
   feeder f;
   int steps = 0;
   bool more = true;
@@ -81,7 +81,7 @@ TEST_CASE("an evaluation episode ending when stuck ends at 50 bump steps in a ro
 }
 
 TEST_CASE("spinning in place for 500 steps is parked, not stuck: the episode goes on") {
-  eval_recorder r(rprime::host::eval_rules{}, true);
+  eval_recorder r(rprime::experiment::eval_rules{}, true);
   feeder f;
   for (int n = 0; n < 600; ++n) {
     REQUIRE(r.on_step(f.make(phase::eval, false, action::spin_left, 0.0, 1000.0 + static_cast<double>(n % 3), 2000.0)));

@@ -6,8 +6,8 @@
 
 #include "rprime/host/outputs.hpp"
 
-using rprime::host::phase;
-using rprime::host::trajectory_point;
+using rprime::experiment::phase;
+using rprime::experiment::trajectory_point;
 
 TEST_CASE("world_json carries every shape in mm") {
   rprime::sim::world w;

@@ -9,7 +9,7 @@
 #include "rprime/core/crc32.hpp"
 #include "rprime/host/policy_file.hpp"
 
-using rprime::host::controller;
+using rprime::experiment::controller;
 using rprime::host::load_policy;
 using rprime::host::save_policy;
 

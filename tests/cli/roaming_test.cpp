@@ -26,7 +26,7 @@
 
 namespace {
 
-using namespace rprime::host;
+using namespace rprime::experiment;
 
 constexpr std::uint32_t episodes = 10;
 constexpr std::uint32_t episode_steps = 2000;

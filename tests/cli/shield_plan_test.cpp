@@ -15,9 +15,9 @@ using rprime::core::observation;
 using rprime::core::encoded_state;
 using rprime::core::fuzzy_set;
 using rprime::core::turn_memory_encoder;
-using rprime::host::controller;
-using rprime::host::encoder_kind;
-using rprime::host::shield_plan;
+using rprime::experiment::controller;
+using rprime::experiment::encoder_kind;
+using rprime::experiment::shield_plan;
 
 constexpr unsigned bit(action a) { return 1u << static_cast<unsigned>(a); }
 
@@ -66,7 +66,7 @@ int for_every_input(Check check) {
 
 TEST_CASE("shield_mask with every rule is the core shield, for every reading, turn and recovery", "[cli]") {
   const int checked = for_every_input([](const encoded_state& e, std::uint8_t turn, bool rec) {
-    CHECK(rprime::host::shield_mask(e, turn, rec, rprime::host::shield_all) == turn_memory_encoder::allowed(e, turn, rec));
+    CHECK(rprime::experiment::shield_mask(e, turn, rec, rprime::experiment::shield_all) == turn_memory_encoder::allowed(e, turn, rec));
   });
   CHECK(checked == 768);
 }
@@ -75,17 +75,17 @@ TEST_CASE("a learning step's mask is the product plan's: every rule but front, s
   const int checked = for_every_input([](const encoded_state& e, std::uint8_t turn, bool rec) {
     const std::uint8_t full = turn_memory_encoder::allowed(e, turn, rec);
     CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::learn, full) ==
-          rprime::host::shield_mask(e, turn, rec, rprime::host::shield_learning));
+          rprime::experiment::shield_mask(e, turn, rec, rprime::experiment::shield_learning));
     CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::teach, full) == full);
     CHECK(turn_memory_encoder::step_mask(rprime::core::step_kind::eval, full) == full);
   });
   CHECK(checked == 768);
   CHECK(shield_plan{}.is_default());
-  CHECK(shield_plan{}.learn == rprime::host::shield_learning);
+  CHECK(shield_plan{}.learn == rprime::experiment::shield_learning);
 }
 
 TEST_CASE("shield_mask: each rule lifts alone", "[cli]") {
-  using namespace rprime::host;
+  using namespace rprime::experiment;
   const unsigned all = bit(action::forward) | bit(action::spin_right) | bit(action::spin_left) | bit(action::backward);
   const encoded_state wall = reading(3, 0, 3, false);  // front nearest
   CHECK((shield_mask(wall, 0, false, shield_all) & bit(action::forward)) == 0);

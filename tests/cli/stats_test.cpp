@@ -2,11 +2,11 @@
 
 #include "rprime/experiment/stats.hpp"
 
-using rprime::host::describe;
-using rprime::host::holm_adjust;
-using rprime::host::mann_whitney_u;
-using rprime::host::rank_average;
-using rprime::host::wilcoxon_signed_rank;
+using rprime::experiment::describe;
+using rprime::experiment::holm_adjust;
+using rprime::experiment::mann_whitney_u;
+using rprime::experiment::rank_average;
+using rprime::experiment::wilcoxon_signed_rank;
 
 TEST_CASE("describe gives mean, sample sd, min, max and median") {
   const auto s = describe({2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0});

@@ -18,7 +18,7 @@ namespace {
 struct test_case {
   std::string test;
   std::vector<double> x, y;
-  rprime::host::test_result mine;
+  rprime::experiment::test_result mine;
 };
 
 std::vector<double> sample(std::mt19937_64& g, std::size_t n, bool integer, double shift) {
@@ -46,10 +46,10 @@ int run(int argc, char** argv) {
     for (bool integer : {false, true}) {
       for (double shift : {0.0, 0.4, 1.2}) {
         test_case w{"wilcoxon", sample(gen, n, integer, shift), sample(gen, n, integer, 0.0), {}};
-        w.mine = rprime::host::wilcoxon_signed_rank(w.x, w.y);
+        w.mine = rprime::experiment::wilcoxon_signed_rank(w.x, w.y);
         if (w.mine.note.empty()) cases.push_back(w);
         test_case m{"mwu", sample(gen, n, integer, shift), sample(gen, n + n / 3, integer, 0.0), {}};
-        m.mine = rprime::host::mann_whitney_u(m.x, m.y);
+        m.mine = rprime::experiment::mann_whitney_u(m.x, m.y);
         cases.push_back(m);
       }
     }

@@ -14,7 +14,7 @@
 #include "rprime/experiment/runner.hpp"
 #include "rprime/sim/loader.hpp"
 
-using namespace rprime::host;
+using namespace rprime::experiment;
 
 namespace {
 

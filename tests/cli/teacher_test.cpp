@@ -4,7 +4,7 @@
 
 using rprime::core::action;
 using rprime::core::observation;
-using rprime::host::reactive_teacher;
+using rprime::experiment::reactive_teacher;
 
 namespace {
 

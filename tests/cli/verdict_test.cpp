@@ -9,7 +9,7 @@
 #include "rprime/experiment/experiment.hpp"
 
 using namespace rprime;
-using namespace rprime::host;
+using namespace rprime::experiment;
 
 namespace {
 

@@ -31,9 +31,9 @@ const sim::world& corridor() {
 }
 
 // Counts the steps a sink sees and their collision steps.
-class counting_sink final : public host::step_sink {
+class counting_sink final : public experiment::step_sink {
  public:
-  bool on_step(const host::step_event& e) override {
+  bool on_step(const experiment::step_event& e) override {
     ++steps;
     collisions += e.bump_after ? 1u : 0u;
     invalid_steps += e.obs != nullptr && e.obs->valid_mask != 0x7Fu ? 1u : 0u;
@@ -45,7 +45,7 @@ class counting_sink final : public host::step_sink {
 };
 
 // The lowest table value of a saved R' run (three-signal encoder), as double.
-double min_table_value(const host::run_outcome& o) {
+double min_table_value(const experiment::run_outcome& o) {
   auto ctrl = std::make_unique<core::paper_controller>();
   REQUIRE(core::load_image(*ctrl, o.image.data(), o.image.size()) == core::status::ok);
   double lowest = 0.0;
@@ -63,18 +63,18 @@ double min_table_value(const host::run_outcome& o) {
 TEST_CASE("with 5% sonar dropouts every loop tick is stepped, learned from and counted", "[faults][sonar]") {
   sim::robot_config r;
   r.sonar.dropout = 0.05;
-  auto made = host::make_sim_link(corridor(), r, 7);
+  auto made = experiment::make_sim_link(corridor(), r, 7);
   REQUIRE(made.ok());
-  std::unique_ptr<host::robot_link> link = std::move(made).value();
-  host::controller ctrl;
+  std::unique_ptr<experiment::robot_link> link = std::move(made).value();
+  experiment::controller ctrl;
   core::agent_config ac;
-  ac.seed = host::agent_seed(7);
+  ac.seed = experiment::agent_seed(7);
   REQUIRE(ctrl.configure(ac) == core::status::ok);
-  host::phase_runner s(*link, ctrl);
+  experiment::phase_runner s(*link, ctrl);
   counting_sink sink;
   constexpr std::uint32_t steps = 3000;
-  const host::phase_result pr = s.run(host::phase::learn, steps, &sink);
-  REQUIRE(pr.reason == host::phase_end::completed);
+  const experiment::phase_result pr = s.run(experiment::phase::learn, steps, &sink);
+  REQUIRE(pr.reason == experiment::phase_end::completed);
 
   const control::loop_counters& c = s.loop_counters();
   CHECK(c.ticks == steps);  // no tick refused and retried
@@ -120,10 +120,10 @@ TEST_CASE("without state perturbations R' values collapse in a spin trap, and 1%
   constexpr int seeds = 6;
   for (arm& a : arms) {
     for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
-      host::run_spec spec;
+      experiment::run_spec spec;
       spec.seed = seed;
       spec.eval_episodes = 0;
-      const host::run_outcome o = host::simulate_run(corridor(), *a.robot, spec);
+      const experiment::run_outcome o = experiment::simulate_run(corridor(), *a.robot, spec);
       REQUIRE(o.ok);
       REQUIRE(o.learn.steps == spec.learn_steps);
       a.mean_lowest += min_table_value(o) / seeds;

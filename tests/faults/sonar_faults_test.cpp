@@ -189,11 +189,11 @@ TEST_CASE("R' still converges in the corridor with 5% sonar dropouts", "[faults]
   constexpr int seeds = 6;
   for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
     for (arm* a : {&clean, &faulty}) {
-      host::run_spec spec;
+      experiment::run_spec spec;
       spec.seed = seed;
       spec.eval_episodes = 5;
-      const host::run_outcome o =
-          host::simulate_run(corridor(), a == &faulty ? dropouts : sim::robot_config{}, spec);
+      const experiment::run_outcome o =
+          experiment::simulate_run(corridor(), a == &faulty ? dropouts : sim::robot_config{}, spec);
       REQUIRE(o.ok);
       auto ctrl = std::make_unique<core::paper_controller>();
       REQUIRE(core::load_image(*ctrl, o.image.data(), o.image.size()) == core::status::ok);

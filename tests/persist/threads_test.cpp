@@ -37,14 +37,14 @@ TEST_CASE("an interrupt from another thread stops the experiment's workers", "[p
   // flag once at its start, so a single early request could be lost).
   std::thread interrupter([&] {
     while (running.load()) {
-      rprime::host::request_interrupt();
+      rprime::experiment::request_interrupt();
       std::this_thread::yield();
     }
   });
   const auto r = run_rprime({"experiment", "--seeds", "200", "--jobs", "2", "--no-plot", "--out", d / "x"});
   running.store(false);
   interrupter.join();
-  rprime::host::clear_interrupt();
+  rprime::experiment::clear_interrupt();
   CHECK(r.code == rprime::host::exit_interrupted);
   CHECK_THAT(r.out, Contains("interrupted after"));
 }

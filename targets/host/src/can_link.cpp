@@ -21,7 +21,7 @@ std::string seconds(double s) {
   return b;
 }
 
-class can_link final : public robot_link {
+class can_link final : public experiment::robot_link {
  public:
   explicit can_link(const can_link_options& co) : co_(co) {}
   ~can_link() override { close(); }
@@ -40,7 +40,7 @@ class can_link final : public robot_link {
   posix::result<void> connect() {
     const hal::millis start = clock_.now_ms();
     const auto limit = static_cast<hal::millis>(co_.connect_timeout_s * 1000);
-    while (!link_->link_up() && !interrupted() && hal::elapsed_ms(start, clock_.now_ms()) < limit) (void)link_->receive(20);
+    while (!link_->link_up() && !experiment::interrupted() && hal::elapsed_ms(start, clock_.now_ms()) < limit) (void)link_->receive(20);
     if (link_->link_up()) {
       report("connected");
       return {};
@@ -63,7 +63,7 @@ class can_link final : public robot_link {
     for (;;) {
       // Ctrl-C, SIGTERM, SIGHUP: return at once (the caller stops the robot
       // and closes the link); the wait below is one short slice.
-      if (interrupted()) return core::status::link_down;
+      if (experiment::interrupted()) return core::status::link_down;
       const core::result<std::uint8_t> c = link_->wait_sensors(wait_slice_ms);
       periodic();
       if (c.ok()) {
@@ -130,11 +130,11 @@ class can_link final : public robot_link {
 
 }  // namespace
 
-posix::result<std::unique_ptr<robot_link>> open_can_link(const link_options& o, const can_link_options& co) {
+posix::result<std::unique_ptr<experiment::robot_link>> open_can_link(const experiment::link_options& o, const can_link_options& co) {
   auto link = std::make_unique<can_link>(co);
   if (auto opened = link->open(o.can); !opened) return opened.error();
   if (auto connected = link->connect(); !connected) return connected.error();
-  return std::unique_ptr<robot_link>(std::move(link));
+  return std::unique_ptr<experiment::robot_link>(std::move(link));
 }
 
 }  // namespace rprime::host

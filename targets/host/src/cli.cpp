@@ -40,7 +40,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     return code == 0 ? exit_ok : exit_usage;
   }
   install_interrupt_handlers();
-  clear_interrupt();
+  experiment::clear_interrupt();
   for (const cli::command& c : commands) {
     if (*c.app) return c.run(out, err);
   }

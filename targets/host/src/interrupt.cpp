@@ -6,6 +6,6 @@ namespace rprime::host {
 
 void install_interrupt_handlers() { posix::install_stop_handlers(); }
 
-int interrupted_exit_code() { return posix::signal_exit_code(interrupt_signal()); }
+int interrupted_exit_code() { return posix::signal_exit_code(experiment::interrupt_signal()); }
 
 }  // namespace rprime::host

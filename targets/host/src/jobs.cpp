@@ -26,14 +26,14 @@ T uint_of(const json& v) {
   return static_cast<T>(v.get<std::uint64_t>());
 }
 
-json counts_json(const phase_counts& c) {
+json counts_json(const experiment::phase_counts& c) {
   return {{"steps", c.steps},         {"collisions", c.collisions}, {"contacts", c.contacts},
           {"forward", c.forward},     {"explored", c.explored},     {"distance_mm", c.distance_mm},
           {"phi_sum", c.phi_sum},     {"phi_bump_sum", c.phi_bump_sum}, {"bump_states", c.bump_states},
           {"rho_end", c.rho_end}};
 }
 
-void counts_from(const json& j, phase_counts& c) {
+void counts_from(const json& j, experiment::phase_counts& c) {
   c.steps = uint_of<std::uint64_t>(j.at("steps"));
   c.collisions = uint_of<std::uint64_t>(j.at("collisions"));
   c.contacts = uint_of<std::uint64_t>(j.at("contacts"));
@@ -46,10 +46,10 @@ void counts_from(const json& j, phase_counts& c) {
   c.rho_end = j.at("rho_end").get<double>();
 }
 
-const char* phase_name(phase p) { return to_string(p); }
+const char* phase_name(experiment::phase p) { return to_string(p); }
 
-bool phase_from(const std::string& s, phase& p) {
-  for (phase q : {phase::teacher, phase::learn, phase::eval, phase::run}) {
+bool phase_from(const std::string& s, experiment::phase& p) {
+  for (experiment::phase q : {experiment::phase::teacher, experiment::phase::learn, experiment::phase::eval, experiment::phase::run}) {
     if (s == to_string(q)) {
       p = q;
       return true;
@@ -70,12 +70,12 @@ bool action_from(const std::string& s, core::action& a) {
 
 }  // namespace
 
-std::string run_file_name(const run_key& k) {
+std::string run_file_name(const experiment::run_key& k) {
   return "runs/" + std::to_string(k.condition) + "-" + std::to_string(k.arm) + "-" + std::to_string(k.seed) + ".json";
 }
 
-std::string run_json(const experiment_spec& spec, const run_key& k, const run_outcome& o) {
-  const std::vector<arm_def> arms = arm_list(spec);
+std::string run_json(const experiment::experiment_spec& spec, const experiment::run_key& k, const experiment::run_outcome& o) {
+  const std::vector<experiment::arm_def> arms = experiment::arm_list(spec);
   json j;
   j["schema"] = "rprime-run/2";
   j["condition"] = k.condition;
@@ -106,13 +106,13 @@ std::string run_json(const experiment_spec& spec, const run_key& k, const run_ou
                {"coverage_cells", o.eval.coverage_cells},
                {"longest_collision_run", o.eval.longest_collision_run}};
   json win = json::array();
-  for (const window_row& w : o.windows) {
+  for (const experiment::window_row& w : o.windows) {
     win.push_back({phase_name(w.ph), w.step_begin, w.step_end, w.collisions, w.contacts, w.forward, w.distance_mm,
                    w.rho, w.mean_phi, w.cumulative_collisions});
   }
   j["windows"] = win;
   json traj = json::array();
-  for (const trajectory_point& t : o.trajectory) {
+  for (const experiment::trajectory_point& t : o.trajectory) {
     traj.push_back({phase_name(t.ph), t.x_mm, t.y_mm, t.bump, t.theta_deg, t.range_mm, t.valid_mask, t.state, t.phi,
                     to_string(t.act), t.reward});
   }
@@ -120,8 +120,8 @@ std::string run_json(const experiment_spec& spec, const run_key& k, const run_ou
   return j.dump() + "\n";
 }
 
-posix::result<run_outcome> parse_run_json(const std::string& text, const run_key& expect) {
-  run_outcome o;
+posix::result<experiment::run_outcome> parse_run_json(const std::string& text, const experiment::run_key& expect) {
+  experiment::run_outcome o;
   try {
     const json j = json::parse(text);
     if (j.at("schema") == "rprime-run/1") {
@@ -159,7 +159,7 @@ posix::result<run_outcome> parse_run_json(const std::string& text, const run_key
     o.eval.coverage_cells = uint_of<std::uint64_t>(e.at("coverage_cells"));
     o.eval.longest_collision_run = uint_of<std::uint64_t>(e.at("longest_collision_run"));
     for (const json& w : j.at("windows")) {
-      window_row r;
+      experiment::window_row r;
       if (!w.is_array() || w.size() != 10 || !phase_from(w.at(0).get<std::string>(), r.ph)) {
         return posix::error{"malformed window row"};
       }
@@ -175,7 +175,7 @@ posix::result<run_outcome> parse_run_json(const std::string& text, const run_key
       o.windows.push_back(r);
     }
     for (const json& t : j.at("trajectory")) {
-      trajectory_point p{};
+      experiment::trajectory_point p{};
       // 4 fields (phase, x, y, bump), or 11 with the step's heading, readings, state, action and reward.
       if (!t.is_array() || (t.size() != 4 && t.size() != 11) || !phase_from(t.at(0).get<std::string>(), p.ph)) {
         return posix::error{"malformed trajectory point"};
@@ -203,10 +203,10 @@ posix::result<run_outcome> parse_run_json(const std::string& text, const run_key
   return o;
 }
 
-posix::result<void> load_runs(const std::string& dir, const experiment_spec& spec, experiment_result& plan) {
+posix::result<void> load_runs(const std::string& dir, const experiment::experiment_spec& spec, experiment::experiment_result& plan) {
   std::vector<std::string> problems;
   std::size_t bad = 0;
-  plan.outcomes.assign(plan.keys.size(), run_outcome{});
+  plan.outcomes.assign(plan.keys.size(), experiment::run_outcome{});
   for (std::size_t i = 0; i < plan.keys.size(); ++i) {
     const std::string path = dir + "/" + run_file_name(plan.keys[i]);
     std::string why;

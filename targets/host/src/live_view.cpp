@@ -18,13 +18,13 @@ const char* const class_names[4] = {"nearest", "near", "far", "farthest"};
 
 // The encoded state in words: the three encoder's left/front/right classes,
 // the seven encoder's per-disc classes, or "bump".
-void describe_state(const controller& c, std::uint16_t s, view::fixed_text<48>& out) {
+void describe_state(const experiment::controller& c, std::uint16_t s, view::fixed_text<48>& out) {
   if (s == c.bump_state()) {
     out.set("bump");
     return;
   }
   std::string text;
-  if (c.encoder() == encoder_kind::seven) {
+  if (c.encoder() == experiment::encoder_kind::seven) {
     for (int d = 6; d >= 0; --d) text += std::string(d == 6 ? "" : " ") + class_names[(s >> (2 * d)) & 3][0] + class_names[(s >> (2 * d)) & 3][1];
   } else {
     text = std::string("L=") + class_names[(s >> 4) & 3] + " F=" + class_names[(s >> 2) & 3] + " R=" + class_names[s & 3];
@@ -61,7 +61,7 @@ void step_pacer::wait(std::uint64_t n) {
   if (due > now) std::this_thread::sleep_until(due);
 }
 
-view_sink::view_sink(view::publisher* pub, const char* source, const controller& ctrl, step_pacer* pacer)
+view_sink::view_sink(view::publisher* pub, const char* source, const experiment::controller& ctrl, step_pacer* pacer)
     : pub_(pub), ctrl_(&ctrl), pacer_(pacer), t0_(std::chrono::steady_clock::now()) {
   snap_.source.set(source);
   snap_.has_agent = true;
@@ -69,7 +69,7 @@ view_sink::view_sink(view::publisher* pub, const char* source, const controller&
   for (std::size_t i = 0; i < 3; ++i) snap_.bands_mm[i] = ctrl.bands().boundary_mm[i];
 }
 
-bool view_sink::on_step(const step_event& e) {
+bool view_sink::on_step(const experiment::step_event& e) {
   if (pacer_ != nullptr) pacer_->wait(steps_);
   ++steps_;
   if (e.bump_after) {
@@ -94,7 +94,7 @@ bool view_sink::on_step(const step_event& e) {
   return true;
 }
 
-void view_sink::fill(const step_event& e) {
+void view_sink::fill(const experiment::step_event& e) {
   view::snapshot& s = snap_;
   s.phase.set(to_string(e.ph));
   s.step = steps_;
@@ -126,7 +126,7 @@ void view_sink::fill(const step_event& e) {
 }
 
 posix::result<void> live_view::start(const view_options& o, const sim::world& w, const sim::robot_config& r,
-                                     const char* source, const controller& ctrl, std::ostream& out) {
+                                     const char* source, const experiment::controller& ctrl, std::ostream& out) {
   if (o.realtime > 0.0) pacer_ = std::make_unique<step_pacer>(static_cast<double>(r.control_period_ms), o.realtime);
   if (!o.bind.empty() && o.view.empty()) {
     return posix::error{"--bind is for --view"};

@@ -32,8 +32,8 @@ std::string world_json(const sim::world& w) {
 }
 
 void write_trajectory_csv(std::ostream& out, const std::string& arm, std::uint64_t seed,
-                          const std::vector<trajectory_point>& points) {
-  csv_writer w(out);
+                          const std::vector<experiment::trajectory_point>& points) {
+  experiment::csv_writer w(out);
   w.header({"arm", "seed", "step", "phase", "x_mm", "y_mm", "bump", "theta_deg", "r0", "r1", "r2", "r3", "r4", "r5",
             "r6", "valid_mask", "state", "phi", "action", "reward"});
   std::uint64_t step = 0;

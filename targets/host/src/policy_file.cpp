@@ -14,18 +14,18 @@ std::uint16_t le16(const std::vector<std::uint8_t>& b, std::size_t off) {
 }
 
 // The encoder an image's bytes claim (the paper's when unreadable or unknown).
-encoder_kind claimed_encoder(const std::vector<std::uint8_t>& b) {
-  encoder_kind e = encoder_kind::three;
-  if (b.size() > 16) (void)encoder_of_id(b[16], e);
+experiment::encoder_kind claimed_encoder(const std::vector<std::uint8_t>& b) {
+  experiment::encoder_kind e = experiment::encoder_kind::three;
+  if (b.size() > 16) (void)experiment::encoder_of_id(b[16], e);
   return e;
 }
 
 // Why a file the core refused for encoder `want` is bad, as specifically as the bytes allow.
-std::string explain(const std::string& path, const std::vector<std::uint8_t>& b, core::status s, encoder_kind want) {
+std::string explain(const std::string& path, const std::vector<std::uint8_t>& b, core::status s, experiment::encoder_kind want) {
   const std::string where = "'" + path + "': ";
   const bool has_magic = b.size() >= 4 && le32(b, 0) == core::image_magic;
   const auto want_id = static_cast<unsigned>(want);
-  const unsigned want_states = state_count_of(want);
+  const unsigned want_states = experiment::state_count_of(want);
   switch (s) {
     case core::status::truncated:
       if (!has_magic) return where + "not an rprime policy image (too short, no RPPI header)";
@@ -67,20 +67,20 @@ std::string explain(const std::string& path, const std::vector<std::uint8_t>& b,
 // Reads `path` into `bytes` and inspects it as an image of encoder `want`
 // (or, with want_claimed, of the encoder the bytes claim; `used` says which).
 posix::result<core::image_info> read_and_inspect(const std::string& path, std::vector<std::uint8_t>& bytes,
-                                                 encoder_kind want, bool want_claimed, encoder_kind& used) {
+                                                 experiment::encoder_kind want, bool want_claimed, experiment::encoder_kind& used) {
   auto f = read_file(path, 1u << 20);
   if (!f) return f.error();
   bytes = std::move(f).value();
   used = want_claimed ? claimed_encoder(bytes) : want;
   const auto r = core::detail::inspect_image(bytes.data(), bytes.size(), static_cast<std::uint8_t>(used),
-                                             state_count_of(used));
+                                             experiment::state_count_of(used));
   if (!r.ok()) return posix::error{explain(path, bytes, r.error(), used)};
   return r.value();
 }
 
 }  // namespace
 
-posix::result<void> save_policy(const std::string& path, const controller& c, std::uint32_t generation) {
+posix::result<void> save_policy(const std::string& path, const experiment::controller& c, std::uint32_t generation) {
   std::vector<std::uint8_t> bytes(c.image_bytes());
   const auto n = core::detail::save_image(c, c.bands(), c.encoder_id(), generation, bytes.data(), bytes.size());
   if (!n.ok()) return posix::error{"'" + path + "': cannot build the policy image (" + to_string(n.error()) + ")"};
@@ -90,13 +90,13 @@ posix::result<void> save_policy(const std::string& path, const controller& c, st
 
 posix::result<core::image_info> inspect_policy(const std::string& path) {
   std::vector<std::uint8_t> bytes;
-  encoder_kind used = encoder_kind::three;
-  return read_and_inspect(path, bytes, encoder_kind::three, true, used);
+  experiment::encoder_kind used = experiment::encoder_kind::three;
+  return read_and_inspect(path, bytes, experiment::encoder_kind::three, true, used);
 }
 
-posix::result<void> load_policy(const std::string& path, controller& c, core::image_info* info) {
+posix::result<void> load_policy(const std::string& path, experiment::controller& c, core::image_info* info) {
   std::vector<std::uint8_t> bytes;
-  encoder_kind used = c.encoder();
+  experiment::encoder_kind used = c.encoder();
   const auto f = read_and_inspect(path, bytes, c.encoder(), false, used);
   if (!f) return f.error();
   const core::status s = core::detail::load_image(c, bytes.data(), bytes.size(), c.encoder_id());
@@ -105,13 +105,13 @@ posix::result<void> load_policy(const std::string& path, controller& c, core::im
   return {};
 }
 
-posix::result<std::unique_ptr<controller>> load_policy_as_saved(const std::string& path, core::image_info& info) {
+posix::result<std::unique_ptr<experiment::controller>> load_policy_as_saved(const std::string& path, core::image_info& info) {
   const auto inspected = inspect_policy(path);
   if (!inspected) return inspected.error();
   info = inspected.value();
-  encoder_kind e = encoder_kind::three;
-  (void)encoder_of_id(info.encoder_id, e);  // inspect_policy accepted the id
-  auto c = std::make_unique<controller>(e);
+  experiment::encoder_kind e = experiment::encoder_kind::three;
+  (void)experiment::encoder_of_id(info.encoder_id, e);  // inspect_policy accepted the id
+  auto c = std::make_unique<experiment::controller>(e);
   if (c->configure(info.config) != core::status::ok) {
     return posix::error{"'" + path + "': the image's configuration is invalid (" + core::describe_invalid(info.config) +
                         ")"};

@@ -41,7 +41,7 @@ std::string refusal_detail(const psos::client& c) {
   return d;
 }
 
-class psos_link final : public robot_link {
+class psos_link final : public experiment::robot_link {
  public:
   explicit psos_link(psos_link_options po) : po_(po) {}
   ~psos_link() override { close(); }
@@ -49,7 +49,7 @@ class psos_link final : public robot_link {
   psos_link& operator=(const psos_link&) = delete;
 
   // Opens the serial device or TCP endpoint `o` names.
-  posix::result<void> open(const link_options& o);
+  posix::result<void> open(const experiment::link_options& o);
 
   hal::sonar& sonar() override { return bot_->sonar(); }
   hal::motor& motor() override { return bot_->motor(); }
@@ -62,7 +62,7 @@ class psos_link final : public robot_link {
     c.start();
     const hal::millis start = clock_.now_ms();
     const auto limit = static_cast<hal::millis>(po_.connect_timeout_s * 1000);
-    while (!c.connected() && !interrupted() && c.state() != psos::link_state::refused &&
+    while (!c.connected() && !experiment::interrupted() && c.state() != psos::link_state::refused &&
            hal::elapsed_ms(start, clock_.now_ms()) < limit) {
       if (tcp_ != nullptr && tcp_->refused() && tcp_->connects() == 0) {
         return posix::error{"--tcp " + tcp_text_ + ": connection refused (nothing listens on " + where_.substr(4) +
@@ -92,7 +92,7 @@ class psos_link final : public robot_link {
     for (;;) {
       // Ctrl-C, SIGTERM, SIGHUP: return within one pump (the caller stops
       // the robot and closes the link).
-      if (interrupted()) return core::status::link_down;
+      if (experiment::interrupted()) return core::status::link_down;
       if (bot_->link().state() == psos::link_state::idle) return core::status::link_down;
       if (pump(5) && bot_->link_up()) return motors_check();
       const hal::millis waited = hal::elapsed_ms(start, clock_.now_ms());
@@ -205,7 +205,7 @@ class psos_link final : public robot_link {
   std::uint32_t last_sips_ = 0;
 };
 
-posix::result<void> psos_link::open(const link_options& o) {
+posix::result<void> psos_link::open(const experiment::link_options& o) {
   if (!o.serial.empty()) {
     if (!posix::baud_supported(o.baud)) {
       return posix::error{"--baud " + std::to_string(o.baud) + ": not a supported serial rate (a Pioneer 1 uses 9600)"};
@@ -247,11 +247,11 @@ posix::result<void> psos_link::open(const link_options& o) {
 
 }  // namespace
 
-posix::result<std::unique_ptr<robot_link>> open_psos_link(const link_options& o, const psos_link_options& po) {
+posix::result<std::unique_ptr<experiment::robot_link>> open_psos_link(const experiment::link_options& o, const psos_link_options& po) {
   auto link = std::make_unique<psos_link>(po);
   if (auto opened = link->open(o); !opened) return opened.error();
   if (auto connected = link->connect(); !connected) return connected.error();
-  return std::unique_ptr<robot_link>(std::move(link));
+  return std::unique_ptr<experiment::robot_link>(std::move(link));
 }
 
 }  // namespace rprime::host

@@ -38,7 +38,7 @@ int run_replay(const replay_options& o, std::ostream& out, std::ostream& err) {
   out << "rprime view: replaying " << o.dir << " at " << srv.url() << " (Ctrl-C to stop)" << std::endl;
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                             std::chrono::duration<double>(o.duration_s));
-  while (!interrupted() && (o.duration_s <= 0.0 || std::chrono::steady_clock::now() < until)) {
+  while (!experiment::interrupted() && (o.duration_s <= 0.0 || std::chrono::steady_clock::now() < until)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   srv.stop();

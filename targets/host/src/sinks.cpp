@@ -13,15 +13,15 @@ csv_log_sink::csv_log_sink(const std::string& path) : path_(path) {
     error_ = "--log: cannot open '" + path + "' for writing";
     return;
   }
-  csv_ = std::make_unique<csv_writer>(file_);
+  csv_ = std::make_unique<experiment::csv_writer>(file_);
   csv_->header({"step", "phase", "r0", "r1", "r2", "r3", "r4", "r5", "r6", "valid_mask", "bump_in", "state", "phi",
                 "action", "explored", "reward", "weighted_reward", "rho", "bump_after", "x_mm", "y_mm", "theta_deg"});
   ok_ = true;
 }
 
-bool csv_log_sink::on_step(const step_event& e) {
+bool csv_log_sink::on_step(const experiment::step_event& e) {
   if (!ok_) return true;
-  csv_writer& w = *csv_;
+  experiment::csv_writer& w = *csv_;
   w.field(e.step).field(to_string(e.ph));
   for (int i = 0; i < core::sonar_count; ++i) w.field(static_cast<unsigned>(e.obs->range_mm[i]));
   w.field(static_cast<unsigned>(e.obs->valid_mask)).field(e.obs->bump);
@@ -48,7 +48,7 @@ bool csv_log_sink::close() {
   return true;
 }
 
-bool checkpoint_sink::on_step(const step_event&) {
+bool checkpoint_sink::on_step(const experiment::step_event&) {
   if (every_ == 0 || ++count_ % every_ != 0) return true;
   const auto s = save_policy(path_, *ctrl_, ++generation_);
   if (!s) error_ = s.error().message;

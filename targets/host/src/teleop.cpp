@@ -24,9 +24,9 @@ char poll_keys(int timeout_ms) {
 
 // The person at the keyboard as the teacher. Paces the session in real
 // time: each next() waits out the rest of the control period.
-class keyboard_teacher final : public action_source {
+class keyboard_teacher final : public experiment::action_source {
  public:
-  keyboard_teacher(robot_link& link, std::chrono::milliseconds period) : link_(&link), period_(period) {}
+  keyboard_teacher(experiment::robot_link& link, std::chrono::milliseconds period) : link_(&link), period_(period) {}
 
   core::action next(const core::observation& obs) override {
     const auto deadline = last_ + period_;
@@ -37,7 +37,7 @@ class keyboard_teacher final : public action_source {
                                                       deadline - now).count());
       const char k = poll_keys(wait > 0 ? wait : 0);
       apply(k);
-      if (quit_ || interrupted()) break;
+      if (quit_ || experiment::interrupted()) break;
       if (paused_) {
         (void)link_->motor().stop();
         continue;
@@ -48,7 +48,7 @@ class keyboard_teacher final : public action_source {
     draw(obs);
     return current_;
   }
-  [[nodiscard]] bool finished() const override { return quit_ || interrupted(); }
+  [[nodiscard]] bool finished() const override { return quit_ || experiment::interrupted(); }
 
  private:
   void apply(char k) {
@@ -77,7 +77,7 @@ class keyboard_teacher final : public action_source {
     std::fflush(stderr);
   }
 
-  robot_link* link_;
+  experiment::robot_link* link_;
   std::chrono::milliseconds period_;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
   core::action current_ = core::action::forward;
@@ -122,7 +122,7 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
     err << "rprime: error: teleop reads the keyboard: run it in a terminal (stdin is not a tty)\n";
     return exit_usage;
   }
-  auto ctrl = std::make_unique<controller>(o.encoder);
+  auto ctrl = std::make_unique<experiment::controller>(o.encoder);
   if (ctrl->configure(o.agent) != core::status::ok || ctrl->configure_bands(o.bands) != core::status::ok) {
     err << "rprime: error: configuration refused by the controller\n";
     return exit_usage;
@@ -139,13 +139,13 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
     err << "rprime: error: " << opened.error().message << "\n";
     return exit_usage;
   }
-  const std::unique_ptr<robot_link> link = std::move(opened).value();
+  const std::unique_ptr<experiment::robot_link> link = std::move(opened).value();
   out << "rprime teleop: " << link->describe() << "\n"
       << "  w/up forward, a/left spin left, d/right spin right, s/down backward, space pause, q quit\n"
       << "  paused: press a drive key to start\n";
   out.flush();
-  metrics_recorder metrics;
-  phase_result r;
+  experiment::metrics_recorder metrics;
+  experiment::phase_result r;
   {
     posix::raw_keyboard term;
     if (!term.ok()) {
@@ -153,14 +153,14 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
       return exit_failure;
     }
     keyboard_teacher kb(*link, std::chrono::milliseconds(100));
-    phase_runner s(*link, *ctrl);
-    r = s.run(phase::teacher, o.steps, &metrics, &kb);
+    experiment::phase_runner s(*link, *ctrl);
+    r = s.run(experiment::phase::teacher, o.steps, &metrics, &kb);
     s.stop_robot();
     link->close();
     std::fprintf(stderr, "\n");
   }
   metrics.finish();
-  const phase_counts& t = metrics.totals(phase::teacher);
+  const experiment::phase_counts& t = metrics.totals(experiment::phase::teacher);
   out << "  " << t.steps << " teacher steps, " << t.collisions << " collision steps (" << t.contacts
       << " contacts)\n";
   const auto fs = save_policy(o.save, *ctrl);
@@ -169,11 +169,11 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
     return exit_failure;
   }
   out << "  saved table: " << o.save << " (continue with: rprime train --resume " << o.save << ")\n";
-  if (r.reason == phase_end::link_down) {
+  if (r.reason == experiment::phase_end::link_down) {
     err << "rprime: stopped: " << r.message << "\n";
     return exit_failure;
   }
-  return interrupted() ? interrupted_exit_code() : exit_ok;
+  return experiment::interrupted() ? interrupted_exit_code() : exit_ok;
 }
 
 }  // namespace rprime::host

@@ -24,7 +24,7 @@
 #include "rprime/core/table_encoder.hpp"
 #include "rprime/core/turn_encoder.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // The state encoder of a host controller; values are the core encoder ids
 // stored in policy images.
@@ -316,4 +316,4 @@ inline core::action controller::run_planned(core::step_kind kind, const core::ob
   return a;
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // Shortest text that parses back to exactly `v` ("nan"/"inf"/"-inf" for
 // non-finite values).
@@ -51,4 +51,4 @@ class csv_writer {
   std::size_t rows_ = 0;
 };
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

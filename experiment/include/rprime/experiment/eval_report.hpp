@@ -9,7 +9,7 @@
 
 #include "rprime/experiment/runner.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // The report's lines after the header. `ground_truth`: the evaluation ran in
 // the simulator (distance, coverage and parked are measured); on a robot
@@ -24,4 +24,4 @@ void write_eval_trajectory_csv(std::ostream& out, const std::vector<eval_point>&
 std::string eval_summary_json(const eval_summary& s, const std::string& table, const std::string& world,
                               std::uint64_t seed, std::uint32_t steps_per_episode, bool full_length);
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -21,7 +21,7 @@
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // Everything but the algorithm that a sweep varies.
 struct condition {
@@ -196,4 +196,4 @@ struct goal_check {
 goal_check check_goals(const experiment_result& res, std::size_t condition, std::size_t arm, std::size_t reference,
                        const goal_rule& rule);
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -6,7 +6,7 @@
 // between the experiment's workers.
 #pragma once
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // true once a stop was requested (a signal arrived, or request_interrupt()).
 bool interrupted();
@@ -23,4 +23,4 @@ int record_interrupt(int sig);
 void clear_interrupt();
 void request_interrupt();  // as if SIGINT arrived
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

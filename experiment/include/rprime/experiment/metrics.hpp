@@ -15,7 +15,7 @@
 
 #include "rprime/experiment/phase_runner.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // Totals of one phase of a session.
 struct phase_counts {
@@ -170,4 +170,4 @@ class eval_recorder final : public step_sink {
   std::uint64_t truth_steps_ = 0;
 };
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

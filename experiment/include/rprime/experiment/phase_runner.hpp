@@ -16,7 +16,7 @@
 #include "rprime/experiment/robot_link.hpp"
 #include "rprime/experiment/teacher.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // The kind of steps a phase runs.
 enum class phase : std::uint8_t { teacher, learn, eval, run };
@@ -92,4 +92,4 @@ class phase_runner {
   std::uint64_t step_ = 0;
 };
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

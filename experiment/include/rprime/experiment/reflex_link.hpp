@@ -7,7 +7,7 @@
 #include "rprime/control/safety_reflex.hpp"
 #include "rprime/experiment/robot_link.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // Wraps `inner` (not nullptr). The reflex substitutes inner's actions()
 // (cfg.actions is replaced by them). Its counters: reflex().
@@ -39,4 +39,4 @@ class reflex_link final : public robot_link {
   control::safety_reflex reflex_;
 };
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

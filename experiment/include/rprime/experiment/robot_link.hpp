@@ -22,7 +22,7 @@ namespace rprime::sim {
 class simulator;
 }
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // Which robot to open. Exactly one backend: `world` (default "corridor")
 // unless serial, tcp or can is set.
@@ -74,4 +74,4 @@ class robot_link {
   [[nodiscard]] virtual sim::simulator* simulator() { return nullptr; }
 };
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -26,7 +26,7 @@
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // The agent's seed for run seed `seed` (a splitmix64 mix).
 std::uint32_t agent_seed(std::uint64_t seed);
@@ -183,4 +183,4 @@ posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config
                                     std::uint64_t seed, std::uint32_t episodes, std::uint32_t steps, eval_summary& out,
                                     const control::reflex_config* reflex = nullptr, bool full_length = true);
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

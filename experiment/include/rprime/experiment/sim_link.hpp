@@ -10,7 +10,7 @@
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // Loads o.world (name or path) and o.robot, applies o.noise_fraction, and
 // builds a simulator seeded with o.seed; or says why it cannot.
@@ -25,4 +25,4 @@ posix::result<std::unique_ptr<robot_link>> make_sim_link(const sim::world& w, co
 // applied to the robot's sonar layer), or says why it cannot.
 posix::result<void> load_sim_setup(const link_options& o, sim::world& w, sim::robot_config& r);
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // Descriptive statistics of a sample.
 struct summary_stats {
@@ -68,4 +68,4 @@ std::vector<double> holm_adjust(const std::vector<double>& p);
 // Upper tail of the standard normal, P(Z >= z).
 double normal_sf(double z);
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -21,7 +21,7 @@
 
 #include "rprime/core/action.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // Something that picks the teacher's action (the scripted avoider, or a
 // person at the keyboard).
@@ -73,4 +73,4 @@ class reactive_teacher final : public action_source {
   std::uint16_t escaping_ = 0;    // relaxed-threshold steps still to go
 };
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

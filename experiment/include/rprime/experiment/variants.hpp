@@ -16,7 +16,7 @@
 
 #include "rprime/experiment/runner.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // What an arm is to the win rule (experiment.hpp, win_rule).
 enum class arm_role : std::uint8_t {
@@ -63,4 +63,4 @@ posix::result<void> parse_arm(std::string_view name, arm_def& out);
 // The names of every registered variant, comma-separated (for messages).
 std::string variant_names();
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "rprime/experiment/csv.hpp"
+#include "rprime/experiment/learner_check.hpp"
 #include "rprime/experiment/sim_link.hpp"
 #include "rprime/host/cli.hpp"
 #include "rprime/host/interrupt.hpp"
@@ -36,9 +37,9 @@ core::algorithm parse_algo(const std::string& s) {
   const core::algorithm_info* i = core::find_algorithm(s.c_str());
   return i != nullptr ? i->algo : core::algorithm::rprime;
 }
-encoder_kind encoder_of(const agent_opts& a) {
-  encoder_kind e = encoder_kind::three;
-  (void)parse_encoder(a.encoder, e);  // CLI11 checked the name
+experiment::encoder_kind encoder_of(const agent_opts& a) {
+  experiment::encoder_kind e = experiment::encoder_kind::three;
+  (void)experiment::parse_encoder(a.encoder, e);  // CLI11 checked the name
   return e;
 }
 core::phi_source parse_phi(const std::string& s) {
@@ -50,11 +51,11 @@ std::string no_minus_sign(const std::string& text) {
   return {};
 }
 
-void add_seed_option(CLI::App* app, link_options& o, const std::string& help) {
+void add_seed_option(CLI::App* app, experiment::link_options& o, const std::string& help) {
   app->add_option("--seed", o.seed, help)->capture_default_str()->check(no_minus_sign);
 }
 
-void add_link_options(CLI::App* app, link_options& o) {
+void add_link_options(CLI::App* app, experiment::link_options& o) {
   app->add_option("--world", o.world,
                   "simulated world: a shipped world's name (corridor, ...) or a .toml / ARIA .map file")
       ->capture_default_str();
@@ -130,11 +131,11 @@ void add_agent_options(CLI::App* app, agent_opts& a, bool with_algo_and_beta) {
 
 posix::result<void> build_agent(const agent_opts& a, core::agent_config& ac, core::band_config& bc) {
   auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
-  if (!in(a.alpha, 1e-9, 1.0)) return posix::error{"--alpha " + format_double(a.alpha) + ": must be in (0, 1]"};
-  if (!in(a.beta, 1e-9, 1.0)) return posix::error{"--beta " + format_double(a.beta) + ": must be in (0, 1]"};
-  if (!in(a.epsilon, 0.0, 1.0)) return posix::error{"--epsilon " + format_double(a.epsilon) + ": must be in [0, 1]"};
-  if (!in(a.gamma, 0.0, 0.95)) return posix::error{"--gamma " + format_double(a.gamma) + ": must be in [0, 0.95]"};
-  if (!in(a.eta, 1e-9, 1.0)) return posix::error{"--eta " + format_double(a.eta) + ": must be in (0, 1]"};
+  if (!in(a.alpha, 1e-9, 1.0)) return posix::error{"--alpha " + experiment::format_double(a.alpha) + ": must be in (0, 1]"};
+  if (!in(a.beta, 1e-9, 1.0)) return posix::error{"--beta " + experiment::format_double(a.beta) + ": must be in (0, 1]"};
+  if (!in(a.epsilon, 0.0, 1.0)) return posix::error{"--epsilon " + experiment::format_double(a.epsilon) + ": must be in [0, 1]"};
+  if (!in(a.gamma, 0.0, 0.95)) return posix::error{"--gamma " + experiment::format_double(a.gamma) + ": must be in [0, 0.95]"};
+  if (!in(a.eta, 1e-9, 1.0)) return posix::error{"--eta " + experiment::format_double(a.eta) + ": must be in (0, 1]"};
   if (a.phi_power < 1 || a.phi_power > 4) return posix::error{"--phi-power must be 1..4"};
   if (!in(a.rho_init, -1000.0, 1000.0)) return posix::error{"--rho-init must be within [-1000, 1000]"};
   if (a.prune < 0 || a.prune > 128) return posix::error{"--prune must be 0..128"};
@@ -154,7 +155,7 @@ posix::result<void> build_agent(const agent_opts& a, core::agent_config& ac, cor
   ac.q.gamma = core::q30::from_double(a.gamma);
   for (double r : a.rewards) {
     if (!in(r, -core::max_abs_reward, core::max_abs_reward)) {
-      return posix::error{"--rewards: " + format_double(r) + " is outside +/-" + std::to_string(core::max_abs_reward)};
+      return posix::error{"--rewards: " + experiment::format_double(r) + " is outside +/-" + std::to_string(core::max_abs_reward)};
     }
   }
   ac.rewards.forward = core::q16::from_double(a.rewards[0]);
@@ -162,7 +163,6 @@ posix::result<void> build_agent(const agent_opts& a, core::agent_config& ac, cor
   ac.rewards.spin_left = core::q16::from_double(a.rewards[2]);
   ac.rewards.backward = core::q16::from_double(a.rewards[3]);
   ac.rewards.bump = core::q16::from_double(a.rewards[4]);
-  if (const char* why = core::describe_invalid(ac)) return posix::error{std::string("agent configuration: ") + why};
   for (int i = 0; i < 3; ++i) {
     const double hw = std::round(a.half_widths[static_cast<std::size_t>(i)] * a.band_scale);
     if (!fits_u16(a.boundaries[static_cast<std::size_t>(i)])) {
@@ -177,12 +177,14 @@ posix::result<void> build_agent(const agent_opts& a, core::agent_config& ac, cor
     bc.boundary_mm[i] = static_cast<std::uint16_t>(a.boundaries[static_cast<std::size_t>(i)]);
     bc.half_width_mm[i] = static_cast<std::uint16_t>(hw);
   }
-  if (const char* why = core::describe_invalid(bc)) {
+  const experiment::learner_fault f = experiment::check_learner(ac, bc);
+  if (f.where == experiment::learner_fault::part::agent) return posix::error{std::string("agent configuration: ") + f.why};
+  if (f.where == experiment::learner_fault::part::bands) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "fuzzy bands (boundaries %u/%u/%u mm, half-widths %u/%u/%u mm): ",
                   bc.boundary_mm[0], bc.boundary_mm[1], bc.boundary_mm[2], bc.half_width_mm[0], bc.half_width_mm[1],
                   bc.half_width_mm[2]);
-    return posix::error{std::string(buf) + why};
+    return posix::error{std::string(buf) + f.why};
   }
   return {};
 }
@@ -208,7 +210,7 @@ std::string hex32(std::uint32_t v) {
   return buf;
 }
 
-int interrupted_exit(std::ostream& out, std::ostream& err, const controller& c, const std::string& path,
+int interrupted_exit(std::ostream& out, std::ostream& err, const experiment::controller& c, const std::string& path,
                      std::uint64_t steps, std::uint32_t generation) {
   out << "interrupted after " << steps << " steps; robot stopped\n";
   if (path.empty()) return interrupted_exit_code();
@@ -228,14 +230,14 @@ posix::result<std::unique_ptr<csv_log_sink>> open_log(const std::string& path) {
   return log;
 }
 
-void print_phase(std::ostream& out, const char* name, const phase_counts& p, bool truth) {
+void print_phase(std::ostream& out, const char* name, const experiment::phase_counts& p, bool truth) {
   out << "  " << name << ": " << p.steps << " steps, " << p.collisions << " collision steps (" << p.contacts
       << " contacts)";
   if (truth) out << ", " << fixed(p.distance_mm / 1000.0, 1) << " m";
   out << ", forward " << fixed(100.0 * p.forward_fraction(), 1) << "%\n";
 }
 
-posix::result<void> start_view(const view_options& v, robot_link& link, const char* source, const controller& c,
+posix::result<void> start_view(const view_options& v, experiment::robot_link& link, const char* source, const experiment::controller& c,
                                live_view& watch, std::ostream& out) {
   if (v.view.empty() && v.realtime <= 0.0 && v.bind.empty()) return {};
   const sim::simulator* sim = link.simulator();

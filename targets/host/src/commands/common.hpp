@@ -69,16 +69,16 @@ std::string algo_list();
 // pre: s is one of algo_names() (CLI11 or the caller checked it).
 core::algorithm parse_algo(const std::string& s);
 // The encoder --encoder names (CLI11 checked the name).
-encoder_kind encoder_of(const agent_opts& a);
+experiment::encoder_kind encoder_of(const agent_opts& a);
 // "acted" or "reached" (CLI11 checked it).
 core::phi_source parse_phi(const std::string& s);
 // A CLI11 check for an unsigned option: CLI11 would wrap "-1" to 2^64 - 1.
 std::string no_minus_sign(const std::string& text);
 
 // --world, --robot, --serial, --tcp, --can, ... into `o`.
-void add_link_options(CLI::App* app, link_options& o);
+void add_link_options(CLI::App* app, experiment::link_options& o);
 // --seed into `o.seed` (default shown, no minus sign), described by `help`.
-void add_seed_option(CLI::App* app, link_options& o, const std::string& help);
+void add_seed_option(CLI::App* app, experiment::link_options& o, const std::string& help);
 // The learner options into `a`; without with_algo_and_beta only the ones an
 // experiment shares across its arms (alpha, epsilon, gamma, bands, rewards).
 void add_agent_options(CLI::App* app, agent_opts& a, bool with_algo_and_beta = true);
@@ -97,17 +97,17 @@ std::string hex32(std::uint32_t v);
 
 // After an interrupted run: reports it, saves a checkpoint of `c` to `path`
 // (none for ""), returns interrupted_exit_code().
-int interrupted_exit(std::ostream& out, std::ostream& err, const controller& c, const std::string& path,
+int interrupted_exit(std::ostream& out, std::ostream& err, const experiment::controller& c, const std::string& path,
                      std::uint64_t steps, std::uint32_t generation = 0);
 // --log: the per-step CSV sink for `path`, or none (nullptr) for an empty
 // path. Fails with the reason when the file cannot be opened.
 posix::result<std::unique_ptr<csv_log_sink>> open_log(const std::string& path);
 // One phase's totals, as run and train print them.
-void print_phase(std::ostream& out, const char* name, const phase_counts& p, bool truth);
+void print_phase(std::ostream& out, const char* name, const experiment::phase_counts& p, bool truth);
 // --view/--realtime on `link` (the in-process simulator only): starts
 // `watch` for the link's simulator. Success without either flag. Fails on
 // a robot link or when the view cannot start.
-posix::result<void> start_view(const view_options& v, robot_link& link, const char* source, const controller& c,
+posix::result<void> start_view(const view_options& v, experiment::robot_link& link, const char* source, const experiment::controller& c,
                                live_view& watch, std::ostream& out);
 
 }  // namespace rprime::host::cli

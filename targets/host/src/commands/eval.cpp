@@ -20,7 +20,7 @@ namespace rprime::host::cli {
 namespace {
 
 struct eval_opts {
-  link_options link;
+  experiment::link_options link;
   std::string table;
   std::uint32_t episodes = 10;
   std::uint32_t steps = 2000;
@@ -34,11 +34,11 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   const auto s = inspect_policy(o.table);
   if (!s) return usage(err, s.error().message);
   const core::image_info& info = s.value();
-  encoder_kind enc = encoder_kind::three;
-  (void)encoder_of_id(info.encoder_id, enc);  // inspect_policy accepted it
-  auto ctrl = std::make_unique<controller>(enc);  // the image's encoder and (below) whole configuration
+  experiment::encoder_kind enc = experiment::encoder_kind::three;
+  (void)experiment::encoder_of_id(info.encoder_id, enc);  // inspect_policy accepted it
+  auto ctrl = std::make_unique<experiment::controller>(enc);  // the image's encoder and (below) whole configuration
   core::agent_config ac = info.config;
-  ac.seed = agent_seed(o.link.seed);
+  ac.seed = experiment::agent_seed(o.link.seed);
   if (ctrl->configure(ac) != core::status::ok || ctrl->configure_bands(info.bands) != core::status::ok) {
     return usage(err, "'" + o.table + "': its saved configuration is invalid");
   }
@@ -49,20 +49,20 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   if (!core::is_q_learning(info.config.algo)) out << ", rho " << fixed(info.rho.to_double(), 3);  // Q has no rho
   out << ")\n";
 
-  eval_summary sum;
+  experiment::eval_summary sum;
   const bool real = !o.link.serial.empty() || !o.link.tcp.empty() || !o.link.can.empty();
   if (real && !o.out.empty()) return usage(err, "--out: the trajectory needs the simulator's ground truth (not a robot link)");
-  std::vector<eval_point> points;
+  std::vector<experiment::eval_point> points;
   sim::world w;
   if (!real) {
     sim::robot_config rc;
-    if (const auto loaded = load_sim_setup(o.link, w, rc); !loaded) return usage(err, loaded.error().message);
+    if (const auto loaded = experiment::load_sim_setup(o.link, w, rc); !loaded) return usage(err, loaded.error().message);
     if (!o.out.empty()) {
       if (const auto d = make_dir(o.out); !d) return usage(err, "--out: " + d.error().message);
     }
     out << "  world '" << w.name << "', " << o.episodes << " start poses x " << o.steps << " steps, seed "
         << o.link.seed << (o.end_when_stuck ? ", episodes end when stuck" : ", full length") << "\n";
-    eval_options eo;
+    experiment::eval_options eo;
     eo.episodes = o.episodes;
     eo.steps = o.steps;
     eo.end_when_stuck = o.end_when_stuck;
@@ -72,38 +72,38 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
       return usage(err, viewing.error().message);
     }
     eo.watch = watch.sink();
-    if (const auto evaluated = evaluate_greedy(w, rc, *ctrl, eval_seed(o.link.seed), eo, sum); !evaluated) {
+    if (const auto evaluated = experiment::evaluate_greedy(w, rc, *ctrl, experiment::eval_seed(o.link.seed), eo, sum); !evaluated) {
       return failure(err, evaluated.error().message);
     }
   } else {
     auto opened = open_robot_link(o.link);
     if (!opened) return usage(err, opened.error().message);
-    const std::unique_ptr<robot_link> link = std::move(opened).value();
+    const std::unique_ptr<experiment::robot_link> link = std::move(opened).value();
     live_view watch;
     if (const auto viewing = start_view(o.view, *link, "eval", *ctrl, watch, out); !viewing) {
       return usage(err, viewing.error().message);
     }
-    phase_runner ss(*link, *ctrl);
-    eval_recorder rec(eval_rules{}, o.end_when_stuck);
-    const phase_result r = ss.run(phase::eval, o.steps, &rec);
+    experiment::phase_runner ss(*link, *ctrl);
+    experiment::eval_recorder rec(experiment::eval_rules{}, o.end_when_stuck);
+    const experiment::phase_result r = ss.run(experiment::phase::eval, o.steps, &rec);
     ss.stop_robot();
     link->close();
     sum.add(rec.episode());
-    if (r.reason == phase_end::link_down) return failure(err, "stopped: " + r.message);
+    if (r.reason == experiment::phase_end::link_down) return failure(err, "stopped: " + r.message);
   }
-  if (interrupted()) {
+  if (experiment::interrupted()) {
     out << "interrupted; robot stopped\n";
     return interrupted_exit_code();
   }
-  print_eval_report(out, sum, !real);
+  experiment::print_eval_report(out, sum, !real);
   if (o.out.empty()) return exit_ok;
   std::ostringstream traj;
-  write_eval_trajectory_csv(traj, points);
+  experiment::write_eval_trajectory_csv(traj, points);
   // Every text first, then the files (write_outputs).
   std::vector<output_file> files;
   files.push_back({"trajectory.csv", traj.str()});
   files.push_back({"world.json", world_json(w)});
-  files.push_back({"summary.json", eval_summary_json(sum, o.table, w.name, o.link.seed, o.steps, !o.end_when_stuck)});
+  files.push_back({"summary.json", experiment::eval_summary_json(sum, o.table, w.name, o.link.seed, o.steps, !o.end_when_stuck)});
   std::vector<std::string> errors;
   for (const auto& f : write_outputs(o.out, files, errors)) out << "  wrote: " << f << "\n";
   for (const auto& m : errors) err << "rprime: " << m << "\n";

@@ -56,7 +56,7 @@ struct experiment_opts {
 
 // The sweep's arguments, canonical and complete: parsing them again gives
 // the same experiment_spec (doubles printed to round-trip exactly).
-std::vector<std::string> canonical_args(const experiment_opts& o, const experiment_spec& spec) {
+std::vector<std::string> canonical_args(const experiment_opts& o, const experiment::experiment_spec& spec) {
   auto d = [](double v) {
     char buf[40];
     std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -80,7 +80,7 @@ std::vector<std::string> canonical_args(const experiment_opts& o, const experime
     return join(t);
   };
   std::vector<std::string> arms;
-  for (const arm_def& a : arm_list(spec)) arms.push_back(a.name);
+  for (const experiment::arm_def& a : experiment::arm_list(spec)) arms.push_back(a.name);
   std::vector<std::string> a{"--sweep",
                              "--seeds", std::to_string(o.seeds),
                              "--first-seed", std::to_string(o.first_seed),
@@ -116,20 +116,20 @@ std::string self_program() {
 }
 
 // Writes the sweep's outputs (CSVs, summary, trajectory, world, table, plots) into o.out.
-int write_experiment_outputs(const experiment_opts& o, const experiment_spec& spec, const experiment_result& res,
+int write_experiment_outputs(const experiment_opts& o, const experiment::experiment_spec& spec, const experiment::experiment_result& res,
                              std::size_t runs, std::ostream& out, std::ostream& err) {
   std::ostringstream runs_csv, windows_csv;
-  write_runs_csv(runs_csv, spec, res);
-  write_windows_csv(windows_csv, spec, res);
+  experiment::write_runs_csv(runs_csv, spec, res);
+  experiment::write_windows_csv(windows_csv, spec, res);
   // Every text first, then the files (write_outputs).
   std::vector<output_file> files;
   files.push_back({"runs.csv", runs_csv.str()});
   files.push_back({"windows.csv", windows_csv.str()});
-  files.push_back({"summary.json", summary_json(spec, res)});
-  const std::size_t traj_index = trajectory_run(spec);
+  files.push_back({"summary.json", experiment::summary_json(spec, res)});
+  const std::size_t traj_index = experiment::trajectory_run(spec);
   if (traj_index < res.outcomes.size()) {
     std::ostringstream t;
-    write_trajectory_csv(t, arm_list(spec)[res.keys[traj_index].arm].name, res.keys[traj_index].seed,
+    write_trajectory_csv(t, experiment::arm_list(spec)[res.keys[traj_index].arm].name, res.keys[traj_index].seed,
                          res.outcomes[traj_index].trajectory);
     files.push_back({"trajectory.csv", t.str()});
     files.push_back({"world.json", world_json(res.worlds[0])});
@@ -137,7 +137,7 @@ int write_experiment_outputs(const experiment_opts& o, const experiment_spec& sp
   std::vector<std::string> errors;
   const std::vector<std::string> written = write_outputs(o.out, files, errors);
   for (const auto& m : errors) err << "rprime: " << m << "\n";
-  print_summary(out, spec, res);
+  experiment::print_summary(out, spec, res);
   out << "\n" << runs << " runs in " << fixed(res.elapsed_s, 1) << " s\n";
   for (const auto& w : written) out << "wrote: " << w << "\n";
   if (!o.no_plot) run_plots(o.out, out);
@@ -146,7 +146,7 @@ int write_experiment_outputs(const experiment_opts& o, const experiment_spec& sp
 
 // The sweep `o` describes, checked, into `spec`; otherwise fails with a
 // usage error.
-posix::result<void> make_spec(const experiment_opts& o, experiment_spec& spec) {
+posix::result<void> make_spec(const experiment_opts& o, experiment::experiment_spec& spec) {
   auto fail = [](std::string why) { return posix::result<void>(posix::error{std::move(why)}); };
   if (o.algo_given && !o.variants.empty()) return fail("give the arms with --algo or --variant, not both");
   if (!o.sweep) {
@@ -167,7 +167,7 @@ posix::result<void> make_spec(const experiment_opts& o, experiment_spec& spec) {
   for (const auto& p : o.phis) {
     if (p != "reached" && p != "acted") return fail("--phi " + p + ": not reached or acted");
   }
-  spec = experiment_spec{};
+  spec = experiment::experiment_spec{};
   spec.algos.clear();
   for (const auto& a : o.algos) {
     const core::algorithm al = parse_algo(a);
@@ -177,9 +177,9 @@ posix::result<void> make_spec(const experiment_opts& o, experiment_spec& spec) {
     spec.algos.push_back(al);
   }
   for (const auto& v : o.variants) {
-    arm_def d;
-    if (const auto parsed = parse_arm(v, d); !parsed) return fail("--variant: " + parsed.error().message);
-    for (const arm_def& x : spec.arms) {
+    experiment::arm_def d;
+    if (const auto parsed = experiment::parse_arm(v, d); !parsed) return fail("--variant: " + parsed.error().message);
+    for (const experiment::arm_def& x : spec.arms) {
       if (x.name == d.name) return fail("--variant " + v + " given twice");
     }
     spec.arms.push_back(d);
@@ -188,7 +188,7 @@ posix::result<void> make_spec(const experiment_opts& o, experiment_spec& spec) {
   spec.win.metric = o.win_metric;
   {
     bool known = false;
-    for (const auto& m : run_metrics()) known = known || o.win_metric == m.name;
+    for (const auto& m : experiment::run_metrics()) known = known || o.win_metric == m.name;
     if (!known) return fail("--win-metric " + o.win_metric + ": not a metric of runs.csv");
   }
   core::agent_config ac;
@@ -211,7 +211,7 @@ posix::result<void> make_spec(const experiment_opts& o, experiment_spec& spec) {
       for (double b : o.betas)
         for (double bs : o.band_scales)
           for (double n : o.noises) {
-            condition c;
+            experiment::condition c;
             c.world = w;
             c.phi = parse_phi(p);
             c.beta = b;
@@ -219,7 +219,7 @@ posix::result<void> make_spec(const experiment_opts& o, experiment_spec& spec) {
             c.noise = n;
             spec.conditions.push_back(c);
           }
-  const std::size_t arm_count = arm_list(spec).size();
+  const std::size_t arm_count = experiment::arm_list(spec).size();
   const std::size_t runs = spec.conditions.size() * arm_count * spec.seeds;
   // Every run's outcome is kept in memory (~1 KB each): bound the total.
   constexpr std::size_t max_runs = 200000;
@@ -232,8 +232,8 @@ posix::result<void> make_spec(const experiment_opts& o, experiment_spec& spec) {
 }
 
 // The runs of `spec`: conditions x arms x seeds.
-std::size_t run_count(const experiment_spec& spec) {
-  return spec.conditions.size() * arm_list(spec).size() * spec.seeds;
+std::size_t run_count(const experiment::experiment_spec& spec) {
+  return spec.conditions.size() * experiment::arm_list(spec).size() * spec.seeds;
 }
 
 // The sweep's options (every flag but the subcommand's own --help), into
@@ -245,7 +245,7 @@ CLI::Option* add_experiment_options(CLI::App& app, experiment_opts& o) {
   CLI::Option* algo =
       app.add_option("--algo", o.algos, "arms (comma-separated): " + algo_list())->delimiter(',')->capture_default_str();
   std::string variant_help = "arms by variant (comma-separated, instead of --algo; each may end in +reflex): ";
-  for (const variant_def& v : variants()) variant_help += std::string("\n    ") + v.name + ": " + v.description;
+  for (const experiment::variant_def& v : experiment::variants()) variant_help += std::string("\n    ") + v.name + ": " + v.description;
   app.add_option("--variant", o.variants, variant_help)->delimiter(',');
   app.add_option("--validation-world", o.validation_world,
                   "the world whose verdict decides a win (the win rule, docs/EXPERIMENTS.md)")
@@ -305,11 +305,11 @@ int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
   x.algo_given = algo->count() > 0;
   x.out = o.out;
   x.no_plot = o.no_plot;
-  experiment_spec spec;
+  experiment::experiment_spec spec;
   if (const auto made = make_spec(x, spec); !made) return usage(err, made.error().message);
   if (const auto d = make_dir(x.out); !d) return usage(err, "--out: " + d.error().message);
-  experiment_result res;
-  if (const auto planned = plan_experiment(spec, res); !planned) return usage(err, planned.error().message);
+  experiment::experiment_result res;
+  if (const auto planned = experiment::plan_experiment(spec, res); !planned) return usage(err, planned.error().message);
   if (const auto loaded = load_runs(o.merge, spec, res); !loaded) {
     return failure(err, "--merge " + o.merge + ": " + loaded.error().message);
   }
@@ -319,14 +319,14 @@ int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
 
 int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err) {
   if (!o.merge.empty()) return do_merge(o, out, err);
-  experiment_spec spec;
+  experiment::experiment_spec spec;
   if (const auto made = make_spec(o, spec); !made) return usage(err, made.error().message);
-  const std::size_t arm_count = arm_list(spec).size();
+  const std::size_t arm_count = experiment::arm_list(spec).size();
   const std::size_t runs = run_count(spec);
   const std::string results = o.results.empty() ? o.out + "/results" : o.results;
   if (!o.emit_jobs.empty()) {
-    experiment_result plan;
-    if (const auto planned = plan_experiment(spec, plan); !planned) return usage(err, planned.error().message);
+    experiment::experiment_result plan;
+    if (const auto planned = experiment::plan_experiment(spec, plan); !planned) return usage(err, planned.error().message);
     if (const auto d = make_dir(results + "/runs"); !d) return usage(err, "--results: " + d.error().message);
     const std::vector<std::string> args = canonical_args(o, spec);
     std::string sweep;
@@ -350,15 +350,15 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
     return exit_ok;
   }
   if (o.job >= 0) {
-    experiment_result res;
+    experiment::experiment_result res;
     spec.jobs = 1;
     spec.progress = false;
     const std::vector<std::size_t> only{static_cast<std::size_t>(o.job)};
-    if (const auto ran = run_experiment(spec, res, &only); !ran) {
+    if (const auto ran = experiment::run_experiment(spec, res, &only); !ran) {
       if (res.interrupted) return interrupted_exit_code();
       return res.outcomes.empty() ? usage(err, ran.error().message) : failure(err, ran.error().message);
     }
-    const run_key& k = res.keys[only[0]];
+    const experiment::run_key& k = res.keys[only[0]];
     const std::string name = run_file_name(k);
     const std::string::size_type slash = name.find_last_of('/');
     if (const auto d = make_dir(results + "/" + name.substr(0, slash)); !d)
@@ -368,7 +368,7 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
         !w) {
       return failure(err, w.error().message);
     }
-    out << "job " << o.job << ": " << arm_list(spec)[k.arm].name << " seed " << k.seed << " ("
+    out << "job " << o.job << ": " << experiment::arm_list(spec)[k.arm].name << " seed " << k.seed << " ("
         << spec.conditions[k.condition].label() << ") -> " << results << "/" << name << "\n";
     return exit_ok;
   }
@@ -377,13 +377,13 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
       << spec.seeds << " seed(s) = " << runs << " runs of " << o.teacher_steps << " teacher + " << o.steps
       << " learning steps, greedy evaluation " << o.eval_episodes << " x " << o.eval_steps << " steps"
       << (o.eval_end_when_stuck ? " (episodes end when stuck)" : " (full length)") << "\n";
-  experiment_result res;
+  experiment::experiment_result res;
   std::optional<progress_bar> bar;  // drawn once the workers run, erased when they are done
-  const progress_fn show = [&bar](std::size_t done, std::size_t total) {
+  const experiment::progress_fn show = [&bar](std::size_t done, std::size_t total) {
     if (!bar) bar.emplace("experiment", total, progress_bar::stderr_is_terminal());
     bar->update(done);
   };
-  const auto ran = run_experiment(spec, res, nullptr, show);
+  const auto ran = experiment::run_experiment(spec, res, nullptr, show);
   if (bar) bar->finish();
   if (!ran) {
     const std::string& e = ran.error().message;

@@ -14,7 +14,7 @@ namespace rprime::host::cli {
 namespace {
 
 struct run_opts {
-  link_options link;
+  experiment::link_options link;
   agent_opts agent;
   std::string table;
   bool learn = false;
@@ -29,17 +29,17 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   core::agent_config ac;
   core::band_config bc;
   if (const auto built = build_agent(o.agent, ac, bc); !built) return usage(err, built.error().message);
-  encoder_kind enc = encoder_of(o.agent);
+  experiment::encoder_kind enc = encoder_of(o.agent);
   if (!o.table.empty()) {
     const auto s = inspect_policy(o.table);
     if (!s) return usage(err, "--table " + s.error().message);
     const core::image_info& info = s.value();
     ac = info.config;  // a saved table runs with the configuration (and encoder) it was trained with
     bc = info.bands;
-    (void)encoder_of_id(info.encoder_id, enc);
+    (void)experiment::encoder_of_id(info.encoder_id, enc);
   }
-  auto ctrl = std::make_unique<controller>(enc);
-  ac.seed = agent_seed(o.link.seed);
+  auto ctrl = std::make_unique<experiment::controller>(enc);
+  ac.seed = experiment::agent_seed(o.link.seed);
   if (ctrl->configure(ac) != core::status::ok || ctrl->configure_bands(bc) != core::status::ok) {
     return usage(err, "configuration refused by the controller");
   }
@@ -52,7 +52,7 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   if (const auto f = check_run_files(files); !f) return usage(err, f.error().message);
   auto opened = open_robot_link(o.link);
   if (!opened) return usage(err, opened.error().message);
-  const std::unique_ptr<robot_link> link = std::move(opened).value();
+  const std::unique_ptr<experiment::robot_link> link = std::move(opened).value();
   auto opened_log = open_log(o.log);
   if (!opened_log) return usage(err, opened_log.error().message);
   const std::unique_ptr<csv_log_sink> log = std::move(opened_log).value();
@@ -61,8 +61,8 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
   if (const auto viewing = start_view(o.view, *link, "run", *ctrl, watch, out); !viewing) {
     return usage(err, viewing.error().message);
   }
-  phase_runner s(*link, *ctrl);
-  metrics_recorder metrics;
+  experiment::phase_runner s(*link, *ctrl);
+  experiment::metrics_recorder metrics;
   progress_sink progress("run", o.steps);
   fanout_sink sinks;
   sinks.add(watch.sink());
@@ -75,22 +75,22 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
     ckpt = std::make_unique<checkpoint_sink>(*ctrl, ckpt_path, o.checkpoint_every);
     sinks.add(ckpt.get());
   }
-  const phase p = o.learn ? phase::learn : phase::run;
-  const phase_result r = s.run(p, o.steps, &sinks);
+  const experiment::phase p = o.learn ? experiment::phase::learn : experiment::phase::run;
+  const experiment::phase_result r = s.run(p, o.steps, &sinks);
   s.stop_robot();
   link->close();
   progress.finish();
   metrics.finish();
   const bool log_failed = log && !log->close();
   if (log_failed) err << "rprime: " << log->error() << "\n";
-  if (r.reason == phase_end::interrupted) {
+  if (r.reason == experiment::phase_end::interrupted) {
     return interrupted_exit(out, err, *ctrl, o.learn ? o.save : std::string{}, r.steps);
   }
-  const phase_counts& t = metrics.totals(p);
+  const experiment::phase_counts& t = metrics.totals(p);
   print_phase(out, o.learn ? "learning" : "greedy", t, link->simulator() != nullptr);
   out << "  collisions per 1000 steps: " << fixed(t.steps ? 1000.0 * static_cast<double>(t.collisions) / static_cast<double>(t.steps) : 0.0, 1)
       << "\n  rho: " << fixed(ctrl->rho_double(), 3) << "\n";
-  if (r.reason == phase_end::link_down) return failure(err, "stopped: " + r.message);
+  if (r.reason == experiment::phase_end::link_down) return failure(err, "stopped: " + r.message);
   if (o.learn && !o.save.empty()) {
     const auto fs = save_policy(o.save, *ctrl);
     if (!fs) return failure(err, fs.error().message);

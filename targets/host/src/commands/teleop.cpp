@@ -21,7 +21,7 @@ command add_teleop(CLI::App& app) {
   return {sub, [o, agent](std::ostream& out, std::ostream& err) {
     teleop_opts t = *o;
     if (const auto built = build_agent(*agent, t.agent, t.bands); !built) return usage(err, built.error().message);
-    t.agent.seed = agent_seed(t.link.seed);
+    t.agent.seed = experiment::agent_seed(t.link.seed);
     t.encoder = encoder_of(*agent);
     return run_teleop(t, out, err);
   }};

@@ -22,7 +22,7 @@ namespace rprime::host::cli {
 namespace {
 
 struct train_opts {
-  link_options link;
+  experiment::link_options link;
   agent_opts agent;
   std::uint64_t teacher_steps = 2000;
   std::uint64_t steps = 8000;
@@ -44,15 +44,15 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   core::agent_config ac;
   core::band_config bc;
   if (const auto built = build_agent(o.agent, ac, bc); !built) return usage(err, built.error().message);
-  encoder_kind enc = encoder_of(o.agent);
-  const variant_def* variant = nullptr;
+  experiment::encoder_kind enc = encoder_of(o.agent);
+  const experiment::variant_def* variant = nullptr;
   if (!o.paper) {
     if (!o.learner_option.empty()) {
       return usage(err, o.learner_option + " sets the paper's learner: add --paper (the default learner is --variant " +
                             o.variant + ")");
     }
-    arm_def arm;
-    if (const auto parsed = parse_arm(o.variant, arm); !parsed)
+    experiment::arm_def arm;
+    if (const auto parsed = experiment::parse_arm(o.variant, arm); !parsed)
       return usage(err, "--variant: " + parsed.error().message);
     if (arm.reflex || arm.is_reference()) {
       return usage(
@@ -63,7 +63,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
       return usage(err, "--variant " + o.variant + ": a research arm of rprime experiment only");
     }
     variant = arm.variant;
-    run_spec rs;
+    experiment::run_spec rs;
     rs.agent = ac;
     rs.bands = bc;
     variant->apply(rs);
@@ -81,8 +81,8 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
       }
     }
   }
-  ac.seed = agent_seed(o.link.seed);
-  auto ctrl = std::make_unique<controller>(enc);
+  ac.seed = experiment::agent_seed(o.link.seed);
+  auto ctrl = std::make_unique<experiment::controller>(enc);
   if (ctrl->configure(ac) != core::status::ok || ctrl->configure_bands(bc) != core::status::ok) {
     return usage(err, "configuration refused by the controller");
   }
@@ -104,7 +104,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
 
   auto opened = open_robot_link(o.link);
   if (!opened) return usage(err, opened.error().message);
-  const std::unique_ptr<robot_link> link = std::move(opened).value();
+  const std::unique_ptr<experiment::robot_link> link = std::move(opened).value();
   // world.json is made before the run: a map too large for this machine's
   // memory stops here, before anything is learned or written.
   std::string world_text;
@@ -117,7 +117,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   out << "  learner: " << (variant != nullptr ? std::string("--variant ") + variant->name + " (" + variant->description + ")"
                                               : std::string("--paper (Faria & Romero's setup)"))
       << "\n";
-  if (ctrl->encoder() != encoder_kind::three || core::image_version_for(ac) != 1) {
+  if (ctrl->encoder() != experiment::encoder_kind::three || core::image_version_for(ac) != 1) {
     out << "  variant: encoder " << to_string(ctrl->encoder()) << (ac.interpolate ? ", interpolated" : ", crisp");
     if (ac.interpolate && ac.prune != 0) out << " (top " << unsigned{ac.prune} << ")";
     out << ", phi^" << unsigned{ac.phi_power} << ", rho0 " << fixed(ac.rho_init.to_double(), 1);
@@ -132,8 +132,8 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   if (const auto viewing = start_view(o.view, *link, "train", *ctrl, watch, out); !viewing) {
     return usage(err, viewing.error().message);
   }
-  phase_runner s(*link, *ctrl);
-  metrics_recorder metrics;
+  experiment::phase_runner s(*link, *ctrl);
+  experiment::metrics_recorder metrics;
   trajectory_capture traj;
   progress_sink progress("train", o.teacher_steps + o.steps);
   fanout_sink sinks;
@@ -147,9 +147,9 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
     ckpt = std::make_unique<checkpoint_sink>(*ctrl, o.save, o.checkpoint_every);
     sinks.add(ckpt.get());
   }
-  reactive_teacher teacher;
-  phase_result r = s.run(phase::teacher, o.teacher_steps, &sinks, &teacher);
-  if (r.reason == phase_end::completed) r = s.run(phase::learn, o.steps, &sinks);
+  experiment::reactive_teacher teacher;
+  experiment::phase_result r = s.run(experiment::phase::teacher, o.teacher_steps, &sinks, &teacher);
+  if (r.reason == experiment::phase_end::completed) r = s.run(experiment::phase::learn, o.steps, &sinks);
   s.stop_robot();
   link->close();
   progress.finish();
@@ -159,22 +159,22 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   if (ckpt && !ckpt->last_error().empty()) err << "rprime: checkpoint failed: " << ckpt->last_error() << "\n";
   // Checkpoints count generations 1, 2, ...; the final save is the next one.
   const std::uint32_t generation = ckpt ? ckpt->saved() + 1 : 0;
-  if (r.reason == phase_end::interrupted) return interrupted_exit(out, err, *ctrl, o.save, s.steps(), generation);
-  if (r.reason == phase_end::link_down) {
+  if (r.reason == experiment::phase_end::interrupted) return interrupted_exit(out, err, *ctrl, o.save, s.steps(), generation);
+  if (r.reason == experiment::phase_end::link_down) {
     const auto saved = save_policy(o.save, *ctrl, generation);
     if (!saved) return failure(err, "stopped: " + r.message + " (checkpoint not saved: " + saved.error().message + ")");
     return failure(err, "stopped: " + r.message + " (checkpoint saved to " + o.save + ")");
   }
 
   const bool truth = link->simulator() != nullptr;
-  const phase_counts& tp = metrics.totals(phase::teacher);
-  const phase_counts& lp = metrics.totals(phase::learn);
+  const experiment::phase_counts& tp = metrics.totals(experiment::phase::teacher);
+  const experiment::phase_counts& lp = metrics.totals(experiment::phase::learn);
   print_phase(out, "teacher phase", tp, truth);
   print_phase(out, "learning phase", lp, truth);
   out << "    collision steps in the last 2000 learning steps: " << metrics.learn_tail_collisions() << "\n";
   out << "    collision steps per 500-step window:";
-  for (const window_row& w : metrics.windows()) {
-    if (w.ph == phase::learn) out << " " << w.collisions;
+  for (const experiment::window_row& w : metrics.windows()) {
+    if (w.ph == experiment::phase::learn) out << " " << w.collisions;
   }
   out << "\n  final rho: " << fixed(ctrl->rho_double(), 3) << "  (table CRC " << hex32(ctrl->table_crc()) << ")\n";
 
@@ -183,7 +183,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   out << "  saved table: " << o.save << "\n";
 
   // Outputs for plots and scripts; the condition labels windows.csv as an experiment's would.
-  condition c;
+  experiment::condition c;
   c.world = truth ? link->simulator()->get_world().name : std::string("robot");
   c.phi = ac.phi;
   c.beta = o.agent.beta;
@@ -191,9 +191,9 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
   c.noise = truth ? link->simulator()->sonar().noise_fraction : 0.0;
   std::ostringstream windows;
   {
-    csv_writer w(windows);
-    write_windows_header(w);
-    write_windows_rows(w, c.label(), core::to_string(ac.algo), o.link.seed, metrics.windows());
+    experiment::csv_writer w(windows);
+    experiment::write_windows_header(w);
+    experiment::write_windows_rows(w, c.label(), core::to_string(ac.algo), o.link.seed, metrics.windows());
   }
   // Every text first, then the files (write_outputs).
   std::vector<output_file> outputs;
@@ -256,7 +256,7 @@ command add_train(CLI::App& app) {
                                      "the paper's learner (R', 65 states, its rewards, 8000 steps): the learner options "
                                      "below describe it; without --paper they are refused");
   std::string train_variants = "the learner (without --paper): ";
-  for (const variant_def& v : variants()) {
+  for (const experiment::variant_def& v : experiment::variants()) {
     if (!v.experiment_only) train_variants += std::string("\n    ") + v.name + ": " + v.description;
   }
   sub->add_option("--variant", o->variant, train_variants)->capture_default_str()->excludes(paper_flag);

@@ -24,6 +24,6 @@ struct can_link_options {
 
 // The connected link, or an error (e.g. "vcan0: no such CAN interface",
 // "this kernel has no CAN support ...", or no robot publishing).
-posix::result<std::unique_ptr<robot_link>> open_can_link(const link_options& o, const can_link_options& co = {});
+posix::result<std::unique_ptr<experiment::robot_link>> open_can_link(const experiment::link_options& o, const can_link_options& co = {});
 
 }  // namespace rprime::host

@@ -50,19 +50,19 @@ class step_pacer {
 };
 
 // The step sink behind --view / --realtime.
-class view_sink final : public step_sink {
+class view_sink final : public experiment::step_sink {
  public:
   // Publishes into `pub` (may be nullptr: pacing only), labelled `source`
   // ("train", "run", "eval"), for controller `ctrl`; paces with `pacer`
   // (may be nullptr). All must outlive the sink.
-  view_sink(view::publisher* pub, const char* source, const controller& ctrl, step_pacer* pacer);
-  bool on_step(const step_event& e) override;
+  view_sink(view::publisher* pub, const char* source, const experiment::controller& ctrl, step_pacer* pacer);
+  bool on_step(const experiment::step_event& e) override;
 
  private:
-  void fill(const step_event& e);
+  void fill(const experiment::step_event& e);
 
   view::publisher* pub_;
-  const controller* ctrl_;
+  const experiment::controller* ctrl_;
   step_pacer* pacer_;
   view::rate_gate gate_{50};
   view::snapshot snap_{};
@@ -84,9 +84,9 @@ class live_view {
   // robot `r` and prints its URL to `out`. Fails saying why (bad address,
   // port in use, page not found). With neither flag: does nothing.
   posix::result<void> start(const view_options& o, const sim::world& w, const sim::robot_config& r, const char* source,
-                            const controller& ctrl, std::ostream& out);
+                            const experiment::controller& ctrl, std::ostream& out);
   // The sink to add to the command's sinks; nullptr without --view and --realtime.
-  [[nodiscard]] step_sink* sink() { return sink_.get(); }
+  [[nodiscard]] experiment::step_sink* sink() { return sink_.get(); }
   // Stops the server (idempotent).
   void stop();
 

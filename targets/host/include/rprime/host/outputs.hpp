@@ -22,7 +22,7 @@ std::string world_json(const sim::world& w);
 // r0..r6 (mm), valid_mask, state, phi, action, reward (the step's readings,
 // encoded state, action and the reward given that step).
 void write_trajectory_csv(std::ostream& out, const std::string& arm, std::uint64_t seed,
-                          const std::vector<trajectory_point>& points);
+                          const std::vector<experiment::trajectory_point>& points);
 
 // Writes `text` to dir/name atomically. Returns the status (message names the file).
 posix::result<void> write_text(const std::string& dir, const std::string& name, const std::string& text);

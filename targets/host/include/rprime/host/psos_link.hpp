@@ -22,6 +22,6 @@ struct psos_link_options {
 };
 
 // The connected link, or an error naming the device/endpoint and why.
-posix::result<std::unique_ptr<robot_link>> open_psos_link(const link_options& o, const psos_link_options& po = {});
+posix::result<std::unique_ptr<experiment::robot_link>> open_psos_link(const experiment::link_options& o, const psos_link_options& po = {});
 
 }  // namespace rprime::host

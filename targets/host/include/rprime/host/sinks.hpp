@@ -20,7 +20,7 @@ namespace rprime::host {
 // valid_mask, bump_in, state, phi, action, explored, reward,
 // weighted_reward, rho, bump_after, and with a simulator x_mm, y_mm,
 // theta_deg (empty otherwise).
-class csv_log_sink final : public step_sink {
+class csv_log_sink final : public experiment::step_sink {
  public:
   // Opens `path` for writing. ok() false (with error()) when it cannot.
   explicit csv_log_sink(const std::string& path);
@@ -28,32 +28,32 @@ class csv_log_sink final : public step_sink {
   [[nodiscard]] bool ok() const { return ok_; }
   // What failed, when !ok().
   [[nodiscard]] const std::string& error() const { return error_; }
-  bool on_step(const step_event& e) override;
+  bool on_step(const experiment::step_event& e) override;
   // Flushes; returns false (error() set) if any write failed.
   bool close();
 
  private:
   std::ofstream file_;
-  std::unique_ptr<csv_writer> csv_;
+  std::unique_ptr<experiment::csv_writer> csv_;
   std::string path_;
   std::string error_;
   bool ok_ = false;
 };
 
 // Saves the controller to `path` every `every` steps (atomically).
-class checkpoint_sink final : public step_sink {
+class checkpoint_sink final : public experiment::step_sink {
  public:
   // Of controller `c` (which must outlive it) to `path` every `every` steps.
-  checkpoint_sink(const controller& c, std::string path, std::uint64_t every)
+  checkpoint_sink(const experiment::controller& c, std::string path, std::uint64_t every)
       : ctrl_(&c), path_(std::move(path)), every_(every) {}
-  bool on_step(const step_event& e) override;
+  bool on_step(const experiment::step_event& e) override;
   // Checkpoints written.
   [[nodiscard]] std::uint32_t saved() const { return generation_; }
   // The last save failure, "" if none.
   [[nodiscard]] const std::string& last_error() const { return error_; }
 
  private:
-  const controller* ctrl_;
+  const experiment::controller* ctrl_;
   std::string path_;
   std::uint64_t every_;
   std::uint64_t count_ = 0;
@@ -62,11 +62,11 @@ class checkpoint_sink final : public step_sink {
 };
 
 // A step_sink that draws a progress bar.
-class progress_sink final : public step_sink {
+class progress_sink final : public experiment::step_sink {
  public:
   // For `total` steps labelled `label`.
   progress_sink(std::string label, std::uint64_t total) : bar_(std::move(label), total) {}
-  bool on_step(const step_event&) override {
+  bool on_step(const experiment::step_event&) override {
     bar_.update(++done_);
     return true;
   }
@@ -79,30 +79,30 @@ class progress_sink final : public step_sink {
 };
 
 // A step_sink that keeps every ground-truth position.
-class trajectory_capture final : public step_sink {
+class trajectory_capture final : public experiment::step_sink {
  public:
-  bool on_step(const step_event& e) override {
-    if (e.has_truth) points.push_back(trajectory_point_of(e));
+  bool on_step(const experiment::step_event& e) override {
+    if (e.has_truth) points.push_back(experiment::trajectory_point_of(e));
     return true;
   }
-  std::vector<trajectory_point> points;  // one per step with ground truth
+  std::vector<experiment::trajectory_point> points;  // one per step with ground truth
 };
 
 // A step_sink that forwards every step to several sinks.
-class fanout_sink final : public step_sink {
+class fanout_sink final : public experiment::step_sink {
  public:
   // Adds `s` (which must outlive this; nullptr is ignored).
-  void add(step_sink* s) {
+  void add(experiment::step_sink* s) {
     if (s != nullptr) sinks_.push_back(s);
   }
-  bool on_step(const step_event& e) override {
+  bool on_step(const experiment::step_event& e) override {
     bool keep = true;
-    for (step_sink* s : sinks_) keep = s->on_step(e) && keep;
+    for (experiment::step_sink* s : sinks_) keep = s->on_step(e) && keep;
     return keep;
   }
 
  private:
-  std::vector<step_sink*> sinks_;
+  std::vector<experiment::step_sink*> sinks_;
 };
 
 }  // namespace rprime::host

@@ -21,10 +21,10 @@ namespace rprime::host {
 
 // What `rprime teleop` drives and learns.
 struct teleop_opts {
-  link_options link;  // the robot
+  experiment::link_options link;  // the robot
   core::agent_config agent{};  // the agent
   core::band_config bands{};  // the fuzzy bands
-  encoder_kind encoder = encoder_kind::three;  // the state encoder (--encoder)
+  experiment::encoder_kind encoder = experiment::encoder_kind::three;  // the state encoder (--encoder)
   std::uint64_t steps = 100000;  // most steps
   std::string resume;  // policy file to start from ("": a zero table)
   std::string save = "teleop.rpt";  // policy file written at the end
