@@ -1,10 +1,11 @@
 # rprime::experiment: the research harness. One simulated run (teacher,
 # learning, greedy evaluation) on the host's control session, the learner
 # variants, sweeps of arms x conditions x paired seeds on a thread pool, the
-# rank tests and the win rule, and the CSV/JSON outputs. Host-only (double
-# precision, std containers, threads); no OS calls: the program (targets/host)
-# installs the signal handlers that set the stop flag (rprime::posix owns
-# the flag) and draws the progress.
+# rank tests and the win rule, the CSV/JSON outputs, and the run files of a
+# sweep split into jobs (--emit-jobs/--merge). Host-only (double precision,
+# std containers, threads); no OS headers: files are read and written through
+# rprime::posix, and the program (targets/host) installs the signal handlers
+# that set the stop flag (rprime::posix owns the flag) and draws the progress.
 # Depends on core, control and sim; targets/host depends on it.
 find_package(nlohmann_json 3 REQUIRED GLOBAL)
 find_package(Threads REQUIRED)
@@ -15,6 +16,7 @@ rprime_add_library(rprime_experiment ALIAS experiment
     src/eval_report.cpp
     src/experiment.cpp
     src/interrupt_flag.cpp
+    src/jobs.cpp
     src/learner_check.cpp
     src/metrics.cpp
     src/reflex_link.cpp
@@ -26,5 +28,4 @@ rprime_add_library(rprime_experiment ALIAS experiment
     src/teacher.cpp
     src/variants.cpp
     src/verdict.cpp
-  PUBLIC rprime::core rprime::control rprime::hal rprime::sim nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE rprime::posix)
+  PUBLIC rprime::core rprime::control rprime::hal rprime::sim nlohmann_json::nlohmann_json Threads::Threads rprime::posix)

@@ -63,10 +63,10 @@ if(TARGET rprime_sim_can)
   endforeach()
 endif()
 # The host's policy files through rprime_host (its policy_file.cpp and
-# whatever it needs).
+# whatever it needs), and the experiment library's run files.
 if(TARGET rprime_host)
   rprime_add_fuzzer(policy_image LIBS rprime_host rprime::core rprime::panic_host)
-  rprime_add_fuzzer(run_json LIBS rprime_host rprime::panic_host)
+  rprime_add_fuzzer(run_json LIBS rprime::experiment rprime::panic_host)
 endif()
 
 # Seed generator for the CAN targets (fuzz/tools/make_corpus.py runs it).

@@ -10,7 +10,7 @@
 
 #include "fuzz_util.hpp"
 #include "rprime/experiment/experiment.hpp"
-#include "rprime/host/jobs.hpp"
+#include "rprime/experiment/jobs.hpp"
 
 // NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -21,16 +21,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   key.arm = 0;
   key.seed = 1;
   const std::string text(reinterpret_cast<const char*>(data), size);
-  const auto parsed = host::parse_run_json(text, key);
+  const auto parsed = experiment::parse_run_json(text, key);
   if (!parsed) {
     fuzz::check(!parsed.error().message.empty(), "a refused run file without a message");
     return 0;
   }
-  const std::string again = host::run_json(spec, key, parsed.value());
-  const auto reparsed = host::parse_run_json(again, key);
+  const std::string again = experiment::run_json(spec, key, parsed.value());
+  const auto reparsed = experiment::parse_run_json(again, key);
   fuzz::check(reparsed.ok(), "run_json wrote a run file parse_run_json refuses");
   if (reparsed)
-    fuzz::check(host::run_json(spec, key, reparsed.value()) == again,
+    fuzz::check(experiment::run_json(spec, key, reparsed.value()) == again,
                 "a run file does not round-trip through parse_run_json");
   return 0;
 }

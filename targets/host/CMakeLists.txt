@@ -19,7 +19,6 @@ add_library(rprime_host STATIC
   src/commands/view.cpp
   src/export_table.cpp
   src/interrupt.cpp
-  src/jobs.cpp
   src/live_view.cpp
   src/outputs.cpp
   src/policy_file.cpp

@@ -7,10 +7,10 @@
 #include <fstream>
 #include <string>
 
-#include "rprime/host/atomic_file.hpp"
+#include "rprime/posix/files.hpp"
 
-using rprime::host::read_file;
-using rprime::host::write_file_atomic;
+using rprime::posix::read_file;
+using rprime::posix::write_file_atomic;
 
 namespace {
 

@@ -5,14 +5,13 @@
 
 #include <string>
 
-#include "rprime/host/jobs.hpp"
+#include "rprime/experiment/jobs.hpp"
 #include "rprime/experiment/metrics.hpp"
 #include "rprime/experiment/runner.hpp"
 #include "rprime/sim/loader.hpp"
 #include "step_events.hpp"
 
 using rprime::core::action;
-using namespace rprime::host;
 using namespace rprime::experiment;
 
 namespace {

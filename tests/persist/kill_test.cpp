@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "cli/cli_test_support.hpp"
-#include "rprime/host/atomic_file.hpp"
+#include "rprime/posix/files.hpp"
 #include "rprime/host/policy_file.hpp"
 
 extern char** environ;
@@ -144,7 +144,7 @@ TEST_CASE("SIGKILL during rprime train --checkpoint-every never corrupts or lose
     if (!temps.empty()) ++mid_write;
     if (temps.size() > max_stale) max_stale = static_cast<unsigned>(temps.size());
 
-    const auto r = rprime::host::read_file(table);
+    const auto r = rprime::posix::read_file(table);
     if (previous.empty()) {
       if (!r) {
         ++before_first;

@@ -21,7 +21,7 @@
 
 #include "cli/cli_test_support.hpp"
 #include "psos/sim_process.hpp"
-#include "rprime/host/atomic_file.hpp"
+#include "rprime/posix/files.hpp"
 #include "rprime/host/policy_file.hpp"
 #include "rprime/posix/tcp.hpp"
 #include "rprime/sim/loader.hpp"

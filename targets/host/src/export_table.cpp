@@ -32,8 +32,8 @@ posix::result<void> build_slot_image(const export_options& o, std::vector<std::u
                         " states); the firmware runs the paper's 65-state agent (rprime_firmware) and the "
                         "recommended 195-state learner (rprime_firmware_roaming)"};
   }
-  auto read = read_file(o.policy, 1u << 20);
-  if (!read) return read.error();
+  auto read = posix::read_file(o.policy, 1u << 20);
+  if (!read) return posix::error{read.error().message};
   std::vector<std::uint8_t> image = std::move(read).value();
   image.resize(info.size);
   const std::size_t slot_size = o.slot_size != 0 ? o.slot_size : firmware_slot_bytes(info.state_count);
@@ -71,9 +71,9 @@ posix::result<void> export_table(const export_options& o, std::uint32_t& generat
   std::vector<std::uint8_t> slot;
   if (auto s = build_slot_image(o, slot, generation); !s) return s;
   if (slot_bytes != nullptr) *slot_bytes = slot.size();
-  if (auto s = write_file_atomic(o.out, slot); !s) return s;
+  if (auto s = posix::write_file_atomic(o.out, slot); !s) return s;
   const std::string c = slot_as_c_array(slot, o.policy, generation);
-  return write_file_atomic(o.out + ".c", std::vector<std::uint8_t>(c.begin(), c.end()));
+  return posix::write_file_atomic(o.out + ".c", std::vector<std::uint8_t>(c.begin(), c.end()));
 }
 
 }  // namespace rprime::host

@@ -57,7 +57,7 @@ posix::result<void> make_dir(const std::string& dir) {
 }
 
 posix::result<void> write_text(const std::string& dir, const std::string& name, const std::string& text) {
-  return write_file_atomic(dir + "/" + name, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
+  return posix::write_file_atomic(dir + "/" + name, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
 }
 
 std::vector<std::string> write_outputs(const std::string& dir, const std::vector<output_file>& files,

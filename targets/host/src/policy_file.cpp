@@ -68,8 +68,8 @@ std::string explain(const std::string& path, const std::vector<std::uint8_t>& b,
 // (or, with want_claimed, of the encoder the bytes claim; `used` says which).
 posix::result<core::image_info> read_and_inspect(const std::string& path, std::vector<std::uint8_t>& bytes,
                                                  experiment::encoder_kind want, bool want_claimed, experiment::encoder_kind& used) {
-  auto f = read_file(path, 1u << 20);
-  if (!f) return f.error();
+  auto f = posix::read_file(path, 1u << 20);
+  if (!f) return posix::error{f.error().message};
   bytes = std::move(f).value();
   used = want_claimed ? claimed_encoder(bytes) : want;
   const auto r = core::detail::inspect_image(bytes.data(), bytes.size(), static_cast<std::uint8_t>(used),
@@ -85,7 +85,7 @@ posix::result<void> save_policy(const std::string& path, const experiment::contr
   const auto n = core::detail::save_image(c, c.bands(), c.encoder_id(), generation, bytes.data(), bytes.size());
   if (!n.ok()) return posix::error{"'" + path + "': cannot build the policy image (" + to_string(n.error()) + ")"};
   bytes.resize(n.value());
-  return write_file_atomic(path, bytes);
+  return posix::write_file_atomic(path, bytes);
 }
 
 posix::result<core::image_info> inspect_policy(const std::string& path) {
@@ -98,7 +98,7 @@ posix::result<void> load_policy(const std::string& path, experiment::controller&
   std::vector<std::uint8_t> bytes;
   experiment::encoder_kind used = c.encoder();
   const auto f = read_and_inspect(path, bytes, c.encoder(), false, used);
-  if (!f) return f.error();
+  if (!f) return posix::error{f.error().message};
   const core::status s = core::detail::load_image(c, bytes.data(), bytes.size(), c.encoder_id());
   if (s != core::status::ok) return posix::error{explain(path, bytes, s, c.encoder())};
   if (info != nullptr) *info = f.value();

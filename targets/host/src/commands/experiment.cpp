@@ -11,9 +11,9 @@
 #include <utility>
 
 #include "rprime/experiment/experiment.hpp"
+#include "rprime/experiment/jobs.hpp"
 #include "rprime/host/cli.hpp"
 #include "rprime/host/interrupt.hpp"
-#include "rprime/host/jobs.hpp"
 #include "rprime/host/outputs.hpp"
 #include "rprime/host/preflight.hpp"
 #include "rprime/host/progress.hpp"
@@ -283,7 +283,7 @@ CLI::Option* add_experiment_options(CLI::App& app, experiment_opts& o) {
 
 // --merge DIR: the sweep's arguments from DIR/sweep.args, the runs from DIR/runs/.
 int do_merge(const experiment_opts& o, std::ostream& out, std::ostream& err) {
-  const auto r = read_file(o.merge + "/sweep.args", std::size_t{1} << 20);
+  const auto r = posix::read_file(o.merge + "/sweep.args", std::size_t{1} << 20);
   if (!r) {
     return usage(
         err, "--merge " + o.merge + ": no readable sweep.args there (write it with --emit-jobs): " + r.error().message);
@@ -333,19 +333,19 @@ int do_experiment(const experiment_opts& o, std::ostream& out, std::ostream& err
     for (const auto& a : args) sweep += a + "\n";
     if (const auto w = write_text(results, "sweep.args", sweep); !w) return failure(err, w.error().message);
     const std::string prog = o.program.empty() ? self_program() : o.program;
-    std::string common = shell_quote(prog) + " experiment";
-    for (const auto& a : args) common += " " + shell_quote(a);
+    std::string common = posix::shell_quote(prog) + " experiment";
+    for (const auto& a : args) common += " " + posix::shell_quote(a);
     std::string lines;
     for (std::size_t i = 0; i < plan.keys.size(); ++i) {
-      lines += common + " --job " + std::to_string(i) + " --results " + shell_quote(results) + "\n";
+      lines += common + " --job " + std::to_string(i) + " --results " + posix::shell_quote(results) + "\n";
     }
     const std::string::size_type slash = o.emit_jobs.find_last_of('/');
     const std::string jdir = slash == std::string::npos ? "." : o.emit_jobs.substr(0, slash);
     const std::string jname = slash == std::string::npos ? o.emit_jobs : o.emit_jobs.substr(slash + 1);
     if (const auto w = write_text(jdir, jname, lines); !w) return failure(err, w.error().message);
     out << "rprime experiment: wrote " << plan.keys.size() << " job lines to " << o.emit_jobs << " (results into "
-        << results << ")\n  run them, e.g.: parallel --jobs 2 < " << shell_quote(o.emit_jobs)
-        << "\n  then:          " << shell_quote(prog) << " experiment --merge " << shell_quote(results)
+        << results << ")\n  run them, e.g.: parallel --jobs 2 < " << posix::shell_quote(o.emit_jobs)
+        << "\n  then:          " << posix::shell_quote(prog) << " experiment --merge " << posix::shell_quote(results)
         << " --out DIR\n";
     return exit_ok;
   }

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "rprime/host/atomic_file.hpp"
+#include "rprime/posix/files.hpp"
 
 namespace rprime::host {
 

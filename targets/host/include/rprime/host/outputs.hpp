@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "rprime/host/atomic_file.hpp"
+#include "rprime/posix/files.hpp"
 #include "rprime/experiment/runner.hpp"
 #include "rprime/sim/world.hpp"
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "rprime/core/policy_image.hpp"
-#include "rprime/host/atomic_file.hpp"
+#include "rprime/posix/files.hpp"
 #include "rprime/experiment/phase_runner.hpp"
 
 namespace rprime::host {

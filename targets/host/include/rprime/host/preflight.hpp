@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "rprime/host/atomic_file.hpp"
+#include "rprime/posix/files.hpp"
 
 namespace rprime::host {
 

@@ -16,26 +16,23 @@
 #include <vector>
 
 #include "rprime/experiment/experiment.hpp"
-#include "rprime/posix/process.hpp"
+#include "rprime/posix/result.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 
 // The run file of key k, relative to the results folder: "runs/C-A-SEED.json".
-std::string run_file_name(const experiment::run_key& k);
+std::string run_file_name(const run_key& k);
 
 // The run as JSON text (schema "rprime-run/2").
-std::string run_json(const experiment::experiment_spec& spec, const experiment::run_key& k, const experiment::run_outcome& o);
+std::string run_json(const experiment_spec& spec, const run_key& k, const run_outcome& o);
 
 // Parses a run file. Fails on malformed input or when it does not belong
 // to `expect` (condition, arm, seed must match).
-posix::result<experiment::run_outcome> parse_run_json(const std::string& text, const experiment::run_key& expect);
+posix::result<run_outcome> parse_run_json(const std::string& text, const run_key& expect);
 
 // Reads every run file of `plan` from `dir` into plan.outcomes. Fails
 // naming the missing or malformed files (the first few, and how many in
 // all).
-posix::result<void> load_runs(const std::string& dir, const experiment::experiment_spec& spec, experiment::experiment_result& plan);
+posix::result<void> load_runs(const std::string& dir, const experiment_spec& spec, experiment_result& plan);
 
-// One shell word, single-quoted when needed.
-using posix::shell_quote;
-
-}  // namespace rprime::host
+}  // namespace rprime::experiment

@@ -1,4 +1,4 @@
-#include "rprime/host/jobs.hpp"
+#include "rprime/experiment/jobs.hpp"
 
 #include <filesystem>
 #include <limits>
@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rprime/host/atomic_file.hpp"
+#include "rprime/posix/files.hpp"
 
-namespace rprime::host {
+namespace rprime::experiment {
 namespace {
 
 constexpr std::size_t max_run_file_bytes = std::size_t{16} << 20;  // one run's JSON file, read by --merge
@@ -214,7 +214,7 @@ posix::result<void> load_runs(const std::string& dir, const experiment::experime
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) {
       why = "missing";
-    } else if (const auto r = read_file(path, max_run_file_bytes); !r) {
+    } else if (const auto r = posix::read_file(path, max_run_file_bytes); !r) {
       why = r.error().message;
     } else {
       const std::string text(r.value().begin(), r.value().end());
@@ -243,4 +243,4 @@ posix::result<void> load_runs(const std::string& dir, const experiment::experime
   return posix::error{std::move(error)};
 }
 
-}  // namespace rprime::host
+}  // namespace rprime::experiment
