@@ -26,7 +26,9 @@ void write_trace(std::FILE* f, const can_robot& r, hal::millis wall_ms) {
 
 posix::result<void> serve_can(simulator& sim, const can_serve_options& o, const volatile std::sig_atomic_t* stop_flag) {
   can::socketcan_port port;
-  if (port.open_as(can::node::robot, o.iface.c_str()) != core::status::ok) return posix::error{port.error_message()};
+  if (port.open_as(can::node::robot, o.iface.c_str()) != core::status::ok) {
+    return posix::error{std::string(port.error_message())};  // a copy: the port dies here
+  }
   std::FILE* trace = nullptr;
   if (!o.trace_csv.empty()) {
     trace = std::fopen(o.trace_csv.c_str(), "w");
