@@ -14,6 +14,7 @@ namespace rprime::experiment {
 
 // What check_learner() refuses, and why.
 struct learner_fault {
+  // Which of the two settings is refused.
   enum class part : std::uint8_t {
     none,   // both are valid
     agent,  // core::describe_invalid(agent_config) refuses the configuration
