@@ -36,7 +36,7 @@ const char* to_string(phase_end r) {
   return "?";
 }
 
-phase_runner::phase_runner(robot_link& link, controller& ctrl, control::loop_config cfg, std::uint32_t max_failed_periods)
+phase_runner::phase_runner(robot_link& link, runtime_controller& ctrl, control::loop_config cfg, std::uint32_t max_failed_periods)
     : link_(&link),
       ctrl_(&ctrl),
       loop_(ctrl, link.sonar(), link.bump(), link.motor(), link.clock(), with_actions(cfg, link)),

@@ -115,7 +115,7 @@ void eval_summary::add(const eval_episode& e) {
   }
 }
 
-posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl,
+posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, runtime_controller& ctrl,
                                     std::uint64_t seed, const eval_options& o, eval_summary& out) {
   out = eval_summary{};
   auto made = make_sim_link(w, r, seed);
@@ -147,7 +147,7 @@ posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config
   return {};
 }
 
-posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl,
+posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, runtime_controller& ctrl,
                                     std::uint64_t seed, std::uint32_t episodes, std::uint32_t steps, eval_summary& out,
                                     const control::reflex_config* reflex, bool full_length) {
   eval_options o;
@@ -160,7 +160,7 @@ posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config
 
 run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const run_spec& spec) {
   run_outcome out;
-  auto ctrl = std::make_unique<controller>(spec.encoder, spec.shield);
+  auto ctrl = std::make_unique<runtime_controller>(spec.encoder, spec.shield);
   core::agent_config ac = spec.agent;
   ac.seed = agent_seed(spec.seed);
   if (ctrl->configure(ac) != core::status::ok) {

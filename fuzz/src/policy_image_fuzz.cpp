@@ -105,7 +105,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check(f != nullptr, "cannot write the temporary policy file");
     check(std::fwrite(img.data(), 1, img.size(), f) == img.size(), "short write of the temporary policy file");
     std::fclose(f);
-    auto hc = std::make_unique<experiment::controller>();
+    auto hc = std::make_unique<experiment::runtime_controller>();
     core::image_info hinfo;
     const auto fs = host::load_policy(path, *hc, &hinfo);
     check(fs.ok() == info.ok(), "host::load_policy and the core disagree");

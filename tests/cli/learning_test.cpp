@@ -16,13 +16,13 @@
 #include "rprime/sim/loader.hpp"
 
 using rprime::core::action;
-using rprime::experiment::controller;
+using rprime::experiment::runtime_controller;
 
 namespace {
 
 struct trained {
   rprime::experiment::run_outcome outcome;
-  std::unique_ptr<controller> ctrl = std::make_unique<controller>();
+  std::unique_ptr<runtime_controller> ctrl = std::make_unique<runtime_controller>();
 };
 
 trained train(rprime::core::algorithm algo, std::uint64_t seed, double beta = 0.001) {
@@ -40,7 +40,7 @@ trained train(rprime::core::algorithm algo, std::uint64_t seed, double beta = 0.
   return t;
 }
 
-action greedy(const controller& c, std::uint16_t s) {
+action greedy(const runtime_controller& c, std::uint16_t s) {
   action best = action::forward;
   for (std::uint8_t a = 1; a < rprime::core::action_count; ++a) {
     if (c.value(s, static_cast<action>(a)) > c.value(s, best)) best = static_cast<action>(a);
@@ -54,7 +54,7 @@ TEST_CASE("Q-learning learns that contact costs and backing out of it pays, over
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     INFO("seed " << seed);
     const trained t = train(rprime::core::algorithm::q, seed);
-    const controller& c = *t.ctrl;
+    const runtime_controller& c = *t.ctrl;
     CHECK(t.outcome.learn.collisions > 0);  // it met walls, so it had something to learn from
     // An untrained row is all zeros, where the first action (forward) wins.
     CHECK(greedy(c, c.bump_state()) == action::backward);
@@ -88,6 +88,7 @@ TEST_CASE("the teacher phase never collides and teaches forward in open space") 
 #include <unistd.h>
 
 #include "rprime/core/interpolating_agent.hpp"
+#include "rprime/core/turn_encoder.hpp"
 #include "rprime/host/policy_file.hpp"
 
 namespace {
@@ -116,7 +117,7 @@ void same_as_core(Core& core_ctrl, rprime::experiment::encoder_kind enc, bool in
   cfg.prune = interpolate ? 6 : 0;
   cfg.phi_power = 2;
   cfg.seed = 42;
-  auto host_ctrl = std::make_unique<controller>(enc);
+  auto host_ctrl = std::make_unique<runtime_controller>(enc);
   REQUIRE(host_ctrl->configure(cfg) == rprime::core::status::ok);
   core_ctrl.reset();
   REQUIRE(core_ctrl.configure(cfg) == rprime::core::status::ok);
@@ -136,16 +137,18 @@ void same_as_core(Core& core_ctrl, rprime::experiment::encoder_kind enc, bool in
 
 rprime::core::fuzzy_seven_controller g_fuzzy_seven;
 rprime::core::seven_signal_controller g_seven;
+rprime::core::roaming_controller g_roaming;
 
 }  // namespace
 
-TEST_CASE("host::controller steps exactly as the core controller each configuration stands for") {
+TEST_CASE("runtime_controller steps exactly as the core controller each configuration stands for") {
   static rprime::core::paper_controller paper;
   static rprime::core::fuzzy_paper_controller fuzzy_paper;
   same_as_core(paper, rprime::experiment::encoder_kind::three, false);
   same_as_core(fuzzy_paper, rprime::experiment::encoder_kind::three, true);
   same_as_core(g_seven, rprime::experiment::encoder_kind::seven, false);
   same_as_core(g_fuzzy_seven, rprime::experiment::encoder_kind::seven, true);
+  same_as_core(g_roaming, rprime::experiment::encoder_kind::turn, false);
 }
 
 TEST_CASE("every variant runs through simulate_run and its saved table replays as saved") {
@@ -196,7 +199,7 @@ TEST_CASE("every variant runs through simulate_run and its saved table replays a
     rprime::core::image_info info;
     const auto loaded = rprime::host::load_policy_as_saved(file, info);
     REQUIRE(loaded.ok());
-    const std::unique_ptr<controller>& back = loaded.value();
+    const std::unique_ptr<runtime_controller>& back = loaded.value();
     std::remove(file.c_str());
     CHECK(back->encoder() == v.enc);
     CHECK(back->config().interpolate == v.interpolate);
@@ -206,7 +209,7 @@ TEST_CASE("every variant runs through simulate_run and its saved table replays a
     CHECK(back->table_crc() == out.table_crc);
     // The replayed controller evaluates exactly as one built by hand from the
     // run's spec (same encoder, interpolation, pruning, streams) with the image.
-    auto direct = std::make_unique<controller>(v.enc);
+    auto direct = std::make_unique<runtime_controller>(v.enc);
     rprime::core::agent_config ac = spec.agent;
     ac.seed = rprime::experiment::agent_seed(spec.seed);
     REQUIRE(direct->configure(ac) == rprime::core::status::ok);

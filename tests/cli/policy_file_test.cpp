@@ -9,7 +9,7 @@
 #include "rprime/core/crc32.hpp"
 #include "rprime/host/policy_file.hpp"
 
-using rprime::experiment::controller;
+using rprime::experiment::runtime_controller;
 using rprime::host::load_policy;
 using rprime::host::save_policy;
 
@@ -37,7 +37,7 @@ void spit(const std::string& p, const std::vector<std::uint8_t>& b) {
 }
 
 // A controller with a non-trivial table.
-void train_a_little(controller& c) {
+void train_a_little(runtime_controller& c) {
   rprime::core::observation o;
   o.valid_mask = 0x7F;
   for (int i = 0; i < 200; ++i) {
@@ -56,11 +56,11 @@ void reseal(std::vector<std::uint8_t>& b) {
 
 TEST_CASE("a saved table loads back bit for bit") {
   temp_dir d;
-  auto a = std::make_unique<controller>();
+  auto a = std::make_unique<runtime_controller>();
   train_a_little(*a);
   const std::string file = d.path + "/t.rpt";
   REQUIRE(save_policy(file, *a).ok());
-  auto b = std::make_unique<controller>();
+  auto b = std::make_unique<runtime_controller>();
   rprime::core::image_info info;
   const auto s = load_policy(file, *b, &info);
   REQUIRE(s.ok());
@@ -71,12 +71,12 @@ TEST_CASE("a saved table loads back bit for bit") {
 
 TEST_CASE("corrupt or foreign files are refused by name, and the controller is untouched") {
   temp_dir d;
-  auto a = std::make_unique<controller>();
+  auto a = std::make_unique<runtime_controller>();
   train_a_little(*a);
   const std::string good = d.path + "/good.rpt";
   REQUIRE(save_policy(good, *a).ok());
   const auto bytes = slurp(good);
-  auto fresh = std::make_unique<controller>();
+  auto fresh = std::make_unique<runtime_controller>();
   const std::uint32_t untouched = fresh->table_crc();
 
   auto refused = [&](const std::vector<std::uint8_t>& b, const std::string& want) {
@@ -111,7 +111,7 @@ TEST_CASE("corrupt or foreign files are refused by name, and the controller is u
 }
 
 TEST_CASE("a missing table file is reported by name") {
-  auto c = std::make_unique<controller>();
+  auto c = std::make_unique<runtime_controller>();
   const auto s = load_policy("/nonexistent/dir/t.rpt", *c);
   CHECK_FALSE(s.ok());
   CHECK(s.error().message.find("/nonexistent/dir/t.rpt") != std::string::npos);

@@ -43,7 +43,7 @@ struct totals {
 // `seed` (the same simulator seed, the same pose draws), driven greedily by
 // `ctrl`, or by the scripted teacher when `teacher` is set (ctrl then only
 // watches).
-totals drive(const rprime::sim::world& w, controller& ctrl, std::uint64_t seed, bool teacher) {
+totals drive(const rprime::sim::world& w, runtime_controller& ctrl, std::uint64_t seed, bool teacher) {
   auto made = make_sim_link(w, rprime::sim::robot_config{}, eval_seed(seed));
   REQUIRE(made.ok());
   std::unique_ptr<robot_link> link = std::move(made).value();
@@ -95,10 +95,10 @@ const verdict& measure() {
       spec.eval_episodes = 0;
       const run_outcome run = simulate_run(world.value(), rprime::sim::robot_config{}, spec);
       REQUIRE(run.ok);
-      controller learned(spec.encoder);
+      runtime_controller learned(spec.encoder);
       REQUIRE(load_image(learned, run.image.data(), run.image.size()) == rprime::core::status::ok);
       const totals g = drive(world.value(), learned, spec.seed, false);
-      controller watcher;
+      runtime_controller watcher;
       const totals t = drive(world.value(), watcher, spec.seed, true);
       REQUIRE(g.steps == std::uint64_t{episodes} * episode_steps);
       out.collisions_per_1000 += 1000.0 * static_cast<double>(g.collisions) / static_cast<double>(g.steps);

@@ -1,4 +1,4 @@
-// The host controller's shield plan (experiment/controller.hpp): with every
+// The host controller's shield plan (experiment/runtime_controller.hpp): with every
 // rule it is the product's shield, each rule lifts alone, and the recovery
 // in progress enters the state as the plan says.
 #include <catch2/catch.hpp>
@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "rprime/core/turn_encoder.hpp"
-#include "rprime/experiment/controller.hpp"
+#include "rprime/experiment/runtime_controller.hpp"
 
 namespace {
 
@@ -15,7 +15,7 @@ using rprime::core::observation;
 using rprime::core::encoded_state;
 using rprime::core::fuzzy_set;
 using rprime::core::turn_memory_encoder;
-using rprime::experiment::controller;
+using rprime::experiment::runtime_controller;
 using rprime::experiment::encoder_kind;
 using rprime::experiment::shield_plan;
 
@@ -107,13 +107,13 @@ TEST_CASE("shield plan: the recovery in progress enters the state as the plan sa
   // Open space: every signal farthest (paper state 63), no turn in progress.
   constexpr std::uint16_t open_none = 63 * turn_memory_encoder::turn_values;
   SECTION("hidden: the product's 195 rows") {
-    controller c(encoder_kind::turn, shield_plan{});
+    runtime_controller c(encoder_kind::turn, shield_plan{});
     CHECK(c.state_count() == 195);
   }
   SECTION("doubled: a recovering non-contact state is 195 rows further") {
     shield_plan p;
     p.recovery_state = shield_plan::recovery::doubled;
-    controller c(encoder_kind::turn, p);
+    runtime_controller c(encoder_kind::turn, p);
     CHECK(c.state_count() == 390);
     (void)c.eval_step(open_space(false));
     CHECK(c.last().state == open_none);
@@ -128,7 +128,7 @@ TEST_CASE("shield plan: the recovery in progress enters the state as the plan sa
   SECTION("merged: the memory reads recovering (2) while recovering") {
     shield_plan p;
     p.recovery_state = shield_plan::recovery::merged;
-    controller c(encoder_kind::turn, p);
+    runtime_controller c(encoder_kind::turn, p);
     CHECK(c.state_count() == 195);
     (void)c.eval_step(open_space(true));
     (void)c.eval_step(open_space(false));

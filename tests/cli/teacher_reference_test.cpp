@@ -18,8 +18,8 @@ using namespace rprime::experiment;
 
 namespace {
 
-std::unique_ptr<controller> paper_controller() {
-  auto c = std::make_unique<controller>(encoder_kind::three);
+std::unique_ptr<runtime_controller> paper_controller() {
+  auto c = std::make_unique<runtime_controller>(encoder_kind::three);
   REQUIRE(c->configure(rprime::core::agent_config{}) == rprime::core::status::ok);
   return c;
 }

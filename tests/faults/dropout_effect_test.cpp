@@ -14,7 +14,7 @@
 
 #include "rprime/core/controller.hpp"
 #include "rprime/core/policy_image.hpp"
-#include "rprime/experiment/controller.hpp"
+#include "rprime/experiment/runtime_controller.hpp"
 #include "rprime/experiment/runner.hpp"
 #include "rprime/experiment/phase_runner.hpp"
 #include "rprime/experiment/sim_link.hpp"
@@ -66,7 +66,7 @@ TEST_CASE("with 5% sonar dropouts every loop tick is stepped, learned from and c
   auto made = experiment::make_sim_link(corridor(), r, 7);
   REQUIRE(made.ok());
   std::unique_ptr<experiment::robot_link> link = std::move(made).value();
-  experiment::controller ctrl;
+  experiment::runtime_controller ctrl;
   core::agent_config ac;
   ac.seed = experiment::agent_seed(7);
   REQUIRE(ctrl.configure(ac) == core::status::ok);

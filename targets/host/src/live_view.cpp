@@ -18,7 +18,7 @@ const char* const class_names[4] = {"nearest", "near", "far", "farthest"};
 
 // The encoded state in words: the three encoder's left/front/right classes,
 // the seven encoder's per-disc classes, or "bump".
-void describe_state(const experiment::controller& c, std::uint16_t s, view::fixed_text<48>& out) {
+void describe_state(const experiment::runtime_controller& c, std::uint16_t s, view::fixed_text<48>& out) {
   if (s == c.bump_state()) {
     out.set("bump");
     return;
@@ -61,7 +61,7 @@ void step_pacer::wait(std::uint64_t n) {
   if (due > now) std::this_thread::sleep_until(due);
 }
 
-view_sink::view_sink(view::publisher* pub, const char* source, const experiment::controller& ctrl, step_pacer* pacer)
+view_sink::view_sink(view::publisher* pub, const char* source, const experiment::runtime_controller& ctrl, step_pacer* pacer)
     : pub_(pub), ctrl_(&ctrl), pacer_(pacer), t0_(std::chrono::steady_clock::now()) {
   snap_.source.set(source);
   snap_.has_agent = true;
@@ -126,7 +126,7 @@ void view_sink::fill(const experiment::step_event& e) {
 }
 
 posix::result<void> live_view::start(const view_options& o, const sim::world& w, const sim::robot_config& r,
-                                     const char* source, const experiment::controller& ctrl, std::ostream& out) {
+                                     const char* source, const experiment::runtime_controller& ctrl, std::ostream& out) {
   if (o.realtime > 0.0) pacer_ = std::make_unique<step_pacer>(static_cast<double>(r.control_period_ms), o.realtime);
   if (!o.bind.empty() && o.view.empty()) {
     return posix::error{"--bind is for --view"};

@@ -80,7 +80,7 @@ posix::result<core::image_info> read_and_inspect(const std::string& path, std::v
 
 }  // namespace
 
-posix::result<void> save_policy(const std::string& path, const experiment::controller& c, std::uint32_t generation) {
+posix::result<void> save_policy(const std::string& path, const experiment::runtime_controller& c, std::uint32_t generation) {
   std::vector<std::uint8_t> bytes(c.image_bytes());
   const auto n = core::detail::save_image(c, c.bands(), c.encoder_id(), generation, bytes.data(), bytes.size());
   if (!n.ok()) return posix::error{"'" + path + "': cannot build the policy image (" + to_string(n.error()) + ")"};
@@ -94,7 +94,7 @@ posix::result<core::image_info> inspect_policy(const std::string& path) {
   return read_and_inspect(path, bytes, experiment::encoder_kind::three, true, used);
 }
 
-posix::result<void> load_policy(const std::string& path, experiment::controller& c, core::image_info* info) {
+posix::result<void> load_policy(const std::string& path, experiment::runtime_controller& c, core::image_info* info) {
   std::vector<std::uint8_t> bytes;
   experiment::encoder_kind used = c.encoder();
   const auto f = read_and_inspect(path, bytes, c.encoder(), false, used);
@@ -105,13 +105,13 @@ posix::result<void> load_policy(const std::string& path, experiment::controller&
   return {};
 }
 
-posix::result<std::unique_ptr<experiment::controller>> load_policy_as_saved(const std::string& path, core::image_info& info) {
+posix::result<std::unique_ptr<experiment::runtime_controller>> load_policy_as_saved(const std::string& path, core::image_info& info) {
   const auto inspected = inspect_policy(path);
   if (!inspected) return inspected.error();
   info = inspected.value();
   experiment::encoder_kind e = experiment::encoder_kind::three;
   (void)experiment::encoder_of_id(info.encoder_id, e);  // inspect_policy accepted the id
-  auto c = std::make_unique<experiment::controller>(e);
+  auto c = std::make_unique<experiment::runtime_controller>(e);
   if (c->configure(info.config) != core::status::ok) {
     return posix::error{"'" + path + "': the image's configuration is invalid (" + core::describe_invalid(info.config) +
                         ")"};

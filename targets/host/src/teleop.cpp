@@ -122,7 +122,7 @@ int run_teleop(const teleop_opts& o, std::ostream& out, std::ostream& err) {
     err << "rprime: error: teleop reads the keyboard: run it in a terminal (stdin is not a tty)\n";
     return exit_usage;
   }
-  auto ctrl = std::make_unique<experiment::controller>(o.encoder);
+  auto ctrl = std::make_unique<experiment::runtime_controller>(o.encoder);
   if (ctrl->configure(o.agent) != core::status::ok || ctrl->configure_bands(o.bands) != core::status::ok) {
     err << "rprime: error: configuration refused by the controller\n";
     return exit_usage;

@@ -41,6 +41,7 @@
 // (saturations()). No heap, no floating point, no division in a step.
 #pragma once
 
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 
@@ -416,7 +417,7 @@ class agent {
   // The interpolated step of an observation: encodes it with `e`, expands
   // its fuzzy state into b (keeping config().prune neighbours) and steps
   // step_fuzzy() from b's previous fuzzy state. The one front end of
-  // fuzzy_controller and host::controller.
+  // fuzzy_controller and experiment::runtime_controller.
   template <state_encoder Encoder, std::uint8_t N>
   action step_interpolated(const Encoder& e, fuzzy_buffers<N>& b, step_kind kind, const observation& obs,
                            action teacher) {
@@ -437,6 +438,25 @@ class agent {
   // teacher's action whatever the mask. ε decays as agent_config says.
   // pre: state < state_count(), allowed & 0xF != 0, else panic().
   action step_shielded(step_kind kind, std::uint16_t state, q16 phi, bool bump, action teacher, std::uint8_t allowed);
+  // The shielded step of an observation: encodes it with `e`
+  // (e.encode_shielded: s'.state, s'.phi, s'.bump and the shield's mask,
+  // bit a for action a), steps step_shielded() with the mask of a step of
+  // `kind` (Encoder::step_mask(kind, mask)), then records the action
+  // returned in e (e.note(action, s'.bump): the encoder's memory for the
+  // next step). The one front end of roaming_controller and
+  // experiment::runtime_controller's turn encoder.
+  template <class Encoder>
+    requires requires(Encoder& e, const observation& obs, step_kind kind, std::uint8_t mask) {
+      { e.encode_shielded(obs).allowed } -> std::convertible_to<std::uint8_t>;
+      { Encoder::step_mask(kind, mask) } -> std::same_as<std::uint8_t>;
+      e.note(action::forward, false);
+    }
+  action step_shielded(Encoder& e, step_kind kind, const observation& obs, action teacher) {
+    const auto s = e.encode_shielded(obs);
+    const action a = step_shielded(kind, s.state, s.phi, s.bump, teacher, Encoder::step_mask(kind, s.allowed));
+    e.note(a, s.bump);
+    return a;
+  }
 
  private:
   friend struct detail::image_access;

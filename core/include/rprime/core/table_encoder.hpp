@@ -6,7 +6,7 @@
 // Memory: one 32-bit word per mm over 0..5001 (20,008 bytes) beside the
 // computing encoder. For hosts and large targets only: the Cortex-M builds
 // keep three_signal_encoder (controller_ram_budget: 1.5 KB for the paper
-// controller). The host controller (targets/host, host::controller) uses
+// controller). The host's experiment::runtime_controller uses
 // this encoder.
 //
 // Table word for reading m (0 <= m <= 5001):

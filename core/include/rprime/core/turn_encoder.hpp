@@ -127,7 +127,8 @@ class turn_memory_encoder {
 };
 
 // The roaming learner: an agent over turn_memory_encoder's 195 states whose
-// every step is agent::step_shielded with the encoder's mask. Table inside
+// every step is agent::step_shielded(encoder, ...) (the encoder's mask and
+// turn memory). Table inside
 // the object (195 x 4 q16 = 3120 B), no heap. Not ISR-safe.
 class roaming_controller : private detail::encoder_storage<turn_memory_encoder>,
                            private detail::table_storage<turn_memory_encoder::state_count>,
@@ -169,10 +170,7 @@ class roaming_controller : private detail::encoder_storage<turn_memory_encoder>,
 
  private:
   action run(step_kind kind, const observation& obs, action teacher) {
-    const shielded_state e = this->encoder_.encode_shielded(obs);
-    const action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, turn_memory_encoder::step_mask(kind, e.allowed));
-    this->encoder_.note(a, e.bump);
-    return a;
+    return step_shielded(this->encoder_, kind, obs, teacher);
   }
 };
 

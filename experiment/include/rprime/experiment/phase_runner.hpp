@@ -12,7 +12,7 @@
 #include "rprime/control/loop.hpp"
 #include "rprime/core/action.hpp"
 #include "rprime/core/agent.hpp"
-#include "rprime/experiment/controller.hpp"
+#include "rprime/experiment/runtime_controller.hpp"
 #include "rprime/experiment/robot_link.hpp"
 #include "rprime/experiment/teacher.hpp"
 
@@ -64,7 +64,7 @@ class phase_runner {
   // `link` and `ctrl` must outlive the runner. The loop drives the link's
   // actions() (cfg.actions is replaced by them). A link that fails for
   // `max_failed_periods` periods in a row ends the phase with link_down.
-  phase_runner(robot_link& link, controller& ctrl, control::loop_config cfg = {},
+  phase_runner(robot_link& link, runtime_controller& ctrl, control::loop_config cfg = {},
                std::uint32_t max_failed_periods = 30);
 
   // Runs up to `steps` steps of `ph`. phase::teacher needs `teacher`.
@@ -86,8 +86,8 @@ class phase_runner {
 
  private:
   robot_link* link_;
-  controller* ctrl_;
-  control::loop<controller> loop_;
+  runtime_controller* ctrl_;
+  control::loop<runtime_controller> loop_;
   std::uint32_t max_failed_;
   std::uint64_t step_ = 0;
 };

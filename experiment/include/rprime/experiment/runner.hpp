@@ -175,11 +175,11 @@ run_outcome simulate_run(const sim::world& w, const sim::robot_config& r, const 
 // the controller only follows (its table learns from them; use a throwaway
 // controller). The totals go to `out`; fails if the simulator cannot be
 // built.
-posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl,
+posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, runtime_controller& ctrl,
                                     std::uint64_t seed, const eval_options& o, eval_summary& out);
 
 // The same with the default rules: full length unless !full_length.
-posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, controller& ctrl,
+posix::result<void> evaluate_greedy(const sim::world& w, const sim::robot_config& r, runtime_controller& ctrl,
                                     std::uint64_t seed, std::uint32_t episodes, std::uint32_t steps, eval_summary& out,
                                     const control::reflex_config* reflex = nullptr, bool full_length = true);
 

@@ -210,7 +210,7 @@ std::string hex32(std::uint32_t v) {
   return buf;
 }
 
-int interrupted_exit(std::ostream& out, std::ostream& err, const experiment::controller& c, const std::string& path,
+int interrupted_exit(std::ostream& out, std::ostream& err, const experiment::runtime_controller& c, const std::string& path,
                      std::uint64_t steps, std::uint32_t generation) {
   out << "interrupted after " << steps << " steps; robot stopped\n";
   if (path.empty()) return interrupted_exit_code();
@@ -237,7 +237,7 @@ void print_phase(std::ostream& out, const char* name, const experiment::phase_co
   out << ", forward " << fixed(100.0 * p.forward_fraction(), 1) << "%\n";
 }
 
-posix::result<void> start_view(const view_options& v, experiment::robot_link& link, const char* source, const experiment::controller& c,
+posix::result<void> start_view(const view_options& v, experiment::robot_link& link, const char* source, const experiment::runtime_controller& c,
                                live_view& watch, std::ostream& out) {
   if (v.view.empty() && v.realtime <= 0.0 && v.bind.empty()) return {};
   const sim::simulator* sim = link.simulator();

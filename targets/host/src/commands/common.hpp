@@ -15,7 +15,7 @@
 
 #include "rprime/core/agent.hpp"
 #include "rprime/core/fuzzy.hpp"
-#include "rprime/experiment/controller.hpp"
+#include "rprime/experiment/runtime_controller.hpp"
 #include "rprime/experiment/metrics.hpp"
 #include "rprime/host/robot_link.hpp"
 #include "rprime/host/live_view.hpp"
@@ -97,7 +97,7 @@ std::string hex32(std::uint32_t v);
 
 // After an interrupted run: reports it, saves a checkpoint of `c` to `path`
 // (none for ""), returns interrupted_exit_code().
-int interrupted_exit(std::ostream& out, std::ostream& err, const experiment::controller& c, const std::string& path,
+int interrupted_exit(std::ostream& out, std::ostream& err, const experiment::runtime_controller& c, const std::string& path,
                      std::uint64_t steps, std::uint32_t generation = 0);
 // --log: the per-step CSV sink for `path`, or none (nullptr) for an empty
 // path. Fails with the reason when the file cannot be opened.
@@ -107,7 +107,7 @@ void print_phase(std::ostream& out, const char* name, const experiment::phase_co
 // --view/--realtime on `link` (the in-process simulator only): starts
 // `watch` for the link's simulator. Success without either flag. Fails on
 // a robot link or when the view cannot start.
-posix::result<void> start_view(const view_options& v, experiment::robot_link& link, const char* source, const experiment::controller& c,
+posix::result<void> start_view(const view_options& v, experiment::robot_link& link, const char* source, const experiment::runtime_controller& c,
                                live_view& watch, std::ostream& out);
 
 }  // namespace rprime::host::cli

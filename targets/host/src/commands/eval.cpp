@@ -36,7 +36,7 @@ int do_eval(const eval_opts& o, std::ostream& out, std::ostream& err) {
   const core::image_info& info = s.value();
   experiment::encoder_kind enc = experiment::encoder_kind::three;
   (void)experiment::encoder_of_id(info.encoder_id, enc);  // inspect_policy accepted it
-  auto ctrl = std::make_unique<experiment::controller>(enc);  // the image's encoder and (below) whole configuration
+  auto ctrl = std::make_unique<experiment::runtime_controller>(enc);  // the image's encoder and (below) whole configuration
   core::agent_config ac = info.config;
   ac.seed = experiment::agent_seed(o.link.seed);
   if (ctrl->configure(ac) != core::status::ok || ctrl->configure_bands(info.bands) != core::status::ok) {

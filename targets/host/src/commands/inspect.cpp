@@ -10,7 +10,7 @@
 namespace rprime::host::cli {
 namespace {
 
-std::string state_name(const experiment::controller& c, std::uint16_t s) {
+std::string state_name(const experiment::runtime_controller& c, std::uint16_t s) {
   if (s == c.bump_state()) return "bump";
   const char* n[4] = {"nearest", "near", "far", "farthest"};
   if (c.encoder() == experiment::encoder_kind::seven) {
@@ -26,7 +26,7 @@ int do_inspect(const std::string& path, bool all, std::ostream& out, std::ostrea
   core::image_info info;
   const auto l = load_policy_as_saved(path, info);
   if (!l) return usage(err, l.error().message);
-  const std::unique_ptr<experiment::controller>& ctrl = l.value();
+  const std::unique_ptr<experiment::runtime_controller>& ctrl = l.value();
   const auto& c = info.config;
   out << path << ": rprime policy image, " << info.size << " bytes, generation " << info.generation << "\n"
       << "  encoder " << static_cast<unsigned>(info.encoder_id) << ", " << info.state_count << " states; algo "

@@ -38,7 +38,7 @@ int do_run(const run_opts& o, std::ostream& out, std::ostream& err) {
     bc = info.bands;
     (void)experiment::encoder_of_id(info.encoder_id, enc);
   }
-  auto ctrl = std::make_unique<experiment::controller>(enc);
+  auto ctrl = std::make_unique<experiment::runtime_controller>(enc);
   ac.seed = experiment::agent_seed(o.link.seed);
   if (ctrl->configure(ac) != core::status::ok || ctrl->configure_bands(bc) != core::status::ok) {
     return usage(err, "configuration refused by the controller");

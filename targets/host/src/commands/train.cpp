@@ -82,7 +82,7 @@ int do_train(train_opts o, std::ostream& out, std::ostream& err) {
     }
   }
   ac.seed = experiment::agent_seed(o.link.seed);
-  auto ctrl = std::make_unique<experiment::controller>(enc);
+  auto ctrl = std::make_unique<experiment::runtime_controller>(enc);
   if (ctrl->configure(ac) != core::status::ok || ctrl->configure_bands(bc) != core::status::ok) {
     return usage(err, "configuration refused by the controller");
   }

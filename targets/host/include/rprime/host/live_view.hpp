@@ -10,7 +10,7 @@
 #include <ostream>
 #include <string>
 
-#include "rprime/experiment/controller.hpp"
+#include "rprime/experiment/runtime_controller.hpp"
 #include "rprime/experiment/phase_runner.hpp"
 #include "rprime/sim/robot.hpp"
 #include "rprime/sim/world.hpp"
@@ -55,14 +55,14 @@ class view_sink final : public experiment::step_sink {
   // Publishes into `pub` (may be nullptr: pacing only), labelled `source`
   // ("train", "run", "eval"), for controller `ctrl`; paces with `pacer`
   // (may be nullptr). All must outlive the sink.
-  view_sink(view::publisher* pub, const char* source, const experiment::controller& ctrl, step_pacer* pacer);
+  view_sink(view::publisher* pub, const char* source, const experiment::runtime_controller& ctrl, step_pacer* pacer);
   bool on_step(const experiment::step_event& e) override;
 
  private:
   void fill(const experiment::step_event& e);
 
   view::publisher* pub_;
-  const experiment::controller* ctrl_;
+  const experiment::runtime_controller* ctrl_;
   step_pacer* pacer_;
   view::rate_gate gate_{50};
   view::snapshot snap_{};
@@ -84,7 +84,7 @@ class live_view {
   // robot `r` and prints its URL to `out`. Fails saying why (bad address,
   // port in use, page not found). With neither flag: does nothing.
   posix::result<void> start(const view_options& o, const sim::world& w, const sim::robot_config& r, const char* source,
-                            const experiment::controller& ctrl, std::ostream& out);
+                            const experiment::runtime_controller& ctrl, std::ostream& out);
   // The sink to add to the command's sinks; nullptr without --view and --realtime.
   [[nodiscard]] experiment::step_sink* sink() { return sink_.get(); }
   // Stops the server (idempotent).

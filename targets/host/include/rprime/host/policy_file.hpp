@@ -14,7 +14,7 @@
 namespace rprime::host {
 
 // Saves `c`'s image to `path` (atomic: temp file, fsync, rename, fsync dir).
-posix::result<void> save_policy(const std::string& path, const experiment::controller& c, std::uint32_t generation = 0);
+posix::result<void> save_policy(const std::string& path, const experiment::runtime_controller& c, std::uint32_t generation = 0);
 
 // Validates `path` and, when it is a good image for this controller,
 // replaces c's table and ρ (hyperparameters stay as configured; see the
@@ -22,7 +22,7 @@ posix::result<void> save_policy(const std::string& path, const experiment::contr
 // what is wrong with the file (truncated, not an image, CRC mismatch,
 // made for another encoder/state count/version). `info` (optional)
 // receives what the image says about itself.
-posix::result<void> load_policy(const std::string& path, experiment::controller& c, core::image_info* info = nullptr);
+posix::result<void> load_policy(const std::string& path, experiment::runtime_controller& c, core::image_info* info = nullptr);
 
 // Reads and validates only, for the encoder the image says it was made
 // with (either of encoder_kind): what the image says about itself.
@@ -33,6 +33,6 @@ posix::result<core::image_info> inspect_policy(const std::string& path);
 // table and ρ into it: what `rprime eval/run --table` replays. `info`
 // receives what the image says about itself. On failure the message names
 // the problem.
-posix::result<std::unique_ptr<experiment::controller>> load_policy_as_saved(const std::string& path, core::image_info& info);
+posix::result<std::unique_ptr<experiment::runtime_controller>> load_policy_as_saved(const std::string& path, core::image_info& info);
 
 }  // namespace rprime::host

@@ -44,7 +44,7 @@ class csv_log_sink final : public experiment::step_sink {
 class checkpoint_sink final : public experiment::step_sink {
  public:
   // Of controller `c` (which must outlive it) to `path` every `every` steps.
-  checkpoint_sink(const experiment::controller& c, std::string path, std::uint64_t every)
+  checkpoint_sink(const experiment::runtime_controller& c, std::string path, std::uint64_t every)
       : ctrl_(&c), path_(std::move(path)), every_(every) {}
   bool on_step(const experiment::step_event& e) override;
   // Checkpoints written.
@@ -53,7 +53,7 @@ class checkpoint_sink final : public experiment::step_sink {
   [[nodiscard]] const std::string& last_error() const { return error_; }
 
  private:
-  const experiment::controller* ctrl_;
+  const experiment::runtime_controller* ctrl_;
   std::string path_;
   std::uint64_t every_;
   std::uint64_t count_ = 0;

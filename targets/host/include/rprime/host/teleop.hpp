@@ -14,7 +14,7 @@
 
 #include "rprime/core/agent.hpp"
 #include "rprime/core/fuzzy.hpp"
-#include "rprime/experiment/controller.hpp"
+#include "rprime/experiment/runtime_controller.hpp"
 #include "rprime/host/robot_link.hpp"
 
 namespace rprime::host {

@@ -1,13 +1,17 @@
-// The host's controller: one core::agent whose encoder (the paper's three
-// signals or seven independent discs) is chosen at run time and which
-// steps crisp (controller<Encoder>) or interpolated (fuzzy_controller<Encoder>)
-// as agent_config::interpolate says, so `rprime train|run|eval` and the
-// experiment runner run every learning variant through one type. The table
-// is on the heap (host only). Stepping is bit-identical to the core type it
-// stands for: a paper configuration reproduces core::paper_controller's
-// table CRC, an interpolating one core::fuzzy_paper_controller's. The
-// paper's encoder is the per-mm table form (core/table_encoder.hpp, 20 KB,
-// bit for bit the computing encoder the Cortex-M builds use).
+// The host's learner, configured at run time: one core::agent whose
+// encoder (the paper's three signals, seven independent discs, or the three
+// with turn memory and shield) is chosen at run time and which steps crisp
+// (core::controller<Encoder>), interpolated (fuzzy_controller<Encoder>) or
+// shielded (roaming_controller) as the encoder and agent_config::interpolate
+// say, through core's own front ends (agent::step, agent::step_interpolated,
+// agent::step_shielded), so `rprime train|run|eval` and the experiment
+// runner run every learning variant through one type. The table is on the
+// heap (host only). Stepping is bit-identical to the core type it stands
+// for: a paper configuration reproduces core::paper_controller's table CRC,
+// an interpolating one core::fuzzy_paper_controller's, a turn-encoder one
+// core::roaming_controller's. The paper's encoder is the per-mm table form
+// (core/table_encoder.hpp, 20 KB, bit for bit the computing encoder the
+// Cortex-M builds use).
 #pragma once
 
 #include <cstddef>
@@ -26,7 +30,7 @@
 
 namespace rprime::experiment {
 
-// The state encoder of a host controller; values are the core encoder ids
+// The state encoder of a runtime_controller; values are the core encoder ids
 // stored in policy images.
 enum class encoder_kind : std::uint8_t {
   three = core::three_signal_encoder::id,  // the paper's: left, front, right (65 states)
@@ -94,18 +98,18 @@ struct heap_table {
 }  // namespace detail
 
 // See above. Not copyable (the agent points into its own table).
-class controller : private detail::heap_table, public core::agent {
+class runtime_controller : private detail::heap_table, public core::agent {
  public:
   // Zero table and ρ, default configuration and bands, encoder `e`.
-  explicit controller(encoder_kind e = encoder_kind::three);
+  explicit runtime_controller(encoder_kind e = encoder_kind::three);
   // Encoder `e` with the shield plan `p` (turn encoder only; its
   // recovery_state doubles the non-contact rows).
-  controller(encoder_kind e, const shield_plan& p);
-  controller(const controller&) = delete;
-  controller& operator=(const controller&) = delete;
-  controller(controller&&) = delete;
-  controller& operator=(controller&&) = delete;
-  ~controller() = default;
+  runtime_controller(encoder_kind e, const shield_plan& p);
+  runtime_controller(const runtime_controller&) = delete;
+  runtime_controller& operator=(const runtime_controller&) = delete;
+  runtime_controller(runtime_controller&&) = delete;
+  runtime_controller& operator=(runtime_controller&&) = delete;
+  ~runtime_controller() = default;
 
   // The encoder in use and its policy-image id.
   [[nodiscard]] encoder_kind encoder() const { return enc_; }
@@ -162,13 +166,13 @@ class controller : private detail::heap_table, public core::agent {
 
 // The policy image of `c` (core/policy_image.hpp) into out[0, c.image_bytes()).
 // Returns: bytes written; out_of_range when capacity is too small.
-inline core::result<std::size_t> save_image(const controller& c, std::uint32_t generation, std::uint8_t* out,
+inline core::result<std::size_t> save_image(const runtime_controller& c, std::uint32_t generation, std::uint8_t* out,
                                       std::size_t capacity) {
   return core::detail::save_image(c, c.bands(), c.encoder_id(), generation, out, capacity);
 }
 // Validates an image for c's encoder, then replaces c's table and ρ.
 // Returns: ok; truncated, corrupt, mismatch (c untouched).
-inline core::status load_image(controller& c, const std::uint8_t* data, std::size_t len) {
+inline core::status load_image(runtime_controller& c, const std::uint8_t* data, std::size_t len) {
   return core::detail::load_image(c, data, len, c.encoder_id());
 }
 
@@ -243,15 +247,15 @@ inline std::uint8_t shield_mask(const core::encoded_state& e, std::uint8_t turn,
   return static_cast<std::uint8_t>(mask);
 }
 
-inline controller::controller(encoder_kind e)
+inline runtime_controller::runtime_controller(encoder_kind e)
     : heap_table(std::size_t{state_count_of(e)} * core::action_count), agent(heap_values.data(), state_count_of(e)), enc_(e) {}
 
-inline controller::controller(encoder_kind e, const shield_plan& p)
+inline runtime_controller::runtime_controller(encoder_kind e, const shield_plan& p)
     : heap_table(std::size_t{state_count_of(e)} * (e == encoder_kind::turn && p.recovery_state == shield_plan::recovery::doubled ? 2 : 1) *
                  core::action_count),
       agent(heap_values.data(), static_cast<std::uint16_t>(heap_values.size() / core::action_count)), enc_(e), plan_(p) {}
 
-inline std::uint16_t controller::bump_state() const {
+inline std::uint16_t runtime_controller::bump_state() const {
   switch (enc_) {
     case encoder_kind::three: break;
     case encoder_kind::seven: return core::seven_signal_encoder::bump_state;
@@ -260,20 +264,18 @@ inline std::uint16_t controller::bump_state() const {
   return core::three_signal_encoder::bump_state;
 }
 
-inline core::status controller::configure_bands(const core::band_config& c) {
+inline core::status runtime_controller::configure_bands(const core::band_config& c) {
   if (three_.configure(c) != core::status::ok) return core::status::invalid_argument;
   (void)turn_.configure(c);  // the same rules: cannot fail after three_ accepted c
   return seven_.configure(c);
 }
 
-inline std::size_t controller::image_bytes() const { return core::image_size_for(config(), state_count()); }
+inline std::size_t runtime_controller::image_bytes() const { return core::image_size_for(config(), state_count()); }
 
-inline core::action controller::run(core::step_kind kind, const core::observation& obs, core::action teacher) {
+inline core::action runtime_controller::run(core::step_kind kind, const core::observation& obs, core::action teacher) {
   if (enc_ == encoder_kind::turn && !plan_.is_default()) return run_planned(kind, obs, teacher);
   if (enc_ == encoder_kind::turn) {  // core::roaming_controller's step (interpolation is not offered)
-    const core::shielded_state e = turn_.encode_shielded(obs);
-    const core::action a = step_shielded(kind, e.state, e.phi, e.bump, teacher, core::turn_memory_encoder::step_mask(kind, e.allowed));
-    turn_.note(a, e.bump);
+    const core::action a = step_shielded(turn_, kind, obs, teacher);
     buffers_.clear();
     return a;
   }
@@ -291,7 +293,7 @@ inline core::action controller::run(core::step_kind kind, const core::observatio
   return step(kind, e.state, e.phi, e.bump, teacher);
 }
 
-inline core::action controller::run_planned(core::step_kind kind, const core::observation& obs, core::action teacher) {
+inline core::action runtime_controller::run_planned(core::step_kind kind, const core::observation& obs, core::action teacher) {
   const core::encoded_state base = three_.encode(obs);
   const bool recovering = turn_.recovery_left() > 0;
   const std::uint8_t rules = kind == core::step_kind::teach ? plan_.teach
