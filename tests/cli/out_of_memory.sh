@@ -3,7 +3,8 @@
 # limit `rprime train` either succeeds with all of its outputs, or fails
 # with "out of memory", exit 1 and none of them (no table, no half of the
 # run folder, no temporary file); it never aborts (exit 134). At the
-# smallest limits `rprime-sim` refuses the map the same way.
+# smallest limits `rprime-sim` refuses the map the same way. A dense TOML
+# world, whose parser runs out first, fails the same way.
 #   out_of_memory.sh RPRIME RPRIME_SIM [sanitized]
 # "sanitized": the programs are built with ASan/TSan, which reserve more
 # address space than any limit leaves: skipped.
@@ -53,30 +54,49 @@ base=$(base_of "$rprime" "${short_train[@]}" --out "$work/base") || exit 1
 echo "the corridor trains under ulimit -v $base MiB; the map is 1 MiB"
 
 outputs="table.rpt windows.csv trajectory.csv world.json summary.json"
-refused=0 trained=0
-for k in 1 2 4 8 16 24 32 48 64 96 128 192 256 384 512; do
-  mb=$((base + k))
-  out="$work/run$k"
-  LOG="$out.log" limited "$mb" "$rprime" "${short_train[@]}" --world "$work/dense.map" --out "$out"
-  rc=$?
-  if [ $rc -eq 0 ]; then
-    for f in $outputs; do [ -s "$out/$f" ] || fail "$mb MiB: exit 0 without $f"; done
-    python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$out/world.json" 2>/dev/null ||
-      fail "$mb MiB: world.json is not complete JSON"
-    trained=$((trained + 1))
-    echo "$mb MiB: trained, all outputs"
-    break
-  fi
-  [ $rc -eq 1 ] || fail "$mb MiB: exit $rc, expected 0 or 1 (134: an uncaught std::bad_alloc)"
-  grep -q "out of memory" "$out.log" || fail "$mb MiB: exit 1 without 'out of memory': $(tail -n3 "$out.log")"
-  left=$(ls -A "$out" 2>/dev/null)
-  [ -z "$left" ] || fail "$mb MiB: out of memory, yet it left: $left"
-  refused=$((refused + 1))
-  echo "$mb MiB: out of memory, nothing written"
-done
-[ $refused -gt 0 ] || fail "no limit was too small: the test did not exercise the failure"
-[ $trained -gt 0 ] || fail "no limit up to $mb MiB was enough to train on a 1 MiB map"
-ok "rprime train: $refused limits refused cleanly, then trained with every output"
+# Trains on world file $1 under growing limits above the corridor's: each
+# run either fails with "out of memory", exit 1 and no outputs, or succeeds
+# with all of them (and ends the sweep). Both must happen.
+sweep() {
+  local world=$1 name k mb out rc left refused=0 trained=0
+  name=$(basename "$world")
+  for k in 1 2 4 8 16 24 32 48 64 96 128 192 256 384 512; do
+    mb=$((base + k))
+    out="$work/$name.run$k"
+    LOG="$out.log" limited "$mb" "$rprime" "${short_train[@]}" --world "$world" --out "$out"
+    rc=$?
+    if [ $rc -eq 0 ]; then
+      for f in $outputs; do [ -s "$out/$f" ] || fail "$name, $mb MiB: exit 0 without $f"; done
+      python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$out/world.json" 2>/dev/null ||
+        fail "$name, $mb MiB: world.json is not complete JSON"
+      trained=1
+      echo "$name, $mb MiB: trained, all outputs"
+      break
+    fi
+    [ $rc -eq 1 ] || fail "$name, $mb MiB: exit $rc, expected 0 or 1 (134: an uncaught std::bad_alloc): $(tail -n3 "$out.log")"
+    grep -q "out of memory" "$out.log" || fail "$name, $mb MiB: exit 1 without 'out of memory': $(tail -n3 "$out.log")"
+    left=$(ls -A "$out" 2>/dev/null)
+    [ -z "$left" ] || fail "$name, $mb MiB: out of memory, yet it left: $left"
+    refused=$((refused + 1))
+    echo "$name, $mb MiB: out of memory, nothing written"
+  done
+  [ $refused -gt 0 ] || fail "$name: no limit was too small: the test did not exercise the failure"
+  [ $trained -gt 0 ] || fail "$name: no limit up to $mb MiB was enough to train"
+  ok "rprime train --world $name: $refused limits refused cleanly, then trained with every output"
+}
+sweep "$work/dense.map"
+
+# A TOML world of one dense polyline (700 KB, within the TOML size limit):
+# the TOML parser's own tree is what outgrows the smaller limits, so its
+# failure must also read "out of memory", not a load error.
+awk -v n=120000 'BEGIN {
+  print "name = \"dense\""
+  print "[[wall]]"; print "points = [[0, 0], [100000, 0], [100000, 100000], [0, 100000]]"; print "closed = true"
+  printf "[[wall]]\npoints = ["
+  for (i = 0; i < n; i++) printf "[%d, 1], ", i % 10
+  print "[0, 2]]"
+}' > "$work/dense.toml"
+sweep "$work/dense.toml"
 
 sim_run=("$sim" --tcp 127.0.0.1:0 --duration 0.1)
 sim_base=$(base_of "${sim_run[@]}") || exit 1

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -51,7 +52,9 @@ sonar_overrides read_sonar(const toml::table& t, const std::string& where);
 // "cannot open the file", "read error").
 load_result<std::string> slurp(const std::filesystem::path& path, std::uintmax_t max_bytes);
 
-// Runs `body` and turns parse errors and file_problems into load_error.
+// Runs `body` and turns parse errors, file_problems and other exceptions
+// into load_error. std::bad_alloc is not a fault of the file: it goes on to
+// the program's entry point, which reports "out of memory".
 template <typename T, typename F>
 load_result<T> guarded(std::string_view source, F&& body) {
   try {
@@ -61,6 +64,8 @@ load_result<T> guarded(std::string_view source, F&& body) {
                       std::string(e.description())};
   } catch (const file_problem& e) {
     return load_error{std::string(source), e.line, e.column, e.what()};
+  } catch (const std::bad_alloc&) {
+    throw;
   } catch (const std::exception& e) {
     return load_error{std::string(source), 0, 0, e.what()};
   }
