@@ -1,6 +1,7 @@
 #include "rprime/experiment/jobs.hpp"
 
 #include <filesystem>
+#include <initializer_list>
 #include <limits>
 #include <utility>
 
@@ -48,24 +49,25 @@ void counts_from(const json& j, experiment::phase_counts& c) {
 
 const char* phase_name(experiment::phase p) { return to_string(p); }
 
-bool phase_from(const std::string& s, experiment::phase& p) {
-  for (experiment::phase q : {experiment::phase::teacher, experiment::phase::learn, experiment::phase::eval, experiment::phase::run}) {
-    if (s == to_string(q)) {
-      p = q;
+// The value among `values` whose to_string() is `s`, into `out`. Returns
+// false (out unchanged) when none is.
+template <typename Enum>
+bool enum_from(const std::string& s, std::initializer_list<Enum> values, Enum& out) {
+  for (const Enum v : values) {
+    if (s == to_string(v)) {
+      out = v;
       return true;
     }
   }
   return false;
 }
 
+bool phase_from(const std::string& s, experiment::phase& p) {
+  return enum_from(s, {experiment::phase::teacher, experiment::phase::learn, experiment::phase::eval, experiment::phase::run}, p);
+}
+
 bool action_from(const std::string& s, core::action& a) {
-  for (core::action b : {core::action::forward, core::action::spin_right, core::action::spin_left, core::action::backward}) {
-    if (s == to_string(b)) {
-      a = b;
-      return true;
-    }
-  }
-  return false;
+  return enum_from(s, {core::action::forward, core::action::spin_right, core::action::spin_left, core::action::backward}, a);
 }
 
 }  // namespace

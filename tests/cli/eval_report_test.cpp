@@ -102,6 +102,49 @@ TEST_CASE("run files carry the evaluation's figures, and run files of the old ru
   CHECK(refused.error().message.find("run its job again") != std::string::npos);
 }
 
+TEST_CASE("run files carry every phase and action by name, and refuse names they do not know") {
+  experiment_spec spec;
+  run_key k;
+  k.seed = 4;
+  run_outcome o;
+  o.ok = true;
+  const phase phases[] = {phase::teacher, phase::learn, phase::eval, phase::run};
+  const action actions[] = {action::forward, action::spin_right, action::spin_left, action::backward};
+  for (int i = 0; i < 4; ++i) {
+    window_row w;
+    w.ph = phases[i];
+    o.windows.push_back(w);
+    trajectory_point t;
+    t.ph = phases[(i + 1) % 4];
+    t.act = actions[i];
+    o.trajectory.push_back(t);
+  }
+  const std::string text = run_json(spec, k, o);
+  const auto parsed = parse_run_json(text, k);
+  REQUIRE(parsed.ok());
+  REQUIRE(parsed.value().windows.size() == 4);
+  REQUIRE(parsed.value().trajectory.size() == 4);
+  for (int i = 0; i < 4; ++i) {
+    CHECK(parsed.value().windows[i].ph == phases[i]);
+    CHECK(parsed.value().trajectory[i].ph == phases[(i + 1) % 4]);
+    CHECK(parsed.value().trajectory[i].act == actions[i]);
+  }
+
+  const auto with = [&text](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const std::size_t at = t.rfind(from);
+    REQUIRE(at != std::string::npos);
+    t.replace(at, from.size(), to);
+    return t;
+  };
+  const auto bad_phase = parse_run_json(with("\"teacher\"", "\"teaching\""), k);
+  REQUIRE_FALSE(bad_phase.ok());
+  CHECK(bad_phase.error().message.find("malformed trajectory point") != std::string::npos);
+  const auto bad_action = parse_run_json(with(std::string("\"") + to_string(action::backward) + "\"", "\"reverse\""), k);
+  REQUIRE_FALSE(bad_action.ok());
+  CHECK(bad_action.error().message.find("unknown action") != std::string::npos);
+}
+
 TEST_CASE("a full-length evaluation episode is marked stuck once and runs on, counting every collision") {
   eval_recorder r;  // the default: full length
   // pinned: 80 collision steps in a row, then free driving
