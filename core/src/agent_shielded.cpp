@@ -58,42 +58,28 @@ action agent::step_shielded(step_kind kind, std::uint16_t state, q16 phi, bool b
   ++counters_.steps;
   if (bump) ++counters_.bumps;
   q16* const next_row = table_ + std::size_t{state} * action_count;
-  step_record& rec = last_;
 
-  if (has_prev_ && kind != step_kind::eval) {
-    const q16 r = reward_of_previous(bump);
-    q16 phi_used;
-    const q16 rp = weighted(rule_, r, phi, phi_used);
+  update_previous<true, true>(kind, bump, phi, [&] {
     q16* const prev_row = table_ + std::size_t{prev_state_} * action_count;
-    shielded_view view(prev_row, &prev_row[index_of(prev_action_)], next_row, prev_allowed_, mask);
-    apply_update<true, true>(view, rule_, r, rp, phi_used);
-  } else {
-    detail::record_no_update(rec);
-  }
+    return shielded_view(prev_row, &prev_row[index_of(prev_action_)], next_row, prev_allowed_, mask);
+  });
 
   // Choice in s' among the allowed actions, with the crisp step's draws.
-  const std::uint32_t u_explore = explore_rng_.next();
-  const std::uint32_t u_action = action_rng_.next();
-  const std::uint32_t u_tie = tie_rng_.next();
+  const step_draws u = draw();
   const q16 best = masked_max(next_row, mask);
-  const unsigned tied =
-      detail::tied_mask(next_row, best) & mask;
-  const unsigned greedy = detail::greedy_of(tied, u_tie);
-  const bool explore = detail::explores(kind, u_explore, q30::from_raw(epsilon_now_));
-  action act = detail::chosen(kind, explore, teacher, greedy, u_action);
+  const unsigned tied = detail::tied_mask(next_row, best) & mask;
+  const unsigned greedy = detail::greedy_of(tied, u.tie);
+  const bool explore = detail::explores(kind, u.explore, q30::from_raw(epsilon_now_));
+  action act = detail::chosen(kind, explore, teacher, greedy, u.act);
   if (explore && ((mask >> index_of(act)) & 1u) == 0) act = static_cast<action>(greedy);
   if (explore) ++counters_.explorations;
   if (kind == step_kind::learn && epsilon_left_ > 0) {
     epsilon_now_ -= epsilon_drop_;
     --epsilon_left_;
   }
-  detail::record_choice(rec, kind, state, phi, bump, act, explore, tied, rho16_);
-
-  prev_state_ = state;
-  prev_action_ = act;
-  prev_phi_ = phi;
+  detail::record_choice(last_, kind, state, phi, bump, act, explore, tied, rho16_);
+  remember(state, phi, act);
   prev_allowed_ = static_cast<std::uint8_t>(mask);
-  has_prev_ = true;
   return act;
 }
 

@@ -80,12 +80,14 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
     if (bump) ++counters_.bumps;
   }
   q16* const next_row = table_ + std::size_t{state} * action_count;
-  step_record& rec = last_;  // every field is stored once below (no zero-fill)
 
-  // 1-2. Reward and update of the previous (s, a).
+  // 1-2. Reward and update of the previous (s, a) on one cell.
   bool have_best = false;  // best (below) is known: the update read row s' already
   q16 best{};
   if (has_prev_ && kind != step_kind::eval) {
+    // update_previous() written out: this step reads the view after the
+    // update (row s' 's maximum), and every form of update_previous() that
+    // hands the view back costs Cortex-M0 instructions (docs/PERFORMANCE.md).
     const q16 r = reward_of_previous(bump);
     const unsigned rule = rule_;
     q16 phi_used;
@@ -96,29 +98,23 @@ action agent::step_as(step_kind kind, std::uint16_t state, q16 phi, bool bump, a
     have_best = view.have_best();
     best = view.best();
   } else if constexpr (record) {
-    detail::record_no_update(rec);
+    detail::record_no_update(last_);
   }
 
-  // 3. Choice in s': exactly one draw per stream per step, whatever happens.
-  const std::uint32_t u_explore = explore_rng_.next();
-  const std::uint32_t u_action = action_rng_.next();
-  const std::uint32_t u_tie = tie_rng_.next();
+  // 3. Choice in s', with the step's three draws whatever happens.
+  const step_draws u = draw();
   if (!have_best) best = row_max(next_row);
   const unsigned tied = detail::tied_mask(next_row, best);
-  const unsigned greedy = detail::greedy_of(tied, u_tie);
-  const bool explore = detail::explores(kind, u_explore, config_.epsilon);
-  const action act = detail::chosen(kind, explore, teacher, greedy, u_action);
+  const unsigned greedy = detail::greedy_of(tied, u.tie);
+  const bool explore = detail::explores(kind, u.explore, config_.epsilon);
+  const action act = detail::chosen(kind, explore, teacher, greedy, u.act);
   if constexpr (count) {
     // explore implies a learn step; spelled out, GCC -Os folds this test
     // into chosen()'s (docs/PERFORMANCE.md, "Budgets").
     if (explore && kind != step_kind::teach) ++counters_.explorations;
   }
-  if constexpr (record) detail::record_choice(rec, kind, state, phi, bump, act, explore, tied, rho16_);
-
-  prev_state_ = state;
-  prev_action_ = act;
-  prev_phi_ = phi;
-  has_prev_ = true;
+  if constexpr (record) detail::record_choice(last_, kind, state, phi, bump, act, explore, tied, rho16_);
+  remember(state, phi, act);
   return act;
 }
 

@@ -3,8 +3,10 @@
 // (interpolating_agent.cpp) and the shielded step (agent_shielded.cpp)
 // differ only in the view of the table they give the rules. Here: the
 // dispatch bits decided once per configuration (agent::rule_), the reward
-// weighting r' = φ^k·r (agent::weighted), and agent::apply_update, which
-// runs the rule and keeps ρ, the counters and last() as every step does.
+// weighting r' = φ^k·r (agent::weighted), agent::apply_update, which runs
+// the rule and keeps ρ, the counters and last() as every step does, and
+// agent::update_previous, which decides whether a step updates and runs
+// the two on the view that step builds.
 // Integer-only.
 #pragma once
 
@@ -53,6 +55,19 @@ inline q16 agent::weighted(unsigned rule, q16 r, q16 phi, q16& phi_used) {
     if ((rule & detail::rule_phi_power) != 0) phi_used = detail::phi_pow(phi_used, config_.phi_power, sat_);
   }
   return mul_unit(r, phi_used, sat_);
+}
+
+template <bool Count, bool Record, class MakeView>
+inline void agent::update_previous(step_kind kind, bool bump, q16 phi, MakeView make_view) {
+  if (has_prev_ && kind != step_kind::eval) {
+    const q16 r = reward_of_previous(bump);
+    q16 phi_used;
+    const q16 rp = weighted(rule_, r, phi, phi_used);
+    auto view = make_view();
+    apply_update<Count, Record>(view, rule_, r, rp, phi_used);
+  } else if constexpr (Record) {
+    detail::record_no_update(last_);
+  }
 }
 
 template <bool Count, bool Record, class View>

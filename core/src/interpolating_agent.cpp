@@ -108,36 +108,23 @@ action agent::step_fuzzy(step_kind kind, std::uint16_t state, q16 phi, bool bump
   if (wsum != q16::one_raw) panic("rprime::core::agent: fuzzy state weights do not sum to one");
   ++counters_.steps;
   if (bump) ++counters_.bumps;
-  step_record& rec = last_;
 
-  if (has_prev_ && kind != step_kind::eval) {
+  update_previous<true, true>(kind, bump, phi, [&] {
     if (prev_count < 1 || prev_count > max_count) panic("rprime::core::agent: previous fuzzy state size out of range");
-    const q16 r = reward_of_previous(bump);
-    q16 phi_used;
-    const q16 rp = weighted(rule_, r, phi, phi_used);
-    fuzzy_view view(table_, prev, prev_count, next, next_count, index_of(prev_action_), sat_);
-    apply_update<true, true>(view, rule_, r, rp, phi_used);
-  } else {
-    detail::record_no_update(rec);
-  }
+    return fuzzy_view(table_, prev, prev_count, next, next_count, index_of(prev_action_), sat_);
+  });
 
   // Choice in s' on the interpolated values (after the update), with the
   // crisp step's draws and tie rule.
-  const std::uint32_t u_explore = explore_rng_.next();
-  const std::uint32_t u_action = action_rng_.next();
-  const std::uint32_t u_tie = tie_rng_.next();
+  const step_draws u = draw();
   q16 v[action_count];
   const q16 best = interp_row(table_, next, next_count, v, sat_);
   const unsigned tied = detail::tied_mask(v, best);
-  const bool explore = detail::explores(kind, u_explore, config_.epsilon);
-  const action act = detail::chosen(kind, explore, teacher, detail::greedy_of(tied, u_tie), u_action);
+  const bool explore = detail::explores(kind, u.explore, config_.epsilon);
+  const action act = detail::chosen(kind, explore, teacher, detail::greedy_of(tied, u.tie), u.act);
   if (explore) ++counters_.explorations;
-  detail::record_choice(rec, kind, state, phi, bump, act, explore, tied, rho16_);
-
-  prev_state_ = state;
-  prev_action_ = act;
-  prev_phi_ = phi;
-  has_prev_ = true;
+  detail::record_choice(last_, kind, state, phi, bump, act, explore, tied, rho16_);
+  remember(state, phi, act);
   return act;
 }
 

@@ -469,16 +469,42 @@ class agent {
     rho_ = r;
     rho16_ = q16::from_raw(static_cast<std::int32_t>(detail::shift_round(r.raw, 16)));
   }
-  // The two halves of every step's update of the previous (s, a)
-  // (core/src/agent_update.hpp). weighted(): r' for the previous action's
-  // reward r, weighted by φ^k as dispatch bits `rule` (rule_) say for s' of
-  // certainty phi; phi_used is the φ^k that weighted it (1 for R/Q/DiffQ).
-  // apply_update(): the rule on the view v of the table, ρ, the update
-  // counters (rho_updates too when Count) and the update fields of last()
-  // when Record.
+  // What the three steps (crisp, shielded, interpolated) share around
+  // their view of the table, inlined into each (core/src/agent_update.hpp).
+  // update_previous(): when a step of `kind` learns from the previous
+  // (s, a) (there is one and kind is not eval), its reward r (the bump's
+  // when the step of s' bumped), r' = weighted(), then apply_update() on
+  // the view of the table make_view() returns, called after r' (a view
+  // built before lengthens the steps' code); else, when Record, clears the
+  // update fields of last(). The crisp step writes it out (agent_step.hpp
+  // says why).
+  // weighted(): r' for the previous action's reward r, weighted by φ^k as
+  // dispatch bits `rule` (rule_) say for s' of certainty phi; phi_used is
+  // the φ^k that weighted it (1 for R/Q/DiffQ). apply_update(): the rule on
+  // the view v of the table, ρ, the update counters (rho_updates too when
+  // Count) and the update fields of last() when Record.
+  template <bool Count, bool Record, class MakeView>
+  [[gnu::always_inline]] void update_previous(step_kind kind, bool bump, q16 phi, MakeView make_view);
   [[gnu::always_inline]] q16 weighted(unsigned rule, q16 r, q16 phi, q16& phi_used);
   template <bool Count, bool Record, class View>
   [[gnu::always_inline]] void apply_update(View& v, unsigned rule, q16 r, q16 rp, q16 phi_used);
+  // A step's three random numbers: one draw of each stream, every step,
+  // whatever the step does with them.
+  struct step_draws {
+    std::uint32_t explore;  // does a learn step explore (detail::explores)
+    std::uint32_t act;      // the exploring action (detail::chosen)
+    std::uint32_t tie;      // the greedy action among ties (detail::greedy_of)
+  };
+  [[gnu::always_inline]] step_draws draw() { return {explore_rng_.next(), action_rng_.next(), tie_rng_.next()}; }
+  // The step's end: s' (state, certainty phi) and the action taken become
+  // the next step's previous (s, a). (phi by reference: by value, GCC -Os
+  // lays the inlined crisp step out differently, 4-8 bytes longer on M4F.)
+  [[gnu::always_inline]] void remember(std::uint16_t state, const q16& phi, action act) {
+    prev_state_ = state;
+    prev_action_ = act;
+    prev_phi_ = phi;
+    has_prev_ = true;
+  }
   // The previous action's reward, or the bump's when the step bumped.
   [[nodiscard]] q16 reward_of_previous(bool bump) const {
     return bump ? config_.rewards.bump : reward_of_[static_cast<std::uint8_t>(prev_action_)];
