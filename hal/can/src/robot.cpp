@@ -156,7 +156,7 @@ core::status robot::send_stop(stop_reason why) {
   return s;
 }
 
-core::status robot::send_velocity(hal::velocity cmd) {
+core::status robot::motor_set_velocity(hal::velocity cmd) {
   supervise(clock_.now_ms());
   if (!up_) return core::status::link_down;
   const std::int16_t v = clamp16(cmd.v_mm_s, cfg_.max_v_mm_s);
@@ -174,26 +174,22 @@ core::status robot::send_action(core::action a) {
   return s;
 }
 
-core::result<hal::sonar_reading> robot::sonar_impl::do_read(std::uint8_t channel) {
-  const hal::millis now = link_->clock_.now_ms();
-  link_->supervise(now);
-  if (!link_->up_) return core::status::link_down;
-  const sensor_set& s = link_->asm_.latest();
+core::result<hal::sonar_reading> robot::sonar_read(std::uint8_t channel) {
+  const hal::millis now = clock_.now_ms();
+  supervise(now);
+  if (!up_) return core::status::link_down;
+  const sensor_set& s = asm_.latest();
   hal::sonar_reading r;
   r.range_mm = s.range_mm[channel];
   r.valid = ((s.valid_mask >> channel) & 1u) != 0;
-  r.age_ms = hal::elapsed_ms(link_->set_ms_, now);
+  r.age_ms = hal::elapsed_ms(set_ms_, now);
   return r;
 }
 
-core::result<hal::bump_state> robot::bump_impl::do_read() {
-  link_->supervise(link_->clock_.now_ms());
-  if (!link_->up_) return core::status::link_down;
-  return link_->asm_.latest().bump_state();
+core::result<hal::bump_state> robot::bump_read() {
+  supervise(clock_.now_ms());
+  if (!up_) return core::status::link_down;
+  return asm_.latest().bump_state();
 }
-
-core::status robot::motor_impl::do_set_velocity(hal::velocity cmd) { return link_->send_velocity(cmd); }
-
-core::status robot::motor_impl::do_stop() { return link_->send_stop(stop_reason::commanded); }
 
 }  // namespace rprime::can

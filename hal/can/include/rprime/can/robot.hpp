@@ -35,6 +35,7 @@
 #include "rprime/hal/clock.hpp"
 #include "rprime/hal/motor.hpp"
 #include "rprime/hal/robot.hpp"
+#include "rprime/hal/robot_parts.hpp"
 #include "rprime/hal/sonar.hpp"
 
 namespace rprime::can {
@@ -72,7 +73,7 @@ struct link_stats {
 // bump() its contact flags, motor() motor_cmd/stop frames (clamped to
 // link_config). link_up() is true while complete sets arrive within
 // link_timeout_ms; close() sends a stop frame (reason shutdown). No heap.
-class robot final : public hal::robot {
+class robot final : public hal::robot_parts<robot> {
  public:
   static constexpr std::size_t rx_capacity = 32;  // frames drained per port poll
 
@@ -113,49 +114,33 @@ class robot final : public hal::robot {
   // Sends a stop frame (best effort, also when the link is down).
   core::status send_stop(stop_reason why);
 
-
  private:
-  hal::sonar& do_sonar() override { return sonar_; }
-  hal::bump& do_bump() override { return bump_; }
-  hal::motor& do_motor() override { return motor_; }
-  const hal::clock& do_clock() const override { return clock_; }
+  friend struct hal::part_access;
+
+  // core::sonar_count discs.
+  std::uint8_t sonar_channel_count() const { return core::sonar_count; }
+  // The disc's range in the latest set (valid when it had an echo), aged
+  // since the set arrived; link_down while the link is down.
+  core::result<hal::sonar_reading> sonar_read(std::uint8_t channel);
+  // The latest set's contact flags; link_down while the link is down.
+  core::result<hal::bump_state> bump_read();
+  // A motor_cmd frame of `cmd` clamped to link_config, tagged with the
+  // latest set's cycle. Returns: ok; link_down (nothing sent); the port's
+  // send error.
+  core::status motor_set_velocity(hal::velocity cmd);
+  // A stop frame (reason commanded), also when the link is down.
+  core::status motor_stop() { return send_stop(stop_reason::commanded); }
+  // The clock it was built with.
+  const hal::clock& robot_clock() const { return clock_; }
+
   // receive(0); a new cycle is a set not yet reported, while up.
   hal::poll_result do_poll() override;
   bool do_link_up() const override { return up_; }
   core::status do_close(hal::millis flush_ms) override;
 
-
-  class sonar_impl final : public hal::sonar {
-   public:
-    explicit sonar_impl(robot& l) : link_(&l) {}
-
-   private:
-    std::uint8_t do_channel_count() const override { return core::sonar_count; }
-    core::result<hal::sonar_reading> do_read(std::uint8_t channel) override;
-    robot* link_;
-  };
-  class bump_impl final : public hal::bump {
-   public:
-    explicit bump_impl(robot& l) : link_(&l) {}
-
-   private:
-    core::result<hal::bump_state> do_read() override;
-    robot* link_;
-  };
-  class motor_impl final : public hal::motor {
-   public:
-    explicit motor_impl(robot& l) : link_(&l) {}
-
-   private:
-    core::status do_set_velocity(hal::velocity cmd) override;
-    core::status do_stop() override;
-    robot* link_;
-  };
-
   void handle(const hal::can_frame& f, hal::millis now);
   void supervise(hal::millis now);
   core::status send_frame(const core::result<hal::can_frame>& f);
-  core::status send_velocity(hal::velocity cmd);
 
   hal::can_port& port_;
   const hal::clock& clock_;
@@ -169,9 +154,6 @@ class robot final : public hal::robot {
   std::uint32_t reported_sets_ = 0;  // stats_.sensor_sets when a set was last reported (poll, wait_sensors)
   std::uint8_t status_seq_ = 0;
   bool up_ = false;
-  sonar_impl sonar_{*this};
-  bump_impl bump_{*this};
-  motor_impl motor_{*this};
 };
 
 }  // namespace rprime::can

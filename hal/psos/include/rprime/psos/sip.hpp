@@ -28,7 +28,7 @@ inline constexpr std::uint8_t layout_p2os = 2;  // P2OS-family layout accepted
 
 // The encoder's seven channels (left, five front, right) as sonar disc
 // sets: bit d of signal_discs[k] means disc d feeds channel k. A channel
-// reads the nearest of its discs (psos::sonar); channel 0 is the left
+// reads the nearest of its discs (psos::robot's sonar); channel 0 is the left
 // signal, 1..5 the front, 6 the right of the paper's three-signal encoder.
 inline constexpr std::size_t signal_channels = 7;
 

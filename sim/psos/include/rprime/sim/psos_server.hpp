@@ -22,8 +22,8 @@
 // lock-step mode the simulator advances one SIP period per client motion
 // command instead (or after lockstep_idle_ms with none), as fast as the
 // client answers. The contract: a cycle's command ends with RVEL, VEL2,
-// HEAD or DHEAD; a VEL waits for the RVEL that follows it (psos::motor
-// sends the pair), so a link that delivers the pair in two reads (a UART,
+// HEAD or DHEAD; a VEL waits for the RVEL that follows it (psos::robot's
+// motor sends the pair), so a link that delivers the pair in two reads (a UART,
 // byte by byte) still gets one period per pair. Host-only; nothing in poll() allocates.
 #pragma once
 

@@ -19,10 +19,22 @@
 #include "rprime/hal/clock.hpp"
 #include "rprime/hal/motor.hpp"
 #include "rprime/hal/robot.hpp"
+#include "rprime/hal/robot_parts.hpp"
 #include "rprime/hal/sonar.hpp"
 #include "rprime/sim/simulator.hpp"
 
 namespace rprime::sim {
+
+// A simulator's time as a hal::clock: simulated milliseconds since reset.
+class sim_clock final : public hal::clock {
+ public:
+  // Of `sim`, which must outlive it.
+  explicit sim_clock(const simulator& sim) : sim_(&sim) {}
+
+ private:
+  hal::millis do_now_ms() const override { return sim_->clock_ms(); }
+  const simulator* sim_;
+};
 
 // The simulator as a hal::robot, in-process: sonar() the last scan, motor()
 // commands the simulated robot, bump() its contact state, clock() simulated
@@ -30,7 +42,7 @@ namespace rprime::sim {
 // new cycle; link_up() is false while the injected fault is on (poll()
 // reports link_lost once when it starts); close() stops the robot.
 // Not thread-safe.
-class sim_hal final : public hal::robot {
+class sim_hal final : public hal::robot_parts<sim_hal> {
  public:
   // `sim` must outlive this object. Takes an initial scan.
   explicit sim_hal(simulator& sim);
@@ -63,50 +75,28 @@ class sim_hal final : public hal::robot {
   [[nodiscard]] std::uint32_t stops() const { return stops_; }  // stop() calls
 
  private:
-  hal::sonar& do_sonar() override { return sonar_; }
-  hal::bump& do_bump() override { return bump_; }
-  hal::motor& do_motor() override { return motor_; }
-  const hal::clock& do_clock() const override { return clock_; }
+  friend struct hal::part_access;
+
+  // The scan's disc count.
+  std::uint8_t sonar_channel_count() const { return scan_.count; }
+  // The last scan's reading, aged since the scan; link_down while down.
+  core::result<hal::sonar_reading> sonar_read(std::uint8_t channel);
+  // The simulated robot's contact state; link_down while down.
+  core::result<hal::bump_state> bump_read();
+  // Commands the simulated robot (it clamps to its limits); link_down
+  // while down, without reaching the robot.
+  core::status motor_set_velocity(hal::velocity cmd);
+  // Stops the simulated robot, also while down (then returns link_down).
+  core::status motor_stop();
+  // Simulated time.
+  const hal::clock& robot_clock() const { return clock_; }
+
   hal::poll_result do_poll() override;
   bool do_link_up() const override { return !link_down_; }
   core::status do_close(hal::millis flush_ms) override;
 
-  class sonar_impl final : public hal::sonar {
-   public:
-    explicit sonar_impl(sim_hal& h) : h_(&h) {}
-   private:
-    std::uint8_t do_channel_count() const override;
-    core::result<hal::sonar_reading> do_read(std::uint8_t channel) override;
-    sim_hal* h_;
-  };
-  class motor_impl final : public hal::motor {
-   public:
-    explicit motor_impl(sim_hal& h) : h_(&h) {}
-   private:
-    core::status do_set_velocity(hal::velocity cmd) override;
-    core::status do_stop() override;
-    sim_hal* h_;
-  };
-  class bump_impl final : public hal::bump {
-   public:
-    explicit bump_impl(sim_hal& h) : h_(&h) {}
-   private:
-    core::result<hal::bump_state> do_read() override;
-    sim_hal* h_;
-  };
-  class clock_impl final : public hal::clock {
-   public:
-    explicit clock_impl(const sim_hal& h) : h_(&h) {}
-   private:
-    hal::millis do_now_ms() const override;
-    const sim_hal* h_;
-  };
-
   simulator* sim_;
-  sonar_impl sonar_{*this};
-  motor_impl motor_{*this};
-  bump_impl bump_{*this};
-  clock_impl clock_{*this};
+  sim_clock clock_;
   sonar_scan scan_;
   bool link_down_ = false;
   bool reported_down_ = false;  // poll() has reported the injected fault as link_lost
