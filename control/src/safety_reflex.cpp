@@ -7,10 +7,7 @@ safety_reflex::safety_reflex(hal::sonar& s, hal::bump& b, hal::motor& m, const h
       real_bump_(&b),
       real_motor_(&m),
       clock_(&clk),
-      config_(cfg),
-      sonar_(*this),
-      bump_(*this),
-      motor_(*this) {}
+      config_(cfg) {}
 
 std::uint16_t safety_reflex::front_mm() const { return nearest_mm(config_.front_mask); }
 
@@ -31,62 +28,61 @@ bool safety_reflex::blocking() const {
   return front_mm() < config_.nearest_mm;
 }
 
-std::uint8_t safety_reflex::sonar_tap::do_channel_count() const { return r_->real_sonar_->channel_count(); }
+std::uint8_t safety_reflex::sonar_channel_count() const { return real_sonar_->channel_count(); }
 
-core::result<hal::sonar_reading> safety_reflex::sonar_tap::do_read(std::uint8_t channel) {
-  const core::result<hal::sonar_reading> rd = r_->real_sonar_->read(channel);
+core::result<hal::sonar_reading> safety_reflex::sonar_read(std::uint8_t channel) {
+  const core::result<hal::sonar_reading> rd = real_sonar_->read(channel);
   if (rd.ok() && channel < max_channels) {
     const hal::sonar_reading& v = rd.value();
     // The reading was taken age_ms before now: remember when, so front_mm() ages it.
-    r_->usable_[channel] = v.valid && v.age_ms <= r_->config_.max_age_ms;
-    r_->range_mm_[channel] = v.range_mm;
-    r_->read_at_[channel] = static_cast<hal::millis>(r_->clock_->now_ms() - v.age_ms);
+    usable_[channel] = v.valid && v.age_ms <= config_.max_age_ms;
+    range_mm_[channel] = v.range_mm;
+    read_at_[channel] = static_cast<hal::millis>(clock_->now_ms() - v.age_ms);
   }
   return rd;
 }
 
-core::result<hal::bump_state> safety_reflex::bump_tap::do_read() {
-  const core::result<hal::bump_state> b = r_->real_bump_->read();
+core::result<hal::bump_state> safety_reflex::bump_read() {
+  const core::result<hal::bump_state> b = real_bump_->read();
   if (!b.ok()) return b;
   if (b.value().any()) {
-    r_->bump_seen_ = true;
-    r_->bump_at_ = r_->clock_->now_ms();
-    ++r_->counters_.bump_reads;
-    if (r_->override_pending_) {
-      ++r_->failed_in_row_;
-      ++r_->counters_.failed_overrides;
+    bump_seen_ = true;
+    bump_at_ = clock_->now_ms();
+    ++counters_.bump_reads;
+    if (override_pending_) {
+      ++failed_in_row_;
+      ++counters_.failed_overrides;
     }
   } else {
     // Contact ended: armed again, backward first.
-    r_->failed_in_row_ = 0;
-    r_->escape_ = 0;
+    failed_in_row_ = 0;
+    escape_ = 0;
   }
-  r_->override_pending_ = false;
+  override_pending_ = false;
   return b;
 }
 
-core::status safety_reflex::motor_gate::do_set_velocity(hal::velocity cmd) {
-  safety_reflex& r = *r_;
-  ++r.counters_.commands;
-  if (cmd.v_mm_s > 0 && r.blocking()) {
-    if (r.failed_in_row_ >= r.config_.max_failed_overrides) {
-      ++r.counters_.released;  // every override failed: never hold the robot
-    } else if (r.failed_in_row_ > 0) {
+core::status safety_reflex::motor_set_velocity(hal::velocity cmd) {
+  ++counters_.commands;
+  if (cmd.v_mm_s > 0 && blocking()) {
+    if (failed_in_row_ >= config_.max_failed_overrides) {
+      ++counters_.released;  // every override failed: never hold the robot
+    } else if (failed_in_row_ > 0) {
       // Away from the nearer side (left on a tie), kept until contact ends.
-      if (r.escape_ == 0) r.escape_ = r.nearest_mm(r.config_.left_mask) < r.nearest_mm(r.config_.right_mask) ? -1 : 1;
-      ++r.counters_.overrides;
-      ++r.counters_.escape_spins;
-      r.override_pending_ = true;
-      cmd = r.escape_ > 0 ? r.config_.actions.spin_left : r.config_.actions.spin_right;
+      if (escape_ == 0) escape_ = nearest_mm(config_.left_mask) < nearest_mm(config_.right_mask) ? -1 : 1;
+      ++counters_.overrides;
+      ++counters_.escape_spins;
+      override_pending_ = true;
+      cmd = escape_ > 0 ? config_.actions.spin_left : config_.actions.spin_right;
     } else {
-      ++r.counters_.overrides;
-      r.override_pending_ = true;
-      cmd = r.config_.replace_with_backward ? r.config_.actions.backward : r.config_.replacement;
+      ++counters_.overrides;
+      override_pending_ = true;
+      cmd = config_.replace_with_backward ? config_.actions.backward : config_.replacement;
     }
   }
-  return r.real_motor_->set_velocity(cmd);
+  return real_motor_->set_velocity(cmd);
 }
 
-core::status safety_reflex::motor_gate::do_stop() { return r_->real_motor_->stop(); }
+core::status safety_reflex::motor_stop() { return real_motor_->stop(); }
 
 }  // namespace rprime::control

@@ -35,7 +35,11 @@
 // Use: construct over the real sonar, bump, motor and clock, and give the
 // control loop sonar(), bump() and motor() instead of the real ones; give
 // it the loop's action profile (reflex_config::actions), whose backward and
-// spins it substitutes. Not ISR-safe; one context. No heap.
+// spins it substitutes. Its three faces are hal::sonar_part,
+// hal::bump_part and hal::motor_part over its own hooks (sonar_read,
+// bump_read, motor_set_velocity, ...: hal/robot_parts.hpp), private bases
+// reached only through sonar(), bump() and motor(). Not ISR-safe; one
+// context. No heap.
 #pragma once
 
 #include <cstdint>
@@ -45,6 +49,7 @@
 #include "rprime/hal/bump.hpp"
 #include "rprime/hal/clock.hpp"
 #include "rprime/hal/motor.hpp"
+#include "rprime/hal/robot_parts.hpp"
 #include "rprime/hal/sonar.hpp"
 
 namespace rprime::control {
@@ -76,22 +81,24 @@ struct reflex_counters {
 };
 
 // The supervisor: sonar(), bump() and motor() are the gated HAL.
-class safety_reflex {
+class safety_reflex : private hal::sonar_part<safety_reflex>,
+                      private hal::bump_part<safety_reflex>,
+                      private hal::motor_part<safety_reflex> {
  public:
   // Over the real HAL objects, which must outlive the supervisor.
   safety_reflex(hal::sonar& s, hal::bump& b, hal::motor& m, const hal::clock& clk, reflex_config cfg = {});
-  ~safety_reflex() = default;
+  ~safety_reflex() override = default;
   safety_reflex(const safety_reflex&) = delete;
   safety_reflex& operator=(const safety_reflex&) = delete;
   safety_reflex(safety_reflex&&) = delete;
   safety_reflex& operator=(safety_reflex&&) = delete;
 
   // The supervised sonar (records the front readings): give it to the control loop.
-  [[nodiscard]] hal::sonar& sonar() { return sonar_; }
+  [[nodiscard]] hal::sonar& sonar() { return *this; }
   // The supervised bump sensor (records contact times).
-  [[nodiscard]] hal::bump& bump() { return bump_; }
+  [[nodiscard]] hal::bump& bump() { return *this; }
   // The gated motor: forward is replaced while blocking().
-  [[nodiscard]] hal::motor& motor() { return motor_; }
+  [[nodiscard]] hal::motor& motor() { return *this; }
 
   // Returns: true when a forward command issued now would be replaced.
   [[nodiscard]] bool blocking() const;
@@ -107,38 +114,24 @@ class safety_reflex {
  private:
   static constexpr std::uint8_t max_channels = 16;
 
-  class sonar_tap final : public hal::sonar {
-   public:
-    explicit sonar_tap(safety_reflex& r) : r_(&r) {}
-   private:
-    std::uint8_t do_channel_count() const override;
-    core::result<hal::sonar_reading> do_read(std::uint8_t channel) override;
-    safety_reflex* r_;
-  };
-  class bump_tap final : public hal::bump {
-   public:
-    explicit bump_tap(safety_reflex& r) : r_(&r) {}
-   private:
-    core::result<hal::bump_state> do_read() override;
-    safety_reflex* r_;
-  };
-  class motor_gate final : public hal::motor {
-   public:
-    explicit motor_gate(safety_reflex& r) : r_(&r) {}
-   private:
-    core::status do_set_velocity(hal::velocity cmd) override;
-    core::status do_stop() override;
-    safety_reflex* r_;
-  };
+  friend struct hal::part_access;
+
+  // The faces' hooks (hal/robot_parts.hpp): the real sonar's channel count.
+  std::uint8_t sonar_channel_count() const;
+  // The real sonar's reading of `channel`, recorded for front_mm().
+  core::result<hal::sonar_reading> sonar_read(std::uint8_t channel);
+  // The real bump's state, recorded (contact time, failed override).
+  core::result<hal::bump_state> bump_read();
+  // `cmd`, or its replacement while blocking(), to the real motor.
+  core::status motor_set_velocity(hal::velocity cmd);
+  // The real motor's stop.
+  core::status motor_stop();
 
   hal::sonar* real_sonar_;
   hal::bump* real_bump_;
   hal::motor* real_motor_;
   const hal::clock* clock_;
   reflex_config config_;
-  sonar_tap sonar_;
-  bump_tap bump_;
-  motor_gate motor_;
   std::uint16_t range_mm_[max_channels]{};
   bool usable_[max_channels]{};
   hal::millis read_at_[max_channels]{};

@@ -14,10 +14,18 @@
 // each with the contract of the interface function on its right, plus the
 // link: do_poll, do_link_up, do_close (and do_flush when it queues).
 //
-// The parts are protected bases of robot_parts, not members: they hold no
-// pointer to Owner, and a part's virtual function is Owner's hook (inlined
-// where the hook's body is visible). Freestanding: no heap, no exceptions,
-// no RTTI. Not copyable.
+// The parts are also usable alone, by a class that is not a hal::robot but
+// presents some of the faces (a supervisor between a loop and the real
+// HAL): hal::sonar_part<Owner>, hal::bump_part<Owner> and
+// hal::motor_part<Owner> are the sonar, bump and motor whose functions are
+// the hooks above; Owner derives from the ones it needs (privately or
+// protectedly is enough), declares `friend struct hal::part_access;` and
+// provides those parts' hooks.
+//
+// The parts are bases of Owner, not members: they hold no pointer to
+// Owner, and a part's virtual function is Owner's hook (inlined where the
+// hook's body is visible). Freestanding: no heap, no exceptions, no RTTI.
+// Not copyable.
 #pragma once
 
 #include <cstdint>
@@ -31,10 +39,11 @@
 
 namespace rprime::hal {
 
-// The one way robot_parts reaches its owner's hooks (and the owner from a
+// The one way the parts reach their owner's hooks (and the owner from a
 // part): an owner declares `friend struct hal::part_access;`.
 struct part_access {
-  // The Owner that `part`, a base of robot_parts<Owner>, belongs to.
+  // The Owner that `part`, a base of Owner (one of the parts below),
+  // belongs to.
   template <class Owner, class Part>
   static Owner& owner_of(Part& part) { return static_cast<Owner&>(part); }
   // The same, read-only.
@@ -63,12 +72,10 @@ struct part_access {
   static const clock& robot_clock(const Owner& owner) { return owner.robot_clock(); }
 };
 
-namespace detail {
-
-// The sonar of a robot_parts<Owner>: Owner's sonar_channel_count() and
-// sonar_read().
+// A hal::sonar that is Owner's sonar_channel_count() and sonar_read().
+// Owner derives from it (CRTP).
 template <class Owner>
-class sonar_of : public sonar {
+class sonar_part : public sonar {
  private:
   std::uint8_t do_channel_count() const override {
     return part_access::sonar_channel_count(part_access::owner_of<Owner>(*this));
@@ -78,17 +85,17 @@ class sonar_of : public sonar {
   }
 };
 
-// The contact sensor of a robot_parts<Owner>: Owner's bump_read().
+// A hal::bump that is Owner's bump_read(). Owner derives from it (CRTP).
 template <class Owner>
-class bump_of : public bump {
+class bump_part : public bump {
  private:
   core::result<bump_state> do_read() override { return part_access::bump_read(part_access::owner_of<Owner>(*this)); }
 };
 
-// The drive of a robot_parts<Owner>: Owner's motor_set_velocity() and
-// motor_stop().
+// A hal::motor that is Owner's motor_set_velocity() and motor_stop().
+// Owner derives from it (CRTP).
 template <class Owner>
-class motor_of : public motor {
+class motor_part : public motor {
  private:
   core::status do_set_velocity(velocity cmd) override {
     return part_access::motor_set_velocity(part_access::owner_of<Owner>(*this), cmd);
@@ -96,16 +103,14 @@ class motor_of : public motor {
   core::status do_stop() override { return part_access::motor_stop(part_access::owner_of<Owner>(*this)); }
 };
 
-}  // namespace detail
-
 // A hal::robot whose sonar(), bump() and motor() are Owner's sonar_*,
 // bump_read and motor_* hooks and whose clock() is Owner's robot_clock().
 // Use: `class my_robot final : public hal::robot_parts<my_robot>`.
 template <class Owner>
 class robot_parts : public robot,
-                    protected detail::sonar_of<Owner>,
-                    protected detail::bump_of<Owner>,
-                    protected detail::motor_of<Owner> {
+                    protected sonar_part<Owner>,
+                    protected bump_part<Owner>,
+                    protected motor_part<Owner> {
  public:
   // The robot's accessors, not the parts' class names.
   using robot::bump;
