@@ -68,7 +68,7 @@ class Robot:
         self.sending = False
         self.lock = threading.Lock()
         self.heard = []  # (monotonic s, id, data)
-        self.sent_cycles = []  # (monotonic s, cycle, ranges)
+        self.sent_cycles = []  # (monotonic s when its first frame was sent, cycle, ranges)
         self.done = False
         self.threads = [threading.Thread(target=self._send, daemon=True),
                         threading.Thread(target=self._listen, daemon=True)]
@@ -79,13 +79,17 @@ class Robot:
         self.tx.send(struct.pack(FMT, can_id, len(data), data.ljust(8, b'\0')))
 
     def send_cycle(self, cycle, ranges, valid=0x7F):
+        """Sends one sensor set; sent_cycles records when its first frame went out
+        (an answer to the set can only come after that, but may be heard before
+        the last frame's send() returns)."""
+        started = time.monotonic()
         for part in range(3):
             first = 3 * part
             bits = (valid >> first) & (0x7 if part < 2 else 0x1)
             self.send(*sonar_frame(part, cycle, ranges[first:first + 3], bits))
         self.send(*frame('bump', cycle=cycle & 0xFF))
         with self.lock:
-            self.sent_cycles.append((time.monotonic(), cycle & 0xFF, list(ranges)))
+            self.sent_cycles.append((started, cycle & 0xFF, list(ranges)))
 
     def _send(self):
         next_t = time.monotonic()
