@@ -1,12 +1,12 @@
 #include "rprime/experiment/jobs.hpp"
 
 #include <filesystem>
-#include <initializer_list>
 #include <limits>
 #include <utility>
 
 #include <nlohmann/json.hpp>
 
+#include "rprime/experiment/enum_from.hpp"
 #include "rprime/posix/files.hpp"
 
 namespace rprime::experiment {
@@ -48,19 +48,6 @@ void counts_from(const json& j, experiment::phase_counts& c) {
 }
 
 const char* phase_name(experiment::phase p) { return to_string(p); }
-
-// The value among `values` whose to_string() is `s`, into `out`. Returns
-// false (out unchanged) when none is.
-template <typename Enum>
-bool enum_from(const std::string& s, std::initializer_list<Enum> values, Enum& out) {
-  for (const Enum v : values) {
-    if (s == to_string(v)) {
-      out = v;
-      return true;
-    }
-  }
-  return false;
-}
 
 bool phase_from(const std::string& s, experiment::phase& p) {
   return enum_from(s, {experiment::phase::teacher, experiment::phase::learn, experiment::phase::eval, experiment::phase::run}, p);

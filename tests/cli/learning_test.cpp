@@ -151,6 +151,20 @@ TEST_CASE("runtime_controller steps exactly as the core controller each configur
   same_as_core(g_roaming, rprime::experiment::encoder_kind::turn, false);
 }
 
+TEST_CASE("each encoder's name reads back as that encoder, and other names are refused") {
+  using rprime::experiment::encoder_kind;
+  for (const encoder_kind e : {encoder_kind::three, encoder_kind::seven, encoder_kind::turn}) {
+    encoder_kind back = e == encoder_kind::three ? encoder_kind::turn : encoder_kind::three;
+    REQUIRE(rprime::experiment::parse_encoder(to_string(e), back));
+    CHECK(back == e);
+  }
+  encoder_kind kept = encoder_kind::seven;
+  CHECK_FALSE(rprime::experiment::parse_encoder("four", kept));
+  CHECK_FALSE(rprime::experiment::parse_encoder("Three", kept));
+  CHECK_FALSE(rprime::experiment::parse_encoder("", kept));
+  CHECK(kept == encoder_kind::seven);
+}
+
 TEST_CASE("every variant runs through simulate_run and its saved table replays as saved") {
   static const auto world = rprime::sim::open_world("corridor");
   REQUIRE(world.ok());

@@ -27,6 +27,7 @@
 #include "rprime/core/state_encoder.hpp"
 #include "rprime/core/table_encoder.hpp"
 #include "rprime/core/turn_encoder.hpp"
+#include "rprime/experiment/enum_from.hpp"
 
 namespace rprime::experiment {
 
@@ -188,19 +189,7 @@ inline const char* to_string(encoder_kind e) {
 }
 
 inline bool parse_encoder(const std::string& s, encoder_kind& out) {
-  if (s == "three") {
-    out = encoder_kind::three;
-    return true;
-  }
-  if (s == "seven") {
-    out = encoder_kind::seven;
-    return true;
-  }
-  if (s == "turn") {
-    out = encoder_kind::turn;
-    return true;
-  }
-  return false;
+  return enum_from(s, {encoder_kind::three, encoder_kind::seven, encoder_kind::turn}, out);
 }
 
 inline bool encoder_of_id(std::uint8_t id, encoder_kind& out) {
